@@ -1,0 +1,5 @@
+//! voxen: an interactive engine that renders polygon scenes and voxel data together on a
+//! hand-written Vulkan backend. See DESIGN.md for the map.
+pub mod graph;
+pub mod shaders;
+pub mod vk;

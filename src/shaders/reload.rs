@@ -1,0 +1,122 @@
+//! The shader library: built-in SPIR-V from build time, replaced at run time when a source file
+//! changes (hot reload). A failed recompile keeps the previous SPIR-V and reports the error.
+use super::compile::compile_file;
+use crate::vk::{GfxError, GfxResult, Stage};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ShaderSource {
+    BuiltIn,
+    Reloaded(SystemTime),
+}
+
+struct Entry {
+    stage: Stage,
+    source: ShaderSource,
+    /// Newest modification time seen for the file and its includes.
+    seen: Option<SystemTime>,
+    error: Option<String>,
+}
+
+pub struct ShaderLibrary {
+    entries: HashMap<String, Entry>,
+    /// `shaders/` of a source checkout, when present (enables hot reload).
+    dir: Option<PathBuf>,
+    /// Bumped whenever any shader changes; pipelines rebuild when it differs from theirs.
+    pub generation: u64,
+}
+
+impl ShaderLibrary {
+    pub fn builtin() -> GfxResult<Self> {
+        let mut entries = HashMap::new();
+        for (file, bytes) in super::gen::ALL {
+            entries.insert(
+                file.to_string(),
+                Entry { stage: Stage::from_bytes(file, bytes)?, source: ShaderSource::BuiltIn, seen: None, error: None },
+            );
+        }
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+        let dir = dir.is_dir().then_some(dir);
+        let mut lib = Self { entries, dir, generation: 0 };
+        lib.mark_seen();
+        Ok(lib)
+    }
+
+    fn mtime(dir: &Path, file: &str) -> Option<SystemTime> {
+        let mut newest = std::fs::metadata(dir.join(file)).and_then(|m| m.modified()).ok()?;
+        if let Ok(d) = std::fs::read_dir(dir.join("include")) {
+            for e in d.flatten() {
+                if let Ok(t) = e.metadata().and_then(|m| m.modified()) {
+                    newest = newest.max(t);
+                }
+            }
+        }
+        Some(newest)
+    }
+
+    fn mark_seen(&mut self) {
+        let Some(dir) = self.dir.clone() else { return };
+        for (file, e) in self.entries.iter_mut() {
+            e.seen = Self::mtime(&dir, file);
+        }
+    }
+
+    pub fn get(&self, file: &str) -> GfxResult<Stage> {
+        self.entries
+            .get(file)
+            .map(|e| e.stage.clone())
+            .ok_or_else(|| GfxError::Shader { name: file.into(), reason: "no such shader".into() })
+    }
+
+    /// Recompiles every shader whose file (or an include) changed. Returns the files that
+    /// changed successfully; compile errors are kept per file (see `errors`).
+    pub fn poll_changes(&mut self) -> Vec<String> {
+        let Some(dir) = self.dir.clone() else { return Vec::new() };
+        let mut changed = Vec::new();
+        for (file, e) in self.entries.iter_mut() {
+            let t = Self::mtime(&dir, file);
+            if t.is_none() || t == e.seen {
+                continue;
+            }
+            e.seen = t;
+            match compile_file(&dir.join(file.as_str()), &dir.join("include")) {
+                Ok(c) => {
+                    e.stage = Stage { file: file.clone(), spirv: c.spirv };
+                    e.source = ShaderSource::Reloaded(t.unwrap_or(SystemTime::UNIX_EPOCH));
+                    e.error = None;
+                    changed.push(file.clone());
+                }
+                Err(msg) => {
+                    log::error!("shader reload failed, keeping the previous version: {msg}");
+                    e.error = Some(msg);
+                }
+            }
+        }
+        if !changed.is_empty() {
+            self.generation += 1;
+        }
+        changed
+    }
+
+    /// Forces every shader to recompile from source on the next poll.
+    pub fn recompile_all(&mut self) -> Vec<String> {
+        for e in self.entries.values_mut() {
+            e.seen = None;
+        }
+        self.poll_changes()
+    }
+
+    pub fn errors(&self) -> Vec<(String, String)> {
+        let mut v: Vec<_> = self.entries.iter().filter_map(|(f, e)| e.error.clone().map(|m| (f.clone(), m))).collect();
+        v.sort();
+        v
+    }
+
+    pub fn files(&self) -> Vec<(String, ShaderSource)> {
+        let mut v: Vec<_> = self.entries.iter().map(|(f, e)| (f.clone(), e.source.clone())).collect();
+        v.sort_by(|a, b| a.0.cmp(&b.0));
+        v
+    }
+}

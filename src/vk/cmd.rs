@@ -1,0 +1,262 @@
+//! `Recorder`: the safe command recorder passes use. It only takes owned wrappers (or handles the
+//! graph resolved from them), so every handle it records is alive for the frame.
+use super::buffer::Buffer;
+use super::error::{GfxError, GfxResult};
+use super::gpu::Gpu;
+use super::pipeline::Pipeline;
+use ash::vk;
+
+/// One descriptor to push for a pipeline's set.
+#[derive(Clone, Copy, Debug)]
+pub enum Descriptor {
+    SampledImage { view: vk::ImageView, sampler: vk::Sampler, layout: vk::ImageLayout },
+    StorageImage { view: vk::ImageView },
+    UniformBuffer { buffer: vk::Buffer, offset: u64, range: u64 },
+    StorageBuffer { buffer: vk::Buffer, offset: u64, range: u64 },
+}
+
+impl Descriptor {
+    fn ty(&self) -> vk::DescriptorType {
+        match self {
+            Descriptor::SampledImage { .. } => vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            Descriptor::StorageImage { .. } => vk::DescriptorType::STORAGE_IMAGE,
+            Descriptor::UniformBuffer { .. } => vk::DescriptorType::UNIFORM_BUFFER,
+            Descriptor::StorageBuffer { .. } => vk::DescriptorType::STORAGE_BUFFER,
+        }
+    }
+    pub fn uniform(b: &Buffer) -> Self {
+        Descriptor::UniformBuffer { buffer: b.raw, offset: 0, range: b.size }
+    }
+    pub fn storage(b: &Buffer) -> Self {
+        Descriptor::StorageBuffer { buffer: b.raw, offset: 0, range: b.size }
+    }
+}
+
+/// A colour or depth attachment for dynamic rendering.
+#[derive(Clone, Copy)]
+pub struct Attachment {
+    pub view: vk::ImageView,
+    pub layout: vk::ImageLayout,
+    /// `Some` clears, `None` loads.
+    pub clear: Option<vk::ClearValue>,
+}
+
+pub struct Recorder<'a> {
+    pub gpu: &'a Gpu,
+    pub cmd: vk::CommandBuffer,
+    bound: Option<(vk::PipelineBindPoint, vk::PipelineLayout)>,
+}
+
+impl<'a> Recorder<'a> {
+    pub fn new(gpu: &'a Gpu, cmd: vk::CommandBuffer) -> Self {
+        Self { gpu, cmd, bound: None }
+    }
+
+    fn dev(&self) -> &ash::Device {
+        self.gpu.raw()
+    }
+
+    pub fn begin_label(&self, name: &str, color: [f32; 4]) {
+        if let Some(du) = &self.gpu.device().debug_utils {
+            let Ok(c) = std::ffi::CString::new(name.replace('\0', "")) else { return };
+            let label = vk::DebugUtilsLabelEXT::default().label_name(&c).color(color);
+            // SAFETY: recording command buffer; the label outlives the call.
+            unsafe { du.cmd_begin_debug_utils_label(self.cmd, &label) };
+        }
+    }
+
+    pub fn end_label(&self) {
+        if let Some(du) = &self.gpu.device().debug_utils {
+            // SAFETY: paired with begin_label.
+            unsafe { du.cmd_end_debug_utils_label(self.cmd) };
+        }
+    }
+
+    pub fn barrier(&self, images: &[vk::ImageMemoryBarrier2], buffers: &[vk::BufferMemoryBarrier2], memory: &[vk::MemoryBarrier2]) {
+        if images.is_empty() && buffers.is_empty() && memory.is_empty() {
+            return;
+        }
+        let dep = vk::DependencyInfo::default()
+            .image_memory_barriers(images)
+            .buffer_memory_barriers(buffers)
+            .memory_barriers(memory);
+        // SAFETY: barriers reference live resources; the slices outlive the call.
+        unsafe { self.dev().cmd_pipeline_barrier2(self.cmd, &dep) };
+    }
+
+    pub fn begin_rendering(&self, extent: vk::Extent2D, colors: &[Attachment], depth: Option<Attachment>) {
+        let to_info = |a: &Attachment| {
+            vk::RenderingAttachmentInfo::default()
+                .image_view(a.view)
+                .image_layout(a.layout)
+                .load_op(if a.clear.is_some() { vk::AttachmentLoadOp::CLEAR } else { vk::AttachmentLoadOp::LOAD })
+                .store_op(vk::AttachmentStoreOp::STORE)
+                .clear_value(a.clear.unwrap_or_default())
+        };
+        let color_infos: Vec<_> = colors.iter().map(to_info).collect();
+        let depth_info = depth.as_ref().map(to_info);
+        let mut info = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .layer_count(1)
+            .color_attachments(&color_infos);
+        if let Some(d) = depth_info.as_ref() {
+            info = info.depth_attachment(d);
+        }
+        // SAFETY: attachments are live views in the declared layouts (the graph put them there).
+        unsafe { self.dev().cmd_begin_rendering(self.cmd, &info) };
+        self.set_viewport(extent);
+    }
+
+    pub fn end_rendering(&self) {
+        // SAFETY: paired with begin_rendering.
+        unsafe { self.dev().cmd_end_rendering(self.cmd) };
+    }
+
+    /// Positive-height viewport: the projection matrices flip Y themselves.
+    pub fn set_viewport(&self, extent: vk::Extent2D) {
+        let vp = vk::Viewport { x: 0.0, y: 0.0, width: extent.width as f32, height: extent.height as f32, min_depth: 0.0, max_depth: 1.0 };
+        let sc = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        // SAFETY: recording command buffer with dynamic viewport/scissor pipelines.
+        unsafe {
+            self.dev().cmd_set_viewport(self.cmd, 0, &[vp]);
+            self.dev().cmd_set_scissor(self.cmd, 0, &[sc]);
+        }
+    }
+
+    pub fn bind_pipeline(&mut self, p: &Pipeline) {
+        // SAFETY: the pipeline outlives the frame (deferred deletion).
+        unsafe { self.dev().cmd_bind_pipeline(self.cmd, p.bind_point, p.raw) };
+        self.bound = Some((p.bind_point, p.layout));
+    }
+
+    pub fn set_depth_bias(&self, constant: f32, slope: f32) {
+        // SAFETY: the bound pipeline has dynamic depth bias.
+        unsafe { self.dev().cmd_set_depth_bias(self.cmd, constant, 0.0, slope) };
+    }
+
+    /// Pushes constants; the size must match what the shaders reflect.
+    pub fn push_constants(&self, p: &Pipeline, data: &[u8]) -> GfxResult<()> {
+        if data.len() as u32 != p.interface.push_size {
+            return Err(GfxError::Pipeline {
+                name: p.name.clone(),
+                reason: format!("push constants of {} bytes, shaders declare {}", data.len(), p.interface.push_size),
+            });
+        }
+        // SAFETY: size checked against the layout's push range.
+        unsafe { self.dev().cmd_push_constants(self.cmd, p.layout, p.interface.push_stages, 0, data) };
+        Ok(())
+    }
+
+    /// Pushes descriptors of one set. Each binding is checked against reflection: it must exist
+    /// and have the same descriptor type; every reflected binding of the set must be given.
+    pub fn push_descriptors(&self, p: &Pipeline, set: u32, writes: &[(u32, Descriptor)]) -> GfxResult<()> {
+        let reflected = p.interface.sets.get(&set).ok_or_else(|| GfxError::Pipeline {
+            name: p.name.clone(),
+            reason: format!("shaders declare no descriptor set {set}"),
+        })?;
+        for (binding, r) in reflected {
+            match writes.iter().find(|(b, _)| b == binding) {
+                None => {
+                    return Err(GfxError::Pipeline {
+                        name: p.name.clone(),
+                        reason: format!("set {set} binding {binding} ('{}') not provided", r.name),
+                    })
+                }
+                Some((_, d)) if d.ty() != r.ty => {
+                    return Err(GfxError::Pipeline {
+                        name: p.name.clone(),
+                        reason: format!("set {set} binding {binding} ('{}') is {:?}, given {:?}", r.name, r.ty, d.ty()),
+                    })
+                }
+                _ => {}
+            }
+        }
+        let mut images = Vec::with_capacity(writes.len());
+        let mut buffers = Vec::with_capacity(writes.len());
+        for (_, d) in writes {
+            match *d {
+                Descriptor::SampledImage { view, sampler, layout } => {
+                    images.push(vk::DescriptorImageInfo { sampler, image_view: view, image_layout: layout })
+                }
+                Descriptor::StorageImage { view } => images.push(vk::DescriptorImageInfo {
+                    sampler: vk::Sampler::null(),
+                    image_view: view,
+                    image_layout: vk::ImageLayout::GENERAL,
+                }),
+                Descriptor::UniformBuffer { buffer, offset, range } | Descriptor::StorageBuffer { buffer, offset, range } => {
+                    buffers.push(vk::DescriptorBufferInfo { buffer, offset, range })
+                }
+            }
+        }
+        let (mut ii, mut bi) = (0, 0);
+        let mut vk_writes = Vec::with_capacity(writes.len());
+        for (binding, d) in writes {
+            if !reflected.contains_key(binding) {
+                return Err(GfxError::Pipeline {
+                    name: p.name.clone(),
+                    reason: format!("set {set} binding {binding} given but not declared by the shaders"),
+                });
+            }
+            let w = vk::WriteDescriptorSet::default().dst_binding(*binding).descriptor_type(d.ty());
+            let w = match d {
+                Descriptor::SampledImage { .. } | Descriptor::StorageImage { .. } => {
+                    ii += 1;
+                    w.image_info(std::slice::from_ref(&images[ii - 1]))
+                }
+                _ => {
+                    bi += 1;
+                    w.buffer_info(std::slice::from_ref(&buffers[bi - 1]))
+                }
+            };
+            vk_writes.push(w);
+        }
+        // SAFETY: the writes match the set layout (checked above); resources outlive the frame.
+        unsafe {
+            self.gpu.device().push_descriptor.cmd_push_descriptor_set(self.cmd, p.bind_point, p.layout, set, &vk_writes)
+        };
+        Ok(())
+    }
+
+    pub fn bind_vertex_buffer(&self, b: &Buffer) {
+        // SAFETY: live buffer created with VERTEX_BUFFER usage.
+        unsafe { self.dev().cmd_bind_vertex_buffers(self.cmd, 0, &[b.raw], &[0]) };
+    }
+
+    pub fn bind_index_buffer(&self, b: &Buffer) {
+        // SAFETY: live buffer created with INDEX_BUFFER usage.
+        unsafe { self.dev().cmd_bind_index_buffer(self.cmd, b.raw, 0, vk::IndexType::UINT32) };
+    }
+
+    pub fn draw(&self, vertices: u32, instances: u32) {
+        // SAFETY: a graphics pipeline is bound inside dynamic rendering.
+        unsafe { self.dev().cmd_draw(self.cmd, vertices, instances, 0, 0) };
+    }
+
+    pub fn draw_indexed(&self, count: u32, first_index: u32, vertex_offset: i32) {
+        // SAFETY: as draw(), with an index buffer bound.
+        unsafe { self.dev().cmd_draw_indexed(self.cmd, count, 1, first_index, vertex_offset, 0) };
+    }
+
+    pub fn dispatch(&self, x: u32, y: u32, z: u32) {
+        // SAFETY: a compute pipeline is bound.
+        unsafe { self.dev().cmd_dispatch(self.cmd, x.max(1), y.max(1), z.max(1)) };
+    }
+
+    pub fn copy_image_to_buffer(&self, image: vk::Image, layout: vk::ImageLayout, extent: vk::Extent2D, buffer: &Buffer) {
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
+            .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+        // SAFETY: image in TRANSFER_SRC layout (graph barrier), buffer large enough (caller).
+        unsafe { self.dev().cmd_copy_image_to_buffer(self.cmd, image, layout, buffer.raw, &[region]) };
+    }
+
+    pub fn write_timestamp(&self, pool: vk::QueryPool, index: u32) {
+        // SAFETY: the query was reset this frame.
+        unsafe { self.dev().cmd_write_timestamp2(self.cmd, vk::PipelineStageFlags2::ALL_COMMANDS, pool, index) };
+    }
+
+    pub fn reset_queries(&self, pool: vk::QueryPool, first: u32, count: u32) {
+        // SAFETY: outside any render pass instance.
+        unsafe { self.dev().cmd_reset_query_pool(self.cmd, pool, first, count) };
+    }
+}

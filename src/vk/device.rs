@@ -1,0 +1,189 @@
+//! Physical device selection (with a clear list of what is missing) and logical device creation.
+use super::error::{GfxError, GfxResult, VkContext};
+use super::instance::Instance;
+use ash::{ext, khr, vk};
+use std::ffi::{c_char, CStr};
+
+pub struct Device {
+    pub physical: vk::PhysicalDevice,
+    pub raw: ash::Device,
+    pub queue: vk::Queue,
+    pub queue_family: u32,
+    pub properties: vk::PhysicalDeviceProperties,
+    pub memory: vk::PhysicalDeviceMemoryProperties,
+    pub push_descriptor: khr::push_descriptor::Device,
+    pub debug_utils: Option<ext::debug_utils::Device>,
+    pub swapchain: Option<khr::swapchain::Device>,
+    pub features: EnabledFeatures,
+}
+
+/// Optional features that were found and enabled.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EnabledFeatures {
+    pub fill_mode_non_solid: bool,
+    pub sampler_anisotropy: bool,
+    pub timestamps: bool,
+}
+
+/// Everything a device must have, checked one by one so the error can list all missing items.
+fn missing_requirements(instance: &Instance, pd: vk::PhysicalDevice, need_swapchain: bool) -> Vec<String> {
+    let mut missing = Vec::new();
+    // SAFETY: queries on a physical device enumerated from this instance.
+    let props = unsafe { instance.raw.get_physical_device_properties(pd) };
+    if props.api_version < vk::API_VERSION_1_3 {
+        missing.push(format!(
+            "Vulkan 1.3 (device has {}.{})",
+            vk::api_version_major(props.api_version),
+            vk::api_version_minor(props.api_version)
+        ));
+    }
+    let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
+    let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut f13);
+    // SAFETY: as above; the chain lives on the stack for the call.
+    unsafe { instance.raw.get_physical_device_features2(pd, &mut f2) };
+    let f = f2.features;
+    let checks = [
+        (f13.dynamic_rendering, "dynamicRendering"),
+        (f13.synchronization2, "synchronization2"),
+        (f13.maintenance4, "maintenance4"),
+        (f.geometry_shader, "geometryShader"),
+        (f.fragment_stores_and_atomics, "fragmentStoresAndAtomics"),
+        (f.shader_storage_image_write_without_format, "shaderStorageImageWriteWithoutFormat"),
+    ];
+    for (have, name) in checks {
+        if have == vk::FALSE {
+            missing.push(name.to_string());
+        }
+    }
+    // SAFETY: as above.
+    let exts = unsafe { instance.raw.enumerate_device_extension_properties(pd) }.unwrap_or_default();
+    let has = |n: &CStr| exts.iter().any(|e| e.extension_name_as_c_str().map(|x| x == n).unwrap_or(false));
+    if !has(khr::push_descriptor::NAME) {
+        missing.push("VK_KHR_push_descriptor".into());
+    }
+    if need_swapchain && !has(khr::swapchain::NAME) {
+        missing.push("VK_KHR_swapchain".into());
+    }
+    if find_queue(instance, pd).is_none() {
+        missing.push("a queue family with graphics + compute".into());
+    }
+    missing
+}
+
+fn find_queue(instance: &Instance, pd: vk::PhysicalDevice) -> Option<u32> {
+    // SAFETY: query on a valid physical device.
+    let fams = unsafe { instance.raw.get_physical_device_queue_family_properties(pd) };
+    fams.iter()
+        .position(|q| q.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE))
+        .map(|i| i as u32)
+}
+
+pub fn device_name(props: &vk::PhysicalDeviceProperties) -> String {
+    props.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+impl Device {
+    /// Picks the first device meeting every requirement, preferring discrete GPUs. The env var
+    /// `VOXEN_DEVICE` (substring of the device name) forces a choice.
+    pub fn new(instance: &Instance, need_swapchain: bool) -> GfxResult<Self> {
+        // SAFETY: enumeration on a valid instance.
+        let pds = unsafe { instance.raw.enumerate_physical_devices() }.ctx("vkEnumeratePhysicalDevices")?;
+        if pds.is_empty() {
+            return Err(GfxError::NoDevice(
+                "no Vulkan device found; install the apt packages mesa-vulkan-drivers libvulkan1 \
+                 vulkan-validationlayers (lavapipe provides a CPU device)"
+                    .into(),
+            ));
+        }
+        let wanted = std::env::var("VOXEN_DEVICE").ok();
+        let mut report = Vec::new();
+        let mut candidates = Vec::new();
+        for &pd in &pds {
+            // SAFETY: valid physical device.
+            let props = unsafe { instance.raw.get_physical_device_properties(pd) };
+            let name = device_name(&props);
+            if let Some(w) = &wanted {
+                if !name.contains(w.as_str()) {
+                    continue;
+                }
+            }
+            let missing = missing_requirements(instance, pd, need_swapchain);
+            if missing.is_empty() {
+                let score = match props.device_type {
+                    vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+                    vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+                    vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+                    _ => 3,
+                };
+                candidates.push((score, pd));
+            } else {
+                report.push(format!("{name}: missing {}", missing.join(", ")));
+            }
+        }
+        candidates.sort_by_key(|c| c.0);
+        let Some(&(_, physical)) = candidates.first() else {
+            return Err(GfxError::NoDevice(if report.is_empty() {
+                format!("no device matches VOXEN_DEVICE={}", wanted.unwrap_or_default())
+            } else {
+                report.join("; ")
+            }));
+        };
+        let queue_family = find_queue(instance, physical).ok_or_else(|| GfxError::NoDevice("queue".into()))?;
+        // SAFETY: valid physical device.
+        let (properties, memory, supported) = unsafe {
+            (
+                instance.raw.get_physical_device_properties(physical),
+                instance.raw.get_physical_device_memory_properties(physical),
+                instance.raw.get_physical_device_features(physical),
+            )
+        };
+        let features = EnabledFeatures {
+            fill_mode_non_solid: supported.fill_mode_non_solid == vk::TRUE,
+            sampler_anisotropy: supported.sampler_anisotropy == vk::TRUE,
+            timestamps: properties.limits.timestamp_compute_and_graphics == vk::TRUE,
+        };
+        let core = vk::PhysicalDeviceFeatures::default()
+            .geometry_shader(true)
+            .fragment_stores_and_atomics(true)
+            .shader_storage_image_write_without_format(true)
+            .fill_mode_non_solid(features.fill_mode_non_solid)
+            .sampler_anisotropy(features.sampler_anisotropy);
+        let mut f12 = vk::PhysicalDeviceVulkan12Features::default();
+        let mut f13 = vk::PhysicalDeviceVulkan13Features::default()
+            .dynamic_rendering(true)
+            .synchronization2(true)
+            .maintenance4(true);
+        let mut f2 = vk::PhysicalDeviceFeatures2::default().features(core).push_next(&mut f12).push_next(&mut f13);
+        let mut exts: Vec<*const c_char> = vec![khr::push_descriptor::NAME.as_ptr()];
+        if need_swapchain {
+            exts.push(khr::swapchain::NAME.as_ptr());
+        }
+        let prio = [1.0f32];
+        let qinfo = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&prio)];
+        let info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&qinfo)
+            .enabled_extension_names(&exts)
+            .push_next(&mut f2);
+        // SAFETY: all pointers in `info` reference locals alive for the call.
+        let raw = unsafe { instance.raw.create_device(physical, &info, None) }.ctx("vkCreateDevice")?;
+        // SAFETY: queue family/index were requested above.
+        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
+        let push_descriptor = khr::push_descriptor::Device::new(&instance.raw, &raw);
+        let debug_utils = instance.has_debug_utils().then(|| ext::debug_utils::Device::new(&instance.raw, &raw));
+        let swapchain = need_swapchain.then(|| khr::swapchain::Device::new(&instance.raw, &raw));
+        Ok(Self { physical, raw, queue, queue_family, properties, memory, push_descriptor, debug_utils, swapchain, features })
+    }
+
+    pub fn name(&self) -> String {
+        device_name(&self.properties)
+    }
+
+    /// Gives a Vulkan object a debug name (shown by validation messages and RenderDoc).
+    pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        let Some(du) = &self.debug_utils else { return };
+        let Ok(cname) = std::ffi::CString::new(name.replace('\0', "")) else { return };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&cname);
+        // SAFETY: the handle belongs to this device; the name outlives the call.
+        let _ = unsafe { du.set_debug_utils_object_name(&info) };
+    }
+}

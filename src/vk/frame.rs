@@ -1,0 +1,109 @@
+//! Frames in flight: a command buffer, a fence and an acquire semaphore per frame slot.
+use super::error::{GfxResult, VkContext};
+use super::gpu::Gpu;
+use ash::vk;
+
+pub const FRAMES_IN_FLIGHT: usize = 2;
+
+pub struct FrameSlot {
+    pub pool: vk::CommandPool,
+    pub cmd: vk::CommandBuffer,
+    pub fence: vk::Fence,
+    pub acquired: vk::Semaphore,
+    /// Frame number last submitted with this slot (0 = never).
+    pub frame: u64,
+}
+
+pub struct FrameRing {
+    gpu: Gpu,
+    pub slots: Vec<FrameSlot>,
+    pub frame: u64,
+}
+
+impl FrameRing {
+    pub fn new(gpu: &Gpu) -> GfxResult<Self> {
+        let dev = gpu.raw();
+        let mut slots = Vec::new();
+        for i in 0..FRAMES_IN_FLIGHT {
+            let pi = vk::CommandPoolCreateInfo::default()
+                .queue_family_index(gpu.device().queue_family)
+                .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+            // SAFETY: valid device; objects are destroyed in Drop after waiting idle.
+            unsafe {
+                let pool = dev.create_command_pool(&pi, None).ctx("vkCreateCommandPool")?;
+                let ai = vk::CommandBufferAllocateInfo::default().command_pool(pool).command_buffer_count(1).level(vk::CommandBufferLevel::PRIMARY);
+                let cmd = dev.allocate_command_buffers(&ai).ctx("vkAllocateCommandBuffers")?[0];
+                let fence = dev.create_fence(&vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED), None).ctx("vkCreateFence")?;
+                let acquired = dev.create_semaphore(&vk::SemaphoreCreateInfo::default(), None).ctx("vkCreateSemaphore")?;
+                gpu.device().set_name(pool, &format!("frame{i}.pool"));
+                gpu.device().set_name(cmd, &format!("frame{i}.cmd"));
+                gpu.device().set_name(fence, &format!("frame{i}.fence"));
+                gpu.device().set_name(acquired, &format!("frame{i}.acquired"));
+                slots.push(FrameSlot { pool, cmd, fence, acquired, frame: 0 });
+            }
+        }
+        Ok(Self { gpu: gpu.clone(), slots, frame: 0 })
+    }
+
+    /// Starts the next frame: waits for its slot's previous use, reports that frame complete
+    /// (deferred deletions run), and begins the command buffer. Returns (slot index, previous
+    /// frame number of the slot).
+    pub fn begin(&mut self) -> GfxResult<(usize, u64)> {
+        self.frame += 1;
+        let i = (self.frame as usize) % FRAMES_IN_FLIGHT;
+        let dev = self.gpu.raw();
+        let s = &mut self.slots[i];
+        // SAFETY: fence and command buffer belong to this slot; waiting makes the reset legal.
+        unsafe {
+            dev.wait_for_fences(&[s.fence], true, u64::MAX).ctx("vkWaitForFences")?;
+            dev.reset_fences(&[s.fence]).ctx("vkResetFences")?;
+            dev.reset_command_buffer(s.cmd, vk::CommandBufferResetFlags::empty()).ctx("vkResetCommandBuffer")?;
+            let bi = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            dev.begin_command_buffer(s.cmd, &bi).ctx("vkBeginCommandBuffer")?;
+        }
+        let prev = std::mem::replace(&mut s.frame, self.frame);
+        if prev > 0 {
+            self.gpu.frame_completed(prev);
+        }
+        self.gpu.begin_frame(self.frame);
+        Ok((i, prev))
+    }
+
+    /// Ends and submits slot `i`'s command buffer, waiting on `wait` and signalling `signal`.
+    pub fn submit(&self, i: usize, wait: Option<(vk::Semaphore, vk::PipelineStageFlags2)>, signal: Option<vk::Semaphore>) -> GfxResult<()> {
+        let dev = self.gpu.raw();
+        let s = &self.slots[i];
+        let waits: Vec<_> = wait.iter().map(|(sem, st)| vk::SemaphoreSubmitInfo::default().semaphore(*sem).stage_mask(*st)).collect();
+        let signals: Vec<_> = signal.iter().map(|sem| vk::SemaphoreSubmitInfo::default().semaphore(*sem).stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)).collect();
+        let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(s.cmd)];
+        let submit = [vk::SubmitInfo2::default().wait_semaphore_infos(&waits).command_buffer_infos(&cmds).signal_semaphore_infos(&signals)];
+        // SAFETY: recording is complete; the fence was reset in begin().
+        unsafe {
+            dev.end_command_buffer(s.cmd).ctx("vkEndCommandBuffer")?;
+            dev.queue_submit2(self.gpu.device().queue, &submit, s.fence).ctx("vkQueueSubmit2")
+        }
+    }
+
+    /// Blocks until slot `i`'s submission finished.
+    pub fn wait(&self, i: usize) -> GfxResult<()> {
+        // SAFETY: fence of this ring.
+        unsafe { self.gpu.raw().wait_for_fences(&[self.slots[i].fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
+        self.gpu.frame_completed(self.slots[i].frame);
+        Ok(())
+    }
+}
+
+impl Drop for FrameRing {
+    fn drop(&mut self) {
+        let dev = self.gpu.raw();
+        // SAFETY: waiting idle makes every slot's objects unused.
+        unsafe {
+            let _ = dev.device_wait_idle();
+            for s in self.slots.drain(..) {
+                dev.destroy_semaphore(s.acquired, None);
+                dev.destroy_fence(s.fence, None);
+                dev.destroy_command_pool(s.pool, None);
+            }
+        }
+    }
+}

@@ -1,0 +1,150 @@
+//! `Gpu`: the shared context (instance, device, allocator, deferred deletion) that every owned
+//! wrapper keeps alive through an `Arc`. Shutdown order is fixed in `Shared::drop`.
+use super::deletion::{Deletable, DeletionQueue};
+use super::device::Device;
+use super::error::{GfxError, GfxResult, VkContext};
+use super::instance::{Instance, InstanceOptions};
+use super::validation::ValidationLog;
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+pub struct Shared {
+    pub device: Device,
+    allocator: Mutex<Option<Allocator>>,
+    deletion: Mutex<DeletionQueue>,
+    /// Number of the frame being recorded; objects dropped now are tagged with it.
+    frame: AtomicU64,
+    /// Highest frame number known to have finished on the GPU.
+    completed: AtomicU64,
+    // Declared last: dropped after the device.
+    pub instance: Instance,
+}
+
+impl Shared {
+    pub fn raw(&self) -> &ash::Device {
+        &self.device.raw
+    }
+
+    pub fn allocator(&self) -> GfxResult<MutexGuard<'_, Option<Allocator>>> {
+        self.allocator.lock().map_err(|_| GfxError::Invalid("allocator mutex poisoned".into()))
+    }
+
+    /// Hands an object to the deletion queue, tagged with the frame being recorded.
+    pub fn defer(&self, item: Deletable) {
+        let frame = self.frame.load(Ordering::Acquire);
+        if let Ok(mut q) = self.deletion.lock() {
+            q.push(frame, item);
+        }
+    }
+
+    pub fn current_frame(&self) -> u64 {
+        self.frame.load(Ordering::Acquire)
+    }
+
+    pub fn validation(&self) -> &Arc<ValidationLog> {
+        &self.instance.log
+    }
+}
+
+impl Drop for Shared {
+    fn drop(&mut self) {
+        // SAFETY: shutting down; nothing records or submits any more.
+        unsafe {
+            let _ = self.device.raw.device_wait_idle();
+        }
+        if let (Ok(mut q), Ok(mut a)) = (self.deletion.lock(), self.allocator.lock()) {
+            if let Some(alloc) = a.as_mut() {
+                q.drain(&self.device.raw, alloc);
+                alloc.report_memory_leaks(log::Level::Warn);
+            }
+            // Drop the allocator (frees its memory blocks) before the device.
+            *a = None;
+        }
+        // SAFETY: every child object was destroyed above; the instance outlives the device.
+        unsafe { self.device.raw.destroy_device(None) };
+    }
+}
+
+/// The engine's handle to the GPU. Cheap to clone.
+#[derive(Clone)]
+pub struct Gpu {
+    pub shared: Arc<Shared>,
+}
+
+impl Gpu {
+    pub fn new(opts: &InstanceOptions, need_swapchain: bool) -> GfxResult<Self> {
+        let instance = Instance::new(opts)?;
+        let device = Device::new(&instance, need_swapchain)?;
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.raw.clone(),
+            device: device.raw.clone(),
+            physical_device: device.physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        })
+        .map_err(|e| GfxError::Alloc { name: "allocator".into(), reason: e.to_string() })?;
+        Ok(Self {
+            shared: Arc::new(Shared {
+                device,
+                allocator: Mutex::new(Some(allocator)),
+                deletion: Mutex::new(DeletionQueue::default()),
+                frame: AtomicU64::new(1),
+                completed: AtomicU64::new(0),
+                instance,
+            }),
+        })
+    }
+
+    /// Headless, with validation (and synchronization validation) as the environment asks:
+    /// always in debug builds and tests, or when `validate` is set.
+    pub fn headless(validate: bool) -> GfxResult<Self> {
+        Self::new(&InstanceOptions { validation: validate, sync_validation: validate, window_extensions: vec![] }, false)
+    }
+
+    pub fn device(&self) -> &Device {
+        &self.shared.device
+    }
+
+    pub fn raw(&self) -> &ash::Device {
+        &self.shared.device.raw
+    }
+
+    pub fn validation(&self) -> &Arc<ValidationLog> {
+        self.shared.validation()
+    }
+
+    /// Starts recording frame `n` (monotonic).
+    pub fn begin_frame(&self, n: u64) {
+        self.shared.frame.store(n, Ordering::Release);
+    }
+
+    /// Frame `n` has finished on the GPU: destroy what was dropped up to it.
+    pub fn frame_completed(&self, n: u64) {
+        self.shared.completed.fetch_max(n, Ordering::AcqRel);
+        let done = self.shared.completed.load(Ordering::Acquire);
+        if let (Ok(mut q), Ok(mut a)) = (self.shared.deletion.lock(), self.shared.allocator.lock()) {
+            if let Some(alloc) = a.as_mut() {
+                q.collect(done, &self.shared.device.raw, alloc);
+            }
+        }
+    }
+
+    /// Waits for the device to be idle and destroys everything pending.
+    pub fn wait_idle(&self) -> GfxResult<()> {
+        // SAFETY: plain wait on a valid device.
+        unsafe { self.raw().device_wait_idle() }.ctx("vkDeviceWaitIdle")?;
+        self.frame_completed(self.shared.current_frame());
+        Ok(())
+    }
+
+    pub fn pending_deletions(&self) -> usize {
+        self.shared.deletion.lock().map(|q| q.len()).unwrap_or(0)
+    }
+
+    pub fn limits(&self) -> &vk::PhysicalDeviceLimits {
+        &self.shared.device.properties.limits
+    }
+}

@@ -1,0 +1,55 @@
+//! Timestamp queries: a begin/end pair per pass, read back after the frame's fence.
+use super::error::{GfxResult, VkContext};
+use super::gpu::Gpu;
+use ash::vk;
+
+pub const MAX_TIMED_PASSES: u32 = 64;
+
+pub struct TimestampPool {
+    gpu: Gpu,
+    pub raw: vk::QueryPool,
+    /// Pass names in the order their pairs were written this frame.
+    pub labels: Vec<String>,
+}
+
+impl TimestampPool {
+    pub fn new(gpu: &Gpu, name: &str) -> GfxResult<Self> {
+        let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(MAX_TIMED_PASSES * 2);
+        // SAFETY: valid device.
+        let raw = unsafe { gpu.raw().create_query_pool(&info, None) }.ctx("vkCreateQueryPool")?;
+        gpu.device().set_name(raw, name);
+        Ok(Self { gpu: gpu.clone(), raw, labels: Vec::new() })
+    }
+
+    /// Milliseconds per labelled pass of the last completed use (call after its fence).
+    pub fn read_ms(&self) -> Vec<(String, f64)> {
+        let n = self.labels.len();
+        if n == 0 || !self.gpu.device().features.timestamps {
+            return Vec::new();
+        }
+        let mut data = vec![[0u64; 2]; n * 2];
+        // SAFETY: queries 0..2n were written in the completed submission.
+        let r = unsafe {
+            self.gpu.raw().get_query_pool_results(self.raw, 0, &mut data, vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WITH_AVAILABILITY)
+        };
+        if r.is_err() {
+            return Vec::new();
+        }
+        let period = self.gpu.limits().timestamp_period as f64;
+        self.labels
+            .iter()
+            .enumerate()
+            .filter_map(|(i, l)| {
+                let (b, e) = (data[2 * i], data[2 * i + 1]);
+                (b[1] != 0 && e[1] != 0).then(|| (l.clone(), e[0].saturating_sub(b[0]) as f64 * period * 1e-6))
+            })
+            .collect()
+    }
+}
+
+impl Drop for TimestampPool {
+    fn drop(&mut self) {
+        // SAFETY: owners drop pools only after waiting for the frames that used them.
+        unsafe { self.gpu.raw().destroy_query_pool(self.raw, None) };
+    }
+}
