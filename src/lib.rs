@@ -3,3 +3,7 @@
 pub mod graph;
 pub mod shaders;
 pub mod vk;
+pub mod gpu_types;
+pub mod render;
+pub mod scene;
+pub mod settings;

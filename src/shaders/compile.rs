@@ -1,6 +1,6 @@
 //! GLSL → SPIR-V with shaderc. Shared by `build.rs` (every shader at build time) and the
 //! viewer's hot reload (a changed file at run time), so both see the same rules:
-//! Vulkan 1.3 / SPIR-V 1.6, warnings as errors, `#include` relative to the including file and
+//! Vulkan 1.3 / SPIR-V 1.5, warnings as errors, `#include` relative to the including file and
 //! then `shaders/include/`, errors as `file:line: message`.
 #![allow(dead_code)]
 use std::cell::RefCell;
@@ -28,13 +28,20 @@ pub fn compile_file(path: &Path, include_dir: &Path) -> Result<CompiledShader, S
 }
 
 pub fn compile_source(path: &Path, source: &str, include_dir: &Path) -> Result<CompiledShader, String> {
+    // Debug info embeds the source text; the SPIR-V reflection parser rejects non-ASCII in it.
+    for (i, line) in source.lines().enumerate() {
+        if !line.is_ascii() {
+            return Err(format!("{}:{}: non-ASCII character in shader source", path.display(), i + 1));
+        }
+    }
     let kind = stage_of(path).ok_or_else(|| format!("{}: unknown shader stage (extension)", path.display()))?;
     let includes = RefCell::new(Vec::new());
     let inc_dir = include_dir.to_path_buf();
     let compiler = shaderc::Compiler::new().map_err(|e| format!("shaderc: {e}"))?;
     let mut opts = shaderc::CompileOptions::new().map_err(|e| format!("shaderc options: {e}"))?;
     opts.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_3 as u32);
-    opts.set_target_spirv(shaderc::SpirvVersion::V1_6);
+    // SPIR-V 1.5: 1.6 emits LocalSizeId, which the reflection parser cannot read yet.
+    opts.set_target_spirv(shaderc::SpirvVersion::V1_5);
     opts.set_warnings_as_errors();
     opts.set_generate_debug_info();
     opts.set_optimization_level(shaderc::OptimizationLevel::Zero);

@@ -217,6 +217,13 @@ impl<'a> Recorder<'a> {
         Ok(())
     }
 
+    /// Binds a pool-allocated set (sets ≥ 1).
+    pub fn bind_set(&self, p: &Pipeline, set: u32, ds: vk::DescriptorSet) {
+        // SAFETY: the set was allocated with this pipeline's layout for `set` and is never updated
+        // while in use (new sets are allocated instead).
+        unsafe { self.dev().cmd_bind_descriptor_sets(self.cmd, p.bind_point, p.layout, set, &[ds], &[]) };
+    }
+
     pub fn bind_vertex_buffer(&self, b: &Buffer) {
         // SAFETY: live buffer created with VERTEX_BUFFER usage.
         unsafe { self.dev().cmd_bind_vertex_buffers(self.cmd, 0, &[b.raw], &[0]) };

@@ -12,6 +12,7 @@ pub enum Deletable {
     PipelineLayout(vk::PipelineLayout),
     SetLayout(vk::DescriptorSetLayout),
     ShaderModule(vk::ShaderModule),
+    DescriptorPool(vk::DescriptorPool),
 }
 
 #[derive(Default)]
@@ -68,6 +69,7 @@ fn destroy(item: Deletable, device: &ash::Device, allocator: &mut Allocator) {
             Deletable::PipelineLayout(p) => device.destroy_pipeline_layout(p, None),
             Deletable::SetLayout(l) => device.destroy_descriptor_set_layout(l, None),
             Deletable::ShaderModule(m) => device.destroy_shader_module(m, None),
+            Deletable::DescriptorPool(p) => device.destroy_descriptor_pool(p, None),
         }
     }
 }

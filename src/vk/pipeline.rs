@@ -119,9 +119,10 @@ fn create_layout(gpu: &Gpu, name: &str, iface: &Interface) -> GfxResult<(vk::Pip
                     .collect()
             })
             .unwrap_or_default();
-        let info = vk::DescriptorSetLayoutCreateInfo::default()
-            .flags(vk::DescriptorSetLayoutCreateFlags::PUSH_DESCRIPTOR_KHR)
-            .bindings(&bindings);
+        // Set 0 holds per-pass bindings as push descriptors (only one push set is allowed per
+        // layout); higher sets are allocated from pools (see descriptors.rs).
+        let flags = if set == 0 { vk::DescriptorSetLayoutCreateFlags::PUSH_DESCRIPTOR_KHR } else { vk::DescriptorSetLayoutCreateFlags::empty() };
+        let info = vk::DescriptorSetLayoutCreateInfo::default().flags(flags).bindings(&bindings);
         // SAFETY: valid device; bindings live for the call.
         let l = unsafe { dev.create_descriptor_set_layout(&info, None) }.ctx("vkCreateDescriptorSetLayout")?;
         gpu.device().set_name(l, &format!("{name}.set{set}"));
@@ -154,6 +155,11 @@ fn destroy_modules(gpu: &Gpu, modules: &[vk::ShaderModule]) {
 }
 
 impl Pipeline {
+    /// The layout of descriptor set `set` (for allocating sets that bind to this pipeline).
+    pub fn set_layout(&self, set: u32) -> Option<vk::DescriptorSetLayout> {
+        self.set_layouts.get(set as usize).copied()
+    }
+
     pub fn compute(gpu: &Gpu, name: &str, stage: &Stage) -> GfxResult<Self> {
         let iface = reflect(&[(vk::ShaderStageFlags::COMPUTE, stage)])?;
         let (layout, set_layouts) = create_layout(gpu, name, &iface)?;

@@ -1,0 +1,74 @@
+// Mirror of src/gpu_types.rs (Rust is the source of truth; a test checks the offsets).
+#ifndef GPU_TYPES_GLSL
+#define GPU_TYPES_GLSL
+
+struct FrameConstants {
+    mat4 view_proj;
+    mat4 inv_view_proj;
+    mat4 view;
+    vec4 viewport;
+    vec4 ambient;
+    vec4 background;
+    vec4 camera;
+    uvec4 counts;
+};
+
+#define LIGHT_DIRECTIONAL 0u
+#define LIGHT_POINT 1u
+#define LIGHT_SPOT 2u
+
+struct GpuLight {
+    vec4 position;
+    vec4 direction;
+    vec4 ambient;
+    vec4 diffuse;
+    vec4 specular;
+    vec4 attenuation;
+};
+
+struct GpuInstance {
+    mat4 model;
+    mat4 normal;
+};
+
+#define MAP_BASE_COLOR 1u
+#define MAP_NORMAL 2u
+#define MAP_METALLIC_ROUGHNESS 4u
+#define MAP_SPECULAR 8u
+#define MAP_EMISSIVE 16u
+#define MAP_OCCLUSION 32u
+#define MAP_HEIGHT 64u
+
+#define ALPHA_OPAQUE 0u
+#define ALPHA_MASK 1u
+#define ALPHA_BLEND 2u
+
+struct GpuMaterial {
+    vec4 base_color;
+    vec4 emissive;
+    vec4 ambient;
+    vec4 diffuse;
+    vec4 specular;
+    vec4 pbr;
+    vec4 extra;
+    uvec4 flags;
+};
+
+struct DrawPush {
+    uint instance;
+    uint material;
+    uint _pad0;
+    uint _pad1;
+};
+
+struct TonemapPush {
+    vec4 params;
+    uvec4 mode;
+};
+
+struct DebugPush {
+    uvec4 mode;
+    vec4 params;
+};
+
+#endif

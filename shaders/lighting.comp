@@ -1,0 +1,76 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+#include "gbuffer.glsl"
+// Deferred Blinn-Phong (or Phong) over every light, as the original engine; positions from depth.
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform FrameBlock { FrameConstants f; } frame;
+layout(set = 0, binding = 1, std430) readonly buffer LightBlock { GpuLight l[]; } lights;
+layout(set = 0, binding = 2) uniform sampler2D depth_tex;
+layout(set = 0, binding = 3) uniform sampler2D normal_tex;
+layout(set = 0, binding = 4) uniform sampler2D albedo_tex;
+layout(set = 0, binding = 5) uniform sampler2D material_tex;
+layout(set = 0, binding = 6) uniform sampler2D emissive_tex;
+layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D hdr_out;
+
+vec3 sky(vec3 dir) {
+    float t = clamp(dir.y * 0.5 + 0.5, 0.0, 1.0);
+    return mix(frame.f.background.rgb * 0.6, frame.f.background.rgb, t);
+}
+
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = imageSize(hdr_out);
+    if (p.x >= size.x || p.y >= size.y) return;
+    vec2 uv = (vec2(p) + 0.5) / vec2(size);
+    float depth = texelFetch(depth_tex, p, 0).r;
+    if (depth <= 0.0) {
+        // Reverse-Z infinite far: depth 0 is the background; w = 0 gives the view direction.
+        vec4 d = frame.f.inv_view_proj * vec4(uv * 2.0 - 1.0, 0.0, 1.0);
+        imageStore(hdr_out, p, vec4(sky(normalize(d.xyz)), 1.0));
+        return;
+    }
+    vec3 pos = reconstruct_position(frame.f.inv_view_proj, uv, depth);
+    vec3 n = decode_normal(texelFetch(normal_tex, p, 0).rg);
+    vec4 alb = texelFetch(albedo_tex, p, 0);
+    vec4 mat = texelFetch(material_tex, p, 0);
+    vec3 albedo = alb.rgb;
+    float spec_intensity = alb.a;
+    float shininess = decode_shininess(mat.r);
+    float ao = mat.a;
+    vec3 v = normalize(-pos);
+    bool phong = frame.f.counts.y == 1u;
+
+    vec3 color = frame.f.ambient.rgb * albedo * ao;
+    uint count = frame.f.counts.x;
+    for (uint i = 0u; i < count; ++i) {
+        GpuLight L = lights.l[i];
+        uint kind = uint(L.position.w);
+        vec3 l;
+        float atten = 1.0;
+        if (kind == LIGHT_DIRECTIONAL) {
+            l = -normalize(L.direction.xyz);
+        } else {
+            vec3 d = L.position.xyz - pos;
+            float dist = length(d);
+            l = d / max(dist, 1e-6);
+            atten = 1.0 / (1.0 + L.attenuation.x * dist + L.attenuation.y * dist * dist);
+            if (kind == LIGHT_SPOT) {
+                float c = dot(-l, normalize(L.direction.xyz));
+                atten *= smoothstep(L.attenuation.w, L.attenuation.z, c);
+            }
+        }
+        float intensity = L.direction.w;
+        float ndl = max(dot(n, l), 0.0);
+        float s = 0.0;
+        if (ndl > 0.0) {
+            s = phong ? pow(max(dot(reflect(-l, n), v), 0.0), shininess)
+                      : pow(max(dot(n, normalize(l + v)), 0.0), shininess);
+        }
+        color += atten * (L.ambient.rgb * albedo * ao
+                          + intensity * (L.diffuse.rgb * albedo * ndl + L.specular.rgb * spec_intensity * s));
+    }
+    color += texelFetch(emissive_tex, p, 0).rgb;
+    imageStore(hdr_out, p, vec4(finite_or_zero(color), 1.0));
+}

@@ -1,0 +1,120 @@
+//! Every `#[repr(C)]` struct shared with GLSL (mirrored in `shaders/include/gpu_types.glsl`).
+//! Rust is the source of truth: explicit padding, no vec3 in buffers, a size assert per struct;
+//! a test compares these offsets with the ones reflected from the compiled shaders.
+#![deny(unsafe_code)]
+use bytemuck::{Pod, Zeroable};
+
+/// Per-frame constants (uniform buffer). All positions are camera-relative.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct FrameConstants {
+    /// projection × view rotation (camera at the origin).
+    pub view_proj: [[f32; 4]; 4],
+    pub inv_view_proj: [[f32; 4]; 4],
+    /// Rotation-only view matrix.
+    pub view: [[f32; 4]; 4],
+    /// (width, height, 1/width, 1/height) of the output.
+    pub viewport: [f32; 4],
+    /// Scene ambient colour (rgb), w: unused.
+    pub ambient: [f32; 4],
+    /// Background / sky colour (rgb), w: unused.
+    pub background: [f32; 4],
+    /// x: near plane, y: exposure, z: gamma, w: time in seconds.
+    pub camera: [f32; 4],
+    /// x: light count, y: shading model (0 Blinn-Phong, 1 Phong), z: debug view, w: frame index.
+    pub counts: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<FrameConstants>() == 272);
+
+pub const LIGHT_DIRECTIONAL: u32 = 0;
+pub const LIGHT_POINT: u32 = 1;
+pub const LIGHT_SPOT: u32 = 2;
+
+/// One light (storage buffer array).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuLight {
+    /// xyz: camera-relative position (point/spot), w: kind.
+    pub position: [f32; 4],
+    /// xyz: direction the light travels (directional/spot), w: intensity.
+    pub direction: [f32; 4],
+    pub ambient: [f32; 4],
+    pub diffuse: [f32; 4],
+    pub specular: [f32; 4],
+    /// x: linear, y: quadratic attenuation, z: cos(inner cone), w: cos(outer cone).
+    pub attenuation: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);
+
+/// One drawn instance (storage buffer array): camera-relative model and normal matrices.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuInstance {
+    pub model: [[f32; 4]; 4],
+    pub normal: [[f32; 4]; 4],
+}
+const _: () = assert!(std::mem::size_of::<GpuInstance>() == 128);
+
+pub const MAP_BASE_COLOR: u32 = 1;
+pub const MAP_NORMAL: u32 = 2;
+pub const MAP_METALLIC_ROUGHNESS: u32 = 4;
+pub const MAP_SPECULAR: u32 = 8;
+pub const MAP_EMISSIVE: u32 = 16;
+pub const MAP_OCCLUSION: u32 = 32;
+pub const MAP_HEIGHT: u32 = 64;
+
+pub const ALPHA_OPAQUE: u32 = 0;
+pub const ALPHA_MASK: u32 = 1;
+pub const ALPHA_BLEND: u32 = 2;
+
+/// One material (storage buffer array): glTF metallic-roughness and Blinn-Phong parameters.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuMaterial {
+    pub base_color: [f32; 4],
+    /// rgb × emissive strength, w: unused.
+    pub emissive: [f32; 4],
+    pub ambient: [f32; 4],
+    pub diffuse: [f32; 4],
+    /// rgb specular colour, w: shininess.
+    pub specular: [f32; 4],
+    /// x: metallic, y: roughness, z: normal scale, w: occlusion strength.
+    pub pbr: [f32; 4],
+    /// x: alpha cutoff, y: height scale, z, w: unused.
+    pub extra: [f32; 4],
+    /// x: MAP_* bits, y: ALPHA_* mode, z: double sided, w: unused.
+    pub flags: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 128);
+
+/// Push constants of the G-buffer pass (one draw).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct DrawPush {
+    pub instance: u32,
+    pub material: u32,
+    pub _pad: [u32; 2],
+}
+const _: () = assert!(std::mem::size_of::<DrawPush>() == 16);
+
+/// Push constants of the tonemap pass.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct TonemapPush {
+    /// x: exposure, y: gamma, z: contrast, w: brightness.
+    pub params: [f32; 4],
+    /// x: operator (0 Reinhard, 1 Uncharted2, 2 ACES, 3 none), y..w: unused.
+    pub mode: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<TonemapPush>() == 32);
+
+/// Push constants of the debug (xray) view.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct DebugPush {
+    /// x: channel (see `DebugChannel`), y..w: unused.
+    pub mode: [u32; 4],
+    /// x: near plane, y: depth display scale, z, w: unused.
+    pub params: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<DebugPush>() == 32);

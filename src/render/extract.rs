@@ -1,0 +1,104 @@
+//! Extract: from the CPU scene to this frame's GPU data. Culls with the *main* camera, places
+//! everything relative to the camera *in use* (f64 subtraction, then f32).
+#![deny(unsafe_code)]
+use crate::gpu_types::*;
+use crate::scene::{Camera, LightKind, Scene};
+use crate::settings::{RenderSettings, Shading, View};
+use glam::{DMat3, DMat4, Mat4};
+
+/// One draw of the G-buffer pass.
+#[derive(Clone, Copy, Debug)]
+pub struct Draw {
+    pub mesh: usize,
+    pub instance: u32,
+    pub material: u32,
+    pub double_sided: bool,
+    pub wireframe: bool,
+}
+
+pub struct FrameData {
+    pub constants: FrameConstants,
+    pub lights: Vec<GpuLight>,
+    pub instances: Vec<GpuInstance>,
+    pub draws: Vec<Draw>,
+    /// Instances before culling.
+    pub total_instances: usize,
+}
+
+fn cols(m: Mat4) -> [[f32; 4]; 4] {
+    m.to_cols_array_2d()
+}
+
+/// A fallback camera when a scene has none.
+pub fn camera_of(scene: &Scene) -> Camera {
+    scene.active_camera().cloned().unwrap_or_else(|| Camera::look_at("default", glam::DVec3::new(0.0, 1.0, 5.0), glam::DVec3::ZERO, 60f32.to_radians()))
+}
+
+pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings, frame_index: u64, time: f32) -> FrameData {
+    let aspect = width.max(1) as f32 / height.max(1) as f32;
+    let cam = camera_of(scene);
+    let view_proj = cam.view_proj_relative(aspect);
+    let eye = cam.position;
+    let total_instances = scene.instances().len();
+    let visible = scene.visible_instances(aspect);
+    let mut instances = Vec::with_capacity(visible.len());
+    let mut draws = Vec::with_capacity(visible.len());
+    for inst in &visible {
+        let Some(mesh) = scene.meshes.get(inst.mesh) else { continue };
+        let rel = DMat4::from_translation(-eye) * inst.world;
+        let n3 = DMat3::from_mat4(inst.world).inverse().transpose();
+        let normal = if n3.is_finite() { DMat4::from_mat3(n3) } else { DMat4::IDENTITY };
+        instances.push(GpuInstance { model: cols(rel.as_mat4()), normal: cols(normal.as_mat4()) });
+        let material = mesh.material.min(scene.materials.len().saturating_sub(1));
+        let m = scene.materials.get(material);
+        draws.push(Draw {
+            mesh: inst.mesh,
+            instance: instances.len() as u32 - 1,
+            material: material as u32,
+            double_sided: m.map(|m| m.double_sided).unwrap_or(false),
+            wireframe: settings.gbuffer.force_wireframe || m.map(|m| m.wireframe).unwrap_or(false),
+        });
+    }
+    let mut lights = Vec::new();
+    for l in scene.lights.iter().filter(|l| l.enabled) {
+        let pos = l.world_position(eye).map(|p| (p - eye).as_vec3()).unwrap_or_default();
+        let (kind, dir, cones) = match l.kind {
+            LightKind::Directional { direction } => (LIGHT_DIRECTIONAL, direction, [1.0, 1.0]),
+            LightKind::Point { .. } => (LIGHT_POINT, glam::Vec3::NEG_Y, [1.0, 1.0]),
+            LightKind::Spot { direction, inner_cone, outer_cone, .. } => (LIGHT_SPOT, direction, [inner_cone.cos(), outer_cone.cos()]),
+        };
+        let dir = dir.try_normalize().unwrap_or(glam::Vec3::NEG_Y);
+        lights.push(GpuLight {
+            position: [pos.x, pos.y, pos.z, kind as f32],
+            direction: [dir.x, dir.y, dir.z, l.intensity],
+            ambient: l.ambient.extend(0.0).into(),
+            diffuse: l.diffuse.extend(0.0).into(),
+            specular: l.specular.extend(0.0).into(),
+            attenuation: [l.linear, l.quadratic, cones[0], cones[1]],
+        });
+    }
+    let shading = if !settings.lighting.enabled {
+        2
+    } else {
+        match settings.lighting.shading {
+            Shading::BlinnPhong => 0,
+            Shading::Phong => 1,
+        }
+    };
+    let debug = match settings.view {
+        View::Final => u32::MAX,
+        View::Xray(c) => c as u32,
+    };
+    let bg = settings.lighting.background;
+    let constants = FrameConstants {
+        view_proj: cols(view_proj),
+        inv_view_proj: cols(view_proj.inverse()),
+        view: cols(cam.view_rotation()),
+        viewport: [width as f32, height as f32, 1.0 / width.max(1) as f32, 1.0 / height.max(1) as f32],
+        ambient: scene.ambient.extend(0.0).into(),
+        background: [bg[0], bg[1], bg[2], 0.0],
+        camera: [cam.near(), settings.tonemap.exposure, settings.tonemap.gamma, time],
+        counts: [lights.len() as u32, shading, debug, frame_index as u32],
+    };
+    FrameData { constants, lights, instances, draws, total_instances }
+}

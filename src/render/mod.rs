@@ -1,0 +1,176 @@
+//! The renderer: owns the pass objects, the per-frame buffers, the scene's GPU copy and the
+//! graph executor, and records one frame at a time.
+#![deny(unsafe_code)]
+pub mod extract;
+pub mod frame;
+pub mod frame_buffers;
+pub mod headless;
+pub mod passes;
+pub mod scene_gpu;
+
+use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage};
+use crate::scene::Scene;
+use crate::settings::RenderSettings;
+use crate::shaders::ShaderLibrary;
+use crate::vk::{raw as vk, Access, GfxResult, Gpu, Recorder, FRAMES_IN_FLIGHT};
+use extract::{extract, FrameData};
+use frame::{build_frame, FrameInputs, Passes};
+use frame_buffers::FrameBuffers;
+use passes::{debug_view::DebugViewPass, gbuffer::GbufferPass, lighting::LightingPass, tonemap::TonemapPass};
+use scene_gpu::SceneGpu;
+
+/// What the last recorded frame did (for the UI, tests and benchmarks).
+#[derive(Clone, Debug, Default)]
+pub struct FrameStats {
+    pub draws: usize,
+    pub total_instances: usize,
+    pub lights: usize,
+    pub culled_passes: Vec<String>,
+    pub live_passes: usize,
+}
+
+pub struct Renderer {
+    pub gpu: Gpu,
+    pub shaders: ShaderLibrary,
+    passes: Passes,
+    pub output_format: vk::Format,
+    executor: Executor,
+    buffers: Vec<FrameBuffers>,
+    data: Vec<Option<FrameData>>,
+    pub scene: Option<SceneGpu>,
+    pub stats: FrameStats,
+    /// Pipelines rebuilt from this shader generation.
+    shader_generation: u64,
+    /// Last pipeline rebuild error (the previous pipelines stay in use).
+    pub pipeline_error: Option<String>,
+    /// Material sets must be rebuilt against the new pipelines' layout (next `record`).
+    rebind_materials: bool,
+}
+
+fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
+    Ok(Passes {
+        gbuffer: GbufferPass::new(gpu, shaders)?,
+        lighting: LightingPass::new(gpu, shaders)?,
+        tonemap: TonemapPass::new(gpu, shaders, output)?,
+        debug_view: DebugViewPass::new(gpu, shaders, output)?,
+    })
+}
+
+impl Renderer {
+    pub fn new(gpu: &Gpu, output_format: vk::Format) -> GfxResult<Self> {
+        let shaders = ShaderLibrary::builtin()?;
+        let passes = build_passes(gpu, &shaders, output_format)?;
+        let buffers = (0..FRAMES_IN_FLIGHT).map(|i| FrameBuffers::new(gpu, i)).collect::<GfxResult<Vec<_>>>()?;
+        Ok(Self {
+            gpu: gpu.clone(),
+            shaders,
+            passes,
+            output_format,
+            executor: Executor::new(gpu, FRAMES_IN_FLIGHT)?,
+            buffers,
+            data: (0..FRAMES_IN_FLIGHT).map(|_| None).collect(),
+            scene: None,
+            stats: FrameStats::default(),
+            shader_generation: 0,
+            pipeline_error: None,
+            rebind_materials: false,
+        })
+    }
+
+    /// Uploads `scene` (replacing the previous GPU copy only once the new one is complete).
+    pub fn set_scene(&mut self, scene: &Scene, settings: &RenderSettings) -> GfxResult<()> {
+        let gpu_scene = SceneGpu::new(&self.gpu, scene, settings.gbuffer.use_materials, self.passes.gbuffer.material_layout())?;
+        self.scene = Some(gpu_scene);
+        Ok(())
+    }
+
+    pub fn texture_arrived(&mut self, scene: &Scene, index: usize) -> GfxResult<()> {
+        match self.scene.as_mut() {
+            Some(s) => s.texture_arrived(&self.gpu, scene, index, self.passes.gbuffer.material_layout()),
+            None => Ok(()),
+        }
+    }
+
+    /// Recompiles changed shaders and rebuilds the pipelines. On any failure the previous
+    /// pipelines stay and the error is kept in `pipeline_error` / `shaders.errors()`.
+    pub fn hot_reload(&mut self) -> Vec<String> {
+        let changed = self.shaders.poll_changes();
+        if self.shaders.generation != self.shader_generation {
+            self.shader_generation = self.shaders.generation;
+            match build_passes(&self.gpu, &self.shaders, self.output_format) {
+                Ok(p) => {
+                    self.passes = p;
+                    self.pipeline_error = None;
+                    self.rebind_materials = true;
+                }
+                Err(e) => {
+                    log::error!("pipeline rebuild failed, keeping the previous pipelines: {e}");
+                    self.pipeline_error = Some(e.to_string());
+                }
+            }
+        }
+        changed
+    }
+
+    pub fn recompile_all_shaders(&mut self) -> Vec<String> {
+        let changed = self.shaders.recompile_all();
+        self.shader_generation = u64::MAX;
+        self.hot_reload();
+        changed
+    }
+
+    /// Records one frame into `rec`, writing the final image into `target`. `extra` may add
+    /// passes after the frame (UI, readback) that read or write the output.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record<'s>(
+        &'s mut self,
+        rec: &mut Recorder,
+        slot: usize,
+        frame_index: u64,
+        scene: &Scene,
+        settings: &'s RenderSettings,
+        target: ImportedImage,
+        final_access: Access,
+        time: f32,
+        extra: impl FnOnce(&mut Graph<'s>, &mut Handle<Image>),
+    ) -> GfxResult<Compiled> {
+        if std::mem::take(&mut self.rebind_materials) {
+            let layout = self.passes.gbuffer.material_layout();
+            if let Some(s) = self.scene.as_mut() {
+                s.rebind(&self.gpu, scene, layout)?;
+            }
+        }
+        let extent = target.extent;
+        let data = extract(scene, extent.width, extent.height, settings, frame_index, time);
+        self.buffers[slot].write(&self.gpu, &data)?;
+        self.stats.draws = data.draws.len();
+        self.stats.total_instances = data.total_instances;
+        self.stats.lights = data.lights.len();
+        self.data[slot] = Some(data);
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, .. } = self;
+        let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
+        let mut g = Graph::new(extent);
+        let mut out = g.import("output", target);
+        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings }, &mut out);
+        extra(&mut g, &mut out);
+        g.export(&out, final_access);
+        let compiled = executor.execute(g, rec, slot)?;
+        stats.culled_passes = executor.last_culled.clone();
+        stats.live_passes = compiled.passes.len();
+        Ok(compiled)
+    }
+
+    /// Slot `slot`'s previous frame `frame` has completed on the GPU.
+    pub fn frame_finished(&mut self, slot: usize, frame: u64) {
+        self.executor.frame_finished(slot, frame);
+    }
+
+    /// GPU milliseconds per pass of the most recently read-back frame.
+    pub fn gpu_timings(&self) -> &[(String, f64)] {
+        &self.executor.timings
+    }
+
+    pub fn graph_images_created(&self) -> usize {
+        self.executor.images_created()
+    }
+}

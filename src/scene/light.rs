@@ -1,0 +1,197 @@
+//! Lights: directional, point (camera-relative or world-space, as the original) and spot.
+#![deny(unsafe_code)]
+
+use glam::{DVec3, Vec3};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// `direction` is the direction the light travels (from the light towards the scene).
+    Directional { direction: Vec3 },
+    /// `camera_relative`: `position` is an offset from the camera in use (the original's
+    /// "Point"); otherwise a world position (the original's "Point WS").
+    Point { position: DVec3, camera_relative: bool },
+    /// Cone angles are half-angles in radians, `inner_cone <= outer_cone`.
+    Spot { position: DVec3, direction: Vec3, inner_cone: f32, outer_cone: f32 },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Light {
+    pub name: String,
+    pub kind: LightKind,
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+    pub intensity: f32,
+    /// Attenuation = 1 / (1 + linear·d + quadratic·d²).
+    pub linear: f32,
+    pub quadratic: f32,
+    pub casts_shadow: bool,
+    pub enabled: bool,
+}
+
+fn safe_dir(d: Vec3) -> Vec3 {
+    let n = d.normalize_or_zero();
+    if n == Vec3::ZERO {
+        Vec3::NEG_Y
+    } else {
+        n
+    }
+}
+
+impl Light {
+    fn with_kind(name: impl Into<String>, kind: LightKind, color: Vec3, intensity: f32) -> Self {
+        Self {
+            name: name.into(),
+            kind,
+            ambient: color * 0.05,
+            diffuse: color,
+            specular: color,
+            intensity,
+            linear: 0.09,
+            quadratic: 0.032,
+            casts_shadow: false,
+            enabled: true,
+        }
+    }
+
+    /// A sun-like light travelling along `direction` (normalised; zero → straight down).
+    pub fn directional(name: impl Into<String>, direction: Vec3, color: Vec3, intensity: f32) -> Self {
+        let mut l = Self::with_kind(name, LightKind::Directional { direction: safe_dir(direction) }, color, intensity);
+        l.linear = 0.0;
+        l.quadratic = 0.0;
+        l
+    }
+
+    /// A world-space point light (the original's "Point WS").
+    pub fn point(name: impl Into<String>, position: DVec3, color: Vec3, intensity: f32) -> Self {
+        Self::with_kind(name, LightKind::Point { position, camera_relative: false }, color, intensity)
+    }
+
+    /// A point light that follows the camera in use (the original's plain "Point").
+    pub fn point_camera_relative(name: impl Into<String>, offset: DVec3, color: Vec3, intensity: f32) -> Self {
+        Self::with_kind(name, LightKind::Point { position: offset, camera_relative: true }, color, intensity)
+    }
+
+    /// A spot light; cone half-angles in radians (sorted and clamped to [0, π/2)).
+    pub fn spot(
+        name: impl Into<String>,
+        position: DVec3,
+        direction: Vec3,
+        inner_cone: f32,
+        outer_cone: f32,
+        color: Vec3,
+        intensity: f32,
+    ) -> Self {
+        let lim = std::f32::consts::FRAC_PI_2 - 1e-3;
+        let fix = |a: f32| if a.is_finite() { a.clamp(0.0, lim) } else { 0.5 };
+        let (i, o) = (fix(inner_cone), fix(outer_cone));
+        let kind = LightKind::Spot { position, direction: safe_dir(direction), inner_cone: i.min(o), outer_cone: i.max(o) };
+        Self::with_kind(name, kind, color, intensity)
+    }
+
+    /// World position for point/spot lights; `None` for directional ones.
+    pub fn world_position(&self, camera_pos: DVec3) -> Option<DVec3> {
+        match self.kind {
+            LightKind::Directional { .. } => None,
+            LightKind::Point { position, camera_relative: true } => Some(camera_pos + position),
+            LightKind::Point { position, camera_relative: false } => Some(position),
+            LightKind::Spot { position, .. } => Some(position),
+        }
+    }
+
+    /// Travel direction for directional and spot lights.
+    pub fn direction(&self) -> Option<Vec3> {
+        match self.kind {
+            LightKind::Directional { direction } | LightKind::Spot { direction, .. } => Some(direction),
+            LightKind::Point { .. } => None,
+        }
+    }
+
+    /// 1 / (1 + linear·d + quadratic·d²); 1 for directional lights.
+    pub fn attenuation(&self, d: f32) -> f32 {
+        if matches!(self.kind, LightKind::Directional { .. }) {
+            return 1.0;
+        }
+        let d = d.max(0.0);
+        let a = 1.0 / (1.0 + self.linear.max(0.0) * d + self.quadratic.max(0.0) * d * d);
+        if a.is_finite() {
+            a
+        } else {
+            0.0
+        }
+    }
+
+    /// Distance beyond which `intensity · max(diffuse) · attenuation(d) < threshold`
+    /// (a culling radius). Infinite for directional lights or lights without falloff.
+    pub fn range(&self, threshold: f32) -> f32 {
+        if matches!(self.kind, LightKind::Directional { .. }) {
+            return f32::INFINITY;
+        }
+        let peak = self.intensity.max(0.0) * self.diffuse.max_element().max(0.0);
+        if !(threshold > 0.0) {
+            return f32::INFINITY;
+        }
+        // attenuation needed to fall below the threshold
+        let t = threshold / peak;
+        if !(t < 1.0) {
+            return 0.0;
+        }
+        let (l, q) = (self.linear.max(0.0), self.quadratic.max(0.0));
+        let c = 1.0 - 1.0 / t; // < 0
+        let r = if q > 0.0 {
+            (-l + (l * l - 4.0 * q * c).sqrt()) / (2.0 * q)
+        } else if l > 0.0 {
+            -c / l
+        } else {
+            f32::INFINITY
+        };
+        if r.is_nan() {
+            f32::INFINITY
+        } else {
+            r
+        }
+    }
+
+    /// Spot cone falloff for the angle between the spot axis and the direction to a point:
+    /// 1 inside the inner cone, 0 outside the outer cone, smooth in between. 1 for other kinds.
+    pub fn cone_factor(&self, cos_angle: f32) -> f32 {
+        match self.kind {
+            LightKind::Spot { inner_cone, outer_cone, .. } => {
+                let (ci, co) = (inner_cone.cos(), outer_cone.cos());
+                if ci - co <= 1e-6 {
+                    return if cos_angle >= co { 1.0 } else { 0.0 };
+                }
+                let x = ((cos_angle - co) / (ci - co)).clamp(0.0, 1.0);
+                x * x * (3.0 - 2.0 * x)
+            }
+            _ => 1.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn positions_attenuation_range() {
+        let cam = DVec3::new(10.0, 0.0, 0.0);
+        let p = Light::point("p", DVec3::Y, Vec3::ONE, 1.0);
+        assert_eq!(p.world_position(cam), Some(DVec3::Y));
+        let r = Light::point_camera_relative("r", DVec3::Y, Vec3::ONE, 1.0);
+        assert_eq!(r.world_position(cam), Some(DVec3::new(10.0, 1.0, 0.0)));
+        let d = Light::directional("d", Vec3::ZERO, Vec3::ONE, 1.0);
+        assert_eq!(d.world_position(cam), None);
+        assert_eq!(d.direction(), Some(Vec3::NEG_Y));
+        assert_eq!(p.attenuation(0.0), 1.0);
+        let range = p.range(0.01);
+        assert!((p.attenuation(range) - 0.01).abs() < 1e-4, "{range}");
+        assert_eq!(d.range(0.01), f32::INFINITY);
+        let mut lin = p.clone();
+        lin.quadratic = 0.0;
+        assert!((lin.attenuation(lin.range(0.1)) - 0.1).abs() < 1e-5);
+        let s = Light::spot("s", DVec3::ZERO, Vec3::NEG_Y, 0.5, 0.3, Vec3::ONE, 1.0);
+        assert!(matches!(s.kind, LightKind::Spot { inner_cone, outer_cone, .. } if inner_cone == 0.3 && outer_cone == 0.5));
+        assert_eq!(s.cone_factor(1.0), 1.0);
+        assert_eq!(s.cone_factor(0.0), 0.0);
+    }
+}

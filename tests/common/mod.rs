@@ -1,0 +1,50 @@
+//! Shared test support: a validated headless GPU, asset paths, golden-image comparison.
+#![allow(dead_code)]
+use std::path::PathBuf;
+use voxen::vk::Gpu;
+
+/// Apt packages that provide a Vulkan device and validation on Debian.
+pub const VULKAN_PACKAGES: &str = "mesa-vulkan-drivers libvulkan1 vulkan-validationlayers";
+
+/// A headless GPU with validation + synchronization validation. `None` only when
+/// VOXEN_SKIP_GPU_TESTS=1; otherwise a missing device fails the test naming the packages.
+pub fn gpu() -> Option<Gpu> {
+    if std::env::var("VOXEN_SKIP_GPU_TESTS").map(|v| v == "1").unwrap_or(false) {
+        eprintln!("VOXEN_SKIP_GPU_TESTS=1: skipping GPU test");
+        return None;
+    }
+    match Gpu::headless(true) {
+        Ok(g) => Some(g),
+        Err(e) => panic!("no Vulkan device with validation: {e}\ninstall the apt packages: {VULKAN_PACKAGES} (or set VOXEN_SKIP_GPU_TESTS=1)"),
+    }
+}
+
+/// Fails the test if the validation layer reported any error (core or synchronization).
+pub fn assert_clean(gpu: &Gpu) {
+    let log = gpu.validation();
+    let errors = log.errors();
+    assert!(
+        log.error_count() == 0,
+        "{} validation error(s):\n{}",
+        log.error_count(),
+        errors.iter().map(|m| format!("{} {}", m.id_name, m.text)).collect::<Vec<_>>().join("\n")
+    );
+}
+
+pub fn assets() -> Option<PathBuf> {
+    let p = std::env::var("VOXEN_ASSETS").map(PathBuf::from).unwrap_or_else(|_| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/assets"));
+    if p.is_dir() {
+        Some(p)
+    } else if std::env::var("CI").is_ok() {
+        panic!("test assets missing at {} (CI must have ../shared/assets)", p.display());
+    } else {
+        eprintln!("notice: test assets not found at {}; skipping", p.display());
+        None
+    }
+}
+
+pub fn out_dir() -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-out");
+    let _ = std::fs::create_dir_all(&p);
+    p
+}
