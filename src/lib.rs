@@ -7,3 +7,5 @@ pub mod gpu_types;
 pub mod render;
 pub mod scene;
 pub mod settings;
+pub mod app;
+pub mod ui;

@@ -1,1 +1,86 @@
-fn main(){}
+//! voxen command line: view | render | info | bench.
+#![deny(unsafe_code)]
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+use voxen::app::{bench, info, render_cmd, viewer};
+use voxen::scene::LoadError;
+
+#[derive(Parser)]
+#[command(name = "voxen", version, about = "Renders polygon scenes and voxel data together on Vulkan.",
+    long_about = "Renders polygon scenes and voxel data together on a hand-written Vulkan backend.\n\n\
+    With no command: opens the built-in demo in a window when a display is present (DISPLAY or \
+    WAYLAND_DISPLAY), otherwise renders it headless to voxen-demo.png.\n\n\
+    Exit codes: 0 ok, 1 error, 2 a scene or file could not be loaded.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Cmd>,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Open a scene in the interactive viewer (egui panel, F12 screenshot, Esc mouse capture).
+    View(viewer::ViewArgs),
+    /// Render a scene headless to a PNG.
+    Render(render_cmd::RenderArgs),
+    /// Print the Vulkan device, its features, limits and memory heaps.
+    Info {
+        /// Enable the validation layer.
+        #[arg(long)]
+        validate: bool,
+    },
+    /// Benchmarks (CPU and GPU time per pass).
+    Bench(bench::BenchArgs),
+}
+
+fn exit_code(e: &anyhow::Error) -> ExitCode {
+    if e.chain().any(|c| c.downcast_ref::<LoadError>().is_some()) {
+        ExitCode::from(2)
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Cmd::View(a)) => viewer::run(&a),
+        Some(Cmd::Render(a)) => render_cmd::run(&a),
+        Some(Cmd::Info { validate }) => info::run(validate),
+        Some(Cmd::Bench(a)) => bench::run(&a),
+        None if viewer::has_display() => viewer::run(&viewer::ViewArgs {
+            scene: None,
+            size: (1280, 720),
+            validate: false,
+            capture_frame: None,
+            no_vsync: false,
+            exit_after: None,
+            resize_test: false,
+        }),
+        None => {
+            println!("no display found (DISPLAY/WAYLAND_DISPLAY unset): rendering the demo headless");
+            let mut args = render_cmd::RenderArgs {
+                scene: None,
+                out: "voxen-demo.png".into(),
+                size: (1280, 720),
+                camera: None,
+                look_at: None,
+                fov: None,
+                view: voxen::settings::View::Final,
+                frames: 1,
+                validate: false,
+                capture_frame: None,
+                phong: false,
+            };
+            args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
+            render_cmd::run(&args)
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            exit_code(&e)
+        }
+    }
+}

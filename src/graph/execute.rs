@@ -77,6 +77,8 @@ pub struct Executor {
     pub timings: Vec<(String, f64)>,
     /// Passes culled in the last executed graph (names).
     pub last_culled: Vec<String>,
+    /// CPU milliseconds spent recording each pass of the last executed graph.
+    pub cpu_timings: Vec<(String, f64)>,
 }
 
 impl Executor {
@@ -92,6 +94,7 @@ impl Executor {
             timestamps,
             timings: Vec::new(),
             last_culled: Vec::new(),
+            cpu_timings: Vec::new(),
         })
     }
 
@@ -153,7 +156,9 @@ impl Executor {
             rec.reset_queries(pool, 0, MAX_TIMED_PASSES * 2);
         }
         let mut labels = Vec::new();
+        self.cpu_timings.clear();
         for cp in &compiled.passes {
+            let t0 = std::time::Instant::now();
             let node = graph.passes[cp.pass].clone();
             let record = graph.records[cp.pass].take();
             let barriers: Vec<_> = cp.barriers.iter().map(|b| image_barrier(b, &images)).collect();
@@ -182,6 +187,7 @@ impl Executor {
                 labels.push(node.name.clone());
             }
             rec.end_label();
+            self.cpu_timings.push((node.name.clone(), t0.elapsed().as_secs_f64() * 1e3));
         }
         let finals: Vec<_> = compiled.final_barriers.iter().map(|b| image_barrier(b, &images)).collect();
         rec.barrier(&finals, &[], &[]);

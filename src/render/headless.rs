@@ -35,8 +35,15 @@ impl Headless {
 
     /// Renders `frames` frames of `scene` (≥ 1) and returns the last one as RGBA8 (sRGB).
     pub fn render(&mut self, scene: &Scene, settings: &RenderSettings, frames: u32) -> GfxResult<image::RgbaImage> {
+        self.render_frames(scene, settings, frames, |_, _| {})
+    }
+
+    /// As `render`, calling `hook(frame, true)` before recording each frame and
+    /// `hook(frame, false)` after submitting it (RenderDoc capture brackets).
+    pub fn render_frames(&mut self, scene: &Scene, settings: &RenderSettings, frames: u32, mut hook: impl FnMut(u32, bool)) -> GfxResult<image::RgbaImage> {
         let frames = frames.max(1);
         for f in 0..frames {
+            hook(f, true);
             let last = f + 1 == frames;
             let (slot, prev) = self.ring.begin()?;
             if prev > 0 {
@@ -61,6 +68,7 @@ impl Headless {
                 }
             })?;
             self.ring.submit(slot, None, None)?;
+            hook(f, false);
             if last {
                 self.ring.wait(slot)?;
                 self.renderer.frame_finished(slot, self.ring.frame);

@@ -170,6 +170,11 @@ impl Renderer {
         &self.executor.timings
     }
 
+    /// CPU milliseconds per pass spent recording the last frame.
+    pub fn cpu_timings(&self) -> &[(String, f64)] {
+        &self.executor.cpu_timings
+    }
+
     pub fn graph_images_created(&self) -> usize {
         self.executor.images_created()
     }

@@ -5,6 +5,7 @@
 pub mod assets;
 pub mod camera;
 pub mod controller;
+pub mod demo;
 pub mod frustum;
 pub mod light;
 pub mod load;
@@ -27,3 +28,4 @@ pub use scene::{Instance, Scene};
 pub use texture::{Filter, SamplerDesc, TextureData, TextureRef, Wrap};
 pub use load::{decode_texture, load_scene, load_scene_blocking, LoadError, PendingTexture, TextureSource};
 pub use assets::{apply_texture, AssetEvent, AssetLoader};
+pub use demo::demo_scene;

@@ -26,24 +26,19 @@ impl Buffer {
         let raw = unsafe { dev.create_buffer(&info, None) }.ctx("vkCreateBuffer")?;
         // SAFETY: `raw` was just created on this device.
         let requirements = unsafe { dev.get_buffer_memory_requirements(raw) };
-        let alloc = gpu.shared.allocator()?.as_mut().map(|a| {
-            a.allocate(&AllocationCreateDesc {
+        let alloc = gpu.shared.allocator()?.allocate(&AllocationCreateDesc {
                 name,
                 requirements,
                 location,
                 linear: true,
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-        });
+            });
         let allocation = match alloc {
-            Some(Ok(a)) => a,
-            other => {
+            Ok(a) => a,
+            Err(e) => {
                 // SAFETY: the buffer is unused.
                 unsafe { dev.destroy_buffer(raw, None) };
-                let reason = match other {
-                    Some(Err(e)) => e.to_string(),
-                    _ => "allocator gone".into(),
-                };
+                let reason = e.to_string();
                 return Err(GfxError::Alloc { name: name.into(), reason });
             }
         };

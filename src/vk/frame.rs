@@ -45,28 +45,43 @@ impl FrameRing {
         Ok(Self { gpu: gpu.clone(), slots, frame: 0 })
     }
 
-    /// Starts the next frame: waits for its slot's previous use, reports that frame complete
-    /// (deferred deletions run), and begins the command buffer. Returns (slot index, previous
-    /// frame number of the slot).
+    /// Starts the next frame: `wait_next` then `start`. Returns (slot, previous frame number of
+    /// the slot, 0 when unused).
     pub fn begin(&mut self) -> GfxResult<(usize, u64)> {
+        let (slot, prev) = self.wait_next()?;
+        self.start(slot)?;
+        Ok((slot, prev))
+    }
+
+    /// Waits until the next frame's slot is free and reports its previous frame complete
+    /// (deferred deletions run). Nothing is reset, so a caller that then skips the frame (window
+    /// minimised, swapchain out of date) can simply call this again later.
+    pub fn wait_next(&mut self) -> GfxResult<(usize, u64)> {
+        let i = ((self.frame + 1) as usize) % FRAMES_IN_FLIGHT;
+        let s = &self.slots[i];
+        // SAFETY: fence of this ring.
+        unsafe { self.gpu.raw().wait_for_fences(&[s.fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
+        if s.frame > 0 {
+            self.gpu.frame_completed(s.frame);
+        }
+        Ok((i, s.frame))
+    }
+
+    /// Resets slot `i` (from `wait_next`) and begins recording frame `self.frame + 1` into it.
+    pub fn start(&mut self, i: usize) -> GfxResult<()> {
         self.frame += 1;
-        let i = (self.frame as usize) % FRAMES_IN_FLIGHT;
         let dev = self.gpu.raw();
         let s = &mut self.slots[i];
-        // SAFETY: fence and command buffer belong to this slot; waiting makes the reset legal.
+        // SAFETY: the slot's fence has signalled (wait_next), so its command buffer is idle.
         unsafe {
-            dev.wait_for_fences(&[s.fence], true, u64::MAX).ctx("vkWaitForFences")?;
             dev.reset_fences(&[s.fence]).ctx("vkResetFences")?;
             dev.reset_command_buffer(s.cmd, vk::CommandBufferResetFlags::empty()).ctx("vkResetCommandBuffer")?;
             let bi = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             dev.begin_command_buffer(s.cmd, &bi).ctx("vkBeginCommandBuffer")?;
         }
-        let prev = std::mem::replace(&mut s.frame, self.frame);
-        if prev > 0 {
-            self.gpu.frame_completed(prev);
-        }
+        s.frame = self.frame;
         self.gpu.begin_frame(self.frame);
-        Ok((i, prev))
+        Ok(())
     }
 
     /// Ends and submits slot `i`'s command buffer, waiting on `wait` and signalling `signal`.

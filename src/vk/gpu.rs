@@ -8,11 +8,13 @@ use super::validation::ValidationLog;
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::mem::ManuallyDrop;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 pub struct Shared {
     pub device: Device,
-    allocator: Mutex<Option<Allocator>>,
+    /// Shared with the egui renderer (which must be dropped before the `Gpu`).
+    allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
     deletion: Mutex<DeletionQueue>,
     /// Number of the frame being recorded; objects dropped now are tagged with it.
     frame: AtomicU64,
@@ -27,8 +29,13 @@ impl Shared {
         &self.device.raw
     }
 
-    pub fn allocator(&self) -> GfxResult<MutexGuard<'_, Option<Allocator>>> {
+    pub fn allocator(&self) -> GfxResult<MutexGuard<'_, Allocator>> {
         self.allocator.lock().map_err(|_| GfxError::Invalid("allocator mutex poisoned".into()))
+    }
+
+    /// The allocator itself, for libraries that allocate on their own (egui-ash-renderer).
+    pub fn allocator_arc(&self) -> Arc<Mutex<Allocator>> {
+        Arc::clone(&self.allocator)
     }
 
     /// Hands an object to the deletion queue, tagged with the frame being recorded.
@@ -55,13 +62,16 @@ impl Drop for Shared {
             let _ = self.device.raw.device_wait_idle();
         }
         if let (Ok(mut q), Ok(mut a)) = (self.deletion.lock(), self.allocator.lock()) {
-            if let Some(alloc) = a.as_mut() {
-                q.drain(&self.device.raw, alloc);
-                alloc.report_memory_leaks(log::Level::Warn);
-            }
-            // Drop the allocator (frees its memory blocks) before the device.
-            *a = None;
+            q.drain(&self.device.raw, &mut a);
+            a.report_memory_leaks(log::Level::Warn);
         }
+        // SAFETY: taken exactly once, here; the allocator (and its memory blocks) must go
+        // before the device.
+        let alloc = unsafe { ManuallyDrop::take(&mut self.allocator) };
+        if Arc::strong_count(&alloc) > 1 {
+            log::error!("GPU allocator still shared at shutdown (drop the UI renderer before the Gpu)");
+        }
+        drop(alloc);
         // SAFETY: every child object was destroyed above; the instance outlives the device.
         unsafe { self.device.raw.destroy_device(None) };
     }
@@ -89,7 +99,7 @@ impl Gpu {
         Ok(Self {
             shared: Arc::new(Shared {
                 device,
-                allocator: Mutex::new(Some(allocator)),
+                allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
                 deletion: Mutex::new(DeletionQueue::default()),
                 frame: AtomicU64::new(1),
                 completed: AtomicU64::new(0),
@@ -126,9 +136,7 @@ impl Gpu {
         self.shared.completed.fetch_max(n, Ordering::AcqRel);
         let done = self.shared.completed.load(Ordering::Acquire);
         if let (Ok(mut q), Ok(mut a)) = (self.shared.deletion.lock(), self.shared.allocator.lock()) {
-            if let Some(alloc) = a.as_mut() {
-                q.collect(done, &self.shared.device.raw, alloc);
-            }
+            q.collect(done, &self.shared.device.raw, &mut a);
         }
     }
 

@@ -94,24 +94,19 @@ impl Image {
         let raw = unsafe { dev.create_image(&ci, None) }.ctx("vkCreateImage")?;
         // SAFETY: `raw` belongs to this device.
         let requirements = unsafe { dev.get_image_memory_requirements(raw) };
-        let alloc = gpu.shared.allocator()?.as_mut().map(|a| {
-            a.allocate(&AllocationCreateDesc {
+        let alloc = gpu.shared.allocator()?.allocate(&AllocationCreateDesc {
                 name,
                 requirements,
                 location: MemoryLocation::GpuOnly,
                 linear: false,
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-        });
+            });
         let allocation = match alloc {
-            Some(Ok(a)) => a,
-            other => {
+            Ok(a) => a,
+            Err(e) => {
                 // SAFETY: the image is unused.
                 unsafe { dev.destroy_image(raw, None) };
-                let reason = match other {
-                    Some(Err(e)) => e.to_string(),
-                    _ => "allocator gone".into(),
-                };
+                let reason = e.to_string();
                 return Err(GfxError::Alloc { name: name.into(), reason });
             }
         };

@@ -16,6 +16,7 @@ pub mod query;
 pub mod sampler;
 pub mod swapchain;
 pub mod sync;
+pub mod ui_renderer;
 pub mod upload;
 pub mod validation;
 
@@ -32,8 +33,9 @@ pub use instance::InstanceOptions;
 pub use pipeline::{GraphicsDesc, Interface, Pipeline, Stage};
 pub use query::{TimestampPool, MAX_TIMED_PASSES};
 pub use sampler::{Sampler, SamplerInfo};
-pub use swapchain::Swapchain;
+pub use swapchain::{window_extensions, Acquire, Swapchain};
 pub use sync::{Access, AccessInfo, PassKind};
+pub use ui_renderer::UiRenderer;
 pub use validation::{ValidationLog, ValidationMessage};
 pub use ash::vk as raw;
 pub use gpu_allocator::MemoryLocation;

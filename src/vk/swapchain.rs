@@ -202,3 +202,10 @@ impl Drop for Swapchain {
         }
     }
 }
+
+/// Instance extensions a window on this display needs.
+pub fn window_extensions(display: RawDisplayHandle) -> GfxResult<Vec<&'static std::ffi::CStr>> {
+    let exts = ash_window::enumerate_required_extensions(display).ctx("ash_window::enumerate_required_extensions")?;
+    // SAFETY: ash-window returns pointers to static NUL-terminated extension-name constants.
+    Ok(exts.iter().map(|&p| unsafe { std::ffi::CStr::from_ptr(p) }).collect())
+}

@@ -3,6 +3,8 @@
 use std::path::PathBuf;
 use voxen::vk::Gpu;
 
+pub mod golden;
+
 /// Apt packages that provide a Vulkan device and validation on Debian.
 pub const VULKAN_PACKAGES: &str = "mesa-vulkan-drivers libvulkan1 vulkan-validationlayers";
 
@@ -47,4 +49,12 @@ pub fn out_dir() -> PathBuf {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-out");
     let _ = std::fs::create_dir_all(&p);
     p
+}
+
+/// A fresh temporary directory for one test.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("voxen_test_{}_{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
 }

@@ -1,0 +1,98 @@
+//! `voxen bench frame`: CPU and GPU time per pass for scenes at several sizes on this device.
+//! Each frame is recorded, submitted and waited for, so GPU timestamps and CPU recording times
+//! belong to the same frame. Reported as medians over the measured frames.
+#![deny(unsafe_code)]
+use super::scene_source::{load_blocking, parse_size};
+use crate::render::headless::Headless;
+use crate::settings::RenderSettings;
+use crate::vk::Gpu;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct BenchArgs {
+    /// What to measure (only "frame" for now).
+    #[arg(default_value = "frame")]
+    pub what: String,
+    /// Scenes: "demo", "sponza" (../shared/assets/sponza_dabrovic_obj/sponza.obj) or files.
+    #[arg(long, num_args = 1.., default_values = ["demo", "sponza"])]
+    pub scenes: Vec<String>,
+    /// Sizes WIDTHxHEIGHT.
+    #[arg(long, num_args = 1.., default_values = ["320x180", "1280x720"], value_parser = parse_size)]
+    pub sizes: Vec<(u32, u32)>,
+    /// Measured frames per scene and size (after 3 warm-up frames).
+    #[arg(long, default_value_t = 20)]
+    pub frames: u32,
+    /// Enable validation (off by default: it distorts timings).
+    #[arg(long)]
+    pub validate: bool,
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+fn scene_path(s: &str) -> Option<PathBuf> {
+    match s {
+        "demo" => None,
+        "sponza" => Some(PathBuf::from(std::env::var("VOXEN_ASSETS").unwrap_or_else(|_| "../shared/assets".into())).join("sponza_dabrovic_obj/sponza.obj")),
+        other => Some(PathBuf::from(other)),
+    }
+}
+
+pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
+    if args.what != "frame" {
+        anyhow::bail!("unknown benchmark '{}': only 'frame' exists", args.what);
+    }
+    let gpu = Gpu::headless(args.validate)?;
+    println!("device: {}", gpu.device().name());
+    println!("{:<10} {:>10} {:<12} {:>10} {:>10}", "scene", "size", "pass", "cpu ms", "gpu ms");
+    for name in &args.scenes {
+        let path = scene_path(name);
+        let scene = load_blocking(path.as_deref())?;
+        for &(w, h) in &args.sizes {
+            let settings = RenderSettings::default();
+            let mut hl = Headless::new(&gpu, w, h)?;
+            hl.renderer.set_scene(&scene, &settings)?;
+            for _ in 0..3 {
+                hl.render(&scene, &settings, 1)?;
+            }
+            let mut gpu_ms: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+            let mut cpu_ms: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+            let mut frame_ms = Vec::new();
+            for _ in 0..args.frames.max(1) {
+                let t = Instant::now();
+                hl.render(&scene, &settings, 1)?;
+                frame_ms.push(t.elapsed().as_secs_f64() * 1e3);
+                for (p, ms) in hl.renderer.gpu_timings() {
+                    gpu_ms.entry(p.clone()).or_default().push(*ms);
+                }
+                for (p, ms) in hl.renderer.cpu_timings() {
+                    cpu_ms.entry(p.clone()).or_default().push(*ms);
+                }
+            }
+            let mut total_gpu = 0.0;
+            for (pass, v) in gpu_ms.iter_mut() {
+                let g = median(v);
+                total_gpu += g;
+                let c = cpu_ms.get_mut(pass).map(|v| median(v)).unwrap_or(f64::NAN);
+                println!("{:<10} {:>10} {:<12} {:>10.3} {:>10.3}", name, format!("{w}x{h}"), pass, c, g);
+            }
+            println!(
+                "{:<10} {:>10} {:<12} {:>10.3} {:>10.3}   (frame wall time incl. submit+wait+readback; draws {})",
+                name,
+                format!("{w}x{h}"),
+                "frame",
+                median(&mut frame_ms),
+                total_gpu,
+                hl.renderer.stats.draws
+            );
+        }
+    }
+    Ok(())
+}

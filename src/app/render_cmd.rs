@@ -1,0 +1,128 @@
+//! `voxen render`: headless rendering to a PNG (optionally with a RenderDoc capture).
+#![deny(unsafe_code)]
+use super::scene_source::{load_blocking, override_camera, parse_size, parse_vec3};
+use crate::render::headless::Headless;
+use crate::settings::{DebugChannel, RenderSettings};
+use crate::vk::{Capture, Gpu};
+use anyhow::{anyhow, Context};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct RenderArgs {
+    /// Scene file (.gltf, .glb, .obj) or "demo" (default).
+    pub scene: Option<PathBuf>,
+    /// Output PNG.
+    #[arg(long, default_value = "voxen.png")]
+    pub out: PathBuf,
+    /// Output size WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Camera position "x,y,z" (default: the scene's camera).
+    #[arg(long, value_parser = parse_vec3)]
+    pub camera: Option<glam::DVec3>,
+    /// Point the camera looks at "x,y,z".
+    #[arg(long = "look-at", value_parser = parse_vec3)]
+    pub look_at: Option<glam::DVec3>,
+    /// Vertical field of view in degrees.
+    #[arg(long)]
+    pub fov: Option<f32>,
+    /// What to show: final, depth, normal, albedo, specular, shininess, metallic, roughness,
+    /// occlusion, emissive, position.
+    #[arg(long, default_value = "final", value_parser = parse_view)]
+    pub view: crate::settings::View,
+    /// Frames to render (the last one is written).
+    #[arg(long, default_value_t = 1)]
+    pub frames: u32,
+    /// Enable the Vulkan validation layer (always on in debug builds).
+    #[arg(long)]
+    pub validate: bool,
+    /// Capture frame N (1-based) with RenderDoc (needs the librenderdoc package).
+    #[arg(long = "capture-frame")]
+    pub capture_frame: Option<u32>,
+    /// Use Phong instead of Blinn-Phong specular.
+    #[arg(long)]
+    pub phong: bool,
+}
+
+pub fn parse_view(s: &str) -> Result<crate::settings::View, String> {
+    DebugChannel::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = std::iter::once("final").chain(DebugChannel::ALL.iter().map(|c| c.name())).collect();
+        format!("unknown view '{s}'; one of: {}", names.join(", "))
+    })
+}
+
+pub fn validate_default(flag: bool) -> bool {
+    flag || cfg!(debug_assertions) || std::env::var("VOXEN_VALIDATE").map(|v| v == "1").unwrap_or(false)
+}
+
+/// Loading problems are returned as `LoadError` inside the anyhow error (exit code 2).
+pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
+    let t0 = Instant::now();
+    let mut scene = load_blocking(args.scene.as_deref())?;
+    override_camera(&mut scene, args.camera, args.look_at, args.fov);
+    let mut capture = None;
+    if let Some(n) = args.capture_frame {
+        if n == 0 || n > args.frames {
+            return Err(anyhow!("--capture-frame {n}: must be within 1..={} (the number of --frames)", args.frames));
+        }
+        Capture::preload().map_err(|e| anyhow!("--capture-frame: {e}"))?;
+    }
+    let validate = validate_default(args.validate);
+    let gpu = Gpu::headless(validate).context("creating the Vulkan device")?;
+    if args.capture_frame.is_some() {
+        capture = Some(Capture::new("voxen-capture").map_err(|e| anyhow!("--capture-frame: {e}"))?);
+    }
+    let (w, h) = args.size;
+    let mut settings = RenderSettings { view: args.view, ..Default::default() };
+    if args.phong {
+        settings.lighting.shading = crate::settings::Shading::Phong;
+    }
+    let mut headless = Headless::new(&gpu, w, h)?;
+    headless.renderer.set_scene(&scene, &settings)?;
+    let t_render = Instant::now();
+    let image = headless.render_frames(&scene, &settings, args.frames, |frame, before| {
+        if let (Some(c), Some(n)) = (capture.as_mut(), args.capture_frame) {
+            if frame + 1 == n {
+                if before {
+                    c.start();
+                } else {
+                    c.end();
+                }
+            }
+        }
+    })?;
+    let render_ms = t_render.elapsed().as_secs_f64() * 1e3;
+    headless.finish()?;
+    image.save(&args.out).with_context(|| format!("writing {}", args.out.display()))?;
+    let timings: Vec<String> = headless.renderer.gpu_timings().iter().map(|(n, ms)| format!("{n} {ms:.2} ms")).collect();
+    println!(
+        "wrote {} ({w}x{h}, {} frame(s), {:.0} ms rendering, {:.0} ms total) on {}; GPU: {}",
+        args.out.display(),
+        args.frames,
+        render_ms,
+        t0.elapsed().as_secs_f64() * 1e3,
+        gpu.device().name(),
+        if timings.is_empty() { "n/a".into() } else { timings.join(", ") }
+    );
+    if let Some(c) = &capture {
+        match c.last_capture() {
+            Some(p) => println!("RenderDoc capture of frame {}: {p}", args.capture_frame.unwrap_or(0)),
+            None => println!("RenderDoc did not write a capture"),
+        }
+    }
+    drop(headless);
+    report_validation(&gpu)
+}
+
+/// Prints the validation summary; validation errors make the command fail.
+pub fn report_validation(gpu: &Gpu) -> anyhow::Result<()> {
+    let log = gpu.validation();
+    if log.error_count() > 0 {
+        for m in log.errors().iter().take(10) {
+            eprintln!("validation error: {} {}", m.id_name, m.text);
+        }
+        return Err(anyhow!("{} Vulkan validation error(s)", log.error_count()));
+    }
+    Ok(())
+}

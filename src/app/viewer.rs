@@ -1,0 +1,525 @@
+//! `voxen view`: the interactive viewer (winit window, swapchain, egui panel, async loading,
+//! shader hot reload, F12 screenshots, RenderDoc capture of frame N).
+#![deny(unsafe_code)]
+use super::input::{Command, InputState};
+use super::render_cmd::validate_default;
+use super::scene_source::parse_size;
+use crate::render::passes::readback;
+use crate::render::Renderer;
+use crate::scene::{apply_texture, demo::demo_scene, AssetEvent, AssetLoader, FpsController, Scene};
+use crate::settings::RenderSettings;
+use crate::ui::panel::{self, PanelModel, UiAction};
+use crate::ui::UiLayer;
+use crate::vk::{raw as vk, window_extensions, Access, Acquire, Buffer, Capture, FrameRing, Gpu, InstanceOptions, MemoryLocation, Recorder, Swapchain};
+use crate::graph::ImportedImage;
+use anyhow::{anyhow, Context};
+use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use winit::application::ApplicationHandler;
+use winit::event::{DeviceEvent, ElementState, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::window::{CursorGrabMode, Window, WindowId};
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct ViewArgs {
+    /// Scene file (.gltf, .glb, .obj) or "demo" (default).
+    pub scene: Option<PathBuf>,
+    /// Initial window size WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Enable the Vulkan validation layer (always on in debug builds).
+    #[arg(long)]
+    pub validate: bool,
+    /// Capture frame N with RenderDoc (needs the librenderdoc package).
+    #[arg(long = "capture-frame")]
+    pub capture_frame: Option<u32>,
+    /// Present without waiting for vertical sync.
+    #[arg(long = "no-vsync")]
+    pub no_vsync: bool,
+    /// Quit after this many frames (for scripted runs and tests).
+    #[arg(long = "exit-after")]
+    pub exit_after: Option<u64>,
+    /// Scripted window test: resizes, a minimise (0x0) and a restore, then quits.
+    #[arg(long = "resize-test")]
+    pub resize_test: bool,
+}
+
+/// Counters printed at exit (tests read them).
+#[derive(Default, Debug)]
+struct Counters {
+    frames: u64,
+    recreated: u64,
+    skipped: u64,
+}
+
+struct Running {
+    ui: UiLayer,
+    renderer: Renderer,
+    ring: FrameRing,
+    swapchain: Swapchain,
+    screenshot: Option<(u64, Buffer, vk::Extent2D, PathBuf)>,
+    gpu: Gpu,
+    window: Arc<Window>,
+}
+
+struct App {
+    args: ViewArgs,
+    running: Option<Running>,
+    error: Option<anyhow::Error>,
+    scene: Scene,
+    settings: RenderSettings,
+    loader: AssetLoader,
+    request: Option<u64>,
+    scene_path: String,
+    status: Vec<String>,
+    input: InputState,
+    controller: FpsController,
+    captured: bool,
+    dirty: bool,
+    minimised: bool,
+    capture: Option<Capture>,
+    last: Instant,
+    start: Instant,
+    fps: f32,
+    frame_ms: f32,
+    counters: Counters,
+    screenshots: u32,
+    want_screenshot: bool,
+    actions: Vec<UiAction>,
+    last_reload_check: Instant,
+    script_step: u8,
+    script_mark: u64,
+}
+
+pub fn has_display() -> bool {
+    std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some()
+}
+
+pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
+    if args.capture_frame.is_some() {
+        Capture::preload().map_err(|e| anyhow!("--capture-frame: {e}"))?;
+    }
+    let event_loop = EventLoop::new().context("opening the display (is DISPLAY set?)")?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let loader = AssetLoader::new(2);
+    let (scene, request, status) = match &args.scene {
+        None => (demo_scene(), None, vec!["built-in demo scene".to_string()]),
+        Some(p) if p.as_os_str() == "demo" => (demo_scene(), None, vec!["built-in demo scene".to_string()]),
+        Some(p) => (Scene::new("empty"), Some(loader.request(p.clone())), vec![format!("loading {}", p.display())]),
+    };
+    let mut app = App {
+        scene_path: args.scene.as_ref().map(|p| p.display().to_string()).unwrap_or_else(|| "demo".into()),
+        args: args.clone(),
+        running: None,
+        error: None,
+        scene,
+        settings: RenderSettings::default(),
+        loader,
+        request,
+        status,
+        input: InputState::default(),
+        controller: FpsController::default(),
+        captured: false,
+        dirty: false,
+        minimised: false,
+        capture: None,
+        last: Instant::now(),
+        start: Instant::now(),
+        fps: 0.0,
+        frame_ms: 0.0,
+        counters: Counters::default(),
+        screenshots: 0,
+        want_screenshot: false,
+        actions: Vec::new(),
+        last_reload_check: Instant::now(),
+        script_step: 0,
+        script_mark: 0,
+    };
+    event_loop.run_app(&mut app).context("event loop")?;
+    let validation = app.running.as_ref().map(|r| r.gpu.clone());
+    let c = &app.counters;
+    println!("viewer: {} frames, {} swapchain recreations, {} frames skipped while minimised", c.frames, c.recreated, c.skipped);
+    drop(app.running.take());
+    if let Some(e) = app.error {
+        return Err(e);
+    }
+    match validation {
+        Some(gpu) => super::render_cmd::report_validation(&gpu),
+        None => Ok(()),
+    }
+}
+
+impl App {
+    fn init(&mut self, el: &ActiveEventLoop) -> anyhow::Result<()> {
+        let (w, h) = self.args.size;
+        let attrs = Window::default_attributes().with_title("voxen").with_inner_size(winit::dpi::PhysicalSize::new(w, h));
+        let window = Arc::new(el.create_window(attrs).context("creating the window")?);
+        let display = window.display_handle().map_err(|e| anyhow!("display handle: {e}"))?.as_raw();
+        let handle = window.window_handle().map_err(|e| anyhow!("window handle: {e}"))?.as_raw();
+        let validate = validate_default(self.args.validate);
+        let opts = InstanceOptions { validation: validate, sync_validation: validate, window_extensions: window_extensions(display)? };
+        let gpu = Gpu::new(&opts, true).context("creating the Vulkan device")?;
+        if self.args.capture_frame.is_some() {
+            self.capture = Some(Capture::new("voxen-capture").map_err(|e| anyhow!("--capture-frame: {e}"))?);
+        }
+        let size = window.inner_size();
+        let swapchain = Swapchain::new(&gpu, display, handle, vk::Extent2D { width: size.width.max(1), height: size.height.max(1) }, !self.args.no_vsync)?;
+        let format = swapchain.format.format;
+        let srgb = matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB);
+        let mut renderer = Renderer::new(&gpu, format)?;
+        renderer.set_scene(&self.scene, &self.settings)?;
+        let ui = UiLayer::new(&gpu, &window, format, srgb)?;
+        let ring = FrameRing::new(&gpu)?;
+        self.running = Some(Running { ui, renderer, ring, swapchain, screenshot: None, gpu, window });
+        Ok(())
+    }
+
+    fn fail(&mut self, el: &ActiveEventLoop, e: anyhow::Error) {
+        log::error!("{e:#}");
+        self.error = Some(e);
+        el.exit();
+    }
+
+    fn set_capture(&mut self, on: bool) {
+        let Some(r) = &self.running else { return };
+        self.captured = on;
+        if on {
+            let _ = r.window.set_cursor_grab(CursorGrabMode::Locked).or_else(|_| r.window.set_cursor_grab(CursorGrabMode::Confined));
+        } else {
+            let _ = r.window.set_cursor_grab(CursorGrabMode::None);
+        }
+        r.window.set_cursor_visible(!on);
+        self.input.clear();
+    }
+
+    fn poll_assets(&mut self) {
+        for ev in self.loader.poll() {
+            if Some(ev.request()) != self.request {
+                continue;
+            }
+            match ev {
+                AssetEvent::SceneLoaded { path, mut scene, .. } => {
+                    scene.add_default_lighting_and_camera();
+                    let Some(r) = self.running.as_mut() else { continue };
+                    match r.renderer.set_scene(&scene, &self.settings) {
+                        Ok(()) => {
+                            self.status.push(format!("loaded {} ({} triangles), textures streaming", path.display(), scene.triangle_count()));
+                            self.scene = scene;
+                        }
+                        Err(e) => self.status.push(format!("{}: GPU upload failed: {e}; previous scene kept", path.display())),
+                    }
+                }
+                ev @ AssetEvent::TextureLoaded { .. } => {
+                    if let AssetEvent::TextureLoaded { index, .. } = ev {
+                        if apply_texture(&mut self.scene, &ev) {
+                            if let Some(r) = self.running.as_mut() {
+                                if let Err(e) = r.renderer.texture_arrived(&self.scene, index) {
+                                    self.status.push(format!("texture {index}: {e}"));
+                                }
+                            }
+                        }
+                    }
+                }
+                AssetEvent::Failed { path, error, .. } => self.status.push(format!("error: {}: {error} (previous scene kept)", path.display())),
+                AssetEvent::Done { .. } => self.status.push("all textures loaded".into()),
+            }
+        }
+    }
+
+    fn handle_actions(&mut self, el: &ActiveEventLoop) {
+        for a in std::mem::take(&mut self.actions) {
+            match a {
+                UiAction::LoadScene(p) if p.as_os_str() == "demo" => {
+                    let scene = demo_scene();
+                    if let Some(r) = self.running.as_mut() {
+                        match r.renderer.set_scene(&scene, &self.settings) {
+                            Ok(()) => {
+                                self.scene = scene;
+                                self.request = None;
+                                self.status.push("built-in demo scene".into());
+                            }
+                            Err(e) => self.status.push(format!("demo: {e}")),
+                        }
+                    }
+                }
+                UiAction::LoadScene(p) => {
+                    self.status.push(format!("loading {}", p.display()));
+                    self.request = Some(self.loader.request(p));
+                }
+                UiAction::RecompileShaders => {
+                    if let Some(r) = self.running.as_mut() {
+                        let changed = r.renderer.recompile_all_shaders();
+                        self.status.push(format!("recompiled {} shader(s)", changed.len()));
+                    }
+                }
+                UiAction::Screenshot => self.want_screenshot = true,
+                UiAction::Shutdown => el.exit(),
+            }
+        }
+    }
+
+    /// The scripted window test (`--resize-test`): two resizes, a minimise to 0x0 held for ten
+    /// loop iterations, a restore and a last resize, then exit.
+    fn resize_script(&mut self, el: &ActiveEventLoop) {
+        if !self.args.resize_test {
+            return;
+        }
+        let Some(r) = &self.running else { return };
+        let (f, skipped) = (self.counters.frames, self.counters.skipped);
+        let size = |w: u32, h: u32| {
+            let _ = r.window.request_inner_size(winit::dpi::PhysicalSize::new(w, h));
+        };
+        match self.script_step {
+            0 if f >= 5 => size(320, 200),
+            1 if f >= 10 => size(640, 360),
+            2 if f >= 15 => {
+                r.window.set_minimized(true);
+                // Without a window manager (Xvfb) nothing iconifies: deliver the 0x0 resize a
+                // compositor sends, through the same handler as a real one.
+                self.script_mark = skipped;
+                self.on_resize(0, 0);
+            }
+            3 if skipped >= self.script_mark + 10 => {
+                r.window.set_minimized(false);
+                let s = r.window.inner_size();
+                size(500, 320);
+                self.on_resize(s.width, s.height);
+            }
+            4 if f >= 25 => el.exit(),
+            _ => return,
+        }
+        self.script_step += 1;
+    }
+
+    fn on_resize(&mut self, w: u32, h: u32) {
+        self.minimised = w == 0 || h == 0;
+        self.dirty = true;
+    }
+
+    fn frame(&mut self, el: &ActiveEventLoop) -> anyhow::Result<()> {
+        let now = Instant::now();
+        let dt = now.duration_since(self.last).as_secs_f32().min(0.25);
+        self.last = now;
+        self.poll_assets();
+        self.handle_actions(el);
+        self.resize_script(el);
+        let Some(r) = self.running.as_mut() else { return Ok(()) };
+        if self.minimised {
+            self.counters.skipped += 1;
+            std::thread::sleep(Duration::from_millis(5));
+            return Ok(());
+        }
+        if self.last_reload_check.elapsed() > Duration::from_millis(500) {
+            self.last_reload_check = Instant::now();
+            for f in r.renderer.hot_reload() {
+                self.status.push(format!("reloaded {f}"));
+            }
+        }
+        let mv = self.input.take(self.captured);
+        if let Some(cam) = self.scene.active_camera_mut() {
+            self.controller.update(cam, &mv, dt);
+        }
+        if self.dirty {
+            let s = r.window.inner_size();
+            if !r.swapchain.recreate(vk::Extent2D { width: s.width, height: s.height })? {
+                return Ok(());
+            }
+            self.dirty = false;
+            self.counters.recreated += 1;
+        }
+        let (slot, prev) = r.ring.wait_next()?;
+        if prev > 0 {
+            r.renderer.frame_finished(slot, prev);
+            r.ui.frame_completed(prev);
+            if let Some((frame, _, _, _)) = &r.screenshot {
+                if *frame <= prev {
+                    if let Some((_, buf, extent, path)) = r.screenshot.take() {
+                        save_screenshot(&buf, extent, r.swapchain.format.format, &path, &mut self.status);
+                    }
+                }
+            }
+        }
+        let index = match r.swapchain.acquire(r.ring.slots[slot].acquired)? {
+            Acquire::Image { index, suboptimal } => {
+                if suboptimal {
+                    self.dirty = true;
+                }
+                index
+            }
+            Acquire::OutOfDate => {
+                self.dirty = true;
+                return Ok(());
+            }
+        };
+        r.ring.start(slot)?;
+        let frame = r.ring.frame;
+        let capture_now = self.args.capture_frame.map(u64::from) == Some(frame);
+        if capture_now {
+            if let Some(c) = self.capture.as_mut() {
+                c.start();
+            }
+        }
+        // UI for this frame.
+        let gpu_t = r.renderer.gpu_timings().to_vec();
+        let cpu_t = r.renderer.cpu_timings().to_vec();
+        let stats = r.renderer.stats.clone();
+        let shaders = r.renderer.shaders.files();
+        let mut shader_errors = r.renderer.shaders.errors();
+        if let Some(e) = &r.renderer.pipeline_error {
+            shader_errors.push(("pipelines".into(), e.clone()));
+        }
+        let device = r.gpu.device().name();
+        let validation_errors = r.gpu.validation().error_count();
+        let (fps, frame_ms) = (self.fps, self.frame_ms);
+        {
+            let Self { settings, scene, scene_path, status, actions, .. } = self;
+            r.ui.run(&r.window, frame, |ui| {
+                panel::show(
+                    ui,
+                    PanelModel {
+                        fps,
+                        frame_ms,
+                        device: &device,
+                        gpu_timings: &gpu_t,
+                        cpu_timings: &cpu_t,
+                        culled: &stats.culled_passes,
+                        draws: stats.draws,
+                        instances: stats.total_instances,
+                        settings,
+                        scene,
+                        scene_path,
+                        status,
+                        shaders: shaders.clone(),
+                        shader_errors: shader_errors.clone(),
+                        validation_errors,
+                        actions,
+                    },
+                )
+            })?;
+        }
+        let extent = r.swapchain.extent;
+        if std::mem::take(&mut self.want_screenshot) && r.screenshot.is_none() {
+            let buf = Buffer::new(&r.gpu, "screenshot", extent.width as u64 * extent.height as u64 * 4, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+            self.screenshots += 1;
+            r.screenshot = Some((frame, buf, extent, PathBuf::from(format!("voxen-screenshot-{}.png", self.screenshots))));
+        }
+        let target = ImportedImage {
+            image: r.swapchain.images[index as usize],
+            view: r.swapchain.views[index as usize],
+            format: r.swapchain.format.format,
+            extent,
+            initial_layout: vk::ImageLayout::UNDEFINED,
+            initial_stages: vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+            initial_access: vk::AccessFlags2::empty(),
+        };
+        let cmd = r.ring.slots[slot].cmd;
+        let gpu = r.gpu.clone();
+        let mut rec = Recorder::new(&gpu, cmd);
+        let time = self.start.elapsed().as_secs_f32();
+        let shot = r.screenshot.as_ref().filter(|s| s.0 == frame).map(|s| &s.1);
+        let ui = &mut r.ui;
+        r.renderer.record(&mut rec, slot, frame, &self.scene, &self.settings, target, Access::Present, time, |g, out| {
+            if let Some(buf) = shot {
+                readback::add(g, out, buf);
+            }
+            ui.add(g, out);
+        })?;
+        let rendered = r.swapchain.rendered[index as usize];
+        r.ring.submit(slot, Some((r.ring.slots[slot].acquired, vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)), Some(rendered))?;
+        if r.swapchain.present(index)? {
+            self.dirty = true;
+        }
+        if capture_now {
+            if let Some(c) = self.capture.as_mut() {
+                c.end();
+                self.status.push(format!("RenderDoc capture: {}", c.last_capture().unwrap_or_else(|| "none written".into())));
+            }
+        }
+        self.counters.frames += 1;
+        let ms = dt * 1e3;
+        self.frame_ms = if self.frame_ms == 0.0 { ms } else { self.frame_ms * 0.9 + ms * 0.1 };
+        self.fps = if self.frame_ms > 0.0 { 1e3 / self.frame_ms } else { 0.0 };
+        if self.args.exit_after.map(|n| self.counters.frames >= n).unwrap_or(false) {
+            el.exit();
+        }
+        Ok(())
+    }
+}
+
+fn save_screenshot(buf: &Buffer, extent: vk::Extent2D, format: vk::Format, path: &std::path::Path, status: &mut Vec<String>) {
+    let Ok(bytes) = buf.read() else { return };
+    let mut bytes = bytes.to_vec();
+    if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
+        for px in bytes.chunks_exact_mut(4) {
+            px.swap(0, 2);
+        }
+    }
+    match image::RgbaImage::from_raw(extent.width, extent.height, bytes).map(|img| img.save(path)) {
+        Some(Ok(())) => status.push(format!("screenshot saved to {}", path.display())),
+        Some(Err(e)) => status.push(format!("screenshot {}: {e}", path.display())),
+        None => status.push("screenshot: size mismatch".into()),
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, el: &ActiveEventLoop) {
+        if self.running.is_none() && self.error.is_none() {
+            if let Err(e) = self.init(el) {
+                self.fail(el, e);
+            }
+        }
+    }
+
+    fn window_event(&mut self, el: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let consumed = match self.running.as_mut() {
+            Some(r) => r.ui.on_event(&r.window, &event),
+            None => false,
+        };
+        match event {
+            WindowEvent::CloseRequested => el.exit(),
+            WindowEvent::Resized(s) => self.on_resize(s.width, s.height),
+            WindowEvent::KeyboardInput { event, .. } => {
+                let pressed = event.state == ElementState::Pressed;
+                // Keys reach the camera only when the pointer is captured (or egui is idle).
+                if consumed && !self.captured && pressed {
+                    return;
+                }
+                match self.input.key(event.physical_key, pressed) {
+                    Some(Command::ToggleUi) => {
+                        if let Some(r) = self.running.as_mut() {
+                            r.ui.visible = !r.ui.visible;
+                        }
+                    }
+                    Some(Command::ToggleCapture) => {
+                        let on = !self.captured;
+                        self.set_capture(on);
+                    }
+                    Some(Command::Screenshot) => self.want_screenshot = true,
+                    None => {}
+                }
+            }
+            WindowEvent::RedrawRequested => {
+                if let Err(e) = self.frame(el) {
+                    self.fail(el, e);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn device_event(&mut self, _el: &ActiveEventLoop, _id: winit::event::DeviceId, event: DeviceEvent) {
+        if let DeviceEvent::MouseMotion { delta } = event {
+            if self.captured {
+                self.input.mouse_motion(delta.0, delta.1);
+            }
+        }
+    }
+
+    fn about_to_wait(&mut self, _el: &ActiveEventLoop) {
+        if let Some(r) = &self.running {
+            r.window.request_redraw();
+        }
+    }
+}

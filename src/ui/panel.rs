@@ -1,0 +1,187 @@
+//! The developer side panel: metrics, per-pass GPU times and toggles, view (xray) selection,
+//! cameras, scene loading and shaders. (The full tool set of the original is a later issue.)
+#![deny(unsafe_code)]
+use crate::scene::Scene;
+use crate::settings::{DebugChannel, RenderSettings, Shading, ToneOperator, View};
+use crate::shaders::ShaderSource;
+use std::path::PathBuf;
+
+/// What the user asked for this frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum UiAction {
+    LoadScene(PathBuf),
+    RecompileShaders,
+    Screenshot,
+    Shutdown,
+}
+
+pub struct PanelModel<'a> {
+    pub fps: f32,
+    pub frame_ms: f32,
+    pub device: &'a str,
+    pub gpu_timings: &'a [(String, f64)],
+    pub cpu_timings: &'a [(String, f64)],
+    pub culled: &'a [String],
+    pub draws: usize,
+    pub instances: usize,
+    pub settings: &'a mut RenderSettings,
+    pub scene: &'a mut Scene,
+    pub scene_path: &'a mut String,
+    pub status: &'a [String],
+    pub shaders: Vec<(String, ShaderSource)>,
+    pub shader_errors: Vec<(String, String)>,
+    pub validation_errors: usize,
+    pub actions: &'a mut Vec<UiAction>,
+}
+
+pub fn show(ui: &mut egui::Ui, m: PanelModel) {
+    egui::Panel::left("voxen.tools").resizable(true).default_size(300.0).show(ui, |ui| {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            ui.heading("voxen");
+            ui.label(format!("{:.0} fps   {:.2} ms", m.fps, m.frame_ms));
+            ui.label(format!("{}   draws {} / {}", m.device, m.draws, m.instances));
+            if m.validation_errors > 0 {
+                ui.colored_label(egui::Color32::RED, format!("{} validation errors (see log)", m.validation_errors));
+            }
+            ui.horizontal(|ui| {
+                if ui.button("Screenshot (F12)").clicked() {
+                    m.actions.push(UiAction::Screenshot);
+                }
+                if ui.button("Shutdown").clicked() {
+                    m.actions.push(UiAction::Shutdown);
+                }
+            });
+            profiler(ui, &m);
+            passes(ui, m.settings);
+            view(ui, m.settings);
+            cameras(ui, m.scene);
+            scene(ui, m.scene_path, m.status, m.actions);
+            shaders(ui, &m.shaders, &m.shader_errors, m.actions);
+            ui.small("Esc: mouse to camera/UI · right Ctrl: hide panel · WASD/QE, Shift fast");
+        });
+    });
+}
+
+fn profiler(ui: &mut egui::Ui, m: &PanelModel) {
+    egui::CollapsingHeader::new("Profiler").default_open(true).show(ui, |ui| {
+        egui::Grid::new("timings").striped(true).show(ui, |ui| {
+            ui.label("pass");
+            ui.label("GPU ms");
+            ui.label("CPU ms");
+            ui.end_row();
+            for (name, gpu) in m.gpu_timings {
+                ui.label(name);
+                ui.label(format!("{gpu:.3}"));
+                let cpu = m.cpu_timings.iter().find(|(n, _)| n == name).map(|(_, c)| format!("{c:.3}")).unwrap_or_default();
+                ui.label(cpu);
+                ui.end_row();
+            }
+        });
+        if !m.culled.is_empty() {
+            ui.small(format!("culled: {}", m.culled.join(", ")));
+        }
+    });
+}
+
+fn passes(ui: &mut egui::Ui, s: &mut RenderSettings) {
+    egui::CollapsingHeader::new("Passes").default_open(true).show(ui, |ui| {
+        ui.checkbox(&mut s.gbuffer.enabled, "gbuffer: draw geometry");
+        ui.checkbox(&mut s.gbuffer.use_materials, "gbuffer: use material maps (reload scene)");
+        ui.checkbox(&mut s.gbuffer.force_wireframe, "gbuffer: force wireframe");
+        ui.checkbox(&mut s.lighting.enabled, "lighting");
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut s.lighting.shading, Shading::BlinnPhong, "Blinn-Phong");
+            ui.radio_value(&mut s.lighting.shading, Shading::Phong, "Phong");
+        });
+        ui.checkbox(&mut s.tonemap.enabled, "tonemap");
+        ui.add(egui::Slider::new(&mut s.tonemap.exposure, 0.05..=8.0).logarithmic(true).text("exposure"));
+        ui.add(egui::Slider::new(&mut s.tonemap.gamma, 1.0..=3.0).text("gamma"));
+        ui.add(egui::Slider::new(&mut s.tonemap.contrast, 0.5..=2.0).text("contrast"));
+        ui.add(egui::Slider::new(&mut s.tonemap.brightness, -0.5..=0.5).text("brightness"));
+        egui::ComboBox::from_label("operator").selected_text(format!("{:?}", s.tonemap.operator)).show_ui(ui, |ui| {
+            for op in [ToneOperator::Reinhard, ToneOperator::Uncharted2, ToneOperator::Aces, ToneOperator::None] {
+                ui.selectable_value(&mut s.tonemap.operator, op, format!("{op:?}"));
+            }
+        });
+    });
+}
+
+fn view(ui: &mut egui::Ui, s: &mut RenderSettings) {
+    egui::CollapsingHeader::new("Xray").default_open(false).show(ui, |ui| {
+        ui.radio_value(&mut s.view, View::Final, "final");
+        for c in DebugChannel::ALL {
+            ui.radio_value(&mut s.view, View::Xray(c), c.name());
+        }
+        ui.add(egui::Slider::new(&mut s.debug_depth_range.0, 1.0..=10000.0).logarithmic(true).text("depth range"));
+    });
+}
+
+fn cameras(ui: &mut egui::Ui, scene: &mut Scene) {
+    egui::CollapsingHeader::new("Cameras").default_open(false).show(ui, |ui| {
+        let (main, active) = (scene.main_camera, scene.active_camera);
+        let mut use_cam = None;
+        let mut set_main = None;
+        for (i, c) in scene.cameras.iter().enumerate() {
+            ui.horizontal(|ui| {
+                let tag = format!("{}{} {}", if i == main { "M" } else { " " }, if i == active { "*" } else { " " }, c.name);
+                ui.monospace(tag);
+                if ui.small_button("Use").clicked() {
+                    use_cam = Some(i);
+                }
+                if ui.small_button("Set Main").clicked() {
+                    set_main = Some(i);
+                }
+            });
+        }
+        if let Some(i) = use_cam {
+            scene.active_camera = i;
+        }
+        if let Some(i) = set_main {
+            scene.main_camera = i;
+        }
+        if ui.button("Copy camera in use").clicked() {
+            if let Some(c) = scene.active_camera().cloned() {
+                let mut c = c;
+                c.name = format!("{} copy", c.name);
+                scene.cameras.push(c);
+            }
+        }
+        if let Some(c) = scene.active_camera_mut() {
+            let p = c.position;
+            ui.label(format!("position {:.2} {:.2} {:.2}", p.x, p.y, p.z));
+            ui.add(egui::Slider::new(&mut c.speed, 0.1..=200.0).logarithmic(true).text("speed"));
+        }
+    });
+}
+
+fn scene(ui: &mut egui::Ui, path: &mut String, status: &[String], actions: &mut Vec<UiAction>) {
+    egui::CollapsingHeader::new("Scene").default_open(true).show(ui, |ui| {
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(path);
+            if ui.button("LOAD").clicked() {
+                actions.push(UiAction::LoadScene(PathBuf::from(path.trim())));
+            }
+        });
+        for s in status.iter().rev().take(4) {
+            ui.small(s);
+        }
+    });
+}
+
+fn shaders(ui: &mut egui::Ui, list: &[(String, ShaderSource)], errors: &[(String, String)], actions: &mut Vec<UiAction>) {
+    egui::CollapsingHeader::new("Shaders").default_open(!errors.is_empty()).show(ui, |ui| {
+        if ui.button("Recompile All").clicked() {
+            actions.push(UiAction::RecompileShaders);
+        }
+        for (f, src) in list {
+            let tag = match src {
+                ShaderSource::BuiltIn => "built-in",
+                ShaderSource::Reloaded(_) => "reloaded",
+            };
+            ui.small(format!("{f}  ({tag})"));
+        }
+        for (f, e) in errors {
+            ui.colored_label(egui::Color32::RED, format!("{f}: {e}"));
+        }
+    });
+}
