@@ -56,12 +56,20 @@ void main() {
 
     float metallic = mat.pbr.x;
     float roughness = mat.pbr.y;
+    float spec = max(max(mat.specular.r, mat.specular.g), mat.specular.b);
+    float shininess = mat.specular.w;
     if ((maps & MAP_METALLIC_ROUGHNESS) != 0u) {
+        // glTF: roughness in G, metallic in B. The Blinn-Phong terms follow per pixel, with the
+        // same conversion the loader applies to constant materials: F0 = mix(0.04, base, metallic),
+        // shininess = 2 / r^4 - 2.
         vec4 mr = texture(metallic_roughness_map, v_uv);
         roughness *= mr.g;
         metallic *= mr.b;
+        vec3 f0 = mix(vec3(0.04), base.rgb, metallic);
+        spec = max(max(f0.r, f0.g), f0.b);
+        float r = clamp(roughness, 1e-3, 1.0);
+        shininess = clamp(2.0 / (r * r * r * r) - 2.0, 1.0, 1024.0);
     }
-    float spec = max(max(mat.specular.r, mat.specular.g), mat.specular.b);
     if ((maps & MAP_SPECULAR) != 0u) spec *= texture(specular_map, v_uv).r;
     float ao = 1.0;
     if ((maps & MAP_OCCLUSION) != 0u) ao = mix(1.0, texture(occlusion_map, v_uv).r, mat.pbr.w);
@@ -69,7 +77,7 @@ void main() {
     if ((maps & MAP_EMISSIVE) != 0u) emissive *= texture(emissive_map, v_uv).rgb;
 
     o_normal = encode_normal(n);
-    o_albedo = vec4(base.rgb * mat.diffuse.rgb, clamp(spec, 0.0, 1.0));
-    o_material = vec4(encode_shininess(mat.specular.w), metallic, roughness, ao);
+    o_albedo = vec4(base.rgb, clamp(spec, 0.0, 1.0));
+    o_material = vec4(encode_shininess(shininess), metallic, roughness, ao);
     o_emissive = vec4(finite_or_zero(emissive), 1.0);
 }

@@ -14,9 +14,15 @@ layout(set = 0, binding = 5) uniform sampler2D material_tex;
 layout(set = 0, binding = 6) uniform sampler2D emissive_tex;
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D hdr_out;
 
+// Background until the skybox pass exists: the background colour towards the zenith, paler at
+// the horizon, darker below it.
 vec3 sky(vec3 dir) {
-    float t = clamp(dir.y * 0.5 + 0.5, 0.0, 1.0);
-    return mix(frame.f.background.rgb * 0.6, frame.f.background.rgb, t);
+    // Radiance scale: the background colour is what the zenith shows after tone mapping.
+    vec3 bg = frame.f.background.rgb * 2.5;
+    vec3 zenith = bg;
+    vec3 horizon = mix(bg, vec3(2.2), 0.5);
+    vec3 ground = bg * 0.3;
+    return dir.y >= 0.0 ? mix(horizon, zenith, pow(dir.y, 0.6)) : mix(horizon, ground, pow(-dir.y, 0.5));
 }
 
 void main() {
@@ -41,6 +47,11 @@ void main() {
     float ao = mat.a;
     vec3 v = normalize(-pos);
     bool phong = frame.f.counts.y == 1u;
+    if (frame.f.counts.y == 2u) {
+        // Lighting switched off: unlit albedo + emissive.
+        imageStore(hdr_out, p, vec4(finite_or_zero(albedo + texelFetch(emissive_tex, p, 0).rgb), 1.0));
+        return;
+    }
 
     vec3 color = frame.f.ambient.rgb * albedo * ao;
     uint count = frame.f.counts.x;

@@ -21,7 +21,7 @@ pub struct FrameConstants {
     pub background: [f32; 4],
     /// x: near plane, y: exposure, z: gamma, w: time in seconds.
     pub camera: [f32; 4],
-    /// x: light count, y: shading model (0 Blinn-Phong, 1 Phong), z: debug view, w: frame index.
+    /// x: light count, y: shading (0 Blinn-Phong, 1 Phong, 2 unlit), z: debug view, w: frame index.
     pub counts: [u32; 4],
 }
 const _: () = assert!(std::mem::size_of::<FrameConstants>() == 272);

@@ -108,7 +108,7 @@ pub struct LightingSettings {
 
 impl Default for LightingSettings {
     fn default() -> Self {
-        Self { enabled: true, shading: Shading::BlinnPhong, background: [0.45, 0.6, 0.85] }
+        Self { enabled: true, shading: Shading::BlinnPhong, background: [0.22, 0.42, 1.0] }
     }
 }
 

@@ -258,3 +258,103 @@ fn sponza_atrium() {
     finish(h, &gpu);
     eprintln!("sponza_atrium: load {load:?}, total {:?}", t.elapsed());
 }
+
+/// `LightingSettings::enabled = false` is documented as "albedo + emissive, unlit": a pure red
+/// quad with no lights and tone mapping off must come out pure red.
+#[test]
+fn lighting_disabled_is_unlit() {
+    let Some(gpu) = common::gpu() else { return };
+    let t = Instant::now();
+    let mut scene = Scene::new("unlit");
+    let mut m = voxen::scene::Material { name: "red".into(), base_color: [1.0, 0.0, 0.0, 1.0], metallic: 0.0, ..Default::default() };
+    m.derive_blinn_phong();
+    scene.materials = vec![m];
+    let mut q = voxen::scene::primitives::quad(20.0, 20.0);
+    q.material = 0;
+    scene.meshes = vec![q];
+    scene.nodes = vec![voxen::scene::Node::new("q", glam::DAffine3::from_translation(DVec3::new(0.0, 0.0, -5.0))).with_meshes(vec![0])];
+    scene.models = vec![voxen::scene::Model::new("m", vec![0])];
+    scene.cameras = vec![Camera::look_at("main", DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), 60f32.to_radians())];
+    let mut s = RenderSettings::default();
+    s.lighting.enabled = false;
+    s.tonemap.enabled = false;
+    let mut h = Headless::new(&gpu, 32, 32).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    let img = h.render(&scene, &s, 1).expect("render");
+    img.save(common::out_dir().join("unlit_red_quad.png")).expect("save");
+    let c = mean_rgb(&img, 12, 12, 20, 20);
+    finish(h, &gpu);
+    eprintln!("lighting_disabled_is_unlit: centre {c:?}, {:?}", t.elapsed());
+    assert!(c[0] > 250.0 && c[1] < 3.0 && c[2] < 3.0, "lighting off, albedo (1,0,0), tonemap off: got {c:?}, want (255, 0, 0)");
+}
+
+/// A white sun must not wash out a textured glTF material: the lit Avocado keeps at least half
+/// of its albedo's green-over-blue chroma (averaged over the object's pixels).
+#[test]
+fn gltf_avocado_keeps_its_colour_when_lit() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let t = Instant::now();
+    let mut scene = voxen::scene::load_scene_blocking(&assets.join("gltf_samples/Avocado/glTF/Avocado.gltf")).expect("loads");
+    scene.add_default_lighting_and_camera();
+    let mut h = Headless::new(&gpu, 128, 128).expect("headless");
+    h.renderer.set_scene(&scene, &RenderSettings::default()).expect("upload");
+    let lit = h.render(&scene, &RenderSettings::default(), 1).expect("render");
+    let albedo = h.render(&scene, &xray(DebugChannel::Albedo), 1).expect("render");
+    let depth = h.render(&scene, &xray(DebugChannel::Depth), 1).expect("render");
+    let mut sums = [[0f64; 3]; 2];
+    let mut n = 0f64;
+    for ((l, a), d) in lit.pixels().zip(albedo.pixels()).zip(depth.pixels()) {
+        if d[0] == 0 {
+            continue; // background
+        }
+        for c in 0..3 {
+            sums[0][c] += l[c] as f64;
+            sums[1][c] += a[c] as f64;
+        }
+        n += 1.0;
+    }
+    assert!(n > 500.0, "Avocado covers only {n} pixels");
+    let [lit_mean, alb_mean] = sums.map(|s| s.map(|v| v / n));
+    let (lit_chroma, alb_chroma) = (lit_mean[1] - lit_mean[2], alb_mean[1] - alb_mean[2]);
+    lit.save(common::out_dir().join("avocado_lit.png")).expect("save");
+    albedo.save(common::out_dir().join("avocado_albedo.png")).expect("save");
+    let specular = h.render(&scene, &xray(DebugChannel::Specular), 1).expect("render");
+    let shininess = h.render(&scene, &xray(DebugChannel::Shininess), 1).expect("render");
+    let (sx, sy) = (64, 64);
+    let (spec, shin) = (specular.get_pixel(sx, sy)[0], shininess.get_pixel(sx, sy)[0]);
+    finish(h, &gpu);
+    eprintln!(
+        "avocado over {n} px: albedo mean {alb_mean:.1?} (G−B {alb_chroma:.1}), lit mean {lit_mean:.1?} (G−B {lit_chroma:.1}); centre specular {spec}/255, shininess {shin}/255; {:?}",
+        t.elapsed()
+    );
+    let m = &scene.materials[0];
+    assert!(
+        alb_chroma > 20.0 && lit_chroma >= 0.5 * alb_chroma,
+        "lit Avocado is washed out: mean {lit_mean:.1?} (G−B {lit_chroma:.1}) vs albedo {alb_mean:.1?} (G−B {alb_chroma:.1}); material '{}' metallic {} roughness {} → Blinn-Phong specular {:?} shininess {} (xray specular {spec}/255 at the centre)",
+        m.name, m.metallic, m.roughness, m.specular, m.shininess
+    );
+}
+
+/// The comparison itself (no GPU): identical images give 0, different ones a large error, and a
+/// missing reference fails with instructions.
+#[test]
+fn flip_harness_discriminates() {
+    if golden::blessing() {
+        return;
+    }
+    let open = |n: &str| image::open(golden::reference_path(n)).map(|i| i.into_rgb8());
+    let (Ok(a), Ok(b)) = (open("demo_final"), open("demo_xray_albedo")) else {
+        eprintln!("notice: references missing; bless first");
+        return;
+    };
+    let (same, _) = golden::flip(&a, &a);
+    let (diff, _) = golden::flip(&a, &b);
+    eprintln!("self: {same}; final vs albedo: {diff}");
+    assert!(same.mean < 1e-6 && same.max < 1e-4, "{same:?}");
+    assert!(diff.mean > 0.1, "{diff}");
+    let rgba = image::DynamicImage::ImageRgb8(a).into_rgba8();
+    let err = golden::check("does_not_exist_harness_check", &rgba, 0.02).expect_err("missing reference must fail");
+    assert!(err.contains("VOXEN_BLESS=1"), "{err}");
+    let _ = std::fs::remove_file(common::out_dir().join("does_not_exist_harness_check.actual.png"));
+}

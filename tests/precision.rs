@@ -8,19 +8,22 @@ use voxen::render::headless::Headless;
 use voxen::scene::{primitives, Camera, LightKind, Material, Model, Node, Projection, Scene};
 use voxen::settings::RenderSettings;
 
-/// Two camera-facing 8000×8000 quads straight ahead of a camera at the origin: red at distance
+/// Two camera-facing 20000×20000 emissive (they fill the view) quads straight ahead of a camera at the origin: red at distance
 /// `d_red`, green at `d_green`, drawn in the order given (`red_first`).
 fn two_quads(d_red: f64, d_green: f64, red_first: bool, near: f32) -> Scene {
     let mut s = Scene::new("two_quads");
-    let mut red = Material { name: "red".into(), base_color: [1.0, 0.0, 0.0, 1.0], metallic: 0.0, ..Default::default() };
-    red.derive_blinn_phong();
-    let mut green = Material { name: "green".into(), base_color: [0.0, 1.0, 0.0, 1.0], metallic: 0.0, ..Default::default() };
-    green.derive_blinn_phong();
+    // black albedo + emission: the colour does not depend on lighting (the scene has no lights)
+    let emitter = |name: &str, e: [f32; 3]| {
+        let mut m = Material { name: name.into(), base_color: [0.0, 0.0, 0.0, 1.0], metallic: 0.0, emissive: e, emissive_strength: 1.0, ..Default::default() };
+        m.derive_blinn_phong();
+        m
+    };
+    let (red, green) = (emitter("red", [1.0, 0.0, 0.0]), emitter("green", [0.0, 1.0, 0.0]));
     s.materials = vec![red, green];
-    let mut q_red = primitives::quad(8000.0, 8000.0);
+    let mut q_red = primitives::quad(20000.0, 20000.0);
     q_red.name = "red".into();
     q_red.material = 0;
-    let mut q_green = primitives::quad(8000.0, 8000.0);
+    let mut q_green = primitives::quad(20000.0, 20000.0);
     q_green.name = "green".into();
     q_green.material = 1;
     let red_node = Node::new("red", DAffine3::from_translation(DVec3::new(0.0, 0.0, -d_red))).with_meshes(vec![0]);
@@ -60,10 +63,7 @@ fn count_colours(img: &image::RgbaImage) -> (usize, usize, usize) {
 
 /// Red-on-top fraction of the covered pixels for each draw order at camera near plane `near`.
 fn near_wins(h: &mut Headless, near: f32, d: f64, gap: f64) -> [(f64, usize); 2] {
-    // unlit: albedo (+ emissive) only, so the colours are exact
-    let mut s = RenderSettings::default();
-    s.lighting.enabled = false;
-    s.tonemap.enabled = false;
+    let s = RenderSettings::default();
     [true, false].map(|red_first| {
         let scene = two_quads(d, d + gap, red_first, near);
         h.finish().expect("finish");
@@ -96,12 +96,20 @@ fn reverse_z_resolves_1mm_at_10km() {
     // a gap well above f32 resolution must always resolve (sanity check of the setup itself)
     let [(a, _), (b, _)] = near_wins(&mut h, 0.1, 1e4, 1.0);
     report.push(format!("sanity, 1 m gap at near 0.1: {:.2}% / {:.2}%", a * 100.0, b * 100.0));
+    // informational: a gap of 1e-4 (1e-8 relative) is below f32 resolution at any near plane
+    let [(fa, _), (fb, _)] = near_wins(&mut h, 0.1, 1e4, 1e-4);
+    report.push(format!("info, 0.1 mm gap at near 0.1 (below f32 resolution): {:.2}% / {:.2}%", fa * 100.0, fb * 100.0));
+    // control: equal depths tie, and with GREATER the first drawn stays, so the two orders must
+    // disagree (proves the order swap really changes the draw order)
+    let [(ta, _), (tb, _)] = near_wins(&mut h, 0.1, 1e4, 0.0);
+    report.push(format!("control, no gap: red wins {:.2}% (red first) / {:.2}% (green first)", ta * 100.0, tb * 100.0));
     eprintln!("{}", report.join("\n"));
     drop(h);
     gpu.wait_idle().expect("idle");
     common::assert_clean(&gpu);
     eprintln!("reverse_z_resolves_1mm_at_10km: {:?}", t.elapsed());
     assert!(a >= 0.99 && b >= 0.99, "setup broken: a 1 m gap is not resolved\n{}", report.join("\n"));
+    assert!(ta > 0.99 && tb < 0.01, "setup broken: swapping the order does not change which of two equal-depth quads wins\n{}", report.join("\n"));
     assert!(pass_at.contains(&0.1), "reverse-Z does not resolve 1e4 vs 1e4+1e-3 at the default near plane 0.1 (passes at near {pass_at:?}):\n{}", report.join("\n"));
 }
 

@@ -204,7 +204,7 @@ pub fn demo_scene() -> Scene {
     s.models = vec![Model::new("demo", vec![0])];
 
     // lights
-    let mut sun = Light::directional("sun", Vec3::new(-0.45, -1.0, -0.35), Vec3::new(1.0, 0.95, 0.88), 3.0);
+    let mut sun = Light::directional("sun", Vec3::new(-0.45, -1.0, -0.35), Vec3::new(1.0, 0.95, 0.88), 2.2);
     sun.casts_shadow = true;
     sun.ambient = Vec3::splat(0.08);
     let spot_pos = DVec3::new(0.0, 5.0, 3.0);
@@ -219,7 +219,7 @@ pub fn demo_scene() -> Scene {
     s.ambient = Vec3::splat(0.03);
 
     let fov = 60f32.to_radians();
-    let mut main = Camera::look_at("main", DVec3::new(6.0, 4.5, 9.0), DVec3::new(0.0, 0.8, 0.0), fov);
+    let mut main = Camera::look_at("main", DVec3::new(4.6, 3.0, 6.8), DVec3::new(0.0, 0.7, 0.0), fov);
     main.speed = 4.0;
     let mut overview = Camera::look_at("overview", DVec3::new(0.0, 16.0, 12.0), DVec3::ZERO, fov);
     overview.speed = 8.0;

@@ -44,6 +44,12 @@ impl ShaderLibrary {
         Ok(lib)
     }
 
+    /// Watches `dir` (a copy of `shaders/` with its `include/`) instead of the source checkout.
+    pub fn set_dir(&mut self, dir: Option<PathBuf>) {
+        self.dir = dir;
+        self.mark_seen();
+    }
+
     fn mtime(dir: &Path, file: &str) -> Option<SystemTime> {
         let mut newest = std::fs::metadata(dir.join(file)).and_then(|m| m.modified()).ok()?;
         if let Ok(d) = std::fs::read_dir(dir.join("include")) {

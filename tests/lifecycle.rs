@@ -1,0 +1,82 @@
+//! Object lifetimes and shader hot reload: deferred deletion, no Vulkan objects leaked at
+//! shutdown (the validation layer reports leaks when the device is destroyed), a broken shader
+//! keeps the previous pipeline and reports the error.
+mod common;
+use voxen::render::headless::Headless;
+use voxen::scene::demo::demo_scene;
+use voxen::settings::RenderSettings;
+use voxen::vk::{raw as vk, Buffer, MemoryLocation};
+
+#[test]
+fn nothing_leaks_at_shutdown_and_deletion_is_deferred() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let settings = RenderSettings::default();
+    let mut h = Headless::new(&gpu, 64, 48).expect("headless");
+    h.renderer.set_scene(&scene, &settings).expect("upload");
+    h.render(&scene, &settings, 3).expect("render");
+    // Replacing the scene defers destruction of the old GPU copy until its frames finished.
+    h.renderer.set_scene(&scene, &settings).expect("re-upload");
+    assert!(gpu.pending_deletions() > 0, "old scene resources are queued, not destroyed at once");
+    h.render(&scene, &settings, 2).expect("render");
+    h.finish().expect("finish");
+    gpu.wait_idle().expect("idle");
+    assert_eq!(gpu.pending_deletions(), 0, "everything queued was destroyed once its frame finished");
+    // A buffer dropped mid-frame is also deferred.
+    gpu.begin_frame(1_000_000);
+    drop(Buffer::new(&gpu, "transient", 256, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::CpuToGpu).expect("buffer"));
+    assert_eq!(gpu.pending_deletions(), 1);
+    gpu.wait_idle().expect("idle");
+    assert_eq!(gpu.pending_deletions(), 0);
+    drop(h);
+    assert_eq!(std::sync::Arc::strong_count(&gpu.shared), 1, "the last handle: dropping it destroys the device");
+    let log = gpu.validation().clone();
+    drop(gpu); // destroys the device: the layer reports any object still alive
+    assert_eq!(log.error_count(), 0, "{:?}", log.errors().iter().map(|m| m.text.clone()).collect::<Vec<_>>());
+}
+
+#[test]
+fn broken_shader_keeps_the_previous_pipeline_and_reports_file_and_line() {
+    let Some(gpu) = common::gpu() else { return };
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let dir = common::temp_dir("hot_reload");
+    std::fs::create_dir_all(dir.join("include")).expect("dir");
+    for sub in ["", "include"] {
+        for e in std::fs::read_dir(src.join(sub)).expect("read").flatten() {
+            if e.path().is_file() {
+                std::fs::copy(e.path(), dir.join(sub).join(e.file_name())).expect("copy");
+            }
+        }
+    }
+    let scene = demo_scene();
+    let settings = RenderSettings::default();
+    let mut h = Headless::new(&gpu, 48, 32).expect("headless");
+    h.renderer.set_scene(&scene, &settings).expect("upload");
+    h.renderer.shaders.set_dir(Some(dir.clone()));
+    let before = h.render(&scene, &settings, 1).expect("render");
+
+    // Break the tonemap shader: the error names file and line, the old pipeline stays.
+    let tonemap = dir.join("tonemap.frag");
+    let good = std::fs::read_to_string(&tonemap).expect("read");
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    std::fs::write(&tonemap, good.replace("o_color = vec4(c, 1.0);", "o_color = vec4(c, 1.0) + undefined_symbol;")).expect("write");
+    let changed = h.renderer.hot_reload();
+    assert!(changed.is_empty());
+    let errors = h.renderer.shaders.errors();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(errors[0].1.contains("tonemap.frag:") && errors[0].1.contains("undefined_symbol"), "{errors:?}");
+    let still = h.render(&scene, &settings, 1).expect("render with the previous pipeline");
+    assert_eq!(before.as_raw(), still.as_raw());
+
+    // A valid change is picked up: output everything black.
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    std::fs::write(&tonemap, good.replace("o_color = vec4(c, 1.0);", "o_color = vec4(0.0, 0.0, 0.0, 1.0);")).expect("write");
+    let changed = h.renderer.hot_reload();
+    assert_eq!(changed, vec!["tonemap.frag".to_string()]);
+    assert!(h.renderer.shaders.errors().is_empty());
+    let black = h.render(&scene, &settings, 1).expect("render");
+    assert!(black.pixels().all(|p| p[0] == 0 && p[1] == 0 && p[2] == 0));
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}
