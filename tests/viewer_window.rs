@@ -3,7 +3,6 @@
 //! non-zero on any validation error).
 mod common;
 use std::process::{Child, Command, Stdio};
-use std::time::Duration;
 
 struct Xvfb(Child);
 impl Drop for Xvfb {
@@ -13,29 +12,20 @@ impl Drop for Xvfb {
     }
 }
 
+/// Starts Xvfb on a display number it picks itself (-displayfd), so parallel tests never clash.
 fn start_xvfb() -> (Xvfb, String) {
-    for n in 90..120 {
-        let lock = format!("/tmp/.X{n}-lock");
-        if std::path::Path::new(&lock).exists() {
-            continue;
-        }
-        let display = format!(":{n}");
-        let child = Command::new("Xvfb")
-            .args([display.as_str(), "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap_or_else(|e| panic!("cannot start Xvfb ({e}); install the apt package xvfb"));
-        let sock = format!("/tmp/.X11-unix/X{n}");
-        for _ in 0..100 {
-            if std::path::Path::new(&sock).exists() {
-                return (Xvfb(child), display);
-            }
-            std::thread::sleep(Duration::from_millis(50));
-        }
-        return (Xvfb(child), display);
-    }
-    panic!("no free X display number");
+    use std::io::BufRead;
+    let mut child = Command::new("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start Xvfb ({e}); install the apt package xvfb"));
+    let stdout = child.stdout.take().expect("stdout");
+    let mut line = String::new();
+    std::io::BufReader::new(stdout).read_line(&mut line).expect("display number from Xvfb");
+    let n: u32 = line.trim().parse().unwrap_or_else(|_| panic!("Xvfb printed '{line}'"));
+    (Xvfb(child), format!(":{n}"))
 }
 
 #[test]
@@ -60,4 +50,23 @@ fn resize_minimise_restore_sequence_is_validation_clean() {
     assert!(recreated >= 3, "resizes must recreate the swapchain: {line}");
     assert!(skipped >= 10, "minimised frames must be skipped: {line}");
     assert!(!stderr.contains("validation error"), "{stderr}");
+}
+
+#[test]
+fn viewer_capture_of_frame_three_writes_an_rdc() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let (_x, display) = start_xvfb();
+    let dir = common::temp_dir("capture_viewer");
+    let out = Command::new(env!("CARGO_BIN_EXE_voxen"))
+        .current_dir(&dir)
+        .args(["view", "demo", "--exit-after", "5", "--capture-frame", "3", "--size", "320x200"])
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run viewer");
+    assert!(out.status.success(), "{}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let rdc: Vec<_> = std::fs::read_dir(&dir).expect("dir").flatten().filter(|e| e.path().extension().map(|x| x == "rdc").unwrap_or(false)).collect();
+    assert_eq!(rdc.len(), 1, "one capture written in {}", dir.display());
 }

@@ -13,6 +13,9 @@ static PRELOADED: std::sync::OnceLock<Option<libloading::Library>> = std::sync::
 impl Capture {
     /// Loads librenderdoc.so (if installed) so its layer hooks the instance created next.
     pub fn preload() -> Result<(), String> {
+        // RenderDoc's Vulkan layer is implicit but only enabled with this variable; the Vulkan
+        // loader reads it when the instance is created (after this call).
+        std::env::set_var("ENABLE_VULKAN_RENDERDOC_CAPTURE", "1");
         let lib = PRELOADED.get_or_init(|| {
             for name in ["librenderdoc.so", "/usr/lib/x86_64-linux-gnu/librenderdoc.so", "/usr/lib/librenderdoc.so"] {
                 // SAFETY: loading RenderDoc's library runs its initialisers, which only install

@@ -81,7 +81,7 @@ impl<'a> Recorder<'a> {
             .buffer_memory_barriers(buffers)
             .memory_barriers(memory);
         // SAFETY: barriers reference live resources; the slices outlive the call.
-        unsafe { self.dev().cmd_pipeline_barrier2(self.cmd, &dep) };
+        unsafe { self.gpu.device().cmd_pipeline_barrier2(self.cmd, &dep) };
     }
 
     pub fn begin_rendering(&self, extent: vk::Extent2D, colors: &[Attachment], depth: Option<Attachment>) {
@@ -103,13 +103,13 @@ impl<'a> Recorder<'a> {
             info = info.depth_attachment(d);
         }
         // SAFETY: attachments are live views in the declared layouts (the graph put them there).
-        unsafe { self.dev().cmd_begin_rendering(self.cmd, &info) };
+        unsafe { self.gpu.device().cmd_begin_rendering(self.cmd, &info) };
         self.set_viewport(extent);
     }
 
     pub fn end_rendering(&self) {
         // SAFETY: paired with begin_rendering.
-        unsafe { self.dev().cmd_end_rendering(self.cmd) };
+        unsafe { self.gpu.device().cmd_end_rendering(self.cmd) };
     }
 
     /// Positive-height viewport: the projection matrices flip Y themselves.
@@ -259,7 +259,7 @@ impl<'a> Recorder<'a> {
 
     pub fn write_timestamp(&self, pool: vk::QueryPool, index: u32) {
         // SAFETY: the query was reset this frame.
-        unsafe { self.dev().cmd_write_timestamp2(self.cmd, vk::PipelineStageFlags2::ALL_COMMANDS, pool, index) };
+        unsafe { self.gpu.device().cmd_write_timestamp2(self.cmd, vk::PipelineStageFlags2::ALL_COMMANDS, pool, index) };
     }
 
     pub fn reset_queries(&self, pool: vk::QueryPool, first: u32, count: u32) {

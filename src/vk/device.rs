@@ -15,7 +15,12 @@ pub struct Device {
     pub debug_utils: Option<ext::debug_utils::Device>,
     pub swapchain: Option<khr::swapchain::Device>,
     pub features: EnabledFeatures,
+    /// Set when the device reports Vulkan < 1.3 (e.g. under RenderDoc 1.24's layer): dynamic
+    /// rendering and synchronization2 then come from their KHR extensions.
+    ext13: Option<(khr::dynamic_rendering::Device, khr::synchronization2::Device)>,
 }
+
+const EXT13: [&CStr; 3] = [khr::dynamic_rendering::NAME, khr::synchronization2::NAME, khr::maintenance4::NAME];
 
 /// Optional features that were found and enabled.
 #[derive(Clone, Copy, Debug, Default)]
@@ -30,22 +35,31 @@ fn missing_requirements(instance: &Instance, pd: vk::PhysicalDevice, need_swapch
     let mut missing = Vec::new();
     // SAFETY: queries on a physical device enumerated from this instance.
     let props = unsafe { instance.raw.get_physical_device_properties(pd) };
-    if props.api_version < vk::API_VERSION_1_3 {
-        missing.push(format!(
-            "Vulkan 1.3 (device has {}.{})",
-            vk::api_version_major(props.api_version),
-            vk::api_version_minor(props.api_version)
-        ));
+    // SAFETY: as above.
+    let exts = unsafe { instance.raw.enumerate_device_extension_properties(pd) }.unwrap_or_default();
+    let has = |n: &CStr| exts.iter().any(|e| e.extension_name_as_c_str().map(|x| x == n).unwrap_or(false));
+    let core13 = props.api_version >= vk::API_VERSION_1_3;
+    if props.api_version < vk::API_VERSION_1_2 {
+        missing.push(format!("Vulkan 1.3 or 1.2 + extensions (device has {}.{})", vk::api_version_major(props.api_version), vk::api_version_minor(props.api_version)));
     }
-    let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
-    let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut f13);
+    if !core13 {
+        for e in EXT13 {
+            if !has(e) {
+                missing.push(format!("{} (device is Vulkan 1.2)", e.to_string_lossy()));
+            }
+        }
+    }
+    let mut dr = vk::PhysicalDeviceDynamicRenderingFeatures::default();
+    let mut s2 = vk::PhysicalDeviceSynchronization2Features::default();
+    let mut m4 = vk::PhysicalDeviceMaintenance4Features::default();
+    let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut dr).push_next(&mut s2).push_next(&mut m4);
     // SAFETY: as above; the chain lives on the stack for the call.
     unsafe { instance.raw.get_physical_device_features2(pd, &mut f2) };
     let f = f2.features;
     let checks = [
-        (f13.dynamic_rendering, "dynamicRendering"),
-        (f13.synchronization2, "synchronization2"),
-        (f13.maintenance4, "maintenance4"),
+        (dr.dynamic_rendering, "dynamicRendering"),
+        (s2.synchronization2, "synchronization2"),
+        (m4.maintenance4, "maintenance4"),
         (f.geometry_shader, "geometryShader"),
         (f.fragment_stores_and_atomics, "fragmentStoresAndAtomics"),
         (f.shader_storage_image_write_without_format, "shaderStorageImageWriteWithoutFormat"),
@@ -55,9 +69,6 @@ fn missing_requirements(instance: &Instance, pd: vk::PhysicalDevice, need_swapch
             missing.push(name.to_string());
         }
     }
-    // SAFETY: as above.
-    let exts = unsafe { instance.raw.enumerate_device_extension_properties(pd) }.unwrap_or_default();
-    let has = |n: &CStr| exts.iter().any(|e| e.extension_name_as_c_str().map(|x| x == n).unwrap_or(false));
     if !has(khr::push_descriptor::NAME) {
         missing.push("VK_KHR_push_descriptor".into());
     }
@@ -148,13 +159,15 @@ impl Device {
             .shader_storage_image_write_without_format(true)
             .fill_mode_non_solid(features.fill_mode_non_solid)
             .sampler_anisotropy(features.sampler_anisotropy);
-        let mut f12 = vk::PhysicalDeviceVulkan12Features::default();
-        let mut f13 = vk::PhysicalDeviceVulkan13Features::default()
-            .dynamic_rendering(true)
-            .synchronization2(true)
-            .maintenance4(true);
-        let mut f2 = vk::PhysicalDeviceFeatures2::default().features(core).push_next(&mut f12).push_next(&mut f13);
+        let core13 = properties.api_version >= vk::API_VERSION_1_3;
+        let mut dr = vk::PhysicalDeviceDynamicRenderingFeatures::default().dynamic_rendering(true);
+        let mut s2 = vk::PhysicalDeviceSynchronization2Features::default().synchronization2(true);
+        let mut m4 = vk::PhysicalDeviceMaintenance4Features::default().maintenance4(true);
+        let mut f2 = vk::PhysicalDeviceFeatures2::default().features(core).push_next(&mut dr).push_next(&mut s2).push_next(&mut m4);
         let mut exts: Vec<*const c_char> = vec![khr::push_descriptor::NAME.as_ptr()];
+        if !core13 {
+            exts.extend(EXT13.iter().map(|e| e.as_ptr()));
+        }
         if need_swapchain {
             exts.push(khr::swapchain::NAME.as_ptr());
         }
@@ -171,7 +184,73 @@ impl Device {
         let push_descriptor = khr::push_descriptor::Device::new(&instance.raw, &raw);
         let debug_utils = instance.has_debug_utils().then(|| ext::debug_utils::Device::new(&instance.raw, &raw));
         let swapchain = need_swapchain.then(|| khr::swapchain::Device::new(&instance.raw, &raw));
-        Ok(Self { physical, raw, queue, queue_family, properties, memory, push_descriptor, debug_utils, swapchain, features })
+        let ext13 = (!core13).then(|| (khr::dynamic_rendering::Device::new(&instance.raw, &raw), khr::synchronization2::Device::new(&instance.raw, &raw)));
+        if !core13 {
+            log::info!("device reports Vulkan 1.2: using VK_KHR_dynamic_rendering / synchronization2 / maintenance4");
+        }
+        Ok(Self { physical, raw, queue, queue_family, properties, memory, push_descriptor, debug_utils, swapchain, features, ext13 })
+    }
+
+    // Vulkan 1.3 commands, from the core or from their KHR extensions (same semantics).
+
+    /// # Safety
+    /// As `vkCmdBeginRendering`.
+    pub unsafe fn cmd_begin_rendering(&self, cmd: vk::CommandBuffer, info: &vk::RenderingInfo) {
+        // SAFETY: forwarded contract.
+        unsafe {
+            match &self.ext13 {
+                Some((dr, _)) => dr.cmd_begin_rendering(cmd, info),
+                None => self.raw.cmd_begin_rendering(cmd, info),
+            }
+        }
+    }
+
+    /// # Safety
+    /// As `vkCmdEndRendering`.
+    pub unsafe fn cmd_end_rendering(&self, cmd: vk::CommandBuffer) {
+        // SAFETY: forwarded contract.
+        unsafe {
+            match &self.ext13 {
+                Some((dr, _)) => dr.cmd_end_rendering(cmd),
+                None => self.raw.cmd_end_rendering(cmd),
+            }
+        }
+    }
+
+    /// # Safety
+    /// As `vkCmdPipelineBarrier2`.
+    pub unsafe fn cmd_pipeline_barrier2(&self, cmd: vk::CommandBuffer, dep: &vk::DependencyInfo) {
+        // SAFETY: forwarded contract.
+        unsafe {
+            match &self.ext13 {
+                Some((_, s2)) => s2.cmd_pipeline_barrier2(cmd, dep),
+                None => self.raw.cmd_pipeline_barrier2(cmd, dep),
+            }
+        }
+    }
+
+    /// # Safety
+    /// As `vkCmdWriteTimestamp2`.
+    pub unsafe fn cmd_write_timestamp2(&self, cmd: vk::CommandBuffer, stage: vk::PipelineStageFlags2, pool: vk::QueryPool, q: u32) {
+        // SAFETY: forwarded contract.
+        unsafe {
+            match &self.ext13 {
+                Some((_, s2)) => s2.cmd_write_timestamp2(cmd, stage, pool, q),
+                None => self.raw.cmd_write_timestamp2(cmd, stage, pool, q),
+            }
+        }
+    }
+
+    /// # Safety
+    /// As `vkQueueSubmit2` (externally synchronised queue).
+    pub unsafe fn queue_submit2(&self, submits: &[vk::SubmitInfo2], fence: vk::Fence) -> Result<(), vk::Result> {
+        // SAFETY: forwarded contract.
+        unsafe {
+            match &self.ext13 {
+                Some((_, s2)) => s2.queue_submit2(self.queue, submits, fence),
+                None => self.raw.queue_submit2(self.queue, submits, fence),
+            }
+        }
     }
 
     pub fn name(&self) -> String {

@@ -95,7 +95,7 @@ impl FrameRing {
         // SAFETY: recording is complete; the fence was reset in begin().
         unsafe {
             dev.end_command_buffer(s.cmd).ctx("vkEndCommandBuffer")?;
-            dev.queue_submit2(self.gpu.device().queue, &submit, s.fence).ctx("vkQueueSubmit2")
+            self.gpu.device().queue_submit2(&submit, s.fence).ctx("vkQueueSubmit2")
         }
     }
 

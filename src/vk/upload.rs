@@ -32,7 +32,7 @@ impl Gpu {
             let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
             let submit = [vk::SubmitInfo2::default().command_buffer_infos(&cmds)];
             // SAFETY: the queue is used from one thread at a time (the engine's render thread).
-            let r = unsafe { dev.queue_submit2(self.device().queue, &submit, fence) }
+            let r = unsafe { self.device().queue_submit2(&submit, fence) }
                 .ctx("vkQueueSubmit2")
                 // SAFETY: fence from this device.
                 .and_then(|_| unsafe { dev.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences"));
