@@ -70,3 +70,44 @@ fn viewer_capture_of_frame_three_writes_an_rdc() {
     let rdc: Vec<_> = std::fs::read_dir(&dir).expect("dir").flatten().filter(|e| e.path().extension().map(|x| x == "rdc").unwrap_or(false)).collect();
     assert_eq!(rdc.len(), 1, "one capture written in {}", dir.display());
 }
+
+#[test]
+fn f12_saves_a_screenshot_of_the_frame_without_the_panel() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let (_x, display) = start_xvfb();
+    let dir = common::temp_dir("screenshot");
+    let mut viewer = Command::new(env!("CARGO_BIN_EXE_voxen"))
+        .current_dir(&dir)
+        .args(["view", "demo", "--exit-after", "250", "--size", "320x200"])
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("viewer");
+    let xdotool = |args: &[&str]| {
+        Command::new("xdotool").args(args).env("DISPLAY", &display).output().unwrap_or_else(|e| panic!("xdotool ({e}); install the apt package xdotool"))
+    };
+    let mut window = String::new();
+    for _ in 0..200 {
+        let out = xdotool(&["search", "--name", "voxen"]);
+        window = String::from_utf8_lossy(&out.stdout).lines().next().unwrap_or_default().to_string();
+        if !window.is_empty() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert!(!window.is_empty(), "viewer window never appeared");
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    xdotool(&["windowfocus", "--sync", &window, "key", "F12"]);
+    let out = viewer.wait_with_output().expect("viewer exit");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let shot = dir.join("voxen-screenshot-1.png");
+    let img = image::open(&shot).unwrap_or_else(|e| panic!("{}: {e}", shot.display())).to_rgba8();
+    assert_eq!(img.dimensions(), (320, 200));
+    // The panel (dark grey, left side) is not in the screenshot: the left edge shows the scene.
+    let left = img.get_pixel(5, 20);
+    assert!(left[2] > 120, "sky expected at the top-left, got {left:?}");
+}
