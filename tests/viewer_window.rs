@@ -78,7 +78,7 @@ fn f12_saves_a_screenshot_of_the_frame_without_the_panel() {
     }
     let (_x, display) = start_xvfb();
     let dir = common::temp_dir("screenshot");
-    let mut viewer = Command::new(env!("CARGO_BIN_EXE_voxen"))
+    let viewer = Command::new(env!("CARGO_BIN_EXE_voxen"))
         .current_dir(&dir)
         .args(["view", "demo", "--exit-after", "250", "--size", "320x200"])
         .env("DISPLAY", &display)

@@ -6,7 +6,6 @@ use super::scene_source::{load_blocking, parse_size};
 use crate::render::headless::Headless;
 use crate::settings::RenderSettings;
 use crate::vk::Gpu;
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -37,6 +36,15 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+fn push_all(acc: &mut Vec<(String, Vec<f64>)>, sample: &[(String, f64)]) {
+    for (name, ms) in sample {
+        match acc.iter_mut().find(|(n, _)| n == name) {
+            Some((_, v)) => v.push(*ms),
+            None => acc.push((name.clone(), vec![*ms])),
+        }
+    }
+}
+
 fn scene_path(s: &str) -> Option<PathBuf> {
     match s {
         "demo" => None,
@@ -62,25 +70,22 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             for _ in 0..3 {
                 hl.render(&scene, &settings, 1)?;
             }
-            let mut gpu_ms: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-            let mut cpu_ms: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+            // Pass order as recorded.
+            let mut gpu_ms: Vec<(String, Vec<f64>)> = Vec::new();
+            let mut cpu_ms: Vec<(String, Vec<f64>)> = Vec::new();
             let mut frame_ms = Vec::new();
             for _ in 0..args.frames.max(1) {
                 let t = Instant::now();
                 hl.render(&scene, &settings, 1)?;
                 frame_ms.push(t.elapsed().as_secs_f64() * 1e3);
-                for (p, ms) in hl.renderer.gpu_timings() {
-                    gpu_ms.entry(p.clone()).or_default().push(*ms);
-                }
-                for (p, ms) in hl.renderer.cpu_timings() {
-                    cpu_ms.entry(p.clone()).or_default().push(*ms);
-                }
+                push_all(&mut gpu_ms, hl.renderer.gpu_timings());
+                push_all(&mut cpu_ms, hl.renderer.cpu_timings());
             }
             let mut total_gpu = 0.0;
             for (pass, v) in gpu_ms.iter_mut() {
                 let g = median(v);
                 total_gpu += g;
-                let c = cpu_ms.get_mut(pass).map(|v| median(v)).unwrap_or(f64::NAN);
+                let c = cpu_ms.iter_mut().find(|(n, _)| n == pass).map(|(_, v)| median(v)).unwrap_or(f64::NAN);
                 println!("{:<10} {:>10} {:<12} {:>10.3} {:>10.3}", name, format!("{w}x{h}"), pass, c, g);
             }
             println!(

@@ -7,6 +7,7 @@ use std::collections::HashMap;
 
 type Key = (vk::Format, u32, u32, vk::ImageUsageFlags);
 
+#[derive(Default)]
 pub struct ImagePool {
     free: HashMap<Key, Vec<(Image, u64)>>,
     in_use: Vec<(Key, Image)>,
@@ -15,12 +16,6 @@ pub struct ImagePool {
 
 /// Frames an unused image is kept before it is released (e.g. after a resize).
 const KEEP_FRAMES: u64 = 8;
-
-impl Default for ImagePool {
-    fn default() -> Self {
-        Self { free: HashMap::new(), in_use: Vec::new(), created: 0 }
-    }
-}
 
 impl ImagePool {
     /// An image with exactly this format, extent and usage: recycled when one is free.

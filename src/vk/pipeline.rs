@@ -33,7 +33,7 @@ pub struct Stage {
 
 impl Stage {
     pub fn from_bytes(file: &str, bytes: &[u8]) -> GfxResult<Self> {
-        if bytes.len() % 4 != 0 || bytes.len() < 20 {
+        if !bytes.len().is_multiple_of(4) || bytes.len() < 20 {
             return Err(GfxError::Shader { name: file.into(), reason: "not SPIR-V (size)".into() });
         }
         let spirv = bytes.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
