@@ -3,16 +3,10 @@
 use crate::scene::MoveInput;
 use winit::keyboard::{KeyCode, PhysicalKey};
 
+/// Held keys and mouse motion accumulated since the last frame.
 #[derive(Default)]
 pub struct InputState {
-    pub forward: bool,
-    pub back: bool,
-    pub left: bool,
-    pub right: bool,
-    pub up: bool,
-    pub down: bool,
-    pub fast: bool,
-    mouse: (f64, f64),
+    held: MoveInput,
 }
 
 /// Discrete commands bound to keys.
@@ -27,14 +21,15 @@ impl InputState {
     /// Updates held keys; returns a command for keys that trigger one (on press).
     pub fn key(&mut self, key: PhysicalKey, pressed: bool) -> Option<Command> {
         let PhysicalKey::Code(code) = key else { return None };
+        let h = &mut self.held;
         match code {
-            KeyCode::KeyW => self.forward = pressed,
-            KeyCode::KeyS => self.back = pressed,
-            KeyCode::KeyA => self.left = pressed,
-            KeyCode::KeyD => self.right = pressed,
-            KeyCode::KeyE | KeyCode::Space => self.up = pressed,
-            KeyCode::KeyQ => self.down = pressed,
-            KeyCode::ShiftLeft | KeyCode::ShiftRight => self.fast = pressed,
+            KeyCode::KeyW => h.forward = pressed,
+            KeyCode::KeyS => h.back = pressed,
+            KeyCode::KeyA => h.left = pressed,
+            KeyCode::KeyD => h.right = pressed,
+            KeyCode::KeyE | KeyCode::Space => h.up = pressed,
+            KeyCode::KeyQ => h.down = pressed,
+            KeyCode::ShiftLeft | KeyCode::ShiftRight => h.fast = pressed,
             KeyCode::ControlRight if pressed => return Some(Command::ToggleUi),
             KeyCode::Escape if pressed => return Some(Command::ToggleCapture),
             KeyCode::F12 if pressed => return Some(Command::Screenshot),
@@ -44,25 +39,19 @@ impl InputState {
     }
 
     pub fn mouse_motion(&mut self, dx: f64, dy: f64) {
-        self.mouse.0 += dx;
-        self.mouse.1 += dy;
+        self.held.mouse_dx += dx as f32;
+        self.held.mouse_dy += dy as f32;
     }
 
-    /// The movement for this frame (mouse deltas are consumed).
+    /// The movement for this frame; mouse deltas are consumed (and ignored unless the pointer
+    /// is captured by the camera).
     pub fn take(&mut self, mouse_enabled: bool) -> MoveInput {
-        let (dx, dy) = std::mem::take(&mut self.mouse);
-        let (dx, dy) = if mouse_enabled { (dx as f32, dy as f32) } else { (0.0, 0.0) };
-        MoveInput {
-            forward: self.forward,
-            back: self.back,
-            left: self.left,
-            right: self.right,
-            up: self.up,
-            down: self.down,
-            fast: self.fast,
-            mouse_dx: dx,
-            mouse_dy: dy,
+        let mut m = self.held;
+        (self.held.mouse_dx, self.held.mouse_dy) = (0.0, 0.0);
+        if !mouse_enabled {
+            (m.mouse_dx, m.mouse_dy) = (0.0, 0.0);
         }
+        m
     }
 
     pub fn clear(&mut self) {
