@@ -22,3 +22,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+
+# Khronos glTF-Validator (used by a test that validates exported glTF files), through Node.js.
+if ! command -v node >/dev/null 2>&1; then
+  $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+if [ ! -d "$(npm root -g)/gltf-validator" ]; then
+  $SUDO npm install -g --no-audit --no-fund gltf-validator@2.0.0-dev.3.10
+fi

@@ -9,3 +9,4 @@ pub mod scene;
 pub mod settings;
 pub mod app;
 pub mod ui;
+pub mod voxel;

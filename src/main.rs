@@ -1,9 +1,10 @@
-//! voxen command line: view | render | info | bench.
+//! voxen command line: view | render | voxelize | mesh | info | bench.
 #![deny(unsafe_code)]
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 use voxen::app::{bench, info, render_cmd, viewer};
 use voxen::scene::LoadError;
+use voxen::voxel::cli::{run_mesh, run_voxelize, MeshArgs, VoxelizeArgs};
 
 #[derive(Parser)]
 #[command(name = "voxen", version, about = "Renders polygon scenes and voxel data together on Vulkan.",
@@ -28,12 +29,21 @@ enum Cmd {
         #[arg(long)]
         validate: bool,
     },
+    /// Voxelize a mesh (OBJ/glTF) on the CPU: exact surface or solid voxels, to .vox/.raw/.gltf/.obj.
+    Voxelize(VoxelizeArgs),
+    /// Mesh a voxel file (.vox, raw volume) with cubes, greedy quads or surface nets.
+    Mesh(MeshArgs),
     /// Benchmarks (CPU and GPU time per pass).
     Bench(bench::BenchArgs),
 }
 
 fn exit_code(e: &anyhow::Error) -> ExitCode {
-    if e.chain().any(|c| c.downcast_ref::<LoadError>().is_some()) {
+    let load = |c: &(dyn std::error::Error + 'static)| {
+        c.downcast_ref::<LoadError>().is_some()
+            || c.downcast_ref::<voxen::voxel::io::IoError>().is_some()
+            || c.downcast_ref::<voxen::voxel::input::InputError>().is_some()
+    };
+    if e.chain().any(load) {
         ExitCode::from(2)
     } else {
         ExitCode::from(1)
@@ -48,6 +58,8 @@ fn main() -> ExitCode {
         Some(Cmd::Render(a)) => render_cmd::run(&a),
         Some(Cmd::Info { validate }) => info::run(validate),
         Some(Cmd::Bench(a)) => bench::run(&a),
+        Some(Cmd::Voxelize(a)) => run_voxelize(&a),
+        Some(Cmd::Mesh(a)) => run_mesh(&a),
         None if viewer::has_display() => viewer::run(&viewer::ViewArgs {
             scene: None,
             size: (1280, 720),

@@ -4,6 +4,8 @@ use std::path::PathBuf;
 use voxen::vk::Gpu;
 
 pub mod golden;
+pub mod voxel;
+pub use voxel::*;
 
 /// Apt packages that provide a Vulkan device and validation on Debian.
 pub const VULKAN_PACKAGES: &str = "mesa-vulkan-drivers libvulkan1 vulkan-validationlayers";

@@ -1,0 +1,165 @@
+//! Command-line front ends for `voxen voxelize` and `voxen mesh` (wired into the binary's
+//! subcommands by the integrator). Long work shows an indicatif progress bar; each command
+//! ends with one summary line (voxels, bricks, bytes, seconds).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::bricks::BrickMap;
+use super::grid::DensityGrid;
+use super::input::load_model;
+use super::io::{raw, vox};
+use super::mesh::{export, mesh_volume, Method};
+use super::storage::VoxelRead;
+use super::voxelize::{voxelize_with_progress, Resolution, VoxelizeOptions};
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshMethod {
+    Cubes,
+    Greedy,
+    SurfaceNets,
+}
+
+impl From<MeshMethod> for Method {
+    fn from(m: MeshMethod) -> Self {
+        match m {
+            MeshMethod::Cubes => Method::Cubes,
+            MeshMethod::Greedy => Method::Greedy,
+            MeshMethod::SurfaceNets => Method::SurfaceNets,
+        }
+    }
+}
+
+/// `voxen voxelize MODEL --res N [--solid] [--out F.vox|F.raw|F.gltf|F.glb|F.obj]`
+#[derive(clap::Args, Debug, Clone)]
+pub struct VoxelizeArgs {
+    /// Mesh to voxelize (.obj, .gltf, .glb).
+    pub model: PathBuf,
+    /// Resolution: N (longest side, cubic voxels) or NXxNYxNZ.
+    #[arg(long, default_value = "128")]
+    pub res: String,
+    /// Fill the interior (watertight meshes only, unless --allow-open).
+    #[arg(long)]
+    pub solid: bool,
+    /// With --solid: fill only rows that cross the surface an even number of times.
+    #[arg(long)]
+    pub allow_open: bool,
+    /// Output: .vox, .raw (u8 occupancy + .nhdr header), .gltf/.glb/.obj (cube mesh).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Mesher for mesh outputs.
+    #[arg(long, value_enum, default_value = "greedy")]
+    pub method: MeshMethod,
+}
+
+/// `voxen mesh IN.vox --method cubes|greedy|surface-nets --out F.gltf|F.obj`
+#[derive(clap::Args, Debug, Clone)]
+pub struct MeshArgs {
+    /// Input voxels: .vox, or a scalar volume (.dat, .nrrd, .nhdr) thresholded at --iso.
+    pub input: PathBuf,
+    #[arg(long, value_enum, default_value = "greedy")]
+    pub method: MeshMethod,
+    /// Output mesh (.gltf, .glb, .obj).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Threshold for scalar volumes.
+    #[arg(long, default_value_t = 128.0)]
+    pub iso: f32,
+}
+
+pub fn parse_resolution(s: &str) -> anyhow::Result<Resolution> {
+    let parts: Vec<&str> = s.split(['x', 'X', '×']).collect();
+    let nums: Vec<u32> = parts.iter().map(|p| p.trim().parse::<u32>()).collect::<Result<_, _>>().with_context(|| format!("bad --res '{s}'"))?;
+    match nums.as_slice() {
+        [n] if *n > 0 => Ok(Resolution::Cube(*n)),
+        [x, y, z] if *x > 0 && *y > 0 && *z > 0 => Ok(Resolution::Dims([*x, *y, *z])),
+        _ => bail!("bad --res '{s}': expected N or NXxNYxNZ with positive values"),
+    }
+}
+
+fn ext(p: &Path) -> String {
+    p.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase()
+}
+
+fn bar(len: u64, msg: &str) -> ProgressBar {
+    let pb = ProgressBar::new(len);
+    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({elapsed})") {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb.set_message(msg.to_string());
+    pb
+}
+
+pub fn summary(map: &BrickMap, seconds: f64) -> String {
+    format!(
+        "voxels {}, bricks {}, bytes {} ({:.1} B/voxel), seconds {:.3}",
+        map.count(),
+        map.brick_count(),
+        map.memory_bytes(),
+        map.bytes_per_voxel(),
+        seconds
+    )
+}
+
+pub fn run_voxelize(args: &VoxelizeArgs) -> anyhow::Result<()> {
+    let t = Instant::now();
+    let res = parse_resolution(&args.res)?;
+    let inputs = load_model(&args.model).with_context(|| format!("loading {}", args.model.display()))?;
+    let opts = VoxelizeOptions { resolution: res, bounds: None, solid: args.solid, allow_open: args.allow_open };
+    let pb = bar(0, "voxelizing");
+    let v = voxelize_with_progress(&inputs, &opts, &|d, n| {
+        pb.set_length(n as u64);
+        pb.set_position(d as u64);
+    })
+    .with_context(|| format!("voxelizing {}", args.model.display()))?;
+    pb.finish_and_clear();
+    if let Some(out) = &args.out {
+        write_voxels(out, &v.voxels, args.method.into())?;
+    }
+    println!("{} (dims {:?}, voxel size {:?})", summary(&v.voxels, t.elapsed().as_secs_f64()), v.mapping.dims, v.mapping.voxel_size);
+    Ok(())
+}
+
+fn write_voxels(out: &Path, map: &BrickMap, method: Method) -> anyhow::Result<()> {
+    match ext(out).as_str() {
+        "vox" => vox::save_vox(out, map)?,
+        "raw" => {
+            let d = map.dims();
+            let mut g = DensityGrid::new(d, 0.0);
+            map.for_each_occupied(&mut |p, _| g.set(p, 255.0));
+            raw::save_raw_u8(out, &g)?;
+            let name = out.file_name().and_then(|n| n.to_str()).unwrap_or("volume.raw");
+            let hdr = format!(
+                "NRRD0004\ntype: uchar\ndimension: 3\nsizes: {} {} {}\nencoding: raw\ndata file: {}\n",
+                d[0], d[1], d[2], name
+            );
+            let hp = out.with_extension("nhdr");
+            std::fs::write(&hp, hdr).with_context(|| format!("writing {}", hp.display()))?;
+        }
+        "gltf" | "glb" | "obj" => {
+            let mesh = mesh_volume(map, method);
+            export::write_mesh(out, &mesh)?;
+        }
+        other => bail!("{}: unknown output format '.{other}' (use .vox, .raw, .gltf, .glb or .obj)", out.display()),
+    }
+    Ok(())
+}
+
+pub fn run_mesh(args: &MeshArgs) -> anyhow::Result<()> {
+    let t = Instant::now();
+    let map = match ext(&args.input).as_str() {
+        "vox" => vox::load_vox(&args.input)?.flatten().0,
+        "dat" | "nrrd" | "nhdr" => BrickMap::from_read(&raw::load_volume(&args.input)?.threshold(args.iso)),
+        other => bail!("{}: unknown input format '.{other}'", args.input.display()),
+    };
+    let pb = ProgressBar::new_spinner();
+    pb.set_message("meshing");
+    let mesh = mesh_volume(&map, args.method.into());
+    pb.finish_and_clear();
+    export::write_mesh(&args.out, &mesh)?;
+    println!("{}, triangles {}, vertices {}", summary(&map, t.elapsed().as_secs_f64()), mesh.triangle_count(), mesh.vertices.len());
+    Ok(())
+}

@@ -1,0 +1,219 @@
+//! Raw scalar volumes → [`DensityGrid`]: dimensions/type from arguments ([`RawSpec`]), from an
+//! Inviwo `.dat` header, or from an NRRD header (attached or detached, `raw` encoding). Values
+//! are converted to f32 unchanged (no normalisation).
+
+use std::path::{Path, PathBuf};
+
+use super::{read_file, IoError};
+use crate::voxel::grid::DensityGrid;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScalarType {
+    U8,
+    I8,
+    U16,
+    I16,
+    U32,
+    I32,
+    F32,
+    F64,
+}
+
+impl ScalarType {
+    pub fn size(self) -> usize {
+        match self {
+            ScalarType::U8 | ScalarType::I8 => 1,
+            ScalarType::U16 | ScalarType::I16 => 2,
+            ScalarType::U32 | ScalarType::I32 | ScalarType::F32 => 4,
+            ScalarType::F64 => 8,
+        }
+    }
+    /// Parses Inviwo (`UCHAR`, `USHORT`, `FLOAT`, `UINT8`, ...) and NRRD (`uchar`, `unsigned
+    /// short`, `float`, ...) type names.
+    pub fn parse(s: &str) -> Option<Self> {
+        Some(match s.trim().to_ascii_lowercase().as_str() {
+            "uchar" | "uint8" | "uint8_t" | "unsigned char" => ScalarType::U8,
+            "char" | "int8" | "int8_t" | "signed char" => ScalarType::I8,
+            "ushort" | "uint16" | "uint16_t" | "unsigned short" | "unsigned short int" => ScalarType::U16,
+            "short" | "int16" | "int16_t" | "short int" | "signed short" => ScalarType::I16,
+            "uint" | "uint32" | "uint32_t" | "unsigned int" => ScalarType::U32,
+            "int" | "int32" | "int32_t" | "signed int" => ScalarType::I32,
+            "float" | "float32" => ScalarType::F32,
+            "double" | "float64" => ScalarType::F64,
+            _ => return None,
+        })
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Endian {
+    Little,
+    Big,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RawSpec {
+    pub dims: [u32; 3],
+    pub ty: ScalarType,
+    pub endian: Endian,
+    /// Bytes to skip before the samples.
+    pub offset: u64,
+}
+
+/// Decodes samples from `bytes` (x fastest). `path` only names the source in errors.
+pub fn decode_raw(path: &Path, bytes: &[u8], spec: &RawSpec) -> Result<DensityGrid, IoError> {
+    let n = spec.dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d as usize));
+    let n = n.ok_or_else(|| IoError::field(path, "dims", format!("{:?} overflows", spec.dims)))?;
+    if n == 0 {
+        return Err(IoError::field(path, "dims", format!("{:?} has a zero dimension", spec.dims)));
+    }
+    let sz = spec.ty.size();
+    let start = spec.offset as usize;
+    let need = n.checked_mul(sz).and_then(|b| b.checked_add(start)).unwrap_or(usize::MAX);
+    if bytes.len() < need {
+        return Err(IoError::format(
+            path,
+            bytes.len() as u64,
+            format!("truncated: {} samples of {:?} need {} bytes, file has {}", n, spec.ty, need, bytes.len()),
+        ));
+    }
+    let body = &bytes[start..start + n * sz];
+    let le = spec.endian == Endian::Little;
+    let mut data = Vec::with_capacity(n);
+    for s in body.chunks_exact(sz) {
+        let mut b = [0u8; 8];
+        b[..sz].copy_from_slice(s);
+        if !le {
+            b[..sz].reverse();
+        }
+        let v = match spec.ty {
+            ScalarType::U8 => b[0] as f32,
+            ScalarType::I8 => b[0] as i8 as f32,
+            ScalarType::U16 => u16::from_le_bytes([b[0], b[1]]) as f32,
+            ScalarType::I16 => i16::from_le_bytes([b[0], b[1]]) as f32,
+            ScalarType::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32,
+            ScalarType::I32 => i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32,
+            ScalarType::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+            ScalarType::F64 => f64::from_le_bytes(b) as f32,
+        };
+        data.push(v);
+    }
+    Ok(DensityGrid { dims: spec.dims, data })
+}
+
+pub fn load_raw(path: &Path, spec: &RawSpec) -> Result<DensityGrid, IoError> {
+    decode_raw(path, &read_file(path)?, spec)
+}
+
+fn header_text<'a>(path: &Path, b: &'a [u8]) -> Result<&'a str, IoError> {
+    std::str::from_utf8(b).map_err(|e| IoError::format(path, e.valid_up_to() as u64, "header is not UTF-8 text"))
+}
+
+fn parse_dims(path: &Path, field: &str, v: &str) -> Result<[u32; 3], IoError> {
+    let d: Vec<u32> = v
+        .split_whitespace()
+        .map(|t| t.parse::<u32>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| IoError::field(path, field, format!("'{v}': {e}")))?;
+    if d.len() != 3 {
+        return Err(IoError::field(path, field, format!("'{v}': expected 3 sizes")));
+    }
+    Ok([d[0], d[1], d[2]])
+}
+
+/// Inviwo `.dat`: `ObjectFileName`, `Resolution`, `Format`, optional `ByteOrder`
+/// (`LittleEndian`/`BigEndian`), `ByteOffset`.
+pub fn load_dat(path: &Path) -> Result<DensityGrid, IoError> {
+    let b = read_file(path)?;
+    let text = header_text(path, &b)?;
+    let mut file = None;
+    let mut dims = None;
+    let mut ty = None;
+    let mut endian = Endian::Little;
+    let mut offset = 0u64;
+    for line in text.lines() {
+        let Some((k, v)) = line.split_once(':') else { continue };
+        let (k, v) = (k.trim(), v.trim());
+        match k.to_ascii_lowercase().as_str() {
+            "objectfilename" | "rawfile" => file = Some(v.to_string()),
+            "resolution" | "dimensions" => dims = Some(parse_dims(path, k, v)?),
+            "format" => ty = Some(ScalarType::parse(v).ok_or_else(|| IoError::field(path, k, format!("unknown type '{v}'")))?),
+            "byteorder" => endian = if v.to_ascii_lowercase().starts_with("big") { Endian::Big } else { Endian::Little },
+            "byteoffset" => offset = v.parse().map_err(|e| IoError::field(path, k, format!("'{v}': {e}")))?,
+            _ => {}
+        }
+    }
+    let file = file.ok_or_else(|| IoError::field(path, "ObjectFileName", "missing"))?;
+    let dims = dims.ok_or_else(|| IoError::field(path, "Resolution", "missing"))?;
+    let ty = ty.ok_or_else(|| IoError::field(path, "Format", "missing"))?;
+    let raw: PathBuf = path.parent().map(|p| p.join(&file)).unwrap_or_else(|| PathBuf::from(&file));
+    load_raw(&raw, &RawSpec { dims, ty, endian, offset })
+}
+
+/// NRRD (`NRRD000x` magic): `type`, `dimension: 3`, `sizes`, `endian`, `encoding: raw`,
+/// `byte skip`, and `data file` for detached headers; otherwise the data follows the blank line.
+pub fn load_nrrd(path: &Path) -> Result<DensityGrid, IoError> {
+    let b = read_file(path)?;
+    if !b.starts_with(b"NRRD") {
+        return Err(IoError::format(path, 0, "missing NRRD magic"));
+    }
+    // header ends at the first empty line
+    let mut end = None;
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'\n' && (b.get(i + 1) == Some(&b'\n') || (b.get(i + 1) == Some(&b'\r') && b.get(i + 2) == Some(&b'\n'))) {
+            end = Some(if b[i + 1] == b'\n' { i + 2 } else { i + 3 });
+            break;
+        }
+        i += 1;
+    }
+    let header_end = end.unwrap_or(b.len());
+    let text = header_text(path, &b[..header_end])?;
+    let (mut ty, mut dims, mut endian, mut skip, mut datafile, mut dimension) = (None, None, Endian::Little, 0u64, None, None);
+    for line in text.lines().skip(1) {
+        if line.starts_with('#') {
+            continue;
+        }
+        let Some((k, v)) = line.split_once(':') else { continue };
+        let v = v.trim_start_matches('=').trim();
+        match k.trim().to_ascii_lowercase().as_str() {
+            "type" => ty = Some(ScalarType::parse(v).ok_or_else(|| IoError::field(path, "type", format!("unknown type '{v}'")))?),
+            "dimension" => dimension = Some(v.to_string()),
+            "sizes" => dims = Some(parse_dims(path, "sizes", v)?),
+            "endian" => endian = if v == "big" { Endian::Big } else { Endian::Little },
+            "encoding" if v != "raw" => {
+                return Err(IoError::field(path, "encoding", format!("'{v}' not supported (only raw)")));
+            }
+            "byte skip" | "byteskip" => skip = v.parse().map_err(|e| IoError::field(path, "byte skip", format!("'{v}': {e}")))?,
+            "data file" | "datafile" => datafile = Some(v.to_string()),
+            _ => {}
+        }
+    }
+    if dimension.as_deref() != Some("3") {
+        return Err(IoError::field(path, "dimension", format!("{dimension:?}: only 3 is supported")));
+    }
+    let ty = ty.ok_or_else(|| IoError::field(path, "type", "missing"))?;
+    let dims = dims.ok_or_else(|| IoError::field(path, "sizes", "missing"))?;
+    match datafile {
+        Some(f) => {
+            let raw = path.parent().map(|p| p.join(&f)).unwrap_or_else(|| PathBuf::from(&f));
+            load_raw(&raw, &RawSpec { dims, ty, endian, offset: skip })
+        }
+        None => decode_raw(path, &b, &RawSpec { dims, ty, endian, offset: header_end as u64 + skip }),
+    }
+}
+
+/// Writes a density grid as raw samples plus an NRRD detached header (`F.nhdr` next to `F.raw`).
+pub fn save_raw_u8(path: &Path, grid: &DensityGrid) -> Result<(), IoError> {
+    let bytes: Vec<u8> = grid.data.iter().map(|&v| v.clamp(0.0, 255.0) as u8).collect();
+    super::write_file(path, &bytes)
+}
+
+/// Loads `.dat` (Inviwo) or `.nrrd`/`.nhdr` by extension.
+pub fn load_volume(path: &Path) -> Result<DensityGrid, IoError> {
+    match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+        Some("dat") => load_dat(path),
+        Some("nrrd") | Some("nhdr") => load_nrrd(path),
+        _ => Err(IoError::other(path, "unknown volume header (expected .dat, .nrrd or .nhdr; use load_raw with a RawSpec)")),
+    }
+}

@@ -1,0 +1,157 @@
+//! Visible-face cube meshing with per-voxel face-visibility flags (the original engine's
+//! proposed optimisation for its point→cube geometry shader) and per-vertex ambient occlusion
+//! ("smooth lighting": each quad corner is darkened by the two side voxels and the corner voxel
+//! in front of the face; the quad diagonal is flipped to avoid anisotropic interpolation).
+
+use super::greedy::{OccRows, Quad};
+use super::{Mesh, MeshVertex, PaddedChunk};
+
+/// Face bits: 0 = -x, 1 = +x, 2 = -y, 3 = +y, 4 = -z, 5 = +z.
+pub const FACE_DIRS: [[i32; 3]; 6] = [[-1, 0, 0], [1, 0, 0], [0, -1, 0], [0, 1, 0], [0, 0, -1], [0, 0, 1]];
+
+/// Per interior voxel (x fastest, `size` dims): bit f set when face f is visible (neighbour empty).
+/// Computed with occupancy bit rows (one AND-NOT per row and direction) for chunks up to 64
+/// wide, per voxel otherwise.
+pub fn face_flags(c: &PaddedChunk) -> Vec<u8> {
+    let s = c.size;
+    let (s0, s1, s2) = (s[0] as usize, s[1] as usize, s[2] as usize);
+    let mut out = vec![0u8; s0 * s1 * s2];
+    if s0 == 0 || s0 > 64 {
+        let mut i = 0;
+        for z in 1..=s[2] as i32 {
+            for y in 1..=s[1] as i32 {
+                for x in 1..=s[0] as i32 {
+                    if c.key([x, y, z]) != 0 {
+                        let mut f = 0u8;
+                        for (b, d) in FACE_DIRS.iter().enumerate() {
+                            if c.key([x + d[0], y + d[1], z + d[2]]) == 0 {
+                                f |= 1 << b;
+                            }
+                        }
+                        out[i] = f;
+                    }
+                    i += 1;
+                }
+            }
+        }
+        return out;
+    }
+    let rows = OccRows::new(c);
+    for z in 0..s2 {
+        for y in 0..s1 {
+            let m = rows.faces(c, y, z);
+            let mut any = m[0] | m[1] | m[2] | m[3] | m[4] | m[5];
+            let base = s0 * (y + s1 * z);
+            while any != 0 {
+                let x = any.trailing_zeros();
+                any &= any - 1;
+                let mut f = 0u8;
+                for (b, mask) in m.iter().enumerate() {
+                    f |= (((mask >> x) & 1) as u8) << b;
+                }
+                out[base + x as usize] = f;
+            }
+        }
+    }
+    out
+}
+
+/// Unit quads of every visible face (the input of a per-face mesher; compare
+/// block-mesh's `visible_block_faces`). Chunk sides ≤ 64.
+pub fn visible_quads(c: &PaddedChunk, out: &mut Vec<Quad>) {
+    let s = c.size;
+    if s.iter().any(|&v| v == 0 || v > 64) {
+        return;
+    }
+    let rows = OccRows::new(c);
+    let p0 = s[0] as usize + 2;
+    let p1 = s[1] as usize + 2;
+    for z in 0..s[2] as usize {
+        for y in 0..s[1] as usize {
+            let m = rows.faces(c, y, z);
+            for (face, &mask) in m.iter().enumerate() {
+                let mut b = mask;
+                while b != 0 {
+                    let x = b.trailing_zeros() as usize;
+                    b &= b - 1;
+                    let key = c.keys[(x + 1) + p0 * ((y + 1) + p1 * (z + 1))];
+                    out.push(Quad { face: face as u8, min: [x as u32, y as u32, z as u32], w: 1, h: 1, key });
+                }
+            }
+        }
+    }
+}
+
+/// Ambient-occlusion level 0..=3 from the two sides and the corner (classic voxel AO).
+#[inline]
+pub fn ao_level(side1: bool, side2: bool, corner: bool) -> u8 {
+    if side1 && side2 {
+        0
+    } else {
+        3 - (side1 as u8 + side2 as u8 + corner as u8)
+    }
+}
+
+/// Cube mesh of the chunk interior in chunk-local voxel units (voxel (x,y,z) spans [x,x+1]).
+pub fn mesh_cubes(c: &PaddedChunk) -> Mesh {
+    let flags = face_flags(c);
+    let s = c.size;
+    let mut m = Mesh::default();
+    let mut i = 0;
+    for z in 0..s[2] as i32 {
+        for y in 0..s[1] as i32 {
+            for x in 0..s[0] as i32 {
+                let f = flags[i];
+                i += 1;
+                if f == 0 {
+                    continue;
+                }
+                let key = c.key([x + 1, y + 1, z + 1]);
+                let color = key.to_le_bytes();
+                for face in 0..6 {
+                    if f & (1 << face) != 0 {
+                        emit_face(c, &mut m, [x, y, z], face, color);
+                    }
+                }
+            }
+        }
+    }
+    m
+}
+
+fn emit_face(c: &PaddedChunk, m: &mut Mesh, p: [i32; 3], face: usize, color: [u8; 4]) {
+    let a = face / 2;
+    let positive = face % 2 == 1;
+    let (u, v) = ((a + 1) % 3, (a + 2) % 3);
+    let mut nrm = [0.0f32; 3];
+    nrm[a] = if positive { 1.0 } else { -1.0 };
+    // padded coordinate of the voxel in front of the face
+    let mut front = [p[0] + 1, p[1] + 1, p[2] + 1];
+    front[a] += if positive { 1 } else { -1 };
+    let solid = |q: [i32; 3]| c.key(q) != 0;
+    let corners: [(i32, i32); 4] = if positive { [(0, 0), (1, 0), (1, 1), (0, 1)] } else { [(0, 0), (0, 1), (1, 1), (1, 0)] };
+    let base = m.vertices.len() as u32;
+    let mut ao = [0u8; 4];
+    for (k, &(du, dv)) in corners.iter().enumerate() {
+        let mut s1 = front;
+        s1[u] += if du == 1 { 1 } else { -1 };
+        let mut s2 = front;
+        s2[v] += if dv == 1 { 1 } else { -1 };
+        let mut cr = s1;
+        cr[v] += if dv == 1 { 1 } else { -1 };
+        ao[k] = ao_level(solid(s1), solid(s2), solid(cr));
+        let mut pos = [p[0] as f32, p[1] as f32, p[2] as f32];
+        if positive {
+            pos[a] += 1.0;
+        }
+        pos[u] += du as f32;
+        pos[v] += dv as f32;
+        m.vertices.push(MeshVertex { position: pos, normal: nrm, color, ao: ao[k] as f32 / 3.0 });
+    }
+    // flip the diagonal so the brighter pair is interpolated along it
+    if ao[0] as u32 + ao[2] as u32 >= ao[1] as u32 + ao[3] as u32 {
+        m.indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
+    } else {
+        m.indices.extend_from_slice(&[base + 1, base + 2, base + 3, base + 1, base + 3, base]);
+    }
+}

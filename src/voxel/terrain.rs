@@ -1,0 +1,127 @@
+//! Procedural terrain: a fractal (fBm Perlin) height field plus 3-D Perlin caves, deterministic
+//! for a given seed. World voxel coordinates are integers with z up; chunks are `size`³ cubes
+//! (default 32) addressed by chunk coordinates. Each chunk is produced with a one-voxel border
+//! (sampled from the same functions) so it can be meshed without its neighbours.
+
+use noise::{Fbm, MultiFractal, NoiseFn, Perlin};
+
+use super::bricks::BrickMap;
+use super::mesh::PaddedChunk;
+use super::storage::{Voxel, VoxelWrite};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct TerrainParams {
+    pub seed: u32,
+    pub chunk_size: u32,
+    /// Mean ground height (voxels).
+    pub base_height: f64,
+    /// Height variation (voxels).
+    pub amplitude: f64,
+    /// Horizontal frequency of the height field (1/voxels).
+    pub frequency: f64,
+    pub octaves: usize,
+    /// Frequency of the cave noise (1/voxels); 0 disables caves.
+    pub cave_frequency: f64,
+    /// Voxels with |cave noise| below this are carved out.
+    pub cave_threshold: f64,
+}
+
+impl Default for TerrainParams {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            chunk_size: 32,
+            base_height: 24.0,
+            amplitude: 20.0,
+            frequency: 0.01,
+            octaves: 4,
+            cave_frequency: 0.045,
+            cave_threshold: 0.08,
+        }
+    }
+}
+
+pub const GRASS: [u8; 4] = [76, 160, 60, 255];
+pub const DIRT: [u8; 4] = [120, 85, 55, 255];
+pub const STONE: [u8; 4] = [128, 128, 132, 255];
+
+pub struct TerrainGenerator {
+    pub params: TerrainParams,
+    height: Fbm<Perlin>,
+    caves: Perlin,
+}
+
+impl TerrainGenerator {
+    pub fn new(params: TerrainParams) -> Self {
+        let height = Fbm::<Perlin>::new(params.seed).set_octaves(params.octaves.clamp(1, 16)).set_frequency(params.frequency);
+        let caves = Perlin::new(params.seed.wrapping_add(0x9E37));
+        Self { params, height, caves }
+    }
+    /// Ground height at world column (x, y).
+    pub fn height_at(&self, x: i64, y: i64) -> f64 {
+        self.params.base_height + self.params.amplitude * self.height.get([x as f64, y as f64])
+    }
+    /// Material of world voxel `p` (`None` = air). `h` is the column height.
+    fn material(&self, p: [i64; 3], h: f64) -> Option<[u8; 4]> {
+        let z = p[2] as f64;
+        if z >= h {
+            return None;
+        }
+        if self.params.cave_frequency > 0.0 && z < h - 3.0 {
+            let f = self.params.cave_frequency;
+            let n = self.caves.get([p[0] as f64 * f, p[1] as f64 * f, z * f * 1.5]);
+            if n.abs() < self.params.cave_threshold {
+                return None;
+            }
+        }
+        Some(if z >= h - 1.0 { GRASS } else if z >= h - 4.0 { DIRT } else { STONE })
+    }
+    pub fn voxel(&self, p: [i64; 3]) -> Option<[u8; 4]> {
+        self.material(p, self.height_at(p[0], p[1]))
+    }
+    /// Generates chunk `c` with a one-voxel border.
+    pub fn generate(&self, c: [i32; 3]) -> PaddedChunk {
+        let s = self.params.chunk_size;
+        let mut chunk = PaddedChunk::new([s; 3]);
+        let o = c.map(|v| v as i64 * s as i64 - 1);
+        let d = chunk.padded_dims();
+        let mut heights = vec![0f64; (d[0] * d[1]) as usize];
+        for y in 0..d[1] {
+            for x in 0..d[0] {
+                heights[(x + d[0] * y) as usize] = self.height_at(o[0] + x as i64, o[1] + y as i64);
+            }
+        }
+        let (hmin, hmax) = heights.iter().fold((f64::MAX, f64::MIN), |(a, b), &h| (a.min(h), b.max(h)));
+        if (o[2] as f64) >= hmax {
+            return chunk; // all air
+        }
+        let _ = hmin;
+        for z in 0..d[2] {
+            for y in 0..d[1] {
+                for x in 0..d[0] {
+                    let h = heights[(x + d[0] * y) as usize];
+                    if let Some(m) = self.material([o[0] + x as i64, o[1] + y as i64, o[2] + z as i64], h) {
+                        let i = chunk.index([x, y, z]);
+                        chunk.keys[i] = u32::from_le_bytes(m);
+                    }
+                }
+            }
+        }
+        chunk
+    }
+    /// Interior of a generated chunk as bricks (chunk-local coordinates).
+    pub fn chunk_bricks(chunk: &PaddedChunk) -> BrickMap {
+        let mut m = BrickMap::new(chunk.size);
+        for z in 0..chunk.size[2] {
+            for y in 0..chunk.size[1] {
+                for x in 0..chunk.size[0] {
+                    let k = chunk.keys[chunk.index([x + 1, y + 1, z + 1])];
+                    if k != 0 {
+                        m.set([x, y, z], Voxel::from_rgba(k.to_le_bytes()));
+                    }
+                }
+            }
+        }
+        m
+    }
+}
