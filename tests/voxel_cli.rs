@@ -78,3 +78,24 @@ fn octree_prunes_empty_space() {
     let empty = Octree::build(&BrickMap::new([16; 3]), 1);
     assert_eq!(empty.empty_extent([0, 0, 0]), 16);
 }
+
+#[test]
+fn obj_with_map_kd_texture() {
+    let dir = std::env::temp_dir().join(format!("voxen_objtex_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp");
+    // 2×2 texture: left column red, right column blue
+    let img = image::RgbaImage::from_raw(2, 2, vec![255, 0, 0, 255, 0, 0, 255, 255, 255, 0, 0, 255, 0, 0, 255, 255]).expect("img");
+    img.save(dir.join("tex.png")).expect("png");
+    std::fs::write(dir.join("q.mtl"), "newmtl m\nKd 1 1 1\nmap_Kd tex.png\n").expect("mtl");
+    let obj = "mtllib q.mtl\nv 0 0 0.5\nv 4 0 0.5\nv 4 4 0.5\nv 0 4 0.5\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl m\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n";
+    std::fs::write(dir.join("q.obj"), obj).expect("obj");
+    let input = voxen::voxel::input::load_obj(&dir.join("q.obj")).expect("load");
+    assert!(input[0].texture.is_some());
+    let o = VoxelizeOptions { resolution: Resolution::Dims([4, 4, 1]), bounds: Some(([0.0; 3], [4.0, 4.0, 1.0])), solid: false, allow_open: false };
+    let v = voxelize(&input, &o).expect("voxelize");
+    assert_eq!(v.voxels.get([0, 1, 0]).map(|v| v.rgba), Some([255, 0, 0, 255]));
+    assert_eq!(v.voxels.get([3, 2, 0]).map(|v| v.rgba), Some([0, 0, 255, 255]));
+    std::fs::write(dir.join("q.mtl"), "newmtl m\nmap_Kd missing.png\n").expect("mtl");
+    let e = voxen::voxel::input::load_obj(&dir.join("q.obj")).expect_err("missing texture");
+    assert!(e.to_string().contains("missing.png"), "{e}");
+}

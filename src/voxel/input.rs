@@ -55,6 +55,8 @@ pub enum InputError {
     Obj { path: PathBuf, message: String },
     #[error("{path}: glTF: {message}")]
     Gltf { path: PathBuf, message: String },
+    #[error("{path}: texture: {message}")]
+    Texture { path: PathBuf, message: String },
     #[error("mesh {mesh}: {message}")]
     Invalid { mesh: usize, message: String },
 }
@@ -101,27 +103,45 @@ impl VoxelizeInput {
     }
 }
 
-/// Loads an OBJ (triangulated) with its MTL diffuse colours (textures are not decoded here).
+/// Loads an OBJ (triangulated) with its MTL diffuse colours and `map_Kd` textures (PNG/JPEG,
+/// paths relative to the OBJ; each texture decoded once).
 pub fn load_obj(path: &Path) -> Result<Vec<VoxelizeInput>, InputError> {
     let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
     let (models, mats) =
         tobj::load_obj(path, &opts).map_err(|e| InputError::Obj { path: path.to_path_buf(), message: e.to_string() })?;
     let mats = mats.unwrap_or_default();
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut cache: std::collections::HashMap<PathBuf, Arc<TextureRgba8>> = std::collections::HashMap::new();
     let mut out = Vec::with_capacity(models.len());
     for m in models {
         let mesh = m.mesh;
         let positions: Vec<[f32; 3]> = mesh.positions.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-        let uvs = (mesh.texcoords.len() / 2 == positions.len() && !positions.is_empty())
+        let uvs: Option<Vec<[f32; 2]>> = (mesh.texcoords.len() / 2 == positions.len() && !positions.is_empty())
             .then(|| mesh.texcoords.chunks_exact(2).map(|c| [c[0], 1.0 - c[1]]).collect());
-        let base = mesh
-            .material_id
-            .and_then(|i| mats.get(i))
-            .and_then(|m| m.diffuse)
-            .map(|d| [d[0], d[1], d[2], 1.0])
-            .unwrap_or([1.0; 4]);
-        out.push(VoxelizeInput { positions, indices: mesh.indices, uvs, texture: None, base_color: base });
+        let mat = mesh.material_id.and_then(|i| mats.get(i));
+        let base = mat.and_then(|m| m.diffuse).map(|d| [d[0], d[1], d[2], 1.0]).unwrap_or([1.0; 4]);
+        let mut texture = None;
+        if let (Some(name), true) = (mat.and_then(|m| m.diffuse_texture.as_ref()), uvs.is_some()) {
+            let tp = dir.join(name.replace('\\', "/"));
+            texture = Some(match cache.get(&tp) {
+                Some(t) => t.clone(),
+                None => {
+                    let t = Arc::new(load_texture(&tp)?);
+                    cache.insert(tp, t.clone());
+                    t
+                }
+            });
+        }
+        out.push(VoxelizeInput { positions, indices: mesh.indices, uvs, texture, base_color: base });
     }
     Ok(out)
+}
+
+/// Decodes a PNG/JPEG file into RGBA8.
+pub fn load_texture(path: &Path) -> Result<TextureRgba8, InputError> {
+    let img = image::open(path).map_err(|e| InputError::Texture { path: path.to_path_buf(), message: e.to_string() })?;
+    let rgba = img.to_rgba8();
+    Ok(TextureRgba8 { width: rgba.width(), height: rgba.height(), pixels: rgba.into_raw() })
 }
 
 /// Loads every triangle primitive of the default scene of a glTF/GLB, node transforms applied,

@@ -96,7 +96,8 @@ pub fn ao_level(side1: bool, side2: bool, corner: bool) -> u8 {
 pub fn mesh_cubes(c: &PaddedChunk) -> Mesh {
     let flags = face_flags(c);
     let s = c.size;
-    let mut m = Mesh::default();
+    let faces: usize = flags.iter().map(|f| f.count_ones() as usize).sum();
+    let mut m = Mesh { vertices: Vec::with_capacity(faces * 4), indices: Vec::with_capacity(faces * 6) };
     let mut i = 0;
     for z in 0..s[2] as i32 {
         for y in 0..s[1] as i32 {
@@ -123,23 +124,22 @@ fn emit_face(c: &PaddedChunk, m: &mut Mesh, p: [i32; 3], face: usize, color: [u8
     let a = face / 2;
     let positive = face % 2 == 1;
     let (u, v) = ((a + 1) % 3, (a + 2) % 3);
+    let pd = c.padded_dims();
+    let stride = [1isize, pd[0] as isize, pd[0] as isize * pd[1] as isize];
     let mut nrm = [0.0f32; 3];
     nrm[a] = if positive { 1.0 } else { -1.0 };
-    // padded coordinate of the voxel in front of the face
-    let mut front = [p[0] + 1, p[1] + 1, p[2] + 1];
-    front[a] += if positive { 1 } else { -1 };
-    let solid = |q: [i32; 3]| c.key(q) != 0;
+    // linear index of the (padded) voxel in front of the face
+    let centre = (p[0] + 1) as isize + stride[1] * (p[1] + 1) as isize + stride[2] * (p[2] + 1) as isize;
+    let front = centre + if positive { stride[a] } else { -stride[a] };
+    let keys = &c.keys;
+    let solid = |i: isize| keys.get(i as usize).is_some_and(|&k| k != 0);
     let corners: [(i32, i32); 4] = if positive { [(0, 0), (1, 0), (1, 1), (0, 1)] } else { [(0, 0), (0, 1), (1, 1), (1, 0)] };
     let base = m.vertices.len() as u32;
     let mut ao = [0u8; 4];
     for (k, &(du, dv)) in corners.iter().enumerate() {
-        let mut s1 = front;
-        s1[u] += if du == 1 { 1 } else { -1 };
-        let mut s2 = front;
-        s2[v] += if dv == 1 { 1 } else { -1 };
-        let mut cr = s1;
-        cr[v] += if dv == 1 { 1 } else { -1 };
-        ao[k] = ao_level(solid(s1), solid(s2), solid(cr));
+        let su = if du == 1 { stride[u] } else { -stride[u] };
+        let sv = if dv == 1 { stride[v] } else { -stride[v] };
+        ao[k] = ao_level(solid(front + su), solid(front + sv), solid(front + su + sv));
         let mut pos = [p[0] as f32, p[1] as f32, p[2] as f32];
         if positive {
             pos[a] += 1.0;
