@@ -1,7 +1,7 @@
 mod common;
 use common::*;
 use voxen::voxel::cli::*;
-use voxen::voxel::input::load_gltf;
+use voxen::voxel::input::load_model;
 use voxen::voxel::octree::Octree;
 use voxen::voxel::voxelize::{voxelize, Resolution, VoxelizeOptions};
 use voxen::voxel::{BrickMap, Voxel, VoxelRead, VoxelWrite};
@@ -57,7 +57,7 @@ fn voxelize_and_mesh_commands_write_files() {
 #[test]
 fn gltf_input_with_base_colour_texture() {
     let Some(a) = assets() else { return };
-    let input = load_gltf(&a.join("gltf_samples/BoxTextured/glTF/BoxTextured.gltf")).expect("gltf");
+    let input = load_model(&a.join("gltf_samples/BoxTextured/glTF/BoxTextured.gltf")).expect("gltf");
     assert!(input.iter().any(|m| m.texture.is_some() && m.uvs.is_some()));
     let v = voxelize(&input, &VoxelizeOptions { resolution: Resolution::Cube(24), ..Default::default() }).expect("voxelize");
     let mut colours = std::collections::HashSet::new();
@@ -89,13 +89,13 @@ fn obj_with_map_kd_texture() {
     std::fs::write(dir.join("q.mtl"), "newmtl m\nKd 1 1 1\nmap_Kd tex.png\n").expect("mtl");
     let obj = "mtllib q.mtl\nv 0 0 0.5\nv 4 0 0.5\nv 4 4 0.5\nv 0 4 0.5\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl m\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n";
     std::fs::write(dir.join("q.obj"), obj).expect("obj");
-    let input = voxen::voxel::input::load_obj(&dir.join("q.obj")).expect("load");
+    let input = voxen::voxel::input::load_model(&dir.join("q.obj")).expect("load");
     assert!(input[0].texture.is_some());
     let o = VoxelizeOptions { resolution: Resolution::Dims([4, 4, 1]), bounds: Some(([0.0; 3], [4.0, 4.0, 1.0])), solid: false, allow_open: false };
     let v = voxelize(&input, &o).expect("voxelize");
     assert_eq!(v.voxels.get([0, 1, 0]).map(|v| v.rgba), Some([255, 0, 0, 255]));
     assert_eq!(v.voxels.get([3, 2, 0]).map(|v| v.rgba), Some([0, 0, 255, 255]));
     std::fs::write(dir.join("q.mtl"), "newmtl m\nmap_Kd missing.png\n").expect("mtl");
-    let e = voxen::voxel::input::load_obj(&dir.join("q.obj")).expect_err("missing texture");
+    let e = voxen::voxel::input::load_model(&dir.join("q.obj")).expect_err("missing texture");
     assert!(e.to_string().contains("missing.png"), "{e}");
 }

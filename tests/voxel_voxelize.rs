@@ -1,7 +1,7 @@
 mod common;
 use common::*;
 use std::sync::Arc;
-use voxen::voxel::input::{load_obj, TextureRgba8, VoxelizeInput};
+use voxen::voxel::input::{load_model, TextureRgba8, VoxelizeInput};
 use voxen::voxel::tribox::{closest_point_barycentric, tri_box_overlap, TriBox};
 use voxen::voxel::voxelize::*;
 use voxen::voxel::{VoxelRead, VoxelWrite};
@@ -227,7 +227,7 @@ fn sparse_memory_grows_with_occupied_bricks() {
 #[test]
 fn sponza_obj_low_res() {
     let Some(a) = assets() else { return };
-    let input = load_obj(&a.join("sponza_dabrovic_obj/sponza.obj")).expect("load sponza");
+    let input = load_model(&a.join("sponza_dabrovic_obj/sponza.obj")).expect("load sponza");
     let tris: usize = input.iter().map(|m| m.triangle_count()).sum();
     assert!(tris > 60_000, "{tris}");
     let v = voxelize(&input, &VoxelizeOptions { resolution: Resolution::Cube(48), ..Default::default() }).expect("voxelize");

@@ -1,9 +1,11 @@
-//! Mesh input for the voxelizer, and loaders (OBJ via tobj, glTF via gltf) into it.
+//! Mesh input for the voxelizer, from the engine's scenes (glTF, GLB, OBJ through `scene::load`).
 //!
 //! The engine's scene meshes (positions + u32 indices + uv + an RGBA8 base-colour texture) map
 //! onto [`VoxelizeInput`] one to one; textures are shared through `Arc`.
 
-use std::path::{Path, PathBuf};
+use crate::scene::{load_scene_blocking, LoadError, Scene};
+use std::collections::HashMap;
+use std::path::Path;
 use std::sync::Arc;
 
 /// Straight RGBA8 texture, rows top to bottom (uv (0,0) = first texel, v down like glTF).
@@ -49,14 +51,8 @@ pub struct VoxelizeInput {
 
 #[derive(Debug, thiserror::Error)]
 pub enum InputError {
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
-    #[error("{path}: OBJ: {message}")]
-    Obj { path: PathBuf, message: String },
-    #[error("{path}: glTF: {message}")]
-    Gltf { path: PathBuf, message: String },
-    #[error("{path}: texture: {message}")]
-    Texture { path: PathBuf, message: String },
+    #[error(transparent)]
+    Load(#[from] LoadError),
     #[error("mesh {mesh}: {message}")]
     Invalid { mesh: usize, message: String },
 }
@@ -103,129 +99,35 @@ impl VoxelizeInput {
     }
 }
 
-/// Loads an OBJ (triangulated) with its MTL diffuse colours and `map_Kd` textures (PNG/JPEG,
-/// paths relative to the OBJ; each texture decoded once).
-pub fn load_obj(path: &Path) -> Result<Vec<VoxelizeInput>, InputError> {
-    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
-    let (models, mats) =
-        tobj::load_obj(path, &opts).map_err(|e| InputError::Obj { path: path.to_path_buf(), message: e.to_string() })?;
-    let mats = mats.unwrap_or_default();
-    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut cache: std::collections::HashMap<PathBuf, Arc<TextureRgba8>> = std::collections::HashMap::new();
-    let mut out = Vec::with_capacity(models.len());
-    for m in models {
-        let mesh = m.mesh;
-        let positions: Vec<[f32; 3]> = mesh.positions.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-        let uvs: Option<Vec<[f32; 2]>> = (mesh.texcoords.len() / 2 == positions.len() && !positions.is_empty())
-            .then(|| mesh.texcoords.chunks_exact(2).map(|c| [c[0], 1.0 - c[1]]).collect());
-        let mat = mesh.material_id.and_then(|i| mats.get(i));
-        let base = mat.and_then(|m| m.diffuse).map(|d| [d[0], d[1], d[2], 1.0]).unwrap_or([1.0; 4]);
-        let mut texture = None;
-        if let (Some(name), true) = (mat.and_then(|m| m.diffuse_texture.as_ref()), uvs.is_some()) {
-            let tp = dir.join(name.replace('\\', "/"));
-            texture = Some(match cache.get(&tp) {
-                Some(t) => t.clone(),
-                None => {
-                    let t = Arc::new(load_texture(&tp)?);
-                    cache.insert(tp, t.clone());
-                    t
-                }
-            });
-        }
-        out.push(VoxelizeInput { positions, indices: mesh.indices, uvs, texture, base_color: base });
-    }
-    Ok(out)
-}
-
-/// Decodes a PNG/JPEG file into RGBA8.
-pub fn load_texture(path: &Path) -> Result<TextureRgba8, InputError> {
-    let img = image::open(path).map_err(|e| InputError::Texture { path: path.to_path_buf(), message: e.to_string() })?;
-    let rgba = img.to_rgba8();
-    Ok(TextureRgba8 { width: rgba.width(), height: rgba.height(), pixels: rgba.into_raw() })
-}
-
-/// Loads every triangle primitive of the default scene of a glTF/GLB, node transforms applied,
-/// with the base-colour texture (decoded by the gltf crate) and factor.
-pub fn load_gltf(path: &Path) -> Result<Vec<VoxelizeInput>, InputError> {
-    let err = |m: String| InputError::Gltf { path: path.to_path_buf(), message: m };
-    let (doc, buffers, images) = gltf::import(path).map_err(|e| err(e.to_string()))?;
-    let textures: Vec<Arc<TextureRgba8>> = images.iter().map(|im| Arc::new(to_rgba8(im))).collect();
+/// Voxelizer input from a loaded scene: one input per drawn mesh instance, with its world
+/// transform applied (in f64, then f32), and the material's base-colour texture and factor.
+/// Textures still streaming (`None`) voxelize with the factor alone.
+pub fn from_scene(scene: &Scene) -> Vec<VoxelizeInput> {
+    let mut textures: HashMap<usize, Arc<TextureRgba8>> = HashMap::new();
     let mut out = Vec::new();
-    let scene = doc.default_scene().or_else(|| doc.scenes().next()).ok_or_else(|| err("no scene".into()))?;
-    let mut stack: Vec<(gltf::Node, [[f32; 4]; 4])> = scene.nodes().map(|n| (n, IDENTITY)).collect();
-    while let Some((node, parent)) = stack.pop() {
-        let world = mat_mul(parent, node.transform().matrix());
-        if let Some(mesh) = node.mesh() {
-            for prim in mesh.primitives() {
-                if prim.mode() != gltf::mesh::Mode::Triangles {
-                    continue;
-                }
-                let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-                let Some(pos) = reader.read_positions() else { continue };
-                let positions: Vec<[f32; 3]> = pos.map(|p| transform(world, p)).collect();
-                let indices: Vec<u32> = match reader.read_indices() {
-                    Some(i) => i.into_u32().collect(),
-                    None => (0..positions.len() as u32).collect(),
-                };
-                let pbr = prim.material().pbr_metallic_roughness();
-                let (uvs, texture) = match pbr.base_color_texture() {
-                    Some(info) => {
-                        let uv = reader.read_tex_coords(info.tex_coord()).map(|t| t.into_f32().collect::<Vec<_>>());
-                        let tex = textures.get(info.texture().source().index()).cloned();
-                        (uv, tex)
-                    }
-                    None => (None, None),
-                };
-                out.push(VoxelizeInput { positions, indices, uvs, texture, base_color: pbr.base_color_factor() });
+    for inst in scene.instances() {
+        let Some(mesh) = scene.meshes.get(inst.mesh) else { continue };
+        let positions: Vec<[f32; 3]> =
+            mesh.vertices.iter().map(|v| inst.world.transform_point3(glam::DVec3::from(v.position.map(f64::from))).as_vec3().to_array()).collect();
+        let material = scene.materials.get(mesh.material);
+        let base_color = material.map(|m| m.base_color).unwrap_or([1.0; 4]);
+        let texture = material.and_then(|m| m.maps.base_color.as_ref()).and_then(|r| {
+            if let Some(t) = textures.get(&r.texture) {
+                return Some(t.clone());
             }
-        }
-        for c in node.children() {
-            stack.push((c, world));
-        }
+            let data = scene.textures.get(r.texture)?.as_ref()?;
+            let t = Arc::new(TextureRgba8 { width: data.width, height: data.height, pixels: data.rgba8.clone() });
+            textures.insert(r.texture, t.clone());
+            Some(t)
+        });
+        let uvs = texture.is_some().then(|| mesh.vertices.iter().map(|v| v.uv).collect());
+        out.push(VoxelizeInput { positions, indices: mesh.indices.clone(), uvs, texture, base_color });
     }
-    Ok(out)
+    out
 }
 
-/// Loads `.obj`, `.gltf` or `.glb` by extension.
+/// Loads `.obj` (+ MTL, `map_Kd`), `.gltf` or `.glb` with the engine's scene loaders (node
+/// transforms, base-colour textures decoded) and converts it with [`from_scene`].
 pub fn load_model(path: &Path) -> Result<Vec<VoxelizeInput>, InputError> {
-    match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
-        Some("gltf") | Some("glb") => load_gltf(path),
-        _ => load_obj(path),
-    }
-}
-
-fn to_rgba8(im: &gltf::image::Data) -> TextureRgba8 {
-    use gltf::image::Format;
-    let n = (im.width * im.height) as usize;
-    let mut px = Vec::with_capacity(n * 4);
-    match im.format {
-        Format::R8G8B8A8 => px.extend_from_slice(&im.pixels),
-        Format::R8G8B8 => im.pixels.chunks_exact(3).for_each(|c| px.extend_from_slice(&[c[0], c[1], c[2], 255])),
-        Format::R8G8 => im.pixels.chunks_exact(2).for_each(|c| px.extend_from_slice(&[c[0], c[0], c[0], c[1]])),
-        Format::R8 => im.pixels.iter().for_each(|&c| px.extend_from_slice(&[c, c, c, 255])),
-        _ => px.resize(n * 4, 255),
-    }
-    px.resize(n * 4, 255);
-    TextureRgba8 { width: im.width, height: im.height, pixels: px }
-}
-
-const IDENTITY: [[f32; 4]; 4] = [[1., 0., 0., 0.], [0., 1., 0., 0.], [0., 0., 1., 0.], [0., 0., 0., 1.]];
-
-/// Column-major 4×4 product `a * b`.
-fn mat_mul(a: [[f32; 4]; 4], b: [[f32; 4]; 4]) -> [[f32; 4]; 4] {
-    let mut r = [[0.0; 4]; 4];
-    for c in 0..4 {
-        for row in 0..4 {
-            r[c][row] = (0..4).map(|k| a[k][row] * b[c][k]).sum();
-        }
-    }
-    r
-}
-
-fn transform(m: [[f32; 4]; 4], p: [f32; 3]) -> [f32; 3] {
-    let mut o = [0.0; 3];
-    for (row, v) in o.iter_mut().enumerate() {
-        *v = m[0][row] * p[0] + m[1][row] * p[1] + m[2][row] * p[2] + m[3][row];
-    }
-    o
+    Ok(from_scene(&load_scene_blocking(path)?))
 }
