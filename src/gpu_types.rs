@@ -87,6 +87,45 @@ pub struct GpuMaterial {
 }
 const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 128);
 
+/// Shadow and ambient-occlusion constants of the lighting pass (uniform buffer).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ShadowConstants {
+    /// Light view-projection of the shadow map, applied to positions relative to `origin`.
+    pub light_view_proj: [[f32; 4]; 4],
+    /// xyz: camera position minus the shadow origin (f64 difference), w: light index.
+    pub camera_offset: [f32; 4],
+    /// x: strength (fraction of light removed), y: PCF radius in texels, z: randomise (0/1),
+    /// w: normal offset in world units.
+    pub params: [f32; 4],
+    /// x, y: 1/shadow-map size, z: AO strength exponent, w: unused.
+    pub texel: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<ShadowConstants>() == 112);
+
+/// Push constants of the shadow pass (one draw).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ShadowPush {
+    pub light_view_proj: [[f32; 4]; 4],
+    pub instance: u32,
+    pub _pad: [u32; 3],
+}
+const _: () = assert!(std::mem::size_of::<ShadowPush>() == 80);
+
+/// SSAO kernel and parameters (uniform buffer).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct SsaoConstants {
+    /// Hemisphere samples (tangent space, z up), denser near the centre; w unused.
+    pub kernel: [[f32; 4]; 32],
+    /// x: radius (world units), y: bias, z: strength exponent, w: sample count.
+    pub params: [f32; 4],
+    /// x: blur radius in texels, y: output scale (1 full, 0.5 half), z, w: unused.
+    pub blur: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<SsaoConstants>() == 544);
+
 /// Push constants of the G-buffer pass (one draw).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -118,3 +157,30 @@ pub struct DebugPush {
     pub params: [f32; 4],
 }
 const _: () = assert!(std::mem::size_of::<DebugPush>() == 32);
+
+/// One vertex of the GPU voxelizer's input (vertex buffer): world position and uv.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct VoxelizeVertex {
+    pub position: [f32; 3],
+    pub uv: [f32; 2],
+}
+const _: () = assert!(std::mem::size_of::<VoxelizeVertex>() == 20);
+
+/// Push constants of the GPU voxelizer (one mesh draw). The grid mapping is the CPU
+/// voxelizer's `GridMapping`: `grid = (world - origin) / voxel_size`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct VoxelizePush {
+    /// xyz: grid origin (world), w: box inflation in voxels (conservative epsilon).
+    pub origin: [f32; 4],
+    /// xyz: voxel size (world), w: unused.
+    pub voxel_size: [f32; 4],
+    /// xyz: grid dimensions, w: side of the square render area (max of xyz).
+    pub dims: [u32; 4],
+    /// Linear base-colour factor (multiplies the texture).
+    pub base_color: [f32; 4],
+    /// x: 1 when the base-colour texture is bound, y..w: unused.
+    pub flags: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<VoxelizePush>() == 80);

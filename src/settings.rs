@@ -26,10 +26,14 @@ pub enum DebugChannel {
     Occlusion = 7,
     Emissive = 8,
     Position = 9,
+    /// Intermediate images (shown by the debug_image pass).
+    ShadowMap = 10,
+    Ssao = 11,
+    SsaoBlur = 12,
 }
 
 impl DebugChannel {
-    pub const ALL: [DebugChannel; 10] = [
+    pub const ALL: [DebugChannel; 13] = [
         DebugChannel::Depth,
         DebugChannel::Normal,
         DebugChannel::Albedo,
@@ -40,6 +44,9 @@ impl DebugChannel {
         DebugChannel::Occlusion,
         DebugChannel::Emissive,
         DebugChannel::Position,
+        DebugChannel::ShadowMap,
+        DebugChannel::Ssao,
+        DebugChannel::SsaoBlur,
     ];
 
     pub fn name(self) -> &'static str {
@@ -54,7 +61,15 @@ impl DebugChannel {
             DebugChannel::Occlusion => "occlusion",
             DebugChannel::Emissive => "emissive",
             DebugChannel::Position => "position",
+            DebugChannel::ShadowMap => "shadow_map",
+            DebugChannel::Ssao => "ssao",
+            DebugChannel::SsaoBlur => "ssao_blur",
         }
+    }
+
+    /// Channels of the G-buffer itself (the debug_view pass); the others are intermediates.
+    pub fn is_gbuffer(self) -> bool {
+        (self as u32) <= DebugChannel::Position as u32
     }
 
     pub fn parse(s: &str) -> Option<View> {
@@ -127,10 +142,65 @@ impl Default for GbufferSettings {
     }
 }
 
+/// Shadow map of the main directional light (the first enabled directional light that casts
+/// shadows), as the original: rendered once and kept (static) unless `auto_refresh`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShadowSettings {
+    pub enabled: bool,
+    /// Re-render every frame (otherwise only when the light, the scene or these settings change).
+    pub auto_refresh: bool,
+    /// Shadow map side in texels.
+    pub resolution: u32,
+    /// Half extent of the light's orthographic frustum in world units; 0 fits the scene bounds.
+    pub frustum_size: f32,
+    /// Rasterizer depth bias: constant factor and slope-scaled factor.
+    pub bias_constant: f32,
+    pub bias_slope: f32,
+    /// Fraction of the light removed in shadow (the original's "strength").
+    pub strength: f32,
+    /// PCF kernel radius in texels (0 = one tap, 1 = 3x3, 2 = 5x5 ...).
+    pub pcf_radius: u32,
+    /// Rotate the PCF kernel per pixel (trades banding for noise).
+    pub pcf_randomize: bool,
+}
+
+impl Default for ShadowSettings {
+    fn default() -> Self {
+        Self { enabled: true, auto_refresh: false, resolution: 2048, frustum_size: 0.0, bias_constant: 1.25, bias_slope: 1.75, strength: 0.85, pcf_radius: 1, pcf_randomize: false }
+    }
+}
+
+/// Screen-space ambient occlusion (hemisphere kernel, tiled 4x4 rotation, blur), scaling the
+/// ambient term.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SsaoSettings {
+    pub enabled: bool,
+    /// Hemisphere radius in world units.
+    pub radius: f32,
+    /// Depth bias in world units (against self-occlusion).
+    pub bias: f32,
+    /// Exponent applied to the AO factor.
+    pub strength: f32,
+    /// Kernel samples (1..=32).
+    pub samples: u32,
+    /// Blur radius in texels (0 = no blur pass).
+    pub blur_radius: u32,
+    /// Compute at half resolution.
+    pub half_resolution: bool,
+}
+
+impl Default for SsaoSettings {
+    fn default() -> Self {
+        Self { enabled: true, radius: 1.0, bias: 0.025, strength: 2.0, samples: 16, blur_radius: 2, half_resolution: false }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct RenderSettings {
     pub view: View,
     pub gbuffer: GbufferSettings,
+    pub shadow: ShadowSettings,
+    pub ssao: SsaoSettings,
     pub lighting: LightingSettings,
     pub tonemap: TonemapSettings,
     /// Distance mapped to black in the linear-depth debug view.

@@ -80,18 +80,25 @@ fn f12_saves_a_screenshot_of_the_frame_without_the_panel() {
     let dir = common::temp_dir("screenshot");
     let viewer = Command::new(env!("CARGO_BIN_EXE_voxen"))
         .current_dir(&dir)
-        .args(["view", "demo", "--exit-after", "250", "--size", "320x200"])
+        .args(["view", "demo", "--size", "320x200"])
         .env("DISPLAY", &display)
         .env_remove("WAYLAND_DISPLAY")
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("viewer");
+    // Watchdog: a hung viewer fails the test instead of hanging CI.
+    let pid = viewer.id();
+    std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_secs(240));
+        let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
+    });
     let xdotool = |args: &[&str]| {
         Command::new("xdotool").args(args).env("DISPLAY", &display).output().unwrap_or_else(|e| panic!("xdotool ({e}); install the apt package xdotool"))
     };
     let mut window = String::new();
-    for _ in 0..200 {
+    // Generous: under CI load the first frame (pipeline creation on lavapipe) can take a while.
+    for _ in 0..1200 {
         let out = xdotool(&["search", "--name", "voxen"]);
         window = String::from_utf8_lossy(&out.stdout).lines().next().unwrap_or_default().to_string();
         if !window.is_empty() {
@@ -102,9 +109,18 @@ fn f12_saves_a_screenshot_of_the_frame_without_the_panel() {
     assert!(!window.is_empty(), "viewer window never appeared");
     std::thread::sleep(std::time::Duration::from_millis(500));
     xdotool(&["windowfocus", "--sync", &window, "key", "F12"]);
+    let shot = dir.join("voxen-screenshot-1.png");
+    for _ in 0..1200 {
+        if std::fs::metadata(&shot).map(|m| m.len() > 0).unwrap_or(false) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    // Ctrl+Q quits cleanly (the viewer then reports validation errors, if any, and exits non-zero).
+    xdotool(&["windowfocus", "--sync", &window, "key", "ctrl+q"]);
     let out = viewer.wait_with_output().expect("viewer exit");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let shot = dir.join("voxen-screenshot-1.png");
     let img = image::open(&shot).unwrap_or_else(|e| panic!("{}: {e}", shot.display())).to_rgba8();
     assert_eq!(img.dimensions(), (320, 200));
     // The panel (dark grey, left side) is not in the screenshot: the left edge shows the scene.

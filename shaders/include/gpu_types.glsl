@@ -54,6 +54,27 @@ struct GpuMaterial {
     uvec4 flags;
 };
 
+struct ShadowConstants {
+    mat4 light_view_proj;
+    vec4 camera_offset;
+    vec4 params;
+    vec4 texel;
+};
+
+struct ShadowPush {
+    mat4 light_view_proj;
+    uint instance;
+    uint _pad0;
+    uint _pad1;
+    uint _pad2;
+};
+
+struct SsaoConstants {
+    vec4 kernel[32];
+    vec4 params;
+    vec4 blur;
+};
+
 struct DrawPush {
     uint instance;
     uint material;
@@ -69,6 +90,14 @@ struct TonemapPush {
 struct DebugPush {
     uvec4 mode;
     vec4 params;
+};
+
+struct VoxelizePush {
+    vec4 origin;
+    vec4 voxel_size;
+    uvec4 dims;
+    vec4 base_color;
+    uvec4 flags;
 };
 
 #endif

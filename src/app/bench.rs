@@ -1,6 +1,10 @@
 //! `voxen bench frame`: CPU and GPU time per pass for scenes at several sizes on this device.
 //! Each frame is recorded, submitted and waited for, so GPU timestamps and CPU recording times
 //! belong to the same frame. Reported as medians over the measured frames.
+//!
+//! `voxen bench voxelize`: GPU voxelization time (GPU timestamps of the `voxelize_gpu` pass and
+//! its clear) per scene, resolution and triangle count (`--copies` replicates the input to scale
+//! the triangle count at constant coverage), next to the CPU exact voxelizer's wall time.
 #![deny(unsafe_code)]
 use super::scene_source::{load_blocking, parse_size};
 use crate::render::headless::Headless;
@@ -11,7 +15,7 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct BenchArgs {
-    /// What to measure (only "frame" for now).
+    /// What to measure: "frame" (per-pass frame times) or "voxelize" (GPU voxelizer).
     #[arg(default_value = "frame")]
     pub what: String,
     /// Scenes: "demo", "sponza" (../shared/assets/sponza_dabrovic_obj/sponza.obj) or files.
@@ -23,6 +27,12 @@ pub struct BenchArgs {
     /// Measured frames per scene and size (after 3 warm-up frames).
     #[arg(long, default_value_t = 20)]
     pub frames: u32,
+    /// Voxelize mode: resolutions (voxels along the longest side).
+    #[arg(long, num_args = 1.., default_values_t = [64u32, 128, 256, 512])]
+    pub resolutions: Vec<u32>,
+    /// Voxelize mode: how many times the input is repeated (scales the triangle count).
+    #[arg(long, num_args = 1.., default_values_t = [1u32])]
+    pub copies: Vec<u32>,
     /// Enable validation (off by default: it distorts timings).
     #[arg(long)]
     pub validate: bool,
@@ -54,8 +64,10 @@ fn scene_path(s: &str) -> Option<PathBuf> {
 }
 
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    if args.what != "frame" {
-        anyhow::bail!("unknown benchmark '{}': only 'frame' exists", args.what);
+    match args.what.as_str() {
+        "frame" => {}
+        "voxelize" => return run_voxelize(args),
+        other => anyhow::bail!("unknown benchmark '{other}': 'frame' or 'voxelize'"),
     }
     let gpu = Gpu::headless(args.validate)?;
     println!("device: {}", gpu.device().name());
@@ -97,6 +109,62 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
                 total_gpu,
                 hl.renderer.stats.draws
             );
+        }
+    }
+    Ok(())
+}
+
+fn run_voxelize(args: &BenchArgs) -> anyhow::Result<()> {
+    use crate::graph::Executor;
+    use crate::render::passes::voxelize_gpu::{VoxelizeGpuPass, VoxelizeGpuSettings};
+    use crate::render::voxel_volume::VoxelVolume;
+    use crate::voxel::voxelize::{voxelize, Resolution, VoxelizeOptions};
+    let gpu = Gpu::headless(args.validate)?;
+    let shaders = crate::shaders::ShaderLibrary::builtin()?;
+    let pass = VoxelizeGpuPass::new(&gpu, &shaders)?;
+    let mut exec = Executor::new(&gpu, 1)?;
+    println!("device: {}", gpu.device().name());
+    println!("{:<10} {:>9} {:>6} {:>16} {:>10} {:>10} {:>10} {:>10}", "scene", "triangles", "res", "dims", "clear ms", "voxel ms", "cpu ms", "voxels");
+    for name in &args.scenes {
+        let scene = load_blocking(scene_path(name).as_deref())?;
+        let base = crate::voxel::input::from_scene(&scene);
+        for &copies in &args.copies {
+            let inputs: Vec<_> = (0..copies.max(1)).flat_map(|_| base.iter().cloned()).collect();
+            let tris: usize = inputs.iter().map(|m| m.triangle_count()).sum();
+            let geometry = pass.upload(&gpu, &inputs)?;
+            for &res in &args.resolutions {
+                let mapping = geometry.mapping(res)?;
+                let volume = match VoxelVolume::new(&gpu, "bench.volume", mapping.dims) {
+                    Ok(v) => v,
+                    Err(e) => {
+                        println!("{name:<10} {tris:>9} {res:>6}   skipped: {e}");
+                        continue;
+                    }
+                };
+                let settings = VoxelizeGpuSettings { resolution: res, ..Default::default() };
+                // Warm-up (lavapipe compiles shaders lazily on first use).
+                pass.run_blocking(&gpu, &mut exec, &geometry, &volume, mapping, &settings, false)?;
+                let (mut clear, mut vox) = (Vec::new(), Vec::new());
+                for _ in 0..args.frames.max(1) {
+                    let r = pass.run_blocking(&gpu, &mut exec, &geometry, &volume, mapping, &settings, false)?;
+                    clear.push(r.clear_ms);
+                    vox.push(r.voxelize_ms);
+                }
+                let t = Instant::now();
+                let cpu = voxelize(&inputs, &VoxelizeOptions { resolution: Resolution::Cube(res), ..Default::default() })?;
+                let cpu_ms = t.elapsed().as_secs_f64() * 1e3;
+                let d = mapping.dims;
+                println!(
+                    "{name:<10} {tris:>9} {res:>6} {:>16} {:>10.3} {:>10.3} {:>10.1} {:>10}",
+                    format!("{}x{}x{}", d[0], d[1], d[2]),
+                    median(&mut clear),
+                    median(&mut vox),
+                    cpu_ms,
+                    crate::voxel::storage::VoxelRead::count(&cpu.voxels)
+                );
+                drop(volume);
+                gpu.wait_idle()?;
+            }
         }
     }
     Ok(())

@@ -7,6 +7,7 @@ use winit::keyboard::{KeyCode, PhysicalKey};
 #[derive(Default)]
 pub struct InputState {
     held: MoveInput,
+    ctrl: bool,
 }
 
 /// Discrete commands bound to keys.
@@ -15,6 +16,7 @@ pub enum Command {
     ToggleUi,
     ToggleCapture,
     Screenshot,
+    Quit,
 }
 
 impl InputState {
@@ -28,9 +30,11 @@ impl InputState {
             KeyCode::KeyA => h.left = pressed,
             KeyCode::KeyD => h.right = pressed,
             KeyCode::KeyE | KeyCode::Space => h.up = pressed,
-            KeyCode::KeyQ => h.down = pressed,
+            KeyCode::KeyQ if !self.ctrl => h.down = pressed,
             KeyCode::ShiftLeft | KeyCode::ShiftRight => h.fast = pressed,
+            KeyCode::ControlLeft => self.ctrl = pressed,
             KeyCode::ControlRight if pressed => return Some(Command::ToggleUi),
+            KeyCode::KeyQ if pressed && self.ctrl => return Some(Command::Quit),
             KeyCode::Escape if pressed => return Some(Command::ToggleCapture),
             KeyCode::F12 if pressed => return Some(Command::Screenshot),
             _ => {}

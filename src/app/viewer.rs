@@ -497,6 +497,7 @@ impl ApplicationHandler for App {
                         self.set_capture(on);
                     }
                     Some(Command::Screenshot) => self.want_screenshot = true,
+                    Some(Command::Quit) => el.exit(),
                     None => {}
                 }
             }

@@ -39,6 +39,9 @@ pub struct PassNode {
     pub buffers: Vec<(Binding, Descriptor)>,
     /// Kept even if nothing reads its outputs (readback, present copies).
     pub side_effect: bool,
+    /// Render area of a graphics pass without attachments (e.g. the GPU voxelizer, whose area
+    /// is the voxel resolution): dynamic rendering begins with no attachments and this extent.
+    pub render_area: Option<vk::Extent2D>,
 }
 
 /// Where an exported resource must be left when the graph ends.
@@ -82,7 +85,7 @@ impl<'a> Graph<'a> {
     pub fn pass(&mut self, name: &str, kind: PassKind) -> PassBuilder<'_, 'a> {
         PassBuilder {
             graph: self,
-            node: PassNode { name: name.into(), kind, accesses: Vec::new(), buffers: Vec::new(), side_effect: false },
+            node: PassNode { name: name.into(), kind, accesses: Vec::new(), buffers: Vec::new(), side_effect: false, render_area: None },
         }
     }
 
@@ -191,6 +194,12 @@ impl<'g, 'a> PassBuilder<'g, 'a> {
     /// A storage buffer owned outside the graph (written by the host before submit).
     pub fn storage_buffer(mut self, b: Binding, buf: &Buffer) -> Self {
         self.node.buffers.push((b, Descriptor::storage(buf)));
+        self
+    }
+
+    /// Begins dynamic rendering with this render area even when the pass has no attachments.
+    pub fn render_area(mut self, extent: vk::Extent2D) -> Self {
+        self.node.render_area = Some(extent);
         self
     }
 

@@ -171,7 +171,8 @@ impl Executor {
             }
             let descriptors = self.descriptors(&node, &images)?;
             let (colors, depth, extent) = attachments(&node, &images, graph.output);
-            let rendering = !colors.is_empty() || depth.is_some();
+            let extent = node.render_area.unwrap_or(extent);
+            let rendering = !colors.is_empty() || depth.is_some() || node.render_area.is_some();
             if rendering {
                 rec.begin_rendering(extent, &colors, depth);
             }

@@ -1,6 +1,7 @@
 //! Extract: from the CPU scene to this frame's GPU data. Culls with the *main* camera, places
 //! everything relative to the camera *in use* (f64 subtraction, then f32).
 #![deny(unsafe_code)]
+use super::shadow_setup::{shadow_frame, ShadowFrame};
 use crate::gpu_types::*;
 use crate::scene::{Camera, LightKind, Scene};
 use crate::settings::{RenderSettings, Shading, View};
@@ -23,6 +24,9 @@ pub struct FrameData {
     pub draws: Vec<Draw>,
     /// Instances before culling.
     pub total_instances: usize,
+    /// The main light's shadow map setup, when shadows are on and a light casts them.
+    pub shadow: Option<ShadowFrame>,
+    pub ssao: SsaoConstants,
 }
 
 fn cols(m: Mat4) -> [[f32; 4]; 4] {
@@ -100,5 +104,7 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
         camera: [cam.near(), settings.tonemap.exposure, settings.tonemap.gamma, time],
         counts: [lights.len() as u32, shading, debug, frame_index as u32],
     };
-    FrameData { constants, lights, instances, draws, total_instances }
+    let shadow = if settings.shadow.enabled { shadow_frame(scene, &settings.shadow, eye) } else { None };
+    let ssao = super::passes::ssao::constants(&settings.ssao);
+    FrameData { constants, lights, instances, draws, total_instances, shadow, ssao }
 }

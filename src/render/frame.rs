@@ -3,19 +3,33 @@
 #![deny(unsafe_code)]
 use super::extract::FrameData;
 use super::frame_buffers::FrameBuffers;
+use super::passes::debug_image::DebugImagePass;
 use super::passes::debug_view::{DebugViewInputs, DebugViewPass};
+use super::passes::shadow::{ShadowInputs, ShadowPass};
+use super::passes::ssao::{SsaoInputs, SsaoPass};
 use super::passes::gbuffer::{GbufferInputs, GbufferPass};
 use super::passes::lighting::{LightingInputs, LightingPass};
 use super::passes::tonemap::{TonemapInputs, TonemapPass};
 use super::scene_gpu::SceneGpu;
-use crate::graph::{Graph, Handle, Image};
-use crate::settings::{RenderSettings, View};
+use crate::graph::{Graph, Handle, Image, ImportedImage};
+use crate::settings::{DebugChannel, RenderSettings, View};
+use crate::vk::Access;
 
 pub struct Passes {
+    pub shadow: ShadowPass,
     pub gbuffer: GbufferPass,
+    pub ssao: SsaoPass,
     pub lighting: LightingPass,
     pub tonemap: TonemapPass,
     pub debug_view: DebugViewPass,
+    pub debug_image: DebugImagePass,
+}
+
+/// The persistent shadow map this frame, and whether it must be re-rendered.
+#[derive(Clone, Copy)]
+pub struct ShadowMapInput {
+    pub image: ImportedImage,
+    pub render: bool,
 }
 
 pub struct FrameInputs<'a> {
@@ -24,21 +38,47 @@ pub struct FrameInputs<'a> {
     pub data: &'a FrameData,
     pub scene: Option<&'a SceneGpu>,
     pub settings: &'a RenderSettings,
+    pub shadow_map: Option<ShadowMapInput>,
 }
 
 /// Records the frame's passes; the result is written into `target`.
 pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handle<Image>) {
     let p = i.passes;
-    let gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws }, &i.settings.gbuffer);
-    // Both consumers are declared; the graph culls whichever one does not reach `target`.
-    let lit = p.lighting.add(g, LightingInputs { gbuffer: &gbuffer, frame: i.buffers });
-    match i.settings.view {
-        View::Final => p.tonemap.add(g, TonemapInputs { hdr: &lit.hdr }, target, &i.settings.tonemap),
-        View::Xray(channel) => p.debug_view.add(
+    let s = i.settings;
+    let shadow = match (i.shadow_map, i.data.shadow.as_ref(), i.scene) {
+        (Some(map), Some(frame), Some(scene)) => {
+            let mut h = g.import("shadow.map", map.image);
+            if map.render {
+                p.shadow.add(g, ShadowInputs { scene, frame, instances: &i.buffers.shadow_instances }, &mut h, &s.shadow);
+            }
+            // Persistent: leave it readable for the next frames.
+            g.export(&h, Access::Sampled);
+            Some(h)
+        }
+        _ => None,
+    };
+    let gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws }, &s.gbuffer);
+    let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
+    // Every consumer is declared; the graph culls whichever ones do not reach `target`.
+    let lit = p.lighting.add(
+        g,
+        LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao) },
+    );
+    let intermediate = match s.view {
+        View::Xray(DebugChannel::ShadowMap) => shadow.as_ref(),
+        View::Xray(DebugChannel::Ssao) => ssao.as_ref().map(|a| &a.raw),
+        View::Xray(DebugChannel::SsaoBlur) => ssao.as_ref().map(|a| &a.ao),
+        _ => None,
+    };
+    match (s.view, intermediate) {
+        (_, Some(img)) => p.debug_image.add(g, img, target),
+        (View::Xray(channel), None) if channel.is_gbuffer() => p.debug_view.add(
             g,
-            DebugViewInputs { gbuffer: &gbuffer, frame: i.buffers, near: i.data.constants.camera[0], depth_range: i.settings.debug_depth_range.0 },
+            DebugViewInputs { gbuffer: &gbuffer, frame: i.buffers, near: i.data.constants.camera[0], depth_range: s.debug_depth_range.0 },
             channel,
             target,
         ),
+        // Final, or an intermediate that this frame does not have: the lit image.
+        _ => p.tonemap.add(g, TonemapInputs { hdr: &lit.hdr }, target, &s.tonemap),
     }
 }

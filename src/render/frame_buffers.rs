@@ -7,6 +7,9 @@ pub struct FrameBuffers {
     pub constants: Buffer,
     pub lights: Buffer,
     pub instances: Buffer,
+    pub shadow: Buffer,
+    pub shadow_instances: Buffer,
+    pub ssao: Buffer,
     slot: usize,
 }
 
@@ -27,6 +30,9 @@ impl FrameBuffers {
             constants: Buffer::new(gpu, &format!("frame{slot}.constants"), 512, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
             lights: Buffer::new(gpu, &format!("frame{slot}.lights"), 96 * 16, ssbo, MemoryLocation::CpuToGpu)?,
             instances: Buffer::new(gpu, &format!("frame{slot}.instances"), 128 * 64, ssbo, MemoryLocation::CpuToGpu)?,
+            shadow: Buffer::new(gpu, &format!("frame{slot}.shadow"), 256, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
+            shadow_instances: Buffer::new(gpu, &format!("frame{slot}.shadow_instances"), 128 * 64, ssbo, MemoryLocation::CpuToGpu)?,
+            ssao: Buffer::new(gpu, &format!("frame{slot}.ssao"), 1024, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
             slot,
         })
     }
@@ -35,6 +41,12 @@ impl FrameBuffers {
         let s = self.slot;
         self.constants.write(0, bytemuck::bytes_of(&d.constants))?;
         ensure(gpu, &mut self.lights, &format!("frame{s}.lights"), bytemuck::cast_slice(&d.lights), vk::BufferUsageFlags::STORAGE_BUFFER)?;
-        ensure(gpu, &mut self.instances, &format!("frame{s}.instances"), bytemuck::cast_slice(&d.instances), vk::BufferUsageFlags::STORAGE_BUFFER)
+        ensure(gpu, &mut self.instances, &format!("frame{s}.instances"), bytemuck::cast_slice(&d.instances), vk::BufferUsageFlags::STORAGE_BUFFER)?;
+        self.ssao.write(0, bytemuck::bytes_of(&d.ssao))?;
+        if let Some(sh) = &d.shadow {
+            self.shadow.write(0, bytemuck::bytes_of(&sh.constants))?;
+            ensure(gpu, &mut self.shadow_instances, &format!("frame{s}.shadow_instances"), bytemuck::cast_slice(&sh.instances), vk::BufferUsageFlags::STORAGE_BUFFER)?;
+        }
+        Ok(())
     }
 }

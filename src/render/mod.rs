@@ -4,19 +4,23 @@
 pub mod extract;
 pub mod frame;
 pub mod frame_buffers;
+pub mod gbuffer_layout;
 pub mod headless;
 pub mod passes;
 pub mod scene_gpu;
+pub mod voxel_volume;
+pub mod shadow_setup;
 
 use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage};
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 use crate::shaders::ShaderLibrary;
-use crate::vk::{raw as vk, Access, GfxResult, Gpu, Recorder, FRAMES_IN_FLIGHT};
+use crate::vk::{raw as vk, Access, GfxResult, Gpu, ImageInfo, Recorder, FRAMES_IN_FLIGHT};
+use passes::shadow::SHADOW_FORMAT;
 use extract::{extract, FrameData};
-use frame::{build_frame, FrameInputs, Passes};
+use frame::{build_frame, FrameInputs, Passes, ShadowMapInput};
 use frame_buffers::FrameBuffers;
-use passes::{debug_view::DebugViewPass, gbuffer::GbufferPass, lighting::LightingPass, tonemap::TonemapPass};
+use passes::{debug_image::DebugImagePass, debug_view::DebugViewPass, gbuffer::GbufferPass, lighting::LightingPass, shadow::ShadowPass, ssao::SsaoPass, tonemap::TonemapPass};
 use scene_gpu::SceneGpu;
 
 /// What the last recorded frame did (for the UI, tests and benchmarks).
@@ -45,14 +49,19 @@ pub struct Renderer {
     pub pipeline_error: Option<String>,
     /// Material sets must be rebuilt against the new pipelines' layout (next `record`).
     rebind_materials: bool,
+    /// The persistent shadow map and the key of what it holds (None: never rendered).
+    shadow_map: Option<(crate::vk::Image, Option<u64>)>,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
     Ok(Passes {
+        shadow: ShadowPass::new(gpu, shaders)?,
         gbuffer: GbufferPass::new(gpu, shaders)?,
+        ssao: SsaoPass::new(gpu, shaders)?,
         lighting: LightingPass::new(gpu, shaders)?,
         tonemap: TonemapPass::new(gpu, shaders, output)?,
         debug_view: DebugViewPass::new(gpu, shaders, output)?,
+        debug_image: DebugImagePass::new(gpu, shaders, output)?,
     })
 }
 
@@ -74,6 +83,7 @@ impl Renderer {
             shader_generation: 0,
             pipeline_error: None,
             rebind_materials: false,
+            shadow_map: None,
         })
     }
 
@@ -81,7 +91,41 @@ impl Renderer {
     pub fn set_scene(&mut self, scene: &Scene, settings: &RenderSettings) -> GfxResult<()> {
         let gpu_scene = SceneGpu::new(&self.gpu, scene, settings.gbuffer.use_materials, self.passes.gbuffer.material_layout())?;
         self.scene = Some(gpu_scene);
+        self.invalidate_shadow_map();
         Ok(())
+    }
+
+    /// Forces the static shadow map to be re-rendered next frame.
+    pub fn invalidate_shadow_map(&mut self) {
+        if let Some((_, key)) = self.shadow_map.as_mut() {
+            *key = None;
+        }
+    }
+
+    /// Makes sure the shadow map exists at the requested size; returns the graph import and
+    /// whether it must be rendered this frame (and remembers that it will hold `key`).
+    fn shadow_map_input(&mut self, key: u64, settings: &crate::settings::ShadowSettings) -> GfxResult<ShadowMapInput> {
+        let res = settings.resolution.clamp(16, self.gpu.limits().max_image_dimension2_d);
+        if self.shadow_map.as_ref().map(|(img, _)| img.info.extent.width != res).unwrap_or(true) {
+            let info = ImageInfo::d2(SHADOW_FORMAT, res, res, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED);
+            self.shadow_map = Some((crate::vk::Image::new(&self.gpu, "shadow.map", info)?, None));
+        }
+        let Some((img, held)) = self.shadow_map.as_mut() else { return Err(crate::vk::GfxError::Invalid("shadow map".into())) };
+        let render = settings.auto_refresh || *held != Some(key);
+        *held = Some(key);
+        Ok(ShadowMapInput {
+            image: ImportedImage {
+                image: img.raw,
+                view: img.view,
+                format: img.info.format,
+                extent: img.extent2d(),
+                initial_layout: if render { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL },
+                // The previous frames' readers (lighting, xray).
+                initial_stages: vk::PipelineStageFlags2::COMPUTE_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER,
+                initial_access: vk::AccessFlags2::empty(),
+            },
+            render,
+        })
     }
 
     pub fn texture_arrived(&mut self, scene: &Scene, index: usize) -> GfxResult<()> {
@@ -146,12 +190,17 @@ impl Renderer {
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
         self.stats.lights = data.lights.len();
+        let shadow_key = data.shadow.as_ref().map(|s| s.key);
         self.data[slot] = Some(data);
+        let shadow_map = match (shadow_key, self.scene.is_some()) {
+            (Some(key), true) => Some(self.shadow_map_input(key, &settings.shadow)?),
+            _ => None,
+        };
         let Self { passes, buffers, data, scene: scene_gpu, executor, stats, .. } = self;
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = Graph::new(extent);
         let mut out = g.import("output", target);
-        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings }, &mut out);
+        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map }, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
         let compiled = executor.execute(g, rec, slot)?;

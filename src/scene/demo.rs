@@ -204,7 +204,7 @@ pub fn demo_scene() -> Scene {
     s.models = vec![Model::new("demo", vec![0])];
 
     // lights
-    let mut sun = Light::directional("sun", Vec3::new(-0.45, -1.0, -0.35), Vec3::new(1.0, 0.95, 0.88), 2.2);
+    let mut sun = Light::directional("sun", Vec3::new(0.55, -1.0, -0.3), Vec3::new(1.0, 0.95, 0.88), 2.2);
     sun.casts_shadow = true;
     sun.ambient = Vec3::splat(0.08);
     let spot_pos = DVec3::new(0.0, 5.0, 3.0);

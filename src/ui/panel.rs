@@ -57,7 +57,7 @@ pub fn show(ui: &mut egui::Ui, m: PanelModel) {
             cameras(ui, m.scene);
             scene(ui, m.scene_path, m.status, m.actions);
             shaders(ui, &m.shaders, &m.shader_errors, m.actions);
-            ui.small("Esc: mouse to camera/UI · right Ctrl: hide panel · WASD/QE, Shift fast");
+            ui.small("Esc: mouse to camera/UI · right Ctrl: hide panel · WASD/QE, Shift fast · F12 screenshot · Ctrl+Q quit");
         });
     });
 }
@@ -88,6 +88,25 @@ fn passes(ui: &mut egui::Ui, s: &mut RenderSettings) {
         ui.checkbox(&mut s.gbuffer.enabled, "gbuffer: draw geometry");
         ui.checkbox(&mut s.gbuffer.use_materials, "gbuffer: use material maps (reload scene)");
         ui.checkbox(&mut s.gbuffer.force_wireframe, "gbuffer: force wireframe");
+        ui.checkbox(&mut s.shadow.enabled, "shadow");
+        if s.shadow.enabled {
+            ui.checkbox(&mut s.shadow.auto_refresh, "shadow: auto refresh");
+            ui.add(egui::Slider::new(&mut s.shadow.frustum_size, 0.0..=200.0).text("shadow frustum size (0 = fit)"));
+            ui.add(egui::Slider::new(&mut s.shadow.bias_constant, 0.0..=8.0).text("shadow bias"));
+            ui.add(egui::Slider::new(&mut s.shadow.bias_slope, 0.0..=8.0).text("shadow slope bias"));
+            ui.add(egui::Slider::new(&mut s.shadow.strength, 0.0..=1.0).text("shadow strength"));
+            ui.add(egui::Slider::new(&mut s.shadow.pcf_radius, 0..=4).text("PCF radius"));
+            ui.checkbox(&mut s.shadow.pcf_randomize, "PCF randomize");
+        }
+        ui.checkbox(&mut s.ssao.enabled, "ssao");
+        if s.ssao.enabled {
+            ui.add(egui::Slider::new(&mut s.ssao.radius, 0.05..=4.0).text("SSAO radius"));
+            ui.add(egui::Slider::new(&mut s.ssao.bias, 0.0..=0.2).text("SSAO bias"));
+            ui.add(egui::Slider::new(&mut s.ssao.strength, 0.1..=6.0).text("SSAO strength"));
+            ui.add(egui::Slider::new(&mut s.ssao.samples, 1..=32).text("SSAO samples"));
+            ui.add(egui::Slider::new(&mut s.ssao.blur_radius, 0..=8).text("SSAO blur"));
+            ui.checkbox(&mut s.ssao.half_resolution, "SSAO half resolution");
+        }
         ui.checkbox(&mut s.lighting.enabled, "lighting");
         ui.horizontal(|ui| {
             ui.radio_value(&mut s.lighting.shading, Shading::BlinnPhong, "Blinn-Phong");

@@ -257,6 +257,24 @@ impl<'a> Recorder<'a> {
         unsafe { self.dev().cmd_copy_image_to_buffer(self.cmd, image, layout, buffer.raw, &[region]) };
     }
 
+    /// Copies a whole single-mip colour image (2D or 3D) into `buffer`, tightly packed.
+    pub fn copy_image3d_to_buffer(&self, image: vk::Image, layout: vk::ImageLayout, extent: vk::Extent3D, buffer: &Buffer) {
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
+            .image_extent(extent);
+        // SAFETY: image in TRANSFER_SRC layout (graph barrier), buffer large enough (caller).
+        unsafe { self.dev().cmd_copy_image_to_buffer(self.cmd, image, layout, buffer.raw, &[region]) };
+    }
+
+    /// Clears every texel of a single-mip, single-layer colour image (e.g. an R32_UINT storage
+    /// volume) to `value` in all channels, with vkCmdClearColorImage.
+    pub fn clear_color_image_u32(&self, image: vk::Image, layout: vk::ImageLayout, value: u32) {
+        let color = vk::ClearColorValue { uint32: [value; 4] };
+        let range = vk::ImageSubresourceRange { aspect_mask: vk::ImageAspectFlags::COLOR, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 };
+        // SAFETY: image in TRANSFER_DST_OPTIMAL or GENERAL (graph barrier), created with TRANSFER_DST.
+        unsafe { self.dev().cmd_clear_color_image(self.cmd, image, layout, &color, &[range]) };
+    }
+
     pub fn write_timestamp(&self, pool: vk::QueryPool, index: u32) {
         // SAFETY: the query was reset this frame.
         unsafe { self.gpu.device().cmd_write_timestamp2(self.cmd, vk::PipelineStageFlags2::ALL_COMMANDS, pool, index) };

@@ -21,6 +21,11 @@ impl ImageInfo {
     pub fn d2(format: vk::Format, width: u32, height: u32, usage: vk::ImageUsageFlags) -> Self {
         Self { format, extent: vk::Extent3D { width, height, depth: 1 }, mip_levels: 1, layers: 1, usage, ty: vk::ImageType::TYPE_2D }
     }
+    /// A 3D image (one mip, one layer).
+    pub fn d3(format: vk::Format, extent: [u32; 3], usage: vk::ImageUsageFlags) -> Self {
+        let [width, height, depth] = extent;
+        Self { format, extent: vk::Extent3D { width, height, depth }, mip_levels: 1, layers: 1, usage, ty: vk::ImageType::TYPE_3D }
+    }
     pub fn with_mips(mut self) -> Self {
         self.mip_levels = mip_count(self.extent.width, self.extent.height);
         self
@@ -72,10 +77,15 @@ pub struct Image {
 impl Image {
     pub fn new(gpu: &Gpu, name: &str, info: ImageInfo) -> GfxResult<Self> {
         let e = info.extent;
-        let max = gpu.limits().max_image_dimension2_d;
-        if e.width == 0 || e.height == 0 || e.depth == 0 || e.width > max || e.height > max {
+        let (max, max_depth, limit) = if info.ty == vk::ImageType::TYPE_3D {
+            let m = gpu.limits().max_image_dimension3_d;
+            (m, m, "maxImageDimension3D")
+        } else {
+            (gpu.limits().max_image_dimension2_d, 1, "maxImageDimension2D")
+        };
+        if e.width == 0 || e.height == 0 || e.depth == 0 || e.width > max || e.height > max || e.depth > max_depth {
             return Err(GfxError::Invalid(format!(
-                "image '{name}': size {}x{}x{} outside 1..={max}",
+                "image '{name}': size {}x{}x{} outside 1..={max} (the device's {limit})",
                 e.width, e.height, e.depth
             )));
         }

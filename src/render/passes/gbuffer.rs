@@ -5,7 +5,7 @@ use crate::graph::{Graph, Handle, Image, ImageDesc, SizeClass};
 use crate::render::extract::Draw;
 use crate::render::frame_buffers::FrameBuffers;
 use crate::render::scene_gpu::SceneGpu;
-use crate::scene::Vertex;
+use crate::render::gbuffer_layout::vertex_layout;
 use crate::settings::GbufferSettings;
 use crate::shaders::gen::{gbuffer_frag, gbuffer_vert};
 use crate::shaders::ShaderLibrary;
@@ -39,20 +39,6 @@ pub struct GbufferOutputs {
 
 fn variant(double_sided: bool, wireframe: bool) -> usize {
     double_sided as usize | ((wireframe as usize) << 1)
-}
-
-fn vertex_layout() -> (Vec<vk::VertexInputBindingDescription>, Vec<vk::VertexInputAttributeDescription>) {
-    let stride = std::mem::size_of::<Vertex>() as u32;
-    let attr = |location, format, offset| vk::VertexInputAttributeDescription { location, binding: 0, format, offset };
-    (
-        vec![vk::VertexInputBindingDescription { binding: 0, stride, input_rate: vk::VertexInputRate::VERTEX }],
-        vec![
-            attr(0, vk::Format::R32G32B32_SFLOAT, std::mem::offset_of!(Vertex, position) as u32),
-            attr(1, vk::Format::R32G32B32_SFLOAT, std::mem::offset_of!(Vertex, normal) as u32),
-            attr(2, vk::Format::R32G32_SFLOAT, std::mem::offset_of!(Vertex, uv) as u32),
-            attr(3, vk::Format::R32G32B32A32_SFLOAT, std::mem::offset_of!(Vertex, tangent) as u32),
-        ],
-    )
 }
 
 impl GbufferPass {

@@ -1,6 +1,10 @@
 //! One file per pass; see `render::frame` for how they are wired.
+pub mod debug_image;
 pub mod debug_view;
 pub mod gbuffer;
 pub mod lighting;
 pub mod readback;
+pub mod shadow;
+pub mod ssao;
 pub mod tonemap;
+pub mod voxelize_gpu;

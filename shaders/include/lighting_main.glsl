@@ -1,0 +1,124 @@
+// Body of the lighting pass, included by lighting*.comp with WITH_SHADOWS / WITH_AO defined
+// or not: a disabled feature has no binding at all (no dummy images).
+// Deferred Blinn-Phong (or Phong) over every light, as the original engine; positions from depth.
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+#include "gbuffer.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform FrameBlock { FrameConstants f; } frame;
+layout(set = 0, binding = 1, std430) readonly buffer LightBlock { GpuLight l[]; } lights;
+layout(set = 0, binding = 2) uniform sampler2D depth_tex;
+layout(set = 0, binding = 3) uniform sampler2D normal_tex;
+layout(set = 0, binding = 4) uniform sampler2D albedo_tex;
+layout(set = 0, binding = 5) uniform sampler2D material_tex;
+layout(set = 0, binding = 6) uniform sampler2D emissive_tex;
+layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D hdr_out;
+#ifdef WITH_SHADOWS
+layout(set = 0, binding = 8) uniform ShadowBlock { ShadowConstants s; } shadow;
+layout(set = 0, binding = 9) uniform sampler2D shadow_map;
+
+// Fraction of the shadow light reaching `pos` (camera-relative), PCF over (2r+1)^2 taps,
+// optionally rotated per pixel.
+float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
+    vec3 p = pos + shadow.s.camera_offset.xyz + n * shadow.s.params.w;
+    vec4 lp = shadow.s.light_view_proj * vec4(p, 1.0);
+    vec3 ndc = lp.xyz / lp.w;
+    vec2 uv = ndc.xy * 0.5 + 0.5;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z >= 1.0) return 1.0;
+    int r = int(shadow.s.params.y);
+    float a = shadow.s.params.z > 0.5 ? fract(sin(dot(vec2(pixel), vec2(12.9898, 78.233))) * 43758.5453) * 6.2831853 : 0.0;
+    mat2 rot = mat2(cos(a), sin(a), -sin(a), cos(a));
+    float lit = 0.0;
+    float taps = 0.0;
+    for (int y = -r; y <= r; ++y) {
+        for (int x = -r; x <= r; ++x) {
+            vec2 o = rot * vec2(x, y) * shadow.s.texel.xy;
+            lit += ndc.z <= texture(shadow_map, uv + o).r ? 1.0 : 0.0;
+            taps += 1.0;
+        }
+    }
+    return 1.0 - shadow.s.params.x * (1.0 - lit / taps);
+}
+#endif
+#ifdef WITH_AO
+layout(set = 0, binding = 10) uniform sampler2D ao_tex;
+#endif
+
+// Background until the skybox pass exists: the background colour towards the zenith, paler at
+// the horizon, darker below it.
+vec3 sky(vec3 dir) {
+    // Radiance scale: the background colour is what the zenith shows after tone mapping.
+    vec3 bg = frame.f.background.rgb * 2.5;
+    vec3 zenith = bg;
+    vec3 horizon = mix(bg, vec3(2.2), 0.5);
+    vec3 ground = bg * 0.3;
+    return dir.y >= 0.0 ? mix(horizon, zenith, pow(dir.y, 0.6)) : mix(horizon, ground, pow(-dir.y, 0.5));
+}
+
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = imageSize(hdr_out);
+    if (p.x >= size.x || p.y >= size.y) return;
+    vec2 uv = (vec2(p) + 0.5) / vec2(size);
+    float depth = texelFetch(depth_tex, p, 0).r;
+    if (depth <= 0.0) {
+        // Reverse-Z infinite far: depth 0 is the background; w = 0 gives the view direction.
+        vec4 d = frame.f.inv_view_proj * vec4(uv * 2.0 - 1.0, 0.0, 1.0);
+        imageStore(hdr_out, p, vec4(sky(normalize(d.xyz)), 1.0));
+        return;
+    }
+    vec3 pos = reconstruct_position(frame.f.inv_view_proj, uv, depth);
+    vec3 n = decode_normal(texelFetch(normal_tex, p, 0).rg);
+    vec4 alb = texelFetch(albedo_tex, p, 0);
+    vec4 mat = texelFetch(material_tex, p, 0);
+    vec3 albedo = alb.rgb;
+    float spec_intensity = alb.a;
+    float shininess = decode_shininess(mat.r);
+    float ao = mat.a;
+#ifdef WITH_AO
+    ao *= texture(ao_tex, uv).r;
+#endif
+    vec3 v = normalize(-pos);
+    bool phong = frame.f.counts.y == 1u;
+    if (frame.f.counts.y == 2u) {
+        // Lighting switched off: unlit albedo + emissive.
+        imageStore(hdr_out, p, vec4(finite_or_zero(albedo + texelFetch(emissive_tex, p, 0).rgb), 1.0));
+        return;
+    }
+
+    vec3 color = frame.f.ambient.rgb * albedo * ao;
+    uint count = frame.f.counts.x;
+    for (uint i = 0u; i < count; ++i) {
+        GpuLight L = lights.l[i];
+        uint kind = uint(L.position.w);
+        vec3 l;
+        float atten = 1.0;
+        if (kind == LIGHT_DIRECTIONAL) {
+            l = -normalize(L.direction.xyz);
+        } else {
+            vec3 d = L.position.xyz - pos;
+            float dist = length(d);
+            l = d / max(dist, 1e-6);
+            atten = 1.0 / (1.0 + L.attenuation.x * dist + L.attenuation.y * dist * dist);
+            if (kind == LIGHT_SPOT) {
+                float c = dot(-l, normalize(L.direction.xyz));
+                atten *= smoothstep(L.attenuation.w, L.attenuation.z, c);
+            }
+        }
+        float intensity = L.direction.w;
+#ifdef WITH_SHADOWS
+        if (i == uint(shadow.s.camera_offset.w)) intensity *= shadow_visibility(pos, n, p);
+#endif
+        float ndl = max(dot(n, l), 0.0);
+        float s = 0.0;
+        if (ndl > 0.0) {
+            s = phong ? pow(max(dot(reflect(-l, n), v), 0.0), shininess)
+                      : pow(max(dot(n, normalize(l + v)), 0.0), shininess);
+        }
+        color += atten * (L.ambient.rgb * albedo * ao
+                          + intensity * (L.diffuse.rgb * albedo * ndl + L.specular.rgb * spec_intensity * s));
+    }
+    color += texelFetch(emissive_tex, p, 0).rgb;
+    imageStore(hdr_out, p, vec4(finite_or_zero(color), 1.0));
+}

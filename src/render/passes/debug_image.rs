@@ -1,0 +1,29 @@
+//! Xray of an intermediate image (shadow map, SSAO before and after the blur): its red channel
+//! as grey, filling the output.
+#![deny(unsafe_code)]
+use crate::graph::{Graph, Handle, Image};
+use crate::shaders::gen::{debug_image_frag as sh, fullscreen_vert};
+use crate::shaders::ShaderLibrary;
+use crate::vk::{raw as vk, GfxResult, Gpu, GraphicsDesc, PassKind, Pipeline, SamplerInfo};
+
+pub struct DebugImagePass {
+    pipeline: Pipeline,
+}
+
+impl DebugImagePass {
+    pub fn new(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Self> {
+        let desc = GraphicsDesc::fullscreen("debug_image", shaders.get(fullscreen_vert::FILE)?, shaders.get(sh::FILE)?, output);
+        Ok(Self { pipeline: Pipeline::graphics(gpu, &desc)? })
+    }
+
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, image: &Handle<Image>, target: &mut Handle<Image>) {
+        g.pass("debug_image", PassKind::Graphics)
+            .sampled_with(sh::IMAGE_TEX, image, SamplerInfo::NEAREST_CLAMP)
+            .color(target, Some([0.0, 0.0, 0.0, 1.0]))
+            .record(move |ctx| {
+                ctx.bind(&self.pipeline)?;
+                ctx.rec.draw(3, 1);
+                Ok(())
+            });
+    }
+}

@@ -1,0 +1,213 @@
+//! GPU voxelizer (the original engine's geometry-shader method, on Vulkan): a transfer pass
+//! clears the volume, then one graphics pass with no attachments (render area = the voxel
+//! resolution) draws every mesh. `voxelize.vert` maps world to grid space with the CPU
+//! voxelizer's `GridMapping`; `voxelize.geom` picks each triangle's dominant axis and enlarges it
+//! for conservative coverage (Hasselgren, Akenine-Moeller and Ohlsson, "Conservative
+//! Rasterization", GPU Gems 2, 2005); `voxelize.frag` tests every voxel of the pixel's depth
+//! range against the triangle with the SAT test of Akenine-Moeller (2001) on closed boxes and
+//! averages colour and normal into R32_UINT 3D images with compare-and-swap. The set written is
+//! therefore a superset of the CPU exact set (same grid, same closed-box rule).
+#![deny(unsafe_code)]
+use crate::gpu_types::{VoxelizePush, VoxelizeVertex};
+use crate::graph::{Executor, Graph, Handle, Image};
+use crate::render::voxel_volume::{VolumeReadback, VoxelVolume, VoxelizeGeometry};
+use crate::shaders::gen::{voxelize_frag, voxelize_geom, voxelize_vert};
+use crate::shaders::ShaderLibrary;
+use crate::voxel::voxelize::GridMapping;
+use crate::vk::{raw as vk, Buffer, GfxError, GfxResult, Gpu, GraphicsDesc, PassKind, Pipeline};
+
+/// Settings of the GPU voxelizer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VoxelizeGpuSettings {
+    pub enabled: bool,
+    /// Voxels along the longest side of the model bounds (cubic voxels, as `Resolution::Cube`).
+    pub resolution: u32,
+    /// Re-voxelize every frame (the original engine's real-time mode); otherwise only on demand.
+    pub auto_refresh: bool,
+    /// Boxes (and the rasterized footprint) are inflated by this many voxels so float rounding
+    /// and rasterization tie rules never drop a touching voxel. 1e-3 exceeds the f32 spacing of
+    /// grid coordinates up to 4096 (4.9e-4); with 0, triangles lying exactly on grid planes
+    /// (SimpleMeshes) lose about 5% of their voxels.
+    pub epsilon: f32,
+}
+
+impl Default for VoxelizeGpuSettings {
+    fn default() -> Self {
+        Self { enabled: true, resolution: 128, auto_refresh: false, epsilon: 1e-3 }
+    }
+}
+
+impl VoxelizeGpuSettings {
+    /// Whether a frame should voxelize: every frame in real-time mode, else when requested.
+    pub fn should_run(&self, requested: bool) -> bool {
+        self.enabled && (self.auto_refresh || requested)
+    }
+}
+
+pub struct VoxelizeGpuPass {
+    pipeline: Pipeline,
+}
+
+pub struct VoxelizeGpuInputs<'a> {
+    pub geometry: &'a VoxelizeGeometry,
+    /// Must be the mapping the volume was sized for (`mapping.dims == volume dims`).
+    pub mapping: GridMapping,
+    /// The volume's images (imported), overwritten by this pass.
+    pub color: Handle<Image>,
+    pub normal: Handle<Image>,
+}
+
+pub struct VoxelizeGpuOutputs {
+    pub color: Handle<Image>,
+    pub normal: Handle<Image>,
+}
+
+/// What one blocking voxelization measured and read back.
+#[derive(Clone, Debug)]
+pub struct VoxelizeGpuRun {
+    /// GPU milliseconds of the clear and voxelize passes (timestamps).
+    pub clear_ms: f64,
+    pub voxelize_ms: f64,
+    pub readback: Option<VolumeReadback>,
+}
+
+impl VoxelizeGpuPass {
+    pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
+        let stride = std::mem::size_of::<VoxelizeVertex>() as u32;
+        let attr = |location, format, offset| vk::VertexInputAttributeDescription { location, binding: 0, format, offset };
+        let pipeline = Pipeline::graphics(
+            gpu,
+            &GraphicsDesc {
+                name: "voxelize_gpu".into(),
+                vertex: shaders.get(voxelize_vert::FILE)?,
+                geometry: Some(shaders.get(voxelize_geom::FILE)?),
+                fragment: Some(shaders.get(voxelize_frag::FILE)?),
+                vertex_bindings: vec![vk::VertexInputBindingDescription { binding: 0, stride, input_rate: vk::VertexInputRate::VERTEX }],
+                vertex_attributes: vec![
+                    attr(0, vk::Format::R32G32B32_SFLOAT, std::mem::offset_of!(VoxelizeVertex, position) as u32),
+                    attr(1, vk::Format::R32G32_SFLOAT, std::mem::offset_of!(VoxelizeVertex, uv) as u32),
+                ],
+                topology: vk::PrimitiveTopology::TRIANGLE_LIST,
+                polygon_mode: vk::PolygonMode::FILL,
+                cull_mode: vk::CullModeFlags::NONE,
+                color_formats: vec![],
+                depth_format: None,
+                depth_test: false,
+                depth_write: false,
+                depth_compare: vk::CompareOp::ALWAYS,
+                depth_bias: false,
+                alpha_blend: false,
+            },
+        )?;
+        Ok(Self { pipeline })
+    }
+
+    /// Uploads voxelizer input for this pass (textures bound in set 1 of its pipeline).
+    pub fn upload(&self, gpu: &Gpu, inputs: &[crate::voxel::input::VoxelizeInput]) -> GfxResult<VoxelizeGeometry> {
+        let b = voxelize_frag::BASE_COLOR_MAP;
+        let layout = self.pipeline.set_layout(b.set).ok_or_else(|| GfxError::Invalid("voxelize_gpu: no texture set layout".into()))?;
+        VoxelizeGeometry::new(gpu, inputs, layout, b.binding)
+    }
+
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: VoxelizeGpuInputs<'a>, s: &VoxelizeGpuSettings) -> VoxelizeGpuOutputs {
+        let (mut color, mut normal) = (i.color, i.normal);
+        let (hc, hn) = (color.clone(), normal.clone());
+        g.pass("voxelize_gpu.clear", PassKind::Transfer).transfer_dst(&mut color).transfer_dst(&mut normal).record(move |ctx| {
+            for h in [&hc, &hn] {
+                ctx.rec.clear_color_image_u32(ctx.image(h)?.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, 0);
+            }
+            Ok(())
+        });
+        let m = i.mapping;
+        let side = m.dims.iter().copied().max().unwrap_or(1);
+        let mut push = VoxelizePush {
+            origin: [m.origin[0], m.origin[1], m.origin[2], s.epsilon],
+            voxel_size: [m.voxel_size[0], m.voxel_size[1], m.voxel_size[2], 0.0],
+            dims: [m.dims[0], m.dims[1], m.dims[2], side],
+            ..Default::default()
+        };
+        let geo = i.geometry;
+        let p = &self.pipeline;
+        g.pass("voxelize_gpu", PassKind::Graphics)
+            .storage_rw(voxelize_frag::COLOR_VOLUME, &mut color)
+            .storage_rw(voxelize_frag::NORMAL_VOLUME, &mut normal)
+            .render_area(vk::Extent2D { width: side, height: side })
+            .record(move |ctx| {
+                ctx.bind(p)?;
+                ctx.rec.bind_vertex_buffer(&geo.vertices);
+                ctx.rec.bind_index_buffer(&geo.indices);
+                for mesh in geo.meshes.iter().filter(|m| m.index_count > 0) {
+                    ctx.rec.bind_set(p, voxelize_frag::BASE_COLOR_MAP.set, mesh.set);
+                    push.base_color = mesh.base_color;
+                    push.flags = [mesh.textured as u32, 0, 0, 0];
+                    ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
+                    ctx.rec.draw_indexed(mesh.index_count, mesh.first_index, 0);
+                }
+                Ok(())
+            });
+        VoxelizeGpuOutputs { color, normal }
+    }
+
+    /// Voxelizes `geometry` into `volume` in one blocking submit (graph: clear, voxelize and,
+    /// when `readback`, a copy to the host), returning the GPU pass times.
+    pub fn run_blocking(
+        &self,
+        gpu: &Gpu,
+        executor: &mut Executor,
+        geometry: &VoxelizeGeometry,
+        volume: &VoxelVolume,
+        mapping: GridMapping,
+        s: &VoxelizeGpuSettings,
+        readback: bool,
+    ) -> GfxResult<VoxelizeGpuRun> {
+        if mapping.dims != volume.dims {
+            return Err(GfxError::Invalid(format!("voxelize_gpu: mapping dims {:?} differ from the volume's {:?}", mapping.dims, volume.dims)));
+        }
+        VoxelVolume::check_dims(gpu, mapping.dims)?;
+        let buffers = if readback {
+            Some((volume.readback_buffer(gpu, "voxelize.readback.color")?, volume.readback_buffer(gpu, "voxelize.readback.normal")?))
+        } else {
+            None
+        };
+        let side = mapping.dims.iter().copied().max().unwrap_or(1);
+        let mut g = Graph::new(vk::Extent2D { width: side, height: side });
+        let (color, normal) = volume.import_discard(&mut g, "voxelize");
+        let out = self.add(&mut g, VoxelizeGpuInputs { geometry, mapping, color, normal }, s);
+        match &buffers {
+            Some((bc, bn)) => add_readback(&mut g, &out, volume.dims, bc, bn),
+            None => {
+                g.export(&out.color, crate::vk::Access::StorageRead);
+                g.export(&out.normal, crate::vk::Access::StorageRead);
+            }
+        }
+        gpu.one_shot(|rec| executor.execute(g, rec, 0).map(|_| ()))?;
+        executor.frame_finished(0, gpu.shared.current_frame());
+        let ms = |name: &str| executor.timings.iter().find(|(n, _)| n == name).map(|(_, t)| *t).unwrap_or(f64::NAN);
+        let readback = match &buffers {
+            Some((bc, bn)) => Some(VolumeReadback {
+                dims: volume.dims,
+                color: bytemuck::pod_collect_to_vec(bc.read()?),
+                normal: bytemuck::pod_collect_to_vec(bn.read()?),
+            }),
+            None => None,
+        };
+        Ok(VoxelizeGpuRun { clear_ms: ms("voxelize_gpu.clear"), voxelize_ms: ms("voxelize_gpu"), readback })
+    }
+}
+
+/// Copies both volume images into host-visible buffers (a side-effect pass).
+fn add_readback<'a>(g: &mut Graph<'a>, out: &VoxelizeGpuOutputs, dims: [u32; 3], color: &'a Buffer, normal: &'a Buffer) {
+    let (hc, hn) = (out.color.clone(), out.normal.clone());
+    let extent = vk::Extent3D { width: dims[0], height: dims[1], depth: dims[2] };
+    g.pass("voxelize_gpu.readback", PassKind::Transfer).transfer_src(&out.color).transfer_src(&out.normal).side_effect().record(move |ctx| {
+        ctx.rec.copy_image3d_to_buffer(ctx.image(&hc)?.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, extent, color);
+        ctx.rec.copy_image3d_to_buffer(ctx.image(&hn)?.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, extent, normal);
+        let mb = vk::MemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::COPY)
+            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ);
+        ctx.rec.barrier(&[], &[], &[mb]);
+        Ok(())
+    });
+}

@@ -1,0 +1,79 @@
+//! Shadows and SSAO: golden images of a scene that shows each effect, semantic checks that
+//! cannot be faked (a shadow darkens the floor behind an occluder, AO darkens a corner), and
+//! turning an effect off removes its passes from the compiled graph.
+mod common;
+use voxen::render::headless::Headless;
+use voxen::scene::demo::demo_scene;
+use voxen::settings::{DebugChannel, RenderSettings, View};
+
+fn luminance(p: &image::Rgba<u8>) -> f32 {
+    0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32
+}
+
+fn mean_lum(img: &image::RgbaImage) -> f32 {
+    img.pixels().map(luminance).sum::<f32>() / (img.width() * img.height()) as f32
+}
+
+#[test]
+fn shadow_and_ssao_goldens_and_effect() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let mut h = Headless::new(&gpu, 160, 90).expect("headless");
+    let all = RenderSettings::default();
+    h.renderer.set_scene(&scene, &all).expect("upload");
+    let with = h.render(&scene, &all, 1).expect("render");
+    let no_shadow = RenderSettings { shadow: voxen::settings::ShadowSettings { enabled: false, ..all.shadow }, ..all };
+    let without = h.render(&scene, &no_shadow, 1).expect("render");
+    assert!(!h.renderer.stats.culled_passes.contains(&"shadow".to_string()));
+    // Shadows only remove light.
+    let darker = with.pixels().zip(without.pixels()).filter(|(a, b)| luminance(a) + 8.0 < luminance(b)).count();
+    let brighter = with.pixels().zip(without.pixels()).filter(|(a, b)| luminance(a) > luminance(b) + 8.0).count();
+    assert!(darker > 150, "a visible shadow: {darker} pixels darker");
+    assert!(brighter < darker / 20, "shadows never add light: {brighter} brighter");
+    common::golden::check("effects_shadow", &with, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    let ao = h.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::SsaoBlur), ..all }, 1).expect("ao");
+    // Ambient visibility: mostly open (white), with occluded contact regions.
+    let occluded = ao.pixels().filter(|p| p[0] < 235).count();
+    let min = ao.pixels().map(|p| p[0]).min().unwrap_or(255);
+    assert!(mean_lum(&ao) > 200.0 && occluded > 20 && min < 220, "mean {} occluded {occluded} min {min}", mean_lum(&ao));
+    common::golden::check("effects_ssao", &ao, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    let map = h.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::ShadowMap), ..all }, 1).expect("map");
+    common::golden::check("effects_shadow_map", &map, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn disabled_effects_are_not_in_the_graph_and_the_static_map_is_reused() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let mut h = Headless::new(&gpu, 64, 36).expect("headless");
+    let all = RenderSettings::default();
+    h.renderer.set_scene(&scene, &all).expect("upload");
+    h.render(&scene, &all, 1).expect("render");
+    let full = h.renderer.stats.live_passes;
+    let names: Vec<String> = h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect();
+    assert!(names.contains(&"shadow".into()) && names.contains(&"ssao".into()) && names.contains(&"ssao.blur".into()), "{names:?}");
+    // Second frame: the static shadow map is not re-rendered.
+    h.render(&scene, &all, 1).expect("render");
+    let names: Vec<String> = h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect();
+    assert!(!names.contains(&"shadow".into()), "static map reused: {names:?}");
+    assert_eq!(h.renderer.stats.live_passes, full - 1);
+    // Auto-refresh renders it every frame.
+    let auto = RenderSettings { shadow: voxen::settings::ShadowSettings { auto_refresh: true, ..all.shadow }, ..all };
+    h.render(&scene, &auto, 1).expect("render");
+    assert!(h.renderer.gpu_timings().iter().any(|(n, _)| n == "shadow"));
+    // Everything off: neither pass exists.
+    let off = RenderSettings {
+        shadow: voxen::settings::ShadowSettings { enabled: false, ..all.shadow },
+        ssao: voxen::settings::SsaoSettings { enabled: false, ..all.ssao },
+        ..all
+    };
+    h.render(&scene, &off, 1).expect("render");
+    let names: Vec<String> = h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect();
+    assert_eq!(names, vec!["gbuffer", "lighting", "tonemap", "readback"], "{names:?}");
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}
