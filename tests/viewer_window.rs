@@ -4,7 +4,9 @@
 mod common;
 use std::process::{Child, Command, Stdio};
 
-struct Xvfb(Child);
+/// The server and its stdout: the read end must stay open, or Xvfb dies of SIGPIPE the next
+/// time it prints.
+struct Xvfb(Child, #[allow(dead_code)] std::io::BufReader<std::process::ChildStdout>);
 impl Drop for Xvfb {
     fn drop(&mut self) {
         let _ = self.0.kill();
@@ -12,8 +14,14 @@ impl Drop for Xvfb {
     }
 }
 
-/// Starts Xvfb on a display number it picks itself (-displayfd), so parallel tests never clash.
-fn start_xvfb() -> (Xvfb, String) {
+/// The viewer tests run one at a time (each with its own X server) to keep CPU contention on
+/// lavapipe low.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Starts Xvfb on a display number it picks itself (-displayfd) and waits until it accepts a
+/// client.
+fn start_xvfb() -> (Xvfb, String, std::sync::MutexGuard<'static, ()>) {
+    let guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     use std::io::BufRead;
     let mut child = Command::new("Xvfb")
         .args(["-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
@@ -21,11 +29,44 @@ fn start_xvfb() -> (Xvfb, String) {
         .stderr(Stdio::null())
         .spawn()
         .unwrap_or_else(|e| panic!("cannot start Xvfb ({e}); install the apt package xvfb"));
-    let stdout = child.stdout.take().expect("stdout");
+    let mut stdout = std::io::BufReader::new(child.stdout.take().expect("stdout"));
     let mut line = String::new();
-    std::io::BufReader::new(stdout).read_line(&mut line).expect("display number from Xvfb");
+    stdout.read_line(&mut line).expect("display number from Xvfb");
     let n: u32 = line.trim().parse().unwrap_or_else(|_| panic!("Xvfb printed '{line}'"));
-    (Xvfb(child), format!(":{n}"))
+    let display = format!(":{n}");
+    for _ in 0..200 {
+        let ok = Command::new("xdotool").arg("getdisplaygeometry").env("DISPLAY", &display).output().map(|o| o.status.success()).unwrap_or(false);
+        if ok {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    (Xvfb(child, stdout), display, guard)
+}
+
+/// Xvfb occasionally hands out a display whose first client connection is refused (seen about
+/// once in ten runs on a loaded 2-core machine); the viewer then exits at once with winit's
+/// "Failed to open connection to X server". That is the X test harness, not the viewer: start a
+/// fresh server and try again (three attempts).
+const X_REFUSED: &str = "Failed to open connection to X server";
+
+fn viewer_output(args: &[&str], cwd: &std::path::Path) -> std::process::Output {
+    for attempt in 1..=3 {
+        let (_x, display, _serial) = start_xvfb();
+        let out = Command::new(env!("CARGO_BIN_EXE_voxen"))
+            .current_dir(cwd)
+            .args(args)
+            .env("DISPLAY", &display)
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .expect("run viewer");
+        if attempt < 3 && String::from_utf8_lossy(&out.stderr).contains(X_REFUSED) {
+            eprintln!("X server refused the viewer on {display}; retrying with a fresh one");
+            continue;
+        }
+        return out;
+    }
+    unreachable!()
 }
 
 #[test]
@@ -33,13 +74,7 @@ fn resize_minimise_restore_sequence_is_validation_clean() {
     if common::gpu().is_none() {
         return;
     }
-    let (_x, display) = start_xvfb();
-    let out = Command::new(env!("CARGO_BIN_EXE_voxen"))
-        .args(["view", "demo", "--resize-test", "--size", "400x300"])
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("run viewer");
+    let out = viewer_output(&["view", "demo", "--resize-test", "--size", "400x300"], &common::temp_dir("resize"));
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
@@ -57,15 +92,8 @@ fn viewer_capture_of_frame_three_writes_an_rdc() {
     if common::gpu().is_none() {
         return;
     }
-    let (_x, display) = start_xvfb();
     let dir = common::temp_dir("capture_viewer");
-    let out = Command::new(env!("CARGO_BIN_EXE_voxen"))
-        .current_dir(&dir)
-        .args(["view", "demo", "--exit-after", "5", "--capture-frame", "3", "--size", "320x200"])
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("run viewer");
+    let out = viewer_output(&["view", "demo", "--exit-after", "5", "--capture-frame", "3", "--size", "320x200"], &dir);
     assert!(out.status.success(), "{}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     let rdc: Vec<_> = std::fs::read_dir(&dir).expect("dir").flatten().filter(|e| e.path().extension().map(|x| x == "rdc").unwrap_or(false)).collect();
     assert_eq!(rdc.len(), 1, "one capture written in {}", dir.display());
@@ -76,37 +104,57 @@ fn f12_saves_a_screenshot_of_the_frame_without_the_panel() {
     if common::gpu().is_none() {
         return;
     }
-    let (_x, display) = start_xvfb();
     let dir = common::temp_dir("screenshot");
-    let viewer = Command::new(env!("CARGO_BIN_EXE_voxen"))
-        .current_dir(&dir)
-        .args(["view", "demo", "--size", "320x200"])
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("viewer");
-    // Watchdog: a hung viewer fails the test instead of hanging CI.
-    let pid = viewer.id();
-    std::thread::spawn(move || {
-        std::thread::sleep(std::time::Duration::from_secs(240));
-        let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
-    });
-    let xdotool = |args: &[&str]| {
-        Command::new("xdotool").args(args).env("DISPLAY", &display).output().unwrap_or_else(|e| panic!("xdotool ({e}); install the apt package xdotool"))
+    let xdotool = |display: &str, args: &[&str]| {
+        Command::new("xdotool").args(args).env("DISPLAY", display).output().unwrap_or_else(|e| panic!("xdotool ({e}); install the apt package xdotool"))
     };
-    let mut window = String::new();
-    // Generous: under CI load the first frame (pipeline creation on lavapipe) can take a while.
-    for _ in 0..1200 {
-        let out = xdotool(&["search", "--name", "voxen"]);
-        window = String::from_utf8_lossy(&out.stdout).lines().next().unwrap_or_default().to_string();
-        if !window.is_empty() {
-            break;
+    let mut attempt = 0;
+    let (_x, display, _serial, viewer, window) = loop {
+        attempt += 1;
+        let (x, display, serial) = start_xvfb();
+        let mut viewer = Command::new(env!("CARGO_BIN_EXE_voxen"))
+            .current_dir(&dir)
+            .args(["view", "demo", "--size", "320x200"])
+            .env("DISPLAY", &display)
+            .env_remove("WAYLAND_DISPLAY")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("viewer");
+        // Watchdog: a hung viewer fails the test instead of hanging CI.
+        let pid = viewer.id();
+        std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_secs(240));
+            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
+        });
+        let mut window = String::new();
+        let mut exited = false;
+        // Generous: under CI load the first frame (pipeline creation on lavapipe) can take a while.
+        for _ in 0..1200 {
+            let out = xdotool(&display, &["search", "--name", "voxen"]);
+            window = String::from_utf8_lossy(&out.stdout).lines().next().unwrap_or_default().to_string();
+            if !window.is_empty() {
+                break;
+            }
+            if viewer.try_wait().map(|s| s.is_some()).unwrap_or(false) {
+                exited = true;
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(50));
         }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    assert!(!window.is_empty(), "viewer window never appeared");
+        if window.is_empty() {
+            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
+            let out = viewer.wait_with_output().expect("viewer output");
+            let err = String::from_utf8_lossy(&out.stderr);
+            if exited && attempt < 3 && err.contains(X_REFUSED) {
+                eprintln!("X server refused the viewer on {display}; retrying with a fresh one");
+                continue;
+            }
+            panic!("viewer window never appeared:\n{}\n{err}", String::from_utf8_lossy(&out.stdout));
+        }
+        break (x, display, serial, viewer, window);
+    };
+    let xdotool = |args: &[&str]| xdotool(&display, args);
     std::thread::sleep(std::time::Duration::from_millis(500));
     xdotool(&["windowfocus", "--sync", &window, "key", "F12"]);
     let shot = dir.join("voxen-screenshot-1.png");

@@ -275,6 +275,17 @@ impl<'a> Recorder<'a> {
         unsafe { self.dev().cmd_clear_color_image(self.cmd, image, layout, &color, &[range]) };
     }
 
+    /// Makes this command buffer's copies visible to the host once its fence has signalled
+    /// (readbacks).
+    pub fn host_read_barrier(&self) {
+        let mb = vk::MemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::COPY)
+            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ);
+        self.barrier(&[], &[], &[mb]);
+    }
+
     pub fn write_timestamp(&self, pool: vk::QueryPool, index: u32) {
         // SAFETY: the query was reset this frame.
         unsafe { self.gpu.device().cmd_write_timestamp2(self.cmd, vk::PipelineStageFlags2::ALL_COMMANDS, pool, index) };

@@ -161,9 +161,7 @@ impl BrickMap {
     }
     pub fn from_read(src: &dyn VoxelRead) -> Self {
         let mut m = Self::new(src.dims());
-        src.for_each_occupied(&mut |p, v| {
-            m.set(p, v);
-        });
+        super::storage::copy_occupied(src, &mut m);
         m
     }
 }

@@ -23,9 +23,7 @@ impl DenseGrid {
     /// Copies any voxel source into a dense grid.
     pub fn from_read(src: &dyn VoxelRead) -> Self {
         let mut g = Self::new(src.dims());
-        src.for_each_occupied(&mut |p, v| {
-            g.set(p, v);
-        });
+        super::storage::copy_occupied(src, &mut g);
         g
     }
 }

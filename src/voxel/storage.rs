@@ -114,6 +114,13 @@ pub trait VoxelWrite: VoxelRead {
     fn clear(&mut self, p: [u32; 3]) -> bool;
 }
 
+/// Writes every occupied voxel of `src` into `dst` (same coordinates).
+pub fn copy_occupied(src: &dyn VoxelRead, dst: &mut dyn VoxelWrite) {
+    src.for_each_occupied(&mut |p, v| {
+        dst.set(p, v);
+    });
+}
+
 #[inline]
 pub(crate) fn in_bounds(p: [u32; 3], d: [u32; 3]) -> bool {
     p[0] < d[0] && p[1] < d[1] && p[2] < d[2]

@@ -5,6 +5,7 @@ use voxen::vk::Gpu;
 
 pub mod golden;
 pub mod voxel;
+#[allow(unused_imports)]
 pub use voxel::*;
 
 /// Apt packages that provide a Vulkan device and validation on Debian.

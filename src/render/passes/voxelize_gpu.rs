@@ -202,12 +202,7 @@ fn add_readback<'a>(g: &mut Graph<'a>, out: &VoxelizeGpuOutputs, dims: [u32; 3],
     g.pass("voxelize_gpu.readback", PassKind::Transfer).transfer_src(&out.color).transfer_src(&out.normal).side_effect().record(move |ctx| {
         ctx.rec.copy_image3d_to_buffer(ctx.image(&hc)?.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, extent, color);
         ctx.rec.copy_image3d_to_buffer(ctx.image(&hn)?.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, extent, normal);
-        let mb = vk::MemoryBarrier2::default()
-            .src_stage_mask(vk::PipelineStageFlags2::COPY)
-            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-            .dst_access_mask(vk::AccessFlags2::HOST_READ);
-        ctx.rec.barrier(&[], &[], &[mb]);
+        ctx.rec.host_read_barrier();
         Ok(())
     });
 }
