@@ -126,6 +126,17 @@ pub struct SsaoConstants {
 }
 const _: () = assert!(std::mem::size_of::<SsaoConstants>() == 544);
 
+/// Push constants of the FXAA pass.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct FxaaPush {
+    /// x: subpixel amount, y: edge threshold, z: minimum edge threshold, w: show edges (0/1).
+    pub params: [f32; 4],
+    /// x, y: 1/width, 1/height; z, w: unused.
+    pub texel: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<FxaaPush>() == 32);
+
 /// Push constants of the G-buffer pass (one draw).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]

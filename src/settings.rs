@@ -195,6 +195,26 @@ impl Default for SsaoSettings {
     }
 }
 
+/// FXAA (Lottes) on the tone-mapped image, with the original's parameters and a show-edges view.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FxaaSettings {
+    pub enabled: bool,
+    /// Sub-pixel aliasing removal (0 off .. 1 soft).
+    pub subpixel: f32,
+    /// Local contrast (relative to the brightest neighbour) needed to treat a pixel as an edge.
+    pub edge_threshold: f32,
+    /// Minimum absolute contrast (skips dark areas).
+    pub edge_threshold_min: f32,
+    /// Paint detected edges red instead of filtering (debug).
+    pub show_edges: bool,
+}
+
+impl Default for FxaaSettings {
+    fn default() -> Self {
+        Self { enabled: true, subpixel: 0.75, edge_threshold: 0.166, edge_threshold_min: 0.0833, show_edges: false }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct RenderSettings {
     pub view: View,
@@ -203,6 +223,7 @@ pub struct RenderSettings {
     pub ssao: SsaoSettings,
     pub lighting: LightingSettings,
     pub tonemap: TonemapSettings,
+    pub fxaa: FxaaSettings,
     /// Distance mapped to black in the linear-depth debug view.
     pub debug_depth_range: DepthRange,
 }

@@ -1,4 +1,4 @@
-//! Shadows and SSAO: golden images of a scene that shows each effect, semantic checks that
+//! Shadows, SSAO and FXAA: golden images of a scene that shows each effect, semantic checks that
 //! cannot be faked (a shadow darkens the floor behind an occluder, AO darkens a corner), and
 //! turning an effect off removes its passes from the compiled graph.
 mod common;
@@ -64,15 +64,56 @@ fn disabled_effects_are_not_in_the_graph_and_the_static_map_is_reused() {
     let auto = RenderSettings { shadow: voxen::settings::ShadowSettings { auto_refresh: true, ..all.shadow }, ..all };
     h.render(&scene, &auto, 1).expect("render");
     assert!(h.renderer.gpu_timings().iter().any(|(n, _)| n == "shadow"));
-    // Everything off: neither pass exists.
+    // Everything off: none of their passes exists.
     let off = RenderSettings {
         shadow: voxen::settings::ShadowSettings { enabled: false, ..all.shadow },
         ssao: voxen::settings::SsaoSettings { enabled: false, ..all.ssao },
+        fxaa: voxen::settings::FxaaSettings { enabled: false, ..all.fxaa },
         ..all
     };
     h.render(&scene, &off, 1).expect("render");
     let names: Vec<String> = h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect();
     assert_eq!(names, vec!["gbuffer", "lighting", "tonemap", "readback"], "{names:?}");
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}
+
+/// Sum of absolute horizontal luminance steps: what aliasing adds and anti-aliasing removes.
+fn edge_energy(img: &image::RgbaImage) -> f32 {
+    let mut e = 0.0;
+    for y in 0..img.height() {
+        for x in 1..img.width() {
+            e += (luminance(img.get_pixel(x, y)) - luminance(img.get_pixel(x - 1, y))).abs();
+        }
+    }
+    e
+}
+
+#[test]
+fn fxaa_smooths_aliased_edges_and_shows_them() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let mut h = Headless::new(&gpu, 160, 90).expect("headless");
+    let on = RenderSettings::default();
+    h.renderer.set_scene(&scene, &on).expect("upload");
+    let aa = h.render(&scene, &on, 1).expect("render");
+    assert!(h.renderer.gpu_timings().iter().any(|(n, _)| n == "fxaa"));
+    let off = RenderSettings { fxaa: voxen::settings::FxaaSettings { enabled: false, ..on.fxaa }, ..on };
+    let raw = h.render(&scene, &off, 1).expect("render");
+    assert!(!h.renderer.gpu_timings().iter().any(|(n, _)| n == "fxaa"));
+    let (e_aa, e_raw) = (edge_energy(&aa), edge_energy(&raw));
+    assert!(e_aa < e_raw * 0.97, "FXAA lowers edge energy: {e_aa} vs {e_raw}");
+    // Only edges change: most pixels are identical.
+    let same = aa.pixels().zip(raw.pixels()).filter(|(a, b)| a == b).count();
+    assert!(same * 100 > (aa.width() * aa.height()) as usize * 40, "{same} identical pixels");
+    let edges = RenderSettings { fxaa: voxen::settings::FxaaSettings { show_edges: true, ..on.fxaa }, ..on };
+    let shown = h.render(&scene, &edges, 1).expect("render");
+    let red = shown.pixels().filter(|p| p[0] == 255 && p[1] == 0 && p[2] == 0).count();
+    let changed = aa.pixels().zip(raw.pixels()).filter(|(a, b)| a != b).count();
+    assert!(red > 0 && red >= changed / 2, "edges shown {red}, pixels FXAA changed {changed}");
+    common::golden::check("effects_fxaa", &aa, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check("effects_fxaa_edges", &shown, 0.02).unwrap_or_else(|e| panic!("{e}"));
     h.finish().expect("finish");
     drop(h);
     common::assert_clean(&gpu);

@@ -75,6 +75,11 @@ struct SsaoConstants {
     vec4 blur;
 };
 
+struct FxaaPush {
+    vec4 params;
+    vec4 texel;
+};
+
 struct DrawPush {
     uint instance;
     uint material;

@@ -5,13 +5,14 @@ use super::extract::FrameData;
 use super::frame_buffers::FrameBuffers;
 use super::passes::debug_image::DebugImagePass;
 use super::passes::debug_view::{DebugViewInputs, DebugViewPass};
+use super::passes::fxaa::FxaaPass;
 use super::passes::shadow::{ShadowInputs, ShadowPass};
 use super::passes::ssao::{SsaoInputs, SsaoPass};
 use super::passes::gbuffer::{GbufferInputs, GbufferPass};
 use super::passes::lighting::{LightingInputs, LightingPass};
 use super::passes::tonemap::{TonemapInputs, TonemapPass};
 use super::scene_gpu::SceneGpu;
-use crate::graph::{Graph, Handle, Image, ImportedImage};
+use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
 use crate::settings::{DebugChannel, RenderSettings, View};
 use crate::vk::Access;
 
@@ -21,6 +22,7 @@ pub struct Passes {
     pub ssao: SsaoPass,
     pub lighting: LightingPass,
     pub tonemap: TonemapPass,
+    pub fxaa: FxaaPass,
     pub debug_view: DebugViewPass,
     pub debug_image: DebugImagePass,
 }
@@ -79,6 +81,12 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             target,
         ),
         // Final, or an intermediate that this frame does not have: the lit image.
+        _ if s.fxaa.enabled => {
+            let format = g.resource(target).format();
+            let mut ldr = g.create("tonemap.ldr", ImageDesc::new(format, SizeClass::FULL));
+            p.tonemap.add(g, TonemapInputs { hdr: &lit.hdr }, &mut ldr, &s.tonemap);
+            p.fxaa.add(g, &ldr, target, &s.fxaa);
+        }
         _ => p.tonemap.add(g, TonemapInputs { hdr: &lit.hdr }, target, &s.tonemap),
     }
 }

@@ -20,7 +20,7 @@ use passes::shadow::SHADOW_FORMAT;
 use extract::{extract, FrameData};
 use frame::{build_frame, FrameInputs, Passes, ShadowMapInput};
 use frame_buffers::FrameBuffers;
-use passes::{debug_image::DebugImagePass, debug_view::DebugViewPass, gbuffer::GbufferPass, lighting::LightingPass, shadow::ShadowPass, ssao::SsaoPass, tonemap::TonemapPass};
+use passes::{debug_image::DebugImagePass, debug_view::DebugViewPass, fxaa::FxaaPass, gbuffer::GbufferPass, lighting::LightingPass, shadow::ShadowPass, ssao::SsaoPass, tonemap::TonemapPass};
 use scene_gpu::SceneGpu;
 
 /// What the last recorded frame did (for the UI, tests and benchmarks).
@@ -60,6 +60,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         ssao: SsaoPass::new(gpu, shaders)?,
         lighting: LightingPass::new(gpu, shaders)?,
         tonemap: TonemapPass::new(gpu, shaders, output)?,
+        fxaa: FxaaPass::new(gpu, shaders, output)?,
         debug_view: DebugViewPass::new(gpu, shaders, output)?,
         debug_image: DebugImagePass::new(gpu, shaders, output)?,
     })

@@ -117,6 +117,13 @@ fn passes(ui: &mut egui::Ui, s: &mut RenderSettings) {
         ui.add(egui::Slider::new(&mut s.tonemap.gamma, 1.0..=3.0).text("gamma"));
         ui.add(egui::Slider::new(&mut s.tonemap.contrast, 0.5..=2.0).text("contrast"));
         ui.add(egui::Slider::new(&mut s.tonemap.brightness, -0.5..=0.5).text("brightness"));
+        ui.checkbox(&mut s.fxaa.enabled, "fxaa");
+        if s.fxaa.enabled {
+            ui.add(egui::Slider::new(&mut s.fxaa.subpixel, 0.0..=1.0).text("FXAA subpixel"));
+            ui.add(egui::Slider::new(&mut s.fxaa.edge_threshold, 0.05..=0.35).text("FXAA edge threshold"));
+            ui.add(egui::Slider::new(&mut s.fxaa.edge_threshold_min, 0.0..=0.1).text("FXAA edge threshold min"));
+            ui.checkbox(&mut s.fxaa.show_edges, "FXAA show edges");
+        }
         egui::ComboBox::from_label("operator").selected_text(format!("{:?}", s.tonemap.operator)).show_ui(ui, |ui| {
             for op in [ToneOperator::Reinhard, ToneOperator::Uncharted2, ToneOperator::Aces, ToneOperator::None] {
                 ui.selectable_value(&mut s.tonemap.operator, op, format!("{op:?}"));

@@ -1,6 +1,7 @@
 //! One file per pass; see `render::frame` for how they are wired.
 pub mod debug_image;
 pub mod debug_view;
+pub mod fxaa;
 pub mod gbuffer;
 pub mod lighting;
 pub mod readback;
