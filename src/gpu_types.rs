@@ -23,8 +23,12 @@ pub struct FrameConstants {
     pub camera: [f32; 4],
     /// x: light count, y: shading (0 Blinn-Phong, 1 Phong, 2 unlit), z: debug view, w: frame index.
     pub counts: [u32; 4],
+    /// Distance fog: rgb colour, w: density (0 = off).
+    pub fog: [f32; 4],
+    /// x: fog exponent, y: rim multiplier (0 = off), z: rim start, w: rim end.
+    pub fog_rim: [f32; 4],
 }
-const _: () = assert!(std::mem::size_of::<FrameConstants>() == 272);
+const _: () = assert!(std::mem::size_of::<FrameConstants>() == 304);
 
 pub const LIGHT_DIRECTIONAL: u32 = 0;
 pub const LIGHT_POINT: u32 = 1;

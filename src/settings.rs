@@ -215,6 +215,28 @@ impl Default for FxaaSettings {
     }
 }
 
+/// Distance fog and rim light, applied in the lighting pass (as the original's Effects tool).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AtmosphereSettings {
+    pub fog: bool,
+    pub fog_color: [f32; 3],
+    /// Per world unit.
+    pub fog_density: f32,
+    /// Fog factor = 1 - exp(-(density * distance)^exponent).
+    pub fog_exponent: f32,
+    pub rim: bool,
+    pub rim_multiplier: f32,
+    /// Rim ramps from `rim_start` to `rim_end` of 1 - n.v (0 facing the camera, 1 at the silhouette).
+    pub rim_start: f32,
+    pub rim_end: f32,
+}
+
+impl Default for AtmosphereSettings {
+    fn default() -> Self {
+        Self { fog: false, fog_color: [0.6, 0.65, 0.72], fog_density: 0.04, fog_exponent: 2.0, rim: false, rim_multiplier: 0.6, rim_start: 0.55, rim_end: 1.0 }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct RenderSettings {
     pub view: View,
@@ -222,6 +244,7 @@ pub struct RenderSettings {
     pub shadow: ShadowSettings,
     pub ssao: SsaoSettings,
     pub lighting: LightingSettings,
+    pub atmosphere: AtmosphereSettings,
     pub tonemap: TonemapSettings,
     pub fxaa: FxaaSettings,
     /// Distance mapped to black in the linear-depth debug view.

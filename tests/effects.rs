@@ -118,3 +118,35 @@ fn fxaa_smooths_aliased_edges_and_shows_them() {
     drop(h);
     common::assert_clean(&gpu);
 }
+
+#[test]
+fn fog_and_rim_light() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let mut h = Headless::new(&gpu, 160, 90).expect("headless");
+    let base = RenderSettings { fxaa: voxen::settings::FxaaSettings { enabled: false, ..Default::default() }, ..Default::default() };
+    h.renderer.set_scene(&scene, &base).expect("upload");
+    let clear = h.render(&scene, &base, 1).expect("render");
+    let fog_color = [0.9f32, 0.2, 0.2];
+    let foggy = RenderSettings {
+        atmosphere: voxen::settings::AtmosphereSettings { fog: true, fog_color, fog_density: 0.12, fog_exponent: 1.5, ..base.atmosphere },
+        ..base
+    };
+    let fogged = h.render(&scene, &foggy, 1).expect("render");
+    // Fog pulls geometry towards its (red) colour, the far floor (upper rows) more than the near.
+    let redness = |img: &image::RgbaImage, y: u32| (0..img.width()).map(|x| img.get_pixel(x, y)[0] as f32 - img.get_pixel(x, y)[2] as f32).sum::<f32>() / img.width() as f32;
+    let (far, near) = (redness(&fogged, 40) - redness(&clear, 40), redness(&fogged, 88) - redness(&clear, 88));
+    assert!(far > near && far > 20.0, "fog: far row +{far}, near row +{near}");
+    // The sky is not fogged.
+    assert_eq!(fogged.get_pixel(80, 2), clear.get_pixel(80, 2));
+    common::golden::check("effects_fog", &fogged, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    let rimmed = RenderSettings { atmosphere: voxen::settings::AtmosphereSettings { rim: true, rim_multiplier: 1.5, ..base.atmosphere }, ..base };
+    let rim = h.render(&scene, &rimmed, 1).expect("render");
+    let brighter = rim.pixels().zip(clear.pixels()).filter(|(a, b)| luminance(a) > luminance(b) + 6.0).count();
+    let darker = rim.pixels().zip(clear.pixels()).filter(|(a, b)| luminance(a) + 1.0 < luminance(b)).count();
+    assert!(brighter > 100 && darker == 0, "rim: {brighter} brighter, {darker} darker");
+    common::golden::check("effects_rim", &rim, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}

@@ -64,6 +64,8 @@ fn frame_constants_match() {
         ("background", offset_of!(FrameConstants, background)),
         ("camera", offset_of!(FrameConstants, camera)),
         ("counts", offset_of!(FrameConstants, counts)),
+        ("fog", offset_of!(FrameConstants, fog)),
+        ("fog_rim", offset_of!(FrameConstants, fog_rim)),
     ]);
 }
 

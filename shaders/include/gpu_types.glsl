@@ -11,6 +11,8 @@ struct FrameConstants {
     vec4 background;
     vec4 camera;
     uvec4 counts;
+    vec4 fog;
+    vec4 fog_rim;
 };
 
 #define LIGHT_DIRECTIONAL 0u

@@ -120,5 +120,15 @@ void main() {
                           + intensity * (L.diffuse.rgb * albedo * ndl + L.specular.rgb * spec_intensity * s));
     }
     color += texelFetch(emissive_tex, p, 0).rgb;
+    // Rim light (the original's multiplier / start / end on 1 - n.v).
+    if (frame.f.fog_rim.y > 0.0) {
+        float rim = smoothstep(frame.f.fog_rim.z, frame.f.fog_rim.w, 1.0 - max(dot(n, v), 0.0));
+        color += rim * frame.f.fog_rim.y * albedo;
+    }
+    // Distance fog: 1 - exp(-(density * distance)^exponent).
+    if (frame.f.fog.w > 0.0) {
+        float f = 1.0 - exp(-pow(frame.f.fog.w * length(pos), frame.f.fog_rim.x));
+        color = mix(color, frame.f.fog.rgb, clamp(f, 0.0, 1.0));
+    }
     imageStore(hdr_out, p, vec4(finite_or_zero(color), 1.0));
 }

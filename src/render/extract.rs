@@ -103,6 +103,15 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
         background: [bg[0], bg[1], bg[2], 0.0],
         camera: [cam.near(), settings.tonemap.exposure, settings.tonemap.gamma, time],
         counts: [lights.len() as u32, shading, debug, frame_index as u32],
+        fog: {
+            let a = &settings.atmosphere;
+            let d = if a.fog { a.fog_density.max(0.0) } else { 0.0 };
+            [a.fog_color[0], a.fog_color[1], a.fog_color[2], d]
+        },
+        fog_rim: {
+            let a = &settings.atmosphere;
+            [a.fog_exponent.max(0.01), if a.rim { a.rim_multiplier.max(0.0) } else { 0.0 }, a.rim_start, a.rim_end.max(a.rim_start + 1e-3)]
+        },
     };
     let shadow = if settings.shadow.enabled { shadow_frame(scene, &settings.shadow, eye) } else { None };
     let ssao = super::passes::ssao::constants(&settings.ssao);

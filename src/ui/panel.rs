@@ -108,6 +108,21 @@ fn passes(ui: &mut egui::Ui, s: &mut RenderSettings) {
             ui.checkbox(&mut s.ssao.half_resolution, "SSAO half resolution");
         }
         ui.checkbox(&mut s.lighting.enabled, "lighting");
+        ui.checkbox(&mut s.atmosphere.fog, "fog");
+        if s.atmosphere.fog {
+            ui.horizontal(|ui| {
+                ui.label("fog colour");
+                ui.color_edit_button_rgb(&mut s.atmosphere.fog_color);
+            });
+            ui.add(egui::Slider::new(&mut s.atmosphere.fog_density, 0.0..=0.5).logarithmic(true).text("fog density"));
+            ui.add(egui::Slider::new(&mut s.atmosphere.fog_exponent, 0.5..=4.0).text("fog exponent"));
+        }
+        ui.checkbox(&mut s.atmosphere.rim, "rim light");
+        if s.atmosphere.rim {
+            ui.add(egui::Slider::new(&mut s.atmosphere.rim_multiplier, 0.0..=4.0).text("rim multiplier"));
+            ui.add(egui::Slider::new(&mut s.atmosphere.rim_start, 0.0..=1.0).text("rim start"));
+            ui.add(egui::Slider::new(&mut s.atmosphere.rim_end, 0.0..=1.0).text("rim end"));
+        }
         ui.horizontal(|ui| {
             ui.radio_value(&mut s.lighting.shading, Shading::BlinnPhong, "Blinn-Phong");
             ui.radio_value(&mut s.lighting.shading, Shading::Phong, "Phong");
