@@ -37,6 +37,17 @@ impl<'r, 'g> PassContext<'r, 'g> {
             .ok_or_else(|| GfxError::Invalid(format!("pass '{}' uses an image it did not declare", self.name)))
     }
 
+    /// A full-screen triangle with `p` (see `GraphicsDesc::fullscreen`): bind, push constants
+    /// (if the shaders declare any), draw.
+    pub fn draw_fullscreen(&mut self, p: &Pipeline, push: &[u8]) -> GfxResult<()> {
+        self.bind(p)?;
+        if p.interface.push_size > 0 || !push.is_empty() {
+            self.rec.push_constants(p, push)?;
+        }
+        self.rec.draw(3, 1);
+        Ok(())
+    }
+
     /// Binds `p` and pushes set 0 from the pass's declared bindings, each checked against the
     /// pipeline's reflection (set, binding, GLSL name and descriptor type).
     pub fn bind(&mut self, p: &Pipeline) -> GfxResult<()> {

@@ -315,19 +315,20 @@ pub struct GraphicsDesc {
 }
 
 impl GraphicsDesc {
-    /// A full-screen triangle pipeline (no vertex input, no depth).
-    pub fn fullscreen(name: &str, vertex: Stage, fragment: Stage, color: vk::Format) -> Self {
+    /// Defaults every pass starts from: vertex stage only, no vertex input, triangle list, fill,
+    /// no culling, no attachments, no depth, no bias, no blending.
+    pub fn new(name: &str, vertex: Stage) -> Self {
         Self {
             name: name.into(),
             vertex,
             geometry: None,
-            fragment: Some(fragment),
+            fragment: None,
             vertex_bindings: vec![],
             vertex_attributes: vec![],
             topology: vk::PrimitiveTopology::TRIANGLE_LIST,
             polygon_mode: vk::PolygonMode::FILL,
             cull_mode: vk::CullModeFlags::NONE,
-            color_formats: vec![color],
+            color_formats: vec![],
             depth_format: None,
             depth_test: false,
             depth_write: false,
@@ -335,5 +336,10 @@ impl GraphicsDesc {
             depth_bias: false,
             alpha_blend: false,
         }
+    }
+
+    /// A full-screen triangle pipeline (no vertex input, no depth).
+    pub fn fullscreen(name: &str, vertex: Stage, fragment: Stage, color: vk::Format) -> Self {
+        Self { fragment: Some(fragment), color_formats: vec![color], ..Self::new(name, vertex) }
     }
 }

@@ -70,12 +70,7 @@ impl Octree {
         let mut half = self.size / 2;
         let mut o = [0u32; 3];
         loop {
-            let c = ((p[0] >= o[0] + half) as usize) | (((p[1] >= o[1] + half) as usize) << 1) | (((p[2] >= o[2] + half) as usize) << 2);
-            for k in 0..3 {
-                if p[k] >= o[k] + half {
-                    o[k] += half;
-                }
-            }
+            let c = descend_child(p, &mut o, half);
             if half == self.leaf_size {
                 self.nodes[node][c] = FULL_LEAF;
                 return;
@@ -111,12 +106,7 @@ impl Octree {
         let mut half = self.size / 2;
         let mut o = [0u32; 3];
         loop {
-            let c = ((p[0] >= o[0] + half) as usize) | (((p[1] >= o[1] + half) as usize) << 1) | (((p[2] >= o[2] + half) as usize) << 2);
-            for k in 0..3 {
-                if p[k] >= o[k] + half {
-                    o[k] += half;
-                }
-            }
+            let c = descend_child(p, &mut o, half);
             match self.nodes[node][c] {
                 EMPTY => return half,
                 FULL_LEAF => return 0,
@@ -128,4 +118,17 @@ impl Octree {
     pub fn memory_bytes(&self) -> usize {
         self.nodes.capacity() * 32
     }
+}
+
+/// Index (0..8, x in bit 0, y in bit 1, z in bit 2) of the child of the node at `o` with half
+/// size `half` that contains `p`; moves `o` to that child's origin.
+fn descend_child(p: [u32; 3], o: &mut [u32; 3], half: u32) -> usize {
+    let mut c = 0;
+    for k in 0..3 {
+        if p[k] >= o[k] + half {
+            o[k] += half;
+            c |= 1 << k;
+        }
+    }
+    c
 }

@@ -21,9 +21,7 @@ impl DebugImagePass {
             .sampled_with(sh::IMAGE_TEX, image, SamplerInfo::NEAREST_CLAMP)
             .color(target, Some([0.0, 0.0, 0.0, 1.0]))
             .record(move |ctx| {
-                ctx.bind(&self.pipeline)?;
-                ctx.rec.draw(3, 1);
-                Ok(())
+                ctx.draw_fullscreen(&self.pipeline, &[])
             });
     }
 }

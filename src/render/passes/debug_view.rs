@@ -38,10 +38,7 @@ impl DebugViewPass {
             .sampled_with(sh::EMISSIVE_TEX, &i.gbuffer.emissive, n)
             .color(target, Some([0.0, 0.0, 0.0, 1.0]))
             .record(move |ctx| {
-                ctx.bind(&self.pipeline)?;
-                ctx.rec.push_constants(&self.pipeline, bytemuck::bytes_of(&push))?;
-                ctx.rec.draw(3, 1);
-                Ok(())
+                ctx.draw_fullscreen(&self.pipeline, bytemuck::bytes_of(&push))
             });
     }
 }

@@ -24,10 +24,7 @@ impl FxaaPass {
             texel: [1.0 / e.width as f32, 1.0 / e.height as f32, 0.0, 0.0],
         };
         g.pass("fxaa", PassKind::Graphics).sampled(sh::LDR, ldr).color(target, Some([0.0, 0.0, 0.0, 1.0])).record(move |ctx| {
-            ctx.bind(&self.pipeline)?;
-            ctx.rec.push_constants(&self.pipeline, bytemuck::bytes_of(&push))?;
-            ctx.rec.draw(3, 1);
-            Ok(())
+            ctx.draw_fullscreen(&self.pipeline, bytemuck::bytes_of(&push))
         });
     }
 }

@@ -51,13 +51,9 @@ impl GbufferPass {
             pipelines.push(Pipeline::graphics(
                 gpu,
                 &GraphicsDesc {
-                    name: format!("gbuffer.{}{}", if double_sided { "double_sided" } else { "culled" }, if wire { ".wire" } else { "" }),
-                    vertex: shaders.get(gbuffer_vert::FILE)?,
-                    geometry: None,
                     fragment: Some(shaders.get(gbuffer_frag::FILE)?),
                     vertex_bindings: vertex_bindings.clone(),
                     vertex_attributes: vertex_attributes.clone(),
-                    topology: vk::PrimitiveTopology::TRIANGLE_LIST,
                     polygon_mode: if wire { vk::PolygonMode::LINE } else { vk::PolygonMode::FILL },
                     cull_mode: if double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK },
                     color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
@@ -66,8 +62,10 @@ impl GbufferPass {
                     depth_write: true,
                     // Reverse-Z: nearer is greater.
                     depth_compare: vk::CompareOp::GREATER,
-                    depth_bias: false,
-                    alpha_blend: false,
+                    ..GraphicsDesc::new(
+                        &format!("gbuffer.{}{}", if double_sided { "double_sided" } else { "culled" }, if wire { ".wire" } else { "" }),
+                        shaders.get(gbuffer_vert::FILE)?,
+                    )
                 },
             )?);
         }

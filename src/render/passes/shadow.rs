@@ -28,24 +28,17 @@ pub struct ShadowInputs<'a> {
 impl ShadowPass {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
         let (vertex_bindings, vertex_attributes) = position_layout();
+        // Depth only, both faces (the default cull mode NONE): open meshes (planes,
+        // single-sided glTF) must cast shadows too.
         let desc = GraphicsDesc {
-            name: "shadow".into(),
-            vertex: shaders.get(sh::FILE)?,
-            geometry: None,
-            fragment: None,
             vertex_bindings,
             vertex_attributes,
-            topology: vk::PrimitiveTopology::TRIANGLE_LIST,
-            polygon_mode: vk::PolygonMode::FILL,
-            // Both faces: open meshes (planes, single-sided glTF) must cast shadows too.
-            cull_mode: vk::CullModeFlags::NONE,
-            color_formats: vec![],
             depth_format: Some(SHADOW_FORMAT),
             depth_test: true,
             depth_write: true,
             depth_compare: vk::CompareOp::LESS,
             depth_bias: true,
-            alpha_blend: false,
+            ..GraphicsDesc::new("shadow", shaders.get(sh::FILE)?)
         };
         Ok(Self { pipeline: Pipeline::graphics(gpu, &desc)? })
     }

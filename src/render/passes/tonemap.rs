@@ -39,10 +39,7 @@ impl TonemapPass {
             .sampled(sh::HDR, i.hdr)
             .color(target, Some([0.0, 0.0, 0.0, 1.0]))
             .record(move |ctx| {
-                ctx.bind(&self.pipeline)?;
-                ctx.rec.push_constants(&self.pipeline, bytemuck::bytes_of(&push))?;
-                ctx.rec.draw(3, 1);
-                Ok(())
+                ctx.draw_fullscreen(&self.pipeline, bytemuck::bytes_of(&push))
             });
     }
 }

@@ -78,8 +78,6 @@ impl VoxelizeGpuPass {
         let pipeline = Pipeline::graphics(
             gpu,
             &GraphicsDesc {
-                name: "voxelize_gpu".into(),
-                vertex: shaders.get(voxelize_vert::FILE)?,
                 geometry: Some(shaders.get(voxelize_geom::FILE)?),
                 fragment: Some(shaders.get(voxelize_frag::FILE)?),
                 vertex_bindings: vec![vk::VertexInputBindingDescription { binding: 0, stride, input_rate: vk::VertexInputRate::VERTEX }],
@@ -87,16 +85,7 @@ impl VoxelizeGpuPass {
                     attr(0, vk::Format::R32G32B32_SFLOAT, std::mem::offset_of!(VoxelizeVertex, position) as u32),
                     attr(1, vk::Format::R32G32_SFLOAT, std::mem::offset_of!(VoxelizeVertex, uv) as u32),
                 ],
-                topology: vk::PrimitiveTopology::TRIANGLE_LIST,
-                polygon_mode: vk::PolygonMode::FILL,
-                cull_mode: vk::CullModeFlags::NONE,
-                color_formats: vec![],
-                depth_format: None,
-                depth_test: false,
-                depth_write: false,
-                depth_compare: vk::CompareOp::ALWAYS,
-                depth_bias: false,
-                alpha_blend: false,
+                ..GraphicsDesc::new("voxelize_gpu", shaders.get(voxelize_vert::FILE)?)
             },
         )?;
         Ok(Self { pipeline })
