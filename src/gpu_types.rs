@@ -157,10 +157,13 @@ const _: () = assert!(std::mem::size_of::<DrawPush>() == 16);
 pub struct TonemapPush {
     /// x: exposure, y: gamma, z: contrast, w: brightness.
     pub params: [f32; 4],
-    /// x: operator (0 Reinhard, 1 Uncharted2, 2 ACES, 3 none), y..w: unused.
+    /// x: operator (0 Reinhard, 1 Uncharted2, 2 ACES, 3 none), y: LUT on (0/1), z: output curve
+    /// (0 sRGB with the gamma adjustment, 1 pure power 1/gamma), w: unused.
     pub mode: [u32; 4],
+    /// x: bloom strength, y..w: unused.
+    pub post: [f32; 4],
 }
-const _: () = assert!(std::mem::size_of::<TonemapPush>() == 32);
+const _: () = assert!(std::mem::size_of::<TonemapPush>() == 48);
 
 /// Push constants of the debug (xray) view.
 #[repr(C)]
@@ -199,3 +202,39 @@ pub struct VoxelizePush {
     pub flags: [u32; 4],
 }
 const _: () = assert!(std::mem::size_of::<VoxelizePush>() == 80);
+
+/// Push constants of the bloom bright pass and blur passes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct BloomPush {
+    /// Bright pass: x threshold, y max value, z downsample factor, w unused.
+    /// Blur: x, y direction (texels), z max value, w unused.
+    pub params: [f32; 4],
+    /// rgb: colour weight of the threshold luminance, w: unused.
+    pub weights: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<BloomPush>() == 32);
+
+/// Push constants of the auto-exposure reduction and adaptation passes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ExposurePush {
+    /// x: key (middle grey), y: min exposure, z: max exposure, w: adaptation factor (0..1).
+    pub params: [f32; 4],
+    /// x: reset (1: take the target directly), y, z: partial image size, w: unused.
+    pub flags: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<ExposurePush>() == 32);
+
+/// Push constants of the sky pass.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct SkyPush {
+    /// xyz: direction towards the sun (camera space = world rotation), w: cos of the disc radius.
+    pub sun_dir: [f32; 4],
+    /// rgb: sun disc radiance, w: 1 when there is a sun.
+    pub sun_color: [f32; 4],
+    /// x: texture intensity, y: texture rotation about +Y (radians), z, w: unused.
+    pub params: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<SkyPush>() == 48);

@@ -30,10 +30,13 @@ pub enum DebugChannel {
     ShadowMap = 10,
     Ssao = 11,
     SsaoBlur = 12,
+    /// Bloom bright pass and the blurred result (shown in colour by debug_image).
+    BloomBright = 13,
+    Bloom = 14,
 }
 
 impl DebugChannel {
-    pub const ALL: [DebugChannel; 13] = [
+    pub const ALL: [DebugChannel; 15] = [
         DebugChannel::Depth,
         DebugChannel::Normal,
         DebugChannel::Albedo,
@@ -47,6 +50,8 @@ impl DebugChannel {
         DebugChannel::ShadowMap,
         DebugChannel::Ssao,
         DebugChannel::SsaoBlur,
+        DebugChannel::BloomBright,
+        DebugChannel::Bloom,
     ];
 
     pub fn name(self) -> &'static str {
@@ -64,6 +69,8 @@ impl DebugChannel {
             DebugChannel::ShadowMap => "shadow_map",
             DebugChannel::Ssao => "ssao",
             DebugChannel::SsaoBlur => "ssao_blur",
+            DebugChannel::BloomBright => "bloom_bright",
+            DebugChannel::Bloom => "bloom",
         }
     }
 
@@ -105,11 +112,28 @@ pub struct TonemapSettings {
     pub contrast: f32,
     pub brightness: f32,
     pub operator: ToneOperator,
+    /// Apply the colour-grading LUT after the tone operator (the identity LUT unless one was
+    /// loaded with `Renderer::set_lut`, see `PostAssets::lut`).
+    #[serde(default)]
+    pub lut: bool,
+    /// Output transfer curve.
+    #[serde(default)]
+    pub output: ToneOutput,
+}
+
+/// How linear colour is encoded for display.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum ToneOutput {
+    /// The sRGB curve (the output is an sRGB image); `gamma` other than 2.2 adjusts before it.
+    #[default]
+    Srgb,
+    /// A pure power curve `c^(1/gamma)`.
+    Gamma,
 }
 
 impl Default for TonemapSettings {
     fn default() -> Self {
-        Self { enabled: true, exposure: 1.0, gamma: 2.2, contrast: 1.0, brightness: 0.0, operator: ToneOperator::Reinhard }
+        Self { enabled: true, exposure: 1.0, gamma: 2.2, contrast: 1.0, brightness: 0.0, operator: ToneOperator::Reinhard, lut: false, output: ToneOutput::Srgb }
     }
 }
 
@@ -249,6 +273,12 @@ pub struct RenderSettings {
     pub fxaa: FxaaSettings,
     /// Distance mapped to black in the linear-depth debug view.
     pub debug_depth_range: DepthRange,
+    #[serde(default)]
+    pub bloom: BloomSettings,
+    #[serde(default)]
+    pub auto_exposure: AutoExposureSettings,
+    #[serde(default)]
+    pub sky: SkySettings,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -257,5 +287,162 @@ pub struct DepthRange(pub f32);
 impl Default for DepthRange {
     fn default() -> Self {
         DepthRange(100.0)
+    }
+}
+
+/// Bloom on the HDR image, as the original: bright pass by threshold on colour-weighted
+/// luminance, repeated separable gaussian blurs (ping-pong, at half or quarter resolution),
+/// added back before tone mapping with a strength.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BloomSettings {
+    pub enabled: bool,
+    /// Luminance (weighted by `weights`) above which light blooms.
+    pub threshold: f32,
+    /// Colour weight of the threshold luminance (default: Rec. 709 luma).
+    pub weights: [f32; 3],
+    /// Bloom added to the HDR colour = strength x blurred bright pass.
+    pub strength: f32,
+    /// Blur passes (each one horizontal + one vertical 9-tap gaussian), 1..=16.
+    pub passes: u32,
+    /// Work at a quarter of the output resolution instead of half.
+    pub quarter_resolution: bool,
+    /// Every HDR texel is clamped to this before blooming (NaN/Inf become 0), so a single
+    /// extreme texel cannot flood the frame and no sum can overflow fp16.
+    pub max_value: f32,
+}
+
+impl Default for BloomSettings {
+    fn default() -> Self {
+        Self { enabled: false, threshold: 2.0, weights: [0.2126, 0.7152, 0.0722], strength: 1.0, passes: 4, quarter_resolution: false, max_value: 64.0 }
+    }
+}
+
+impl BloomSettings {
+    /// Downsampling factor of the bloom images.
+    pub fn factor(&self) -> u32 {
+        if self.quarter_resolution { 4 } else { 2 }
+    }
+}
+
+/// Automatic exposure: the log-average luminance of the HDR image sets exposure = key / average,
+/// clamped, and adapted over time. The tone-map `exposure` multiplies it (compensation).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AutoExposureSettings {
+    pub enabled: bool,
+    /// Middle grey the average luminance is mapped to.
+    pub key: f32,
+    /// Adaptation rate per second (exposure moves by 1 - exp(-speed * dt) towards the target).
+    pub speed: f32,
+    pub min_exposure: f32,
+    pub max_exposure: f32,
+}
+
+impl Default for AutoExposureSettings {
+    fn default() -> Self {
+        Self { enabled: false, key: 0.18, speed: 2.0, min_exposure: 0.05, max_exposure: 16.0 }
+    }
+}
+
+/// The sky drawn where nothing was rasterised (reverse-Z depth 0): a cubemap or equirectangular
+/// image when `Renderer::set_sky` loaded one (see `PostAssets::sky`), otherwise a procedural
+/// gradient (from `lighting.background`) with a sun disc in the main directional light's
+/// direction. Off: lighting's flat gradient background. Not fogged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SkySettings {
+    pub enabled: bool,
+    /// Angular radius of the sun disc in degrees (0: no disc).
+    pub sun_size_deg: f32,
+    /// Radiance of the sun disc relative to the light's diffuse colour x intensity.
+    pub sun_intensity: f32,
+    /// Multiplier of a loaded sky image (radiance scale).
+    pub texture_intensity: f32,
+    /// Rotation of a loaded sky image about +Y, degrees.
+    pub rotation_deg: f32,
+}
+
+impl Default for SkySettings {
+    fn default() -> Self {
+        Self { enabled: true, sun_size_deg: 1.5, sun_intensity: 12.0, texture_intensity: 1.0, rotation_deg: 0.0 }
+    }
+}
+
+/// Files the post-processing chain loads (kept apart from the per-frame `RenderSettings`, which
+/// is plain `Copy` data; loading is fallible and done once, by `Renderer::set_post_assets`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub struct PostAssets {
+    /// 256x16 strip LUT PNG (16 slices of 16x16; x = red + 16 blue, y = green, top row green 0).
+    pub lut: Option<std::path::PathBuf>,
+    pub sky: SkySource,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub enum SkySource {
+    /// The procedural sky.
+    #[default]
+    Procedural,
+    /// Six face images in the order +X, -X, +Y, -Y, +Z, -Z (square, equal sizes).
+    Cubemap([std::path::PathBuf; 6]),
+    /// One equirectangular (longitude x latitude, 2:1) image.
+    Equirect(std::path::PathBuf),
+}
+
+/// Quality presets (`--quality`): what each effect costs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Quality {
+    Low,
+    Medium,
+    #[default]
+    High,
+    Ultra,
+}
+
+impl Quality {
+    pub const ALL: [Quality; 4] = [Quality::Low, Quality::Medium, Quality::High, Quality::Ultra];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Quality::Low => "low",
+            Quality::Medium => "medium",
+            Quality::High => "high",
+            Quality::Ultra => "ultra",
+        }
+    }
+
+    pub fn parse(s: &str) -> Result<Quality, String> {
+        Self::ALL.iter().copied().find(|q| q.name() == s).ok_or_else(|| format!("unknown quality '{s}'; one of: low, medium, high, ultra"))
+    }
+}
+
+impl RenderSettings {
+    /// The settings of a quality preset (everything not listed keeps its default):
+    ///
+    /// | preset | shadow map | PCF | SSAO | bloom | FXAA | auto exposure |
+    /// |---|---|---|---|---|---|---|
+    /// | low | 1024, 1 tap | 0 | off | off | off | off |
+    /// | medium | 2048 | 1 (3x3) | 8 samples, half res | 2 passes, quarter res | on | off |
+    /// | high | 2048 | 1 (3x3) | 16 samples | 4 passes, half res | on | on |
+    /// | ultra | 4096 | 2 (5x5) | 32 samples, blur 3 | 6 passes, half res | on | on |
+    pub fn preset(q: Quality) -> Self {
+        let d = Self::default();
+        let (shadow_res, pcf, ssao, bloom, fxaa, auto) = match q {
+            Quality::Low => (1024, 0, None, None, false, false),
+            Quality::Medium => (2048, 1, Some((8, true, 2)), Some((2, true)), true, false),
+            Quality::High => (2048, 1, Some((16, false, 2)), Some((4, false)), true, true),
+            Quality::Ultra => (4096, 2, Some((32, false, 3)), Some((6, false)), true, true),
+        };
+        Self {
+            shadow: ShadowSettings { resolution: shadow_res, pcf_radius: pcf, ..d.shadow },
+            ssao: match ssao {
+                Some((samples, half_resolution, blur_radius)) => SsaoSettings { enabled: true, samples, half_resolution, blur_radius, ..d.ssao },
+                None => SsaoSettings { enabled: false, ..d.ssao },
+            },
+            bloom: match bloom {
+                Some((passes, quarter_resolution)) => BloomSettings { enabled: true, passes, quarter_resolution, ..d.bloom },
+                None => BloomSettings { enabled: false, ..d.bloom },
+            },
+            fxaa: FxaaSettings { enabled: fxaa, ..d.fxaa },
+            auto_exposure: AutoExposureSettings { enabled: auto, ..d.auto_exposure },
+            ..d
+        }
     }
 }

@@ -92,6 +92,7 @@ struct DrawPush {
 struct TonemapPush {
     vec4 params;
     uvec4 mode;
+    vec4 post;
 };
 
 struct DebugPush {
@@ -105,6 +106,22 @@ struct VoxelizePush {
     uvec4 dims;
     vec4 base_color;
     uvec4 flags;
+};
+
+struct BloomPush {
+    vec4 params;
+    vec4 weights;
+};
+
+struct ExposurePush {
+    vec4 params;
+    uvec4 flags;
+};
+
+struct SkyPush {
+    vec4 sun_dir;
+    vec4 sun_color;
+    vec4 params;
 };
 
 #endif

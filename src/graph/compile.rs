@@ -68,6 +68,17 @@ impl Compiled {
     pub fn is_live(&self, pass: usize) -> bool {
         self.passes.iter().any(|p| p.pass == pass)
     }
+
+    /// Bytes of all transient physical images (after aliasing; one mip, no padding).
+    pub fn transient_bytes(&self) -> u64 {
+        self.slots
+            .iter()
+            .map(|s| match s.kind {
+                SlotKind::Transient { format, extent } => extent.width as u64 * extent.height as u64 * crate::vk::image::format_bytes(format) as u64,
+                SlotKind::Imported { .. } => 0,
+            })
+            .sum()
+    }
 }
 
 #[derive(Clone, Copy, Default)]

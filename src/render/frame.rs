@@ -11,6 +11,8 @@ use super::passes::ssao::{SsaoInputs, SsaoPass};
 use super::passes::gbuffer::{GbufferInputs, GbufferPass};
 use super::passes::lighting::{LightingInputs, LightingPass};
 use super::passes::tonemap::{TonemapInputs, TonemapPass};
+use super::passes::bloom::BloomPass;
+use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
 use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
 use crate::settings::{DebugChannel, RenderSettings, View};
@@ -25,6 +27,7 @@ pub struct Passes {
     pub fxaa: FxaaPass,
     pub debug_view: DebugViewPass,
     pub debug_image: DebugImagePass,
+    pub bloom: BloomPass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -41,6 +44,8 @@ pub struct FrameInputs<'a> {
     pub scene: Option<&'a SceneGpu>,
     pub settings: &'a RenderSettings,
     pub shadow_map: Option<ShadowMapInput>,
+    /// LUT and sky images of the post chain.
+    pub post: &'a PostImages,
 }
 
 /// Records the frame's passes; the result is written into `target`.
@@ -66,13 +71,21 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         g,
         LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao) },
     );
+    // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
+    let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));
+    let lut = g.import("post.lut", sampled_import(&i.post.lut));
+    let tone_in = TonemapInputs { hdr: &lit.hdr, lut: &lut, bloom: bloom.as_ref().map(|b| (&b.bloom, s.bloom.strength)), exposure: None };
     let intermediate = match s.view {
         View::Xray(DebugChannel::ShadowMap) => shadow.as_ref(),
         View::Xray(DebugChannel::Ssao) => ssao.as_ref().map(|a| &a.raw),
         View::Xray(DebugChannel::SsaoBlur) => ssao.as_ref().map(|a| &a.ao),
+        View::Xray(DebugChannel::BloomBright) => bloom.as_ref().map(|b| &b.bright),
+        View::Xray(DebugChannel::Bloom) => bloom.as_ref().map(|b| &b.bloom),
         _ => None,
     };
+    let rgb_view = matches!(s.view, View::Xray(DebugChannel::BloomBright | DebugChannel::Bloom));
     match (s.view, intermediate) {
+        (_, Some(img)) if rgb_view => p.debug_image.add_rgb(g, img, target),
         (_, Some(img)) => p.debug_image.add(g, img, target),
         (View::Xray(channel), None) if channel.is_gbuffer() => p.debug_view.add(
             g,
@@ -84,9 +97,9 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         _ if s.fxaa.enabled => {
             let format = g.resource(target).format();
             let mut ldr = g.create("tonemap.ldr", ImageDesc::new(format, SizeClass::FULL));
-            p.tonemap.add(g, TonemapInputs { hdr: &lit.hdr }, &mut ldr, &s.tonemap);
+            p.tonemap.add(g, tone_in, &mut ldr, &s.tonemap);
             p.fxaa.add(g, &ldr, target, &s.fxaa);
         }
-        _ => p.tonemap.add(g, TonemapInputs { hdr: &lit.hdr }, target, &s.tonemap),
+        _ => p.tonemap.add(g, tone_in, target, &s.tonemap),
     }
 }

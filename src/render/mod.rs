@@ -7,6 +7,7 @@ pub mod frame_buffers;
 pub mod gbuffer_layout;
 pub mod headless;
 pub mod passes;
+pub mod post_assets;
 pub mod scene_gpu;
 pub mod voxel_volume;
 pub mod shadow_setup;
@@ -31,6 +32,8 @@ pub struct FrameStats {
     pub lights: usize,
     pub culled_passes: Vec<String>,
     pub live_passes: usize,
+    /// Bytes of the transient images the compiled graph allocated (after aliasing).
+    pub transient_bytes: u64,
 }
 
 pub struct Renderer {
@@ -51,6 +54,8 @@ pub struct Renderer {
     rebind_materials: bool,
     /// The persistent shadow map and the key of what it holds (None: never rendered).
     shadow_map: Option<(crate::vk::Image, Option<u64>)>,
+    /// LUT and sky images (identity LUT, procedural sky until `set_post_assets`).
+    post: post_assets::PostImages,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
@@ -63,6 +68,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         fxaa: FxaaPass::new(gpu, shaders, output)?,
         debug_view: DebugViewPass::new(gpu, shaders, output)?,
         debug_image: DebugImagePass::new(gpu, shaders, output)?,
+        bloom: passes::bloom::BloomPass::new(gpu, shaders)?,
     })
 }
 
@@ -85,6 +91,7 @@ impl Renderer {
             pipeline_error: None,
             rebind_materials: false,
             shadow_map: None,
+            post: post_assets::PostImages::new(gpu)?,
         })
     }
 
@@ -94,6 +101,12 @@ impl Renderer {
         self.scene = Some(gpu_scene);
         self.invalidate_shadow_map();
         Ok(())
+    }
+
+    /// Loads the post chain's files (LUT, sky images); on error nothing changes and the error
+    /// names the file (a `LoadError`).
+    pub fn set_post_assets(&mut self, assets: &crate::settings::PostAssets) -> anyhow::Result<()> {
+        self.post.load(&self.gpu, assets)
     }
 
     /// Forces the static shadow map to be re-rendered next frame.
@@ -197,16 +210,17 @@ impl Renderer {
             (Some(key), true) => Some(self.shadow_map_input(key, &settings.shadow)?),
             _ => None,
         };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, .. } = self;
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, .. } = self;
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = Graph::new(extent);
         let mut out = g.import("output", target);
-        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map }, &mut out);
+        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post }, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
         let compiled = executor.execute(g, rec, slot)?;
         stats.culled_passes = executor.last_culled.clone();
         stats.live_passes = compiled.passes.len();
+        stats.transient_bytes = compiled.transient_bytes();
         Ok(compiled)
     }
 

@@ -84,6 +84,55 @@ impl Gpu {
     }
 }
 
+impl Gpu {
+    /// A sampled image with one mip (2D, 2D array or 3D, as `info` says) filled with `data`
+    /// (tightly packed texels, layer after layer / slice after slice), left in
+    /// SHADER_READ_ONLY_OPTIMAL for fragment and compute shaders.
+    pub fn upload_image(&self, name: &str, mut info: ImageInfo, data: &[u8]) -> GfxResult<Image> {
+        let e = info.extent;
+        let expected = e.width as u64 * e.height as u64 * e.depth as u64 * info.layers as u64 * super::image::format_bytes(info.format) as u64;
+        if data.len() as u64 != expected || info.mip_levels != 1 {
+            return Err(GfxError::Invalid(format!("image '{name}': {} bytes given, {expected} expected for {}x{}x{} x {} layer(s)", data.len(), e.width, e.height, e.depth, info.layers)));
+        }
+        info.usage |= vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
+        let image = Image::new(self, name, info)?;
+        let staging = Buffer::with_data(self, &format!("{name}.staging"), data, vk::BufferUsageFlags::TRANSFER_SRC)?;
+        self.one_shot(|rec| {
+            use vk::AccessFlags2 as A;
+            use vk::ImageLayout as L;
+            use vk::PipelineStageFlags2 as S;
+            let range = full_range(&info);
+            let to_dst = vk::ImageMemoryBarrier2::default()
+                .image(image.raw)
+                .src_stage_mask(S::NONE)
+                .src_access_mask(A::NONE)
+                .old_layout(L::UNDEFINED)
+                .dst_stage_mask(S::COPY)
+                .dst_access_mask(A::TRANSFER_WRITE)
+                .new_layout(L::TRANSFER_DST_OPTIMAL)
+                .subresource_range(range);
+            rec.barrier(&[to_dst], &[], &[]);
+            let region = vk::BufferImageCopy::default()
+                .image_subresource(vk::ImageSubresourceLayers { aspect_mask: info.aspect(), mip_level: 0, base_array_layer: 0, layer_count: info.layers })
+                .image_extent(e);
+            // SAFETY: image in TRANSFER_DST layout; staging holds exactly its texels (checked above).
+            unsafe { rec.gpu.raw().cmd_copy_buffer_to_image(rec.cmd, staging.raw, image.raw, L::TRANSFER_DST_OPTIMAL, &[region]) };
+            let to_read = vk::ImageMemoryBarrier2::default()
+                .image(image.raw)
+                .src_stage_mask(S::COPY)
+                .src_access_mask(A::TRANSFER_WRITE)
+                .old_layout(L::TRANSFER_DST_OPTIMAL)
+                .dst_stage_mask(S::FRAGMENT_SHADER | S::COMPUTE_SHADER)
+                .dst_access_mask(A::SHADER_SAMPLED_READ)
+                .new_layout(L::SHADER_READ_ONLY_OPTIMAL)
+                .subresource_range(range);
+            rec.barrier(&[to_read], &[], &[]);
+            Ok(())
+        })?;
+        Ok(image)
+    }
+}
+
 fn layer(mip: u32) -> vk::ImageSubresourceLayers {
     vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: mip, base_array_layer: 0, layer_count: 1 }
 }

@@ -1,4 +1,5 @@
 //! One file per pass; see `render::frame` for how they are wired.
+pub mod bloom;
 pub mod debug_image;
 pub mod debug_view;
 pub mod fxaa;

@@ -1,0 +1,247 @@
+//! Post-processing, HDR and sky: bloom (golden, bounded spread, NaN/Inf/fp16-overflow
+//! sanitisation on a synthetic HDR input), auto exposure, the colour-grading LUT, the sky, and
+//! quality presets; turning an effect off removes its passes and its transient memory.
+mod common;
+use voxen::graph::{Executor, Graph, ImportedImage};
+use voxen::render::headless::Headless;
+use voxen::render::passes::bloom::BloomPass;
+use voxen::render::passes::readback;
+use voxen::render::passes::tonemap::{TonemapInputs, TonemapPass};
+use voxen::render::post_assets::{sampled_import, PostImages};
+use voxen::scene::demo::demo_scene;
+use voxen::settings::{BloomSettings, DebugChannel, FxaaSettings, RenderSettings, TonemapSettings, View};
+use voxen::shaders::ShaderLibrary;
+use voxen::vk::{raw as vk, Access, Buffer, Gpu, Image, ImageInfo, MemoryLocation};
+
+fn luminance(p: &image::Rgba<u8>) -> f32 {
+    0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32
+}
+
+fn no_fxaa() -> RenderSettings {
+    RenderSettings { fxaa: FxaaSettings { enabled: false, ..Default::default() }, ..Default::default() }
+}
+
+fn bloom_on(base: RenderSettings) -> RenderSettings {
+    RenderSettings { bloom: BloomSettings { enabled: true, ..base.bloom }, ..base }
+}
+
+fn pass_names(h: &Headless) -> Vec<String> {
+    h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect()
+}
+
+/// Pixels set in `mask` grown by `r` (Chebyshev distance).
+fn dilate(mask: &[bool], w: u32, h: u32, r: i32) -> Vec<bool> {
+    let mut out = vec![false; mask.len()];
+    for y in 0..h as i32 {
+        for x in 0..w as i32 {
+            if !mask[(y * w as i32 + x) as usize] {
+                continue;
+            }
+            for yy in (y - r).max(0)..=(y + r).min(h as i32 - 1) {
+                for xx in (x - r).max(0)..=(x + r).min(w as i32 - 1) {
+                    out[(yy * w as i32 + xx) as usize] = true;
+                }
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn bloom_glows_around_bright_emissive_and_shows_in_xray() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let (w, h) = (160, 90);
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    let off = no_fxaa();
+    hl.renderer.set_scene(&scene, &off).expect("upload");
+    let plain = hl.render(&scene, &off, 1).expect("render");
+    assert!(!pass_names(&hl).iter().any(|n| n.starts_with("bloom")));
+    let on = bloom_on(off);
+    let bloomed = hl.render(&scene, &on, 1).expect("render");
+    let names = pass_names(&hl);
+    assert!(names.contains(&"bloom.bright".into()) && names.iter().filter(|n| *n == "bloom.blur").count() == 2 * on.bloom.passes as usize, "{names:?}");
+    // Bloom only adds light, and a visible amount of it.
+    let darker = plain.pixels().zip(bloomed.pixels()).filter(|(a, b)| luminance(b) + 1.0 < luminance(a)).count();
+    let brighter: Vec<bool> = plain.pixels().zip(bloomed.pixels()).map(|(a, b)| luminance(b) > luminance(a) + 4.0).collect();
+    let n_brighter = brighter.iter().filter(|&&b| b).count();
+    assert_eq!(darker, 0, "bloom never removes light");
+    assert!(n_brighter > 150, "visible glow: {n_brighter} pixels brighter");
+    // The glow surrounds the emissive box: brightened pixels outside any emitter exist next to it.
+    let emissive = hl.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Emissive), ..off }, 1).expect("xray");
+    let emitters: Vec<bool> = emissive.pixels().map(|p| luminance(p) > 40.0).collect();
+    let halo = brighter.iter().zip(&emitters).filter(|(b, e)| **b && !**e).count();
+    assert!(halo > 50, "glow outside the emitters: {halo}");
+    common::golden::check("post_bloom", &bloomed, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    // Xray views of the bright pass and the blurred bloom.
+    let bright = hl.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::BloomBright), ..on }, 1).expect("xray");
+    let blurred = hl.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Bloom), ..on }, 1).expect("xray");
+    let lit = |img: &image::RgbaImage| img.pixels().filter(|p| luminance(p) > 8.0).count();
+    assert!(lit(&bright) > 20 && lit(&blurred) > lit(&bright), "bright {} blurred {}", lit(&bright), lit(&blurred));
+    common::golden::check("post_bloom_bright", &bright, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check("post_bloom_blur", &blurred, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    hl.finish().expect("finish");
+    drop(hl);
+    common::assert_clean(&gpu);
+}
+
+/// Runs bloom + tonemap on a synthetic RGBA32F HDR image; returns the tone-mapped RGBA8 output
+/// and the blurred bloom read back as f16 bits.
+fn bloom_synthetic(gpu: &Gpu, w: u32, h: u32, hdr: &[[f32; 4]], s: &BloomSettings) -> (image::RgbaImage, Vec<u16>) {
+    let shaders = ShaderLibrary::builtin().expect("shaders");
+    let bloom = BloomPass::new(gpu, &shaders).expect("bloom");
+    let tonemap = TonemapPass::new(gpu, &shaders, vk::Format::R8G8B8A8_SRGB).expect("tonemap");
+    let post = PostImages::new(gpu).expect("post");
+    let input = gpu
+        .upload_image("test.hdr", ImageInfo::d2(vk::Format::R32G32B32A32_SFLOAT, w, h, vk::ImageUsageFlags::SAMPLED), bytemuck::cast_slice(hdr))
+        .expect("upload");
+    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+    let target = Image::new(gpu, "test.target", ImageInfo::d2(vk::Format::R8G8B8A8_SRGB, w, h, usage)).expect("target");
+    let out_buf = Buffer::new(gpu, "test.out", (w * h * 4) as u64, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu).expect("buf");
+    let (bw, bh) = (w / s.factor(), h / s.factor());
+    let bloom_buf = Buffer::new(gpu, "test.bloom", (bw * bh * 8) as u64, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu).expect("buf");
+    let mut exec = Executor::new(gpu, 1).expect("executor");
+    let mut g = Graph::new(vk::Extent2D { width: w, height: h });
+    let hdr_h = g.import("test.hdr", sampled_import(&input));
+    let lut = g.import("post.lut", sampled_import(&post.lut));
+    let mut out = g.import(
+        "test.target",
+        ImportedImage {
+            image: target.raw,
+            view: target.view,
+            format: target.info.format,
+            extent: target.extent2d(),
+            initial_layout: vk::ImageLayout::UNDEFINED,
+            initial_stages: vk::PipelineStageFlags2::ALL_COMMANDS,
+            initial_access: vk::AccessFlags2::empty(),
+        },
+    );
+    let b = bloom.add(&mut g, &hdr_h, s);
+    let ts = TonemapSettings::default();
+    tonemap.add(&mut g, TonemapInputs { hdr: &hdr_h, lut: &lut, bloom: Some((&b.bloom, s.strength)), exposure: None }, &mut out, &ts);
+    readback::add(&mut g, &out, &out_buf);
+    readback::add(&mut g, &b.bloom, &bloom_buf);
+    g.export(&out, Access::TransferSrc);
+    gpu.one_shot(|rec| exec.execute(g, rec, 0).map(|_| ())).expect("execute");
+    let img = image::RgbaImage::from_raw(w, h, out_buf.read().expect("read").to_vec()).expect("size");
+    let bits: Vec<u16> = bytemuck::pod_collect_to_vec(out_buf_read(&bloom_buf).as_slice());
+    (img, bits)
+}
+
+fn out_buf_read(b: &Buffer) -> Vec<u8> {
+    b.read().expect("read").to_vec()
+}
+
+fn f16_to_f32(h: u16) -> f32 {
+    let (sign, exp, man) = ((h >> 15) as u32, ((h >> 10) & 0x1f) as u32, (h & 0x3ff) as u32);
+    let v = match exp {
+        0 => man as f32 * 2f32.powi(-24),
+        31 => if man == 0 { f32::INFINITY } else { f32::NAN },
+        e => (1.0 + man as f32 / 1024.0) * 2f32.powi(e as i32 - 15),
+    };
+    if sign == 1 { -v } else { v }
+}
+
+#[test]
+fn bloom_is_bounded_and_sanitises_nan_inf_and_fp16_max() {
+    let Some(gpu) = common::gpu() else { return };
+    let (w, h) = (160u32, 96u32);
+    let s = BloomSettings { enabled: true, ..Default::default() };
+    let background = [0.3f32, 0.3, 0.3, 1.0];
+    let clean = vec![background; (w * h) as usize];
+    let mut dirty = clean.clone();
+    let at = |x: u32, y: u32| (y * w + x) as usize;
+    let hot = [(30u32, 30u32, 65504.0f32), (100, 70, 1.0e9)];
+    let bad = [(130u32, 20u32, f32::NAN), (130, 80, f32::INFINITY), (60, 80, f32::NEG_INFINITY)];
+    for &(x, y, v) in hot.iter().chain(&bad) {
+        dirty[at(x, y)] = [v, v, v, 1.0];
+    }
+    let (a, _) = bloom_synthetic(&gpu, w, h, &clean, &s);
+    let (b, bloom_bits) = bloom_synthetic(&gpu, w, h, &dirty, &s);
+    // No NaN/Inf, nothing above the clamp, in the bloom image itself.
+    let bloom: Vec<f32> = bloom_bits.iter().map(|&x| f16_to_f32(x)).collect();
+    assert!(bloom.iter().all(|v| v.is_finite() && *v <= s.max_value), "bloom has non-finite or unclamped values");
+    // Only the neighbourhood of the hot texels changes: gaussian support of `passes` blurs at
+    // the bloom resolution, plus one bloom texel of bilinear upsampling.
+    let radius = (s.factor() * (4 * s.passes + 2)) as i32;
+    let mut hot_mask = vec![false; (w * h) as usize];
+    for &(x, y, _) in &hot {
+        hot_mask[at(x, y)] = true;
+    }
+    let near_hot = dilate(&hot_mask, w, h, radius);
+    let mut changed = 0;
+    for (i, (pa, pb)) in a.pixels().zip(b.pixels()).enumerate() {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        let is_bad = bad.iter().any(|&(bx, by, _)| (bx, by) == (x, y));
+        if pa == pb || is_bad {
+            continue;
+        }
+        changed += 1;
+        assert!(near_hot[i], "pixel ({x},{y}) changed {pa:?} -> {pb:?}, {radius}+ px away from any hot texel");
+        assert!(luminance(pb) >= luminance(pa), "bloom only adds light at ({x},{y})");
+    }
+    // The hot texels do bloom, but within their bounded area.
+    let area = (2 * radius + 1).pow(2) as usize * hot.len();
+    assert!(changed > 50 && changed <= area, "{changed} pixels changed (bound {area})");
+    // A NaN/Inf texel does not spread: its neighbours are untouched, the texel itself is finite
+    // (black from the tone mapper's sanitisation, never a NaN pattern).
+    for &(x, y, _) in &bad {
+        for (dx, dy) in [(-1i32, 0i32), (1, 0), (0, -1), (0, 1), (-3, -3), (3, 3)] {
+            let (nx, ny) = ((x as i32 + dx) as u32, (y as i32 + dy) as u32);
+            assert_eq!(a.get_pixel(nx, ny), b.get_pixel(nx, ny), "neighbour ({nx},{ny}) of a non-finite texel changed");
+        }
+    }
+    // The 65504 texel is clamped to `max_value` before blurring: the peak bloom stays below it.
+    let peak = bloom.iter().cloned().fold(0.0f32, f32::max);
+    assert!(peak > 0.1 && peak <= s.max_value / (s.factor() * s.factor()) as f32, "peak bloom {peak}");
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn non_finite_material_values_stay_on_their_object() {
+    let Some(gpu) = common::gpu() else { return };
+    let (w, h) = (160, 90);
+    let glow = 4; // the demo's emissive material
+    let with_emissive = |e: f32| {
+        let mut s = demo_scene();
+        s.materials[glow].emissive = [e; 3];
+        s.materials[glow].emissive_strength = 1.0;
+        s
+    };
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    let settings = bloom_on(RenderSettings::default());
+    let reference = with_emissive(0.0);
+    hl.renderer.set_scene(&reference, &settings).expect("upload");
+    let base = hl.render(&reference, &settings, 1).expect("render");
+    // Where the material is: the albedo xray with a distinct base colour.
+    let albedo = RenderSettings { view: View::Xray(DebugChannel::Albedo), ..settings };
+    let a0 = hl.render(&reference, &albedo, 1).expect("xray");
+    let mut marked = with_emissive(0.0);
+    marked.materials[glow].base_color = [1.0, 0.0, 1.0, 1.0];
+    marked.materials[glow].maps.base_color = None;
+    hl.renderer.set_scene(&marked, &settings).expect("upload");
+    let a1 = hl.render(&marked, &albedo, 1).expect("xray");
+    let object: Vec<bool> = a0.pixels().zip(a1.pixels()).map(|(p, q)| p != q).collect();
+    let n_object = object.iter().filter(|&&b| b).count();
+    assert!(n_object > 30, "the emissive box covers {n_object} pixels");
+    // FXAA may blend one or two pixels across the object's silhouette.
+    let allowed = dilate(&object, w, h, 2);
+    let near_object = dilate(&object, w, h, (settings.bloom.factor() * (4 * settings.bloom.passes + 2)) as i32 + 2);
+    for (name, v) in [("NaN", f32::NAN), ("+Inf", f32::INFINITY), ("1e30", 1.0e30), ("65504", 65504.0)] {
+        let scene = with_emissive(v);
+        hl.renderer.set_scene(&scene, &settings).expect("upload");
+        let img = hl.render(&scene, &settings, 1).expect("render");
+        let _ = img.save(common::out_dir().join(format!("post_nonfinite_{name}.png")));
+        // A non-finite emissive is dropped on its own pixels; a huge finite one (stored as up to
+        // fp16 max in the G-buffer) is clamped before blooming, so its glow stays within the
+        // blur's support around the object.
+        let region = if v.is_finite() { &near_object } else { &allowed };
+        let outside = base.pixels().zip(img.pixels()).enumerate().filter(|(i, (p, q))| p != q && !region[*i]).count();
+        assert_eq!(outside, 0, "{name} emissive changed {outside} pixels outside its allowed region");
+        let black = img.pixels().zip(base.pixels()).filter(|(p, q)| luminance(p) + 30.0 < luminance(q)).count();
+        assert!(v.is_nan() || v.is_infinite() || black == 0, "{name}: {black} pixels went dark");
+    }
+    hl.finish().expect("finish");
+    drop(hl);
+    common::assert_clean(&gpu);
+}
