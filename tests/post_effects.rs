@@ -50,7 +50,9 @@ fn dilate(mask: &[bool], w: u32, h: u32, r: i32) -> Vec<bool> {
 #[test]
 fn bloom_glows_around_bright_emissive_and_shows_in_xray() {
     let Some(gpu) = common::gpu() else { return };
-    let scene = demo_scene();
+    // The demo with its emissive box made bright (HDR radiance ~ 16 x its texture).
+    let mut scene = demo_scene();
+    scene.materials[4].emissive_strength = 16.0;
     let (w, h) = (160, 90);
     let mut hl = Headless::new(&gpu, w, h).expect("headless");
     let off = no_fxaa();
