@@ -247,3 +247,60 @@ fn non_finite_material_values_stay_on_their_object() {
     drop(hl);
     common::assert_clean(&gpu);
 }
+
+fn mean_lum(img: &image::RgbaImage) -> f32 {
+    img.pixels().map(luminance).sum::<f32>() / (img.width() * img.height()) as f32
+}
+
+/// The demo with every light, the ambient and the emissive scaled by `k`.
+fn scaled_demo(k: f32) -> voxen::scene::Scene {
+    let mut s = demo_scene();
+    s.ambient *= k;
+    for l in &mut s.lights {
+        l.ambient *= k;
+        l.diffuse *= k;
+        l.specular *= k;
+    }
+    for m in &mut s.materials {
+        m.emissive_strength *= k;
+    }
+    s
+}
+
+#[test]
+fn auto_exposure_adapts_over_time_and_respects_its_clamps() {
+    let Some(gpu) = common::gpu() else { return };
+    let (normal, bright) = (scaled_demo(1.0), scaled_demo(6.0));
+    let mut hl = Headless::new(&gpu, 96, 54).expect("headless");
+    let manual = no_fxaa();
+    let auto = RenderSettings { auto_exposure: voxen::settings::AutoExposureSettings { enabled: true, ..Default::default() }, ..manual };
+    hl.renderer.set_scene(&normal, &auto).expect("upload");
+    let n_manual = hl.render(&normal, &manual, 1).expect("render");
+    assert!(!pass_names(&hl).iter().any(|n| n.starts_with("exposure")));
+    hl.renderer.set_scene(&bright, &auto).expect("upload");
+    let b_manual = hl.render(&bright, &manual, 1).expect("render");
+    // First auto frame: no history, the exposure is the target at once.
+    hl.renderer.set_scene(&normal, &auto).expect("upload");
+    let n_auto = hl.render(&normal, &auto, 1).expect("render");
+    let names = pass_names(&hl);
+    assert!(names.contains(&"exposure.reduce".into()) && names.contains(&"exposure.adapt".into()), "{names:?}");
+    // The scene gets 6x brighter: one frame later the exposure has barely moved ...
+    hl.renderer.set_scene(&bright, &auto).expect("upload");
+    let b_first = hl.render(&bright, &auto, 1).expect("render");
+    // ... two seconds later (120 frames at 60 Hz, speed 2/s) it has adapted.
+    let b_adapted = hl.render(&bright, &auto, 120).expect("render");
+    let (ln, lb, lnm, lbm, lb1) = (mean_lum(&n_auto), mean_lum(&b_adapted), mean_lum(&n_manual), mean_lum(&b_manual), mean_lum(&b_first));
+    eprintln!("mean luminance: manual {lnm:.1} / {lbm:.1}, auto {ln:.1} -> first {lb1:.1} -> adapted {lb:.1}");
+    assert!(lbm > lnm + 25.0, "manual exposure shows the brighter scene: {lnm} vs {lbm}");
+    assert!((lb - ln).abs() < 0.12 * ln, "adapted exposure brings the bright scene back: {ln} vs {lb}");
+    assert!(lb1 > lb + 15.0, "adaptation is gradual: first frame {lb1}, adapted {lb}");
+    // The clamps: a minimum exposure above the target gives exactly that manual exposure.
+    let floor = RenderSettings { auto_exposure: voxen::settings::AutoExposureSettings { min_exposure: 2.0, max_exposure: 2.0, ..auto.auto_exposure }, ..auto };
+    let clamped = hl.render(&bright, &floor, 1).expect("render");
+    let manual2 = hl.render(&bright, &RenderSettings { tonemap: TonemapSettings { exposure: 2.0, ..manual.tonemap }, ..manual }, 1).expect("render");
+    let stats = common::golden::flip_pair("post_exposure_clamp", &clamped, &manual2);
+    assert!(stats.mean < 0.002, "clamped auto exposure equals manual 2.0: {stats}");
+    hl.finish().expect("finish");
+    drop(hl);
+    common::assert_clean(&gpu);
+}

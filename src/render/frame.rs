@@ -12,6 +12,7 @@ use super::passes::gbuffer::{GbufferInputs, GbufferPass};
 use super::passes::lighting::{LightingInputs, LightingPass};
 use super::passes::tonemap::{TonemapInputs, TonemapPass};
 use super::passes::bloom::BloomPass;
+use super::passes::exposure::{ExposureInput, ExposurePass};
 use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
 use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
@@ -28,6 +29,7 @@ pub struct Passes {
     pub debug_view: DebugViewPass,
     pub debug_image: DebugImagePass,
     pub bloom: BloomPass,
+    pub exposure: ExposurePass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -46,6 +48,8 @@ pub struct FrameInputs<'a> {
     pub shadow_map: Option<ShadowMapInput>,
     /// LUT and sky images of the post chain.
     pub post: &'a PostImages,
+    /// The persistent auto-exposure state (when auto exposure is enabled).
+    pub exposure: Option<ExposureInput>,
 }
 
 /// Records the frame's passes; the result is written into `target`.
@@ -74,7 +78,16 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
     let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));
     let lut = g.import("post.lut", sampled_import(&i.post.lut));
-    let tone_in = TonemapInputs { hdr: &lit.hdr, lut: &lut, bloom: bloom.as_ref().map(|b| (&b.bloom, s.bloom.strength)), exposure: None };
+    let exposure = match (s.auto_exposure.enabled, i.exposure) {
+        (true, Some(e)) => {
+            let state = p.exposure.add(g, &lit.hdr, e, &s.auto_exposure);
+            // Persistent: the next frame adapts from it.
+            g.export(&state, Access::StorageRead);
+            Some(state)
+        }
+        _ => None,
+    };
+    let tone_in = TonemapInputs { hdr: &lit.hdr, lut: &lut, bloom: bloom.as_ref().map(|b| (&b.bloom, s.bloom.strength)), exposure: exposure.as_ref() };
     let intermediate = match s.view {
         View::Xray(DebugChannel::ShadowMap) => shadow.as_ref(),
         View::Xray(DebugChannel::Ssao) => ssao.as_ref().map(|a| &a.raw),

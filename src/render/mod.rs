@@ -56,6 +56,10 @@ pub struct Renderer {
     shadow_map: Option<(crate::vk::Image, Option<u64>)>,
     /// LUT and sky images (identity LUT, procedural sky until `set_post_assets`).
     post: post_assets::PostImages,
+    /// Auto exposure: the persistent 1x1 state image, whether it holds a value, and the time of
+    /// the frame that wrote it.
+    exposure_state: Option<(crate::vk::Image, bool)>,
+    exposure_time: Option<f32>,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
@@ -69,6 +73,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         debug_view: DebugViewPass::new(gpu, shaders, output)?,
         debug_image: DebugImagePass::new(gpu, shaders, output)?,
         bloom: passes::bloom::BloomPass::new(gpu, shaders)?,
+        exposure: passes::exposure::ExposurePass::new(gpu, shaders)?,
     })
 }
 
@@ -92,6 +97,8 @@ impl Renderer {
             rebind_materials: false,
             shadow_map: None,
             post: post_assets::PostImages::new(gpu)?,
+            exposure_state: None,
+            exposure_time: None,
         })
     }
 
@@ -107,6 +114,36 @@ impl Renderer {
     /// names the file (a `LoadError`).
     pub fn set_post_assets(&mut self, assets: &crate::settings::PostAssets) -> anyhow::Result<()> {
         self.post.load(&self.gpu, assets)
+    }
+
+    /// The auto-exposure state image for a frame at `time` (created on first use).
+    fn exposure_input(&mut self, time: f32) -> GfxResult<passes::exposure::ExposureInput> {
+        if self.exposure_state.is_none() {
+            let info = ImageInfo::d2(passes::exposure::STATE_FORMAT, 1, 1, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED);
+            self.exposure_state = Some((crate::vk::Image::new(&self.gpu, "exposure.state", info)?, false));
+        }
+        let Some((img, valid)) = self.exposure_state.as_mut() else { return Err(crate::vk::GfxError::Invalid("exposure state".into())) };
+        let reset = !*valid;
+        *valid = true;
+        let dt = match self.exposure_time {
+            Some(t) if time > t && time - t < 1.0 => time - t,
+            _ => 1.0 / 60.0,
+        };
+        self.exposure_time = Some(time);
+        Ok(passes::exposure::ExposureInput {
+            state: ImportedImage {
+                image: img.raw,
+                view: img.view,
+                format: img.info.format,
+                extent: img.extent2d(),
+                initial_layout: if reset { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::GENERAL },
+                // The previous frame's adaptation (compute) and tone mapping (fragment).
+                initial_stages: vk::PipelineStageFlags2::COMPUTE_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER,
+                initial_access: vk::AccessFlags2::SHADER_STORAGE_WRITE,
+            },
+            reset,
+            dt,
+        })
     }
 
     /// Forces the static shadow map to be re-rendered next frame.
@@ -210,11 +247,12 @@ impl Renderer {
             (Some(key), true) => Some(self.shadow_map_input(key, &settings.shadow)?),
             _ => None,
         };
+        let exposure = if settings.auto_exposure.enabled { Some(self.exposure_input(time)?) } else { None };
         let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, .. } = self;
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = Graph::new(extent);
         let mut out = g.import("output", target);
-        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post }, &mut out);
+        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure }, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
         let compiled = executor.execute(g, rec, slot)?;
