@@ -304,3 +304,73 @@ fn auto_exposure_adapts_over_time_and_respects_its_clamps() {
     drop(hl);
     common::assert_clean(&gpu);
 }
+
+fn write_lut(dir: &std::path::Path, name: &str, f: impl Fn([f32; 3]) -> [f32; 3]) -> std::path::PathBuf {
+    let path = dir.join(name);
+    voxen::render::post_assets::lut_to_strip(&voxen::render::post_assets::lut_from_fn(f)).save(&path).expect("write LUT");
+    path
+}
+
+fn with_lut(s: RenderSettings) -> RenderSettings {
+    RenderSettings { tonemap: TonemapSettings { lut: true, ..s.tonemap }, ..s }
+}
+
+#[test]
+fn lut_identity_invert_swap_grade_and_errors() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let dir = common::temp_dir("lut");
+    let mut hl = Headless::new(&gpu, 160, 90).expect("headless");
+    let off = no_fxaa();
+    hl.renderer.set_scene(&scene, &off).expect("upload");
+    let plain = hl.render(&scene, &off, 1).expect("render");
+    // The generated identity LUT (nothing loaded) leaves the image unchanged.
+    let identity = hl.render(&scene, &with_lut(off), 1).expect("render");
+    let stats = common::golden::flip_pair("post_lut_identity", &plain, &identity);
+    let max_diff = plain.pixels().zip(identity.pixels()).flat_map(|(a, b)| (0..3).map(move |c| (a[c] as i32 - b[c] as i32).abs())).max().unwrap_or(0);
+    // ~0: a few channel values round the other way (the sampler's sub-texel precision).
+    assert!(stats.mean < 0.006 && max_diff <= 1, "identity LUT: {stats}, max channel difference {max_diff}");
+    // And so does an identity strip loaded from a PNG.
+    let id_path = write_lut(&dir, "identity.png", |c| c);
+    hl.renderer.set_post_assets(&voxen::settings::PostAssets { lut: Some(id_path), ..Default::default() }).expect("load LUT");
+    let loaded = hl.render(&scene, &with_lut(off), 1).expect("render");
+    assert!(common::golden::flip_pair("post_lut_identity_png", &plain, &loaded).mean < 0.006);
+    // Inverting (on the display-encoded colour): every channel becomes 255 - v.
+    let inv = write_lut(&dir, "invert.png", |c| c.map(|x| 1.0 - x));
+    hl.renderer.set_post_assets(&voxen::settings::PostAssets { lut: Some(inv), ..Default::default() }).expect("load LUT");
+    let inverted = hl.render(&scene, &with_lut(off), 1).expect("render");
+    let worst = plain.pixels().zip(inverted.pixels()).flat_map(|(a, b)| (0..3).map(move |c| (255 - a[c] as i32 - b[c] as i32).abs())).max().unwrap_or(0);
+    assert!(worst <= 3, "inverted within {worst} levels");
+    // Channel swap (r, g, b) -> (g, b, r).
+    let swap = write_lut(&dir, "swap.png", |[r, g, b]| [g, b, r]);
+    hl.renderer.set_post_assets(&voxen::settings::PostAssets { lut: Some(swap), ..Default::default() }).expect("load LUT");
+    let swapped = hl.render(&scene, &with_lut(off), 1).expect("render");
+    let worst = plain.pixels().zip(swapped.pixels()).map(|(a, b)| (0..3).map(|c| (a[(c + 1) % 3] as i32 - b[c] as i32).abs()).max().unwrap_or(0)).max().unwrap_or(0);
+    assert!(worst <= 3, "channels swapped within {worst} levels");
+    // A warm grade (golden): lifted reds, lowered blues, a little desaturation.
+    let warm = write_lut(&dir, "warm.png", |[r, g, b]| {
+        let l = 0.3 * r + 0.59 * g + 0.11 * b;
+        let m = |x: f32| 0.8 * x + 0.2 * l;
+        [(m(r) * 1.1 + 0.04).min(1.0), m(g) * 1.0, m(b) * 0.8]
+    });
+    hl.renderer.set_post_assets(&voxen::settings::PostAssets { lut: Some(warm), ..Default::default() }).expect("load LUT");
+    let graded = hl.render(&scene, &with_lut(off), 1).expect("render");
+    let warmth = |img: &image::RgbaImage| img.pixels().map(|p| p[0] as f32 - p[2] as f32).sum::<f32>() / (img.width() * img.height()) as f32;
+    assert!(warmth(&graded) > warmth(&plain) + 20.0, "warm grade: {} vs {}", warmth(&graded), warmth(&plain));
+    common::golden::check("post_lut_warm", &graded, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    // Bad files: a clear error naming the file, and the previous LUT stays.
+    let bad = dir.join("short.png");
+    image::RgbaImage::new(255, 16).save(&bad).expect("write");
+    let err = hl.renderer.set_post_assets(&voxen::settings::PostAssets { lut: Some(bad.clone()), ..Default::default() }).expect_err("255x16 must fail");
+    let msg = format!("{err:#}");
+    assert!(msg.contains(&bad.display().to_string()) && msg.contains("255x16") && msg.contains("256x16"), "{msg}");
+    assert!(err.downcast_ref::<voxen::scene::LoadError>().is_some(), "a LoadError (exit code 2)");
+    let missing = dir.join("missing.png");
+    let msg = format!("{:#}", hl.renderer.set_post_assets(&voxen::settings::PostAssets { lut: Some(missing.clone()), ..Default::default() }).expect_err("missing"));
+    assert!(msg.contains(&missing.display().to_string()) && msg.contains("not found"), "{msg}");
+    let still = hl.render(&scene, &with_lut(off), 1).expect("render");
+    assert!(common::golden::flip_pair("post_lut_kept", &graded, &still).mean < 0.001, "a failed load keeps the previous LUT");
+    hl.finish().expect("finish");
+    drop(hl);
+    common::assert_clean(&gpu);
+}

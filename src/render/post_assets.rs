@@ -130,8 +130,24 @@ pub struct PostImages {
     pub sky: Option<(Image, SkyKind)>,
 }
 
+/// f32 in [0, 1] to IEEE half bits, rounded to nearest.
+fn unit_to_f16(x: f32) -> u16 {
+    let x = x.clamp(0.0, 1.0);
+    if x < 6.103_515_6e-5 {
+        return (x * 16_777_216.0).round() as u16; // subnormal: x / 2^-24
+    }
+    let bits = x.to_bits();
+    let exp = ((bits >> 23) & 0xff) as i32 - 127 + 15;
+    let man = bits & 0x7f_ffff;
+    let h = ((exp as u32) << 10) | (man >> 13);
+    // Round to nearest (a carry into the exponent is still the right value).
+    (h + ((man >> 12) & 1)) as u16
+}
+
+/// Uploaded as RGBA16F (linear filtering of 8-bit texels is too coarse for an exact identity).
 pub fn upload_lut(gpu: &Gpu, lut: &[u8]) -> Result<Image, GfxError> {
-    gpu.upload_image("post.lut", ImageInfo::d3(vk::Format::R8G8B8A8_UNORM, [LUT_SIZE; 3], vk::ImageUsageFlags::SAMPLED), lut)
+    let halfs: Vec<u16> = lut.iter().map(|&v| unit_to_f16(v as f32 / 255.0)).collect();
+    gpu.upload_image("post.lut", ImageInfo::d3(vk::Format::R16G16B16A16_SFLOAT, [LUT_SIZE; 3], vk::ImageUsageFlags::SAMPLED), bytemuck::cast_slice(&halfs))
 }
 
 pub fn upload_sky(gpu: &Gpu, t: &SkyTexels) -> Result<Image, GfxError> {
