@@ -374,3 +374,55 @@ fn lut_identity_invert_swap_grade_and_errors() {
     drop(hl);
     common::assert_clean(&gpu);
 }
+
+/// The demo seen from where the sun (and the horizon) is in view.
+fn sun_view() -> voxen::scene::Scene {
+    let mut s = demo_scene();
+    let dir = glam::DVec3::new(-0.796, 0.423, 0.434);
+    let eye = glam::DVec3::new(4.0, 1.5, -3.0);
+    s.cameras[s.active_camera] = voxen::scene::camera::Camera::look_at("sun_view", eye, eye + dir * 10.0, 90f32.to_radians());
+    s
+}
+
+fn sky_off(base: RenderSettings) -> RenderSettings {
+    RenderSettings { sky: voxen::settings::SkySettings { enabled: false, ..base.sky }, ..base }
+}
+
+#[test]
+fn procedural_sky_has_the_sun_disc_where_the_light_comes_from() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = sun_view();
+    let (w, h) = (160, 90);
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    // Shadow map re-rendered every frame, so pass counts compare.
+    let on = RenderSettings { shadow: voxen::settings::ShadowSettings { auto_refresh: true, ..Default::default() }, ..no_fxaa() };
+    hl.renderer.set_scene(&scene, &on).expect("upload");
+    let sky = hl.render(&scene, &on, 1).expect("render");
+    let (passes_on, bytes_on) = (hl.renderer.stats.live_passes, hl.renderer.stats.transient_bytes);
+    assert!(pass_names(&hl).contains(&"sky".into()));
+    let flat = hl.render(&scene, &sky_off(on), 1).expect("render");
+    assert!(!pass_names(&hl).contains(&"sky".into()));
+    // The sky pass writes in place: one pass less, no transient memory of its own.
+    assert_eq!(hl.renderer.stats.live_passes, passes_on - 1);
+    assert_eq!(hl.renderer.stats.transient_bytes, bytes_on);
+    // The sun: a small saturated disc that the flat background does not have; elsewhere the
+    // sky is the same gradient.
+    let hot: Vec<(u32, u32)> = sky.enumerate_pixels().filter(|(_, _, p)| luminance(p) > 245.0).map(|(x, y, _)| (x, y)).collect();
+    let flat_hot = flat.pixels().filter(|p| luminance(p) > 245.0).count();
+    assert!(!hot.is_empty() && hot.len() < 60 && flat_hot == 0, "sun pixels {} (flat: {flat_hot})", hot.len());
+    let (cx, cy) = (hot.iter().map(|p| p.0).sum::<u32>() / hot.len() as u32, hot.iter().map(|p| p.1).sum::<u32>() / hot.len() as u32);
+    // Where the light comes from: 33 degrees above the view centre with a 90-degree fov is
+    // tan(33)/tan(45) of the half height above the centre.
+    let expect_y = h as f32 / 2.0 * (1.0 - 33f32.to_radians().tan());
+    assert!((cx as f32 - w as f32 / 2.0).abs() < 6.0 && (cy as f32 - expect_y).abs() < 6.0, "sun at ({cx},{cy}), expected near ({}, {expect_y})", w / 2);
+    let far = sky.enumerate_pixels().zip(flat.pixels()).filter(|((x, y, a), b)| a != b && (*x as i32 - cx as i32).abs().max((*y as i32 - cy as i32).abs()) > 24).count();
+    assert_eq!(far, 0, "away from the sun the sky is the flat background's gradient");
+    common::golden::check("post_sky_sun", &sky, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    // With bloom the sun glows.
+    let bloomed = hl.render(&scene, &bloom_on(on), 1).expect("render");
+    let glow = bloomed.pixels().zip(sky.pixels()).filter(|(a, b)| luminance(a) > luminance(b) + 4.0).count();
+    assert!(glow > hot.len() * 4, "sun bloom: {glow} pixels brighter");
+    hl.finish().expect("finish");
+    drop(hl);
+    common::assert_clean(&gpu);
+}

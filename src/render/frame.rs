@@ -13,6 +13,7 @@ use super::passes::lighting::{LightingInputs, LightingPass};
 use super::passes::tonemap::{TonemapInputs, TonemapPass};
 use super::passes::bloom::BloomPass;
 use super::passes::exposure::{ExposureInput, ExposurePass};
+use super::passes::sky::{SkyInputs, SkyPass};
 use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
 use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
@@ -30,6 +31,7 @@ pub struct Passes {
     pub debug_image: DebugImagePass,
     pub bloom: BloomPass,
     pub exposure: ExposurePass,
+    pub sky: SkyPass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -71,10 +73,16 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     let gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws }, &s.gbuffer);
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
-    let lit = p.lighting.add(
+    let mut lit = p.lighting.add(
         g,
         LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao) },
     );
+    if s.sky.enabled {
+        let texture = i.post.sky.as_ref().map(|(img, kind)| (g.import("post.sky", sampled_import(img)), *kind));
+        let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3] as usize);
+        let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: texture.as_ref().map(|(h, k)| (h, *k)) };
+        p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
+    }
     // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
     let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));
     let lut = g.import("post.lut", sampled_import(&i.post.lut));

@@ -74,6 +74,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         debug_image: DebugImagePass::new(gpu, shaders, output)?,
         bloom: passes::bloom::BloomPass::new(gpu, shaders)?,
         exposure: passes::exposure::ExposurePass::new(gpu, shaders)?,
+        sky: passes::sky::SkyPass::new(gpu, shaders)?,
     })
 }
 

@@ -8,6 +8,7 @@ pub mod gbuffer;
 pub mod lighting;
 pub mod readback;
 pub mod shadow;
+pub mod sky;
 pub mod ssao;
 pub mod tonemap;
 pub mod voxelize_gpu;
