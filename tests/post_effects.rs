@@ -426,3 +426,56 @@ fn procedural_sky_has_the_sun_disc_where_the_light_comes_from() {
     drop(hl);
     common::assert_clean(&gpu);
 }
+
+#[test]
+fn sky_from_equirect_and_cubemap_images_and_their_errors() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = sun_view();
+    let dir = common::temp_dir("sky");
+    let mut hl = Headless::new(&gpu, 160, 90).expect("headless");
+    let s = no_fxaa();
+    hl.renderer.set_scene(&scene, &s).expect("upload");
+    let dominant = |p: &image::Rgba<u8>| (0..3).max_by_key(|&c| p[c]).unwrap_or(0);
+    // Equirectangular: upper hemisphere red, lower green.
+    let equi = dir.join("equirect.png");
+    image::RgbaImage::from_fn(64, 32, |_, y| if y < 16 { image::Rgba([220, 40, 40, 255]) } else { image::Rgba([40, 220, 40, 255]) }).save(&equi).expect("write");
+    hl.renderer.set_post_assets(&voxen::settings::PostAssets { sky: voxen::settings::SkySource::Equirect(equi.clone()), ..Default::default() }).expect("load sky");
+    let img = hl.render(&scene, &s, 1).expect("render");
+    assert!(pass_names(&hl).contains(&"sky".into()));
+    assert_eq!(dominant(img.get_pixel(80, 5)), 0, "upper sky from the image: {:?}", img.get_pixel(80, 5));
+    assert_eq!(dominant(img.get_pixel(20, 30)), 0, "{:?}", img.get_pixel(20, 30));
+    // Cubemap faces +X -X +Y -Y +Z -Z in distinct colours.
+    let colors = [[255u8, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 0], [255, 0, 255], [0, 255, 255]];
+    let names = ["px", "nx", "py", "ny", "pz", "nz"];
+    let faces: [std::path::PathBuf; 6] = std::array::from_fn(|i| {
+        let p = dir.join(format!("{}.png", names[i]));
+        let [r, g, b] = colors[i];
+        image::RgbaImage::from_pixel(8, 8, image::Rgba([r, g, b, 255])).save(&p).expect("write");
+        p
+    });
+    hl.renderer.set_post_assets(&voxen::settings::PostAssets { sky: voxen::settings::SkySource::Cubemap(faces.clone()), ..Default::default() }).expect("load sky");
+    let cube = hl.render(&scene, &s, 1).expect("render");
+    // The view looks along about (-0.8, 0.42, 0.43): the centre is the -X face, the top +Y.
+    let (c, top) = (cube.get_pixel(80, 40), cube.get_pixel(80, 1));
+    assert!(c[1] > 150 && c[0] < 100 && c[2] < 100, "centre shows -X (green): {c:?}");
+    assert!(top[2] > 150 && top[0] < 100 && top[1] < 100, "top shows +Y (blue): {top:?}");
+    common::golden::check("post_sky_cubemap", &cube, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    // Errors name the file; nothing changes on error.
+    let mut bad = faces.clone();
+    bad[3] = dir.join("wide.png");
+    image::RgbaImage::new(8, 4).save(&bad[3]).expect("write");
+    let msg = format!("{:#}", hl.renderer.set_post_assets(&voxen::settings::PostAssets { sky: voxen::settings::SkySource::Cubemap(bad.clone()), ..Default::default() }).expect_err("non-square"));
+    assert!(msg.contains(&bad[3].display().to_string()) && msg.contains("square"), "{msg}");
+    bad[3] = dir.join("big.png");
+    image::RgbaImage::new(16, 16).save(&bad[3]).expect("write");
+    let msg = format!("{:#}", hl.renderer.set_post_assets(&voxen::settings::PostAssets { sky: voxen::settings::SkySource::Cubemap(bad.clone()), ..Default::default() }).expect_err("size mismatch"));
+    assert!(msg.contains(&bad[3].display().to_string()) && msg.contains("first face"), "{msg}");
+    let missing = dir.join("nope.png");
+    let err = hl.renderer.set_post_assets(&voxen::settings::PostAssets { sky: voxen::settings::SkySource::Equirect(missing.clone()), ..Default::default() }).expect_err("missing");
+    assert!(format!("{err:#}").contains(&missing.display().to_string()) && err.downcast_ref::<voxen::scene::LoadError>().is_some(), "{err:#}");
+    let again = hl.render(&scene, &s, 1).expect("render");
+    assert_eq!(again.get_pixel(80, 1), top, "the cubemap stays after failed loads");
+    hl.finish().expect("finish");
+    drop(hl);
+    common::assert_clean(&gpu);
+}
