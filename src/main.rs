@@ -68,6 +68,7 @@ fn main() -> ExitCode {
             no_vsync: false,
             exit_after: None,
             resize_test: false,
+            quality: None,
         }),
         None => {
             println!("no display found (DISPLAY/WAYLAND_DISPLAY unset): rendering the demo headless");
@@ -83,6 +84,10 @@ fn main() -> ExitCode {
                 validate: false,
                 capture_frame: None,
                 phong: false,
+                quality: None,
+                lut: None,
+                sky_equirect: None,
+                sky_cubemap: None,
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
             render_cmd::run(&args)

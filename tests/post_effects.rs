@@ -479,3 +479,100 @@ fn sky_from_equirect_and_cubemap_images_and_their_errors() {
     drop(hl);
     common::assert_clean(&gpu);
 }
+
+#[test]
+fn turning_post_effects_off_removes_their_passes_and_memory() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let mut hl = Headless::new(&gpu, 96, 54).expect("headless");
+    let all = RenderSettings {
+        shadow: voxen::settings::ShadowSettings { auto_refresh: true, ..Default::default() },
+        bloom: BloomSettings { enabled: true, ..Default::default() },
+        auto_exposure: voxen::settings::AutoExposureSettings { enabled: true, ..Default::default() },
+        tonemap: TonemapSettings { lut: true, ..Default::default() },
+        ..Default::default()
+    };
+    hl.renderer.set_scene(&scene, &all).expect("upload");
+    let mut run = |s: &RenderSettings| {
+        hl.render(&scene, s, 1).expect("render");
+        (hl.renderer.stats.live_passes, hl.renderer.stats.transient_bytes, pass_names(&hl))
+    };
+    let (n_all, b_all, names) = run(&all);
+    for p in ["sky", "bloom.bright", "bloom.blur", "exposure.reduce", "exposure.adapt", "tonemap"] {
+        assert!(names.contains(&p.to_string()), "{p} in {names:?}");
+    }
+    // Bloom: its bright pass and 2 x passes blurs, and its half-resolution ping-pong images.
+    let (n, b, names) = run(&RenderSettings { bloom: BloomSettings { enabled: false, ..all.bloom }, ..all });
+    assert_eq!(n, n_all - 1 - 2 * all.bloom.passes as usize);
+    assert!(!names.iter().any(|n| n.starts_with("bloom")));
+    let half = 48 * 27 * 8; // one RGBA16F image at half resolution
+    assert!(b + 2 * half <= b_all, "bloom off frees at least two half-res images: {b} vs {b_all}");
+    // Auto exposure: its two passes and the tile image.
+    let (n, b, names) = run(&RenderSettings { auto_exposure: voxen::settings::AutoExposureSettings { enabled: false, ..all.auto_exposure }, ..all });
+    assert_eq!(n, n_all - 2);
+    assert!(!names.iter().any(|n| n.starts_with("exposure")));
+    assert_eq!(b, b_all - 6 * 4 * 16, "the 6x4 RGBA32F tile image");
+    // Sky: one pass; it writes in place, so no memory of its own.
+    let (n, b, _) = run(&sky_off(all));
+    assert_eq!((n, b), (n_all - 1, b_all));
+    // The LUT is a lookup in the tonemap pass (its 16^3 texture is persistent): nothing changes.
+    let (n, b, _) = run(&RenderSettings { tonemap: TonemapSettings { lut: false, ..all.tonemap }, ..all });
+    assert_eq!((n, b), (n_all, b_all));
+    hl.finish().expect("finish");
+    drop(hl);
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn quality_presets_cost_more_from_low_to_ultra() {
+    use voxen::settings::Quality;
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let mut costs = Vec::new();
+    for q in Quality::ALL {
+        let mut s = RenderSettings::preset(q);
+        // Comparable pass counts: the static shadow map is re-rendered every frame.
+        s.shadow.auto_refresh = true;
+        let mut hl = Headless::new(&gpu, 96, 54).expect("headless");
+        hl.renderer.set_scene(&scene, &s).expect("upload");
+        let img = hl.render(&scene, &s, 1).expect("render");
+        assert!(img.pixels().any(|p| p[0] > 0), "{q:?} renders");
+        costs.push((q, hl.renderer.stats.live_passes, hl.renderer.stats.transient_bytes, s.shadow.resolution, s.ssao.samples * s.ssao.enabled as u32));
+        hl.finish().expect("finish");
+    }
+    eprintln!("{costs:?}");
+    for w in costs.windows(2) {
+        let ((qa, pa, ba, ra, sa), (qb, pb, bb, rb, sb)) = (w[0], w[1]);
+        assert!(pa <= pb && ba <= bb && ra <= rb && sa <= sb, "{qa:?} {:?} must not cost more than {qb:?} {:?}", (pa, ba, ra, sa), (pb, bb, rb, sb));
+    }
+    let (low, ultra) = (costs[0], costs[3]);
+    assert!(low.1 < ultra.1 && low.2 < ultra.2, "low {low:?} < ultra {ultra:?}");
+    assert!(!RenderSettings::preset(Quality::Low).fxaa.enabled && RenderSettings::preset(Quality::Ultra).fxaa.enabled);
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn quality_flag_is_parsed_and_bad_values_exit_2() {
+    let voxen = || std::process::Command::new(env!("CARGO_BIN_EXE_voxen"));
+    for args in [&["render", "--quality", "extreme"][..], &["bench", "frame", "--quality", "best"][..], &["view", "--quality", "x"][..]] {
+        let out = voxen().args(args).output().expect("run");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("unknown quality") && err.contains("low, medium, high, ultra"), "{err}");
+    }
+    assert_eq!(voxen::settings::Quality::parse("ultra"), Ok(voxen::settings::Quality::Ultra));
+    if common::gpu().is_none() {
+        return;
+    }
+    let out_png = common::temp_dir("quality").join("low.png");
+    let out = voxen().args(["render", "--quality", "low", "--size", "64x36", "--out"]).arg(&out_png).output().expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    // Low: no SSAO, no FXAA passes.
+    assert!(out_png.is_file() && !stdout.contains("ssao") && !stdout.contains("fxaa") && stdout.contains("tonemap"), "{stdout}");
+    let bad_lut = common::temp_dir("quality_lut").join("missing_lut.png");
+    let out = voxen().args(["render", "--size", "32x18", "--out"]).arg(common::temp_dir("q2").join("x.png")).arg("--lut").arg(&bad_lut).output().expect("run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains(&bad_lut.display().to_string()), "{err}");
+}

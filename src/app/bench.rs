@@ -36,6 +36,9 @@ pub struct BenchArgs {
     /// Enable validation (off by default: it distorts timings).
     #[arg(long)]
     pub validate: bool,
+    /// Frame mode: quality presets to measure, each in turn (default: the default settings).
+    #[arg(long, num_args = 1.., value_parser = super::render_cmd::parse_quality)]
+    pub quality: Vec<crate::settings::Quality>,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -75,8 +78,12 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     for name in &args.scenes {
         let path = scene_path(name);
         let scene = load_blocking(path.as_deref())?;
-        for &(w, h) in &args.sizes {
-            let settings = RenderSettings::default();
+        let presets: Vec<Option<crate::settings::Quality>> = if args.quality.is_empty() { vec![None] } else { args.quality.iter().map(|&q| Some(q)).collect() };
+        for (&(w, h), quality) in args.sizes.iter().flat_map(|s| presets.iter().map(move |q| (s, q))) {
+            let settings = quality.map(RenderSettings::preset).unwrap_or_default();
+            if let Some(q) = quality {
+                println!("quality {}", q.name());
+            }
             let mut hl = Headless::new(&gpu, w, h)?;
             hl.renderer.set_scene(&scene, &settings)?;
             for _ in 0..3 {
@@ -101,13 +108,14 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
                 println!("{:<10} {:>10} {:<12} {:>10.3} {:>10.3}", name, format!("{w}x{h}"), pass, c, g);
             }
             println!(
-                "{:<10} {:>10} {:<12} {:>10.3} {:>10.3}   (frame wall time incl. submit+wait+readback; draws {})",
+                "{:<10} {:>10} {:<12} {:>10.3} {:>10.3}   (frame wall time incl. submit+wait+readback; draws {}; transient images {:.2} MiB)",
                 name,
                 format!("{w}x{h}"),
                 "frame",
                 median(&mut frame_ms),
                 total_gpu,
-                hl.renderer.stats.draws
+                hl.renderer.stats.draws,
+                hl.renderer.stats.transient_bytes as f64 / (1024.0 * 1024.0)
             );
         }
     }

@@ -44,6 +44,9 @@ pub struct ViewArgs {
     /// Scripted window test: resizes, a minimise (0x0) and a restore, then quits.
     #[arg(long = "resize-test")]
     pub resize_test: bool,
+    /// Quality preset: low, medium, high, ultra (default: the default settings).
+    #[arg(long, value_parser = super::render_cmd::parse_quality)]
+    pub quality: Option<crate::settings::Quality>,
 }
 
 /// Counters printed at exit (tests read them).
@@ -115,7 +118,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         running: None,
         error: None,
         scene,
-        settings: RenderSettings::default(),
+        settings: args.quality.map(RenderSettings::preset).unwrap_or_default(),
         loader,
         request,
         status,
