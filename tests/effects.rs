@@ -69,6 +69,7 @@ fn disabled_effects_are_not_in_the_graph_and_the_static_map_is_reused() {
         shadow: voxen::settings::ShadowSettings { enabled: false, ..all.shadow },
         ssao: voxen::settings::SsaoSettings { enabled: false, ..all.ssao },
         fxaa: voxen::settings::FxaaSettings { enabled: false, ..all.fxaa },
+        sky: voxen::settings::SkySettings { enabled: false, ..all.sky },
         ..all
     };
     h.render(&scene, &off, 1).expect("render");

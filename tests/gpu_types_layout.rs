@@ -103,7 +103,10 @@ fn push_constants_match() {
         ("_pad0", offset_of!(DrawPush, _pad)),
         ("_pad1", offset_of!(DrawPush, _pad) + 4),
     ]);
-    check(gen::tonemap_frag::SPIRV, "tonemap.frag", "TonemapPush", &[("params", offset_of!(TonemapPush, params)), ("mode", offset_of!(TonemapPush, mode))]);
+    check(gen::tonemap_frag::SPIRV, "tonemap.frag", "TonemapPush", &[("params", offset_of!(TonemapPush, params)), ("mode", offset_of!(TonemapPush, mode)), ("post", offset_of!(TonemapPush, post))]);
+    check(gen::bloom_bright_comp::SPIRV, "bloom_bright.comp", "BloomPush", &[("params", offset_of!(BloomPush, params)), ("weights", offset_of!(BloomPush, weights))]);
+    check(gen::exposure_adapt_comp::SPIRV, "exposure_adapt.comp", "ExposurePush", &[("params", offset_of!(ExposurePush, params)), ("flags", offset_of!(ExposurePush, flags))]);
+    check(gen::sky_comp::SPIRV, "sky.comp", "SkyPush", &[("sun_dir", offset_of!(SkyPush, sun_dir)), ("sun_color", offset_of!(SkyPush, sun_color)), ("params", offset_of!(SkyPush, params))]);
     check(gen::debug_view_frag::SPIRV, "debug_view.frag", "DebugPush", &[("mode", offset_of!(DebugPush, mode)), ("params", offset_of!(DebugPush, params))]);
 }
 
@@ -113,6 +116,12 @@ fn block_sizes_match_reflection() {
     for (spv, size, file) in [
         (gen::gbuffer_vert::SPIRV, std::mem::size_of::<DrawPush>(), "gbuffer.vert"),
         (gen::tonemap_frag::SPIRV, std::mem::size_of::<TonemapPush>(), "tonemap.frag"),
+        (gen::tonemap_bloom_auto_frag::SPIRV, std::mem::size_of::<TonemapPush>(), "tonemap_bloom_auto.frag"),
+        (gen::bloom_bright_comp::SPIRV, std::mem::size_of::<BloomPush>(), "bloom_bright.comp"),
+        (gen::bloom_blur_comp::SPIRV, std::mem::size_of::<BloomPush>(), "bloom_blur.comp"),
+        (gen::exposure_adapt_comp::SPIRV, std::mem::size_of::<ExposurePush>(), "exposure_adapt.comp"),
+        (gen::sky_comp::SPIRV, std::mem::size_of::<SkyPush>(), "sky.comp"),
+        (gen::sky_cubemap_comp::SPIRV, std::mem::size_of::<SkyPush>(), "sky_cubemap.comp"),
         (gen::debug_view_frag::SPIRV, std::mem::size_of::<DebugPush>(), "debug_view.frag"),
     ] {
         let r = rspirv_reflect::Reflection::new_from_spirv(spv).expect("reflect");
