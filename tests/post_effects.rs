@@ -576,3 +576,34 @@ fn quality_flag_is_parsed_and_bad_values_exit_2() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains(&bad_lut.display().to_string()), "{err}");
 }
+
+#[test]
+fn pure_gamma_output_is_a_power_curve() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = demo_scene();
+    let mut hl = Headless::new(&gpu, 96, 54).expect("headless");
+    let srgb = no_fxaa();
+    hl.renderer.set_scene(&scene, &srgb).expect("upload");
+    let a = hl.render(&scene, &srgb, 1).expect("render");
+    let gamma = RenderSettings { tonemap: TonemapSettings { output: voxen::settings::ToneOutput::Gamma, ..srgb.tonemap }, ..srgb };
+    let b = hl.render(&scene, &gamma, 1).expect("render");
+    let decode = |v: u8| {
+        let c = v as f32 / 255.0;
+        if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    };
+    let mut worst = 0i32;
+    let mut darker_lifted = 0;
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        for c in 0..3 {
+            let expect = (decode(p[c]).powf(1.0 / 2.2) * 255.0).round() as i32;
+            worst = worst.max((expect - q[c] as i32).abs());
+            darker_lifted += (p[c] < 40 && q[c] > p[c]) as u32;
+        }
+    }
+    // 8-bit sRGB input quantisation allows a couple of levels in the darks.
+    assert!(worst <= 3, "pure 1/2.2 power within {worst} levels");
+    assert!(darker_lifted > 0, "a pure power curve lifts the darks relative to sRGB");
+    hl.finish().expect("finish");
+    drop(hl);
+    common::assert_clean(&gpu);
+}

@@ -53,6 +53,7 @@ pub fn show(ui: &mut egui::Ui, m: PanelModel) {
             });
             profiler(ui, &m);
             passes(ui, m.settings);
+            post(ui, m.settings);
             view(ui, m.settings);
             cameras(ui, m.scene);
             scene(ui, m.scene_path, m.status, m.actions);
@@ -223,6 +224,48 @@ fn shaders(ui: &mut egui::Ui, list: &[(String, ShaderSource)], errors: &[(String
         }
         for (f, e) in errors {
             ui.colored_label(egui::Color32::RED, format!("{f}: {e}"));
+        }
+    });
+}
+
+/// Bloom, auto exposure, LUT / output curve, sky and the quality presets.
+fn post(ui: &mut egui::Ui, s: &mut RenderSettings) {
+    use crate::settings::{Quality, ToneOutput};
+    egui::CollapsingHeader::new("Post / HDR / Sky").default_open(false).show(ui, |ui| {
+        ui.horizontal(|ui| {
+            ui.label("preset");
+            for q in Quality::ALL {
+                if ui.button(q.name()).clicked() {
+                    *s = RenderSettings { view: s.view, ..RenderSettings::preset(q) };
+                }
+            }
+        });
+        ui.checkbox(&mut s.bloom.enabled, "bloom");
+        if s.bloom.enabled {
+            ui.add(egui::Slider::new(&mut s.bloom.threshold, 0.0..=8.0).text("bloom threshold"));
+            ui.add(egui::Slider::new(&mut s.bloom.strength, 0.0..=4.0).text("bloom strength"));
+            ui.add(egui::Slider::new(&mut s.bloom.passes, 1..=crate::render::passes::bloom::MAX_PASSES).text("bloom blur passes"));
+            ui.checkbox(&mut s.bloom.quarter_resolution, "bloom at quarter resolution");
+            ui.add(egui::Slider::new(&mut s.bloom.max_value, 1.0..=1000.0).logarithmic(true).text("bloom clamp"));
+        }
+        ui.checkbox(&mut s.auto_exposure.enabled, "auto exposure");
+        if s.auto_exposure.enabled {
+            ui.add(egui::Slider::new(&mut s.auto_exposure.key, 0.02..=1.0).logarithmic(true).text("key"));
+            ui.add(egui::Slider::new(&mut s.auto_exposure.speed, 0.1..=20.0).logarithmic(true).text("adaptation speed"));
+            ui.add(egui::Slider::new(&mut s.auto_exposure.min_exposure, 0.001..=1.0).logarithmic(true).text("min exposure"));
+            ui.add(egui::Slider::new(&mut s.auto_exposure.max_exposure, 1.0..=100.0).logarithmic(true).text("max exposure"));
+        }
+        ui.checkbox(&mut s.tonemap.lut, "colour-grading LUT (identity unless loaded with --lut)");
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut s.tonemap.output, ToneOutput::Srgb, "sRGB output");
+            ui.radio_value(&mut s.tonemap.output, ToneOutput::Gamma, "pure gamma");
+        });
+        ui.checkbox(&mut s.sky.enabled, "sky (procedural unless an image was loaded)");
+        if s.sky.enabled {
+            ui.add(egui::Slider::new(&mut s.sky.sun_size_deg, 0.0..=10.0).text("sun radius (deg)"));
+            ui.add(egui::Slider::new(&mut s.sky.sun_intensity, 0.0..=100.0).logarithmic(true).text("sun intensity"));
+            ui.add(egui::Slider::new(&mut s.sky.texture_intensity, 0.1..=10.0).logarithmic(true).text("sky image intensity"));
+            ui.add(egui::Slider::new(&mut s.sky.rotation_deg, -180.0..=180.0).text("sky image rotation"));
         }
     });
 }
