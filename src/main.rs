@@ -69,6 +69,9 @@ fn main() -> ExitCode {
             exit_after: None,
             resize_test: false,
             quality: None,
+            lut: None,
+            sky_equirect: None,
+            sky_cubemap: None,
         }),
         None => {
             println!("no display found (DISPLAY/WAYLAND_DISPLAY unset): rendering the demo headless");

@@ -47,6 +47,15 @@ pub struct ViewArgs {
     /// Quality preset: low, medium, high, ultra (default: the default settings).
     #[arg(long, value_parser = super::render_cmd::parse_quality)]
     pub quality: Option<crate::settings::Quality>,
+    /// Colour-grading LUT: a 256x16 strip PNG (turns the LUT on).
+    #[arg(long)]
+    pub lut: Option<PathBuf>,
+    /// Sky from an equirectangular PNG.
+    #[arg(long = "sky-equirect", conflicts_with = "sky_cubemap")]
+    pub sky_equirect: Option<PathBuf>,
+    /// Sky from six cubemap faces: +X -X +Y -Y +Z -Z.
+    #[arg(long = "sky-cubemap", num_args = 6, value_names = ["PX", "NX", "PY", "NY", "PZ", "NZ"])]
+    pub sky_cubemap: Option<Vec<PathBuf>>,
 }
 
 /// Counters printed at exit (tests read them).
@@ -173,6 +182,9 @@ impl App {
         let srgb = matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB);
         let mut renderer = Renderer::new(&gpu, format)?;
         renderer.set_scene(&self.scene, &self.settings)?;
+        let a = &self.args;
+        renderer.set_post_assets(&super::render_cmd::post_assets(a.lut.as_ref(), a.sky_equirect.as_ref(), a.sky_cubemap.as_ref()))?;
+        self.settings.tonemap.lut |= a.lut.is_some();
         let ui = UiLayer::new(&gpu, &window, format, srgb)?;
         let ring = FrameRing::new(&gpu)?;
         self.running = Some(Running { ui, renderer, ring, swapchain, screenshot: None, gpu, window });
