@@ -147,19 +147,33 @@ fn f16_to_f32(h: u16) -> f32 {
 #[test]
 fn bloom_is_bounded_and_sanitises_nan_inf_and_fp16_max() {
     let Some(gpu) = common::gpu() else { return };
+    for quarter_resolution in [false, true] {
+        let s = BloomSettings { enabled: true, quarter_resolution, ..Default::default() };
+        bloom_bounded_case(&gpu, &s);
+    }
+    common::assert_clean(&gpu);
+}
+
+fn bloom_bounded_case(gpu: &Gpu, s: &BloomSettings) {
+    let gpu = gpu.clone();
+    let s = *s;
     let (w, h) = (160u32, 96u32);
-    let s = BloomSettings { enabled: true, ..Default::default() };
     let background = [0.3f32, 0.3, 0.3, 1.0];
     let clean = vec![background; (w * h) as usize];
     let mut dirty = clean.clone();
     let at = |x: u32, y: u32| (y * w + x) as usize;
     let hot = [(30u32, 30u32, 65504.0f32), (100, 70, 1.0e9)];
     let bad = [(130u32, 20u32, f32::NAN), (130, 80, f32::INFINITY), (60, 80, f32::NEG_INFINITY)];
-    for &(x, y, v) in hot.iter().chain(&bad) {
+    for &(x, y, v) in &hot {
+        dirty[at(x, y)] = [v, v, v, 1.0];
+    }
+    let hot_only = dirty.clone();
+    for &(x, y, v) in &bad {
         dirty[at(x, y)] = [v, v, v, 1.0];
     }
     let (a, _) = bloom_synthetic(&gpu, w, h, &clean, &s);
     let (b, bloom_bits) = bloom_synthetic(&gpu, w, h, &dirty, &s);
+    let (c, _) = bloom_synthetic(&gpu, w, h, &hot_only, &s);
     // No NaN/Inf, nothing above the clamp, in the bloom image itself.
     let bloom: Vec<f32> = bloom_bits.iter().map(|&x| f16_to_f32(x)).collect();
     assert!(bloom.iter().all(|v| v.is_finite() && *v <= s.max_value), "bloom has non-finite or unclamped values");
@@ -185,18 +199,17 @@ fn bloom_is_bounded_and_sanitises_nan_inf_and_fp16_max() {
     // The hot texels do bloom, but within their bounded area.
     let area = (2 * radius + 1).pow(2) as usize * hot.len();
     assert!(changed > 50 && changed <= area, "{changed} pixels changed (bound {area})");
-    // A NaN/Inf texel does not spread: its neighbours are untouched, the texel itself is finite
-    // (black from the tone mapper's sanitisation, never a NaN pattern).
-    for &(x, y, _) in &bad {
-        for (dx, dy) in [(-1i32, 0i32), (1, 0), (0, -1), (0, 1), (-3, -3), (3, 3)] {
-            let (nx, ny) = ((x as i32 + dx) as u32, (y as i32 + dy) as u32);
-            assert_eq!(a.get_pixel(nx, ny), b.get_pixel(nx, ny), "neighbour ({nx},{ny}) of a non-finite texel changed");
-        }
+    // A NaN/Inf texel does not spread: adding them changes nothing but their own pixels (which
+    // count as 0 + bloom, never a NaN pattern).
+    for (i, (pc, pb)) in c.pixels().zip(b.pixels()).enumerate() {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        let own = bad.iter().any(|&(bx, by, _)| (bx, by) == (x, y));
+        assert!(own || pc == pb, "pixel ({x},{y}) changed by a non-finite texel: {pc:?} -> {pb:?}");
+        assert!(!own || luminance(pb) <= luminance(pc), "a non-finite texel counts as 0, never as bright");
     }
     // The 65504 texel is clamped to `max_value` before blurring: the peak bloom stays below it.
     let peak = bloom.iter().cloned().fold(0.0f32, f32::max);
     assert!(peak > 0.1 && peak <= s.max_value / (s.factor() * s.factor()) as f32, "peak bloom {peak}");
-    common::assert_clean(&gpu);
 }
 
 #[test]
