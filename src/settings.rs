@@ -416,19 +416,21 @@ impl Quality {
 impl RenderSettings {
     /// The settings of a quality preset (everything not listed keeps its default):
     ///
-    /// | preset | shadow map | PCF | SSAO | bloom | FXAA | auto exposure |
-    /// |---|---|---|---|---|---|---|
-    /// | low | 1024, 1 tap | 0 | off | off | off | off |
-    /// | medium | 2048 | 1 (3x3) | 8 samples, half res | 2 passes, quarter res | on | off |
-    /// | high | 2048 | 1 (3x3) | 16 samples | 4 passes, half res | on | on |
-    /// | ultra | 4096 | 2 (5x5) | 32 samples, blur 3 | 6 passes, half res | on | on |
+    /// | preset | shadow map | PCF | SSAO | bloom | FXAA |
+    /// |---|---|---|---|---|---|
+    /// | low | 1024 | 0 (1 tap) | off | off | off |
+    /// | medium | 2048 | 1 (3x3) | 8 samples, half res | 2 passes, quarter res | on |
+    /// | high | 2048 | 1 (3x3) | 16 samples | 4 passes, half res | on |
+    /// | ultra | 4096 | 2 (5x5) | 32 samples, blur 3 | 6 passes, half res | on |
+    ///
+    /// Auto exposure is left as it is by default (off): it changes the look, not the cost.
     pub fn preset(q: Quality) -> Self {
         let d = Self::default();
-        let (shadow_res, pcf, ssao, bloom, fxaa, auto) = match q {
-            Quality::Low => (1024, 0, None, None, false, false),
-            Quality::Medium => (2048, 1, Some((8, true, 2)), Some((2, true)), true, false),
-            Quality::High => (2048, 1, Some((16, false, 2)), Some((4, false)), true, true),
-            Quality::Ultra => (4096, 2, Some((32, false, 3)), Some((6, false)), true, true),
+        let (shadow_res, pcf, ssao, bloom, fxaa) = match q {
+            Quality::Low => (1024, 0, None, None, false),
+            Quality::Medium => (2048, 1, Some((8, true, 2)), Some((2, true)), true),
+            Quality::High => (2048, 1, Some((16, false, 2)), Some((4, false)), true),
+            Quality::Ultra => (4096, 2, Some((32, false, 3)), Some((6, false)), true),
         };
         Self {
             shadow: ShadowSettings { resolution: shadow_res, pcf_radius: pcf, ..d.shadow },
@@ -441,7 +443,6 @@ impl RenderSettings {
                 None => BloomSettings { enabled: false, ..d.bloom },
             },
             fxaa: FxaaSettings { enabled: fxaa, ..d.fxaa },
-            auto_exposure: AutoExposureSettings { enabled: auto, ..d.auto_exposure },
             ..d
         }
     }

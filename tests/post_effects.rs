@@ -62,7 +62,7 @@ fn bloom_glows_around_bright_emissive_and_shows_in_xray() {
     let on = bloom_on(off);
     let bloomed = hl.render(&scene, &on, 1).expect("render");
     let names = pass_names(&hl);
-    assert!(names.contains(&"bloom.bright".into()) && names.iter().filter(|n| *n == "bloom.blur").count() == 2 * on.bloom.passes as usize, "{names:?}");
+    assert!(names.contains(&"bloom.bright".into()) && names.iter().filter(|n| n.starts_with("bloom.blur.")).count() == 2 * on.bloom.passes as usize, "{names:?}");
     // Bloom only adds light, and a visible amount of it.
     let darker = plain.pixels().zip(bloomed.pixels()).filter(|(a, b)| luminance(b) + 1.0 < luminance(a)).count();
     let brighter: Vec<bool> = plain.pixels().zip(bloomed.pixels()).map(|(a, b)| luminance(b) > luminance(a) + 4.0).collect();
@@ -511,7 +511,7 @@ fn turning_post_effects_off_removes_their_passes_and_memory() {
         (hl.renderer.stats.live_passes, hl.renderer.stats.transient_bytes, pass_names(&hl))
     };
     let (n_all, b_all, names) = run(&all);
-    for p in ["sky", "bloom.bright", "bloom.blur", "exposure.reduce", "exposure.adapt", "tonemap"] {
+    for p in ["sky", "bloom.bright", "bloom.blur.h0", "bloom.blur.v0", "exposure.reduce", "exposure.adapt", "tonemap"] {
         assert!(names.contains(&p.to_string()), "{p} in {names:?}");
     }
     // Bloom: its bright pass and 2 x passes blurs, and its half-resolution ping-pong images.
@@ -524,7 +524,7 @@ fn turning_post_effects_off_removes_their_passes_and_memory() {
     let (n, b, names) = run(&RenderSettings { auto_exposure: voxen::settings::AutoExposureSettings { enabled: false, ..all.auto_exposure }, ..all });
     assert_eq!(n, n_all - 2);
     assert!(!names.iter().any(|n| n.starts_with("exposure")));
-    assert_eq!(b, b_all - 6 * 4 * 16, "the 6x4 RGBA32F tile image");
+    assert_eq!(b, b_all - 2 * 16, "the 2x1 RGBA32F tile image (64x64-pixel tiles)");
     // Sky: one pass; it writes in place, so no memory of its own.
     let (n, b, _) = run(&sky_off(all));
     assert_eq!((n, b), (n_all - 1, b_all));

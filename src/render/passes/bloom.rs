@@ -53,7 +53,7 @@ impl BloomPass {
             for (axis, dir) in [("h", [1.0, 0.0]), ("v", [0.0, 1.0])] {
                 let mut dst = g.create(&format!("bloom.blur{i}{axis}"), ImageDesc::rgba16f(size));
                 let push = BloomPush { params: [dir[0], dir[1], max_value, 0.0], weights: [0.0; 4] };
-                g.pass("bloom.blur", PassKind::Compute).sampled_with(blur_sh::SRC_TEX, &src, n).storage_write(blur_sh::BLUR_OUT, &mut dst).record(move |ctx| {
+                g.pass(&format!("bloom.blur.{axis}{i}"), PassKind::Compute).sampled_with(blur_sh::SRC_TEX, &src, n).storage_write(blur_sh::BLUR_OUT, &mut dst).record(move |ctx| {
                     ctx.bind(&self.blur)?;
                     ctx.rec.push_constants(&self.blur, bytemuck::bytes_of(&push))?;
                     ctx.rec.dispatch(groups.0, groups.1, 1);

@@ -1,5 +1,5 @@
 //! Automatic exposure (compute): a log-average luminance reduction of the HDR image in two
-//! passes (16x16 tiles, then one workgroup over the tiles) and a temporal adaptation of the
+//! passes (64x64 tiles, then one workgroup over the tiles) and a temporal adaptation of the
 //! exposure kept in a persistent 1x1 image, which the tonemap pass reads.
 #![deny(unsafe_code)]
 use crate::gpu_types::ExposurePush;
@@ -10,6 +10,8 @@ use crate::shaders::ShaderLibrary;
 use crate::vk::{raw as vk, GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
 
 pub const STATE_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+/// Pixels per side of one reduction tile (16x16 threads x 4x4 texels).
+pub const TILE: u32 = 64;
 
 pub struct ExposurePass {
     reduce: Pipeline,
@@ -37,7 +39,7 @@ impl ExposurePass {
     /// Returns the state image (exported for the next frame) for the tonemap pass.
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, hdr: &Handle<Image>, input: ExposureInput, s: &AutoExposureSettings) -> Handle<Image> {
         let e = g.extent(hdr);
-        let tiles = (e.width.div_ceil(16), e.height.div_ceil(16));
+        let tiles = (e.width.div_ceil(TILE), e.height.div_ceil(TILE));
         let mut partial = g.create("exposure.partial", ImageDesc::new(STATE_FORMAT, SizeClass::Absolute { width: tiles.0, height: tiles.1 }));
         let n = SamplerInfo::NEAREST_CLAMP;
         g.pass("exposure.reduce", PassKind::Compute).sampled_with(sh::HDR, hdr, n).storage_write(sh::PARTIAL_OUT, &mut partial).record(move |ctx| {
