@@ -11,6 +11,10 @@ use super::passes::ssao::{SsaoInputs, SsaoPass};
 use super::passes::gbuffer::{GbufferInputs, GbufferPass};
 use super::passes::lighting::{LightingInputs, LightingPass};
 use super::passes::tonemap::{TonemapInputs, TonemapPass};
+use super::passes::bloom::BloomPass;
+use super::passes::exposure::{ExposureInput, ExposurePass};
+use super::passes::sky::{SkyInputs, SkyPass};
+use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
 use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
 use crate::settings::{DebugChannel, RenderSettings, View};
@@ -25,6 +29,9 @@ pub struct Passes {
     pub fxaa: FxaaPass,
     pub debug_view: DebugViewPass,
     pub debug_image: DebugImagePass,
+    pub bloom: BloomPass,
+    pub exposure: ExposurePass,
+    pub sky: SkyPass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -41,6 +48,10 @@ pub struct FrameInputs<'a> {
     pub scene: Option<&'a SceneGpu>,
     pub settings: &'a RenderSettings,
     pub shadow_map: Option<ShadowMapInput>,
+    /// LUT and sky images of the post chain.
+    pub post: &'a PostImages,
+    /// The persistent auto-exposure state (when auto exposure is enabled).
+    pub exposure: Option<ExposureInput>,
 }
 
 /// Records the frame's passes; the result is written into `target`.
@@ -62,17 +73,40 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     let gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws }, &s.gbuffer);
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
-    let lit = p.lighting.add(
+    let mut lit = p.lighting.add(
         g,
         LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao) },
     );
+    if s.sky.enabled {
+        let texture = i.post.sky.as_ref().map(|(img, kind)| (g.import("post.sky", sampled_import(img)), *kind));
+        let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3] as usize);
+        let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: texture.as_ref().map(|(h, k)| (h, *k)) };
+        p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
+    }
+    // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
+    let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));
+    let lut = g.import("post.lut", sampled_import(&i.post.lut));
+    let exposure = match (s.auto_exposure.enabled, i.exposure) {
+        (true, Some(e)) => {
+            let state = p.exposure.add(g, &lit.hdr, e, &s.auto_exposure);
+            // Persistent: the next frame adapts from it.
+            g.export(&state, Access::StorageRead);
+            Some(state)
+        }
+        _ => None,
+    };
+    let tone_in = TonemapInputs { hdr: &lit.hdr, lut: &lut, bloom: bloom.as_ref().map(|b| (&b.bloom, s.bloom.strength)), exposure: exposure.as_ref() };
     let intermediate = match s.view {
         View::Xray(DebugChannel::ShadowMap) => shadow.as_ref(),
         View::Xray(DebugChannel::Ssao) => ssao.as_ref().map(|a| &a.raw),
         View::Xray(DebugChannel::SsaoBlur) => ssao.as_ref().map(|a| &a.ao),
+        View::Xray(DebugChannel::BloomBright) => bloom.as_ref().map(|b| &b.bright),
+        View::Xray(DebugChannel::Bloom) => bloom.as_ref().map(|b| &b.bloom),
         _ => None,
     };
+    let rgb_view = matches!(s.view, View::Xray(DebugChannel::BloomBright | DebugChannel::Bloom));
     match (s.view, intermediate) {
+        (_, Some(img)) if rgb_view => p.debug_image.add_rgb(g, img, target),
         (_, Some(img)) => p.debug_image.add(g, img, target),
         (View::Xray(channel), None) if channel.is_gbuffer() => p.debug_view.add(
             g,
@@ -84,9 +118,9 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         _ if s.fxaa.enabled => {
             let format = g.resource(target).format();
             let mut ldr = g.create("tonemap.ldr", ImageDesc::new(format, SizeClass::FULL));
-            p.tonemap.add(g, TonemapInputs { hdr: &lit.hdr }, &mut ldr, &s.tonemap);
+            p.tonemap.add(g, tone_in, &mut ldr, &s.tonemap);
             p.fxaa.add(g, &ldr, target, &s.fxaa);
         }
-        _ => p.tonemap.add(g, TonemapInputs { hdr: &lit.hdr }, target, &s.tonemap),
+        _ => p.tonemap.add(g, tone_in, target, &s.tonemap),
     }
 }
