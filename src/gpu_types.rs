@@ -21,7 +21,7 @@ pub struct FrameConstants {
     pub background: [f32; 4],
     /// x: near plane, y: exposure, z: gamma, w: time in seconds.
     pub camera: [f32; 4],
-    /// x: light count, y: shading (0 Blinn-Phong, 1 Phong, 2 unlit), z: debug view, w: frame index.
+    /// x: light count, y: shading (0 Blinn-Phong, 1 Phong, 2 unlit, 3 PBR), z: debug view, w: frame index.
     pub counts: [u32; 4],
     /// Distance fog: rgb colour, w: density (0 = off).
     pub fog: [f32; 4],

@@ -85,6 +85,9 @@ pub enum Shading {
     #[default]
     BlinnPhong,
     Phong,
+    /// Cook-Torrance metallic-roughness (GGX, height-correlated Smith, Schlick) from the
+    /// material's glTF parameters.
+    Pbr,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]

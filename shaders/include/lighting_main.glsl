@@ -4,6 +4,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 #include "gbuffer.glsl"
+#include "brdf.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform FrameBlock { FrameConstants f; } frame;
@@ -87,7 +88,13 @@ void main() {
         return;
     }
 
-    vec3 color = frame.f.ambient.rgb * albedo * ao;
+    // Shading 3: Cook-Torrance metallic-roughness (include/brdf.glsl) from the G-buffer's
+    // albedo, metallic (material.g) and roughness (material.b).
+    bool pbr = frame.f.counts.y == 3u;
+    float metallic = mat.g;
+    float roughness = mat.b;
+    vec3 amb_response = pbr ? pbr_ambient(albedo, metallic) : albedo;
+    vec3 color = frame.f.ambient.rgb * amb_response * ao;
     uint count = frame.f.counts.x;
     for (uint i = 0u; i < count; ++i) {
         GpuLight L = lights.l[i];
@@ -110,6 +117,13 @@ void main() {
 #ifdef WITH_SHADOWS
         if (i == uint(shadow.s.camera_offset.w)) intensity *= shadow_visibility(pos, n, p);
 #endif
+        if (pbr) {
+            // Radiance scaled by PI so a white Lambertian surface gets albedo * n.l, the same
+            // as the Blinn-Phong diffuse term (lights keep their meaning across modes).
+            color += atten * (L.ambient.rgb * amb_response * ao
+                              + intensity * PI * L.diffuse.rgb * pbr_direct(n, v, l, albedo, metallic, roughness));
+            continue;
+        }
         float ndl = max(dot(n, l), 0.0);
         float s = 0.0;
         if (ndl > 0.0) {

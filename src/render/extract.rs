@@ -87,6 +87,7 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
         match settings.lighting.shading {
             Shading::BlinnPhong => 0,
             Shading::Phong => 1,
+            Shading::Pbr => 3,
         }
     };
     let debug = match settings.view {

@@ -10,6 +10,7 @@ pub mod passes;
 pub mod scene_gpu;
 pub mod voxel_volume;
 pub mod shadow_setup;
+pub mod brdf;
 
 use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage};
 use crate::scene::Scene;

@@ -126,6 +126,7 @@ fn passes(ui: &mut egui::Ui, s: &mut RenderSettings) {
         ui.horizontal(|ui| {
             ui.radio_value(&mut s.lighting.shading, Shading::BlinnPhong, "Blinn-Phong");
             ui.radio_value(&mut s.lighting.shading, Shading::Phong, "Phong");
+            ui.radio_value(&mut s.lighting.shading, Shading::Pbr, "PBR (metallic-roughness)");
         });
         ui.checkbox(&mut s.tonemap.enabled, "tonemap");
         ui.add(egui::Slider::new(&mut s.tonemap.exposure, 0.05..=8.0).logarithmic(true).text("exposure"));
