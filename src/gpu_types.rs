@@ -42,6 +42,7 @@ pub struct GpuLight {
     pub position: [f32; 4],
     /// xyz: direction the light travels (directional/spot), w: intensity.
     pub direction: [f32; 4],
+    /// rgb: ambient colour, w: range where the windowed attenuation reaches 0 (-1: unbounded).
     pub ambient: [f32; 4],
     pub diffuse: [f32; 4],
     pub specular: [f32; 4],

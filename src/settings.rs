@@ -30,10 +30,12 @@ pub enum DebugChannel {
     ShadowMap = 10,
     Ssao = 11,
     SsaoBlur = 12,
+    /// Lights per 16x16 tile of the tiled light culling (heat map).
+    LightTiles = 30,
 }
 
 impl DebugChannel {
-    pub const ALL: [DebugChannel; 13] = [
+    pub const ALL: [DebugChannel; 14] = [
         DebugChannel::Depth,
         DebugChannel::Normal,
         DebugChannel::Albedo,
@@ -47,6 +49,7 @@ impl DebugChannel {
         DebugChannel::ShadowMap,
         DebugChannel::Ssao,
         DebugChannel::SsaoBlur,
+        DebugChannel::LightTiles,
     ];
 
     pub fn name(self) -> &'static str {
@@ -64,6 +67,7 @@ impl DebugChannel {
             DebugChannel::ShadowMap => "shadow_map",
             DebugChannel::Ssao => "ssao",
             DebugChannel::SsaoBlur => "ssao_blur",
+            DebugChannel::LightTiles => "light_tiles",
         }
     }
 
@@ -240,6 +244,48 @@ impl Default for AtmosphereSettings {
     }
 }
 
+/// How the lighting pass finds the lights that reach a pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum LightCulling {
+    /// Every light for every pixel (the original's loop).
+    Off,
+    /// Per 16x16 tile light lists from a compute pass.
+    Tiled,
+    /// Tiled when the frame has more than `LightCullingSettings::auto_threshold` lights.
+    #[default]
+    Auto,
+}
+
+/// Tiled light culling and the finite light range it relies on.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LightCullingSettings {
+    pub mode: LightCulling,
+    /// Lights above which `Auto` culls (below, the culling pass costs more than it saves).
+    pub auto_threshold: u32,
+    /// Radiance at which a point/spot light's range ends (its attenuation is windowed to
+    /// exactly 0 there, with or without culling); 0 = unbounded lights, no culling benefit.
+    pub cutoff: f32,
+    /// Lights per tile shown as red in the heat-map xray.
+    pub heat_max: u32,
+}
+
+impl Default for LightCullingSettings {
+    fn default() -> Self {
+        Self { mode: LightCulling::Auto, auto_threshold: 32, cutoff: 1.0 / 256.0, heat_max: 64 }
+    }
+}
+
+impl LightCullingSettings {
+    /// Whether the culling pass runs for a frame with `lights` lights.
+    pub fn active(&self, lights: usize) -> bool {
+        match self.mode {
+            LightCulling::Off => false,
+            LightCulling::Tiled => lights > 0,
+            LightCulling::Auto => lights > self.auto_threshold as usize,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct RenderSettings {
     pub view: View,
@@ -250,6 +296,7 @@ pub struct RenderSettings {
     pub atmosphere: AtmosphereSettings,
     pub tonemap: TonemapSettings,
     pub fxaa: FxaaSettings,
+    pub light_culling: LightCullingSettings,
     /// Distance mapped to black in the linear-depth debug view.
     pub debug_depth_range: DepthRange,
 }

@@ -127,3 +127,70 @@ fn pbr_highlight_falls_and_widens_with_roughness_and_is_finite_at_extremes() {
     drop(h);
     common::assert_clean(&gpu);
 }
+
+fn with_scattered_lights(mut scene: Scene, n: usize) -> Scene {
+    let lights = voxen::scene::light::scatter_point_lights(&scene.bounds(), n, voxen::scene::light::SCATTER_CUTOFF);
+    scene.lights.extend(lights);
+    scene
+}
+
+fn culling(mode: voxen::settings::LightCulling, base: RenderSettings) -> RenderSettings {
+    RenderSettings { light_culling: voxen::settings::LightCullingSettings { mode, ..base.light_culling }, ..base }
+}
+
+fn pass_names(h: &Headless) -> Vec<String> {
+    h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect()
+}
+
+/// 256 scattered point lights (plus the demo's own): tiled culling gives the same image as
+/// looping over every light per pixel (the culling is conservative and the light range is
+/// windowed the same way in both), in Blinn-Phong and PBR; the heat map shows real culling.
+#[test]
+fn tiled_culling_of_256_lights_matches_brute_force() {
+    let Some(gpu) = common::gpu() else { return };
+    // The demo at night: its own lights kept (they still count) but the sun dimmed, so the
+    // scattered lights dominate.
+    let mut night = demo_scene();
+    night.lights[0].intensity = 0.15;
+    let scene = with_scattered_lights(night.clone(), 256);
+    assert_eq!(scene.lights.len(), 261);
+    let mut h = Headless::new(&gpu, 160, 90).expect("headless");
+    let mut base = RenderSettings { fxaa: voxen::settings::FxaaSettings { enabled: false, ..Default::default() }, ..Default::default() };
+    base.light_culling.cutoff = voxen::scene::light::SCATTER_CUTOFF;
+    h.renderer.set_scene(&scene, &base).expect("upload");
+    use voxen::settings::LightCulling;
+    let few = h.render(&night, &base, 1).expect("render");
+    assert!(!pass_names(&h).contains(&"light_cull".to_string()), "Auto: 5 lights are not culled");
+    for shading in [Shading::BlinnPhong, Shading::Pbr] {
+        let s = RenderSettings { lighting: voxen::settings::LightingSettings { shading, ..base.lighting }, ..base };
+        let tiled = h.render(&scene, &culling(LightCulling::Auto, s), 1).expect("tiled");
+        assert!(pass_names(&h).contains(&"light_cull".to_string()), "Auto: 261 lights are culled");
+        let brute = h.render(&scene, &culling(LightCulling::Off, s), 1).expect("brute");
+        assert!(!pass_names(&h).contains(&"light_cull".to_string()));
+        let max_diff = tiled.pixels().zip(brute.pixels()).map(|(a, b)| (0..3).map(|c| (a[c] as i32 - b[c] as i32).abs()).max().unwrap_or(0)).max().unwrap_or(0);
+        let flip = common::golden::flip_pair(&format!("tiled_vs_brute_{shading:?}"), &tiled, &brute);
+        assert!(max_diff <= 2 && flip.mean < 0.005, "{shading:?}: tiled vs brute force: max channel diff {max_diff}, mean FLIP {}", flip.mean);
+        if shading == Shading::BlinnPhong {
+            // The scattered lights are visible at all.
+            let lit = tiled.pixels().zip(few.pixels()).filter(|(a, b)| luminance(a) > luminance(b) + 10.0).count();
+            assert!(lit > 1000, "scattered lights light the scene: {lit} brighter pixels");
+            common::golden::check("lighting_tiled_256", &tiled, 0.02).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+    // Heat map: tiles hold different numbers of lights, none overflows, and fewer than all.
+    let mut heat_settings = RenderSettings { view: View::Xray(DebugChannel::LightTiles), ..culling(LightCulling::Tiled, base) };
+    heat_settings.light_culling.heat_max = 200;
+    let heat = h.render(&scene, &heat_settings, 1).expect("heat");
+    assert!(pass_names(&h).contains(&"light_tiles_view".to_string()));
+    let mut colours: Vec<[u8; 3]> = heat.pixels().map(|p| [p[0], p[1], p[2]]).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    heat.save(common::out_dir().join("light_tiles_heat.png")).ok();
+    let white = heat.pixels().filter(|p| p[0] == 255 && p[1] == 255 && p[2] == 255).count();
+    assert!(colours.len() >= 8 && white == 0, "{} heat colours, {white} overflow pixels", colours.len());
+    common::golden::check("lighting_light_tiles", &heat, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check("lighting_light_tiles", &heat, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}

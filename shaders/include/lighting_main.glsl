@@ -5,6 +5,7 @@
 #include "common.glsl"
 #include "gbuffer.glsl"
 #include "brdf.glsl"
+#include "light_tiles.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform FrameBlock { FrameConstants f; } frame;
@@ -44,6 +45,10 @@ float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
 #endif
 #ifdef WITH_AO
 layout(set = 0, binding = 10) uniform sampler2D ao_tex;
+#endif
+#ifdef WITH_TILES
+// Per-tile light lists from light_cull.comp (layout in include/light_tiles.glsl).
+layout(set = 0, binding = 11) uniform usampler2D light_tiles;
 #endif
 
 // Background until the skybox pass exists: the background colour towards the zenith, paler at
@@ -96,7 +101,16 @@ void main() {
     vec3 amb_response = pbr ? pbr_ambient(albedo, metallic) : albedo;
     vec3 color = frame.f.ambient.rgb * amb_response * ao;
     uint count = frame.f.counts.x;
-    for (uint i = 0u; i < count; ++i) {
+#ifdef WITH_TILES
+    ivec2 tile = (p / TILE_SIZE) * TILE_SIZE;
+    uint listed = texelFetch(light_tiles, tile, 0).r;
+    if (listed != TILE_OVERFLOW) count = listed;
+#endif
+    for (uint k = 0u; k < count; ++k) {
+        uint i = k;
+#ifdef WITH_TILES
+        if (listed != TILE_OVERFLOW) i = texelFetch(light_tiles, tile_texel(tile, k + 1u), 0).r;
+#endif
         GpuLight L = lights.l[i];
         uint kind = uint(L.position.w);
         vec3 l;
@@ -107,7 +121,7 @@ void main() {
             vec3 d = L.position.xyz - pos;
             float dist = length(d);
             l = d / max(dist, 1e-6);
-            atten = 1.0 / (1.0 + L.attenuation.x * dist + L.attenuation.y * dist * dist);
+            atten = range_window(dist, L.ambient.w) / (1.0 + L.attenuation.x * dist + L.attenuation.y * dist * dist);
             if (kind == LIGHT_SPOT) {
                 float c = dot(-l, normalize(L.direction.xyz));
                 atten *= smoothstep(L.attenuation.w, L.attenuation.z, c);

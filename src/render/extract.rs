@@ -75,7 +75,8 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
         lights.push(GpuLight {
             position: [pos.x, pos.y, pos.z, kind as f32],
             direction: [dir.x, dir.y, dir.z, l.intensity],
-            ambient: l.ambient.extend(0.0).into(),
+            // w: range (-1 unbounded), see passes::light_cull::light_range.
+            ambient: l.ambient.extend(super::passes::light_cull::light_range(l, settings.light_culling.cutoff).unwrap_or(-1.0)).into(),
             diffuse: l.diffuse.extend(0.0).into(),
             specular: l.specular.extend(0.0).into(),
             attenuation: [l.linear, l.quadratic, cones[0], cones[1]],

@@ -10,6 +10,7 @@ use super::passes::shadow::{ShadowInputs, ShadowPass};
 use super::passes::ssao::{SsaoInputs, SsaoPass};
 use super::passes::gbuffer::{GbufferInputs, GbufferPass};
 use super::passes::lighting::{LightingInputs, LightingPass};
+use super::passes::light_cull::LightCullPass;
 use super::passes::tonemap::{TonemapInputs, TonemapPass};
 use super::scene_gpu::SceneGpu;
 use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
@@ -25,6 +26,7 @@ pub struct Passes {
     pub fxaa: FxaaPass,
     pub debug_view: DebugViewPass,
     pub debug_image: DebugImagePass,
+    pub light_cull: LightCullPass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -61,10 +63,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     };
     let gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws }, &s.gbuffer);
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
+    let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
     let lit = p.lighting.add(
         g,
-        LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao) },
+        LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao), tiles: tiles.as_ref() },
     );
     let intermediate = match s.view {
         View::Xray(DebugChannel::ShadowMap) => shadow.as_ref(),
@@ -73,6 +76,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         _ => None,
     };
     match (s.view, intermediate) {
+        (View::Xray(DebugChannel::LightTiles), _) if tiles.is_some() => {
+            if let Some(t) = tiles.as_ref() {
+                p.light_cull.add_view(g, t, target, s.light_culling.heat_max);
+            }
+        }
         (_, Some(img)) => p.debug_image.add(g, img, target),
         (View::Xray(channel), None) if channel.is_gbuffer() => p.debug_view.add(
             g,

@@ -64,6 +64,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         fxaa: FxaaPass::new(gpu, shaders, output)?,
         debug_view: DebugViewPass::new(gpu, shaders, output)?,
         debug_image: DebugImagePass::new(gpu, shaders, output)?,
+        light_cull: passes::light_cull::LightCullPass::new(gpu, shaders, output)?,
     })
 }
 

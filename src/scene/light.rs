@@ -195,3 +195,46 @@ mod tests {
         assert_eq!(s.cone_factor(0.0), 0.0);
     }
 }
+
+/// The light cutoff (`LightCullingSettings::cutoff`) that `scatter_point_lights` is meant for:
+/// with a purely quadratic falloff the radiance at distance d is about cutoff·R²/(π d²), so
+/// lights that are bright near their position and short-ranged need a cutoff well above the
+/// default 1/256.
+pub const SCATTER_CUTOFF: f32 = 1.0 / 32.0;
+
+/// `n` coloured world-space point lights scattered deterministically (fixed hash sequence)
+/// over `bounds`: uniform in x/z, in the lower 3-15 % of the height, each with a purely
+/// quadratic falloff whose range (where `light_range` with `cutoff` ends it) is
+/// 2.5 × the mean spacing `max(x/z extent) / √n` (at least 0.5), so the lit fraction of the
+/// floor stays about constant as `n` grows. For the many-lights tests and `voxen bench frame --lights N`.
+pub fn scatter_point_lights(bounds: &crate::scene::Aabb, n: usize, cutoff: f32) -> Vec<Light> {
+    if n == 0 || bounds.is_empty() || !(cutoff > 0.0) {
+        return Vec::new();
+    }
+    let (min, max) = (bounds.min, bounds.max);
+    let size = max - min;
+    let radius = (2.5 * size.x.max(size.z) / (n as f64).sqrt()).max(0.5) as f32;
+    let intensity = 4.0f32;
+    // light_range's peak for a unit colour: intensity × π.
+    let peak = intensity * std::f32::consts::PI;
+    let quadratic = (peak / cutoff - 1.0).max(0.0) / (radius * radius);
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|i| {
+            let p = DVec3::new(min.x + next() * size.x, min.y + (0.03 + 0.12 * next()) * size.y, min.z + next() * size.z);
+            let hue = next() as f32 * 6.0;
+            let c = Vec3::new((hue - 3.0).abs() - 1.0, 2.0 - (hue - 2.0).abs(), 2.0 - (hue - 4.0).abs()).clamp(Vec3::ZERO, Vec3::ONE);
+            let mut l = Light::point(format!("scattered_{i}"), p, c * 0.8 + Vec3::splat(0.2), intensity);
+            l.ambient = Vec3::ZERO;
+            l.linear = 0.0;
+            l.quadratic = quadratic;
+            l
+        })
+        .collect()
+}

@@ -6,11 +6,12 @@ use super::gbuffer::GbufferOutputs;
 use crate::graph::{Graph, Handle, Image, ImageDesc, SizeClass};
 use crate::render::frame_buffers::FrameBuffers;
 use crate::shaders::gen::{lighting_ao_comp, lighting_comp as sh, lighting_shadow_ao_comp, lighting_shadow_comp};
+use crate::shaders::gen::{lighting_tiled_ao_comp, lighting_tiled_comp, lighting_tiled_shadow_ao_comp, lighting_tiled_shadow_comp};
 use crate::shaders::{Binding, ShaderLibrary};
 use crate::vk::{GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
 
 pub struct LightingPass {
-    /// Indexed by `shadow as usize | (ao as usize) << 1`.
+    /// Indexed by `shadow as usize | (ao as usize) << 1 | (tiles as usize) << 2`.
     pipelines: Vec<Pipeline>,
 }
 
@@ -20,6 +21,8 @@ pub struct LightingInputs<'h, 'a> {
     /// The shadow map (its constants are in `frame.shadow`).
     pub shadow_map: Option<&'h Handle<Image>>,
     pub ao: Option<&'h Handle<Image>>,
+    /// Per-tile light lists (`light_cull`); None: every light for every pixel.
+    pub tiles: Option<&'h Handle<Image>>,
 }
 
 pub struct LightingOutputs {
@@ -31,6 +34,7 @@ pub struct LightingOutputs {
 const SHADOW: Binding = lighting_shadow_comp::SHADOW;
 const SHADOW_MAP: Binding = lighting_shadow_comp::SHADOW_MAP;
 const AO_TEX: Binding = lighting_ao_comp::AO_TEX;
+const LIGHT_TILES: Binding = lighting_tiled_comp::LIGHT_TILES;
 
 impl LightingPass {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
@@ -40,6 +44,10 @@ impl LightingPass {
             ("lighting.shadow", lighting_shadow_comp::FILE),
             ("lighting.ao", lighting_ao_comp::FILE),
             ("lighting.shadow_ao", lighting_shadow_ao_comp::FILE),
+            ("lighting.tiled", lighting_tiled_comp::FILE),
+            ("lighting.tiled_shadow", lighting_tiled_shadow_comp::FILE),
+            ("lighting.tiled_ao", lighting_tiled_ao_comp::FILE),
+            ("lighting.tiled_shadow_ao", lighting_tiled_shadow_ao_comp::FILE),
         ] {
             pipelines.push(Pipeline::compute(gpu, name, &shaders.get(file)?)?);
         }
@@ -66,7 +74,10 @@ impl LightingPass {
         if let Some(ao) = i.ao {
             pass = pass.sampled(AO_TEX, ao);
         }
-        let pipeline = &self.pipelines[i.shadow_map.is_some() as usize | ((i.ao.is_some() as usize) << 1)];
+        if let Some(tiles) = i.tiles {
+            pass = pass.sampled_with(LIGHT_TILES, tiles, n);
+        }
+        let pipeline = &self.pipelines[i.shadow_map.is_some() as usize | ((i.ao.is_some() as usize) << 1) | ((i.tiles.is_some() as usize) << 2)];
         pass.record(move |ctx| {
             ctx.bind(pipeline)?;
             ctx.rec.dispatch(extent.width.div_ceil(8), extent.height.div_ceil(8), 1);

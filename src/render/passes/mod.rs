@@ -4,6 +4,7 @@ pub mod debug_view;
 pub mod fxaa;
 pub mod gbuffer;
 pub mod lighting;
+pub mod light_cull;
 pub mod readback;
 pub mod shadow;
 pub mod ssao;
