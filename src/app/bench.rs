@@ -33,6 +33,11 @@ pub struct BenchArgs {
     /// Voxelize mode: how many times the input is repeated (scales the triangle count).
     #[arg(long, num_args = 1.., default_values_t = [1u32])]
     pub copies: Vec<u32>,
+    /// Frame mode: also scatter N coloured point lights over the scene bounds
+    /// (`scene::light::scatter_point_lights`, deterministic) and measure each N with tiled light
+    /// culling and with every light per pixel (`--lights 1 16 256`).
+    #[arg(long, num_args = 1..)]
+    pub lights: Vec<usize>,
     /// Enable validation (off by default: it distorts timings).
     #[arg(long)]
     pub validate: bool,
@@ -71,44 +76,63 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     }
     let gpu = Gpu::headless(args.validate)?;
     println!("device: {}", gpu.device().name());
-    println!("{:<10} {:>10} {:<12} {:>10} {:>10}", "scene", "size", "pass", "cpu ms", "gpu ms");
+    println!("{:<18} {:>10} {:<12} {:>10} {:>10}", "scene", "size", "pass", "cpu ms", "gpu ms");
+    // (scattered lights, culling mode); none: the scene as it is with default settings.
+    let variants: Vec<Option<(usize, crate::settings::LightCulling)>> = if args.lights.is_empty() {
+        vec![None]
+    } else {
+        args.lights.iter().flat_map(|&n| [Some((n, crate::settings::LightCulling::Tiled)), Some((n, crate::settings::LightCulling::Off))]).collect()
+    };
     for name in &args.scenes {
         let path = scene_path(name);
-        let scene = load_blocking(path.as_deref())?;
+        let loaded = load_blocking(path.as_deref())?;
         for &(w, h) in &args.sizes {
-            let settings = RenderSettings::default();
-            let mut hl = Headless::new(&gpu, w, h)?;
-            hl.renderer.set_scene(&scene, &settings)?;
-            for _ in 0..3 {
-                hl.render(&scene, &settings, 1)?;
+            for variant in &variants {
+                let mut settings = RenderSettings::default();
+                let mut scene = loaded.clone();
+                let name = match variant {
+                    None => name.clone(),
+                    Some((n, mode)) => {
+                        let cutoff = crate::scene::light::SCATTER_CUTOFF;
+                        scene.lights.extend(crate::scene::light::scatter_point_lights(&scene.bounds(), *n, cutoff));
+                        settings.light_culling.cutoff = cutoff;
+                        settings.light_culling.mode = *mode;
+                        format!("{name}+{n}L/{}", if *mode == crate::settings::LightCulling::Off { "all" } else { "tiled" })
+                    }
+                };
+                let mut hl = Headless::new(&gpu, w, h)?;
+                hl.renderer.set_scene(&scene, &settings)?;
+                for _ in 0..3 {
+                    hl.render(&scene, &settings, 1)?;
+                }
+                // Pass order as recorded.
+                let mut gpu_ms: Vec<(String, Vec<f64>)> = Vec::new();
+                let mut cpu_ms: Vec<(String, Vec<f64>)> = Vec::new();
+                let mut frame_ms = Vec::new();
+                for _ in 0..args.frames.max(1) {
+                    let t = Instant::now();
+                    hl.render(&scene, &settings, 1)?;
+                    frame_ms.push(t.elapsed().as_secs_f64() * 1e3);
+                    push_all(&mut gpu_ms, hl.renderer.gpu_timings());
+                    push_all(&mut cpu_ms, hl.renderer.cpu_timings());
+                }
+                let mut total_gpu = 0.0;
+                for (pass, v) in gpu_ms.iter_mut() {
+                    let g = median(v);
+                    total_gpu += g;
+                    let c = cpu_ms.iter_mut().find(|(n, _)| n == pass).map(|(_, v)| median(v)).unwrap_or(f64::NAN);
+                    println!("{:<18} {:>10} {:<12} {:>10.3} {:>10.3}", name, format!("{w}x{h}"), pass, c, g);
+                }
+                println!(
+                    "{:<18} {:>10} {:<12} {:>10.3} {:>10.3}   (frame wall time incl. submit+wait+readback; draws {})",
+                    name,
+                    format!("{w}x{h}"),
+                    "frame",
+                    median(&mut frame_ms),
+                    total_gpu,
+                    hl.renderer.stats.draws
+                );
             }
-            // Pass order as recorded.
-            let mut gpu_ms: Vec<(String, Vec<f64>)> = Vec::new();
-            let mut cpu_ms: Vec<(String, Vec<f64>)> = Vec::new();
-            let mut frame_ms = Vec::new();
-            for _ in 0..args.frames.max(1) {
-                let t = Instant::now();
-                hl.render(&scene, &settings, 1)?;
-                frame_ms.push(t.elapsed().as_secs_f64() * 1e3);
-                push_all(&mut gpu_ms, hl.renderer.gpu_timings());
-                push_all(&mut cpu_ms, hl.renderer.cpu_timings());
-            }
-            let mut total_gpu = 0.0;
-            for (pass, v) in gpu_ms.iter_mut() {
-                let g = median(v);
-                total_gpu += g;
-                let c = cpu_ms.iter_mut().find(|(n, _)| n == pass).map(|(_, v)| median(v)).unwrap_or(f64::NAN);
-                println!("{:<10} {:>10} {:<12} {:>10.3} {:>10.3}", name, format!("{w}x{h}"), pass, c, g);
-            }
-            println!(
-                "{:<10} {:>10} {:<12} {:>10.3} {:>10.3}   (frame wall time incl. submit+wait+readback; draws {})",
-                name,
-                format!("{w}x{h}"),
-                "frame",
-                median(&mut frame_ms),
-                total_gpu,
-                hl.renderer.stats.draws
-            );
         }
     }
     Ok(())
