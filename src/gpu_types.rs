@@ -105,8 +105,17 @@ pub struct ShadowConstants {
     pub params: [f32; 4],
     /// x, y: 1/shadow-map size, z: AO strength exponent, w: unused.
     pub texel: [f32; 4],
+    /// Cascades 1..3 (cascade 0 uses `light_view_proj`), side by side in the atlas.
+    pub cascade_view_proj: [[[f32; 4]; 4]; 3],
+    /// Far view depth of each cascade.
+    pub splits: [f32; 4],
+    /// World size of a texel per cascade (the normal offset).
+    pub cascade_texel: [f32; 4],
+    /// x: cascade count (1: the single static map, sampled as before), y: blend fraction of
+    /// each cascade's depth range, z, w: unused.
+    pub cascade: [f32; 4],
 }
-const _: () = assert!(std::mem::size_of::<ShadowConstants>() == 112);
+const _: () = assert!(std::mem::size_of::<ShadowConstants>() == 352);
 
 /// Push constants of the shadow pass (one draw).
 #[repr(C)]

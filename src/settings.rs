@@ -32,10 +32,12 @@ pub enum DebugChannel {
     SsaoBlur = 12,
     /// Lights per 16x16 tile of the tiled light culling (heat map).
     LightTiles = 30,
+    /// The lit image tinted by shadow cascade (red, green, blue, yellow; untinted: static map).
+    Cascades = 31,
 }
 
 impl DebugChannel {
-    pub const ALL: [DebugChannel; 14] = [
+    pub const ALL: [DebugChannel; 15] = [
         DebugChannel::Depth,
         DebugChannel::Normal,
         DebugChannel::Albedo,
@@ -50,6 +52,7 @@ impl DebugChannel {
         DebugChannel::Ssao,
         DebugChannel::SsaoBlur,
         DebugChannel::LightTiles,
+        DebugChannel::Cascades,
     ];
 
     pub fn name(self) -> &'static str {
@@ -68,6 +71,7 @@ impl DebugChannel {
             DebugChannel::Ssao => "ssao",
             DebugChannel::SsaoBlur => "ssao_blur",
             DebugChannel::LightTiles => "light_tiles",
+            DebugChannel::Cascades => "cascades",
         }
     }
 
@@ -174,6 +178,31 @@ pub struct ShadowSettings {
 impl Default for ShadowSettings {
     fn default() -> Self {
         Self { enabled: true, auto_refresh: false, resolution: 2048, frustum_size: 0.0, bias_constant: 1.25, bias_slope: 1.75, strength: 0.85, pcf_radius: 1, pcf_randomize: false }
+    }
+}
+
+/// Cascaded shadow maps for the main directional light (instead of the single static map;
+/// bias, PCF and strength come from `ShadowSettings`). Off by default: see DESIGN-NOTES.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CascadeSettings {
+    pub enabled: bool,
+    /// Cascades (1..=4).
+    pub count: u32,
+    /// Practical split scheme: 0 uniform, 1 logarithmic splits.
+    pub lambda: f32,
+    /// Shadowed view distance; 0 reaches the far side of the scene bounds.
+    pub max_distance: f32,
+    /// Side of each cascade in texels.
+    pub resolution: u32,
+    /// Fraction of each cascade's depth range over which it blends into the next (0 = hard).
+    pub blend: f32,
+    /// Snap each cascade to its texel grid (stable, shimmer-free shadows).
+    pub snap: bool,
+}
+
+impl Default for CascadeSettings {
+    fn default() -> Self {
+        Self { enabled: false, count: 4, lambda: 0.75, max_distance: 0.0, resolution: 1024, blend: 0.1, snap: true }
     }
 }
 
@@ -297,6 +326,7 @@ pub struct RenderSettings {
     pub tonemap: TonemapSettings,
     pub fxaa: FxaaSettings,
     pub light_culling: LightCullingSettings,
+    pub cascades: CascadeSettings,
     /// Distance mapped to black in the linear-depth debug view.
     pub debug_depth_range: DepthRange,
 }

@@ -96,6 +96,20 @@ fn light_instance_material_match() {
 }
 
 #[test]
+fn shadow_constants_match() {
+    check(gen::lighting_shadow_comp::SPIRV, "lighting_shadow.comp", "ShadowConstants", &[
+        ("light_view_proj", offset_of!(ShadowConstants, light_view_proj)),
+        ("camera_offset", offset_of!(ShadowConstants, camera_offset)),
+        ("params", offset_of!(ShadowConstants, params)),
+        ("texel", offset_of!(ShadowConstants, texel)),
+        ("cascade_view_proj", offset_of!(ShadowConstants, cascade_view_proj)),
+        ("splits", offset_of!(ShadowConstants, splits)),
+        ("cascade_texel", offset_of!(ShadowConstants, cascade_texel)),
+        ("cascade", offset_of!(ShadowConstants, cascade)),
+    ]);
+}
+
+#[test]
 fn push_constants_match() {
     check(gen::gbuffer_vert::SPIRV, "gbuffer.vert", "DrawPush", &[
         ("instance", offset_of!(DrawPush, instance)),

@@ -61,6 +61,10 @@ struct ShadowConstants {
     vec4 camera_offset;
     vec4 params;
     vec4 texel;
+    mat4 cascade_view_proj[3];
+    vec4 splits;
+    vec4 cascade_texel;
+    vec4 cascade;
 };
 
 struct ShadowPush {

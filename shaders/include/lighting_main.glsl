@@ -20,14 +20,20 @@ layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D hdr_out;
 layout(set = 0, binding = 8) uniform ShadowBlock { ShadowConstants s; } shadow;
 layout(set = 0, binding = 9) uniform sampler2D shadow_map;
 
-// Fraction of the shadow light reaching `pos` (camera-relative), PCF over (2r+1)^2 taps,
-// optionally rotated per pixel.
-float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
-    vec3 p = pos + shadow.s.camera_offset.xyz + n * shadow.s.params.w;
-    vec4 lp = shadow.s.light_view_proj * vec4(p, 1.0);
+// Cascade that shaded this pixel (-1: none / the static map), for the cascades xray.
+int g_cascade = -1;
+
+// Lit fraction (before strength) in atlas cell `c` of `count` (one cell: the static map):
+// PCF over (2r+1)^2 taps, optionally rotated per pixel, taps clamped inside the cell.
+float shadow_lit(mat4 m, uint c, uint count, vec3 p, ivec2 pixel) {
+    vec4 lp = m * vec4(p, 1.0);
     vec3 ndc = lp.xyz / lp.w;
     vec2 uv = ndc.xy * 0.5 + 0.5;
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z >= 1.0) return 1.0;
+    float n = float(count);
+    uv.x = (uv.x + float(c)) / n;
+    float lo = float(c) / n + 0.5 * shadow.s.texel.x;
+    float hi = float(c + 1u) / n - 0.5 * shadow.s.texel.x;
     int r = int(shadow.s.params.y);
     float a = shadow.s.params.z > 0.5 ? fract(sin(dot(vec2(pixel), vec2(12.9898, 78.233))) * 43758.5453) * 6.2831853 : 0.0;
     mat2 rot = mat2(cos(a), sin(a), -sin(a), cos(a));
@@ -35,12 +41,43 @@ float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
     float taps = 0.0;
     for (int y = -r; y <= r; ++y) {
         for (int x = -r; x <= r; ++x) {
-            vec2 o = rot * vec2(x, y) * shadow.s.texel.xy;
-            lit += ndc.z <= texture(shadow_map, uv + o).r ? 1.0 : 0.0;
+            vec2 t = uv + rot * vec2(x, y) * shadow.s.texel.xy;
+            if (count > 1u) t.x = clamp(t.x, lo, hi);
+            lit += ndc.z <= texture(shadow_map, t).r ? 1.0 : 0.0;
             taps += 1.0;
         }
     }
-    return 1.0 - shadow.s.params.x * (1.0 - lit / taps);
+    return lit / taps;
+}
+
+mat4 cascade_matrix(uint c) {
+    return c == 0u ? shadow.s.light_view_proj : shadow.s.cascade_view_proj[min(c, 3u) - 1u];
+}
+
+// Fraction of the shadow light reaching `pos` (camera-relative): the static map, or the
+// cascade whose depth range holds the pixel's view depth, blended into the next cascade over
+// the last `blend` fraction of its range.
+float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
+    vec3 p = pos + shadow.s.camera_offset.xyz;
+    uint count = uint(shadow.s.cascade.x);
+    if (count <= 1u) {
+        float lit = shadow_lit(shadow.s.light_view_proj, 0u, 1u, p + n * shadow.s.params.w, pixel);
+        return 1.0 - shadow.s.params.x * (1.0 - lit);
+    }
+    vec3 fwd = normalize(reconstruct_position(frame.f.inv_view_proj, vec2(0.5), 1.0));
+    float z = dot(pos, fwd);
+    uint c = 0u;
+    while (c < count && z > shadow.s.splits[c]) c++;
+    if (c >= count) return 1.0;
+    g_cascade = int(c);
+    float lit = shadow_lit(cascade_matrix(c), c, count, p + n * shadow.s.cascade_texel[c], pixel);
+    float begin = c == 0u ? 0.0 : shadow.s.splits[c - 1u];
+    float blend_start = shadow.s.splits[c] - shadow.s.cascade.y * (shadow.s.splits[c] - begin);
+    if (c + 1u < count && shadow.s.cascade.y > 0.0 && z > blend_start) {
+        float next = shadow_lit(cascade_matrix(c + 1u), c + 1u, count, p + n * shadow.s.cascade_texel[c + 1u], pixel);
+        lit = mix(lit, next, (z - blend_start) / max(shadow.s.splits[c] - blend_start, 1e-6));
+    }
+    return 1.0 - shadow.s.params.x * (1.0 - lit);
 }
 #endif
 #ifdef WITH_AO
@@ -158,5 +195,12 @@ void main() {
         float f = 1.0 - exp(-pow(frame.f.fog.w * length(pos), frame.f.fog_rim.x));
         color = mix(color, frame.f.fog.rgb, clamp(f, 0.0, 1.0));
     }
+#ifdef WITH_SHADOWS
+    // Cascades xray (DebugChannel::Cascades = 31): tint by the cascade that shaded the pixel.
+    if (frame.f.counts.z == 31u && g_cascade >= 0) {
+        const vec3 tint[4] = vec3[4](vec3(1.0, 0.25, 0.25), vec3(0.25, 1.0, 0.25), vec3(0.3, 0.4, 1.0), vec3(1.0, 1.0, 0.2));
+        color = mix(color, tint[g_cascade] * max(luminance(color), 0.2) * 2.0, 0.6);
+    }
+#endif
     imageStore(hdr_out, p, vec4(finite_or_zero(color), 1.0));
 }

@@ -1,7 +1,7 @@
 //! Extract: from the CPU scene to this frame's GPU data. Culls with the *main* camera, places
 //! everything relative to the camera *in use* (f64 subtraction, then f32).
 #![deny(unsafe_code)]
-use super::shadow_setup::{shadow_frame, ShadowFrame};
+use super::shadow_setup::{shadow_frame_with, ShadowFrame};
 use crate::gpu_types::*;
 use crate::scene::{Camera, LightKind, Scene};
 use crate::settings::{RenderSettings, Shading, View};
@@ -115,7 +115,10 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
             [a.fog_exponent.max(0.01), if a.rim { a.rim_multiplier.max(0.0) } else { 0.0 }, a.rim_start, a.rim_end.max(a.rim_start + 1e-3)]
         },
     };
-    let shadow = if settings.shadow.enabled { shadow_frame(scene, &settings.shadow, eye) } else { None };
+    // Cascades follow the main camera (the culling camera), as everything view-dependent.
+    let main = scene.main_camera().cloned().unwrap_or_else(|| cam.clone());
+    let cascades = Some((&main, aspect, &settings.cascades));
+    let shadow = if settings.shadow.enabled { shadow_frame_with(scene, &settings.shadow, cascades, eye) } else { None };
     let ssao = super::passes::ssao::constants(&settings.ssao);
     FrameData { constants, lights, instances, draws, total_instances, shadow, ssao }
 }

@@ -11,6 +11,7 @@ pub mod scene_gpu;
 pub mod voxel_volume;
 pub mod shadow_setup;
 pub mod brdf;
+pub mod cascade_setup;
 
 use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage};
 use crate::scene::Scene;
@@ -107,10 +108,11 @@ impl Renderer {
 
     /// Makes sure the shadow map exists at the requested size; returns the graph import and
     /// whether it must be rendered this frame (and remembers that it will hold `key`).
-    fn shadow_map_input(&mut self, key: u64, settings: &crate::settings::ShadowSettings) -> GfxResult<ShadowMapInput> {
-        let res = settings.resolution.clamp(16, self.gpu.limits().max_image_dimension2_d);
-        if self.shadow_map.as_ref().map(|(img, _)| img.info.extent.width != res).unwrap_or(true) {
-            let info = ImageInfo::d2(SHADOW_FORMAT, res, res, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED);
+    fn shadow_map_input(&mut self, key: u64, size: (u32, u32), settings: &crate::settings::ShadowSettings) -> GfxResult<ShadowMapInput> {
+        let max = self.gpu.limits().max_image_dimension2_d;
+        let (w, h) = (size.0.clamp(16, max), size.1.clamp(16, max));
+        if self.shadow_map.as_ref().map(|(img, _)| (img.info.extent.width, img.info.extent.height) != (w, h)).unwrap_or(true) {
+            let info = ImageInfo::d2(SHADOW_FORMAT, w, h, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED);
             self.shadow_map = Some((crate::vk::Image::new(&self.gpu, "shadow.map", info)?, None));
         }
         let Some((img, held)) = self.shadow_map.as_mut() else { return Err(crate::vk::GfxError::Invalid("shadow map".into())) };
@@ -193,10 +195,10 @@ impl Renderer {
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
         self.stats.lights = data.lights.len();
-        let shadow_key = data.shadow.as_ref().map(|s| s.key);
+        let shadow_key = data.shadow.as_ref().map(|s| (s.key, s.map_size));
         self.data[slot] = Some(data);
         let shadow_map = match (shadow_key, self.scene.is_some()) {
-            (Some(key), true) => Some(self.shadow_map_input(key, &settings.shadow)?),
+            (Some((key, size)), true) => Some(self.shadow_map_input(key, size, &settings.shadow)?),
             _ => None,
         };
         let Self { passes, buffers, data, scene: scene_gpu, executor, stats, .. } = self;

@@ -123,6 +123,17 @@ impl<'a> Recorder<'a> {
         }
     }
 
+    /// Viewport and scissor on a sub-rectangle of the attachments (atlas cells).
+    pub fn set_viewport_rect(&self, x: u32, y: u32, width: u32, height: u32) {
+        let vp = vk::Viewport { x: x as f32, y: y as f32, width: width as f32, height: height as f32, min_depth: 0.0, max_depth: 1.0 };
+        let sc = vk::Rect2D { offset: vk::Offset2D { x: x as i32, y: y as i32 }, extent: vk::Extent2D { width, height } };
+        // SAFETY: recording command buffer with dynamic viewport/scissor pipelines.
+        unsafe {
+            self.dev().cmd_set_viewport(self.cmd, 0, &[vp]);
+            self.dev().cmd_set_scissor(self.cmd, 0, &[sc]);
+        }
+    }
+
     pub fn bind_pipeline(&mut self, p: &Pipeline) {
         // SAFETY: the pipeline outlives the frame (deferred deletion).
         unsafe { self.dev().cmd_bind_pipeline(self.cmd, p.bind_point, p.raw) };

@@ -52,11 +52,16 @@ impl ShadowPass {
             ctx.rec.set_depth_bias(bias_c, bias_s);
             ctx.rec.bind_vertex_buffer(vb);
             ctx.rec.bind_index_buffer(ib);
-            for &(mesh, instance) in &i.frame.draws {
-                let Some(range) = i.scene.meshes.get(mesh) else { continue };
-                let push = ShadowPush { light_view_proj: i.frame.view_proj.to_cols_array_2d(), instance, _pad: [0; 3] };
-                ctx.rec.push_constants(&self.pipeline, bytemuck::bytes_of(&push))?;
-                ctx.rec.draw_indexed(range.index_count, range.first_index, range.vertex_offset);
+            // One cell per cascade, side by side (a single cell for the static map).
+            let side = i.frame.map_size.1;
+            for (c, view_proj) in i.frame.cascades.iter().enumerate() {
+                ctx.rec.set_viewport_rect(c as u32 * side, 0, side, side);
+                for &(mesh, instance) in &i.frame.draws {
+                    let Some(range) = i.scene.meshes.get(mesh) else { continue };
+                    let push = ShadowPush { light_view_proj: view_proj.to_cols_array_2d(), instance, _pad: [0; 3] };
+                    ctx.rec.push_constants(&self.pipeline, bytemuck::bytes_of(&push))?;
+                    ctx.rec.draw_indexed(range.index_count, range.first_index, range.vertex_offset);
+                }
             }
             Ok(())
         });
