@@ -194,3 +194,67 @@ fn tiled_culling_of_256_lights_matches_brute_force() {
     drop(h);
     common::assert_clean(&gpu);
 }
+
+fn cascaded(base: RenderSettings, snap: bool) -> RenderSettings {
+    RenderSettings { cascades: voxen::settings::CascadeSettings { enabled: true, snap, ..base.cascades }, ..base }
+}
+
+fn changed_pixels(a: &RgbaImage, b: &RgbaImage, tol: i32) -> usize {
+    a.pixels().zip(b.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > tol)).count()
+}
+
+/// Cascaded shadow maps on the demo: a golden, shadows present, >= 3 cascades visible in the
+/// cascades xray, and no shimmer: moving the main (culling) camera, which the cascades are
+/// fitted to, by fractions of a texel leaves the image of the fixed viewing camera unchanged
+/// when the cascades are snapped to their texel grid, and changes shadow edges when not.
+#[test]
+fn cascaded_shadows_golden_cascades_view_and_no_shimmer() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut scene = demo_scene();
+    // The viewing camera is a copy of "main"; scene.main_camera (0) is moved below.
+    scene.cameras.push(scene.cameras[0].clone());
+    scene.active_camera = 2;
+    let mut h = Headless::new(&gpu, 160, 90).expect("headless");
+    let base = RenderSettings { fxaa: voxen::settings::FxaaSettings { enabled: false, ..Default::default() }, ..Default::default() };
+    h.renderer.set_scene(&scene, &base).expect("upload");
+    let csm = h.render(&scene, &cascaded(base, true), 1).expect("render");
+    let no_shadow = h.render(&scene, &RenderSettings { shadow: voxen::settings::ShadowSettings { enabled: false, ..base.shadow }, ..base }, 1).expect("render");
+    let darker = csm.pixels().zip(no_shadow.pixels()).filter(|(a, b)| luminance(a) + 8.0 < luminance(b)).count();
+    assert!(darker > 150, "cascaded shadows darken {darker} pixels");
+    common::golden::check("lighting_csm", &csm, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    let view = h.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Cascades), ..cascaded(base, true) }, 1).expect("render");
+    let dominant = |c: usize| view.pixels().filter(|p| (0..3).all(|k| k == c || p[c] as i32 > p[k] as i32 + 25)).count();
+    let yellow = view.pixels().filter(|p| p[0] as i32 > p[2] as i32 + 40 && p[1] as i32 > p[2] as i32 + 40).count();
+    let shown = [dominant(0), dominant(1), dominant(2), yellow].iter().filter(|&&n| n > 30).count();
+    eprintln!("cascades: red {} green {} blue {} yellow {yellow}", dominant(0), dominant(1), dominant(2));
+    assert!(shown >= 3, "cascades visible: red {} green {} blue {} yellow {yellow}", dominant(0), dominant(1), dominant(2));
+    common::golden::check("lighting_csm_cascades", &view, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    // Shimmer: texel of cascade 1 (the nearest one on screen) in world units.
+    let cam0 = scene.cameras[0].clone();
+    let texel = {
+        let c = voxen::settings::CascadeSettings::default();
+        let b = scene.bounds();
+        let fit = voxen::render::cascade_setup::fit_cascades(&cam0, 16.0 / 9.0, glam::DVec3::new(0.55, -1.0, -0.3), b.center(), b.radius(), &c).expect("fit");
+        fit.texel_world[1] as f64
+    };
+    for snap in [true, false] {
+        let s = cascaded(base, snap);
+        scene.cameras[0] = cam0.clone();
+        let first = h.render(&scene, &s, 1).expect("render");
+        let mut changed = 0;
+        for k in 1..=6 {
+            scene.cameras[0].position = cam0.position + DVec3::new(0.37, 0.11, -0.23) * texel * k as f64;
+            let moved = h.render(&scene, &s, 1).expect("render");
+            changed = changed.max(changed_pixels(&first, &moved, 2));
+        }
+        eprintln!("snap {snap}: up to {changed} pixels changed (cascade-1 texel {texel} m)");
+        if snap {
+            assert!(changed <= 3, "snapped cascades: {changed} pixels change under sub-texel camera motion (shimmer)");
+        } else {
+            assert!(changed >= 20, "unsnapped cascades must shimmer for this test to mean anything: {changed} pixels changed");
+        }
+    }
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}
