@@ -98,7 +98,8 @@ const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 128);
 pub struct ShadowConstants {
     /// Light view-projection of the shadow map, applied to positions relative to `origin`.
     pub light_view_proj: [[f32; 4]; 4],
-    /// xyz: camera position minus the shadow origin (f64 difference), w: light index.
+    /// xyz: camera position minus the shadow origin (f64 difference), w: index of the light
+    /// with the directional map (-1: none).
     pub camera_offset: [f32; 4],
     /// x: strength (fraction of light removed), y: PCF radius in texels, z: randomise (0/1),
     /// w: normal offset in world units.
@@ -111,11 +112,19 @@ pub struct ShadowConstants {
     pub splits: [f32; 4],
     /// World size of a texel per cascade (the normal offset).
     pub cascade_texel: [f32; 4],
-    /// x: cascade count (1: the single static map, sampled as before), y: blend fraction of
-    /// each cascade's depth range, z, w: unused.
+    /// x: cascade count (1: the single static map, 0: no directional shadow), y: blend
+    /// fraction of each cascade's depth range, z: cells in the atlas, w: unused.
     pub cascade: [f32; 4],
+    /// Perspective shadow projection of each shadowed spot light.
+    pub spot_view_proj: [[[f32; 4]; 4]; 4],
+    /// Light index of each shadowed spot light (-1: none).
+    pub spot_lights: [f32; 4],
+    /// World texel size per unit of distance from each spot light (normal offset).
+    pub spot_texel: [f32; 4],
+    /// x: shadowed spot lights, y: atlas cell of the first one, z, w: unused.
+    pub spot: [f32; 4],
 }
-const _: () = assert!(std::mem::size_of::<ShadowConstants>() == 352);
+const _: () = assert!(std::mem::size_of::<ShadowConstants>() == 656);
 
 /// Push constants of the shadow pass (one draw).
 #[repr(C)]

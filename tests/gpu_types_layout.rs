@@ -106,6 +106,10 @@ fn shadow_constants_match() {
         ("splits", offset_of!(ShadowConstants, splits)),
         ("cascade_texel", offset_of!(ShadowConstants, cascade_texel)),
         ("cascade", offset_of!(ShadowConstants, cascade)),
+        ("spot_view_proj", offset_of!(ShadowConstants, spot_view_proj)),
+        ("spot_lights", offset_of!(ShadowConstants, spot_lights)),
+        ("spot_texel", offset_of!(ShadowConstants, spot_texel)),
+        ("spot", offset_of!(ShadowConstants, spot)),
     ]);
 }
 

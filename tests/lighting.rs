@@ -258,3 +258,64 @@ fn cascaded_shadows_golden_cascades_view_and_no_shimmer() {
     drop(h);
     common::assert_clean(&gpu);
 }
+
+/// A floor, a box above it and a shadow-casting spot light straight above the box (no
+/// directional light), seen from the side.
+fn spot_scene(occluder: bool, casts_shadow: bool) -> Scene {
+    let mut s = Scene::new("spot");
+    let mut m = Material { name: "grey".into(), base_color: [0.7, 0.7, 0.7, 1.0], roughness: 0.8, ..Default::default() };
+    m.derive_blinn_phong();
+    s.materials = vec![m];
+    s.meshes = vec![primitives::plane(10.0, 10.0, 4, 4, 1.0), primitives::cube(0.5)];
+    let mut nodes = vec![Node::new("floor", DAffine3::IDENTITY).with_meshes(vec![0])];
+    if occluder {
+        nodes.push(Node::new("box", DAffine3::from_translation(DVec3::new(0.0, 1.0, 0.0))).with_meshes(vec![1]));
+    }
+    s.models = vec![Model::new("spot", (0..nodes.len()).collect())];
+    s.nodes = nodes;
+    let mut spot = Light::spot("spot", DVec3::new(0.0, 4.0, 0.0), Vec3::NEG_Y, 0.35, 0.5, Vec3::ONE, 6.0);
+    spot.casts_shadow = casts_shadow;
+    s.lights = vec![spot];
+    s.ambient = Vec3::splat(0.05);
+    s.cameras = vec![Camera::look_at("main", DVec3::new(0.0, 6.0, 6.0), DVec3::ZERO, 50f32.to_radians())];
+    s
+}
+
+/// Spot-light shadow maps: the floor under the box (inside the cone) is darker with the
+/// box's shadow than without the box or with the spot's shadow off; lit floor elsewhere in the
+/// cone is unchanged; a golden.
+#[test]
+fn spot_light_shadow_darkens_the_floor_behind_an_occluder() {
+    let Some(gpu) = common::gpu() else { return };
+    let (w, hgt) = (160u32, 90u32);
+    let mut h = Headless::new(&gpu, w, hgt).expect("headless");
+    let s = plain(Shading::BlinnPhong);
+    let s = RenderSettings { shadow: voxen::settings::ShadowSettings { enabled: true, ..s.shadow }, ..s };
+    let mut render = |scene: &Scene| {
+        h.finish().expect("finish");
+        h.renderer.set_scene(scene, &s).expect("upload");
+        h.render(scene, &s, 1).expect("render")
+    };
+    let shadowed = render(&spot_scene(true, true));
+    let unshadowed = render(&spot_scene(true, false));
+    let empty = render(&spot_scene(false, true));
+    let px = |scene: &Scene, p: DVec3| {
+        let cam = &scene.cameras[0];
+        let clip = cam.view_proj_relative(w as f32 / hgt as f32) * cam.relative(p).extend(1.0);
+        let ndc = clip / clip.w;
+        (((ndc.x * 0.5 + 0.5) * w as f32) as u32, ((ndc.y * 0.5 + 0.5) * hgt as f32) as u32)
+    };
+    let scene = spot_scene(true, true);
+    // Floor under the box, a little towards the camera so the box does not hide it.
+    let (x, y) = px(&scene, DVec3::new(0.0, 0.0, 0.12));
+    let l = |img: &RgbaImage| luminance(img.get_pixel(x, y));
+    assert!(l(&shadowed) + 25.0 < l(&unshadowed) && l(&shadowed) + 25.0 < l(&empty), "under the box: {} vs no shadow {} vs no box {}", l(&shadowed), l(&unshadowed), l(&empty));
+    // Inside the cone but outside the box's shadow: the same with or without shadows.
+    let (x2, y2) = px(&scene, DVec3::new(1.0, 0.0, 0.9));
+    let (a, b) = (luminance(shadowed.get_pixel(x2, y2)), luminance(unshadowed.get_pixel(x2, y2)));
+    assert!(a > 60.0 && (a - b).abs() <= 2.0, "lit floor in the cone: {a} vs {b}");
+    common::golden::check("lighting_spot_shadow", &shadowed, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}

@@ -65,6 +65,10 @@ struct ShadowConstants {
     vec4 splits;
     vec4 cascade_texel;
     vec4 cascade;
+    mat4 spot_view_proj[4];
+    vec4 spot_lights;
+    vec4 spot_texel;
+    vec4 spot;
 };
 
 struct ShadowPush {

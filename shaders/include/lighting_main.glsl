@@ -27,6 +27,7 @@ int g_cascade = -1;
 // PCF over (2r+1)^2 taps, optionally rotated per pixel, taps clamped inside the cell.
 float shadow_lit(mat4 m, uint c, uint count, vec3 p, ivec2 pixel) {
     vec4 lp = m * vec4(p, 1.0);
+    if (lp.w <= 0.0) return 1.0;
     vec3 ndc = lp.xyz / lp.w;
     vec2 uv = ndc.xy * 0.5 + 0.5;
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z >= 1.0) return 1.0;
@@ -42,7 +43,7 @@ float shadow_lit(mat4 m, uint c, uint count, vec3 p, ivec2 pixel) {
     for (int y = -r; y <= r; ++y) {
         for (int x = -r; x <= r; ++x) {
             vec2 t = uv + rot * vec2(x, y) * shadow.s.texel.xy;
-            if (count > 1u) t.x = clamp(t.x, lo, hi);
+            t.x = clamp(t.x, lo, hi);
             lit += ndc.z <= texture(shadow_map, t).r ? 1.0 : 0.0;
             taps += 1.0;
         }
@@ -60,8 +61,9 @@ mat4 cascade_matrix(uint c) {
 float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
     vec3 p = pos + shadow.s.camera_offset.xyz;
     uint count = uint(shadow.s.cascade.x);
+    uint cells = uint(shadow.s.cascade.z);
     if (count <= 1u) {
-        float lit = shadow_lit(shadow.s.light_view_proj, 0u, 1u, p + n * shadow.s.params.w, pixel);
+        float lit = shadow_lit(shadow.s.light_view_proj, 0u, cells, p + n * shadow.s.params.w, pixel);
         return 1.0 - shadow.s.params.x * (1.0 - lit);
     }
     vec3 fwd = normalize(reconstruct_position(frame.f.inv_view_proj, vec2(0.5), 1.0));
@@ -70,14 +72,27 @@ float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
     while (c < count && z > shadow.s.splits[c]) c++;
     if (c >= count) return 1.0;
     g_cascade = int(c);
-    float lit = shadow_lit(cascade_matrix(c), c, count, p + n * shadow.s.cascade_texel[c], pixel);
+    float lit = shadow_lit(cascade_matrix(c), c, cells, p + n * shadow.s.cascade_texel[c], pixel);
     float begin = c == 0u ? 0.0 : shadow.s.splits[c - 1u];
     float blend_start = shadow.s.splits[c] - shadow.s.cascade.y * (shadow.s.splits[c] - begin);
     if (c + 1u < count && shadow.s.cascade.y > 0.0 && z > blend_start) {
-        float next = shadow_lit(cascade_matrix(c + 1u), c + 1u, count, p + n * shadow.s.cascade_texel[c + 1u], pixel);
+        float next = shadow_lit(cascade_matrix(c + 1u), c + 1u, cells, p + n * shadow.s.cascade_texel[c + 1u], pixel);
         lit = mix(lit, next, (z - blend_start) / max(shadow.s.splits[c] - blend_start, 1e-6));
     }
     return 1.0 - shadow.s.params.x * (1.0 - lit);
+}
+
+// Spot light `i`'s shadow (1 when it has no map): its perspective cell, normal offset growing
+// with the distance to the light.
+float spot_visibility(uint i, vec3 pos, vec3 n, float dist, ivec2 pixel) {
+    uint spots = uint(shadow.s.spot.x);
+    for (uint k = 0u; k < spots && k < 4u; ++k) {
+        if (shadow.s.spot_lights[k] != float(i)) continue;
+        vec3 p = pos + shadow.s.camera_offset.xyz + n * shadow.s.spot_texel[k] * dist;
+        float lit = shadow_lit(shadow.s.spot_view_proj[k], uint(shadow.s.spot.y) + k, uint(shadow.s.cascade.z), p, pixel);
+        return 1.0 - shadow.s.params.x * (1.0 - lit);
+    }
+    return 1.0;
 }
 #endif
 #ifdef WITH_AO
@@ -166,7 +181,8 @@ void main() {
         }
         float intensity = L.direction.w;
 #ifdef WITH_SHADOWS
-        if (i == uint(shadow.s.camera_offset.w)) intensity *= shadow_visibility(pos, n, p);
+        if (float(i) == shadow.s.camera_offset.w) intensity *= shadow_visibility(pos, n, p);
+        if (kind == LIGHT_SPOT) intensity *= spot_visibility(i, pos, n, length(L.position.xyz - pos), p);
 #endif
         if (pbr) {
             // Radiance scaled by PI so a white Lambertian surface gets albedo * n.l, the same

@@ -30,7 +30,7 @@ impl FrameBuffers {
             constants: Buffer::new(gpu, &format!("frame{slot}.constants"), 512, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
             lights: Buffer::new(gpu, &format!("frame{slot}.lights"), 96 * 16, ssbo, MemoryLocation::CpuToGpu)?,
             instances: Buffer::new(gpu, &format!("frame{slot}.instances"), 128 * 64, ssbo, MemoryLocation::CpuToGpu)?,
-            shadow: Buffer::new(gpu, &format!("frame{slot}.shadow"), 512, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
+            shadow: Buffer::new(gpu, &format!("frame{slot}.shadow"), 1024, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
             shadow_instances: Buffer::new(gpu, &format!("frame{slot}.shadow_instances"), 128 * 64, ssbo, MemoryLocation::CpuToGpu)?,
             ssao: Buffer::new(gpu, &format!("frame{slot}.ssao"), 1024, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
             slot,

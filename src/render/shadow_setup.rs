@@ -13,6 +13,7 @@ use glam::{DMat4, DVec3, Mat4, Vec3};
 use std::hash::{Hash, Hasher};
 
 pub struct ShadowFrame {
+    /// The directional light's (first) cell; identity when only spot lights cast shadows.
     pub view_proj: Mat4,
     pub constants: ShadowConstants,
     /// Instances relative to the shadow origin (all of them: casters outside the view count).
@@ -20,39 +21,61 @@ pub struct ShadowFrame {
     pub draws: Vec<(usize, u32)>,
     /// Changes whenever the map's contents would change.
     pub key: u64,
-    /// View-projection of each cascade, rendered side by side (one entry: the static map).
-    pub cascades: Vec<Mat4>,
-    /// Width and height of the depth image (`resolution * cascades` x `resolution`).
+    /// View-projection of each cell of the depth atlas, side by side: the static map or the
+    /// directional light's cascades, then one perspective map per shadowed spot light.
+    pub cells: Vec<Mat4>,
+    /// Width and height of the depth atlas (`side * cells` x `side`).
     pub map_size: (u32, u32),
 }
 
-/// `None` when no enabled directional light casts shadows or the scene is empty.
+/// Spot lights that can cast shadows at once (the first ones in the light list).
+pub const MAX_SPOT_SHADOWS: usize = 4;
+
+/// `None` when no enabled light casts shadows or the scene is empty.
 pub fn shadow_frame(scene: &Scene, s: &ShadowSettings, camera: DVec3) -> Option<ShadowFrame> {
     shadow_frame_with(scene, s, None, camera)
 }
 
+/// Perspective shadow projection of a spot light at `eye` (relative to the shadow origin)
+/// covering its outer cone, out to the far side of the scene; also the world texel size per
+/// unit of distance (for the normal offset).
+fn spot_matrix(eye: Vec3, dir: Vec3, outer_cone: f32, scene_radius: f32, side: u32) -> (Mat4, f32) {
+    let fov = (2.0 * outer_cone * 1.05 + 0.02).clamp(0.05, 3.0);
+    let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
+    let near = (scene_radius * 0.002).max(0.01);
+    let far = (eye.length() + scene_radius * 1.01).max(near * 2.0);
+    let view = look_at_mat4(eye, eye + dir, up);
+    (proj::perspective(fov, 1.0, near, far) * view, 2.0 * (fov * 0.5).tan() / side as f32)
+}
+
 /// As `shadow_frame`; with `cascades` (the main camera, its aspect ratio and the settings) the
-/// map becomes an atlas of cascades fitted to that camera (`cascade_setup`), whose key changes
-/// whenever a snapped cascade moves.
+/// directional light gets an atlas of cascades fitted to that camera (`cascade_setup`), whose
+/// key changes whenever a snapped cascade moves. Spot lights that cast shadows get a
+/// perspective map each (up to `MAX_SPOT_SHADOWS`).
 pub fn shadow_frame_with(scene: &Scene, s: &ShadowSettings, cascades: Option<(&Camera, f32, &CascadeSettings)>, camera: DVec3) -> Option<ShadowFrame> {
     let enabled: Vec<_> = scene.lights.iter().filter(|l| l.enabled).collect();
-    let (index, dir) = enabled.iter().enumerate().find_map(|(i, l)| match l.kind {
-        LightKind::Directional { direction } if l.casts_shadow => Some((i, direction)),
+    let sun = enabled.iter().enumerate().find_map(|(i, l)| match l.kind {
+        LightKind::Directional { direction } if l.casts_shadow => direction.try_normalize().map(|d| (i, d)),
         _ => None,
-    })?;
-    let dir = dir.try_normalize()?;
+    });
+    let spots: Vec<(usize, DVec3, Vec3, f32)> = enabled
+        .iter()
+        .enumerate()
+        .filter_map(|(i, l)| match l.kind {
+            LightKind::Spot { position, direction, outer_cone, .. } if l.casts_shadow => direction.try_normalize().map(|d| (i, position, d, outer_cone)),
+            _ => None,
+        })
+        .take(MAX_SPOT_SHADOWS)
+        .collect();
+    if sun.is_none() && spots.is_empty() {
+        return None;
+    }
     let bounds = scene.bounds();
     if bounds.is_empty() {
         return None;
     }
     let origin = bounds.center();
     let radius = (bounds.radius() as f32).max(1e-3);
-    let half = if s.frustum_size > 0.0 { s.frustum_size } else { radius };
-    let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
-    let eye = -dir * radius * 2.0;
-    let view = look_at_mat4(eye, Vec3::ZERO, up);
-    let projection = proj::orthographic(-half, half, -half, half, radius * 0.01, radius * 4.0);
-    let view_proj = projection * view;
     let mut instances = Vec::new();
     let mut draws = Vec::new();
     let mut h = std::collections::hash_map::DefaultHasher::new();
@@ -65,52 +88,65 @@ pub fn shadow_frame_with(scene: &Scene, s: &ShadowSettings, cascades: Option<(&C
         instances.push(GpuInstance { model: rel.as_mat4().to_cols_array_2d(), normal: Mat4::IDENTITY.to_cols_array_2d() });
         draws.push((inst.mesh, instances.len() as u32 - 1));
     }
-    for v in view_proj.to_cols_array() {
-        v.to_bits().hash(&mut h);
-    }
-    for v in [s.resolution as f32, s.bias_constant, s.bias_slope] {
-        v.to_bits().hash(&mut h);
-    }
     let offset = (camera - origin).as_vec3();
-    let res = s.resolution.max(1) as f32;
-    let texel_world = 2.0 * half / res;
     let mut constants = ShadowConstants {
-        light_view_proj: view_proj.to_cols_array_2d(),
-        camera_offset: [offset.x, offset.y, offset.z, index as f32],
-        params: [s.strength.clamp(0.0, 1.0), s.pcf_radius.min(4) as f32, s.pcf_randomize as u32 as f32, texel_world * 1.5],
-        texel: [1.0 / res, 1.0 / res, 0.0, 0.0],
-        cascade: [1.0, 0.0, 0.0, 0.0],
+        camera_offset: [offset.x, offset.y, offset.z, sun.map(|(i, _)| i as f32).unwrap_or(-1.0)],
+        params: [s.strength.clamp(0.0, 1.0), s.pcf_radius.min(4) as f32, s.pcf_randomize as u32 as f32, 0.0],
+        spot_lights: [-1.0; 4],
         ..Default::default()
     };
-    let side = s.resolution.max(1);
-    let mut frame = ShadowFrame { view_proj, constants, instances, draws, key: 0, cascades: vec![view_proj], map_size: (side, side) };
-    let fit = cascades.filter(|c| c.2.enabled).and_then(|(cam, aspect, c)| {
-        super::cascade_setup::fit_cascades(cam, aspect, dir.as_dvec3(), origin, radius as f64, c).map(|f| (f, c))
-    });
-    if let Some((fit, c)) = fit {
-        let side = c.resolution.clamp(16, 4096);
-        let n = fit.view_proj.len() as u32;
-        for m in &fit.view_proj {
-            for v in m.to_cols_array() {
-                v.to_bits().hash(&mut h);
+    let mut side = s.resolution.clamp(16, 4096);
+    let mut cells = Vec::new();
+    let mut view_proj = Mat4::IDENTITY;
+    if let Some((_, dir)) = sun {
+        let half = if s.frustum_size > 0.0 { s.frustum_size } else { radius };
+        let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
+        let eye = -dir * radius * 2.0;
+        let view = look_at_mat4(eye, Vec3::ZERO, up);
+        let projection = proj::orthographic(-half, half, -half, half, radius * 0.01, radius * 4.0);
+        view_proj = projection * view;
+        let res = s.resolution.max(1) as f32;
+        constants.params[3] = 2.0 * half / res * 1.5;
+        constants.light_view_proj = view_proj.to_cols_array_2d();
+        constants.cascade = [1.0, 0.0, 0.0, 0.0];
+        cells.push(view_proj);
+        let fit = cascades.filter(|c| c.2.enabled).and_then(|(cam, aspect, c)| {
+            super::cascade_setup::fit_cascades(cam, aspect, dir.as_dvec3(), origin, radius as f64, c).map(|f| (f, c))
+        });
+        if let Some((fit, c)) = fit {
+            side = c.resolution.clamp(16, 4096);
+            constants.light_view_proj = fit.view_proj[0].to_cols_array_2d();
+            for (i, m) in fit.view_proj.iter().skip(1).enumerate() {
+                constants.cascade_view_proj[i] = m.to_cols_array_2d();
             }
+            constants.splits = fit.splits;
+            constants.cascade_texel = fit.texel_world.map(|t| t * 1.5);
+            constants.cascade = [fit.view_proj.len() as f32, c.blend.clamp(0.0, 1.0), 0.0, 0.0];
+            view_proj = fit.view_proj[0];
+            cells = fit.view_proj;
         }
-        side.hash(&mut h);
-        constants.light_view_proj = fit.view_proj[0].to_cols_array_2d();
-        for (i, m) in fit.view_proj.iter().skip(1).enumerate() {
-            constants.cascade_view_proj[i] = m.to_cols_array_2d();
-        }
-        constants.splits = fit.splits;
-        constants.cascade_texel = fit.texel_world.map(|t| t * 1.5);
-        constants.texel = [1.0 / (side * n) as f32, 1.0 / side as f32, 0.0, 0.0];
-        constants.cascade = [n as f32, c.blend.clamp(0.0, 1.0), 0.0, 0.0];
-        frame.view_proj = fit.view_proj[0];
-        frame.cascades = fit.view_proj;
-        frame.map_size = (side * n, side);
     }
-    frame.constants = constants;
-    frame.key = h.finish();
-    Some(frame)
+    let first_spot = cells.len();
+    for (k, &(index, position, dir, outer)) in spots.iter().enumerate() {
+        let (m, texel) = spot_matrix((position - origin).as_vec3(), dir, outer, radius, side);
+        constants.spot_view_proj[k] = m.to_cols_array_2d();
+        constants.spot_lights[k] = index as f32;
+        constants.spot_texel[k] = texel * 1.5;
+        cells.push(m);
+    }
+    constants.spot = [spots.len() as f32, first_spot as f32, 0.0, 0.0];
+    let n = cells.len() as u32;
+    constants.texel = [1.0 / (side * n) as f32, 1.0 / side as f32, 0.0, 0.0];
+    constants.cascade[2] = n as f32;
+    for m in &cells {
+        for v in m.to_cols_array() {
+            v.to_bits().hash(&mut h);
+        }
+    }
+    for v in [side as f32, s.bias_constant, s.bias_slope] {
+        v.to_bits().hash(&mut h);
+    }
+    Some(ShadowFrame { view_proj, constants, instances, draws, key: h.finish(), cells, map_size: (side * n, side) })
 }
 
 #[cfg(test)]

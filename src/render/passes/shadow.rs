@@ -52,9 +52,9 @@ impl ShadowPass {
             ctx.rec.set_depth_bias(bias_c, bias_s);
             ctx.rec.bind_vertex_buffer(vb);
             ctx.rec.bind_index_buffer(ib);
-            // One cell per cascade, side by side (a single cell for the static map).
+            // One atlas cell per cascade (or the static map) and per shadowed spot light.
             let side = i.frame.map_size.1;
-            for (c, view_proj) in i.frame.cascades.iter().enumerate() {
+            for (c, view_proj) in i.frame.cells.iter().enumerate() {
                 ctx.rec.set_viewport_rect(c as u32 * side, 0, side, side);
                 for &(mesh, instance) in &i.frame.draws {
                     let Some(range) = i.scene.meshes.get(mesh) else { continue };
