@@ -167,8 +167,11 @@ pub struct DrawPush {
     pub instance: u32,
     pub material: u32,
     pub _pad: [u32; 2],
+    /// Parallax mapping: x: height-scale multiplier (0 = off), y: min steps, z: max steps,
+    /// w: refinement (binary search) steps.
+    pub parallax: [f32; 4],
 }
-const _: () = assert!(std::mem::size_of::<DrawPush>() == 16);
+const _: () = assert!(std::mem::size_of::<DrawPush>() == 32);
 
 /// Push constants of the tonemap pass.
 #[repr(C)]

@@ -138,6 +138,36 @@ impl Default for LightingSettings {
     }
 }
 
+/// Steep parallax / parallax occlusion mapping for materials with a height map, in the
+/// G-buffer pass. Off by default (see DESIGN-NOTES: the original had it on).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParallaxSettings {
+    pub enabled: bool,
+    /// Multiplies each material's height scale (uv units at depth 1).
+    pub scale: f32,
+    /// Linear-march layers at normal incidence and at grazing view.
+    pub min_steps: u32,
+    pub max_steps: u32,
+    /// Binary-search steps refining the hit between the last two layers (0: plain parallax
+    /// occlusion interpolation).
+    pub refinement_steps: u32,
+}
+
+impl Default for ParallaxSettings {
+    fn default() -> Self {
+        Self { enabled: false, scale: 1.0, min_steps: 8, max_steps: 32, refinement_steps: 4 }
+    }
+}
+
+impl ParallaxSettings {
+    /// The `DrawPush::parallax` word: (scale or 0, min steps, max steps, refinement steps).
+    pub fn push(&self) -> [f32; 4] {
+        let min = self.min_steps.clamp(1, 256);
+        let max = self.max_steps.clamp(min, 256);
+        [if self.enabled { self.scale.max(0.0) } else { 0.0 }, min as f32, max as f32, self.refinement_steps.min(16) as f32]
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GbufferSettings {
     pub enabled: bool,
@@ -327,6 +357,7 @@ pub struct RenderSettings {
     pub fxaa: FxaaSettings,
     pub light_culling: LightCullingSettings,
     pub cascades: CascadeSettings,
+    pub parallax: ParallaxSettings,
     /// Distance mapped to black in the linear-depth debug view.
     pub debug_depth_range: DepthRange,
 }

@@ -120,6 +120,7 @@ fn push_constants_match() {
         ("material", offset_of!(DrawPush, material)),
         ("_pad0", offset_of!(DrawPush, _pad)),
         ("_pad1", offset_of!(DrawPush, _pad) + 4),
+        ("parallax", offset_of!(DrawPush, parallax)),
     ]);
     check(gen::tonemap_frag::SPIRV, "tonemap.frag", "TonemapPush", &[("params", offset_of!(TonemapPush, params)), ("mode", offset_of!(TonemapPush, mode))]);
     check(gen::debug_view_frag::SPIRV, "debug_view.frag", "DebugPush", &[("mode", offset_of!(DebugPush, mode)), ("params", offset_of!(DebugPush, params))]);

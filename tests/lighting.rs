@@ -319,3 +319,83 @@ fn spot_light_shadow_darkens_the_floor_behind_an_occluder() {
     drop(h);
     common::assert_clean(&gpu);
 }
+
+/// A 2x2 wall (quad facing +Z) at the origin with one material, seen from `angle` radians
+/// off its normal (rotating about Y) at distance 3, lit from the front.
+fn wall_scene(textures: Vec<voxen::scene::TextureData>, maps: (usize, Option<usize>, Option<usize>), height_scale: f32, angle: f64) -> Scene {
+    use voxen::scene::TextureRef;
+    let mut s = Scene::new("wall");
+    s.textures = textures.into_iter().map(Some).collect();
+    let mut m = Material { name: "wall".into(), base_color: [1.0; 4], roughness: 0.8, ..Default::default() };
+    m.derive_blinn_phong();
+    m.maps.base_color = Some(TextureRef::new(maps.0, false));
+    m.maps.normal = maps.1.map(|i| TextureRef::new(i, false));
+    m.maps.height = maps.2.map(|i| TextureRef::new(i, false));
+    m.height_scale = height_scale;
+    s.materials = vec![m];
+    s.meshes = vec![primitives::quad(2.0, 2.0)];
+    s.nodes = vec![Node::new("wall", DAffine3::IDENTITY).with_meshes(vec![0])];
+    s.models = vec![Model::new("wall", vec![0])];
+    let mut sun = Light::directional("sun", Vec3::new(0.3, -0.4, -1.0), Vec3::ONE, 1.5);
+    sun.ambient = Vec3::splat(0.1);
+    s.lights = vec![sun];
+    let eye = DVec3::new(3.0 * angle.sin(), 0.0, 3.0 * angle.cos());
+    s.cameras = vec![Camera::look_at("main", eye, DVec3::ZERO, 40f32.to_radians())];
+    s
+}
+
+fn parallax(on: bool) -> RenderSettings {
+    RenderSettings { parallax: voxen::settings::ParallaxSettings { enabled: on, ..Default::default() }, ..plain(Shading::BlinnPhong) }
+}
+
+/// Steep parallax / parallax occlusion mapping: on a wall whose height map is flat at depth 1,
+/// the albedo xray (a texture encoding u in red) shows the uv shift directly: zero at normal
+/// incidence, growing with the view angle (tan θ · scale). Disabled, a material with a height
+/// map renders exactly like one without. A golden of the demo's tile textures on a wall at a
+/// grazing view.
+#[test]
+fn parallax_shift_grows_with_view_angle_and_off_matches_no_parallax() {
+    let Some(gpu) = common::gpu() else { return };
+    let (w, hgt) = (96u32, 96u32);
+    let mut h = Headless::new(&gpu, w, hgt).expect("headless");
+    let uv_tex = voxen::scene::TextureData::from_fn("uv", 256, 256, |x, y| [x as u8, y as u8, 0, 255]);
+    let deep = voxen::scene::TextureData::from_fn("deep", 4, 4, |_, _| [0, 0, 0, 255]);
+    let mut render = |scene: &Scene, s: &RenderSettings| {
+        h.finish().expect("finish");
+        h.renderer.set_scene(scene, s).expect("upload");
+        h.render(scene, s, 1).expect("render")
+    };
+    let albedo = |on: bool| RenderSettings { view: View::Xray(DebugChannel::Albedo), ..parallax(on) };
+    let mut shifts = Vec::new();
+    for deg in [0.0f64, 30.0, 55.0] {
+        let scene = wall_scene(vec![uv_tex.clone(), deep.clone()], (0, None, Some(1)), 0.1, deg.to_radians());
+        let (on, off) = (render(&scene, &albedo(true)), render(&scene, &albedo(false)));
+        let (c_on, c_off) = (on.get_pixel(w / 2, hgt / 2), off.get_pixel(w / 2, hgt / 2));
+        shifts.push(((c_on[0] as i32 - c_off[0] as i32).abs(), (c_on[1] as i32 - c_off[1] as i32).abs()));
+    }
+    eprintln!("parallax uv shift (red, green levels) at 0/30/55 degrees: {shifts:?}");
+    assert!(shifts[0].0 <= 1 && shifts[0].1 <= 1, "no shift at normal incidence: {shifts:?}");
+    assert!(shifts[1].0 >= 4 && shifts[2].0 > shifts[1].0 + 4, "shift grows with the angle: {shifts:?}");
+    // tan(55)/tan(30) = 2.47 (a linear shift in u, seen through the sRGB curve near u = 0.5).
+    let ratio = shifts[2].0 as f32 / shifts[1].0 as f32;
+    assert!((2.0..3.0).contains(&ratio), "shift follows tan(angle): {shifts:?}");
+    assert!(shifts.iter().all(|s| s.1 <= 1), "rotating about Y shifts u only: {shifts:?}");
+    // Off == no height map at all.
+    let demo = demo_scene();
+    let tiles: Vec<_> = demo.textures[0..3].iter().map(|t| t.clone().expect("demo texture")).collect();
+    let grazing = 62f64.to_radians();
+    let with_height = wall_scene(tiles.clone(), (0, Some(1), Some(2)), 0.03, grazing);
+    let without = wall_scene(tiles.clone(), (0, Some(1), None), 0.03, grazing);
+    let off = render(&with_height, &parallax(false));
+    let none = render(&without, &parallax(false));
+    assert_eq!(changed_pixels(&off, &none, 0), 0, "parallax off renders exactly like no height map");
+    let on = render(&with_height, &parallax(true));
+    let moved = changed_pixels(&on, &off, 8);
+    assert!(moved > 300, "parallax visibly moves the tile pattern at a grazing view: {moved} pixels");
+    common::golden::check("lighting_parallax_wall", &on, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    on.save(common::out_dir().join("parallax_on.png")).ok();
+    off.save(common::out_dir().join("parallax_off.png")).ok();
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}

@@ -95,6 +95,7 @@ struct DrawPush {
     uint material;
     uint _pad0;
     uint _pad1;
+    vec4 parallax;
 };
 
 struct TonemapPush {

@@ -27,6 +27,8 @@ pub struct GbufferInputs<'a> {
     pub scene: Option<&'a SceneGpu>,
     pub frame: &'a FrameBuffers,
     pub draws: &'a [Draw],
+    /// `ParallaxSettings::push()`.
+    pub parallax: [f32; 4],
 }
 
 pub struct GbufferOutputs {
@@ -84,6 +86,7 @@ impl GbufferPass {
         let mut material = g.create("gbuffer.material", ImageDesc::new(MATERIAL_FORMAT, SizeClass::FULL));
         let mut emissive = g.create("gbuffer.emissive", ImageDesc::new(EMISSIVE_FORMAT, SizeClass::FULL));
         let draw = s.enabled;
+        let parallax = i.parallax;
         g.pass("gbuffer", PassKind::Graphics)
             .depth(&mut depth, Some(0.0))
             .color(&mut normal, Some([0.0, 0.0, 0.0, 0.0]))
@@ -111,7 +114,7 @@ impl GbufferPass {
                     let Some(range) = scene.meshes.get(d.mesh) else { continue };
                     let set = scene.material_sets[(d.material as usize).min(scene.material_sets.len() - 1)];
                     ctx.rec.bind_set(p, gbuffer_frag::BASE_COLOR_MAP.set, set);
-                    let push = DrawPush { instance: d.instance, material: d.material, _pad: [0; 2] };
+                    let push = DrawPush { instance: d.instance, material: d.material, _pad: [0; 2], parallax };
                     ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
                     ctx.rec.draw_indexed(range.index_count, range.first_index, range.vertex_offset);
                 }
