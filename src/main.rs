@@ -83,6 +83,9 @@ fn main() -> ExitCode {
                 validate: false,
                 capture_frame: None,
                 phong: false,
+                pbr: false,
+                cascades: false,
+                parallax: false,
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
             render_cmd::run(&args)

@@ -43,6 +43,15 @@ pub struct RenderArgs {
     /// Use Phong instead of Blinn-Phong specular.
     #[arg(long)]
     pub phong: bool,
+    /// Cook-Torrance metallic-roughness (PBR) shading instead of Blinn-Phong.
+    #[arg(long, conflicts_with = "phong")]
+    pub pbr: bool,
+    /// Cascaded shadow maps for the main directional light instead of the static map.
+    #[arg(long)]
+    pub cascades: bool,
+    /// Steep parallax mapping for materials with a height map.
+    #[arg(long)]
+    pub parallax: bool,
 }
 
 pub fn parse_view(s: &str) -> Result<crate::settings::View, String> {
@@ -78,6 +87,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     if args.phong {
         settings.lighting.shading = crate::settings::Shading::Phong;
     }
+    if args.pbr {
+        settings.lighting.shading = crate::settings::Shading::Pbr;
+    }
+    settings.cascades.enabled = args.cascades;
+    settings.parallax.enabled = args.parallax;
     let mut headless = Headless::new(&gpu, w, h)?;
     headless.renderer.set_scene(&scene, &settings)?;
     let t_render = Instant::now();
