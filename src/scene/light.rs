@@ -169,33 +169,6 @@ impl Light {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    #[test]
-    fn positions_attenuation_range() {
-        let cam = DVec3::new(10.0, 0.0, 0.0);
-        let p = Light::point("p", DVec3::Y, Vec3::ONE, 1.0);
-        assert_eq!(p.world_position(cam), Some(DVec3::Y));
-        let r = Light::point_camera_relative("r", DVec3::Y, Vec3::ONE, 1.0);
-        assert_eq!(r.world_position(cam), Some(DVec3::new(10.0, 1.0, 0.0)));
-        let d = Light::directional("d", Vec3::ZERO, Vec3::ONE, 1.0);
-        assert_eq!(d.world_position(cam), None);
-        assert_eq!(d.direction(), Some(Vec3::NEG_Y));
-        assert_eq!(p.attenuation(0.0), 1.0);
-        let range = p.range(0.01);
-        assert!((p.attenuation(range) - 0.01).abs() < 1e-4, "{range}");
-        assert_eq!(d.range(0.01), f32::INFINITY);
-        let mut lin = p.clone();
-        lin.quadratic = 0.0;
-        assert!((lin.attenuation(lin.range(0.1)) - 0.1).abs() < 1e-5);
-        let s = Light::spot("s", DVec3::ZERO, Vec3::NEG_Y, 0.5, 0.3, Vec3::ONE, 1.0);
-        assert!(matches!(s.kind, LightKind::Spot { inner_cone, outer_cone, .. } if inner_cone == 0.3 && outer_cone == 0.5));
-        assert_eq!(s.cone_factor(1.0), 1.0);
-        assert_eq!(s.cone_factor(0.0), 0.0);
-    }
-}
-
 /// The light cutoff (`LightCullingSettings::cutoff`) that `scatter_point_lights` is meant for:
 /// with a purely quadratic falloff the radiance at distance d is about cutoff·R²/(π d²), so
 /// lights that are bright near their position and short-ranged need a cutoff well above the
@@ -208,7 +181,7 @@ pub const SCATTER_CUTOFF: f32 = 1.0 / 32.0;
 /// 2.5 × the mean spacing `max(x/z extent) / √n` (at least 0.5), so the lit fraction of the
 /// floor stays about constant as `n` grows. For the many-lights tests and `voxen bench frame --lights N`.
 pub fn scatter_point_lights(bounds: &crate::scene::Aabb, n: usize, cutoff: f32) -> Vec<Light> {
-    if n == 0 || bounds.is_empty() || !(cutoff > 0.0) {
+    if n == 0 || bounds.is_empty() || cutoff.is_nan() || cutoff <= 0.0 {
         return Vec::new();
     }
     let (min, max) = (bounds.min, bounds.max);
@@ -237,4 +210,31 @@ pub fn scatter_point_lights(bounds: &crate::scene::Aabb, n: usize, cutoff: f32) 
             l
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn positions_attenuation_range() {
+        let cam = DVec3::new(10.0, 0.0, 0.0);
+        let p = Light::point("p", DVec3::Y, Vec3::ONE, 1.0);
+        assert_eq!(p.world_position(cam), Some(DVec3::Y));
+        let r = Light::point_camera_relative("r", DVec3::Y, Vec3::ONE, 1.0);
+        assert_eq!(r.world_position(cam), Some(DVec3::new(10.0, 1.0, 0.0)));
+        let d = Light::directional("d", Vec3::ZERO, Vec3::ONE, 1.0);
+        assert_eq!(d.world_position(cam), None);
+        assert_eq!(d.direction(), Some(Vec3::NEG_Y));
+        assert_eq!(p.attenuation(0.0), 1.0);
+        let range = p.range(0.01);
+        assert!((p.attenuation(range) - 0.01).abs() < 1e-4, "{range}");
+        assert_eq!(d.range(0.01), f32::INFINITY);
+        let mut lin = p.clone();
+        lin.quadratic = 0.0;
+        assert!((lin.attenuation(lin.range(0.1)) - 0.1).abs() < 1e-5);
+        let s = Light::spot("s", DVec3::ZERO, Vec3::NEG_Y, 0.5, 0.3, Vec3::ONE, 1.0);
+        assert!(matches!(s.kind, LightKind::Spot { inner_cone, outer_cone, .. } if inner_cone == 0.3 && outer_cone == 0.5));
+        assert_eq!(s.cone_factor(1.0), 1.0);
+        assert_eq!(s.cone_factor(0.0), 0.0);
+    }
 }

@@ -27,7 +27,7 @@ pub const TILE_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// there (Karis 2013), with or without culling, so culling at this radius loses nothing.
 /// `None`: unbounded (directional lights, no falloff, or `cutoff <= 0`).
 pub fn light_range(l: &Light, cutoff: f32) -> Option<f32> {
-    if matches!(l.kind, LightKind::Directional { .. }) || !(cutoff > 0.0) {
+    if matches!(l.kind, LightKind::Directional { .. }) || cutoff.is_nan() || cutoff <= 0.0 {
         return None;
     }
     let peak = (l.intensity.max(0.0) * l.diffuse.max(l.specular).max_element() * std::f32::consts::PI).max(l.ambient.max_element());
