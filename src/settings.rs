@@ -355,8 +355,11 @@ pub struct RenderSettings {
     pub atmosphere: AtmosphereSettings,
     pub tonemap: TonemapSettings,
     pub fxaa: FxaaSettings,
+    #[serde(default)]
     pub light_culling: LightCullingSettings,
+    #[serde(default)]
     pub cascades: CascadeSettings,
+    #[serde(default)]
     pub parallax: ParallaxSettings,
     /// Distance mapped to black in the linear-depth debug view.
     pub debug_depth_range: DepthRange,

@@ -128,6 +128,7 @@ fn passes(ui: &mut egui::Ui, s: &mut RenderSettings) {
             ui.radio_value(&mut s.lighting.shading, Shading::Phong, "Phong");
             ui.radio_value(&mut s.lighting.shading, Shading::Pbr, "PBR (metallic-roughness)");
         });
+        lights_shadows_parallax(ui, s);
         ui.checkbox(&mut s.tonemap.enabled, "tonemap");
         ui.add(egui::Slider::new(&mut s.tonemap.exposure, 0.05..=8.0).logarithmic(true).text("exposure"));
         ui.add(egui::Slider::new(&mut s.tonemap.gamma, 1.0..=3.0).text("gamma"));
@@ -226,4 +227,35 @@ fn shaders(ui: &mut egui::Ui, list: &[(String, ShaderSource)], errors: &[(String
             ui.colored_label(egui::Color32::RED, format!("{f}: {e}"));
         }
     });
+}
+
+/// Light culling, cascaded shadows and parallax mapping (issue #4, second half).
+fn lights_shadows_parallax(ui: &mut egui::Ui, s: &mut RenderSettings) {
+    use crate::settings::LightCulling;
+    ui.horizontal(|ui| {
+        ui.label("light culling");
+        ui.radio_value(&mut s.light_culling.mode, LightCulling::Auto, "auto");
+        ui.radio_value(&mut s.light_culling.mode, LightCulling::Tiled, "tiled");
+        ui.radio_value(&mut s.light_culling.mode, LightCulling::Off, "off");
+    });
+    ui.add(egui::Slider::new(&mut s.light_culling.cutoff, 0.0..=0.1).logarithmic(true).text("light range cutoff"));
+    ui.add(egui::Slider::new(&mut s.light_culling.heat_max, 1..=256).text("tile heat map max"));
+    if s.shadow.enabled {
+        ui.checkbox(&mut s.cascades.enabled, "cascaded shadow maps");
+        if s.cascades.enabled {
+            ui.add(egui::Slider::new(&mut s.cascades.count, 1..=4).text("cascades"));
+            ui.add(egui::Slider::new(&mut s.cascades.lambda, 0.0..=1.0).text("split lambda"));
+            ui.add(egui::Slider::new(&mut s.cascades.max_distance, 0.0..=500.0).text("shadow distance (0 = scene)"));
+            ui.add(egui::Slider::new(&mut s.cascades.resolution, 256..=4096).text("cascade resolution"));
+            ui.add(egui::Slider::new(&mut s.cascades.blend, 0.0..=0.5).text("cascade blend"));
+            ui.checkbox(&mut s.cascades.snap, "snap to texels");
+        }
+    }
+    ui.checkbox(&mut s.parallax.enabled, "parallax mapping");
+    if s.parallax.enabled {
+        ui.add(egui::Slider::new(&mut s.parallax.scale, 0.0..=4.0).text("parallax scale"));
+        ui.add(egui::Slider::new(&mut s.parallax.min_steps, 1..=64).text("parallax min steps"));
+        ui.add(egui::Slider::new(&mut s.parallax.max_steps, 1..=256).text("parallax max steps"));
+        ui.add(egui::Slider::new(&mut s.parallax.refinement_steps, 0..=16).text("parallax refinement"));
+    }
 }
