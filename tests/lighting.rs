@@ -242,11 +242,16 @@ fn cascaded_shadows_golden_cascades_view_and_no_shimmer() {
         scene.cameras[0] = cam0.clone();
         let first = h.render(&scene, &s, 1).expect("render");
         let mut changed = 0;
+        let mut rerendered = 0;
         for k in 1..=6 {
             scene.cameras[0].position = cam0.position + DVec3::new(0.37, 0.11, -0.23) * texel * k as f64;
             let moved = h.render(&scene, &s, 1).expect("render");
+            rerendered += pass_names(&h).iter().any(|n| n == "shadow") as usize;
             changed = changed.max(changed_pixels(&first, &moved, 2));
         }
+        // Snapped, the atlas is re-rendered when a cascade crosses a whole texel (the moves reach
+        // 2.2 texels of cascade 1 and more of cascade 0), and those re-renders must not show.
+        assert!(rerendered >= 1, "snap {snap}: the shadow map was never re-rendered");
         eprintln!("snap {snap}: up to {changed} pixels changed (cascade-1 texel {texel} m)");
         if snap {
             assert!(changed <= 3, "snapped cascades: {changed} pixels change under sub-texel camera motion (shimmer)");
