@@ -3,7 +3,7 @@
 // Tiled light culling (Harada et al. 2012, "Forward+"; Andersson 2009, "Parallel Graphics in
 // Frostbite"): one workgroup per 16x16 tile finds the tile's view-depth bounds from the
 // G-buffer depth, tests every light's bounding sphere against the tile's frustum (four side
-// planes through the camera and the depth slab) and writes the sorted list of lights that
+// planes and the depth slab) and writes the sorted list of lights that
 // may reach the tile. The sphere test is conservative: it may keep a light that misses the
 // tile's pixels, never drops one that reaches them.
 #include "common.glsl"
@@ -23,10 +23,10 @@ shared uint s_mask[CHUNK / 32u];
 shared uint s_list[TILE_CAPACITY];
 shared uint s_total;
 
-vec3 near_point(vec2 uv) {
-    // Reverse-Z: depth 1 is the near plane.
-    return reconstruct_position(frame.f.inv_view_proj, uv, 1.0);
-}
+// Reverse-Z: depth 1 is the near plane; 0.5 is a second plane in front of the camera (at twice
+// the near distance for perspective, half way for orthographic cameras).
+vec3 near_point(vec2 uv) { return reconstruct_position(frame.f.inv_view_proj, uv, 1.0); }
+vec3 mid_point(vec2 uv) { return reconstruct_position(frame.f.inv_view_proj, uv, 0.5); }
 
 void main() {
     uint t = gl_LocalInvocationIndex;
@@ -39,7 +39,7 @@ void main() {
         s_total = 0u;
     }
     barrier();
-    vec3 fwd = normalize(near_point(vec2(0.5)));
+    vec3 fwd = normalize(mid_point(vec2(0.5)) - near_point(vec2(0.5)));
     if (p.x < size.x && p.y < size.y) {
         float depth = texelFetch(depth_tex, p, 0).r;
         if (depth > 0.0) {
@@ -54,16 +54,21 @@ void main() {
     float zmin = uintBitsToFloat(s_zmin);
     float zmax = uintBitsToFloat(s_zmax);
     bool empty = zmin > zmax;
-    // Side planes through the camera and the tile's edges, normals pointing out of the tile.
+    // Side planes through the tile's edges (each from its two corners on the near plane and
+    // one on a plane further out: through the camera for perspective, parallel to the view
+    // axis for orthographic cameras), xyz the normal pointing out of the tile, w the offset.
     vec2 uv0 = vec2(origin) * frame.f.viewport.zw;
     vec2 uv1 = vec2(min(origin + TILE_SIZE, size)) * frame.f.viewport.zw;
-    vec3 c00 = near_point(uv0), c10 = near_point(vec2(uv1.x, uv0.y));
-    vec3 c01 = near_point(vec2(uv0.x, uv1.y)), c11 = near_point(uv1);
-    vec3 centre = c00 + c10 + c01 + c11;
-    vec3 planes[4] = vec3[4](cross(c00, c01), cross(c11, c10), cross(c10, c00), cross(c01, c11));
+    vec2 cuv[4] = vec2[4](uv0, vec2(uv1.x, uv0.y), uv1, vec2(uv0.x, uv1.y));
+    vec3 centre = 0.5 * (near_point(0.5 * (uv0 + uv1)) + mid_point(0.5 * (uv0 + uv1)));
+    vec4 planes[4];
     for (int k = 0; k < 4; ++k) {
-        planes[k] = normalize(planes[k]);
-        if (dot(planes[k], centre) > 0.0) planes[k] = -planes[k];
+        vec3 a = near_point(cuv[k]);
+        vec3 b = near_point(cuv[(k + 1) % 4]);
+        vec3 c = mid_point(cuv[k]);
+        vec3 nrm = normalize(cross(b - a, c - a));
+        if (dot(nrm, centre - a) > 0.0) nrm = -nrm;
+        planes[k] = vec4(nrm, dot(nrm, a));
     }
     uint count = frame.f.counts.x;
     for (uint base = 0u; base < count && !empty; base += CHUNK) {
@@ -79,7 +84,7 @@ void main() {
                 vec3 c = L.position.xyz;
                 float z = dot(c, fwd);
                 hit = z + r >= zmin && z - r <= zmax;
-                for (int k = 0; k < 4; ++k) hit = hit && dot(planes[k], c) <= r;
+                for (int k = 0; k < 4; ++k) hit = hit && dot(planes[k].xyz, c) - planes[k].w <= r;
             }
             if (hit) atomicOr(s_mask[j / 32u], 1u << (j % 32u));
         }

@@ -177,6 +177,13 @@ fn tiled_culling_of_256_lights_matches_brute_force() {
             common::golden::check("lighting_tiled_256", &tiled, 0.02).unwrap_or_else(|e| panic!("{e}"));
         }
     }
+    // An orthographic camera: tile frusta are boxes, not pyramids through the camera.
+    let mut ortho = scene.clone();
+    ortho.cameras[0].projection = voxen::scene::Projection::Orthographic { half_height: 6.0, near: 0.1, far: 40.0 };
+    let tiled = h.render(&ortho, &culling(LightCulling::Tiled, base), 1).expect("tiled");
+    let brute = h.render(&ortho, &culling(LightCulling::Off, base), 1).expect("brute");
+    let max_diff = tiled.pixels().zip(brute.pixels()).map(|(a, b)| (0..3).map(|c| (a[c] as i32 - b[c] as i32).abs()).max().unwrap_or(0)).max().unwrap_or(0);
+    assert!(max_diff <= 2, "orthographic camera: tiled vs brute force max channel diff {max_diff}");
     // Heat map: tiles hold different numbers of lights, none overflows, and fewer than all.
     let mut heat_settings = RenderSettings { view: View::Xray(DebugChannel::LightTiles), ..culling(LightCulling::Tiled, base) };
     heat_settings.light_culling.heat_max = 200;
