@@ -66,7 +66,8 @@ float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
         float lit = shadow_lit(shadow.s.light_view_proj, 0u, cells, p + n * shadow.s.params.w, pixel);
         return 1.0 - shadow.s.params.x * (1.0 - lit);
     }
-    vec3 fwd = normalize(reconstruct_position(frame.f.inv_view_proj, vec2(0.5), 1.0));
+    // View axis (also for orthographic viewing cameras): near plane to a plane further out.
+    vec3 fwd = normalize(reconstruct_position(frame.f.inv_view_proj, vec2(0.5), 0.5) - reconstruct_position(frame.f.inv_view_proj, vec2(0.5), 1.0));
     float z = dot(pos, fwd);
     uint c = 0u;
     while (c < count && z > shadow.s.splits[c]) c++;
