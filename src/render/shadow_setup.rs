@@ -28,6 +28,9 @@ pub struct ShadowFrame {
     pub map_size: (u32, u32),
 }
 
+/// Widest shadow atlas: cells shrink so that `side * cells` stays within it.
+pub const MAX_ATLAS_WIDTH: u32 = 16384;
+
 /// Spot lights that can cast shadows at once (the first ones in the light list).
 pub const MAX_SPOT_SHADOWS: usize = 4;
 
@@ -95,7 +98,16 @@ pub fn shadow_frame_with(scene: &Scene, s: &ShadowSettings, cascades: Option<(&C
         spot_lights: [-1.0; 4],
         ..Default::default()
     };
-    let mut side = s.resolution.clamp(16, 4096);
+    // Cells in the atlas and their side, fixed before any matrix is built (the cascades snap to
+    // the texel grid of the side actually rendered). The atlas must fit maxImageDimension2D.
+    let cascade = cascades.filter(|c| sun.is_some() && c.2.enabled && matches!(c.0.projection, crate::scene::Projection::Perspective { .. }));
+    let dir_cells = match (sun, cascade) {
+        (None, _) => 0,
+        (Some(_), None) => 1,
+        (Some(_), Some(c)) => (c.2.count as usize).clamp(1, super::cascade_setup::MAX_CASCADES),
+    };
+    let n = (dir_cells + spots.len()) as u32;
+    let side = cascade.map(|c| c.2.resolution).unwrap_or(s.resolution).clamp(16, 4096).min(MAX_ATLAS_WIDTH / n.max(1)).max(16);
     let mut cells = Vec::new();
     let mut view_proj = Mat4::IDENTITY;
     if let Some((_, dir)) = sun {
@@ -105,16 +117,15 @@ pub fn shadow_frame_with(scene: &Scene, s: &ShadowSettings, cascades: Option<(&C
         let view = look_at_mat4(eye, Vec3::ZERO, up);
         let projection = proj::orthographic(-half, half, -half, half, radius * 0.01, radius * 4.0);
         view_proj = projection * view;
-        let res = s.resolution.max(1) as f32;
-        constants.params[3] = 2.0 * half / res * 1.5;
+        constants.params[3] = 2.0 * half / side as f32 * 1.5;
         constants.light_view_proj = view_proj.to_cols_array_2d();
         constants.cascade = [1.0, 0.0, 0.0, 0.0];
         cells.push(view_proj);
-        let fit = cascades.filter(|c| c.2.enabled).and_then(|(cam, aspect, c)| {
-            super::cascade_setup::fit_cascades(cam, aspect, dir.as_dvec3(), origin, radius as f64, c).map(|f| (f, c))
+        let fit = cascade.and_then(|(cam, aspect, c)| {
+            let c = CascadeSettings { resolution: side, ..*c };
+            super::cascade_setup::fit_cascades(cam, aspect, dir.as_dvec3(), origin, radius as f64, &c).map(|f| (f, c))
         });
         if let Some((fit, c)) = fit {
-            side = c.resolution.clamp(16, 4096);
             constants.light_view_proj = fit.view_proj[0].to_cols_array_2d();
             for (i, m) in fit.view_proj.iter().skip(1).enumerate() {
                 constants.cascade_view_proj[i] = m.to_cols_array_2d();
@@ -135,7 +146,7 @@ pub fn shadow_frame_with(scene: &Scene, s: &ShadowSettings, cascades: Option<(&C
         cells.push(m);
     }
     constants.spot = [spots.len() as f32, first_spot as f32, 0.0, 0.0];
-    let n = cells.len() as u32;
+    debug_assert_eq!(cells.len() as u32, n);
     constants.texel = [1.0 / (side * n) as f32, 1.0 / side as f32, 0.0, 0.0];
     constants.cascade[2] = n as f32;
     for m in &cells {
@@ -165,6 +176,19 @@ mod tests {
         // The scene centre projects to the middle of the map, inside the depth range.
         let c = a.view_proj * glam::Vec4::new(0.0, 0.0, 0.0, 1.0);
         assert!(c.x.abs() < 1e-4 && c.y.abs() < 1e-4 && c.z > 0.0 && c.z < 1.0, "{c:?}");
+        // 4 cascades + 2 shadowed spots at the largest resolution still fit one atlas.
+        let mut spots = scene.clone();
+        for l in spots.lights.iter_mut().filter(|l| matches!(l.kind, LightKind::Spot { .. })) {
+            l.casts_shadow = true;
+        }
+        let extra = spots.lights.iter().find(|l| matches!(l.kind, LightKind::Spot { .. })).cloned().expect("spot");
+        spots.lights.push(extra);
+        let c = CascadeSettings { enabled: true, resolution: 4096, ..Default::default() };
+        let cam = spots.cameras[0].clone();
+        let f = shadow_frame_with(&spots, &s, Some((&cam, 16.0 / 9.0, &c)), cam.position).expect("shadows");
+        assert_eq!(f.cells.len(), 6);
+        assert!(f.map_size.0 <= MAX_ATLAS_WIDTH && f.map_size.0 == f.map_size.1 * 6, "{:?}", f.map_size);
+        assert_eq!(f.constants.spot[0], 2.0);
         let moved = ShadowSettings { bias_slope: 3.0, ..s };
         assert_ne!(shadow_frame(&scene, &moved, DVec3::ZERO).map(|f| f.key), Some(a.key));
     }
