@@ -1,6 +1,8 @@
 // Body of the lighting pass, included by lighting*.comp with WITH_SHADOWS / WITH_AO defined
 // or not: a disabled feature has no binding at all (no dummy images).
-// Deferred Blinn-Phong (or Phong) over every light, as the original engine; positions from depth.
+// Deferred Blinn-Phong (or Phong, as the original engine) or Cook-Torrance PBR (brdf.glsl) over
+// every light, or with WITH_TILES over the pixel's tile list (light_cull.comp); positions from
+// depth.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 #include "gbuffer.glsl"
@@ -179,6 +181,8 @@ void main() {
                 float c = dot(-l, normalize(L.direction.xyz));
                 atten *= smoothstep(L.attenuation.w, L.attenuation.z, c);
             }
+            // Beyond the range or outside the cone: nothing to add (and no shadow lookups).
+            if (atten <= 0.0) continue;
         }
         float intensity = L.direction.w;
 #ifdef WITH_SHADOWS
