@@ -21,7 +21,7 @@ pub struct FrameConstants {
     pub background: [f32; 4],
     /// x: near plane, y: exposure, z: gamma, w: time in seconds.
     pub camera: [f32; 4],
-    /// x: light count, y: shading (0 Blinn-Phong, 1 Phong, 2 unlit), z: debug view, w: frame index.
+    /// x: light count, y: shading (0 Blinn-Phong, 1 Phong, 2 unlit, 3 PBR), z: debug view, w: frame index.
     pub counts: [u32; 4],
     /// Distance fog: rgb colour, w: density (0 = off).
     pub fog: [f32; 4],
@@ -42,6 +42,7 @@ pub struct GpuLight {
     pub position: [f32; 4],
     /// xyz: direction the light travels (directional/spot), w: intensity.
     pub direction: [f32; 4],
+    /// rgb: ambient colour, w: range where the windowed attenuation reaches 0 (-1: unbounded).
     pub ambient: [f32; 4],
     pub diffuse: [f32; 4],
     pub specular: [f32; 4],
@@ -97,15 +98,33 @@ const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 128);
 pub struct ShadowConstants {
     /// Light view-projection of the shadow map, applied to positions relative to `origin`.
     pub light_view_proj: [[f32; 4]; 4],
-    /// xyz: camera position minus the shadow origin (f64 difference), w: light index.
+    /// xyz: camera position minus the shadow origin (f64 difference), w: index of the light
+    /// with the directional map (-1: none).
     pub camera_offset: [f32; 4],
     /// x: strength (fraction of light removed), y: PCF radius in texels, z: randomise (0/1),
     /// w: normal offset in world units.
     pub params: [f32; 4],
     /// x, y: 1/shadow-map size, z: AO strength exponent, w: unused.
     pub texel: [f32; 4],
+    /// Cascades 1..3 (cascade 0 uses `light_view_proj`), side by side in the atlas.
+    pub cascade_view_proj: [[[f32; 4]; 4]; 3],
+    /// Far view depth of each cascade.
+    pub splits: [f32; 4],
+    /// World size of a texel per cascade (the normal offset).
+    pub cascade_texel: [f32; 4],
+    /// x: cascade count (1: the single static map, 0: no directional shadow), y: blend
+    /// fraction of each cascade's depth range, z: cells in the atlas, w: unused.
+    pub cascade: [f32; 4],
+    /// Perspective shadow projection of each shadowed spot light.
+    pub spot_view_proj: [[[f32; 4]; 4]; 4],
+    /// Light index of each shadowed spot light (-1: none).
+    pub spot_lights: [f32; 4],
+    /// World texel size per unit of distance from each spot light (normal offset).
+    pub spot_texel: [f32; 4],
+    /// x: shadowed spot lights, y: atlas cell of the first one, z, w: unused.
+    pub spot: [f32; 4],
 }
-const _: () = assert!(std::mem::size_of::<ShadowConstants>() == 112);
+const _: () = assert!(std::mem::size_of::<ShadowConstants>() == 656);
 
 /// Push constants of the shadow pass (one draw).
 #[repr(C)]
@@ -148,8 +167,11 @@ pub struct DrawPush {
     pub instance: u32,
     pub material: u32,
     pub _pad: [u32; 2],
+    /// Parallax mapping: x: height-scale multiplier (0 = off), y: min steps, z: max steps,
+    /// w: refinement (binary search) steps.
+    pub parallax: [f32; 4],
 }
-const _: () = assert!(std::mem::size_of::<DrawPush>() == 16);
+const _: () = assert!(std::mem::size_of::<DrawPush>() == 32);
 
 /// Push constants of the tonemap pass.
 #[repr(C)]

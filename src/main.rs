@@ -91,6 +91,9 @@ fn main() -> ExitCode {
                 lut: None,
                 sky_equirect: None,
                 sky_cubemap: None,
+                pbr: false,
+                cascades: false,
+                parallax: false,
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
             render_cmd::run(&args)

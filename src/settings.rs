@@ -33,10 +33,14 @@ pub enum DebugChannel {
     /// Bloom bright pass and the blurred result (shown in colour by debug_image).
     BloomBright = 13,
     Bloom = 14,
+    /// Lights per 16x16 tile of the tiled light culling (heat map).
+    LightTiles = 30,
+    /// The lit image tinted by shadow cascade (red, green, blue, yellow; untinted: static map).
+    Cascades = 31,
 }
 
 impl DebugChannel {
-    pub const ALL: [DebugChannel; 15] = [
+    pub const ALL: [DebugChannel; 17] = [
         DebugChannel::Depth,
         DebugChannel::Normal,
         DebugChannel::Albedo,
@@ -52,6 +56,8 @@ impl DebugChannel {
         DebugChannel::SsaoBlur,
         DebugChannel::BloomBright,
         DebugChannel::Bloom,
+        DebugChannel::LightTiles,
+        DebugChannel::Cascades,
     ];
 
     pub fn name(self) -> &'static str {
@@ -71,6 +77,8 @@ impl DebugChannel {
             DebugChannel::SsaoBlur => "ssao_blur",
             DebugChannel::BloomBright => "bloom_bright",
             DebugChannel::Bloom => "bloom",
+            DebugChannel::LightTiles => "light_tiles",
+            DebugChannel::Cascades => "cascades",
         }
     }
 
@@ -92,6 +100,9 @@ pub enum Shading {
     #[default]
     BlinnPhong,
     Phong,
+    /// Cook-Torrance metallic-roughness (GGX, height-correlated Smith, Schlick) from the
+    /// material's glTF parameters.
+    Pbr,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -151,6 +162,36 @@ impl Default for LightingSettings {
     }
 }
 
+/// Steep parallax / parallax occlusion mapping for materials with a height map, in the
+/// G-buffer pass. Off by default (see DESIGN-NOTES: the original had it on).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParallaxSettings {
+    pub enabled: bool,
+    /// Multiplies each material's height scale (uv units at depth 1).
+    pub scale: f32,
+    /// Linear-march layers at normal incidence and at grazing view.
+    pub min_steps: u32,
+    pub max_steps: u32,
+    /// Binary-search steps refining the hit between the last two layers (0: plain parallax
+    /// occlusion interpolation).
+    pub refinement_steps: u32,
+}
+
+impl Default for ParallaxSettings {
+    fn default() -> Self {
+        Self { enabled: false, scale: 1.0, min_steps: 8, max_steps: 32, refinement_steps: 4 }
+    }
+}
+
+impl ParallaxSettings {
+    /// The `DrawPush::parallax` word: (scale or 0, min steps, max steps, refinement steps).
+    pub fn push(&self) -> [f32; 4] {
+        let min = self.min_steps.clamp(1, 256);
+        let max = self.max_steps.clamp(min, 256);
+        [if self.enabled { self.scale.max(0.0) } else { 0.0 }, min as f32, max as f32, self.refinement_steps.min(16) as f32]
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GbufferSettings {
     pub enabled: bool,
@@ -191,6 +232,31 @@ pub struct ShadowSettings {
 impl Default for ShadowSettings {
     fn default() -> Self {
         Self { enabled: true, auto_refresh: false, resolution: 2048, frustum_size: 0.0, bias_constant: 1.25, bias_slope: 1.75, strength: 0.85, pcf_radius: 1, pcf_randomize: false }
+    }
+}
+
+/// Cascaded shadow maps for the main directional light (instead of the single static map;
+/// bias, PCF and strength come from `ShadowSettings`). Off by default: see DESIGN-NOTES.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CascadeSettings {
+    pub enabled: bool,
+    /// Cascades (1..=4).
+    pub count: u32,
+    /// Practical split scheme: 0 uniform, 1 logarithmic splits.
+    pub lambda: f32,
+    /// Shadowed view distance; 0 reaches the far side of the scene bounds.
+    pub max_distance: f32,
+    /// Side of each cascade in texels.
+    pub resolution: u32,
+    /// Fraction of each cascade's depth range over which it blends into the next (0 = hard).
+    pub blend: f32,
+    /// Snap each cascade to its texel grid (stable, shimmer-free shadows).
+    pub snap: bool,
+}
+
+impl Default for CascadeSettings {
+    fn default() -> Self {
+        Self { enabled: false, count: 4, lambda: 0.75, max_distance: 0.0, resolution: 1024, blend: 0.1, snap: true }
     }
 }
 
@@ -261,6 +327,48 @@ impl Default for AtmosphereSettings {
     }
 }
 
+/// How the lighting pass finds the lights that reach a pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum LightCulling {
+    /// Every light for every pixel (the original's loop).
+    Off,
+    /// Per 16x16 tile light lists from a compute pass.
+    Tiled,
+    /// Tiled when the frame has more than `LightCullingSettings::auto_threshold` lights.
+    #[default]
+    Auto,
+}
+
+/// Tiled light culling and the finite light range it relies on.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LightCullingSettings {
+    pub mode: LightCulling,
+    /// Lights above which `Auto` culls (below, the culling pass costs more than it saves).
+    pub auto_threshold: u32,
+    /// Radiance at which a point/spot light's range ends (its attenuation is windowed to
+    /// exactly 0 there, with or without culling); 0 = unbounded lights, no culling benefit.
+    pub cutoff: f32,
+    /// Lights per tile shown as red in the heat-map xray.
+    pub heat_max: u32,
+}
+
+impl Default for LightCullingSettings {
+    fn default() -> Self {
+        Self { mode: LightCulling::Auto, auto_threshold: 32, cutoff: 1.0 / 256.0, heat_max: 64 }
+    }
+}
+
+impl LightCullingSettings {
+    /// Whether the culling pass runs for a frame with `lights` lights.
+    pub fn active(&self, lights: usize) -> bool {
+        match self.mode {
+            LightCulling::Off => false,
+            LightCulling::Tiled => lights > 0,
+            LightCulling::Auto => lights > self.auto_threshold as usize,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct RenderSettings {
     pub view: View,
@@ -271,6 +379,12 @@ pub struct RenderSettings {
     pub atmosphere: AtmosphereSettings,
     pub tonemap: TonemapSettings,
     pub fxaa: FxaaSettings,
+    #[serde(default)]
+    pub light_culling: LightCullingSettings,
+    #[serde(default)]
+    pub cascades: CascadeSettings,
+    #[serde(default)]
+    pub parallax: ParallaxSettings,
     /// Distance mapped to black in the linear-depth debug view.
     pub debug_depth_range: DepthRange,
     #[serde(default)]

@@ -96,12 +96,31 @@ fn light_instance_material_match() {
 }
 
 #[test]
+fn shadow_constants_match() {
+    check(gen::lighting_shadow_comp::SPIRV, "lighting_shadow.comp", "ShadowConstants", &[
+        ("light_view_proj", offset_of!(ShadowConstants, light_view_proj)),
+        ("camera_offset", offset_of!(ShadowConstants, camera_offset)),
+        ("params", offset_of!(ShadowConstants, params)),
+        ("texel", offset_of!(ShadowConstants, texel)),
+        ("cascade_view_proj", offset_of!(ShadowConstants, cascade_view_proj)),
+        ("splits", offset_of!(ShadowConstants, splits)),
+        ("cascade_texel", offset_of!(ShadowConstants, cascade_texel)),
+        ("cascade", offset_of!(ShadowConstants, cascade)),
+        ("spot_view_proj", offset_of!(ShadowConstants, spot_view_proj)),
+        ("spot_lights", offset_of!(ShadowConstants, spot_lights)),
+        ("spot_texel", offset_of!(ShadowConstants, spot_texel)),
+        ("spot", offset_of!(ShadowConstants, spot)),
+    ]);
+}
+
+#[test]
 fn push_constants_match() {
     check(gen::gbuffer_vert::SPIRV, "gbuffer.vert", "DrawPush", &[
         ("instance", offset_of!(DrawPush, instance)),
         ("material", offset_of!(DrawPush, material)),
         ("_pad0", offset_of!(DrawPush, _pad)),
         ("_pad1", offset_of!(DrawPush, _pad) + 4),
+        ("parallax", offset_of!(DrawPush, parallax)),
     ]);
     check(gen::tonemap_frag::SPIRV, "tonemap.frag", "TonemapPush", &[("params", offset_of!(TonemapPush, params)), ("mode", offset_of!(TonemapPush, mode)), ("post", offset_of!(TonemapPush, post))]);
     check(gen::bloom_bright_comp::SPIRV, "bloom_bright.comp", "BloomPush", &[("params", offset_of!(BloomPush, params)), ("weights", offset_of!(BloomPush, weights))]);

@@ -61,6 +61,14 @@ struct ShadowConstants {
     vec4 camera_offset;
     vec4 params;
     vec4 texel;
+    mat4 cascade_view_proj[3];
+    vec4 splits;
+    vec4 cascade_texel;
+    vec4 cascade;
+    mat4 spot_view_proj[4];
+    vec4 spot_lights;
+    vec4 spot_texel;
+    vec4 spot;
 };
 
 struct ShadowPush {
@@ -87,6 +95,7 @@ struct DrawPush {
     uint material;
     uint _pad0;
     uint _pad1;
+    vec4 parallax;
 };
 
 struct TonemapPush {

@@ -55,6 +55,15 @@ pub struct RenderArgs {
     /// Sky from six cubemap faces: +X -X +Y -Y +Z -Z.
     #[arg(long = "sky-cubemap", num_args = 6, value_names = ["PX", "NX", "PY", "NY", "PZ", "NZ"])]
     pub sky_cubemap: Option<Vec<PathBuf>>,
+    /// Cook-Torrance metallic-roughness (PBR) shading instead of Blinn-Phong.
+    #[arg(long, conflicts_with = "phong")]
+    pub pbr: bool,
+    /// Cascaded shadow maps for the main directional light instead of the static map.
+    #[arg(long)]
+    pub cascades: bool,
+    /// Steep parallax mapping for materials with a height map.
+    #[arg(long)]
+    pub parallax: bool,
 }
 
 pub fn parse_quality(s: &str) -> Result<crate::settings::Quality, String> {
@@ -107,6 +116,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     if args.phong {
         settings.lighting.shading = crate::settings::Shading::Phong;
     }
+    if args.pbr {
+        settings.lighting.shading = crate::settings::Shading::Pbr;
+    }
+    settings.cascades.enabled = args.cascades;
+    settings.parallax.enabled = args.parallax;
     let mut headless = Headless::new(&gpu, w, h)?;
     headless.renderer.set_scene(&scene, &settings)?;
     headless.renderer.set_post_assets(&post_assets(args.lut.as_ref(), args.sky_equirect.as_ref(), args.sky_cubemap.as_ref()))?;

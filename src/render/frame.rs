@@ -10,6 +10,7 @@ use super::passes::shadow::{ShadowInputs, ShadowPass};
 use super::passes::ssao::{SsaoInputs, SsaoPass};
 use super::passes::gbuffer::{GbufferInputs, GbufferPass};
 use super::passes::lighting::{LightingInputs, LightingPass};
+use super::passes::light_cull::LightCullPass;
 use super::passes::tonemap::{TonemapInputs, TonemapPass};
 use super::passes::bloom::BloomPass;
 use super::passes::exposure::{ExposureInput, ExposurePass};
@@ -32,6 +33,7 @@ pub struct Passes {
     pub bloom: BloomPass,
     pub exposure: ExposurePass,
     pub sky: SkyPass,
+    pub light_cull: LightCullPass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -70,16 +72,18 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         }
         _ => None,
     };
-    let gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws }, &s.gbuffer);
+    let gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws, parallax: s.parallax.push() }, &s.gbuffer);
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
+    let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
     let mut lit = p.lighting.add(
         g,
-        LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao) },
+        LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao), tiles: tiles.as_ref() },
     );
     if s.sky.enabled {
         let texture = i.post.sky.as_ref().map(|(img, kind)| (g.import("post.sky", sampled_import(img)), *kind));
-        let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3] as usize);
+        // camera_offset.w: the shadow-casting directional light's index, -1 when only spots cast.
+        let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
         let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: texture.as_ref().map(|(h, k)| (h, *k)) };
         p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
     }
@@ -107,6 +111,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     let rgb_view = matches!(s.view, View::Xray(DebugChannel::BloomBright | DebugChannel::Bloom));
     match (s.view, intermediate) {
         (_, Some(img)) if rgb_view => p.debug_image.add_rgb(g, img, target),
+        (View::Xray(DebugChannel::LightTiles), _) if tiles.is_some() => {
+            if let Some(t) = tiles.as_ref() {
+                p.light_cull.add_view(g, t, target, s.light_culling.heat_max);
+            }
+        }
         (_, Some(img)) => p.debug_image.add(g, img, target),
         (View::Xray(channel), None) if channel.is_gbuffer() => p.debug_view.add(
             g,

@@ -6,6 +6,7 @@ pub mod exposure;
 pub mod fxaa;
 pub mod gbuffer;
 pub mod lighting;
+pub mod light_cull;
 pub mod readback;
 pub mod shadow;
 pub mod sky;
