@@ -68,10 +68,7 @@ fn main() -> ExitCode {
             no_vsync: false,
             exit_after: None,
             resize_test: false,
-            quality: None,
-            lut: None,
-            sky_equirect: None,
-            sky_cubemap: None,
+            post: Default::default(),
         }),
         None => {
             println!("no display found (DISPLAY/WAYLAND_DISPLAY unset): rendering the demo headless");
@@ -87,10 +84,7 @@ fn main() -> ExitCode {
                 validate: false,
                 capture_frame: None,
                 phong: false,
-                quality: None,
-                lut: None,
-                sky_equirect: None,
-                sky_cubemap: None,
+                post: Default::default(),
                 pbr: false,
                 cascades: false,
                 parallax: false,

@@ -42,7 +42,7 @@ pub struct BenchArgs {
     #[arg(long)]
     pub validate: bool,
     /// Frame mode: quality presets to measure, each in turn (default: the default settings).
-    #[arg(long, num_args = 1.., value_parser = super::render_cmd::parse_quality)]
+    #[arg(long, num_args = 1.., value_parser = super::post_args::parse_quality)]
     pub quality: Vec<crate::settings::Quality>,
 }
 

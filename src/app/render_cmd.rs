@@ -43,18 +43,8 @@ pub struct RenderArgs {
     /// Use Phong instead of Blinn-Phong specular.
     #[arg(long)]
     pub phong: bool,
-    /// Quality preset: low, medium, high, ultra (default: the default settings).
-    #[arg(long, value_parser = parse_quality)]
-    pub quality: Option<crate::settings::Quality>,
-    /// Colour-grading LUT: a 256x16 strip PNG (turns the LUT on).
-    #[arg(long)]
-    pub lut: Option<PathBuf>,
-    /// Sky from an equirectangular PNG.
-    #[arg(long = "sky-equirect", conflicts_with = "sky_cubemap")]
-    pub sky_equirect: Option<PathBuf>,
-    /// Sky from six cubemap faces: +X -X +Y -Y +Z -Z.
-    #[arg(long = "sky-cubemap", num_args = 6, value_names = ["PX", "NX", "PY", "NY", "PZ", "NZ"])]
-    pub sky_cubemap: Option<Vec<PathBuf>>,
+    #[command(flatten)]
+    pub post: super::post_args::PostArgs,
     /// Cook-Torrance metallic-roughness (PBR) shading instead of Blinn-Phong.
     #[arg(long, conflicts_with = "phong")]
     pub pbr: bool,
@@ -64,21 +54,6 @@ pub struct RenderArgs {
     /// Steep parallax mapping for materials with a height map.
     #[arg(long)]
     pub parallax: bool,
-}
-
-pub fn parse_quality(s: &str) -> Result<crate::settings::Quality, String> {
-    crate::settings::Quality::parse(s)
-}
-
-/// The post assets (LUT, sky) the `--lut` / `--sky-*` flags name.
-pub fn post_assets(lut: Option<&PathBuf>, equirect: Option<&PathBuf>, cubemap: Option<&Vec<PathBuf>>) -> crate::settings::PostAssets {
-    use crate::settings::SkySource;
-    let sky = match (equirect, cubemap) {
-        (Some(p), _) => SkySource::Equirect(p.clone()),
-        (None, Some(f)) if f.len() == 6 => SkySource::Cubemap(std::array::from_fn(|i| f[i].clone())),
-        _ => SkySource::Procedural,
-    };
-    crate::settings::PostAssets { lut: lut.cloned(), sky }
 }
 
 pub fn parse_view(s: &str) -> Result<crate::settings::View, String> {
@@ -110,9 +85,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         capture = Some(Capture::new("voxen-capture").map_err(|e| anyhow!("--capture-frame: {e}"))?);
     }
     let (w, h) = args.size;
-    let base = args.quality.map(RenderSettings::preset).unwrap_or_default();
-    let mut settings = RenderSettings { view: args.view, ..base };
-    settings.tonemap.lut |= args.lut.is_some();
+    let mut settings = RenderSettings { view: args.view, ..args.post.settings() };
     if args.phong {
         settings.lighting.shading = crate::settings::Shading::Phong;
     }
@@ -123,7 +96,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     settings.parallax.enabled = args.parallax;
     let mut headless = Headless::new(&gpu, w, h)?;
     headless.renderer.set_scene(&scene, &settings)?;
-    headless.renderer.set_post_assets(&post_assets(args.lut.as_ref(), args.sky_equirect.as_ref(), args.sky_cubemap.as_ref()))?;
+    headless.renderer.set_post_assets(&args.post.assets())?;
     let t_render = Instant::now();
     let image = headless.render_frames(&scene, &settings, args.frames, |frame, before| {
         if let (Some(c), Some(n)) = (capture.as_mut(), args.capture_frame) {

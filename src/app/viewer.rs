@@ -44,18 +44,8 @@ pub struct ViewArgs {
     /// Scripted window test: resizes, a minimise (0x0) and a restore, then quits.
     #[arg(long = "resize-test")]
     pub resize_test: bool,
-    /// Quality preset: low, medium, high, ultra (default: the default settings).
-    #[arg(long, value_parser = super::render_cmd::parse_quality)]
-    pub quality: Option<crate::settings::Quality>,
-    /// Colour-grading LUT: a 256x16 strip PNG (turns the LUT on).
-    #[arg(long)]
-    pub lut: Option<PathBuf>,
-    /// Sky from an equirectangular PNG.
-    #[arg(long = "sky-equirect", conflicts_with = "sky_cubemap")]
-    pub sky_equirect: Option<PathBuf>,
-    /// Sky from six cubemap faces: +X -X +Y -Y +Z -Z.
-    #[arg(long = "sky-cubemap", num_args = 6, value_names = ["PX", "NX", "PY", "NY", "PZ", "NZ"])]
-    pub sky_cubemap: Option<Vec<PathBuf>>,
+    #[command(flatten)]
+    pub post: super::post_args::PostArgs,
 }
 
 /// Counters printed at exit (tests read them).
@@ -127,7 +117,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         running: None,
         error: None,
         scene,
-        settings: args.quality.map(RenderSettings::preset).unwrap_or_default(),
+        settings: args.post.settings(),
         loader,
         request,
         status,
@@ -182,9 +172,7 @@ impl App {
         let srgb = matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB);
         let mut renderer = Renderer::new(&gpu, format)?;
         renderer.set_scene(&self.scene, &self.settings)?;
-        let a = &self.args;
-        renderer.set_post_assets(&super::render_cmd::post_assets(a.lut.as_ref(), a.sky_equirect.as_ref(), a.sky_cubemap.as_ref()))?;
-        self.settings.tonemap.lut |= a.lut.is_some();
+        renderer.set_post_assets(&self.args.post.assets())?;
         let ui = UiLayer::new(&gpu, &window, format, srgb)?;
         let ring = FrameRing::new(&gpu)?;
         self.running = Some(Running { ui, renderer, ring, swapchain, screenshot: None, gpu, window });

@@ -94,6 +94,14 @@ pub struct ImportedImage {
     pub initial_access: vk::AccessFlags2,
 }
 
+impl ImportedImage {
+    /// An engine-owned 2D image that enters the graph in `layout`, last touched by `stages` /
+    /// `access` (layout UNDEFINED: its contents are discarded).
+    pub fn owned(img: &crate::vk::Image, layout: vk::ImageLayout, stages: vk::PipelineStageFlags2, access: vk::AccessFlags2) -> Self {
+        Self { image: img.raw, view: img.view, format: img.info.format, extent: img.extent2d(), initial_layout: layout, initial_stages: stages, initial_access: access }
+    }
+}
+
 #[derive(Clone, Debug)]
 pub enum ResourceKind {
     Transient(ImageDesc),

@@ -135,16 +135,13 @@ impl Renderer {
         };
         self.exposure_time = Some(time);
         Ok(passes::exposure::ExposureInput {
-            state: ImportedImage {
-                image: img.raw,
-                view: img.view,
-                format: img.info.format,
-                extent: img.extent2d(),
-                initial_layout: if reset { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::GENERAL },
-                // The previous frame's adaptation (compute) and tone mapping (fragment).
-                initial_stages: vk::PipelineStageFlags2::COMPUTE_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER,
-                initial_access: vk::AccessFlags2::SHADER_STORAGE_WRITE,
-            },
+            // The previous frame's adaptation (compute) and tone mapping (fragment).
+            state: ImportedImage::owned(
+                img,
+                if reset { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::GENERAL },
+                vk::PipelineStageFlags2::COMPUTE_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER,
+                vk::AccessFlags2::SHADER_STORAGE_WRITE,
+            ),
             reset,
             dt,
         })
@@ -170,16 +167,13 @@ impl Renderer {
         let render = settings.auto_refresh || *held != Some(key);
         *held = Some(key);
         Ok(ShadowMapInput {
-            image: ImportedImage {
-                image: img.raw,
-                view: img.view,
-                format: img.info.format,
-                extent: img.extent2d(),
-                initial_layout: if render { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL },
-                // The previous frames' readers (lighting, xray).
-                initial_stages: vk::PipelineStageFlags2::COMPUTE_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER,
-                initial_access: vk::AccessFlags2::empty(),
-            },
+            // The previous frames' readers (lighting, xray).
+            image: ImportedImage::owned(
+                img,
+                if render { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL },
+                vk::PipelineStageFlags2::COMPUTE_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER,
+                vk::AccessFlags2::empty(),
+            ),
             render,
         })
     }

@@ -181,13 +181,5 @@ impl PostImages {
 
 /// A graph import of an image left in SHADER_READ_ONLY_OPTIMAL by its upload.
 pub fn sampled_import(img: &Image) -> crate::graph::ImportedImage {
-    crate::graph::ImportedImage {
-        image: img.raw,
-        view: img.view,
-        format: img.info.format,
-        extent: img.extent2d(),
-        initial_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-        initial_stages: vk::PipelineStageFlags2::NONE,
-        initial_access: vk::AccessFlags2::NONE,
-    }
+    crate::graph::ImportedImage::owned(img, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE)
 }
