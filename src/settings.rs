@@ -557,6 +557,9 @@ impl RenderSettings {
                 None => BloomSettings { enabled: false, ..d.bloom },
             },
             fxaa: FxaaSettings { enabled: fxaa, ..d.fxaa },
+            // Parallax costs a height-field march per pixel and still aliases near the horizon
+            // (see DESIGN-NOTES), so it is a high-quality option rather than a default.
+            parallax: ParallaxSettings { enabled: matches!(q, Quality::High | Quality::Ultra), ..d.parallax },
             ..d
         }
     }
