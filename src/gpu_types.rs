@@ -199,3 +199,26 @@ pub struct VoxelizePush {
     pub flags: [u32; 4],
 }
 const _: () = assert!(std::mem::size_of::<VoxelizePush>() == 80);
+
+/// Push constants of the voxel passes (volume_march, volume_accum, voxel_raster, voxel_faces,
+/// volume_occupancy). Volume space: voxel `v` covers `[v, v+1]`; world (camera-relative) =
+/// `origin + v * voxel_size` (the origin is subtracted from the camera in f64 on the CPU).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct VolumePush {
+    /// xyz: camera-relative world position of the volume's corner (voxel 0,0,0), w: unused.
+    pub origin: [f32; 4],
+    /// xyz: voxel size (world units), w: cube scale.
+    pub voxel_size: [f32; 4],
+    /// xyz: dimensions in voxels, w: flags (VOLUME_SCALAR, VOLUME_SHOW_NORMALS).
+    pub dims: [u32; 4],
+    /// x: iso value, y: accumulate step (voxels), z: max steps, w: max opacity per voxel.
+    pub params: [f32; 4],
+    /// rgb: transfer-function colour at the ramp start, a: ramp start value.
+    pub tf_lo: [f32; 4],
+    /// rgb: colour at the ramp end, a: ramp end value.
+    pub tf_hi: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<VolumePush>() == 96);
+pub const VOLUME_SCALAR: u32 = 1;
+pub const VOLUME_SHOW_NORMALS: u32 = 2;

@@ -249,6 +249,8 @@ pub struct RenderSettings {
     pub fxaa: FxaaSettings,
     /// Distance mapped to black in the linear-depth debug view.
     pub debug_depth_range: DepthRange,
+    /// Voxel volumes of the scene: cubes, first-hit ray march or accumulation.
+    pub voxel: VoxelRenderSettings,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -257,5 +259,93 @@ pub struct DepthRange(pub f32);
 impl Default for DepthRange {
     fn default() -> Self {
         DepthRange(100.0)
+    }
+}
+
+/// How the scene's voxel volumes are drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum VoxelRenderMode {
+    /// No voxel pass.
+    Off,
+    /// One cube per occupied voxel with a visible face (compute + indirect draw + geometry shader).
+    Cubes,
+    /// Full-screen ray march (first hit into the G-buffer; scalar volumes may accumulate instead).
+    #[default]
+    RayMarch,
+}
+
+/// What the ray march does with scalar (density) volumes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum ScalarMode {
+    /// First voxel with value >= `iso`, shaded with the gradient normal (into the G-buffer).
+    #[default]
+    Iso,
+    /// Front-to-back compositing through the transfer function onto the lit image.
+    Accumulate,
+}
+
+/// Colour and opacity ramps of the accumulate mode (and the colour of iso surfaces).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum TransferFunction {
+    /// Black-body: dark red to yellow-white.
+    #[default]
+    Hot,
+    /// Grey ramp.
+    Grayscale,
+    /// Blue to cyan-white.
+    Cool,
+}
+
+impl TransferFunction {
+    pub const ALL: [TransferFunction; 3] = [TransferFunction::Hot, TransferFunction::Grayscale, TransferFunction::Cool];
+
+    /// (colour at the ramp start, colour at the ramp end), linear RGB (HDR).
+    pub fn colors(self) -> ([f32; 3], [f32; 3]) {
+        match self {
+            TransferFunction::Hot => ([1.2, 0.15, 0.02], [3.0, 2.6, 1.4]),
+            TransferFunction::Grayscale => ([0.2, 0.2, 0.2], [2.0, 2.0, 2.0]),
+            TransferFunction::Cool => ([0.05, 0.2, 1.2], [1.6, 2.6, 3.0]),
+        }
+    }
+}
+
+/// Settings of the voxel passes (volume_march, voxel_raster, volume_accum).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VoxelRenderSettings {
+    pub mode: VoxelRenderMode,
+    pub scalar: ScalarMode,
+    /// Ray-march iterations per pixel (a voxel, brick or coarse-cell step each): the accuracy knob.
+    pub max_steps: u32,
+    /// Accumulate mode: sample spacing in voxels.
+    pub step_size: f32,
+    /// Scalar volumes: normalised value (0..1) of the iso surface / of a cube's occupancy.
+    pub iso: f32,
+    pub transfer: TransferFunction,
+    /// Transfer function opacity ramp: normalised values where opacity starts and ends.
+    pub ramp_start: f32,
+    pub ramp_end: f32,
+    /// Opacity per voxel of travel at the ramp end.
+    pub max_opacity: f32,
+    /// Cube edge relative to the voxel (1 = touching cubes).
+    pub cube_scale: f32,
+    /// Show normals (as colour) instead of the voxel colour.
+    pub show_normals: bool,
+}
+
+impl Default for VoxelRenderSettings {
+    fn default() -> Self {
+        Self {
+            mode: VoxelRenderMode::RayMarch,
+            scalar: ScalarMode::Iso,
+            max_steps: 512,
+            step_size: 0.5,
+            iso: 0.25,
+            transfer: TransferFunction::Hot,
+            ramp_start: 0.05,
+            ramp_end: 0.8,
+            max_opacity: 0.25,
+            cube_scale: 1.0,
+            show_normals: false,
+        }
     }
 }

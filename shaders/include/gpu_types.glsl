@@ -107,4 +107,15 @@ struct VoxelizePush {
     uvec4 flags;
 };
 
+struct VolumePush {
+    vec4 origin;
+    vec4 voxel_size;
+    uvec4 dims;
+    vec4 params;
+    vec4 tf_lo;
+    vec4 tf_hi;
+};
+#define VOLUME_SCALAR 1u
+#define VOLUME_SHOW_NORMALS 2u
+
 #endif

@@ -12,6 +12,12 @@ use super::passes::gbuffer::{GbufferInputs, GbufferPass};
 use super::passes::lighting::{LightingInputs, LightingPass};
 use super::passes::tonemap::{TonemapInputs, TonemapPass};
 use super::scene_gpu::SceneGpu;
+use super::passes::volume_accum::VolumeAccumPass;
+use super::passes::volume_build::VolumeBuildPass;
+use super::passes::volume_march::VolumeMarchPass;
+use super::passes::voxel_raster::VoxelRasterPass;
+use super::volume_gpu::{VolumeGpu, VolumesGpu};
+use crate::settings::{ScalarMode, VoxelRenderMode, VoxelRenderSettings};
 use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
 use crate::settings::{DebugChannel, RenderSettings, View};
 use crate::vk::Access;
@@ -25,6 +31,10 @@ pub struct Passes {
     pub fxaa: FxaaPass,
     pub debug_view: DebugViewPass,
     pub debug_image: DebugImagePass,
+    pub volume_build: VolumeBuildPass,
+    pub volume_march: VolumeMarchPass,
+    pub volume_accum: VolumeAccumPass,
+    pub voxel_raster: VoxelRasterPass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -41,6 +51,22 @@ pub struct FrameInputs<'a> {
     pub scene: Option<&'a SceneGpu>,
     pub settings: &'a RenderSettings,
     pub shadow_map: Option<ShadowMapInput>,
+    /// The scene's voxel volumes and the camera position they are placed relative to.
+    pub volumes: &'a VolumesGpu,
+    pub eye: glam::DVec3,
+}
+
+/// Volumes drawn by the first-hit ray march, by the accumulation, and as cubes this frame.
+pub fn voxel_pass_volumes<'v>(volumes: &'v VolumesGpu, s: &VoxelRenderSettings) -> (Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>) {
+    let all = volumes.volumes.iter();
+    match s.mode {
+        VoxelRenderMode::Off => (vec![], vec![], vec![]),
+        VoxelRenderMode::Cubes => (vec![], vec![], all.collect()),
+        VoxelRenderMode::RayMarch => {
+            let accum = |v: &&VolumeGpu| v.scalar && s.scalar == ScalarMode::Accumulate;
+            (all.clone().filter(|v| !accum(v)).collect(), all.filter(accum).collect(), vec![])
+        }
+    }
 }
 
 /// Records the frame's passes; the result is written into `target`.
@@ -59,13 +85,28 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         }
         _ => None,
     };
-    let gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws }, &s.gbuffer);
+    #[allow(unused_mut)]
+    let mut gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws }, &s.gbuffer);
+    // Voxel volumes into the same G-buffer (none of these passes exists without volumes).
+    let (march, accum, cubes) = voxel_pass_volumes(i.volumes, &s.voxel);
+    if !march.is_empty() {
+        let list = march.into_iter().map(|v| (v, v.push(i.eye, &s.voxel))).collect();
+        p.volume_march.add(g, &mut gbuffer, i.buffers, list);
+    }
+    for (k, v) in cubes.into_iter().enumerate() {
+        p.voxel_raster.add(g, &mut gbuffer, i.buffers, k, v, v.raster_push(i.eye, &s.voxel));
+    }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
-    let lit = p.lighting.add(
+    #[allow(unused_mut)]
+    let mut lit = p.lighting.add(
         g,
         LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao) },
     );
+    if !accum.is_empty() {
+        let list = accum.into_iter().map(|v| (v, v.push(i.eye, &s.voxel))).collect();
+        p.volume_accum.add(g, &mut lit.hdr, &gbuffer.depth, i.buffers, list);
+    }
     let intermediate = match s.view {
         View::Xray(DebugChannel::ShadowMap) => shadow.as_ref(),
         View::Xray(DebugChannel::Ssao) => ssao.as_ref().map(|a| &a.raw),

@@ -9,6 +9,7 @@ pub mod headless;
 pub mod passes;
 pub mod scene_gpu;
 pub mod voxel_volume;
+pub mod volume_gpu;
 pub mod shadow_setup;
 
 use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage};
@@ -51,6 +52,8 @@ pub struct Renderer {
     rebind_materials: bool,
     /// The persistent shadow map and the key of what it holds (None: never rendered).
     shadow_map: Option<(crate::vk::Image, Option<u64>)>,
+    /// The scene's voxel volumes on the GPU (uploaded by `set_scene`).
+    pub volumes: volume_gpu::VolumesGpu,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
@@ -63,6 +66,10 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         fxaa: FxaaPass::new(gpu, shaders, output)?,
         debug_view: DebugViewPass::new(gpu, shaders, output)?,
         debug_image: DebugImagePass::new(gpu, shaders, output)?,
+        volume_build: passes::volume_build::VolumeBuildPass::new(gpu, shaders)?,
+        volume_march: passes::volume_march::VolumeMarchPass::new(gpu, shaders)?,
+        volume_accum: passes::volume_accum::VolumeAccumPass::new(gpu, shaders)?,
+        voxel_raster: passes::voxel_raster::VoxelRasterPass::new(gpu, shaders)?,
     })
 }
 
@@ -85,12 +92,19 @@ impl Renderer {
             pipeline_error: None,
             rebind_materials: false,
             shadow_map: None,
+            volumes: volume_gpu::VolumesGpu::empty(),
         })
     }
 
     /// Uploads `scene` (replacing the previous GPU copy only once the new one is complete).
     pub fn set_scene(&mut self, scene: &Scene, settings: &RenderSettings) -> GfxResult<()> {
         let gpu_scene = SceneGpu::new(&self.gpu, scene, settings.gbuffer.use_materials, self.passes.gbuffer.material_layout())?;
+        let layouts = volume_gpu::VolumeLayouts {
+            march: self.passes.volume_march.volume_layout(),
+            accum: self.passes.volume_accum.volume_layout(),
+            raster: self.passes.voxel_raster.volume_layout(),
+        };
+        self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, &self.passes.volume_build, layouts, &settings.voxel)?;
         self.scene = Some(gpu_scene);
         self.invalidate_shadow_map();
         Ok(())
@@ -197,11 +211,12 @@ impl Renderer {
             (Some(key), true) => Some(self.shadow_map_input(key, &settings.shadow)?),
             _ => None,
         };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, .. } = self;
+        let eye = extract::camera_of(scene).position;
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, volumes, .. } = self;
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = Graph::new(extent);
         let mut out = g.import("output", target);
-        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map }, &mut out);
+        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, volumes, eye }, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
         let compiled = executor.execute(g, rec, slot)?;

@@ -16,6 +16,7 @@ pub mod primitives;
 #[allow(clippy::module_inception)]
 pub mod scene;
 pub mod texture;
+pub mod volume;
 
 pub use camera::{yaw_pitch_from_direction, Camera, Projection, MAX_PITCH};
 pub use controller::{FpsController, MoveInput};
@@ -29,3 +30,4 @@ pub use texture::{Filter, SamplerDesc, TextureData, TextureRef, Wrap};
 pub use load::{decode_texture, load_scene, load_scene_blocking, LoadError, PendingTexture, TextureSource};
 pub use assets::{apply_texture, AssetEvent, AssetLoader};
 pub use demo::demo_scene;
+pub use volume::{SceneVolume, VolumeData};

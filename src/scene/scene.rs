@@ -35,6 +35,8 @@ pub struct Scene {
     pub active_camera: usize,
     /// Global ambient colour.
     pub ambient: Vec3,
+    /// Voxel volumes (colour or scalar grids placed in the world).
+    pub volumes: Vec<super::volume::SceneVolume>,
 }
 
 impl Default for Scene {
@@ -51,6 +53,7 @@ impl Default for Scene {
             main_camera: 0,
             active_camera: 0,
             ambient: Vec3::splat(0.03),
+            volumes: Vec::new(),
         }
     }
 }
@@ -118,9 +121,10 @@ impl Scene {
         all
     }
 
-    /// World bounds of all instances.
+    /// World bounds of all instances and volumes.
     pub fn bounds(&self) -> Aabb {
-        self.instances().iter().fold(Aabb::empty(), |b, i| b.union(&i.world_bounds))
+        let meshes = self.instances().iter().fold(Aabb::empty(), |b, i| b.union(&i.world_bounds));
+        self.volumes.iter().fold(meshes, |b, v| b.union(&v.bounds()))
     }
 
     /// For loaded files without lights or cameras: adds a shadow-casting sun when there are no
@@ -179,6 +183,7 @@ impl Scene {
         }));
         self.lights.extend(other.lights);
         self.cameras.extend(other.cameras);
+        self.volumes.extend(other.volumes);
         if !had_cameras {
             self.main_camera = other.main_camera + co;
             self.active_camera = other.active_camera + co;

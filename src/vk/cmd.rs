@@ -244,6 +244,13 @@ impl<'a> Recorder<'a> {
         unsafe { self.dev().cmd_draw_indexed(self.cmd, count, 1, first_index, vertex_offset, 0) };
     }
 
+    /// One indirect draw whose `VkDrawIndirectCommand` is at the start of `args`.
+    pub fn draw_indirect(&self, args: &Buffer) {
+        // SAFETY: a graphics pipeline is bound inside dynamic rendering; `args` was created
+        // with INDIRECT_BUFFER usage and holds one command (callers' buffers are 16+ bytes).
+        unsafe { self.dev().cmd_draw_indirect(self.cmd, args.raw, 0, 1, 16) };
+    }
+
     pub fn dispatch(&self, x: u32, y: u32, z: u32) {
         // SAFETY: a compute pipeline is bound.
         unsafe { self.dev().cmd_dispatch(self.cmd, x.max(1), y.max(1), z.max(1)) };

@@ -58,7 +58,7 @@ pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
 pub fn format_bytes(format: vk::Format) -> u32 {
     match format {
         vk::Format::R8_UNORM | vk::Format::R8_UINT => 1,
-        vk::Format::R8G8_UNORM | vk::Format::R16_SFLOAT => 2,
+        vk::Format::R8G8_UNORM | vk::Format::R16_SFLOAT | vk::Format::R16_UNORM => 2,
         vk::Format::R16G16B16A16_SFLOAT | vk::Format::R32G32_SFLOAT => 8,
         vk::Format::R32G32B32A32_SFLOAT => 16,
         _ => 4,

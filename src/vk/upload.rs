@@ -84,6 +84,35 @@ impl Gpu {
     }
 }
 
+impl Gpu {
+    /// A sampled single-mip 3D image filled from tightly packed texels (x fastest), left in
+    /// SHADER_READ_ONLY_OPTIMAL for fragment and compute shaders.
+    pub fn upload_image3d(&self, name: &str, format: vk::Format, dims: [u32; 3], data: &[u8], usage: vk::ImageUsageFlags) -> GfxResult<Image> {
+        let texels = dims.iter().map(|&d| d as u64).product::<u64>();
+        if data.len() as u64 != texels * super::image::format_bytes(format) as u64 {
+            return Err(GfxError::Invalid(format!("3D image '{name}': {} bytes for {}x{}x{} texels of {format:?}", data.len(), dims[0], dims[1], dims[2])));
+        }
+        let info = ImageInfo::d3(format, dims, usage | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST);
+        let image = Image::new(self, name, info)?;
+        let staging = Buffer::with_data(self, &format!("{name}.staging"), data, vk::BufferUsageFlags::TRANSFER_SRC)?;
+        self.one_shot(|rec| {
+            use vk::AccessFlags2 as A;
+            use vk::ImageLayout as L;
+            use vk::PipelineStageFlags2 as S;
+            let none = (S::NONE, A::NONE, L::UNDEFINED);
+            let dst = (S::COPY, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL);
+            let read = (S::FRAGMENT_SHADER | S::COMPUTE_SHADER | S::VERTEX_SHADER | S::GEOMETRY_SHADER, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL);
+            rec.barrier(&[mip_barrier(image.raw, 0, 1, none, dst)], &[], &[]);
+            let region = vk::BufferImageCopy::default().image_subresource(layer(0)).image_extent(info.extent);
+            // SAFETY: image in TRANSFER_DST layout; staging holds every texel (checked above).
+            unsafe { rec.gpu.raw().cmd_copy_buffer_to_image(rec.cmd, staging.raw, image.raw, L::TRANSFER_DST_OPTIMAL, &[region]) };
+            rec.barrier(&[mip_barrier(image.raw, 0, 1, dst, read)], &[], &[]);
+            Ok(())
+        })?;
+        Ok(image)
+    }
+}
+
 fn layer(mip: u32) -> vk::ImageSubresourceLayers {
     vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: mip, base_array_layer: 0, layer_count: 1 }
 }

@@ -9,3 +9,7 @@ pub mod shadow;
 pub mod ssao;
 pub mod tonemap;
 pub mod voxelize_gpu;
+pub mod volume_accum;
+pub mod volume_build;
+pub mod volume_march;
+pub mod voxel_raster;

@@ -135,11 +135,13 @@ pub fn load_scene(path: &Path) -> Result<(Scene, Vec<PendingTexture>), LoadError
     match ext.as_str() {
         "gltf" | "glb" => catch(path, || gltf::load(path)),
         "obj" => catch(path, || obj::load(path)),
+        // Voxel volumes: a scene with one volume (about 4 units across), no meshes.
+        "vox" | "dat" | "nrrd" | "nhdr" => catch(path, || super::volume::load_volume_scene(path, 4.0)).map(|s| (s, Vec::new())),
         _ => {
             if !path.exists() {
                 return Err(LoadError::NotFound { path: path.to_path_buf() });
             }
-            Err(LoadError::unsupported(path, format!("file type '.{ext}' (expected .gltf, .glb or .obj)")))
+            Err(LoadError::unsupported(path, format!("file type '.{ext}' (expected .gltf, .glb, .obj, .vox, .dat, .nrrd or .nhdr)")))
         }
     }
 }

@@ -1,0 +1,47 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// First-hit ray march of one voxel volume into the G-buffer (after the meshes): the depth test
+// against gl_FragDepth keeps whichever of mesh and voxel is nearer.
+#include "common.glsl"
+#define VOLUME_GBUFFER_OUT
+#include "volume.glsl"
+
+layout(set = 0, binding = 0) uniform FrameBlock { FrameConstants f; } frame;
+layout(location = 0) in vec2 v_uv;
+
+void main() {
+    vec3 dir = pixel_ray(frame.f.inv_view_proj, v_uv);
+    vec3 vs = push.v.voxel_size.xyz;
+    vec3 o = -push.v.origin.xyz / vs;
+    vec3 d = dir / vs;
+    ivec3 dims = ivec3(push.v.dims.xyz);
+    float t0, t1;
+    int axis0;
+    if (!volume_interval(o, d, vec3(dims), t0, t1, axis0)) discard;
+    float t;
+    ivec3 cell;
+    int axis;
+    if (!march_first(o, d, t0, axis0, solid_threshold(), int(push.v.params.z), t, cell, axis)) discard;
+    vec3 n = -normalize(dir);
+    if (axis >= 0) {
+        n = vec3(0.0);
+        n[axis] = d[axis] > 0.0 ? -1.0 : 1.0;
+    }
+    vec3 albedo;
+    if (volume_is_scalar()) {
+        // Gradient of the scalar field (central differences), pointing out of the solid.
+        ivec3 ex = ivec3(1, 0, 0), ey = ivec3(0, 1, 0), ez = ivec3(0, 0, 1);
+        ivec3 hi = dims - 1;
+        vec3 g = vec3(
+            texelFetch(volume_tex, clamp(cell + ex, ivec3(0), hi), 0).r - texelFetch(volume_tex, clamp(cell - ex, ivec3(0), hi), 0).r,
+            texelFetch(volume_tex, clamp(cell + ey, ivec3(0), hi), 0).r - texelFetch(volume_tex, clamp(cell - ey, ivec3(0), hi), 0).r,
+            texelFetch(volume_tex, clamp(cell + ez, ivec3(0), hi), 0).r - texelFetch(volume_tex, clamp(cell - ez, ivec3(0), hi), 0).r) / vs;
+        if (length(g) > 1e-6) n = -normalize(g);
+        albedo = scalar_albedo();
+    } else {
+        albedo = texelFetch(volume_tex, cell, 0).rgb;
+    }
+    vec4 clip = frame.f.view_proj * vec4(dir * t, 1.0);
+    gl_FragDepth = clamp(clip.z / clip.w, 0.0, 1.0);
+    write_voxel_gbuffer(n, albedo);
+}

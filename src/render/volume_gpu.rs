@@ -1,0 +1,166 @@
+//! The scene's voxel volumes on the GPU: the voxel data as a sampled 3D image (RGBA8 sRGB colour
+//! or R16 scalar), brick / coarse occupancy (R32F, built by a compute pass), the visible-face
+//! list with its indirect draw (built by a compute pass), and one descriptor set (set 1) per
+//! voxel pipeline. Everything is immutable after `VolumesGpu::new`.
+#![deny(unsafe_code)]
+use super::passes::volume_build::{VolumeBuildPass, VolumeBuildTargets};
+use crate::gpu_types::{VolumePush, VOLUME_SCALAR, VOLUME_SHOW_NORMALS};
+use crate::scene::{Scene, SceneVolume, VolumeData};
+use crate::settings::VoxelRenderSettings;
+use crate::vk::{raw as vk, Buffer, DescriptorPool, GfxError, GfxResult, Gpu, Image, ImageInfo, MemoryLocation, Sampler, SamplerInfo};
+use glam::DVec3;
+
+pub const COLOR_VOLUME_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+pub const SCALAR_VOLUME_FORMAT: vk::Format = vk::Format::R16_UNORM;
+pub const OCCUPANCY_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
+
+/// Set-1 layouts of the three per-frame voxel pipelines (one set per pipeline and volume).
+#[derive(Clone, Copy)]
+pub struct VolumeLayouts {
+    pub march: vk::DescriptorSetLayout,
+    pub accum: vk::DescriptorSetLayout,
+    pub raster: vk::DescriptorSetLayout,
+}
+
+pub struct VolumeGpu {
+    pub name: String,
+    pub dims: [u32; 3],
+    pub origin: DVec3,
+    pub voxel_size: DVec3,
+    pub scalar: bool,
+    pub image: Image,
+    pub bricks: Image,
+    pub coarse: Image,
+    /// (position 10:10:10, face flags) per voxel with a visible face.
+    pub faces: Buffer,
+    /// `VkDrawIndirectCommand` whose vertex count the face pass wrote.
+    pub indirect: Buffer,
+    pub face_capacity: u32,
+    /// Iso value the face list of a scalar volume was built for.
+    pub faces_iso: f32,
+    pub march_set: vk::DescriptorSet,
+    pub accum_set: vk::DescriptorSet,
+    pub raster_set: vk::DescriptorSet,
+    /// GPU milliseconds of the build passes.
+    pub build_ms: Vec<(String, f64)>,
+}
+
+pub struct VolumesGpu {
+    pub volumes: Vec<VolumeGpu>,
+    _pool: Option<DescriptorPool>,
+    _samplers: Vec<Sampler>,
+}
+
+fn side3(d: [u32; 3], s: u32) -> [u32; 3] {
+    d.map(|x| x.div_ceil(s).max(1))
+}
+
+impl VolumesGpu {
+    pub fn empty() -> Self {
+        Self { volumes: Vec::new(), _pool: None, _samplers: Vec::new() }
+    }
+
+    pub fn new(gpu: &Gpu, scene: &Scene, build: &VolumeBuildPass, layouts: VolumeLayouts, s: &VoxelRenderSettings) -> GfxResult<Self> {
+        if scene.volumes.is_empty() {
+            return Ok(Self::empty());
+        }
+        let linear = Sampler::new(gpu, "volume.sampler", SamplerInfo { wrap_u: vk::SamplerAddressMode::CLAMP_TO_EDGE, ..SamplerInfo::LINEAR_CLAMP })?;
+        let nearest = Sampler::new(gpu, "volume.occupancy.sampler", SamplerInfo::NEAREST_CLAMP)?;
+        let pool = DescriptorPool::new(gpu, "volumes.pool", scene.volumes.len() as u32 * 3, 3)?;
+        let mut volumes = Vec::new();
+        for v in &scene.volumes {
+            volumes.push(upload(gpu, v, build, &pool, layouts, (&linear, &nearest), s)?);
+        }
+        Ok(Self { volumes, _pool: Some(pool), _samplers: vec![linear, nearest] })
+    }
+}
+
+fn upload(
+    gpu: &Gpu,
+    v: &SceneVolume,
+    build: &VolumeBuildPass,
+    pool: &DescriptorPool,
+    layouts: VolumeLayouts,
+    samplers: (&Sampler, &Sampler),
+    s: &VoxelRenderSettings,
+) -> GfxResult<VolumeGpu> {
+    let bad = |why: String| GfxError::Invalid(format!("volume '{}': {why}", v.name));
+    let n = v.dims.iter().map(|&d| d as usize).product::<usize>();
+    if v.dims.iter().any(|&d| d == 0 || d > crate::scene::volume::MAX_VOLUME_SIDE) {
+        return Err(bad(format!("size {:?} outside 1..={} per side", v.dims, crate::scene::volume::MAX_VOLUME_SIDE)));
+    }
+    if !(v.origin.is_finite() && v.voxel_size.is_finite() && v.voxel_size.min_element() > 0.0) {
+        return Err(bad(format!("placement origin {} voxel size {} must be finite with a positive size", v.origin, v.voxel_size)));
+    }
+    let (format, bytes): (vk::Format, Vec<u8>) = match &v.data {
+        VolumeData::Color(c) if c.len() == n => (COLOR_VOLUME_FORMAT, bytemuck::cast_slice(c).to_vec()),
+        VolumeData::Scalar(x) if x.len() == n => (SCALAR_VOLUME_FORMAT, bytemuck::cast_slice(x).to_vec()),
+        _ => return Err(bad(format!("data length does not match {:?}", v.dims))),
+    };
+    let image = gpu.upload_image3d(&format!("volume.{}", v.name), format, v.dims, &bytes, vk::ImageUsageFlags::empty())?;
+    let occ_usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+    let bricks = Image::new(gpu, &format!("volume.{}.bricks", v.name), ImageInfo::d3(OCCUPANCY_FORMAT, side3(v.dims, 8), occ_usage))?;
+    let coarse = Image::new(gpu, &format!("volume.{}.coarse", v.name), ImageInfo::d3(OCCUPANCY_FORMAT, side3(v.dims, 32), occ_usage))?;
+    // Exact on the CPU for the same quantised values; the margin covers rounding at the iso.
+    let solid = v.occupied_count(s.iso);
+    let face_capacity = (solid + solid / 100 + 64) as u32;
+    let faces = Buffer::new(gpu, &format!("volume.{}.faces", v.name), face_capacity as u64 * 8, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuOnly)?;
+    let indirect = Buffer::with_data(
+        gpu,
+        &format!("volume.{}.indirect", v.name),
+        bytemuck::cast_slice(&[0u32, 1, 0, 0]),
+        vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::INDIRECT_BUFFER,
+    )?;
+    let mut push = VolumePush { dims: [v.dims[0], v.dims[1], v.dims[2], if v.is_scalar() { VOLUME_SCALAR } else { 0 }], ..Default::default() };
+    push.params = [s.iso, 0.0, face_capacity as f32, 0.0];
+    let build_ms = build.run(gpu, &VolumeBuildTargets { volume: &image, bricks: &bricks, coarse: &coarse, faces: &faces, indirect: &indirect }, push)?;
+    let (lin, near) = samplers;
+    let images = [(0, image.view, lin.raw), (1, bricks.view, near.raw), (2, coarse.view, near.raw)];
+    Ok(VolumeGpu {
+        name: v.name.clone(),
+        dims: v.dims,
+        origin: v.origin,
+        voxel_size: v.voxel_size,
+        scalar: v.is_scalar(),
+        march_set: pool.allocate_images(layouts.march, &images)?,
+        accum_set: pool.allocate_images(layouts.accum, &images)?,
+        raster_set: pool.allocate_images(layouts.raster, &images)?,
+        image,
+        bricks,
+        coarse,
+        faces,
+        indirect,
+        face_capacity,
+        faces_iso: s.iso,
+        build_ms,
+    })
+}
+
+impl VolumeGpu {
+    /// This frame's push constants: the origin relative to the camera `eye` (subtracted in f64).
+    pub fn push(&self, eye: DVec3, s: &VoxelRenderSettings) -> VolumePush {
+        let o = (self.origin - eye).as_vec3();
+        let vs = self.voxel_size.as_vec3();
+        let (lo, hi) = s.transfer.colors();
+        let mut flags = if self.scalar { VOLUME_SCALAR } else { 0 };
+        if s.show_normals {
+            flags |= VOLUME_SHOW_NORMALS;
+        }
+        VolumePush {
+            origin: [o.x, o.y, o.z, 0.0],
+            voxel_size: [vs.x, vs.y, vs.z, s.cube_scale.clamp(0.01, 1.0)],
+            dims: [self.dims[0], self.dims[1], self.dims[2], flags],
+            params: [s.iso, s.step_size.max(0.01), s.max_steps.clamp(1, 1 << 16) as f32, s.max_opacity.clamp(0.0, 1.0)],
+            tf_lo: [lo[0], lo[1], lo[2], s.ramp_start],
+            tf_hi: [hi[0], hi[1], hi[2], s.ramp_end],
+        }
+    }
+
+    /// Push constants of the cube draw (the face list's capacity bounds the vertex shader's reads).
+    pub fn raster_push(&self, eye: DVec3, s: &VoxelRenderSettings) -> VolumePush {
+        let mut p = self.push(eye, s);
+        p.params[2] = self.face_capacity as f32;
+        p.params[0] = self.faces_iso;
+        p
+    }
+}

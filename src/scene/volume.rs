@@ -1,0 +1,191 @@
+//! Voxel volumes placed in a scene: a grid of voxels with a world placement (the corner of voxel
+//! (0,0,0) and the voxel size; axis-aligned), holding colours (from the CPU or GPU voxelizer, a
+//! `.vox` file) or scalars (raw / `.dat` / NRRD volumes, normalised to 0..1).
+#![deny(unsafe_code)]
+use super::load::LoadError;
+use super::mesh::Aabb;
+use crate::voxel::grid::{DenseGrid, DensityGrid};
+use crate::voxel::storage::{Voxel, VoxelRead, VoxelWrite};
+use glam::DVec3;
+use std::path::Path;
+
+/// Largest accepted side (the raster path packs positions in 10 bits; lavapipe's 3D limit is 4096).
+pub const MAX_VOLUME_SIDE: u32 = 1024;
+
+/// Voxel payload, x fastest, then y, then z.
+#[derive(Clone, Debug, PartialEq)]
+pub enum VolumeData {
+    /// sRGB colour, alpha 0 = empty.
+    Color(Vec<[u8; 4]>),
+    /// Scalar normalised to 0..1 as 16-bit unorm.
+    Scalar(Vec<u16>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneVolume {
+    pub name: String,
+    pub dims: [u32; 3],
+    /// World position of the corner of voxel (0,0,0) (f64: volumes may be far from the origin).
+    pub origin: DVec3,
+    /// World size of one voxel along x, y, z.
+    pub voxel_size: DVec3,
+    pub data: VolumeData,
+}
+
+fn check_dims(name: &str, dims: [u32; 3], len: usize) -> Result<(), String> {
+    if dims.iter().any(|&d| d == 0 || d > MAX_VOLUME_SIDE) {
+        return Err(format!("volume '{name}': size {}x{}x{} outside 1..={MAX_VOLUME_SIDE} per side", dims[0], dims[1], dims[2]));
+    }
+    let n = dims.iter().map(|&d| d as usize).product::<usize>();
+    if n != len {
+        return Err(format!("volume '{name}': {len} values for {}x{}x{} voxels", dims[0], dims[1], dims[2]));
+    }
+    Ok(())
+}
+
+impl SceneVolume {
+    /// A colour volume from any voxel storage (e.g. the CPU voxelizer's brick map).
+    pub fn from_voxels(name: &str, src: &dyn VoxelRead, origin: DVec3, voxel_size: DVec3) -> Result<Self, String> {
+        let dims = src.dims();
+        check_dims(name, dims, dims.iter().map(|&d| d as usize).product())?;
+        let mut data = vec![[0u8; 4]; dims.iter().map(|&d| d as usize).product()];
+        src.for_each_occupied(&mut |p, v: Voxel| {
+            let i = p[0] as usize + dims[0] as usize * (p[1] as usize + dims[1] as usize * p[2] as usize);
+            data[i] = [v.rgba[0], v.rgba[1], v.rgba[2], 255];
+        });
+        Ok(Self { name: name.into(), dims, origin, voxel_size, data: VolumeData::Color(data) })
+    }
+
+    /// A scalar volume, normalised by the grid's finite range (non-finite values become 0).
+    pub fn from_density(name: &str, g: &DensityGrid, origin: DVec3, voxel_size: DVec3) -> Result<Self, String> {
+        check_dims(name, g.dims, g.data.len())?;
+        let (lo, hi) = g.range().unwrap_or((0.0, 1.0));
+        let span = if hi > lo { hi - lo } else { 1.0 };
+        let data = g.data.iter().map(|&v| if v.is_finite() { (((v - lo) / span).clamp(0.0, 1.0) * 65535.0).round() as u16 } else { 0 }).collect();
+        Ok(Self { name: name.into(), dims: g.dims, origin, voxel_size, data: VolumeData::Scalar(data) })
+    }
+
+    pub fn is_scalar(&self) -> bool {
+        matches!(self.data, VolumeData::Scalar(_))
+    }
+
+    pub fn index(&self, p: [u32; 3]) -> usize {
+        p[0] as usize + self.dims[0] as usize * (p[1] as usize + self.dims[1] as usize * p[2] as usize)
+    }
+
+    /// Whether voxel `p` is solid: alpha > 0, or for scalars value >= `iso` (0..1).
+    pub fn occupied(&self, p: [u32; 3], iso: f32) -> bool {
+        if p.iter().zip(self.dims).any(|(&c, d)| c >= d) {
+            return false;
+        }
+        let i = self.index(p);
+        match &self.data {
+            VolumeData::Color(c) => c[i][3] > 0,
+            VolumeData::Scalar(s) => s[i] as f32 / 65535.0 >= iso,
+        }
+    }
+
+    /// Solid voxels (see `occupied`).
+    pub fn occupied_count(&self, iso: f32) -> usize {
+        match &self.data {
+            VolumeData::Color(c) => c.iter().filter(|v| v[3] > 0).count(),
+            VolumeData::Scalar(s) => s.iter().filter(|&&v| v as f32 / 65535.0 >= iso).count(),
+        }
+    }
+
+    /// Solid voxels as a dense grid (for the CPU DDA and meshers).
+    pub fn to_dense(&self, iso: f32) -> DenseGrid {
+        let mut g = DenseGrid::new(self.dims);
+        for z in 0..self.dims[2] {
+            for y in 0..self.dims[1] {
+                for x in 0..self.dims[0] {
+                    if self.occupied([x, y, z], iso) {
+                        let rgba = match &self.data {
+                            VolumeData::Color(c) => c[self.index([x, y, z])],
+                            VolumeData::Scalar(_) => [255; 4],
+                        };
+                        g.set([x, y, z], Voxel::from_rgba(rgba));
+                    }
+                }
+            }
+        }
+        g
+    }
+
+    pub fn bounds(&self) -> Aabb {
+        let size = DVec3::new(self.dims[0] as f64, self.dims[1] as f64, self.dims[2] as f64) * self.voxel_size;
+        Aabb::new(self.origin, self.origin + size)
+    }
+}
+
+/// Loads a `.vox` (MagicaVoxel, z-up: turned to y-up) or a scalar volume (`.dat`, `.nrrd`,
+/// `.nhdr`) as a scene holding one volume centred on the origin, about `extent` world units
+/// across (voxels stay cubic).
+pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadError> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
+    let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("volume").to_string();
+    let map_err = |e: crate::voxel::io::IoError| match &e {
+        crate::voxel::io::IoError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => LoadError::NotFound { path: path.to_path_buf() },
+        _ => LoadError::malformed(path, e.to_string()),
+    };
+    let place = |dims: [u32; 3]| {
+        let side = dims.iter().copied().max().unwrap_or(1).max(1) as f64;
+        let s = extent / side;
+        let size = DVec3::new(dims[0] as f64, dims[1] as f64, dims[2] as f64) * s;
+        (DVec3::new(-size.x * 0.5, 0.0, -size.z * 0.5), DVec3::splat(s))
+    };
+    let volume = match ext.as_str() {
+        "vox" => {
+            let vox = crate::voxel::io::vox::load_vox(path).map_err(map_err)?;
+            let (map, _) = vox.flatten();
+            let d = map.dims();
+            if d.iter().any(|&s| s > MAX_VOLUME_SIDE) {
+                return Err(LoadError::unsupported(path, format!("volume {}x{}x{} exceeds {MAX_VOLUME_SIDE} voxels per side", d[0], d[1], d[2])));
+            }
+            // MagicaVoxel z-up (x, y, z) -> y-up (x, z, -y): a rotation, not a mirror.
+            let dims = [d[0], d[2], d[1]];
+            let mut g = DenseGrid::new(dims);
+            map.for_each_occupied(&mut |p, v| {
+                g.set([p[0], p[2], d[1] - 1 - p[1]], v);
+            });
+            let (origin, size) = place(dims);
+            SceneVolume::from_voxels(&name, &g, origin, size).map_err(|e| LoadError::malformed(path, e))?
+        }
+        "dat" | "nrrd" | "nhdr" => {
+            let g = crate::voxel::io::raw::load_volume(path).map_err(map_err)?;
+            let (origin, size) = place(g.dims);
+            let origin = origin - DVec3::new(0.0, g.dims[1] as f64 * size.y * 0.5, 0.0);
+            SceneVolume::from_density(&name, &g, origin, size).map_err(|e| LoadError::unsupported(path, e))?
+        }
+        _ => return Err(LoadError::unsupported(path, format!("file type '.{ext}' is not a volume (expected .vox, .dat, .nrrd or .nhdr)"))),
+    };
+    let mut scene = super::Scene::new(name);
+    scene.volumes.push(volume);
+    Ok(scene)
+}
+
+/// Whether `path` names a volume file (by extension).
+pub fn is_volume_file(path: &Path) -> bool {
+    matches!(
+        path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref(),
+        Some("vox") | Some("dat") | Some("nrrd") | Some("nhdr")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn density_normalises_and_occupancy_follows_iso() {
+        let g = DensityGrid::from_fn([4, 2, 2], |p| p[0] as f32 * 10.0);
+        let v = SceneVolume::from_density("d", &g, DVec3::ZERO, DVec3::ONE).expect("volume");
+        assert!(v.is_scalar());
+        assert!(!v.occupied([0, 0, 0], 0.5) && v.occupied([3, 1, 1], 0.5) && v.occupied([2, 0, 0], 0.5));
+        assert_eq!(v.occupied_count(0.5), 8);
+        assert!(!v.occupied([4, 0, 0], 0.0), "outside is empty");
+        assert_eq!(v.bounds().max, DVec3::new(4.0, 2.0, 2.0));
+        let bad = DensityGrid { dims: [2, 2, 2], data: vec![0.0; 3] };
+        assert!(SceneVolume::from_density("bad", &bad, DVec3::ZERO, DVec3::ONE).is_err());
+    }
+}
