@@ -83,6 +83,7 @@ fn main() -> ExitCode {
                 validate: false,
                 capture_frame: None,
                 phong: false,
+                voxel_mode: (voxen::settings::VoxelRenderMode::RayMarch, voxen::settings::ScalarMode::Iso),
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
             render_cmd::run(&args)

@@ -43,6 +43,22 @@ pub struct RenderArgs {
     /// Use Phong instead of Blinn-Phong specular.
     #[arg(long)]
     pub phong: bool,
+    /// How voxel volumes are drawn: raymarch (default), cubes, accumulate (scalar volumes
+    /// composited through the transfer function; others ray-marched), off.
+    #[arg(long = "voxel-mode", default_value = "raymarch", value_parser = parse_voxel_mode)]
+    pub voxel_mode: (crate::settings::VoxelRenderMode, crate::settings::ScalarMode),
+}
+
+/// Parses `--voxel-mode`.
+pub fn parse_voxel_mode(s: &str) -> Result<(crate::settings::VoxelRenderMode, crate::settings::ScalarMode), String> {
+    use crate::settings::{ScalarMode as S, VoxelRenderMode as M};
+    match s {
+        "raymarch" => Ok((M::RayMarch, S::Iso)),
+        "accumulate" => Ok((M::RayMarch, S::Accumulate)),
+        "cubes" => Ok((M::Cubes, S::Iso)),
+        "off" => Ok((M::Off, S::Iso)),
+        _ => Err(format!("unknown voxel mode '{s}'; one of: raymarch, accumulate, cubes, off")),
+    }
 }
 
 pub fn parse_view(s: &str) -> Result<crate::settings::View, String> {
@@ -78,6 +94,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     if args.phong {
         settings.lighting.shading = crate::settings::Shading::Phong;
     }
+    (settings.voxel.mode, settings.voxel.scalar) = args.voxel_mode;
     let mut headless = Headless::new(&gpu, w, h)?;
     headless.renderer.set_scene(&scene, &settings)?;
     let t_render = Instant::now();

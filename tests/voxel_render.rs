@@ -1,0 +1,303 @@
+//! Voxel volumes in the renderer: first-hit ray march, cube raster and accumulation. Goldens of
+//! a voxelized Duck beside its mesh (both modes), a .vox scene and the hydrogen atom, plus
+//! semantic checks: ray-march and cube coverage agree, first-hit depth equals the CPU DDA,
+//! mesh/voxel depth compositing picks the nearer surface, far-from-origin renders match, axis
+//! rays from inside a volume all hit, and no voxel pass exists without volumes or when off.
+mod common;
+use glam::{DVec3, Vec4Swizzles};
+use voxen::render::headless::Headless;
+use voxen::scene::{load_scene_blocking, Camera, Scene, SceneVolume};
+use voxen::settings::{DebugChannel, DepthRange, RenderSettings, ScalarMode, View, VoxelRenderMode, VoxelRenderSettings};
+use voxen::voxel::dda::{raycast, Ray};
+use voxen::voxel::grid::DenseGrid;
+use voxen::voxel::storage::{Voxel, VoxelWrite};
+use voxen::vk::Gpu;
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn mode(m: VoxelRenderMode) -> RenderSettings {
+    RenderSettings { voxel: VoxelRenderSettings { mode: m, ..Default::default() }, ..Default::default() }
+}
+
+fn depth_view(mut s: RenderSettings, range: f32) -> RenderSettings {
+    s.view = View::Xray(DebugChannel::Depth);
+    s.debug_depth_range = DepthRange(range);
+    s
+}
+
+/// Pixels that show something (the depth view is black where nothing was drawn).
+fn coverage(img: &image::RgbaImage) -> Vec<bool> {
+    img.pixels().map(|p| p[0] > 0).collect()
+}
+
+fn iou(a: &[bool], b: &[bool]) -> f64 {
+    let inter = a.iter().zip(b).filter(|(x, y)| **x && **y).count();
+    let union = a.iter().zip(b).filter(|(x, y)| **x || **y).count();
+    inter as f64 / union.max(1) as f64
+}
+
+/// Inverse of the depth view's mapping (sRGB-encoded 1 - log2(1 + z) / log2(1 + range)).
+fn view_distance(byte: u8, range: f32) -> f32 {
+    let c = byte as f32 / 255.0;
+    let lin = if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
+    (2f32).powf((1.0 - lin) * (1.0 + range).log2()) - 1.0
+}
+
+fn render(gpu: &Gpu, scene: &Scene, s: &RenderSettings) -> (image::RgbaImage, Vec<String>) {
+    let mut h = Headless::new(gpu, W, H).expect("headless");
+    h.renderer.set_scene(scene, s).expect("upload");
+    let img = h.render(scene, s, 1).expect("render");
+    let names = h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect();
+    h.finish().expect("finish");
+    (img, names)
+}
+
+fn vox_scene(name: &str) -> Option<Scene> {
+    let p = common::assets()?.join("vox/ephtracy_voxel-model/vox/character").join(name);
+    let mut s = load_scene_blocking(&p).unwrap_or_else(|e| panic!("{e}"));
+    s.add_default_lighting_and_camera();
+    Some(s)
+}
+
+/// A hollow box of `n`^3 voxels (one-voxel walls) at `origin`, voxel size `vs`, colour `rgba`.
+fn shell(n: u32, origin: DVec3, vs: f64, rgba: [u8; 4]) -> SceneVolume {
+    let mut g = DenseGrid::new([n; 3]);
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                if [x, y, z].iter().any(|&c| c == 0 || c == n - 1) {
+                    g.set([x, y, z], Voxel::from_rgba(rgba));
+                }
+            }
+        }
+    }
+    SceneVolume::from_voxels("shell", &g, origin, DVec3::splat(vs)).expect("volume")
+}
+
+#[test]
+fn vox_scene_ray_march_and_cubes_agree_and_match_the_cpu_dda() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(scene) = vox_scene("chr_knight.vox") else { return };
+    let (march, names) = render(&gpu, &scene, &mode(VoxelRenderMode::RayMarch));
+    assert!(names.contains(&"volume_march".to_string()) && !names.contains(&"voxel_raster".to_string()), "{names:?}");
+    let (cubes, names) = render(&gpu, &scene, &mode(VoxelRenderMode::Cubes));
+    assert!(names.contains(&"voxel_raster".to_string()) && !names.contains(&"volume_march".to_string()), "{names:?}");
+    common::golden::check("voxel_vox_knight_march", &march, 0.03).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check("voxel_vox_knight_cubes", &cubes, 0.03).unwrap_or_else(|e| panic!("{e}"));
+    // Same volume, same camera: the two methods cover the same pixels and look alike.
+    let range = 20.0;
+    let (dm, _) = render(&gpu, &scene, &depth_view(mode(VoxelRenderMode::RayMarch), range));
+    let (dc, _) = render(&gpu, &scene, &depth_view(mode(VoxelRenderMode::Cubes), range));
+    let (cm, cc) = (coverage(&dm), coverage(&dc));
+    let n = cm.iter().filter(|&&c| c).count();
+    assert!(n > 800, "the knight covers the view: {n} pixels");
+    let j = iou(&cm, &cc);
+    assert!(j > 0.97, "silhouette IoU ray march vs cubes {j:.4}");
+    let f = common::golden::flip_pair("voxel_vox_knight_march_vs_cubes", &march, &cubes);
+    assert!(f.mean < 0.03, "ray march and cubes differ: FLIP {}", f.mean);
+    // First-hit depth against the CPU DDA on the same grid for pixels across the model.
+    let v = &scene.volumes[0];
+    let cam = scene.active_camera().expect("camera").clone();
+    let dense = v.to_dense(0.5);
+    let inv = cam.view_proj_relative(W as f32 / H as f32).inverse();
+    let fwd = cam.forward();
+    let (mut checked, mut hits) = (0, 0);
+    for py in (0..H).step_by(7) {
+        for px in (0..W).step_by(7) {
+            let ndc = glam::Vec4::new((px as f32 + 0.5) / W as f32 * 2.0 - 1.0, (py as f32 + 0.5) / H as f32 * 2.0 - 1.0, 1.0, 1.0);
+            let p = inv * ndc;
+            let dir = p.xyz() / p.w;
+            let o = ((cam.position - v.origin) / v.voxel_size).as_vec3();
+            let d = dir / v.voxel_size.as_vec3();
+            let hit = raycast(&dense, &Ray { origin: o.to_array(), dir: d.to_array() }, 1.0, f32::INFINITY);
+            let shown = dm.get_pixel(px, py)[0];
+            checked += 1;
+            match hit {
+                None => assert_eq!(shown, 0, "pixel ({px},{py}): CPU DDA misses, GPU shows depth {shown}"),
+                Some(h) => {
+                    hits += 1;
+                    let z = (dir * h.t).dot(fwd);
+                    let got = view_distance(shown, range);
+                    assert!((got - z).abs() < 0.02 * z + 0.05, "pixel ({px},{py}): CPU view distance {z:.3}, GPU {got:.3}");
+                }
+            }
+        }
+    }
+    assert!(hits > 20 && hits < checked, "{hits} of {checked} sampled pixels hit");
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn duck_voxelized_beside_its_mesh_in_both_modes() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let mut scene = load_scene_blocking(&assets.join("gltf_samples/Duck/glTF/Duck.gltf")).expect("duck");
+    let inputs = voxen::voxel::input::from_scene(&scene);
+    let vox = voxen::voxel::voxelize::voxelize(&inputs, &voxen::voxel::voxelize::VoxelizeOptions::default()).expect("voxelize");
+    let b = scene.bounds();
+    let shift = DVec3::new(b.extent().x * 1.15, 0.0, 0.0);
+    let m = vox.mapping;
+    let origin = DVec3::from(m.origin.map(f64::from)) + shift;
+    scene.volumes.push(SceneVolume::from_voxels("duck64", &vox.voxels, origin, DVec3::from(m.voxel_size.map(f64::from))).expect("volume"));
+    let c = scene.bounds().center();
+    let r = scene.bounds().radius();
+    scene.cameras.push(Camera::look_at("cam", c + DVec3::new(0.0, 0.5, 1.0).normalize() * r * 1.9, c, 60f32.to_radians()));
+    scene.add_default_lighting_and_camera();
+    let (march, _) = render(&gpu, &scene, &mode(VoxelRenderMode::RayMarch));
+    let (cubes, _) = render(&gpu, &scene, &mode(VoxelRenderMode::Cubes));
+    let (off, names) = render(&gpu, &scene, &mode(VoxelRenderMode::Off));
+    assert!(!names.iter().any(|n| n.starts_with("volume_") || n.starts_with("voxel_")), "{names:?}");
+    common::golden::check("voxel_duck_march", &march, 0.03).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check("voxel_duck_cubes", &cubes, 0.03).unwrap_or_else(|e| panic!("{e}"));
+    // The voxel duck appears on the right half only; the mesh duck (left) is unchanged.
+    let diff = |a: &image::RgbaImage, x0: u32, x1: u32| {
+        let mut n = 0;
+        for y in 0..H {
+            for x in x0..x1 {
+                let (p, q) = (a.get_pixel(x, y), off.get_pixel(x, y));
+                if (0..3).any(|k| (p[k] as i32 - q[k] as i32).abs() > 24) {
+                    n += 1;
+                }
+            }
+        }
+        n
+    };
+    for (name, img) in [("march", &march), ("cubes", &cubes)] {
+        let right = diff(img, W / 2, W);
+        let left = diff(img, 0, W / 3);
+        assert!(right > 600, "{name}: the voxel duck is drawn ({right} changed pixels)");
+        assert!(left < right / 20, "{name}: the mesh side is untouched ({left} changed pixels)");
+    }
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn mesh_and_voxels_composite_by_depth() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    // The Duck mesh and a voxel shell cutting through it: each hides the other where nearer.
+    let mut mesh = load_scene_blocking(&assets.join("gltf_samples/Duck/glTF/Duck.gltf")).expect("duck");
+    let b = mesh.bounds();
+    let c = b.center();
+    let r = b.radius();
+    let n = 24;
+    let vs = b.extent().max_element() * 0.8 / n as f64;
+    let origin = c - DVec3::new(n as f64 * vs * 0.5, n as f64 * vs * 0.5, -r * 0.1);
+    let vol = shell(n, origin, vs, [200, 40, 40, 255]);
+    mesh.cameras.push(Camera::look_at("cam", c + DVec3::new(0.6, 0.4, 1.0).normalize() * r * 2.6, c, 60f32.to_radians()));
+    mesh.add_default_lighting_and_camera();
+    let mut both = mesh.clone();
+    both.volumes.push(vol.clone());
+    let mut only_vol = Scene::new("vol");
+    only_vol.volumes.push(vol);
+    only_vol.cameras = mesh.cameras.clone();
+    only_vol.lights = mesh.lights.clone();
+    for m in [VoxelRenderMode::RayMarch, VoxelRenderMode::Cubes] {
+        let range = 30.0;
+        let s = depth_view(mode(m), range);
+        let (dm, _) = render(&gpu, &mesh, &s);
+        let (dv, _) = render(&gpu, &only_vol, &s);
+        let (db, _) = render(&gpu, &both, &s);
+        let (mut mesh_wins, mut vol_wins, mut bad) = (0, 0, 0);
+        for (i, p) in db.pixels().enumerate() {
+            let (a, v, got) = (dm.as_raw()[i * 4], dv.as_raw()[i * 4], p[0]);
+            // Brighter = nearer in the depth view; the composite shows the nearer of the two.
+            let want = a.max(v);
+            if (got as i32 - want as i32).abs() > 2 {
+                bad += 1;
+            }
+            if a > 0 && v > 0 {
+                if a > v + 3 {
+                    mesh_wins += 1;
+                } else if v > a + 3 {
+                    vol_wins += 1;
+                }
+            }
+        }
+        assert!(bad <= (W * H / 200) as usize, "{m:?}: {bad} pixels are not the nearer of mesh and voxels");
+        assert!(mesh_wins > 100 && vol_wins > 100, "{m:?}: both occlude: mesh nearer {mesh_wins}, voxels nearer {vol_wins}");
+    }
+    let (lit, _) = render(&gpu, &both, &mode(VoxelRenderMode::RayMarch));
+    common::golden::check("voxel_duck_shell_march", &lit, 0.03).unwrap_or_else(|e| panic!("{e}"));
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn hydrogen_atom_accumulates_through_the_transfer_function() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let mut scene = load_scene_blocking(&assets.join("volumes/hydrogen_atom/hydrogenatom.dat")).expect("hydrogen");
+    assert!(scene.volumes[0].is_scalar());
+    scene.cameras.push(Camera::look_at("cam", DVec3::new(0.0, 0.6, 2.6), DVec3::ZERO, 50f32.to_radians()));
+    scene.add_default_lighting_and_camera();
+    let acc = VoxelRenderSettings { mode: VoxelRenderMode::RayMarch, scalar: ScalarMode::Accumulate, ramp_start: 0.02, ramp_end: 0.5, max_opacity: 0.6, ..Default::default() };
+    let s = RenderSettings { voxel: acc, ..Default::default() };
+    let (img, names) = render(&gpu, &scene, &s);
+    assert!(names.contains(&"volume_accum".to_string()) && !names.contains(&"volume_march".to_string()), "{names:?}");
+    let (off, _) = render(&gpu, &scene, &mode(VoxelRenderMode::Off));
+    common::golden::check("voxel_hydrogen_accumulate", &img, 0.03).unwrap_or_else(|e| panic!("{e}"));
+    // The "Hot" ramp adds red: the glow is where the volume is, and nowhere outside its box.
+    let redder = |p: &image::Rgba<u8>, q: &image::Rgba<u8>| p[0] as i32 - q[0] as i32 > 20;
+    let glow = img.pixels().zip(off.pixels()).filter(|(p, q)| redder(p, q)).count();
+    assert!(glow > 300, "accumulated glow: {glow} pixels");
+    let corners = [(0, 0), (W - 1, 0), (0, H - 1), (W - 1, H - 1)];
+    assert!(corners.iter().all(|&(x, y)| img.get_pixel(x, y) == off.get_pixel(x, y)), "outside the volume nothing changes");
+    // Opacity grows with the opacity setting (front-to-back compositing, not a constant).
+    let thin = RenderSettings { voxel: VoxelRenderSettings { max_opacity: 0.05, ..acc }, ..Default::default() };
+    let (faint, _) = render(&gpu, &scene, &thin);
+    let glow_faint = faint.pixels().zip(off.pixels()).filter(|(p, q)| redder(p, q)).count();
+    assert!(glow_faint < glow, "lower opacity, less glow: {glow_faint} vs {glow}");
+    // Iso mode on the same volume: a lit surface instead.
+    let iso = RenderSettings { voxel: VoxelRenderSettings { iso: 0.1, ..Default::default() }, ..Default::default() };
+    let (surf, names) = render(&gpu, &scene, &iso);
+    assert!(names.contains(&"volume_march".to_string()), "{names:?}");
+    common::golden::check("voxel_hydrogen_iso", &surf, 0.03).unwrap_or_else(|e| panic!("{e}"));
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn camera_inside_axis_rays_and_far_from_the_origin() {
+    let Some(gpu) = common::gpu() else { return };
+    // Inside a closed shell, looking exactly along -z: every ray hits a wall.
+    let far = DVec3::new(3.0e6, -2.0e5, 1.0e6);
+    let mut scenes = Vec::new();
+    for base in [DVec3::ZERO, far] {
+        let mut s = Scene::new("inside");
+        s.volumes.push(shell(32, base + DVec3::splat(-1.6), 0.1, [180, 180, 220, 255]));
+        s.cameras.push(Camera::look_at("cam", base + DVec3::new(0.0, 0.0, 0.7), base + DVec3::new(0.0, 0.0, -1.0), 70f32.to_radians()));
+        s.add_default_lighting_and_camera();
+        scenes.push(s);
+    }
+    for m in [VoxelRenderMode::RayMarch, VoxelRenderMode::Cubes] {
+        let (d, _) = render(&gpu, &scenes[0], &depth_view(mode(m), 10.0));
+        let holes = coverage(&d).iter().filter(|c| !**c).count();
+        assert_eq!(holes, 0, "{m:?}: {holes} rays escaped the closed shell");
+        // The centre ray is axis-parallel and hits the far wall at view distance 0.7 + 1.5.
+        let z = view_distance(d.get_pixel(W / 2, H / 2)[0], 10.0);
+        assert!((z - 2.2).abs() < 0.08, "{m:?}: centre distance {z}");
+        let (near_img, _) = render(&gpu, &scenes[0], &mode(m));
+        let (far_img, _) = render(&gpu, &scenes[1], &mode(m));
+        let f = common::golden::flip_pair(&format!("voxel_far_origin_{m:?}"), &near_img, &far_img);
+        assert!(f.mean < 0.01, "{m:?}: 1e6 from the origin differs: FLIP {}", f.mean);
+    }
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn no_voxel_pass_without_volumes_or_when_off() {
+    let Some(gpu) = common::gpu() else { return };
+    let demo = voxen::scene::demo::demo_scene();
+    for m in [VoxelRenderMode::RayMarch, VoxelRenderMode::Cubes] {
+        let (_, names) = render(&gpu, &demo, &mode(m));
+        assert!(!names.iter().any(|n| n.starts_with("volume_") || n.starts_with("voxel_")), "{m:?}: {names:?}");
+    }
+    let mut s = demo.clone();
+    s.volumes.push(shell(8, DVec3::new(0.0, 2.0, 0.0), 0.1, [255, 0, 0, 255]));
+    let (_, names) = render(&gpu, &s, &mode(VoxelRenderMode::Off));
+    assert!(!names.iter().any(|n| n.starts_with("volume_") || n.starts_with("voxel_")), "{names:?}");
+    let (_, names) = render(&gpu, &s, &mode(VoxelRenderMode::RayMarch));
+    let at = |n: &str| names.iter().position(|x| x == n).unwrap_or_else(|| panic!("{n} missing: {names:?}"));
+    assert!(at("gbuffer") < at("volume_march") && at("volume_march") < at("lighting"), "{names:?}");
+    common::assert_clean(&gpu);
+}
