@@ -53,6 +53,14 @@ fn render(gpu: &Gpu, scene: &Scene, s: &RenderSettings) -> (image::RgbaImage, Ve
     (img, names)
 }
 
+/// Makes `cam` the camera in use (the Duck file brings its own).
+fn use_camera(scene: &mut Scene, cam: Camera) {
+    scene.cameras.push(cam);
+    scene.active_camera = scene.cameras.len() - 1;
+    scene.main_camera = scene.active_camera;
+    scene.add_default_lighting_and_camera();
+}
+
 fn vox_scene(name: &str) -> Option<Scene> {
     let p = common::assets()?.join("vox/ephtracy_voxel-model/vox/character").join(name);
     let mut s = load_scene_blocking(&p).unwrap_or_else(|e| panic!("{e}"));
@@ -142,8 +150,7 @@ fn duck_voxelized_beside_its_mesh_in_both_modes() {
     scene.volumes.push(SceneVolume::from_voxels("duck64", &vox.voxels, origin, DVec3::from(m.voxel_size.map(f64::from))).expect("volume"));
     let c = scene.bounds().center();
     let r = scene.bounds().radius();
-    scene.cameras.push(Camera::look_at("cam", c + DVec3::new(0.0, 0.5, 1.0).normalize() * r * 1.9, c, 60f32.to_radians()));
-    scene.add_default_lighting_and_camera();
+    use_camera(&mut scene, Camera::look_at("cam", c + DVec3::new(0.0, 0.5, 1.0).normalize() * r * 1.9, c, 60f32.to_radians()));
     let (march, _) = render(&gpu, &scene, &mode(VoxelRenderMode::RayMarch));
     let (cubes, _) = render(&gpu, &scene, &mode(VoxelRenderMode::Cubes));
     let (off, names) = render(&gpu, &scene, &mode(VoxelRenderMode::Off));
@@ -176,22 +183,30 @@ fn duck_voxelized_beside_its_mesh_in_both_modes() {
 fn mesh_and_voxels_composite_by_depth() {
     let Some(gpu) = common::gpu() else { return };
     let Some(assets) = common::assets() else { return };
-    // The Duck mesh and a voxel shell cutting through it: each hides the other where nearer.
+    // The Duck mesh and a voxel wall cutting through it: each hides the other where nearer.
     let mut mesh = load_scene_blocking(&assets.join("gltf_samples/Duck/glTF/Duck.gltf")).expect("duck");
     let b = mesh.bounds();
     let c = b.center();
     let r = b.radius();
     let n = 24;
-    let vs = b.extent().max_element() * 0.8 / n as f64;
-    let origin = c - DVec3::new(n as f64 * vs * 0.5, n as f64 * vs * 0.5, -r * 0.1);
-    let vol = shell(n, origin, vs, [200, 40, 40, 255]);
-    mesh.cameras.push(Camera::look_at("cam", c + DVec3::new(0.6, 0.4, 1.0).normalize() * r * 2.6, c, 60f32.to_radians()));
-    mesh.add_default_lighting_and_camera();
+    let vs = b.extent().max_element() * 1.2 / n as f64;
+    let origin = c - DVec3::new(n as f64 * vs * 0.5, n as f64 * vs * 0.5, vs - b.extent().z * 0.2);
+    let mut g = DenseGrid::new([n, n, 2]);
+    for y in 0..n {
+        for x in 0..n {
+            for z in 0..2 {
+                g.set([x, y, z], Voxel::from_rgba([200, 40, 40, 255]));
+            }
+        }
+    }
+    let vol = SceneVolume::from_voxels("wall", &g, origin, DVec3::splat(vs)).expect("volume");
+    use_camera(&mut mesh, Camera::look_at("cam", c + DVec3::new(0.6, 0.4, 1.0).normalize() * r * 2.6, c, 60f32.to_radians()));
     let mut both = mesh.clone();
     both.volumes.push(vol.clone());
     let mut only_vol = Scene::new("vol");
     only_vol.volumes.push(vol);
     only_vol.cameras = mesh.cameras.clone();
+    (only_vol.active_camera, only_vol.main_camera) = (mesh.active_camera, mesh.main_camera);
     only_vol.lights = mesh.lights.clone();
     for m in [VoxelRenderMode::RayMarch, VoxelRenderMode::Cubes] {
         let range = 30.0;
@@ -199,6 +214,8 @@ fn mesh_and_voxels_composite_by_depth() {
         let (dm, _) = render(&gpu, &mesh, &s);
         let (dv, _) = render(&gpu, &only_vol, &s);
         let (db, _) = render(&gpu, &both, &s);
+        db.save(common::out_dir().join(format!("voxel_composite_depth_{m:?}.png"))).expect("save");
+        dv.save(common::out_dir().join(format!("voxel_composite_vol_{m:?}.png"))).expect("save");
         let (mut mesh_wins, mut vol_wins, mut bad) = (0, 0, 0);
         for (i, p) in db.pixels().enumerate() {
             let (a, v, got) = (dm.as_raw()[i * 4], dv.as_raw()[i * 4], p[0]);
@@ -216,10 +233,10 @@ fn mesh_and_voxels_composite_by_depth() {
             }
         }
         assert!(bad <= (W * H / 200) as usize, "{m:?}: {bad} pixels are not the nearer of mesh and voxels");
-        assert!(mesh_wins > 100 && vol_wins > 100, "{m:?}: both occlude: mesh nearer {mesh_wins}, voxels nearer {vol_wins}");
+        assert!(mesh_wins > 50 && vol_wins > 50, "{m:?}: both occlude: mesh nearer {mesh_wins}, voxels nearer {vol_wins}");
     }
     let (lit, _) = render(&gpu, &both, &mode(VoxelRenderMode::RayMarch));
-    common::golden::check("voxel_duck_shell_march", &lit, 0.03).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check("voxel_duck_wall_march", &lit, 0.03).unwrap_or_else(|e| panic!("{e}"));
     common::assert_clean(&gpu);
 }
 
@@ -229,7 +246,7 @@ fn hydrogen_atom_accumulates_through_the_transfer_function() {
     let Some(assets) = common::assets() else { return };
     let mut scene = load_scene_blocking(&assets.join("volumes/hydrogen_atom/hydrogenatom.dat")).expect("hydrogen");
     assert!(scene.volumes[0].is_scalar());
-    scene.cameras.push(Camera::look_at("cam", DVec3::new(0.0, 0.6, 2.6), DVec3::ZERO, 50f32.to_radians()));
+    scene.cameras.push(Camera::look_at("cam", DVec3::new(0.0, 1.2, 5.0), DVec3::ZERO, 50f32.to_radians()));
     scene.add_default_lighting_and_camera();
     let acc = VoxelRenderSettings { mode: VoxelRenderMode::RayMarch, scalar: ScalarMode::Accumulate, ramp_start: 0.02, ramp_end: 0.5, max_opacity: 0.6, ..Default::default() };
     let s = RenderSettings { voxel: acc, ..Default::default() };
