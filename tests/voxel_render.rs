@@ -265,6 +265,16 @@ fn hydrogen_atom_accumulates_through_the_transfer_function() {
     let (faint, _) = render(&gpu, &scene, &thin);
     let glow_faint = faint.pixels().zip(off.pixels()).filter(|(p, q)| redder(p, q)).count();
     assert!(glow_faint < glow, "lower opacity, less glow: {glow_faint} vs {glow}");
+    // Cubes of the scalar volume follow the iso value (the face list is rebuilt when it changes).
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    let cubes = |iso: f32| RenderSettings { voxel: VoxelRenderSettings { mode: VoxelRenderMode::Cubes, iso, ..Default::default() }, ..depth_view(RenderSettings::default(), 20.0) };
+    h.renderer.set_scene(&scene, &cubes(0.1)).expect("upload");
+    let wide = coverage(&h.render(&scene, &cubes(0.1), 1).expect("render")).iter().filter(|c| **c).count();
+    let narrow = coverage(&h.render(&scene, &cubes(0.2), 1).expect("render")).iter().filter(|c| **c).count();
+    let again = coverage(&h.render(&scene, &cubes(0.1), 1).expect("render")).iter().filter(|c| **c).count();
+    h.finish().expect("finish");
+    drop(h);
+    assert!(narrow > 50 && narrow < wide * 9 / 10 && again == wide, "iso 0.1: {wide} px, 0.2: {narrow} px, 0.1 again: {again} px");
     // Iso mode on the same volume: a lit surface instead.
     let iso = RenderSettings { voxel: VoxelRenderSettings { iso: 0.1, ..Default::default() }, ..Default::default() };
     let (surf, names) = render(&gpu, &scene, &iso);
@@ -316,5 +326,41 @@ fn no_voxel_pass_without_volumes_or_when_off() {
     let (_, names) = render(&gpu, &s, &mode(VoxelRenderMode::RayMarch));
     let at = |n: &str| names.iter().position(|x| x == n).unwrap_or_else(|| panic!("{n} missing: {names:?}"));
     assert!(at("gbuffer") < at("volume_march") && at("volume_march") < at("lighting"), "{names:?}");
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn gpu_voxelizer_output_renders_like_the_cpu_voxelization() {
+    use voxen::render::passes::voxelize_gpu::{VoxelizeGpuPass, VoxelizeGpuSettings};
+    use voxen::render::voxel_volume::VoxelVolume;
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let mut scene = load_scene_blocking(&assets.join("gltf_samples/Duck/glTF/Duck.gltf")).expect("duck");
+    let inputs = voxen::voxel::input::from_scene(&scene);
+    let cpu = voxen::voxel::voxelize::voxelize(&inputs, &voxen::voxel::voxelize::VoxelizeOptions::default()).expect("voxelize");
+    let shaders = voxen::shaders::ShaderLibrary::builtin().expect("shaders");
+    let pass = VoxelizeGpuPass::new(&gpu, &shaders).expect("pass");
+    let geometry = pass.upload(&gpu, &inputs).expect("upload");
+    let mut exec = voxen::graph::Executor::new(&gpu, 1).expect("executor");
+    let volume = VoxelVolume::new(&gpu, "t.volume", cpu.mapping.dims).expect("volume");
+    let run = pass.run_blocking(&gpu, &mut exec, &geometry, &volume, cpu.mapping, &VoxelizeGpuSettings::default(), true).expect("gpu voxelize");
+    let from_gpu = run.readback.expect("readback").to_scene_volume("duck_gpu", &cpu.mapping).expect("volume");
+    let m = cpu.mapping;
+    let from_cpu = SceneVolume::from_voxels("duck_cpu", &cpu.voxels, DVec3::from(m.origin.map(f64::from)), DVec3::from(m.voxel_size.map(f64::from))).expect("volume");
+    let b = scene.bounds();
+    use_camera(&mut scene, Camera::look_at("cam", b.center() + DVec3::new(0.3, 0.4, 1.0).normalize() * b.radius() * 2.2, b.center(), 60f32.to_radians()));
+    scene.meshes.clear();
+    scene.models.clear();
+    let mut masks = Vec::new();
+    for v in [from_cpu, from_gpu] {
+        let mut s = scene.clone();
+        s.volumes = vec![v];
+        let (d, _) = render(&gpu, &s, &depth_view(mode(VoxelRenderMode::RayMarch), 20.0));
+        masks.push(coverage(&d));
+    }
+    let n = masks[0].iter().filter(|&&c| c).count();
+    let j = iou(&masks[0], &masks[1]);
+    assert!(n > 1500 && j > 0.95, "GPU-voxelized vs CPU-voxelized duck: {n} pixels, IoU {j:.4}");
+    drop(volume);
     common::assert_clean(&gpu);
 }

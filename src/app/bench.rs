@@ -36,6 +36,10 @@ pub struct BenchArgs {
     /// Enable validation (off by default: it distorts timings).
     #[arg(long)]
     pub validate: bool,
+    /// Frame mode: how voxel volumes (.vox, .dat, .nrrd scenes) are drawn, one run per mode:
+    /// raymarch, cubes, accumulate, off.
+    #[arg(long = "voxel-modes", num_args = 1.., default_values = ["raymarch"], value_parser = super::render_cmd::parse_voxel_mode)]
+    pub voxel_modes: Vec<(crate::settings::VoxelRenderMode, crate::settings::ScalarMode)>,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -75,8 +79,14 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     for name in &args.scenes {
         let path = scene_path(name);
         let scene = load_blocking(path.as_deref())?;
-        for &(w, h) in &args.sizes {
-            let settings = RenderSettings::default();
+        // Voxel modes matter only for scenes with volumes.
+        let modes = if scene.volumes.is_empty() { &args.voxel_modes[..1] } else { &args.voxel_modes[..] };
+        for (&(w, h), &(vmode, smode)) in args.sizes.iter().flat_map(|s| modes.iter().map(move |m| (s, m))) {
+            let mut settings = RenderSettings::default();
+            (settings.voxel.mode, settings.voxel.scalar) = (vmode, smode);
+            if !scene.volumes.is_empty() {
+                println!("{name} {w}x{h}: voxel mode {vmode:?} (scalar {smode:?})");
+            }
             let mut hl = Headless::new(&gpu, w, h)?;
             hl.renderer.set_scene(&scene, &settings)?;
             for _ in 0..3 {

@@ -199,6 +199,9 @@ impl Renderer {
                 s.rebind(&self.gpu, scene, layout)?;
             }
         }
+        if settings.voxel.mode == crate::settings::VoxelRenderMode::Cubes {
+            self.volumes.refresh_faces(&self.gpu, scene, &self.passes.volume_build, &settings.voxel)?;
+        }
         let extent = target.extent;
         let data = extract(scene, extent.width, extent.height, settings, frame_index, time);
         self.buffers[slot].write(&self.gpu, &data)?;

@@ -75,6 +75,42 @@ impl VolumesGpu {
     }
 }
 
+impl VolumesGpu {
+    /// Cube mode: rebuilds the face lists of scalar volumes whose iso value changed since they
+    /// were built. Waits for the device first (the lists may be read by frames in flight).
+    pub fn refresh_faces(&mut self, gpu: &Gpu, scene: &Scene, build: &VolumeBuildPass, s: &VoxelRenderSettings) -> GfxResult<()> {
+        let stale: Vec<usize> = self.volumes.iter().enumerate().filter(|(_, v)| v.scalar && v.faces_iso != s.iso).map(|(i, _)| i).collect();
+        if stale.is_empty() {
+            return Ok(());
+        }
+        gpu.wait_idle()?;
+        for i in stale {
+            let (Some(src), Some(v)) = (scene.volumes.get(i), self.volumes.get_mut(i)) else { continue };
+            let (faces, indirect, capacity) = face_buffers(gpu, src, s.iso)?;
+            let mut push = VolumePush { dims: [v.dims[0], v.dims[1], v.dims[2], VOLUME_SCALAR], ..Default::default() };
+            push.params = [s.iso, 0.0, capacity as f32, 0.0];
+            v.build_ms = build.run(gpu, &VolumeBuildTargets { volume: &v.image, bricks: &v.bricks, coarse: &v.coarse, faces: &faces, indirect: &indirect }, push)?;
+            (v.faces, v.indirect, v.face_capacity, v.faces_iso) = (faces, indirect, capacity, s.iso);
+        }
+        Ok(())
+    }
+}
+
+/// The face list (sized from the CPU count of solid voxels at `iso`) and its indirect command.
+fn face_buffers(gpu: &Gpu, v: &SceneVolume, iso: f32) -> GfxResult<(Buffer, Buffer, u32)> {
+    // Exact on the CPU for the same quantised values; the margin covers rounding at the iso.
+    let solid = v.occupied_count(iso);
+    let capacity = (solid + solid / 100 + 64) as u32;
+    let faces = Buffer::new(gpu, &format!("volume.{}.faces", v.name), capacity as u64 * 8, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuOnly)?;
+    let indirect = Buffer::with_data(
+        gpu,
+        &format!("volume.{}.indirect", v.name),
+        bytemuck::cast_slice(&[0u32, 1, 0, 0]),
+        vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::INDIRECT_BUFFER,
+    )?;
+    Ok((faces, indirect, capacity))
+}
+
 fn upload(
     gpu: &Gpu,
     v: &SceneVolume,
@@ -101,16 +137,7 @@ fn upload(
     let occ_usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
     let bricks = Image::new(gpu, &format!("volume.{}.bricks", v.name), ImageInfo::d3(OCCUPANCY_FORMAT, side3(v.dims, 8), occ_usage))?;
     let coarse = Image::new(gpu, &format!("volume.{}.coarse", v.name), ImageInfo::d3(OCCUPANCY_FORMAT, side3(v.dims, 32), occ_usage))?;
-    // Exact on the CPU for the same quantised values; the margin covers rounding at the iso.
-    let solid = v.occupied_count(s.iso);
-    let face_capacity = (solid + solid / 100 + 64) as u32;
-    let faces = Buffer::new(gpu, &format!("volume.{}.faces", v.name), face_capacity as u64 * 8, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuOnly)?;
-    let indirect = Buffer::with_data(
-        gpu,
-        &format!("volume.{}.indirect", v.name),
-        bytemuck::cast_slice(&[0u32, 1, 0, 0]),
-        vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::INDIRECT_BUFFER,
-    )?;
+    let (faces, indirect, face_capacity) = face_buffers(gpu, v, s.iso)?;
     let mut push = VolumePush { dims: [v.dims[0], v.dims[1], v.dims[2], if v.is_scalar() { VOLUME_SCALAR } else { 0 }], ..Default::default() };
     push.params = [s.iso, 0.0, face_capacity as f32, 0.0];
     let build_ms = build.run(gpu, &VolumeBuildTargets { volume: &image, bricks: &bricks, coarse: &coarse, faces: &faces, indirect: &indirect }, push)?;

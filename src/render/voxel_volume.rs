@@ -115,6 +115,13 @@ impl VolumeReadback {
         let n = unpack_avg(self.normal.get(i).copied().unwrap_or(0)).map(|v| v * 2.0 - 1.0);
         Some(Voxel { rgba: [rgb[0], rgb[1], rgb[2], 255], normal: pack_normal(n) })
     }
+    /// The occupied voxels as a scene volume placed by `mapping` (what the GPU voxelizer wrote,
+    /// read back: the renderer then uploads it like any colour volume).
+    pub fn to_scene_volume(&self, name: &str, mapping: &GridMapping) -> Result<crate::scene::SceneVolume, String> {
+        let f = |v: [f32; 3]| glam::DVec3::from(v.map(f64::from));
+        crate::scene::SceneVolume::from_voxels(name, &self.to_brickmap(), f(mapping.origin), f(mapping.voxel_size))
+    }
+
     /// The occupied voxels as a sparse brick map (same layout as the CPU voxelizer's output).
     pub fn to_brickmap(&self) -> BrickMap {
         let mut m = BrickMap::new(self.dims);

@@ -53,6 +53,7 @@ pub fn show(ui: &mut egui::Ui, m: PanelModel) {
             });
             profiler(ui, &m);
             passes(ui, m.settings);
+            voxels(ui, m.settings);
             view(ui, m.settings);
             cameras(ui, m.scene);
             scene(ui, m.scene_path, m.status, m.actions);
@@ -224,5 +225,36 @@ fn shaders(ui: &mut egui::Ui, list: &[(String, ShaderSource)], errors: &[(String
         for (f, e) in errors {
             ui.colored_label(egui::Color32::RED, format!("{f}: {e}"));
         }
+    });
+}
+
+/// Voxel volume passes (volume_march / volume_accum / voxel_raster).
+fn voxels(ui: &mut egui::Ui, s: &mut RenderSettings) {
+    use crate::settings::{ScalarMode, TransferFunction, VoxelRenderMode};
+    egui::CollapsingHeader::new("Voxels").default_open(false).show(ui, |ui| {
+        let v = &mut s.voxel;
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut v.mode, VoxelRenderMode::Off, "off");
+            ui.radio_value(&mut v.mode, VoxelRenderMode::Cubes, "cubes");
+            ui.radio_value(&mut v.mode, VoxelRenderMode::RayMarch, "ray march");
+        });
+        ui.horizontal(|ui| {
+            ui.label("scalar volumes");
+            ui.radio_value(&mut v.scalar, ScalarMode::Iso, "iso surface");
+            ui.radio_value(&mut v.scalar, ScalarMode::Accumulate, "accumulate");
+        });
+        ui.add(egui::Slider::new(&mut v.max_steps, 16..=4096).logarithmic(true).text("max steps"));
+        ui.add(egui::Slider::new(&mut v.step_size, 0.05..=2.0).text("accumulate step (voxels)"));
+        ui.add(egui::Slider::new(&mut v.iso, 0.0..=1.0).text("iso value"));
+        egui::ComboBox::from_label("transfer function").selected_text(format!("{:?}", v.transfer)).show_ui(ui, |ui| {
+            for t in TransferFunction::ALL {
+                ui.selectable_value(&mut v.transfer, t, format!("{t:?}"));
+            }
+        });
+        ui.add(egui::Slider::new(&mut v.ramp_start, 0.0..=1.0).text("opacity ramp start"));
+        ui.add(egui::Slider::new(&mut v.ramp_end, 0.0..=1.0).text("opacity ramp end"));
+        ui.add(egui::Slider::new(&mut v.max_opacity, 0.0..=1.0).text("max opacity / voxel"));
+        ui.add(egui::Slider::new(&mut v.cube_scale, 0.05..=1.0).text("cube scale"));
+        ui.checkbox(&mut v.show_normals, "show normals as colour");
     });
 }
