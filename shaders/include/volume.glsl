@@ -92,7 +92,8 @@ int skip_size(ivec3 v, float threshold) {
 }
 
 // First voxel with value >= threshold along the ray from t0 (entry axis axis0), within
-// max_steps voxel / brick / coarse steps.
+// max_steps voxel / brick / coarse steps. The occupancy of the current brick is fetched once
+// per brick, not per voxel step.
 bool march_first(vec3 o, vec3 d, float t0, int axis0, float threshold, int max_steps, out float t_hit, out ivec3 cell, out int axis) {
     ivec3 dims = ivec3(push.v.dims.xyz);
     ivec3 v = start_voxel(o, d, t0, dims);
@@ -100,9 +101,14 @@ bool march_first(vec3 o, vec3 d, float t0, int axis0, float threshold, int max_s
     axis = axis0;
     t_hit = t0;
     cell = v;
+    ivec3 brick = ivec3(-1);
+    int s = 1;
     for (int i = 0; i < max_steps; ++i) {
         if (!inside(v, dims)) return false;
-        int s = skip_size(v, threshold);
+        if (v / BRICK != brick) {
+            brick = v / BRICK;
+            s = skip_size(v, threshold);
+        }
         if (s == 1 && voxel_value(v) >= threshold) {
             t_hit = t;
             cell = v;
