@@ -120,3 +120,27 @@ fn block_sizes_match_reflection() {
         assert_eq!((pc.offset + pc.size) as usize, size, "{file}: push block size");
     }
 }
+
+#[test]
+fn volume_push_matches() {
+    let fields = [
+        ("origin", offset_of!(VolumePush, origin)),
+        ("voxel_size", offset_of!(VolumePush, voxel_size)),
+        ("dims", offset_of!(VolumePush, dims)),
+        ("params", offset_of!(VolumePush, params)),
+        ("tf_lo", offset_of!(VolumePush, tf_lo)),
+        ("tf_hi", offset_of!(VolumePush, tf_hi)),
+    ];
+    for (spv, file) in [
+        (gen::volume_march_frag::SPIRV, "volume_march.frag"),
+        (gen::volume_accum_comp::SPIRV, "volume_accum.comp"),
+        (gen::voxel_raster_geom::SPIRV, "voxel_raster.geom"),
+        (gen::voxel_faces_comp::SPIRV, "voxel_faces.comp"),
+        (gen::volume_occupancy_comp::SPIRV, "volume_occupancy.comp"),
+    ] {
+        check(spv, file, "VolumePush", &fields);
+        let r = rspirv_reflect::Reflection::new_from_spirv(spv).expect("reflect");
+        let pc = r.get_push_constant_range().expect("push range").expect("has push constants");
+        assert_eq!((pc.offset + pc.size) as usize, std::mem::size_of::<VolumePush>(), "{file}: push block size");
+    }
+}

@@ -364,3 +364,38 @@ fn gpu_voxelizer_output_renders_like_the_cpu_voxelization() {
     drop(volume);
     common::assert_clean(&gpu);
 }
+
+#[test]
+fn cli_renders_volume_files_and_explains_bad_ones() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let Some(assets) = common::assets() else { return };
+    let dir = common::temp_dir("voxel_cli");
+    let voxen = || std::process::Command::new(env!("CARGO_BIN_EXE_voxen"));
+    for (file, mode) in [
+        ("vox/ephtracy_voxel-model/vox/character/chr_knight.vox", "cubes"),
+        ("volumes/hydrogen_atom/hydrogenatom.dat", "accumulate"),
+    ] {
+        let out_png = dir.join(format!("{mode}.png"));
+        let out = voxen().arg("render").arg(assets.join(file)).args(["--size", "64x48", "--voxel-mode", mode, "--out"]).arg(&out_png).output().expect("run");
+        assert!(out.status.success(), "{file}: {}", String::from_utf8_lossy(&out.stderr));
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let pass = if mode == "cubes" { "voxel_raster" } else { "volume_accum" };
+        assert!(stdout.contains(pass), "{file}: {stdout}");
+        let img = image::open(&out_png).expect("png").to_rgba8();
+        assert_eq!(img.dimensions(), (64, 48));
+    }
+    // A file that is not a .vox, and a truncated one: exit 2 naming the file, no panic.
+    let truncated = dir.join("truncated.vox");
+    let bytes = std::fs::read(assets.join("vox/ephtracy_voxel-model/vox/character/chr_knight.vox")).expect("read");
+    std::fs::write(&truncated, &bytes[..bytes.len() / 3]).expect("write");
+    for f in [assets.join("vox/dot_vox_test_resources/not_a.vox"), truncated] {
+        let out = voxen().arg("render").arg(&f).args(["--size", "32x32", "--out"]).arg(dir.join("bad.png")).output().expect("run");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{}: {err}", f.display());
+        assert!(err.contains(f.file_name().and_then(|n| n.to_str()).unwrap_or("?")) && !err.contains("panicked"), "{err}");
+    }
+    let out = voxen().args(["render", "x.vox", "--voxel-mode", "sideways"]).output().expect("run");
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("raymarch, accumulate, cubes, off"));
+}
