@@ -102,6 +102,11 @@ fn vox_scene_ray_march_and_cubes_agree_and_match_the_cpu_dda() {
     assert!(n > 800, "the knight covers the view: {n} pixels");
     let j = iou(&cm, &cc);
     assert!(j > 0.97, "silhouette IoU ray march vs cubes {j:.4}");
+    // max_steps is the accuracy knob: too few steps and rays stop before reaching the model.
+    let few = RenderSettings { voxel: VoxelRenderSettings { max_steps: 3, ..Default::default() }, ..Default::default() };
+    let (df, _) = render(&gpu, &scene, &depth_view(few, range));
+    let nf = coverage(&df).iter().filter(|&&c| c).count();
+    assert!(nf < n / 2, "3 steps cover {nf} of {n} pixels");
     let f = common::golden::flip_pair("voxel_vox_knight_march_vs_cubes", &march, &cubes);
     assert!(f.mean < 0.03, "ray march and cubes differ: FLIP {}", f.mean);
     // First-hit depth against the CPU DDA on the same grid for pixels across the model.
@@ -265,6 +270,11 @@ fn hydrogen_atom_accumulates_through_the_transfer_function() {
     let (faint, _) = render(&gpu, &scene, &thin);
     let glow_faint = faint.pixels().zip(off.pixels()).filter(|(p, q)| redder(p, q)).count();
     assert!(glow_faint < glow, "lower opacity, less glow: {glow_faint} vs {glow}");
+    // Presets change the colour ramp: Cool is bluer than Hot.
+    let cool = RenderSettings { voxel: VoxelRenderSettings { transfer: voxen::settings::TransferFunction::Cool, ..acc }, ..Default::default() };
+    let (blue, _) = render(&gpu, &scene, &cool);
+    let bias = |img: &image::RgbaImage| img.pixels().map(|p| p[2] as i64 - p[0] as i64).sum::<i64>();
+    assert!(bias(&blue) > bias(&img) + 1000, "Cool preset is bluer: {} vs {}", bias(&blue), bias(&img));
     // Cubes of the scalar volume follow the iso value (the face list is rebuilt when it changes).
     let mut h = Headless::new(&gpu, W, H).expect("headless");
     let cubes = |iso: f32| RenderSettings { voxel: VoxelRenderSettings { mode: VoxelRenderMode::Cubes, iso, ..Default::default() }, ..depth_view(RenderSettings::default(), 20.0) };

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
-    /// Scene file (.gltf, .glb, .obj) or "demo" (default).
+    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr) or "demo" (default).
     pub scene: Option<PathBuf>,
     /// Output PNG.
     #[arg(long, default_value = "voxen.png")]

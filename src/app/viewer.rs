@@ -24,7 +24,7 @@ use winit::window::{CursorGrabMode, Window, WindowId};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct ViewArgs {
-    /// Scene file (.gltf, .glb, .obj) or "demo" (default).
+    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr) or "demo" (default).
     pub scene: Option<PathBuf>,
     /// Initial window size WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]

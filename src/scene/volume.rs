@@ -126,7 +126,12 @@ pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadE
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("volume").to_string();
     let map_err = |e: crate::voxel::io::IoError| match &e {
         crate::voxel::io::IoError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => LoadError::NotFound { path: path.to_path_buf() },
-        _ => LoadError::malformed(path, e.to_string()),
+        _ => {
+            // IoError's message starts with the path, which LoadError adds again.
+            let msg = e.to_string();
+            let prefix = format!("{}: ", path.display());
+            LoadError::malformed(path, msg.strip_prefix(&prefix).unwrap_or(&msg))
+        }
     };
     let place = |dims: [u32; 3]| {
         let side = dims.iter().copied().max().unwrap_or(1).max(1) as f64;
