@@ -102,6 +102,20 @@ fn vox_scene_ray_march_and_cubes_agree_and_match_the_cpu_dda() {
     assert!(n > 800, "the knight covers the view: {n} pixels");
     let j = iou(&cm, &cc);
     assert!(j > 0.97, "silhouette IoU ray march vs cubes {j:.4}");
+    // Normal view: albedo = n * 0.5 + 0.5 of axis-aligned faces, so every channel is 0, 0.5 or 1
+    // (0, 188 or 255 after sRGB encoding) wherever a voxel is drawn.
+    for m in [VoxelRenderMode::RayMarch, VoxelRenderMode::Cubes] {
+        let s = RenderSettings {
+            view: View::Xray(DebugChannel::Albedo),
+            voxel: VoxelRenderSettings { mode: m, show_normals: true, ..Default::default() },
+            ..Default::default()
+        };
+        let (alb, _) = render(&gpu, &scene, &s);
+        let ok = |c: u8| c <= 1 || (186..=190).contains(&c) || c >= 254;
+        let drawn: Vec<_> = alb.pixels().zip(&cm).filter(|(_, &c)| c).map(|(p, _)| p).collect();
+        let bad = drawn.iter().filter(|p| !(ok(p[0]) && ok(p[1]) && ok(p[2]))).count();
+        assert!(bad <= drawn.len() / 50, "{m:?}: {bad} of {} drawn pixels are not axis-normal colours", drawn.len());
+    }
     // max_steps is the accuracy knob: too few steps and rays stop before reaching the model.
     let few = RenderSettings { voxel: VoxelRenderSettings { max_steps: 3, ..Default::default() }, ..Default::default() };
     let (df, _) = render(&gpu, &scene, &depth_view(few, range));
