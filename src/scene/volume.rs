@@ -11,6 +11,8 @@ use std::path::Path;
 
 /// Largest accepted side (the raster path packs positions in 10 bits; lavapipe's 3D limit is 4096).
 pub const MAX_VOLUME_SIDE: u32 = 1024;
+/// Largest accepted voxel count (512 MiB as RGBA8).
+pub const MAX_VOLUME_VOXELS: u64 = 1 << 27;
 
 /// Voxel payload, x fastest, then y, then z.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +37,10 @@ pub struct SceneVolume {
 fn check_dims(name: &str, dims: [u32; 3], len: usize) -> Result<(), String> {
     if dims.iter().any(|&d| d == 0 || d > MAX_VOLUME_SIDE) {
         return Err(format!("volume '{name}': size {}x{}x{} outside 1..={MAX_VOLUME_SIDE} per side", dims[0], dims[1], dims[2]));
+    }
+    let total = dims.iter().map(|&d| d as u64).product::<u64>();
+    if total > MAX_VOLUME_VOXELS {
+        return Err(format!("volume '{name}': {}x{}x{} = {total} voxels exceeds the limit of {MAX_VOLUME_VOXELS}", dims[0], dims[1], dims[2]));
     }
     let n = dims.iter().map(|&d| d as usize).product::<usize>();
     if n != len {
@@ -144,8 +150,12 @@ pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadE
             let vox = crate::voxel::io::vox::load_vox(path).map_err(map_err)?;
             let (map, _) = vox.flatten();
             let d = map.dims();
-            if d.iter().any(|&s| s > MAX_VOLUME_SIDE) {
-                return Err(LoadError::unsupported(path, format!("volume {}x{}x{} exceeds {MAX_VOLUME_SIDE} voxels per side", d[0], d[1], d[2])));
+            let total = d.iter().map(|&s| s as u64).product::<u64>();
+            if d.iter().any(|&s| s > MAX_VOLUME_SIDE) || total > MAX_VOLUME_VOXELS {
+                return Err(LoadError::unsupported(
+                    path,
+                    format!("volume {}x{}x{} exceeds {MAX_VOLUME_SIDE} voxels per side or {MAX_VOLUME_VOXELS} voxels", d[0], d[1], d[2]),
+                ));
             }
             // MagicaVoxel z-up (x, y, z) -> y-up (x, z, -y): a rotation, not a mirror.
             let dims = [d[0], d[2], d[1]];
@@ -192,5 +202,8 @@ mod tests {
         assert_eq!(v.bounds().max, DVec3::new(4.0, 2.0, 2.0));
         let bad = DensityGrid { dims: [2, 2, 2], data: vec![0.0; 3] };
         assert!(SceneVolume::from_density("bad", &bad, DVec3::ZERO, DVec3::ONE).is_err());
+        let huge = DensityGrid { dims: [1024, 1024, 1024], data: Vec::new() };
+        let e = SceneVolume::from_density("huge", &huge, DVec3::ZERO, DVec3::ONE).expect_err("too big");
+        assert!(e.contains("huge") && e.contains("exceeds"), "{e}");
     }
 }
