@@ -7,10 +7,12 @@
 #include "volume.glsl"
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameConstants f; } frame;
-layout(location = 0) in vec2 v_uv;
 
+// Drawn either as the full-screen triangle or as the back faces of the volume's box
+// (volume_march.vert): the ray comes from the pixel position in both cases.
 void main() {
-    vec3 dir = pixel_ray(frame.f.inv_view_proj, v_uv);
+    vec2 uv = gl_FragCoord.xy * frame.f.viewport.zw;
+    vec3 dir = pixel_ray(frame.f.inv_view_proj, uv);
     vec3 vs = push.v.voxel_size.xyz;
     vec3 o = -push.v.origin.xyz / vs;
     vec3 d = dir / vs;

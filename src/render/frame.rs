@@ -91,7 +91,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     let (march, accum, cubes) = voxel_pass_volumes(i.volumes, &s.voxel);
     if !march.is_empty() {
         let list = march.into_iter().map(|v| (v, v.push(i.eye, &s.voxel))).collect();
-        p.volume_march.add(g, &mut gbuffer, i.buffers, list);
+        p.volume_march.add(g, &mut gbuffer, i.buffers, list, i.data.constants.camera[0]);
     }
     for (k, v) in cubes.into_iter().enumerate() {
         p.voxel_raster.add(g, &mut gbuffer, i.buffers, k, v, v.raster_push(i.eye, &s.voxel));

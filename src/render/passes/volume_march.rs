@@ -9,12 +9,25 @@ use crate::gpu_types::VolumePush;
 use crate::graph::Graph;
 use crate::render::frame_buffers::FrameBuffers;
 use crate::render::volume_gpu::VolumeGpu;
-use crate::shaders::gen::{fullscreen_vert, volume_march_frag as sh};
+use crate::shaders::gen::{fullscreen_vert, volume_march_frag as sh, volume_march_vert};
 use crate::shaders::ShaderLibrary;
 use crate::vk::{raw as vk, GfxResult, Gpu, GraphicsDesc, PassKind, Pipeline};
 
 pub struct VolumeMarchPass {
+    /// Full-screen triangle (camera inside or near the box).
     pipeline: Pipeline,
+    /// Back faces of the box (camera outside): only covered pixels run the march.
+    boxed: Pipeline,
+}
+
+/// Whether the camera (at the origin of camera-relative space) is outside `v`'s box by more
+/// than `margin`: then the box's back faces cannot be clipped by the near plane.
+pub fn camera_outside(push: &VolumePush, margin: f32) -> bool {
+    (0..3).any(|k| {
+        let lo = push.origin[k];
+        let hi = lo + push.dims[k] as f32 * push.voxel_size[k];
+        lo > margin || hi < -margin
+    })
 }
 
 impl VolumeMarchPass {
@@ -32,7 +45,20 @@ impl VolumeMarchPass {
                 ..GraphicsDesc::new("volume_march", shaders.get(fullscreen_vert::FILE)?)
             },
         )?;
-        Ok(Self { pipeline })
+        let boxed = Pipeline::graphics(
+            gpu,
+            &GraphicsDesc {
+                fragment: Some(shaders.get(sh::FILE)?),
+                color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
+                depth_format: Some(DEPTH_FORMAT),
+                depth_test: true,
+                depth_write: true,
+                depth_compare: vk::CompareOp::GREATER,
+                cull_mode: vk::CullModeFlags::FRONT,
+                ..GraphicsDesc::new("volume_march.box", shaders.get(volume_march_vert::FILE)?)
+            },
+        )?;
+        Ok(Self { pipeline, boxed })
     }
 
     /// Layout of set 1 (the volume and its occupancy).
@@ -40,9 +66,10 @@ impl VolumeMarchPass {
         self.pipeline.set_layout(sh::VOLUME_TEX.set).unwrap_or_default()
     }
 
-    /// One pass drawing every volume of `volumes` (with this frame's push constants).
-    pub fn add<'a>(&'a self, g: &mut Graph<'a>, gbuffer: &mut GbufferOutputs, frame: &'a FrameBuffers, volumes: Vec<(&'a VolumeGpu, VolumePush)>) {
-        let p = &self.pipeline;
+    /// One pass drawing every volume of `volumes` (with this frame's push constants); `near` is
+    /// the camera's near distance (a box closer than a few times it is drawn full screen).
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, gbuffer: &mut GbufferOutputs, frame: &'a FrameBuffers, volumes: Vec<(&'a VolumeGpu, VolumePush)>, near: f32) {
+        let (full, boxed) = (&self.pipeline, &self.boxed);
         g.pass("volume_march", PassKind::Graphics)
             .depth(&mut gbuffer.depth, None)
             .color(&mut gbuffer.normal, None)
@@ -51,11 +78,14 @@ impl VolumeMarchPass {
             .color(&mut gbuffer.emissive, None)
             .uniform(sh::FRAME, &frame.constants)
             .record(move |ctx| {
-                ctx.bind(p)?;
                 for (v, push) in &volumes {
+                    // The near plane's corners are within 2 * near of the eye for fov < 120 deg.
+                    let outside = camera_outside(push, near * 4.0);
+                    let (p, vertices) = if outside { (boxed, 36) } else { (full, 3) };
+                    ctx.bind(p)?;
                     ctx.rec.bind_set(p, sh::VOLUME_TEX.set, v.march_set);
                     ctx.rec.push_constants(p, bytemuck::bytes_of(push))?;
-                    ctx.rec.draw(3, 1);
+                    ctx.rec.draw(vertices, 1);
                 }
                 Ok(())
             });
