@@ -332,6 +332,18 @@ fn camera_inside_axis_rays_and_far_from_the_origin() {
         let f = common::golden::flip_pair(&format!("voxel_far_origin_{m:?}"), &near_img, &far_img);
         assert!(f.mean < 0.01, "{m:?}: 1e6 from the origin differs: FLIP {}", f.mean);
     }
+    // Just outside a wall (closer than the near-plane margin: full screen) and further out (the
+    // box's back faces): the wall fills the view either way.
+    for gap in [0.02, 0.3] {
+        let mut s = Scene::new("outside");
+        s.volumes.push(shell(32, DVec3::splat(-1.6), 0.1, [180, 180, 220, 255]));
+        let eye = DVec3::new(0.0, 0.0, 1.6 + gap);
+        s.cameras.push(Camera::look_at("cam", eye, DVec3::new(0.0, 0.0, -1.0), 40f32.to_radians()));
+        s.add_default_lighting_and_camera();
+        let (d, _) = render(&gpu, &s, &depth_view(mode(VoxelRenderMode::RayMarch), 10.0));
+        let holes = coverage(&d).iter().filter(|c| !**c).count();
+        assert_eq!(holes, 0, "gap {gap}: {holes} pixels miss the wall");
+    }
     common::assert_clean(&gpu);
 }
 
