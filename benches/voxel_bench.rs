@@ -8,7 +8,7 @@ use std::hint::black_box;
 mod common;
 use common::*;
 use voxen::voxel::dda::{raycast_bricks, Ray};
-use voxen::voxel::input::load_obj;
+use voxen::voxel::input::load_model;
 use voxen::voxel::mesh::cubes::{face_flags, mesh_cubes, visible_quads};
 use voxen::voxel::mesh::greedy::greedy_quads;
 use voxen::voxel::mesh::surface_nets::{surface_nets, SurfaceNetsBuffer};
@@ -24,7 +24,7 @@ fn chunks(n: u32) -> Vec<(&'static str, PaddedChunk)> {
 
 fn bench_voxelize(c: &mut Criterion) {
     let Some(a) = assets() else { return };
-    let Ok(input) = load_obj(&a.join("sponza_dabrovic_obj/sponza.obj")) else { return };
+    let Ok(input) = load_model(&a.join("sponza_dabrovic_obj/sponza.obj")) else { return };
     let mut g = c.benchmark_group("voxelize_sponza");
     g.sample_size(10);
     for n in [64u32, 256, 1024] {
@@ -103,7 +103,7 @@ fn bench_surface_nets(c: &mut Criterion) {
 
 fn bench_dda(c: &mut Criterion) {
     let Some(a) = assets() else { return };
-    let Ok(input) = load_obj(&a.join("sponza_dabrovic_obj/sponza.obj")) else { return };
+    let Ok(input) = load_model(&a.join("sponza_dabrovic_obj/sponza.obj")) else { return };
     let Ok(v) = voxelize(&input, &VoxelizeOptions { resolution: Resolution::Cube(256), ..Default::default() }) else { return };
     let d = v.voxels.dims();
     let mut rng = Rng(42);
