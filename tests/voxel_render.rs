@@ -435,3 +435,46 @@ fn cli_renders_volume_files_and_explains_bad_ones() {
     let out = voxen().args(["render", "x.vox", "--voxel-mode", "sideways"]).output().expect("run");
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("raymarch, accumulate, cubes, off"));
 }
+
+#[test]
+fn voxels_cast_shadows_on_meshes() {
+    let Some(gpu) = common::gpu() else { return };
+    // A voxel slab floating over the demo scene's floor, in the sun.
+    let mut scene = voxen::scene::demo::demo_scene();
+    let mut g = DenseGrid::new([24, 2, 24]);
+    for z in 0..24 {
+        for x in 0..24 {
+            for y in 0..2 {
+                g.set([x, y, z], Voxel::from_rgba([90, 160, 90, 255]));
+            }
+        }
+    }
+    scene.volumes.push(SceneVolume::from_voxels("slab", &g, DVec3::new(-1.2, 2.0, 0.8), DVec3::splat(0.1)).expect("volume"));
+    for m in [VoxelRenderMode::RayMarch, VoxelRenderMode::Cubes] {
+        let (lit, names) = render(&gpu, &scene, &mode(m));
+        assert!(names.contains(&"voxel_shadow".to_string()), "{m:?}: {names:?}");
+        lit.save(common::out_dir().join(format!("voxel_shadow_{m:?}.png"))).expect("save");
+        let (off, names) = render(&gpu, &scene, &mode(VoxelRenderMode::Off));
+        assert!(!names.contains(&"voxel_shadow".to_string()), "{names:?}");
+        let (d_on, _) = render(&gpu, &scene, &depth_view(mode(m), 100.0));
+        let (d_off, _) = render(&gpu, &scene, &depth_view(mode(VoxelRenderMode::Off), 100.0));
+        let lum = |p: &image::Rgba<u8>| 0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32;
+        // Pixels where no voxel is drawn (same depth) but the light is blocked by the slab.
+        let (mut shadowed, mut brighter) = (0, 0);
+        for i in 0..(W * H) as usize {
+            let (x, y) = (i as u32 % W, i as u32 / W);
+            if d_on.get_pixel(x, y) != d_off.get_pixel(x, y) {
+                continue;
+            }
+            let (a, b) = (lum(lit.get_pixel(x, y)), lum(off.get_pixel(x, y)));
+            if a + 8.0 < b {
+                shadowed += 1;
+            } else if a > b + 8.0 {
+                brighter += 1;
+            }
+        }
+        assert!(shadowed > 150, "{m:?}: the slab's shadow darkens {shadowed} mesh pixels");
+        assert!(brighter < shadowed / 10, "{m:?}: shadows only remove light ({brighter} brighter)");
+    }
+    common::assert_clean(&gpu);
+}

@@ -16,6 +16,7 @@ use super::passes::volume_accum::VolumeAccumPass;
 use super::passes::volume_build::VolumeBuildPass;
 use super::passes::volume_march::VolumeMarchPass;
 use super::passes::voxel_raster::VoxelRasterPass;
+use super::passes::voxel_shadow::VoxelShadowPass;
 use super::volume_gpu::{VolumeGpu, VolumesGpu};
 use crate::settings::{ScalarMode, VoxelRenderMode, VoxelRenderSettings};
 use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
@@ -35,6 +36,7 @@ pub struct Passes {
     pub volume_march: VolumeMarchPass,
     pub volume_accum: VolumeAccumPass,
     pub voxel_raster: VoxelRasterPass,
+    pub voxel_shadow: VoxelShadowPass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -78,6 +80,15 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             let mut h = g.import("shadow.map", map.image);
             if map.render {
                 p.shadow.add(g, ShadowInputs { scene, frame, instances: &i.buffers.shadow_instances }, &mut h, &s.shadow);
+                // Solid voxels (first hit or cubes; not accumulated ones) cast shadows too.
+                let (march, _, cubes) = voxel_pass_volumes(i.volumes, &s.voxel);
+                let o = frame.constants.camera_offset;
+                let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
+                for (k, v) in march.into_iter().chain(cubes).enumerate() {
+                    let mut push = v.raster_push(shadow_origin, &s.voxel);
+                    push.voxel_size[3] = 1.0;
+                    p.voxel_shadow.add(g, &mut h, &i.buffers.shadow, k, v, push, &s.shadow);
+                }
             }
             // Persistent: leave it readable for the next frames.
             g.export(&h, Access::Sampled);

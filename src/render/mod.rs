@@ -70,6 +70,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         volume_march: passes::volume_march::VolumeMarchPass::new(gpu, shaders)?,
         volume_accum: passes::volume_accum::VolumeAccumPass::new(gpu, shaders)?,
         voxel_raster: passes::voxel_raster::VoxelRasterPass::new(gpu, shaders)?,
+        voxel_shadow: passes::voxel_shadow::VoxelShadowPass::new(gpu, shaders)?,
     })
 }
 
@@ -208,7 +209,15 @@ impl Renderer {
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
         self.stats.lights = data.lights.len();
-        let shadow_key = data.shadow.as_ref().map(|s| s.key);
+        // Which volumes cast shadows (and their faces) depends on the voxel settings.
+        let voxel_key = {
+            use std::hash::{Hash, Hasher};
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            let v = &settings.voxel;
+            (v.mode as u32, v.scalar as u32, v.iso.to_bits(), self.volumes.volumes.len()).hash(&mut h);
+            h.finish()
+        };
+        let shadow_key = data.shadow.as_ref().map(|s| s.key ^ voxel_key);
         self.data[slot] = Some(data);
         let shadow_map = match (shadow_key, self.scene.is_some()) {
             (Some(key), true) => Some(self.shadow_map_input(key, &settings.shadow)?),

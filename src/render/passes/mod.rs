@@ -13,3 +13,4 @@ pub mod volume_accum;
 pub mod volume_build;
 pub mod volume_march;
 pub mod voxel_raster;
+pub mod voxel_shadow;

@@ -1,0 +1,14 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// One point per voxel with a visible face, for voxel_shadow.geom (as voxel_raster.vert, without
+// the volume textures).
+#include "common.glsl"
+
+layout(set = 0, binding = 1, std430) readonly buffer FaceBlock { uvec2 f[]; } faces;
+layout(push_constant) uniform VolumePushBlock { VolumePush v; } push;
+layout(location = 0) flat out uvec2 v_voxel;
+
+void main() {
+    v_voxel = uint(gl_VertexIndex) < uint(push.v.params.z) ? faces.f[gl_VertexIndex] : uvec2(0u);
+    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
+}
