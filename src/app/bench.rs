@@ -89,6 +89,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             }
             let mut hl = Headless::new(&gpu, w, h)?;
             hl.renderer.set_scene(&scene, &settings)?;
+            for v in &hl.renderer.volumes.volumes {
+                let t: Vec<String> = v.build_ms.iter().map(|(n, ms)| format!("{n} {ms:.3} ms")).collect();
+                println!("{name}: volume {} {:?}: GPU build {}", v.name, v.dims, t.join(", "));
+            }
             for _ in 0..3 {
                 hl.render(&scene, &settings, 1)?;
             }

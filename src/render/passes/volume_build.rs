@@ -50,7 +50,8 @@ impl VolumeBuildPass {
         })
     }
 
-    /// Records and runs the build; returns the GPU milliseconds per pass.
+    /// Records and runs the build; returns the GPU milliseconds per pass (timestamps) and the
+    /// wall time of the blocking submit (`volume_build.wall`).
     pub fn run(&self, gpu: &Gpu, t: &VolumeBuildTargets, push: VolumePush) -> GfxResult<Vec<(String, f64)>> {
         let mut exec = Executor::new(gpu, 1)?;
         let e = t.bricks.info.extent;
@@ -93,6 +94,7 @@ impl VolumeBuildPass {
             });
         g.export(&bricks, Access::Sampled);
         g.export(&coarse, Access::Sampled);
+        let t0 = std::time::Instant::now();
         gpu.one_shot(|rec| {
             exec.execute(g, rec, 0)?;
             // The face list and indirect count are read by later submissions (indirect draw,
@@ -105,7 +107,10 @@ impl VolumeBuildPass {
             rec.barrier(&[], &[], &[mb]);
             Ok(())
         })?;
+        let wall = t0.elapsed().as_secs_f64() * 1e3;
         exec.frame_finished(0, gpu.shared.current_frame());
-        Ok(exec.timings.clone())
+        let mut t = exec.timings.clone();
+        t.push(("volume_build.wall".into(), wall));
+        Ok(t)
     }
 }
