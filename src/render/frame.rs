@@ -96,7 +96,6 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         }
         _ => None,
     };
-    #[allow(unused_mut)]
     let mut gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws }, &s.gbuffer);
     // Voxel volumes into the same G-buffer (none of these passes exists without volumes).
     let (march, accum, cubes) = voxel_pass_volumes(i.volumes, &s.voxel);
@@ -109,7 +108,6 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
-    #[allow(unused_mut)]
     let mut lit = p.lighting.add(
         g,
         LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao) },

@@ -200,7 +200,8 @@ impl Renderer {
                 s.rebind(&self.gpu, scene, layout)?;
             }
         }
-        if settings.voxel.mode == crate::settings::VoxelRenderMode::Cubes {
+        // Cubes and voxel shadows draw the face lists, built for one iso value.
+        if settings.voxel.mode != crate::settings::VoxelRenderMode::Off {
             self.volumes.refresh_faces(&self.gpu, scene, &self.passes.volume_build, &settings.voxel)?;
         }
         let extent = target.extent;

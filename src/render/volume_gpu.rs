@@ -76,8 +76,8 @@ impl VolumesGpu {
 }
 
 impl VolumesGpu {
-    /// Cube mode: rebuilds the face lists of scalar volumes whose iso value changed since they
-    /// were built. Waits for the device first (the lists may be read by frames in flight).
+    /// Rebuilds the face lists (cubes, voxel shadows) of scalar volumes whose iso value changed
+    /// since they were built. Waits for the device first (the lists may be read by frames in flight).
     pub fn refresh_faces(&mut self, gpu: &Gpu, scene: &Scene, build: &VolumeBuildPass, s: &VoxelRenderSettings) -> GfxResult<()> {
         let stale: Vec<usize> = self.volumes.iter().enumerate().filter(|(_, v)| v.scalar && v.faces_iso != s.iso).map(|(i, _)| i).collect();
         if stale.is_empty() {
