@@ -432,6 +432,18 @@ fn cli_renders_volume_files_and_explains_bad_ones() {
         assert_eq!(out.status.code(), Some(2), "{}: {err}", f.display());
         assert!(err.contains(f.file_name().and_then(|n| n.to_str()).unwrap_or("?")) && !err.contains("panicked"), "{err}");
     }
+    // A .dat header whose raw file is missing, and one with an absurd size.
+    let dat = dir.join("missing.dat");
+    std::fs::write(&dat, "ObjectFileName: nothere.raw\nResolution: 8 8 8\nFormat: UCHAR\n").expect("write");
+    let huge = dir.join("huge.dat");
+    std::fs::write(dir.join("huge.raw"), [0u8; 16]).expect("write");
+    std::fs::write(&huge, "ObjectFileName: huge.raw\nResolution: 100000 100000 100000\nFormat: UCHAR\n").expect("write");
+    for (f, what) in [(&dat, "nothere.raw"), (&huge, "huge")] {
+        let out = voxen().arg("render").arg(f).args(["--size", "32x32", "--out"]).arg(dir.join("bad.png")).output().expect("run");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{}: {err}", f.display());
+        assert!(err.contains(what) && !err.contains("panicked"), "{err}");
+    }
     let out = voxen().args(["render", "x.vox", "--voxel-mode", "sideways"]).output().expect("run");
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("raymarch, accumulate, cubes, off"));
 }

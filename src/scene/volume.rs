@@ -131,7 +131,7 @@ pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadE
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("volume").to_string();
     let map_err = |e: crate::voxel::io::IoError| match &e {
-        crate::voxel::io::IoError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => LoadError::NotFound { path: path.to_path_buf() },
+        crate::voxel::io::IoError::Io { path: p, source } if source.kind() == std::io::ErrorKind::NotFound && p == path => LoadError::NotFound { path: path.to_path_buf() },
         _ => {
             // IoError's message starts with the path, which LoadError adds again.
             let msg = e.to_string();
