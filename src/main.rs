@@ -88,6 +88,7 @@ fn main() -> ExitCode {
                 pbr: false,
                 cascades: false,
                 parallax: false,
+                voxel_mode: (voxen::settings::VoxelRenderMode::RayMarch, voxen::settings::ScalarMode::Iso),
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
             render_cmd::run(&args)

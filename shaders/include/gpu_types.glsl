@@ -132,5 +132,23 @@ struct SkyPush {
     vec4 sun_color;
     vec4 params;
 };
+struct VolumePush {
+    vec4 origin;
+    vec4 voxel_size;
+    uvec4 dims;
+    vec4 params;
+    vec4 tf_lo;
+    vec4 tf_hi;
+};
+// Voxel faces into one shadow-atlas cell: the cell's matrix and the volume placement relative
+// to the shadow origin (params.z: face-list capacity, as VolumePush).
+struct VoxelShadowPush {
+    mat4 light_view_proj;
+    vec4 origin;
+    vec4 voxel_size;
+    vec4 params;
+};
+#define VOLUME_SCALAR 1u
+#define VOLUME_SHOW_NORMALS 2u
 
 #endif

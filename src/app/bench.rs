@@ -44,6 +44,10 @@ pub struct BenchArgs {
     /// Frame mode: quality presets to measure, each in turn (default: the default settings).
     #[arg(long, num_args = 1.., value_parser = super::post_args::parse_quality)]
     pub quality: Vec<crate::settings::Quality>,
+    /// Frame mode: how voxel volumes (.vox, .dat, .nrrd scenes) are drawn, one run per mode:
+    /// raymarch, cubes, accumulate, off.
+    #[arg(long = "voxel-modes", num_args = 1.., default_values = ["raymarch"], value_parser = super::render_cmd::parse_voxel_mode)]
+    pub voxel_modes: Vec<(crate::settings::VoxelRenderMode, crate::settings::ScalarMode)>,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -90,9 +94,13 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         let path = scene_path(name);
         let loaded = load_blocking(path.as_deref())?;
         let presets: Vec<Option<crate::settings::Quality>> = if args.quality.is_empty() { vec![None] } else { args.quality.iter().map(|&q| Some(q)).collect() };
+        // Voxel modes matter only for scenes with volumes.
+        let modes = if loaded.volumes.is_empty() { &args.voxel_modes[..1] } else { &args.voxel_modes[..] };
+        let runs: Vec<_> = presets.iter().flat_map(|q| variants.iter().flat_map(move |v| modes.iter().map(move |m| (q, v, m)))).collect();
         for &(w, h) in &args.sizes {
-            for (quality, variant) in presets.iter().flat_map(|q| variants.iter().map(move |v| (q, v))) {
+            for &(quality, variant, &(vmode, smode)) in &runs {
                 let mut settings = quality.map(RenderSettings::preset).unwrap_or_default();
+                (settings.voxel.mode, settings.voxel.scalar) = (vmode, smode);
                 let mut scene = loaded.clone();
                 let mut label = match quality {
                     Some(q) => format!("{name}@{}", q.name()),
@@ -104,6 +112,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
                     settings.light_culling.cutoff = cutoff;
                     settings.light_culling.mode = *mode;
                     label = format!("{label}+{n}L/{}", if *mode == crate::settings::LightCulling::Off { "all" } else { "tiled" });
+                }
+                if !scene.volumes.is_empty() {
+                    println!("{label} {w}x{h}: voxel mode {vmode:?} (scalar {smode:?})");
                 }
                 measure_frame(&gpu, &scene, &settings, &label, (w, h), args.frames)?;
             }
@@ -117,6 +128,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
 fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettings, label: &str, (w, h): (u32, u32), frames: u32) -> anyhow::Result<()> {
     let mut hl = Headless::new(gpu, w, h)?;
     hl.renderer.set_scene(scene, settings)?;
+    for v in &hl.renderer.volumes.volumes {
+        let t: Vec<String> = v.build_ms.iter().map(|(n, ms)| format!("{n} {ms:.3} ms")).collect();
+        println!("{label}: volume {} {:?}: build {}", v.name, v.dims, t.join(", "));
+    }
     for _ in 0..3 {
         hl.render(scene, settings, 1)?;
     }

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
-    /// Scene file (.gltf, .glb, .obj) or "demo" (default).
+    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr) or "demo" (default).
     pub scene: Option<PathBuf>,
     /// Output PNG.
     #[arg(long, default_value = "voxen.png")]
@@ -54,6 +54,22 @@ pub struct RenderArgs {
     /// Steep parallax mapping for materials with a height map.
     #[arg(long)]
     pub parallax: bool,
+    /// How voxel volumes are drawn: raymarch (default), cubes, accumulate (scalar volumes
+    /// composited through the transfer function; others ray-marched), off.
+    #[arg(long = "voxel-mode", default_value = "raymarch", value_parser = parse_voxel_mode)]
+    pub voxel_mode: (crate::settings::VoxelRenderMode, crate::settings::ScalarMode),
+}
+
+/// Parses `--voxel-mode`.
+pub fn parse_voxel_mode(s: &str) -> Result<(crate::settings::VoxelRenderMode, crate::settings::ScalarMode), String> {
+    use crate::settings::{ScalarMode as S, VoxelRenderMode as M};
+    match s {
+        "raymarch" => Ok((M::RayMarch, S::Iso)),
+        "accumulate" => Ok((M::RayMarch, S::Accumulate)),
+        "cubes" => Ok((M::Cubes, S::Iso)),
+        "off" => Ok((M::Off, S::Iso)),
+        _ => Err(format!("unknown voxel mode '{s}'; one of: raymarch, accumulate, cubes, off")),
+    }
 }
 
 pub fn parse_view(s: &str) -> Result<crate::settings::View, String> {
@@ -94,6 +110,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     }
     settings.cascades.enabled = args.cascades;
     settings.parallax.enabled = args.parallax;
+    (settings.voxel.mode, settings.voxel.scalar) = args.voxel_mode;
     let mut headless = Headless::new(&gpu, w, h)?;
     headless.renderer.set_scene(&scene, &settings)?;
     headless.renderer.set_post_assets(&args.post.assets())?;

@@ -17,6 +17,13 @@ use super::passes::exposure::{ExposureInput, ExposurePass};
 use super::passes::sky::{SkyInputs, SkyPass};
 use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
+use super::passes::volume_accum::VolumeAccumPass;
+use super::passes::volume_build::VolumeBuildPass;
+use super::passes::volume_march::VolumeMarchPass;
+use super::passes::voxel_raster::VoxelRasterPass;
+use super::passes::voxel_shadow::VoxelShadowPass;
+use super::volume_gpu::{VolumeGpu, VolumesGpu};
+use crate::settings::{ScalarMode, VoxelRenderMode, VoxelRenderSettings};
 use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
 use crate::settings::{DebugChannel, RenderSettings, View};
 use crate::vk::Access;
@@ -34,6 +41,11 @@ pub struct Passes {
     pub exposure: ExposurePass,
     pub sky: SkyPass,
     pub light_cull: LightCullPass,
+    pub volume_build: VolumeBuildPass,
+    pub volume_march: VolumeMarchPass,
+    pub volume_accum: VolumeAccumPass,
+    pub voxel_raster: VoxelRasterPass,
+    pub voxel_shadow: VoxelShadowPass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -54,6 +66,22 @@ pub struct FrameInputs<'a> {
     pub post: &'a PostImages,
     /// The persistent auto-exposure state (when auto exposure is enabled).
     pub exposure: Option<ExposureInput>,
+    /// The scene's voxel volumes and the camera position they are placed relative to.
+    pub volumes: &'a VolumesGpu,
+    pub eye: glam::DVec3,
+}
+
+/// Volumes drawn by the first-hit ray march, by the accumulation, and as cubes this frame.
+pub fn voxel_pass_volumes<'v>(volumes: &'v VolumesGpu, s: &VoxelRenderSettings) -> (Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>) {
+    let all = volumes.volumes.iter();
+    match s.mode {
+        VoxelRenderMode::Off => (vec![], vec![], vec![]),
+        VoxelRenderMode::Cubes => (vec![], vec![], all.collect()),
+        VoxelRenderMode::RayMarch => {
+            let accum = |v: &&VolumeGpu| v.scalar && s.scalar == ScalarMode::Accumulate;
+            (all.clone().filter(|v| !accum(v)).collect(), all.filter(accum).collect(), vec![])
+        }
+    }
 }
 
 /// Records the frame's passes; the result is written into `target`.
@@ -65,6 +93,15 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             let mut h = g.import("shadow.map", map.image);
             if map.render {
                 p.shadow.add(g, ShadowInputs { scene, frame, instances: &i.buffers.shadow_instances }, &mut h, &s.shadow);
+                // Solid voxels (first hit or cubes; not accumulated ones) cast shadows too.
+                let (march, _, cubes) = voxel_pass_volumes(i.volumes, &s.voxel);
+                let o = frame.constants.camera_offset;
+                let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
+                for (k, v) in march.into_iter().chain(cubes).enumerate() {
+                    let mut push = v.raster_push(shadow_origin, &s.voxel);
+                    push.voxel_size[3] = 1.0;
+                    p.voxel_shadow.add(g, &mut h, &frame.cells, frame.map_size.1, k, v, push, &s.shadow);
+                }
             }
             // Persistent: leave it readable for the next frames.
             g.export(&h, Access::Sampled);
@@ -72,7 +109,16 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         }
         _ => None,
     };
-    let gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws, parallax: s.parallax.push() }, &s.gbuffer);
+    let mut gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws, parallax: s.parallax.push() }, &s.gbuffer);
+    // Voxel volumes into the same G-buffer (none of these passes exists without volumes).
+    let (march, accum, cubes) = voxel_pass_volumes(i.volumes, &s.voxel);
+    if !march.is_empty() {
+        let list = march.into_iter().map(|v| (v, v.push(i.eye, &s.voxel))).collect();
+        p.volume_march.add(g, &mut gbuffer, i.buffers, list, i.data.constants.camera[0]);
+    }
+    for (k, v) in cubes.into_iter().enumerate() {
+        p.voxel_raster.add(g, &mut gbuffer, i.buffers, k, v, v.raster_push(i.eye, &s.voxel));
+    }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
@@ -86,6 +132,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
         let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: texture.as_ref().map(|(h, k)| (h, *k)) };
         p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
+    }
+    // Accumulated (transfer-function) volumes over the lit image and the sky, before bloom.
+    if !accum.is_empty() {
+        let list = accum.into_iter().map(|v| (v, v.push(i.eye, &s.voxel))).collect();
+        p.volume_accum.add(g, &mut lit.hdr, &gbuffer.depth, i.buffers, list);
     }
     // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
     let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));

@@ -10,6 +10,7 @@ pub mod passes;
 pub mod post_assets;
 pub mod scene_gpu;
 pub mod voxel_volume;
+pub mod volume_gpu;
 pub mod shadow_setup;
 pub mod brdf;
 pub mod cascade_setup;
@@ -62,6 +63,8 @@ pub struct Renderer {
     /// the frame that wrote it.
     exposure_state: Option<(crate::vk::Image, bool)>,
     exposure_time: Option<f32>,
+    /// The scene's voxel volumes on the GPU (uploaded by `set_scene`).
+    pub volumes: volume_gpu::VolumesGpu,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
@@ -78,6 +81,11 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         exposure: passes::exposure::ExposurePass::new(gpu, shaders)?,
         sky: passes::sky::SkyPass::new(gpu, shaders)?,
         light_cull: passes::light_cull::LightCullPass::new(gpu, shaders, output)?,
+        volume_build: passes::volume_build::VolumeBuildPass::new(gpu, shaders)?,
+        volume_march: passes::volume_march::VolumeMarchPass::new(gpu, shaders)?,
+        volume_accum: passes::volume_accum::VolumeAccumPass::new(gpu, shaders)?,
+        voxel_raster: passes::voxel_raster::VoxelRasterPass::new(gpu, shaders)?,
+        voxel_shadow: passes::voxel_shadow::VoxelShadowPass::new(gpu, shaders)?,
     })
 }
 
@@ -103,12 +111,19 @@ impl Renderer {
             post: post_assets::PostImages::new(gpu)?,
             exposure_state: None,
             exposure_time: None,
+            volumes: volume_gpu::VolumesGpu::empty(),
         })
     }
 
     /// Uploads `scene` (replacing the previous GPU copy only once the new one is complete).
     pub fn set_scene(&mut self, scene: &Scene, settings: &RenderSettings) -> GfxResult<()> {
         let gpu_scene = SceneGpu::new(&self.gpu, scene, settings.gbuffer.use_materials, self.passes.gbuffer.material_layout())?;
+        let layouts = volume_gpu::VolumeLayouts {
+            march: self.passes.volume_march.volume_layout(),
+            accum: self.passes.volume_accum.volume_layout(),
+            raster: self.passes.voxel_raster.volume_layout(),
+        };
+        self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, &self.passes.volume_build, layouts, &settings.voxel)?;
         self.scene = Some(gpu_scene);
         self.invalidate_shadow_map();
         Ok(())
@@ -234,24 +249,38 @@ impl Renderer {
                 s.rebind(&self.gpu, scene, layout)?;
             }
         }
+        // Cubes and voxel shadows draw the face lists, built for one iso value.
+        if settings.voxel.mode != crate::settings::VoxelRenderMode::Off {
+            self.volumes.refresh_faces(&self.gpu, scene, &self.passes.volume_build, &settings.voxel)?;
+        }
         let extent = target.extent;
         let data = extract(scene, extent.width, extent.height, settings, frame_index, time);
         self.buffers[slot].write(&self.gpu, &data)?;
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
         self.stats.lights = data.lights.len();
-        let shadow_key = data.shadow.as_ref().map(|s| (s.key, s.map_size));
+        // Which volumes cast shadows (and their faces) depends on the voxel settings.
+        let voxel_key = {
+            use std::hash::{Hash, Hasher};
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            let v = &settings.voxel;
+            (v.mode as u32, v.scalar as u32, v.iso.to_bits(), self.volumes.volumes.len()).hash(&mut h);
+            h.finish()
+        };
+        let shadow_key = data.shadow.as_ref().map(|s| (s.key ^ voxel_key, s.map_size));
         self.data[slot] = Some(data);
         let shadow_map = match (shadow_key, self.scene.is_some()) {
             (Some((key, size)), true) => Some(self.shadow_map_input(key, size, &settings.shadow)?),
             _ => None,
         };
         let exposure = if settings.auto_exposure.enabled { Some(self.exposure_input(time)?) } else { None };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, .. } = self;
+        let eye = extract::camera_of(scene).position;
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, .. } = self;
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = Graph::new(extent);
         let mut out = g.import("output", target);
-        build_frame(&mut g, FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure }, &mut out);
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, eye };
+        build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
         let compiled = executor.execute(g, rec, slot)?;

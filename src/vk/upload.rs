@@ -122,7 +122,7 @@ impl Gpu {
                 .src_stage_mask(S::COPY)
                 .src_access_mask(A::TRANSFER_WRITE)
                 .old_layout(L::TRANSFER_DST_OPTIMAL)
-                .dst_stage_mask(S::FRAGMENT_SHADER | S::COMPUTE_SHADER)
+                .dst_stage_mask(S::FRAGMENT_SHADER | S::COMPUTE_SHADER | S::VERTEX_SHADER | S::GEOMETRY_SHADER)
                 .dst_access_mask(A::SHADER_SAMPLED_READ)
                 .new_layout(L::SHADER_READ_ONLY_OPTIMAL)
                 .subresource_range(range);

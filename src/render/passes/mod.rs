@@ -13,3 +13,8 @@ pub mod sky;
 pub mod ssao;
 pub mod tonemap;
 pub mod voxelize_gpu;
+pub mod volume_accum;
+pub mod volume_build;
+pub mod volume_march;
+pub mod voxel_raster;
+pub mod voxel_shadow;
