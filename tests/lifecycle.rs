@@ -55,16 +55,18 @@ fn broken_shader_keeps_the_previous_pipeline_and_reports_file_and_line() {
     h.renderer.shaders.set_dir(Some(dir.clone()));
     let before = h.render(&scene, &settings, 1).expect("render");
 
-    // Break the tonemap shader: the error names file and line, the old pipeline stays.
-    let tonemap = dir.join("tonemap.frag");
+    // Break the tone-mapping body (an include shared by the four tonemap variants): every
+    // variant reports the include's file and line, the old pipelines stay.
+    let tonemap = dir.join("include/tonemap_main.glsl");
     let good = std::fs::read_to_string(&tonemap).expect("read");
+    assert!(good.contains("o_color = vec4(c, 1.0);"), "tonemap_main.glsl changed: update this test");
     std::thread::sleep(std::time::Duration::from_millis(20));
     std::fs::write(&tonemap, good.replace("o_color = vec4(c, 1.0);", "o_color = vec4(c, 1.0) + undefined_symbol;")).expect("write");
     let changed = h.renderer.hot_reload();
-    assert!(changed.is_empty());
+    assert!(changed.is_empty(), "{changed:?}");
     let errors = h.renderer.shaders.errors();
-    assert_eq!(errors.len(), 1, "{errors:?}");
-    assert!(errors[0].1.contains("tonemap.frag:") && errors[0].1.contains("undefined_symbol"), "{errors:?}");
+    assert!(errors.iter().any(|e| e.0 == "tonemap.frag"), "{errors:?}");
+    assert!(errors.iter().all(|e| e.1.contains("tonemap_main.glsl:") && e.1.contains("undefined_symbol")), "{errors:?}");
     let still = h.render(&scene, &settings, 1).expect("render with the previous pipeline");
     assert_eq!(before.as_raw(), still.as_raw());
 
@@ -72,7 +74,7 @@ fn broken_shader_keeps_the_previous_pipeline_and_reports_file_and_line() {
     std::thread::sleep(std::time::Duration::from_millis(20));
     std::fs::write(&tonemap, good.replace("o_color = vec4(c, 1.0);", "o_color = vec4(0.0, 0.0, 0.0, 1.0);")).expect("write");
     let changed = h.renderer.hot_reload();
-    assert_eq!(changed, vec!["tonemap.frag".to_string()]);
+    assert!(changed.contains(&"tonemap.frag".to_string()), "{changed:?}");
     assert!(h.renderer.shaders.errors().is_empty());
     let black = h.render(&scene, &settings, 1).expect("render");
     assert!(black.pixels().all(|p| p[0] == 0 && p[1] == 0 && p[2] == 0));

@@ -50,13 +50,26 @@ impl ShaderLibrary {
         self.mark_seen();
     }
 
+    /// Newest modification time of `file` and of the includes it pulls in (transitively, by
+    /// its `#include "..."` lines, resolved in `include/` as the compiler does), so editing an
+    /// include recompiles only the shaders that use it.
     fn mtime(dir: &Path, file: &str) -> Option<SystemTime> {
         let mut newest = std::fs::metadata(dir.join(file)).and_then(|m| m.modified()).ok()?;
-        if let Ok(d) = std::fs::read_dir(dir.join("include")) {
-            for e in d.flatten() {
-                if let Ok(t) = e.metadata().and_then(|m| m.modified()) {
+        let mut seen: Vec<String> = Vec::new();
+        let mut todo = vec![dir.join(file)];
+        while let Some(path) = todo.pop() {
+            let Ok(text) = std::fs::read_to_string(&path) else { continue };
+            for name in text.lines().filter_map(|l| l.trim().strip_prefix("#include")).filter_map(|r| r.trim().strip_prefix('"')?.split('"').next()) {
+                let name = name.trim_start_matches("include/").to_string();
+                if seen.contains(&name) {
+                    continue;
+                }
+                let inc = dir.join("include").join(&name);
+                if let Ok(t) = std::fs::metadata(&inc).and_then(|m| m.modified()) {
                     newest = newest.max(t);
                 }
+                seen.push(name);
+                todo.push(inc);
             }
         }
         Some(newest)
