@@ -32,32 +32,25 @@ pub fn camera_outside(push: &VolumePush, margin: f32) -> bool {
 
 impl VolumeMarchPass {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
-        let pipeline = Pipeline::graphics(
-            gpu,
-            &GraphicsDesc {
-                fragment: Some(shaders.get(sh::FILE)?),
-                color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
-                depth_format: Some(DEPTH_FORMAT),
-                depth_test: true,
-                depth_write: true,
-                // Reverse-Z: nearer is greater (as the mesh pass).
-                depth_compare: vk::CompareOp::GREATER,
-                ..GraphicsDesc::new("volume_march", shaders.get(fullscreen_vert::FILE)?)
-            },
-        )?;
-        let boxed = Pipeline::graphics(
-            gpu,
-            &GraphicsDesc {
-                fragment: Some(shaders.get(sh::FILE)?),
-                color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
-                depth_format: Some(DEPTH_FORMAT),
-                depth_test: true,
-                depth_write: true,
-                depth_compare: vk::CompareOp::GREATER,
-                cull_mode: vk::CullModeFlags::FRONT,
-                ..GraphicsDesc::new("volume_march.box", shaders.get(volume_march_vert::FILE)?)
-            },
-        )?;
+        // Same G-buffer targets and reverse-Z depth test as the mesh pass (nearer is greater);
+        // drawn full screen, or over the volume box's back faces (front faces culled).
+        let desc = |name: &str, vertex, cull_mode| -> GfxResult<Pipeline> {
+            Pipeline::graphics(
+                gpu,
+                &GraphicsDesc {
+                    fragment: Some(shaders.get(sh::FILE)?),
+                    color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
+                    depth_format: Some(DEPTH_FORMAT),
+                    depth_test: true,
+                    depth_write: true,
+                    depth_compare: vk::CompareOp::GREATER,
+                    cull_mode,
+                    ..GraphicsDesc::new(name, vertex)
+                },
+            )
+        };
+        let pipeline = desc("volume_march", shaders.get(fullscreen_vert::FILE)?, vk::CullModeFlags::NONE)?;
+        let boxed = desc("volume_march.box", shaders.get(volume_march_vert::FILE)?, vk::CullModeFlags::FRONT)?;
         Ok(Self { pipeline, boxed })
     }
 
