@@ -395,6 +395,9 @@ pub struct RenderSettings {
     pub sky: SkySettings,
     /// Voxel volumes of the scene: cubes, first-hit ray march or accumulation.
     pub voxel: VoxelRenderSettings,
+    /// Scene voxel source: GPU voxelization of the scene's meshes inside the frame.
+    #[serde(default)]
+    pub gpu_voxels: GpuVoxelSettings,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -652,5 +655,26 @@ impl Default for VoxelRenderSettings {
             cube_scale: 1.0,
             show_normals: false,
         }
+    }
+}
+
+/// Scene voxel source "GPU voxelization of the scene's meshes": the renderer voxelizes every
+/// mesh instance on the GPU into a volume placed on the meshes' bounds (fitted when the source
+/// is created) and draws it with the voxel passes, without a CPU round trip. Off by default.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GpuVoxelSettings {
+    pub enabled: bool,
+    /// Voxels along the longest side of the meshes' bounds (at most maxImageDimension3D).
+    pub resolution: u32,
+    /// Re-voxelize every frame (the original's real-time mode); otherwise once, then only when
+    /// `Renderer::request_revoxelize` is called.
+    pub auto_refresh: bool,
+    /// Draw only the voxels (the meshes are voxelized but not rasterized or shadowed).
+    pub hide_meshes: bool,
+}
+
+impl Default for GpuVoxelSettings {
+    fn default() -> Self {
+        Self { enabled: false, resolution: 128, auto_refresh: false, hide_meshes: false }
     }
 }

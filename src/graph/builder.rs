@@ -177,6 +177,12 @@ impl<'g, 'a> PassBuilder<'g, 'a> {
         self.write(h, Access::StorageWrite, Some(b), true, None)
     }
 
+    /// A read of an image that the pass binds outside the graph (a pooled descriptor set):
+    /// ordered and transitioned like any read, but bound by nothing.
+    pub fn reads(self, h: &Handle<Image>, access: Access) -> Self {
+        self.read(h, access, None, SamplerInfo::NEAREST_CLAMP)
+    }
+
     pub fn transfer_src(self, h: &Handle<Image>) -> Self {
         self.read(h, Access::TransferSrc, None, SamplerInfo::NEAREST_CLAMP)
     }

@@ -27,6 +27,9 @@ use crate::settings::{ScalarMode, VoxelRenderMode, VoxelRenderSettings};
 use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
 use crate::settings::{DebugChannel, RenderSettings, View};
 use crate::vk::Access;
+use super::gpu_voxels::GpuVoxelSource;
+use super::passes::voxel_convert::VoxelConvertPass;
+use super::passes::voxelize_gpu::{VoxelizeGpuInputs, VoxelizeGpuPass, VoxelizeGpuSettings};
 
 pub struct Passes {
     pub shadow: ShadowPass,
@@ -46,6 +49,8 @@ pub struct Passes {
     pub volume_accum: VolumeAccumPass,
     pub voxel_raster: VoxelRasterPass,
     pub voxel_shadow: VoxelShadowPass,
+    pub voxelize_gpu: VoxelizeGpuPass,
+    pub voxel_convert: VoxelConvertPass,
 }
 
 /// The persistent shadow map this frame, and whether it must be re-rendered.
@@ -69,6 +74,8 @@ pub struct FrameInputs<'a> {
     /// The scene's voxel volumes and the camera position they are placed relative to.
     pub volumes: &'a VolumesGpu,
     pub eye: glam::DVec3,
+    /// The GPU-voxelized scene (drawn like a volume) and whether this frame re-voxelizes it.
+    pub gpu_voxels: Option<(&'a GpuVoxelSource, bool)>,
 }
 
 /// Volumes drawn by the first-hit ray march, by the accumulation, and as cubes this frame.
@@ -84,17 +91,54 @@ pub fn voxel_pass_volumes<'v>(volumes: &'v VolumesGpu, s: &VoxelRenderSettings) 
     }
 }
 
+/// `voxel_pass_volumes` plus the GPU-voxelized scene (a colour volume: ray-marched or cubes).
+pub fn voxel_pass_volumes_with<'v>(volumes: &'v VolumesGpu, gpu_voxels: Option<&'v GpuVoxelSource>, s: &VoxelRenderSettings) -> (Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>) {
+    let (mut march, accum, mut cubes) = voxel_pass_volumes(volumes, s);
+    match (gpu_voxels, s.mode) {
+        (Some(src), VoxelRenderMode::RayMarch) => march.push(&src.render),
+        (Some(src), VoxelRenderMode::Cubes) => cubes.push(&src.render),
+        _ => {}
+    }
+    (march, accum, cubes)
+}
+
+/// Re-voxelizes the scene's meshes into `src` inside the graph: clear + voxelize_gpu (packed
+/// R32_UINT), voxel_convert (render colour, face count reset), the occupancy / face build, and
+/// voxel_publish (everything readable by the voxel passes, which bind it outside the graph).
+fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a Passes, src: &'a GpuVoxelSource) {
+    let (packed, normal) = src.volume.import_discard(g, "gpu_voxels.packed");
+    let settings = VoxelizeGpuSettings::default();
+    let vox = p.voxelize_gpu.add(g, VoxelizeGpuInputs { geometry: &src.geometry, mapping: src.mapping, color: packed, normal }, &settings);
+    let r = &src.render;
+    let discard = |img: &crate::vk::Image| ImportedImage::owned(img, crate::vk::raw::ImageLayout::UNDEFINED, crate::vk::raw::PipelineStageFlags2::ALL_COMMANDS, crate::vk::raw::AccessFlags2::empty());
+    let mut color = g.import("gpu_voxels.color", discard(&r.image));
+    let mut bricks = g.import("gpu_voxels.bricks", discard(&r.bricks));
+    let mut coarse = g.import("gpu_voxels.coarse", discard(&r.coarse));
+    p.voxel_convert.add(g, &vox.color, &mut color, &r.indirect, r.dims);
+    p.volume_build.add(g, &color, &mut bricks, &mut coarse, &r.faces, &r.indirect, src.build_push());
+    p.voxel_convert.add_publish(g, [&color, &bricks, &coarse]);
+    for h in [&color, &bricks, &coarse] {
+        g.export(h, Access::Sampled);
+    }
+    g.export(&vox.color, Access::StorageRead);
+    g.export(&vox.normal, Access::StorageRead);
+}
+
 /// Records the frame's passes; the result is written into `target`.
 pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handle<Image>) {
     let p = i.passes;
     let s = i.settings;
+    if let Some((src, true)) = i.gpu_voxels {
+        add_gpu_voxelize(g, p, src);
+    }
+    let gpu_voxels = i.gpu_voxels.map(|(src, _)| src);
     let shadow = match (i.shadow_map, i.data.shadow.as_ref(), i.scene) {
         (Some(map), Some(frame), Some(scene)) => {
             let mut h = g.import("shadow.map", map.image);
             if map.render {
                 p.shadow.add(g, ShadowInputs { scene, frame, instances: &i.buffers.shadow_instances }, &mut h, &s.shadow);
                 // Solid voxels (first hit or cubes; not accumulated ones) cast shadows too.
-                let (march, _, cubes) = voxel_pass_volumes(i.volumes, &s.voxel);
+                let (march, _, cubes) = voxel_pass_volumes_with(i.volumes, gpu_voxels, &s.voxel);
                 let o = frame.constants.camera_offset;
                 let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
                 for (k, v) in march.into_iter().chain(cubes).enumerate() {
@@ -111,7 +155,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     };
     let mut gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws, parallax: s.parallax.push() }, &s.gbuffer);
     // Voxel volumes into the same G-buffer (none of these passes exists without volumes).
-    let (march, accum, cubes) = voxel_pass_volumes(i.volumes, &s.voxel);
+    let (march, accum, cubes) = voxel_pass_volumes_with(i.volumes, gpu_voxels, &s.voxel);
     if !march.is_empty() {
         let list = march.into_iter().map(|v| (v, v.push(i.eye, &s.voxel))).collect();
         p.volume_march.add(g, &mut gbuffer, i.buffers, list, i.data.constants.camera[0]);

@@ -14,6 +14,7 @@ pub mod volume_gpu;
 pub mod shadow_setup;
 pub mod brdf;
 pub mod cascade_setup;
+pub mod gpu_voxels;
 
 use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage};
 use crate::scene::Scene;
@@ -65,6 +66,13 @@ pub struct Renderer {
     exposure_time: Option<f32>,
     /// The scene's voxel volumes on the GPU (uploaded by `set_scene`).
     pub volumes: volume_gpu::VolumesGpu,
+    /// GPU voxelization of the scene's meshes (settings.gpu_voxels), its pending on-demand
+    /// request, how many frames voxelized, and the last creation error (with its resolution:
+    /// not retried until the resolution or the scene changes).
+    pub gpu_voxels: Option<gpu_voxels::GpuVoxelSource>,
+    revoxelize_requested: bool,
+    pub gpu_voxelize_count: u64,
+    pub gpu_voxel_error: Option<(u32, String)>,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
@@ -86,6 +94,8 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         volume_accum: passes::volume_accum::VolumeAccumPass::new(gpu, shaders)?,
         voxel_raster: passes::voxel_raster::VoxelRasterPass::new(gpu, shaders)?,
         voxel_shadow: passes::voxel_shadow::VoxelShadowPass::new(gpu, shaders)?,
+        voxelize_gpu: passes::voxelize_gpu::VoxelizeGpuPass::new(gpu, shaders)?,
+        voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,
     })
 }
 
@@ -112,6 +122,10 @@ impl Renderer {
             exposure_state: None,
             exposure_time: None,
             volumes: volume_gpu::VolumesGpu::empty(),
+            gpu_voxels: None,
+            revoxelize_requested: false,
+            gpu_voxelize_count: 0,
+            gpu_voxel_error: None,
         })
     }
 
@@ -127,6 +141,63 @@ impl Renderer {
         self.scene = Some(gpu_scene);
         self.invalidate_shadow_map();
         Ok(())
+    }
+
+    /// Re-voxelizes the scene's meshes (GPU voxel source) in the next recorded frame.
+    pub fn request_revoxelize(&mut self) {
+        self.revoxelize_requested = true;
+    }
+
+    /// (Re)creates the GPU voxel source from `scene`'s meshes at `resolution`. On error (e.g. a
+    /// resolution above maxImageDimension3D) the previous source stays and is still drawn.
+    pub fn set_gpu_voxel_source(&mut self, scene: &Scene, resolution: u32) -> GfxResult<()> {
+        let layouts = volume_gpu::VolumeLayouts {
+            march: self.passes.volume_march.volume_layout(),
+            accum: self.passes.volume_accum.volume_layout(),
+            raster: self.passes.voxel_raster.volume_layout(),
+        };
+        match gpu_voxels::GpuVoxelSource::new(&self.gpu, &self.passes.voxelize_gpu, scene, resolution, layouts) {
+            Ok(src) => {
+                // Frames in flight may still read the previous source.
+                self.gpu.wait_idle()?;
+                self.gpu_voxels = Some(src);
+                self.gpu_voxel_error = None;
+                self.revoxelize_requested = true;
+                Ok(())
+            }
+            Err(e) => {
+                self.gpu_voxel_error = Some((resolution, e.to_string()));
+                Err(e)
+            }
+        }
+    }
+
+    /// Before a frame: creates / resizes / re-uploads the GPU voxel source as the settings and
+    /// the scene ask, and says whether this frame voxelizes (`should_run`).
+    fn prepare_gpu_voxels(&mut self, scene: &Scene, settings: &RenderSettings) -> GfxResult<bool> {
+        let s = &settings.gpu_voxels;
+        if !s.enabled {
+            return Ok(false);
+        }
+        let failed = self.gpu_voxel_error.as_ref().is_some_and(|(r, _)| *r == s.resolution);
+        if !failed && self.gpu_voxels.as_ref().is_none_or(|v| v.resolution != s.resolution) {
+            if let Err(e) = self.set_gpu_voxel_source(scene, s.resolution) {
+                log::error!("GPU voxelization: {e}");
+            }
+        }
+        let Some(src) = self.gpu_voxels.as_mut() else { return Ok(false) };
+        let vs = passes::voxelize_gpu::VoxelizeGpuSettings { enabled: true, resolution: s.resolution, auto_refresh: s.auto_refresh, ..Default::default() };
+        let run = vs.should_run(std::mem::take(&mut self.revoxelize_requested) || !src.voxelized);
+        if run && gpu_voxels::scene_key(scene) != src.scene_key {
+            // The nodes moved: the voxelizer reads world-space vertices.
+            self.gpu.wait_idle()?;
+            src.update_geometry(&self.gpu, &self.passes.voxelize_gpu, scene)?;
+        }
+        if run {
+            src.voxelized = true;
+            self.gpu_voxelize_count += 1;
+        }
+        Ok(run)
     }
 
     /// Loads the post chain's files (LUT, sky images); on error nothing changes and the error
@@ -254,7 +325,17 @@ impl Renderer {
             self.volumes.refresh_faces(&self.gpu, scene, &self.passes.volume_build, &settings.voxel)?;
         }
         let extent = target.extent;
-        let data = extract(scene, extent.width, extent.height, settings, frame_index, time);
+        let voxelize_now = self.prepare_gpu_voxels(scene, settings)?;
+        if voxelize_now {
+            self.invalidate_shadow_map();
+        }
+        let mut data = extract(scene, extent.width, extent.height, settings, frame_index, time);
+        if settings.gpu_voxels.enabled && settings.gpu_voxels.hide_meshes && self.gpu_voxels.is_some() {
+            data.draws.clear();
+            if let Some(sh) = data.shadow.as_mut() {
+                sh.draws.clear();
+            }
+        }
         self.buffers[slot].write(&self.gpu, &data)?;
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
@@ -264,7 +345,7 @@ impl Renderer {
             use std::hash::{Hash, Hasher};
             let mut h = std::collections::hash_map::DefaultHasher::new();
             let v = &settings.voxel;
-            (v.mode as u32, v.scalar as u32, v.iso.to_bits(), self.volumes.volumes.len()).hash(&mut h);
+            (v.mode as u32, v.scalar as u32, v.iso.to_bits(), self.volumes.volumes.len(), settings.gpu_voxels.enabled && self.gpu_voxels.is_some()).hash(&mut h);
             h.finish()
         };
         let shadow_key = data.shadow.as_ref().map(|s| (s.key ^ voxel_key, s.map_size));
@@ -275,11 +356,15 @@ impl Renderer {
         };
         let exposure = if settings.auto_exposure.enabled { Some(self.exposure_input(time)?) } else { None };
         let eye = extract::camera_of(scene).position;
+        let gpu_voxels_in = match (&self.gpu_voxels, settings.gpu_voxels.enabled) {
+            (Some(src), true) if src.voxelized => Some((src, voxelize_now)),
+            _ => None,
+        };
         let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, .. } = self;
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = Graph::new(extent);
         let mut out = g.import("output", target);
-        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, eye };
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, eye, gpu_voxels: gpu_voxels_in };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);

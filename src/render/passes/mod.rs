@@ -18,3 +18,4 @@ pub mod volume_build;
 pub mod volume_march;
 pub mod voxel_raster;
 pub mod voxel_shadow;
+pub mod voxel_convert;

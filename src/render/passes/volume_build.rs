@@ -5,7 +5,7 @@
 //! through a pooled descriptor set and need no graph barriers.
 #![deny(unsafe_code)]
 use crate::gpu_types::VolumePush;
-use crate::graph::{Executor, Graph, ImportedImage};
+use crate::graph::{Executor, Graph, Handle, Image as GraphImage, ImportedImage};
 use crate::shaders::gen::{volume_occupancy_coarse_comp as coarse_sh, volume_occupancy_comp as occ_sh, voxel_faces_comp as faces_sh};
 use crate::shaders::ShaderLibrary;
 use crate::vk::{raw as vk, Access, Buffer, GfxResult, Gpu, Image, PassKind, Pipeline};
@@ -59,39 +59,7 @@ impl VolumeBuildPass {
         let volume = g.import("volume", import(t.volume, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL));
         let mut bricks = g.import("volume.bricks", import(t.bricks, vk::ImageLayout::UNDEFINED));
         let mut coarse = g.import("volume.coarse", import(t.coarse, vk::ImageLayout::UNDEFINED));
-        let (occ, crs, fcs) = (&self.occupancy, &self.coarse, &self.faces);
-        let bytes = bytemuck::bytes_of(&push).to_vec();
-        let b3 = bytes.clone();
-        let c = t.coarse.info.extent;
-        let dims = push.dims;
-        g.pass("volume_occupancy", PassKind::Compute)
-            .sampled(occ_sh::SRC_VOLUME, &volume)
-            .storage_write(occ_sh::BRICKS_OUT, &mut bricks)
-            .record(move |ctx| {
-                ctx.bind(occ)?;
-                ctx.rec.push_constants(occ, &bytes)?;
-                ctx.rec.dispatch(groups(e.width), groups(e.height), groups(e.depth));
-                Ok(())
-            });
-        g.pass("volume_occupancy.coarse", PassKind::Compute)
-            .storage_read(coarse_sh::BRICKS_IN, &bricks)
-            .storage_write(coarse_sh::COARSE_OUT, &mut coarse)
-            .record(move |ctx| {
-                ctx.bind(crs)?;
-                ctx.rec.dispatch(groups(c.width), groups(c.height), groups(c.depth));
-                Ok(())
-            });
-        g.pass("voxel_faces", PassKind::Compute)
-            .sampled(faces_sh::SRC_VOLUME, &volume)
-            .storage_buffer(faces_sh::FACES, t.faces)
-            .storage_buffer(faces_sh::DRAW, t.indirect)
-            .side_effect()
-            .record(move |ctx| {
-                ctx.bind(fcs)?;
-                ctx.rec.push_constants(fcs, &b3)?;
-                ctx.rec.dispatch(groups(dims[0]), groups(dims[1]), groups(dims[2]));
-                Ok(())
-            });
+        self.add(&mut g, &volume, &mut bricks, &mut coarse, t.faces, t.indirect, push);
         g.export(&bricks, Access::Sampled);
         g.export(&coarse, Access::Sampled);
         let t0 = std::time::Instant::now();
@@ -113,4 +81,49 @@ impl VolumeBuildPass {
         t.push(("volume_build.wall".into(), wall));
         Ok(t)
     }
+
+    /// Declares the build on `g` (also used inside a frame, after the GPU voxelizer): `volume`
+    /// is read sampled, `bricks` / `coarse` are overwritten, the face list is appended to the
+    /// count already in `indirect` (zero it first).
+    #[allow(clippy::too_many_arguments)]
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, volume: &Handle<GraphImage>, bricks: &mut Handle<GraphImage>, coarse: &mut Handle<GraphImage>, faces: &'a Buffer, indirect: &'a Buffer, push: VolumePush) {
+        let e = side3(push.dims, 8);
+        let c = side3(push.dims, 32);
+        let (occ, crs, fcs) = (&self.occupancy, &self.coarse, &self.faces);
+        let bytes = bytemuck::bytes_of(&push).to_vec();
+        let b3 = bytes.clone();
+        let dims = push.dims;
+        g.pass("volume_occupancy", PassKind::Compute)
+            .sampled(occ_sh::SRC_VOLUME, volume)
+            .storage_write(occ_sh::BRICKS_OUT, bricks)
+            .record(move |ctx| {
+                ctx.bind(occ)?;
+                ctx.rec.push_constants(occ, &bytes)?;
+                ctx.rec.dispatch(groups(e[0]), groups(e[1]), groups(e[2]));
+                Ok(())
+            });
+        g.pass("volume_occupancy.coarse", PassKind::Compute)
+            .storage_read(coarse_sh::BRICKS_IN, bricks)
+            .storage_write(coarse_sh::COARSE_OUT, coarse)
+            .record(move |ctx| {
+                ctx.bind(crs)?;
+                ctx.rec.dispatch(groups(c[0]), groups(c[1]), groups(c[2]));
+                Ok(())
+            });
+        g.pass("voxel_faces", PassKind::Compute)
+            .sampled(faces_sh::SRC_VOLUME, volume)
+            .storage_buffer(faces_sh::FACES, faces)
+            .storage_buffer(faces_sh::DRAW, indirect)
+            .side_effect()
+            .record(move |ctx| {
+                ctx.bind(fcs)?;
+                ctx.rec.push_constants(fcs, &b3)?;
+                ctx.rec.dispatch(groups(dims[0]), groups(dims[1]), groups(dims[2]));
+                Ok(())
+            });
+    }
+}
+
+fn side3(d: [u32; 4], s: u32) -> [u32; 3] {
+    [d[0], d[1], d[2]].map(|x| x.div_ceil(s).max(1))
 }

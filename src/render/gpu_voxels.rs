@@ -1,0 +1,113 @@
+//! The scene voxel source "GPU voxelization of the scene's meshes": the voxelizer's input
+//! geometry (uploaded from the scene's instances), its packed `VoxelVolume` and a matching
+//! render `VolumeGpu` (RGBA16F colour, occupancy, face list) that `build_frame` refreshes inside
+//! the frame's graph (voxelize_gpu, voxel_convert, volume build, publish) with no CPU readback.
+//! The grid is fitted to the meshes' bounds when the source is created (cubic voxels, the CPU
+//! voxelizer's `GridMapping`); meshes moved outside it later are clipped.
+#![deny(unsafe_code)]
+use super::passes::voxel_convert::RENDER_COLOR_FORMAT;
+use super::passes::voxelize_gpu::VoxelizeGpuPass;
+use super::voxel_volume::{VoxelVolume, VoxelizeGeometry};
+use super::volume_gpu::{VolumeGpu, VolumeLayouts, OCCUPANCY_FORMAT};
+use crate::gpu_types::VolumePush;
+use crate::scene::Scene;
+use crate::voxel::voxelize::GridMapping;
+use crate::vk::{raw as vk, Buffer, DescriptorPool, GfxError, GfxResult, Gpu, Image, ImageInfo, MemoryLocation, Sampler, SamplerInfo};
+use glam::DVec3;
+
+pub struct GpuVoxelSource {
+    pub geometry: VoxelizeGeometry,
+    pub mapping: GridMapping,
+    pub resolution: u32,
+    pub volume: VoxelVolume,
+    pub render: VolumeGpu,
+    /// The render volume holds a voxelization (false until the first voxelizing frame).
+    pub voxelized: bool,
+    /// Hash of the instance transforms the geometry was uploaded with.
+    pub scene_key: u64,
+    _pool: DescriptorPool,
+    _samplers: [Sampler; 2],
+}
+
+/// Hash of the scene's instance transforms and meshes (changes when a node moves).
+pub fn scene_key(scene: &Scene) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for i in scene.instances() {
+        i.mesh.hash(&mut h);
+        for v in i.world.to_cols_array() {
+            v.to_bits().hash(&mut h);
+        }
+    }
+    h.finish()
+}
+
+impl GpuVoxelSource {
+    /// Uploads the scene's meshes and creates the volumes at `resolution` voxels along the
+    /// longest side of their bounds. A resolution above `maxImageDimension3D` is an error.
+    pub fn new(gpu: &Gpu, pass: &VoxelizeGpuPass, scene: &Scene, resolution: u32, layouts: VolumeLayouts) -> GfxResult<Self> {
+        let inputs = crate::voxel::input::from_scene(scene);
+        let geometry = pass.upload(gpu, &inputs)?;
+        let mapping = geometry.mapping(resolution)?;
+        let dims = mapping.dims;
+        let volume = VoxelVolume::new(gpu, "gpu_voxels", dims)?;
+        let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+        let image = Image::new(gpu, "gpu_voxels.render", ImageInfo::d3(RENDER_COLOR_FORMAT, dims, usage))?;
+        let side = |s: u32| dims.map(|x| x.div_ceil(s).max(1));
+        let bricks = Image::new(gpu, "gpu_voxels.bricks", ImageInfo::d3(OCCUPANCY_FORMAT, side(8), usage))?;
+        let coarse = Image::new(gpu, "gpu_voxels.coarse", ImageInfo::d3(OCCUPANCY_FORMAT, side(32), usage))?;
+        // A surface voxelization holds O(side^2) voxels; the face pass drops what exceeds this.
+        let longest = dims.iter().copied().max().unwrap_or(1) as u64;
+        let capacity = (dims.iter().map(|&d| d as u64).product::<u64>()).min(16 * longest * longest).max(64) as u32;
+        let faces = Buffer::new(gpu, "gpu_voxels.faces", capacity as u64 * 8, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuOnly)?;
+        let indirect = Buffer::with_data(
+            gpu,
+            "gpu_voxels.indirect",
+            bytemuck::cast_slice(&[0u32, 1, 0, 0]),
+            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::INDIRECT_BUFFER,
+        )?;
+        let linear = Sampler::new(gpu, "gpu_voxels.sampler", SamplerInfo { wrap_u: vk::SamplerAddressMode::CLAMP_TO_EDGE, ..SamplerInfo::LINEAR_CLAMP })?;
+        let nearest = Sampler::new(gpu, "gpu_voxels.occupancy.sampler", SamplerInfo::NEAREST_CLAMP)?;
+        let pool = DescriptorPool::new(gpu, "gpu_voxels.pool", 3, 3)?;
+        let images = [(0, image.view, linear.raw), (1, bricks.view, nearest.raw), (2, coarse.view, nearest.raw)];
+        let f = |v: [f32; 3]| DVec3::from(v.map(f64::from));
+        let render = VolumeGpu {
+            name: "gpu_voxels".into(),
+            dims,
+            origin: f(mapping.origin),
+            voxel_size: f(mapping.voxel_size),
+            scalar: false,
+            march_set: pool.allocate_images(layouts.march, &images)?,
+            accum_set: pool.allocate_images(layouts.accum, &images)?,
+            raster_set: pool.allocate_images(layouts.raster, &images)?,
+            image,
+            bricks,
+            coarse,
+            faces,
+            indirect,
+            face_capacity: capacity,
+            faces_iso: 0.0,
+            build_ms: Vec::new(),
+        };
+        if render.dims != volume.dims {
+            return Err(GfxError::Invalid("gpu voxels: volume dims mismatch".into()));
+        }
+        Ok(Self { geometry, mapping, resolution, volume, render, voxelized: false, scene_key: scene_key(scene), _pool: pool, _samplers: [linear, nearest] })
+    }
+
+    /// Re-uploads the voxelizer's geometry from `scene` (its nodes moved); the grid stays.
+    pub fn update_geometry(&mut self, gpu: &Gpu, pass: &VoxelizeGpuPass, scene: &Scene) -> GfxResult<()> {
+        let inputs = crate::voxel::input::from_scene(scene);
+        self.geometry = pass.upload(gpu, &inputs)?;
+        self.scene_key = scene_key(scene);
+        Ok(())
+    }
+
+    /// Push constants of the occupancy / face build (a colour volume, every face capacity).
+    pub fn build_push(&self) -> VolumePush {
+        let d = self.render.dims;
+        let mut push = VolumePush { dims: [d[0], d[1], d[2], 0], ..Default::default() };
+        push.params = [0.0, 0.0, self.render.face_capacity as f32, 0.0];
+        push
+    }
+}
