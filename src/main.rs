@@ -89,6 +89,8 @@ fn main() -> ExitCode {
                 cascades: false,
                 parallax: false,
                 voxel_mode: (voxen::settings::VoxelRenderMode::RayMarch, voxen::settings::ScalarMode::Iso),
+                gpu_voxelize: None,
+                voxels_only: false,
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
             render_cmd::run(&args)

@@ -58,6 +58,13 @@ pub struct RenderArgs {
     /// composited through the transfer function; others ray-marched), off.
     #[arg(long = "voxel-mode", default_value = "raymarch", value_parser = parse_voxel_mode)]
     pub voxel_mode: (crate::settings::VoxelRenderMode, crate::settings::ScalarMode),
+    /// Voxelize the scene's meshes on the GPU inside the frame at RES voxels along the longest
+    /// side of their bounds, and draw the voxels with --voxel-mode.
+    #[arg(long = "gpu-voxelize", value_name = "RES")]
+    pub gpu_voxelize: Option<u32>,
+    /// With --gpu-voxelize: draw only the voxels (hide the meshes).
+    #[arg(long = "voxels-only", requires = "gpu_voxelize")]
+    pub voxels_only: bool,
 }
 
 /// Parses `--voxel-mode`.
@@ -113,6 +120,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     (settings.voxel.mode, settings.voxel.scalar) = args.voxel_mode;
     let mut headless = Headless::new(&gpu, w, h)?;
     headless.renderer.set_scene(&scene, &settings)?;
+    if let Some(res) = args.gpu_voxelize {
+        settings.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: false, hide_meshes: args.voxels_only };
+        headless.renderer.set_gpu_voxel_source(&scene, res).map_err(|e| anyhow!("--gpu-voxelize {res}: {e}"))?;
+    }
     headless.renderer.set_post_assets(&args.post.assets())?;
     let t_render = Instant::now();
     let image = headless.render_frames(&scene, &settings, args.frames, |frame, before| {
