@@ -259,6 +259,14 @@ impl App {
                 }
                 UiAction::Screenshot => self.want_screenshot = true,
                 UiAction::Shutdown => el.exit(),
+                UiAction::Revoxelize => {
+                    if let Some(r) = self.running.as_mut() {
+                        r.renderer.request_revoxelize();
+                        if let Some((res, e)) = r.renderer.gpu_voxel_error.as_ref() {
+                            self.status.push(format!("GPU voxelization at {res}: {e}"));
+                        }
+                    }
+                }
             }
         }
     }

@@ -140,6 +140,12 @@ impl Renderer {
         self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, &self.passes.volume_build, layouts, &settings.voxel)?;
         self.scene = Some(gpu_scene);
         self.invalidate_shadow_map();
+        // The GPU voxel source follows the new scene (recreated by the next frame that wants it).
+        if self.gpu_voxels.is_some() {
+            self.gpu.wait_idle()?;
+            self.gpu_voxels = None;
+        }
+        self.gpu_voxel_error = None;
         Ok(())
     }
 

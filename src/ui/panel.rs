@@ -13,6 +13,8 @@ pub enum UiAction {
     RecompileShaders,
     Screenshot,
     Shutdown,
+    /// Re-voxelize the scene's meshes (GPU voxel source, on-demand mode).
+    Revoxelize,
 }
 
 pub struct PanelModel<'a> {
@@ -55,6 +57,7 @@ pub fn show(ui: &mut egui::Ui, m: PanelModel) {
             passes(ui, m.settings);
             post(ui, m.settings);
             voxels(ui, m.settings);
+            gpu_voxels(ui, m.settings, m.actions);
             view(ui, m.settings);
             cameras(ui, m.scene);
             scene(ui, m.scene_path, m.status, m.actions);
@@ -331,5 +334,19 @@ fn voxels(ui: &mut egui::Ui, s: &mut RenderSettings) {
         ui.add(egui::Slider::new(&mut v.max_opacity, 0.0..=1.0).text("max opacity / voxel"));
         ui.add(egui::Slider::new(&mut v.cube_scale, 0.05..=1.0).text("cube scale"));
         ui.checkbox(&mut v.show_normals, "show normals as colour");
+    });
+}
+
+/// GPU voxel source: the scene's meshes voxelized on the GPU inside the frame.
+fn gpu_voxels(ui: &mut egui::Ui, s: &mut RenderSettings, actions: &mut Vec<UiAction>) {
+    egui::CollapsingHeader::new("GPU voxelization").default_open(false).show(ui, |ui| {
+        let g = &mut s.gpu_voxels;
+        ui.checkbox(&mut g.enabled, "voxelize the scene's meshes (drawn with the voxel mode)");
+        ui.add(egui::Slider::new(&mut g.resolution, 8..=1024).logarithmic(true).text("resolution (longest side)"));
+        ui.checkbox(&mut g.auto_refresh, "auto-refresh (every frame)");
+        ui.checkbox(&mut g.hide_meshes, "voxels only (hide the meshes)");
+        if ui.add_enabled(g.enabled && !g.auto_refresh, egui::Button::new("Re-voxelize")).clicked() {
+            actions.push(UiAction::Revoxelize);
+        }
     });
 }
