@@ -48,6 +48,11 @@ pub struct BenchArgs {
     /// raymarch, cubes, accumulate, off.
     #[arg(long = "voxel-modes", num_args = 1.., default_values = ["raymarch"], value_parser = super::render_cmd::parse_voxel_mode)]
     pub voxel_modes: Vec<(crate::settings::VoxelRenderMode, crate::settings::ScalarMode)>,
+    /// Frame mode: after each run, repeat it with the scene's meshes GPU-voxelized in real-time
+    /// mode (auto-refresh: voxelize + convert + occupancy/face build every frame) at each
+    /// resolution, drawn with the voxel mode (`--gpu-voxelize 64 128 256`).
+    #[arg(long = "gpu-voxelize", num_args = 1..)]
+    pub gpu_voxelize: Vec<u32>,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -117,6 +122,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
                     println!("{label} {w}x{h}: voxel mode {vmode:?} (scalar {smode:?})");
                 }
                 measure_frame(&gpu, &scene, &settings, &label, (w, h), args.frames)?;
+                for &res in &args.gpu_voxelize {
+                    let mut gv = settings;
+                    gv.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: true, hide_meshes: false };
+                    measure_frame(&gpu, &scene, &gv, &format!("{label}+gv{res}"), (w, h), args.frames)?;
+                }
             }
         }
     }
@@ -147,7 +157,13 @@ fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettin
         push_all(&mut cpu_ms, hl.renderer.cpu_timings());
     }
     let mut total_gpu = 0.0;
+    // Real-time GPU voxelization: the passes it adds and the march that draws it.
+    let gv_pass = |n: &str| n.starts_with("voxelize_gpu") || n.starts_with("volume_occupancy") || ["voxel_convert", "voxel_faces", "voxel_publish", "volume_march", "voxel_raster"].contains(&n);
+    let mut gv_ms = 0.0;
     for (pass, v) in gpu_ms.iter_mut() {
+        if gv_pass(pass) {
+            gv_ms += median(&mut v.clone());
+        }
         let g = median(v);
         total_gpu += g;
         let c = cpu_ms.iter_mut().find(|(n, _)| n == pass).map(|(_, v)| median(v)).unwrap_or(f64::NAN);
@@ -163,6 +179,10 @@ fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettin
         hl.renderer.stats.draws,
         hl.renderer.stats.transient_bytes as f64 / (1024.0 * 1024.0)
     );
+    if settings.gpu_voxels.enabled {
+        let dims = hl.renderer.gpu_voxels.as_ref().map(|v| v.render.dims);
+        println!("{label}: GPU voxelization {dims:?} real-time cost (voxelize + convert + build + draw) {gv_ms:.3} ms GPU per frame");
+    }
     Ok(())
 }
 
