@@ -93,3 +93,26 @@ fn info_prints_device_limits_and_heaps() {
     let s = String::from_utf8_lossy(&out.stdout);
     assert!(s.contains("device") && s.contains("maxImageDimension3D") && s.contains("heap 0"), "{s}");
 }
+
+#[test]
+fn render_gpu_voxelize_draws_voxels_and_rejects_an_unsupported_resolution() {
+    if !gpu_allowed() {
+        return;
+    }
+    let Some(assets) = common::assets() else { return };
+    let duck = assets.join("gltf_samples/Duck/glTF/Duck.gltf");
+    let dir = common::temp_dir("gpu_voxelize");
+    let out_png = dir.join("duck.png");
+    let out = voxen().arg("render").arg(&duck).args(["--gpu-voxelize", "32", "--voxels-only", "--voxel-mode", "cubes", "--size", "64x48", "--out"]).arg(&out_png).output().expect("run");
+    let so = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(so.contains("voxelize_gpu") && so.contains("voxel_convert") && so.contains("voxel_raster"), "{so}");
+    let img = image::open(&out_png).expect("png").to_rgba8();
+    // Duck yellow where the voxels are drawn.
+    let yellow = img.pixels().filter(|p| p[0] > 120 && p[1] > 100 && p[2] < 60).count();
+    assert!(yellow > 100, "{yellow} yellow pixels");
+    let out = voxen().arg("render").arg(&duck).args(["--gpu-voxelize", "100000", "--size", "32x32", "--out"]).arg(dir.join("bad.png")).output().expect("run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("--gpu-voxelize 100000") && err.contains("maxImageDimension3D"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

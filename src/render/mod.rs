@@ -285,6 +285,10 @@ impl Renderer {
             self.shader_generation = self.shaders.generation;
             match build_passes(&self.gpu, &self.shaders, self.output_format) {
                 Ok(p) => {
+                    // The GPU voxel source's sets came from the old pipelines: rebuilt on demand.
+                    if self.gpu_voxels.take().is_some() {
+                        let _ = self.gpu.wait_idle();
+                    }
                     self.passes = p;
                     self.pipeline_error = None;
                     self.rebind_materials = true;
