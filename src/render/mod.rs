@@ -286,8 +286,9 @@ impl Renderer {
             match build_passes(&self.gpu, &self.shaders, self.output_format) {
                 Ok(p) => {
                     // The GPU voxel source's sets came from the old pipelines: rebuilt on demand.
-                    if self.gpu_voxels.take().is_some() {
+                    if self.gpu_voxels.is_some() {
                         let _ = self.gpu.wait_idle();
+                        self.gpu_voxels = None;
                     }
                     self.passes = p;
                     self.pipeline_error = None;
