@@ -208,7 +208,7 @@ fn unsupported_resolution_is_an_error_and_the_previous_volume_stays() {
     let mut h = Headless::new(&gpu, W, H).expect("headless");
     h.renderer.set_scene(&scene, &s).expect("upload");
     let good = h.render(&scene, &s, 1).expect("render");
-    let e = h.renderer.set_gpu_voxel_source(&scene, max + 1).err().expect("too large").to_string();
+    let e = h.renderer.set_gpu_voxel_source(&scene, max + 1).expect_err("too large").to_string();
     assert!(e.contains("maxImageDimension3D") && e.contains(&(max + 1).to_string()), "{e}");
     assert_eq!(h.renderer.gpu_voxels.as_ref().map(|v| v.resolution), Some(RES), "the previous source stays");
     // Through the settings: the frame still renders (no panic, no error), with the old voxels.
