@@ -10,6 +10,7 @@ pub mod passes;
 pub mod post_assets;
 pub mod scene_gpu;
 pub mod voxel_volume;
+pub mod terrain_stream;
 pub mod volume_gpu;
 pub mod shadow_setup;
 pub mod brdf;
@@ -65,6 +66,8 @@ pub struct Renderer {
     exposure_time: Option<f32>,
     /// The scene's voxel volumes on the GPU (uploaded by `set_scene`).
     pub volumes: volume_gpu::VolumesGpu,
+    /// The scene's terrain streamed into `volumes` (its last volume), when it has one.
+    pub terrain: Option<terrain_stream::TerrainStream>,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
@@ -112,6 +115,7 @@ impl Renderer {
             exposure_state: None,
             exposure_time: None,
             volumes: volume_gpu::VolumesGpu::empty(),
+            terrain: None,
         })
     }
 
@@ -124,6 +128,14 @@ impl Renderer {
             raster: self.passes.voxel_raster.volume_layout(),
         };
         self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, &self.passes.volume_build, layouts, &settings.voxel)?;
+        self.terrain = None;
+        if let Some(src) = &scene.terrain {
+            let eye = extract::camera_of(scene).position;
+            let (mut t, v) = terrain_stream::TerrainStream::new(&self.gpu, src, eye, &self.passes.volume_build, layouts, &settings.voxel)?;
+            t.volume_index = self.volumes.volumes.len();
+            self.volumes.volumes.push(v);
+            self.terrain = Some(t);
+        }
         self.scene = Some(gpu_scene);
         self.invalidate_shadow_map();
         Ok(())
@@ -247,6 +259,15 @@ impl Renderer {
             let layout = self.passes.gbuffer.material_layout();
             if let Some(s) = self.scene.as_mut() {
                 s.rebind(&self.gpu, scene, layout)?;
+            }
+        }
+        // Streamed terrain: follow the camera, upload finished chunks (within the budget).
+        if let Some(t) = self.terrain.as_mut() {
+            let eye = extract::camera_of(scene).position;
+            if let Some(v) = self.volumes.volumes.get_mut(t.volume_index) {
+                if t.update(&self.gpu, eye, v, &self.passes.volume_build, &settings.voxel)? {
+                    self.invalidate_shadow_map();
+                }
             }
         }
         // Cubes and voxel shadows draw the face lists, built for one iso value.

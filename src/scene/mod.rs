@@ -17,6 +17,7 @@ pub mod primitives;
 pub mod scene;
 pub mod texture;
 pub mod volume;
+pub mod terrain_source;
 
 pub use camera::{yaw_pitch_from_direction, Camera, Projection, MAX_PITCH};
 pub use controller::{FpsController, MoveInput};
@@ -31,3 +32,4 @@ pub use load::{decode_texture, load_scene, load_scene_blocking, LoadError, Pendi
 pub use assets::{apply_texture, AssetEvent, AssetLoader};
 pub use demo::demo_scene;
 pub use volume::{SceneVolume, VolumeData};
+pub use terrain_source::{terrain_scene, TerrainSource};

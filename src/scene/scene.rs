@@ -37,6 +37,8 @@ pub struct Scene {
     pub ambient: Vec3,
     /// Voxel volumes (colour or scalar grids placed in the world).
     pub volumes: Vec<super::volume::SceneVolume>,
+    /// A procedural terrain streamed to the GPU around the camera (`render::terrain_stream`).
+    pub terrain: Option<super::terrain_source::TerrainSource>,
 }
 
 impl Default for Scene {
@@ -54,6 +56,7 @@ impl Default for Scene {
             active_camera: 0,
             ambient: Vec3::splat(0.03),
             volumes: Vec::new(),
+            terrain: None,
         }
     }
 }
@@ -124,7 +127,11 @@ impl Scene {
     /// World bounds of all instances and volumes.
     pub fn bounds(&self) -> Aabb {
         let meshes = self.instances().iter().fold(Aabb::empty(), |b, i| b.union(&i.world_bounds));
-        self.volumes.iter().fold(meshes, |b, v| b.union(&v.bounds()))
+        let b = self.volumes.iter().fold(meshes, |b, v| b.union(&v.bounds()));
+        match (&self.terrain, self.active_camera()) {
+            (Some(t), Some(c)) => b.union(&t.bounds_around(c.position)),
+            _ => b,
+        }
     }
 
     /// For loaded files without lights or cameras: adds a shadow-casting sun when there are no

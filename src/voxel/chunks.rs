@@ -118,6 +118,30 @@ impl ChunkManager {
         gone
     }
 
+    /// Queues the chunks of `chunks` (in that order) that are neither loaded nor pending;
+    /// returns how many were queued.
+    pub fn request_list(&mut self, chunks: &[[i32; 3]]) -> usize {
+        let Some(tx) = &self.jobs else { return 0 };
+        let mut n = 0;
+        for &k in chunks {
+            if !self.loaded.contains_key(&k) && !self.pending.contains(&k) && tx.send(k).is_ok() {
+                self.pending.insert(k);
+                n += 1;
+            }
+        }
+        n
+    }
+
+    /// Drops loaded and pending chunks for which `keep` is false; returns the dropped loaded ones.
+    pub fn evict_unless(&mut self, keep: impl Fn(&[i32; 3]) -> bool) -> Vec<[i32; 3]> {
+        let gone: Vec<[i32; 3]> = self.loaded.keys().filter(|k| !keep(k)).copied().collect();
+        for k in &gone {
+            self.loaded.remove(k);
+        }
+        self.pending.retain(|k| keep(k));
+        gone
+    }
+
     pub fn get(&self, c: [i32; 3]) -> Option<&ChunkData> {
         self.loaded.get(&c)
     }
