@@ -10,7 +10,7 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
-    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr) or "demo" (default).
+    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr), "demo" (default) or "terrain".
     pub scene: Option<PathBuf>,
     /// Output PNG.
     #[arg(long, default_value = "voxen.png")]
@@ -79,6 +79,9 @@ pub fn parse_view(s: &str) -> Result<crate::settings::View, String> {
     })
 }
 
+/// How long `render` waits for a streamed terrain window to complete.
+pub const TERRAIN_WAIT: std::time::Duration = std::time::Duration::from_secs(60);
+
 pub fn validate_default(flag: bool) -> bool {
     flag || cfg!(debug_assertions) || std::env::var("VOXEN_VALIDATE").map(|v| v == "1").unwrap_or(false)
 }
@@ -115,6 +118,29 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     headless.renderer.set_scene(&scene, &settings)?;
     headless.renderer.set_post_assets(&args.post.assets())?;
     let t_render = Instant::now();
+    // Streamed terrain: render frames until the window around the camera is complete (at most
+    // TERRAIN_WAIT), then the requested frames.
+    if scene.terrain.is_some() {
+        while !headless.renderer.terrain.as_ref().map(|t| t.complete()).unwrap_or(true) && t_render.elapsed() < TERRAIN_WAIT {
+            headless.render(&scene, &settings, 1)?;
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        if let Some(t) = &headless.renderer.terrain {
+            let st = &t.stats;
+            println!(
+                "terrain: {}{} chunks resident after {:.0} ms; {} uploaded ({:.1} MB), {} all air, {} updates, copy {:.1} ms, rebuild {:.1} ms GPU",
+                t.resident_count(),
+                if t.complete() { "" } else { " (incomplete: timed out)" },
+                t_render.elapsed().as_secs_f64() * 1e3,
+                st.chunks_uploaded,
+                st.bytes_uploaded as f64 / 1e6,
+                st.chunks_empty,
+                st.updates,
+                st.copy_ms,
+                st.build_gpu_ms
+            );
+        }
+    }
     let image = headless.render_frames(&scene, &settings, args.frames, |frame, before| {
         if let (Some(c), Some(n)) = (capture.as_mut(), args.capture_frame) {
             if frame + 1 == n {

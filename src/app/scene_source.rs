@@ -4,12 +4,13 @@ use crate::scene::{demo::demo_scene, load_scene_blocking, Camera, LoadError, Sce
 use glam::DVec3;
 use std::path::Path;
 
-/// `None` or "demo" gives the built-in demo scene; anything else is loaded as a file, with a
+/// `None` or "demo" gives the built-in demo scene, "terrain" the streamed procedural terrain; anything else is loaded as a file, with a
 /// sun and a framing camera added when the file has none.
 pub fn load_blocking(spec: Option<&Path>) -> Result<Scene, LoadError> {
     match spec {
         None => Ok(demo_scene()),
         Some(p) if p.as_os_str() == "demo" => Ok(demo_scene()),
+        Some(p) if p.as_os_str() == "terrain" => Ok(crate::scene::terrain_scene()),
         Some(p) => {
             let mut s = load_scene_blocking(p)?;
             s.add_default_lighting_and_camera();

@@ -24,7 +24,7 @@ use winit::window::{CursorGrabMode, Window, WindowId};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct ViewArgs {
-    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr) or "demo" (default).
+    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr), "demo" (default) or "terrain".
     pub scene: Option<PathBuf>,
     /// Initial window size WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
@@ -109,6 +109,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
     let (scene, request, status) = match &args.scene {
         None => (demo_scene(), None, vec!["built-in demo scene".to_string()]),
         Some(p) if p.as_os_str() == "demo" => (demo_scene(), None, vec!["built-in demo scene".to_string()]),
+        Some(p) if p.as_os_str() == "terrain" => (crate::scene::terrain_scene(), None, vec!["procedural terrain (chunks stream around the camera)".to_string()]),
         Some(p) => (Scene::new("empty"), Some(loader.request(p.clone())), vec![format!("loading {}", p.display())]),
     };
     let mut app = App {

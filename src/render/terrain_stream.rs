@@ -88,7 +88,7 @@ impl TerrainStream {
         let dims = source.dims();
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC;
         let image = Image::new(gpu, "volume.terrain", ImageInfo::d3(COLOR_VOLUME_FORMAT, dims, usage))?;
-        let scratch = Image::new(gpu, "volume.terrain.scratch", ImageInfo::d3(COLOR_VOLUME_FORMAT, dims, vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC))?;
+        let scratch = Image::new(gpu, "volume.terrain.scratch", ImageInfo::d3(COLOR_VOLUME_FORMAT, dims, vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC | vk::ImageUsageFlags::SAMPLED))?;
         let occ = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
         let bricks = Image::new(gpu, "volume.terrain.bricks", ImageInfo::d3(OCCUPANCY_FORMAT, dims.map(|d| d / 8), occ))?;
         let coarse = Image::new(gpu, "volume.terrain.coarse", ImageInfo::d3(OCCUPANCY_FORMAT, dims.map(|d| d.div_ceil(32)), occ))?;
@@ -167,6 +167,9 @@ impl TerrainStream {
     /// Whether every chunk of the current window is in the GPU volume.
     pub fn complete(&self) -> bool {
         self.queue.is_empty() && self.resident.len() == self.source.window_chunks(self.window).len()
+    }
+    pub fn is_resident(&self, k: [i32; 3]) -> bool {
+        self.resident.contains(&k)
     }
     pub fn resident_count(&self) -> usize {
         self.resident.len()

@@ -1,0 +1,211 @@
+//! Terrain chunks streamed to the GPU (`render::terrain_stream`): after streaming, the GPU volume
+//! equals the CPU chunks; with a budget of one chunk per frame the terrain appears progressively
+//! and converges to exactly the image of a non-streamed upload; moving the camera shifts the
+//! window (kept chunks move, exposed ones are cleared, no stale chunk renders); a golden of the
+//! `terrain` scene. Everything under validation + synchronization validation.
+mod common;
+use glam::DVec3;
+use voxen::render::headless::Headless;
+use voxen::scene::{terrain_scene, Camera, Scene, TerrainSource, VolumeData};
+use voxen::settings::{DebugChannel, DepthRange, RenderSettings, View};
+use voxen::voxel::terrain::TerrainParams;
+
+const W: u32 = 160;
+const H: u32 = 90;
+
+/// A small terrain: 4x2x4 chunks of 16 voxels (64x32x64).
+fn small(budget_chunks: u64) -> TerrainSource {
+    let params = TerrainParams { chunk_size: 16, base_height: 12.0, amplitude: 8.0, frequency: 0.03, ..Default::default() };
+    let mut t = TerrainSource { params, window: [4, 2, 4], voxel_size: 0.25, threads: 2, ..Default::default() };
+    t.budget_bytes = budget_chunks * t.chunk_bytes();
+    t
+}
+
+fn scene_with(t: Option<TerrainSource>, eye: DVec3) -> Scene {
+    let mut s = Scene::new("terrain-test");
+    s.cameras.push(Camera::look_at("cam", eye, eye + DVec3::new(0.0, -6.0, -8.0), 60f32.to_radians()));
+    s.terrain = t;
+    s.add_default_lighting_and_camera();
+    s
+}
+
+fn depth() -> RenderSettings {
+    RenderSettings { view: View::Xray(DebugChannel::Depth), debug_depth_range: DepthRange(40.0), ..Default::default() }
+}
+
+fn covered(img: &image::RgbaImage) -> usize {
+    img.pixels().filter(|p| p[0] > 0).count()
+}
+
+/// Renders frames until the stream is complete (at most 30 s); returns the frames rendered.
+fn stream_until_complete(h: &mut Headless, scene: &Scene, s: &RenderSettings) -> u32 {
+    let t0 = std::time::Instant::now();
+    let mut n = 0;
+    while !h.renderer.terrain.as_ref().expect("terrain").complete() {
+        assert!(t0.elapsed().as_secs() < 30, "terrain did not finish streaming");
+        h.render(scene, s, 1).expect("render");
+        n += 1;
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    n
+}
+
+fn gpu_voxels(h: &Headless) -> Vec<[u8; 4]> {
+    let t = h.renderer.terrain.as_ref().expect("terrain");
+    t.read_back(&h.renderer.gpu, &h.renderer.volumes.volumes[t.volume_index]).expect("readback")
+}
+
+fn colors(v: &voxen::scene::SceneVolume) -> &[[u8; 4]] {
+    match &v.data {
+        VolumeData::Color(c) => c,
+        VolumeData::Scalar(_) => panic!("terrain is colour"),
+    }
+}
+
+#[test]
+fn streamed_volume_equals_the_cpu_chunks_and_converges_to_the_plain_upload() {
+    let Some(gpu) = common::gpu() else { return };
+    let src = small(1);
+    let eye = DVec3::new(3.0, 9.0, 2.0);
+    let scene = scene_with(Some(src.clone()), eye);
+    let s = depth();
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    let first = h.render(&scene, &s, 1).expect("frame 1");
+    let frames = stream_until_complete(&mut h, &scene, &s);
+    let last = h.render(&scene, &s, 1).expect("final");
+    let t = h.renderer.terrain.as_ref().expect("terrain");
+    let st = t.stats.clone();
+    let min = t.window();
+    // Budget one chunk: never more than one per update, so the solid chunks took as many updates.
+    assert_eq!(st.chunks_uploaded, st.updates, "{st:?}");
+    assert!(st.chunks_uploaded >= 8 && st.chunks_uploaded + st.chunks_empty == 32, "{st:?}");
+    assert!(frames as u64 >= st.chunks_uploaded - 1, "{frames} frames for {st:?}");
+    // (a) the GPU volume holds exactly the CPU chunks.
+    let reference = src.window_volume(min);
+    let got = gpu_voxels(&h);
+    assert_eq!(got.len(), colors(&reference).len());
+    let diff = got.iter().zip(colors(&reference)).filter(|(a, b)| a != b).count();
+    assert_eq!(diff, 0, "{diff} voxels differ from the CPU chunks");
+    assert!(colors(&reference).iter().filter(|c| c[3] > 0).count() > 10_000);
+    // (b) progressive: frame 1 shows less than the complete window ...
+    let (c1, cn) = (covered(&first), covered(&last));
+    assert!(c1 < cn && cn > (W * H / 3) as usize, "coverage frame 1 {c1}, final {cn}");
+    h.finish().expect("finish");
+    drop(h);
+    // ... and the final image is the non-streamed upload of the same chunks, exactly.
+    let mut plain = scene_with(None, eye);
+    plain.volumes.push(reference);
+    let mut h2 = Headless::new(&gpu, W, H).expect("headless");
+    h2.renderer.set_scene(&plain, &s).expect("upload");
+    let want = h2.render(&plain, &s, 1).expect("plain");
+    h2.finish().expect("finish");
+    let _ = last.save(common::out_dir().join("terrain_stream_final.png"));
+    let px = last.pixels().zip(want.pixels()).filter(|(a, b)| a != b).count();
+    assert_eq!(px, 0, "{px} pixels differ between the streamed and the plain upload");
+    // Lit, too (shadows from the streamed face list).
+    let lit = RenderSettings::default();
+    let mut h3 = Headless::new(&gpu, W, H).expect("headless");
+    h3.renderer.set_scene(&scene, &lit).expect("upload");
+    stream_until_complete(&mut h3, &scene, &lit);
+    let a = h3.render(&scene, &lit, 1).expect("lit");
+    h3.finish().expect("finish");
+    drop(h3);
+    let mut h4 = Headless::new(&gpu, W, H).expect("headless");
+    h4.renderer.set_scene(&plain, &lit).expect("upload");
+    let b = h4.render(&plain, &lit, 1).expect("lit plain");
+    h4.finish().expect("finish");
+    let px = a.pixels().zip(b.pixels()).filter(|(x, y)| x != y).count();
+    assert_eq!(px, 0, "{px} lit pixels differ");
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn moving_the_camera_shifts_the_window_without_stale_chunks() {
+    let Some(gpu) = common::gpu() else { return };
+    let src = small(2);
+    let eye = DVec3::new(3.0, 9.0, 2.0);
+    let mut scene = scene_with(Some(src.clone()), eye);
+    let s = depth();
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    stream_until_complete(&mut h, &scene, &s);
+    let before = h.render(&scene, &s, 1).expect("before");
+    let old = h.renderer.terrain.as_ref().expect("terrain").window();
+    // Two chunks east (+x) and one north (-z): the window moves by (+2, +1) terrain chunks.
+    let step = src.chunk_size() as f64 * src.voxel_size;
+    let cam = scene.active_camera_mut().expect("camera");
+    cam.position += DVec3::new(2.0 * step, 0.0, -step);
+    h.render(&scene, &s, 1).expect("shift frame");
+    let t = h.renderer.terrain.as_ref().expect("terrain");
+    let min = t.window();
+    assert_eq!(min, [old[0] + 2, old[1] + 1, old[2]]);
+    assert_eq!(t.stats.shifts, 1);
+    // Right after the shift: every chunk of the new window is either its true content (kept or
+    // just uploaded) or empty; nothing from the old window is left in a new place.
+    let reference = src.window_volume(min);
+    let got = gpu_voxels(&h);
+    let cs = src.chunk_size() as usize;
+    let d = src.dims().map(|v| v as usize);
+    let (mut kept, mut empty) = (0, 0);
+    for k in src.window_chunks(min) {
+        let o = src.chunk_offset(min, k).map(|v| v as usize);
+        let resident = t.is_resident(k);
+        for z in 0..cs {
+            for y in 0..cs {
+                for x in 0..cs {
+                    let i = o[0] + x + d[0] * (o[1] + y + d[1] * (o[2] + z));
+                    let want = if resident { colors(&reference)[i] } else { [0; 4] };
+                    assert_eq!(got[i], want, "chunk {k:?} (resident {resident}) voxel {:?}", [x, y, z]);
+                }
+            }
+        }
+        if resident { kept += 1 } else { empty += 1 }
+    }
+    // (4 - 2) x (4 - 1) x 2 chunks stayed; some of the rest are still streaming in.
+    assert!(kept >= 12 && empty > 0, "kept {kept}, empty {empty}");
+    stream_until_complete(&mut h, &scene, &s);
+    let after = h.render(&scene, &s, 1).expect("after");
+    assert_eq!(gpu_voxels(&h), colors(&reference), "after streaming the new window");
+    h.finish().expect("finish");
+    drop(h);
+    let mut plain = scene_with(None, eye);
+    plain.cameras = scene.cameras.clone();
+    plain.volumes.push(reference);
+    let mut h2 = Headless::new(&gpu, W, H).expect("headless");
+    h2.renderer.set_scene(&plain, &s).expect("upload");
+    let want = h2.render(&plain, &s, 1).expect("plain");
+    h2.finish().expect("finish");
+    let px = after.pixels().zip(want.pixels()).filter(|(a, b)| a != b).count();
+    assert_eq!(px, 0, "{px} pixels differ from the plain upload of the moved window");
+    assert_ne!(before, after, "the view moved");
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn terrain_scene_golden_and_bad_window_sizes() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = terrain_scene();
+    let s = RenderSettings::default();
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    stream_until_complete(&mut h, &scene, &s);
+    let img = h.render(&scene, &s, 1).expect("render");
+    let t = h.renderer.terrain.as_ref().expect("terrain");
+    assert_eq!(t.resident_count(), 128);
+    h.finish().expect("finish");
+    // The sky is above the horizon, the terrain below it: the bottom row is green ground.
+    let p = img.get_pixel(W / 2, H - 2);
+    assert!(p[1] > p[0] && p[1] > p[2], "bottom pixel {p:?} is not grass");
+    common::golden::check("terrain_stream", &img, 0.03).unwrap_or_else(|e| panic!("{e}"));
+    // A window wider than the device's 3D image limit is refused with the sizes named.
+    let mut bad = terrain_scene();
+    let max = gpu.limits().max_image_dimension3_d;
+    if let Some(t) = bad.terrain.as_mut() {
+        t.window = [max / 32 + 1, 1, 1];
+    }
+    let mut h2 = Headless::new(&gpu, W, H).expect("headless");
+    let e = h2.renderer.set_scene(&bad, &s).err().expect("too wide").to_string();
+    assert!(e.contains("maxImageDimension3D") && e.contains("exceeds"), "{e}");
+    common::assert_clean(&gpu);
+}
