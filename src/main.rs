@@ -89,6 +89,7 @@ fn main() -> ExitCode {
                 cascades: false,
                 parallax: false,
                 voxel_mode: (voxen::settings::VoxelRenderMode::RayMarch, voxen::settings::ScalarMode::Iso),
+                terrain_budget: None,
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
             render_cmd::run(&args)

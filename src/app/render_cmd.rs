@@ -58,6 +58,9 @@ pub struct RenderArgs {
     /// composited through the transfer function; others ray-marched), off.
     #[arg(long = "voxel-mode", default_value = "raymarch", value_parser = parse_voxel_mode)]
     pub voxel_mode: (crate::settings::VoxelRenderMode, crate::settings::ScalarMode),
+    /// Streamed terrain: upload budget per frame in MiB (at least one chunk per frame).
+    #[arg(long = "terrain-budget")]
+    pub terrain_budget: Option<f64>,
 }
 
 /// Parses `--voxel-mode`.
@@ -91,6 +94,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let t0 = Instant::now();
     let mut scene = load_blocking(args.scene.as_deref())?;
     override_camera(&mut scene, args.camera, args.look_at, args.fov);
+    if let (Some(mb), Some(t)) = (args.terrain_budget, scene.terrain.as_mut()) {
+        if !(mb.is_finite() && mb >= 0.0) {
+            return Err(anyhow!("--terrain-budget {mb}: must be a non-negative number of MiB"));
+        }
+        t.budget_bytes = (mb * 1048576.0) as u64;
+    }
     let mut capture = None;
     if let Some(n) = args.capture_frame {
         if n == 0 || n > args.frames {
@@ -139,6 +148,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
                 st.copy_ms,
                 st.build_gpu_ms
             );
+            if let Some(v) = headless.renderer.volumes.volumes.get(t.volume_index) {
+                let last: Vec<String> = v.build_ms.iter().map(|(n, ms)| format!("{n} {ms:.2} ms")).collect();
+                println!("terrain: last rebuild (whole volume {}x{}x{}): {}", v.dims[0], v.dims[1], v.dims[2], last.join(", "));
+            }
         }
     }
     let image = headless.render_frames(&scene, &settings, args.frames, |frame, before| {
