@@ -209,3 +209,28 @@ fn terrain_scene_golden_and_bad_window_sizes() {
     assert!(e.contains("maxImageDimension3D") && e.contains("exceeds"), "{e}");
     common::assert_clean(&gpu);
 }
+
+#[test]
+fn cli_renders_the_terrain_scene_and_rejects_a_bad_budget() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let out = common::temp_dir("terrain_cli").join("terrain.png");
+    let run = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_voxen"))
+            .args(["render", "terrain", "--size", "160x90", "--out"])
+            .arg(&out)
+            .args(extra)
+            .output()
+            .expect("run voxen")
+    };
+    let ok = run(&["--terrain-budget", "2", "--frames", "2"]);
+    let stdout = String::from_utf8_lossy(&ok.stdout);
+    assert!(ok.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(stdout.contains("terrain: 128 chunks resident") && !stdout.contains("incomplete"), "{stdout}");
+    let img = image::open(&out).expect("output image").to_rgba8();
+    assert_eq!(img.dimensions(), (160, 90));
+    let bad = run(&["--terrain-budget", "nan"]);
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success() && stderr.contains("--terrain-budget"), "{stderr}");
+}
