@@ -205,7 +205,7 @@ fn terrain_scene_golden_and_bad_window_sizes() {
         t.window = [max / 32 + 1, 1, 1];
     }
     let mut h2 = Headless::new(&gpu, W, H).expect("headless");
-    let e = h2.renderer.set_scene(&bad, &s).err().expect("too wide").to_string();
+    let e = h2.renderer.set_scene(&bad, &s).expect_err("too wide").to_string();
     assert!(e.contains("maxImageDimension3D") && e.contains("exceeds"), "{e}");
     common::assert_clean(&gpu);
 }

@@ -48,10 +48,10 @@ impl TerrainSource {
     /// Checks the sizes against `max_3d` (the device's maxImageDimension3D) and the volume limits.
     pub fn validate(&self, max_3d: u32) -> Result<(), String> {
         let cs = self.chunk_size();
-        if !(8..=256).contains(&cs) || cs % 8 != 0 {
+        if !(8..=256).contains(&cs) || !cs.is_multiple_of(8) {
             return Err(format!("terrain chunk size {cs}: must be a multiple of 8 within 8..=256"));
         }
-        if self.window.iter().any(|&w| w == 0) {
+        if self.window.contains(&0) {
             return Err(format!("terrain window {:?} chunks: every side must be at least 1", self.window));
         }
         let d = self.dims();
