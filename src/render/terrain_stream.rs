@@ -53,9 +53,14 @@ pub struct TerrainStream {
     pub stats: StreamStats,
     /// Index of the terrain volume in `Renderer::volumes`.
     pub volume_index: usize,
+    /// When the oldest part-full batch started waiting (see `COALESCE`).
+    waiting_since: Option<std::time::Instant>,
     _pool: DescriptorPool,
     _samplers: [Sampler; 2],
 }
+
+/// Longest a part-full batch waits for more chunks while the workers are busy.
+pub const COALESCE: std::time::Duration = std::time::Duration::from_millis(100);
 
 fn barrier(img: vk::Image, from: (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout), to: (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout)) -> vk::ImageMemoryBarrier2<'static> {
     vk::ImageMemoryBarrier2::default()
@@ -149,6 +154,7 @@ impl TerrainStream {
             scratch,
             stats: StreamStats::default(),
             volume_index: 0,
+            waiting_since: None,
             _pool: pool,
             _samplers: [lin, near],
         };
@@ -217,6 +223,16 @@ impl TerrainStream {
         if old.is_none() && batch.is_empty() {
             return Ok(false);
         }
+        // Each update rebuilds the whole volume's occupancy: while workers are still busy, let a
+        // part-full batch wait (at most COALESCE) so that one rebuild covers more chunks.
+        if old.is_none() && batch.len() < max && self.manager.pending_count() > 0 {
+            let since = *self.waiting_since.get_or_insert_with(std::time::Instant::now);
+            if since.elapsed() < COALESCE {
+                self.queue.extend(batch);
+                return Ok(false);
+            }
+        }
+        self.waiting_since = None;
         gpu.wait_idle()?;
         let t0 = std::time::Instant::now();
         let cs = self.source.chunk_size();
