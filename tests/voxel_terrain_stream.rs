@@ -132,10 +132,13 @@ fn moving_the_camera_shifts_the_window_without_stale_chunks() {
     stream_until_complete(&mut h, &scene, &s);
     let before = h.render(&scene, &s, 1).expect("before");
     let old = h.renderer.terrain.as_ref().expect("terrain").window();
-    // Two chunks east (+x) and one north (-z): the window moves by (+2, +1) terrain chunks.
+    // One chunk east (+x) stays within the hysteresis: no shift.
     let step = src.chunk_size() as f64 * src.voxel_size;
-    let cam = scene.active_camera_mut().expect("camera");
-    cam.position += DVec3::new(2.0 * step, 0.0, -step);
+    scene.active_camera_mut().expect("camera").position += DVec3::new(step, 0.0, 0.0);
+    h.render(&scene, &s, 1).expect("small move");
+    assert_eq!(h.renderer.terrain.as_ref().expect("terrain").window(), old, "within the hysteresis");
+    // Two chunks east and one north (-z) in all: the window is re-centred, (+2, +1) terrain chunks.
+    scene.active_camera_mut().expect("camera").position += DVec3::new(step, 0.0, -step);
     h.render(&scene, &s, 1).expect("shift frame");
     let t = h.renderer.terrain.as_ref().expect("terrain");
     let min = t.window();

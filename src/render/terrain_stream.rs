@@ -189,7 +189,9 @@ impl TerrainStream {
     /// whether the volume changed.
     pub fn update(&mut self, gpu: &Gpu, eye: DVec3, volume: &mut VolumeGpu, build: &VolumeBuildPass, s: &VoxelRenderSettings) -> GfxResult<bool> {
         let want = self.source.window_min(eye);
-        let old = (want != self.window).then_some(self.window);
+        let slack = self.source.hysteresis as i32;
+        let moved = want[2] != self.window[2] || (0..2).any(|i| (want[i] - self.window[i]).abs() > slack);
+        let old = moved.then_some(self.window);
         if old.is_some() {
             self.window = want;
             let src = self.source.clone();

@@ -2,7 +2,7 @@
 //! of chunks the renderer keeps on the GPU around the camera (`render::terrain_stream` streams
 //! it). Terrain voxels are z-up integers (`voxel::terrain`); in the y-up world, terrain voxel
 //! (x, y, z) covers world `[x, z, -(y+1)] * voxel_size` .. `+ voxel_size` (a rotation, like the
-//! `.vox` loader's). The window follows the camera horizontally (chunk steps) and covers a
+//! `.vox` loader's). The window follows the camera horizontally (chunk steps, with `hysteresis`) and covers a
 //! fixed range of chunk layers vertically (`base_chunk ..`).
 #![deny(unsafe_code)]
 use super::mesh::Aabb;
@@ -25,11 +25,14 @@ pub struct TerrainSource {
     pub budget_bytes: u64,
     /// Chunk generator threads.
     pub threads: usize,
+    /// The window moves only when the camera's chunk is more than this many chunks (along x or
+    /// z) from the window's centre; then it is re-centred.
+    pub hysteresis: u32,
 }
 
 impl Default for TerrainSource {
     fn default() -> Self {
-        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 8 << 20, threads: 2 }
+        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 8 << 20, threads: 2, hysteresis: 1 }
     }
 }
 
