@@ -31,7 +31,8 @@ pub struct RenderArgs {
     /// occlusion, emissive, position.
     #[arg(long, default_value = "final", value_parser = parse_view)]
     pub view: crate::settings::View,
-    /// Frames to render (the last one is written).
+    /// Frames to render (the last one is written). A streamed terrain first renders frames
+    /// until its window is complete (at most 60 s).
     #[arg(long, default_value_t = 1)]
     pub frames: u32,
     /// Enable the Vulkan validation layer (always on in debug builds).
