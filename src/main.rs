@@ -91,6 +91,7 @@ fn main() -> ExitCode {
                 voxel_mode: (voxen::settings::VoxelRenderMode::RayMarch, voxen::settings::ScalarMode::Iso),
                 gpu_voxelize: None,
                 voxels_only: false,
+                terrain_budget: None,
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
             render_cmd::run(&args)

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
-    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr) or "demo" (default).
+    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr), "demo" (default) or "terrain".
     pub scene: Option<PathBuf>,
     /// Output PNG.
     #[arg(long, default_value = "voxen.png")]
@@ -31,7 +31,8 @@ pub struct RenderArgs {
     /// occlusion, emissive, position.
     #[arg(long, default_value = "final", value_parser = parse_view)]
     pub view: crate::settings::View,
-    /// Frames to render (the last one is written).
+    /// Frames to render (the last one is written). A streamed terrain first renders frames
+    /// until its window is complete (at most 60 s).
     #[arg(long, default_value_t = 1)]
     pub frames: u32,
     /// Enable the Vulkan validation layer (always on in debug builds).
@@ -65,6 +66,9 @@ pub struct RenderArgs {
     /// With --gpu-voxelize: draw only the voxels (hide the meshes).
     #[arg(long = "voxels-only", requires = "gpu_voxelize")]
     pub voxels_only: bool,
+    /// Streamed terrain: upload budget per frame in MiB (at least one chunk per frame).
+    #[arg(long = "terrain-budget")]
+    pub terrain_budget: Option<f64>,
 }
 
 /// Parses `--voxel-mode`.
@@ -86,6 +90,9 @@ pub fn parse_view(s: &str) -> Result<crate::settings::View, String> {
     })
 }
 
+/// How long `render` waits for a streamed terrain window to complete.
+pub const TERRAIN_WAIT: std::time::Duration = std::time::Duration::from_secs(60);
+
 pub fn validate_default(flag: bool) -> bool {
     flag || cfg!(debug_assertions) || std::env::var("VOXEN_VALIDATE").map(|v| v == "1").unwrap_or(false)
 }
@@ -95,6 +102,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let t0 = Instant::now();
     let mut scene = load_blocking(args.scene.as_deref())?;
     override_camera(&mut scene, args.camera, args.look_at, args.fov);
+    if let (Some(mb), Some(t)) = (args.terrain_budget, scene.terrain.as_mut()) {
+        if !(mb.is_finite() && mb >= 0.0) {
+            return Err(anyhow!("--terrain-budget {mb}: must be a non-negative number of MiB"));
+        }
+        t.budget_bytes = (mb * 1048576.0) as u64;
+    }
     let mut capture = None;
     if let Some(n) = args.capture_frame {
         if n == 0 || n > args.frames {
@@ -126,6 +139,33 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     }
     headless.renderer.set_post_assets(&args.post.assets())?;
     let t_render = Instant::now();
+    // Streamed terrain: render frames until the window around the camera is complete (at most
+    // TERRAIN_WAIT), then the requested frames.
+    if scene.terrain.is_some() {
+        while !headless.renderer.terrain.as_ref().map(|t| t.complete()).unwrap_or(true) && t_render.elapsed() < TERRAIN_WAIT {
+            headless.render(&scene, &settings, 1)?;
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        if let Some(t) = &headless.renderer.terrain {
+            let st = &t.stats;
+            println!(
+                "terrain: {}{} chunks resident after {:.0} ms; {} uploaded ({:.1} MB), {} all air, {} updates, copy {:.1} ms, rebuild {:.1} ms GPU",
+                t.resident_count(),
+                if t.complete() { "" } else { " (incomplete: timed out)" },
+                t_render.elapsed().as_secs_f64() * 1e3,
+                st.chunks_uploaded,
+                st.bytes_uploaded as f64 / 1e6,
+                st.chunks_empty,
+                st.updates,
+                st.copy_ms,
+                st.build_gpu_ms
+            );
+            if let Some(v) = headless.renderer.volumes.volumes.get(t.volume_index) {
+                let last: Vec<String> = v.build_ms.iter().map(|(n, ms)| format!("{n} {ms:.2} ms")).collect();
+                println!("terrain: last rebuild (whole volume {}x{}x{}): {}", v.dims[0], v.dims[1], v.dims[2], last.join(", "));
+            }
+        }
+    }
     let image = headless.render_frames(&scene, &settings, args.frames, |frame, before| {
         if let (Some(c), Some(n)) = (capture.as_mut(), args.capture_frame) {
             if frame + 1 == n {

@@ -10,6 +10,7 @@ pub mod passes;
 pub mod post_assets;
 pub mod scene_gpu;
 pub mod voxel_volume;
+pub mod terrain_stream;
 pub mod volume_gpu;
 pub mod shadow_setup;
 pub mod brdf;
@@ -73,6 +74,8 @@ pub struct Renderer {
     revoxelize_requested: bool,
     pub gpu_voxelize_count: u64,
     pub gpu_voxel_error: Option<(u32, String)>,
+    /// The scene's terrain streamed into `volumes` (its last volume), when it has one.
+    pub terrain: Option<terrain_stream::TerrainStream>,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
@@ -126,6 +129,7 @@ impl Renderer {
             revoxelize_requested: false,
             gpu_voxelize_count: 0,
             gpu_voxel_error: None,
+            terrain: None,
         })
     }
 
@@ -138,6 +142,14 @@ impl Renderer {
             raster: self.passes.voxel_raster.volume_layout(),
         };
         self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, &self.passes.volume_build, layouts, &settings.voxel)?;
+        self.terrain = None;
+        if let Some(src) = &scene.terrain {
+            let eye = extract::camera_of(scene).position;
+            let (mut t, v) = terrain_stream::TerrainStream::new(&self.gpu, src, eye, &self.passes.volume_build, layouts, &settings.voxel)?;
+            t.volume_index = self.volumes.volumes.len();
+            self.volumes.volumes.push(v);
+            self.terrain = Some(t);
+        }
         self.scene = Some(gpu_scene);
         self.invalidate_shadow_map();
         // The GPU voxel source follows the new scene (recreated by the next frame that wants it).
@@ -329,6 +341,15 @@ impl Renderer {
             let layout = self.passes.gbuffer.material_layout();
             if let Some(s) = self.scene.as_mut() {
                 s.rebind(&self.gpu, scene, layout)?;
+            }
+        }
+        // Streamed terrain: follow the camera, upload finished chunks (within the budget).
+        if let Some(t) = self.terrain.as_mut() {
+            let eye = extract::camera_of(scene).position;
+            if let Some(v) = self.volumes.volumes.get_mut(t.volume_index) {
+                if t.update(&self.gpu, eye, v, &self.passes.volume_build, &settings.voxel)? {
+                    self.invalidate_shadow_map();
+                }
             }
         }
         // Cubes and voxel shadows draw the face lists, built for one iso value.
