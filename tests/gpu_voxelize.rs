@@ -175,3 +175,25 @@ fn revoxelize_on_demand_clears_inside_the_graph() {
     gpu.wait_idle().expect("idle");
     common::assert_clean(&gpu);
 }
+
+/// The voxelizer takes its coverage from VK_EXT_conservative_rasterization exactly when the device
+/// enabled it (the agreement tests above then check that path); asking for conservative
+/// rasterization on a device without it is an error naming the extension, not a silent fallback.
+#[test]
+fn conservative_rasterization_path_follows_the_device() {
+    let Some(gpu) = common::gpu() else { return };
+    let shaders = ShaderLibrary::builtin().expect("shaders");
+    let pass = VoxelizeGpuPass::new(&gpu, &shaders).expect("voxelize pass");
+    let hw = gpu.device().features.conservative_rasterization;
+    assert_eq!(pass.hardware_conservative, hw);
+    eprintln!("voxelizer coverage on {}: {}", gpu.device().name(), if hw { "hardware conservative rasterization" } else { "geometry-shader enlargement" });
+    if !hw {
+        let vert = shaders.get(voxen::shaders::gen::fullscreen_vert::FILE).expect("vert");
+        let desc = voxen::vk::GraphicsDesc { conservative: true, ..voxen::vk::GraphicsDesc::new("needs_conservative", vert) };
+        let err = voxen::vk::Pipeline::graphics(&gpu, &desc).err().expect("conservative pipeline without the extension must fail");
+        assert!(err.to_string().contains("VK_EXT_conservative_rasterization"), "{err}");
+    }
+    drop(pass);
+    gpu.wait_idle().expect("idle");
+    common::assert_clean(&gpu);
+}

@@ -196,6 +196,8 @@ fn run_voxelize(args: &BenchArgs) -> anyhow::Result<()> {
     let pass = VoxelizeGpuPass::new(&gpu, &shaders)?;
     let mut exec = Executor::new(&gpu, 1)?;
     println!("device: {}", gpu.device().name());
+    let coverage = if gpu.device().features.conservative_rasterization { "hardware conservative rasterization (VK_EXT_conservative_rasterization)" } else { "geometry-shader triangle enlargement" };
+    println!("voxelizer coverage: {coverage} (VOXEN_NO_CONSERVATIVE_RASTER=1 forces the geometry-shader path)");
     println!("{:<10} {:>9} {:>6} {:>16} {:>10} {:>10} {:>10} {:>10}", "scene", "triangles", "res", "dims", "clear ms", "voxel ms", "cpu ms", "voxels");
     for name in &args.scenes {
         let scene = load_blocking(scene_path(name).as_deref())?;

@@ -14,8 +14,8 @@ pub fn run(validate: bool) -> anyhow::Result<()> {
     println!("validation  {}", if gpu.shared.instance.validation { "on (core + synchronization)" } else { "off (use --validate)" });
     println!("features    required: Vulkan 1.3 dynamicRendering synchronization2 maintenance4 geometryShader fragmentStoresAndAtomics VK_KHR_push_descriptor");
     println!(
-        "            optional: fillModeNonSolid={} samplerAnisotropy={} timestamps={}",
-        d.features.fill_mode_non_solid, d.features.sampler_anisotropy, d.features.timestamps
+        "            optional: fillModeNonSolid={} samplerAnisotropy={} timestamps={} conservativeRasterization={}",
+        d.features.fill_mode_non_solid, d.features.sampler_anisotropy, d.features.timestamps, d.features.conservative_rasterization
     );
     println!("limits      maxImageDimension2D {}   maxImageDimension3D {}", l.max_image_dimension2_d, l.max_image_dimension3_d);
     println!("            maxPushConstantsSize {}   maxPerStageDescriptorStorageImages {}", l.max_push_constants_size, l.max_per_stage_descriptor_storage_images);

@@ -28,6 +28,9 @@ pub struct EnabledFeatures {
     pub fill_mode_non_solid: bool,
     pub sampler_anisotropy: bool,
     pub timestamps: bool,
+    /// VK_EXT_conservative_rasterization (overestimation): the voxelizer then lets the
+    /// rasterizer do the conservative coverage instead of expanding triangles itself.
+    pub conservative_rasterization: bool,
 }
 
 /// Everything a device must have, checked one by one so the error can list all missing items.
@@ -148,10 +151,15 @@ impl Device {
                 instance.raw.get_physical_device_features(physical),
             )
         };
+        // SAFETY: valid physical device.
+        let device_exts = unsafe { instance.raw.enumerate_device_extension_properties(physical) }.unwrap_or_default();
+        let has_ext = |n: &CStr| device_exts.iter().any(|e| e.extension_name_as_c_str().map(|x| x == n).unwrap_or(false));
+        let conservative = has_ext(ext::conservative_rasterization::NAME) && std::env::var("VOXEN_NO_CONSERVATIVE_RASTER").map(|v| v != "1").unwrap_or(true);
         let features = EnabledFeatures {
             fill_mode_non_solid: supported.fill_mode_non_solid == vk::TRUE,
             sampler_anisotropy: supported.sampler_anisotropy == vk::TRUE,
             timestamps: properties.limits.timestamp_compute_and_graphics == vk::TRUE,
+            conservative_rasterization: conservative,
         };
         let core = vk::PhysicalDeviceFeatures::default()
             .geometry_shader(true)
@@ -170,6 +178,9 @@ impl Device {
         }
         if need_swapchain {
             exts.push(khr::swapchain::NAME.as_ptr());
+        }
+        if features.conservative_rasterization {
+            exts.push(ext::conservative_rasterization::NAME.as_ptr());
         }
         let prio = [1.0f32];
         let qinfo = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&prio)];

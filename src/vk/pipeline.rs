@@ -213,6 +213,12 @@ impl Pipeline {
             .vertex_attribute_descriptions(&desc.vertex_attributes);
         let ia = vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology);
         let vp = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+        if desc.conservative && !gpu.device().features.conservative_rasterization {
+            return Err(GfxError::Invalid(format!("pipeline '{}': conservative rasterization requested but VK_EXT_conservative_rasterization is not enabled", desc.name)));
+        }
+        let mut conservative = vk::PipelineRasterizationConservativeStateCreateInfoEXT::default()
+            .conservative_rasterization_mode(vk::ConservativeRasterizationModeEXT::OVERESTIMATE)
+            .extra_primitive_overestimation_size(0.0);
         let rs = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(desc.polygon_mode)
             .cull_mode(desc.cull_mode)
@@ -220,6 +226,7 @@ impl Pipeline {
             .line_width(1.0)
             .depth_clamp_enable(false)
             .depth_bias_enable(desc.depth_bias);
+        let rs = if desc.conservative { rs.push_next(&mut conservative) } else { rs };
         let ms = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
         let ds = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(desc.depth_test)
@@ -312,6 +319,8 @@ pub struct GraphicsDesc {
     pub depth_compare: vk::CompareOp,
     pub depth_bias: bool,
     pub alpha_blend: bool,
+    /// Overestimating conservative rasterization (needs `EnabledFeatures::conservative_rasterization`).
+    pub conservative: bool,
 }
 
 impl GraphicsDesc {
@@ -335,6 +344,7 @@ impl GraphicsDesc {
             depth_compare: vk::CompareOp::ALWAYS,
             depth_bias: false,
             alpha_blend: false,
+            conservative: false,
         }
     }
 

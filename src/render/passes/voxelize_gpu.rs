@@ -11,7 +11,7 @@
 use crate::gpu_types::{VoxelizePush, VoxelizeVertex};
 use crate::graph::{Executor, Graph, Handle, Image};
 use crate::render::voxel_volume::{VolumeReadback, VoxelVolume, VoxelizeGeometry};
-use crate::shaders::gen::{voxelize_frag, voxelize_geom, voxelize_vert};
+use crate::shaders::gen::{voxelize_frag, voxelize_geom, voxelize_hw_geom, voxelize_vert};
 use crate::shaders::ShaderLibrary;
 use crate::voxel::voxelize::GridMapping;
 use crate::vk::{raw as vk, Buffer, GfxError, GfxResult, Gpu, GraphicsDesc, PassKind, Pipeline};
@@ -46,6 +46,8 @@ impl VoxelizeGpuSettings {
 
 pub struct VoxelizeGpuPass {
     pipeline: Pipeline,
+    /// Coverage from VK_EXT_conservative_rasterization instead of the geometry-shader enlargement.
+    pub hardware_conservative: bool,
 }
 
 pub struct VoxelizeGpuInputs<'a> {
@@ -75,20 +77,25 @@ impl VoxelizeGpuPass {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
         let stride = std::mem::size_of::<VoxelizeVertex>() as u32;
         let attr = |location, format, offset| vk::VertexInputAttributeDescription { location, binding: 0, format, offset };
+        // Hardware conservative rasterization where the device has it (the shader then emits
+        // the projected triangle unchanged); the geometry-shader enlargement otherwise.
+        let hardware_conservative = gpu.device().features.conservative_rasterization;
+        let geometry = if hardware_conservative { shaders.get(voxelize_hw_geom::FILE)? } else { shaders.get(voxelize_geom::FILE)? };
         let pipeline = Pipeline::graphics(
             gpu,
             &GraphicsDesc {
-                geometry: Some(shaders.get(voxelize_geom::FILE)?),
+                geometry: Some(geometry),
                 fragment: Some(shaders.get(voxelize_frag::FILE)?),
                 vertex_bindings: vec![vk::VertexInputBindingDescription { binding: 0, stride, input_rate: vk::VertexInputRate::VERTEX }],
                 vertex_attributes: vec![
                     attr(0, vk::Format::R32G32B32_SFLOAT, std::mem::offset_of!(VoxelizeVertex, position) as u32),
                     attr(1, vk::Format::R32G32_SFLOAT, std::mem::offset_of!(VoxelizeVertex, uv) as u32),
                 ],
+                conservative: hardware_conservative,
                 ..GraphicsDesc::new("voxelize_gpu", shaders.get(voxelize_vert::FILE)?)
             },
         )?;
-        Ok(Self { pipeline })
+        Ok(Self { pipeline, hardware_conservative })
     }
 
     /// Uploads voxelizer input for this pass (textures bound in set 1 of its pipeline).
