@@ -64,10 +64,17 @@ float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
     vec3 p = pos + shadow.s.camera_offset.xyz;
     uint count = uint(shadow.s.cascade.x);
     uint cells = uint(shadow.s.cascade.z);
-    if (count <= 1u) {
+#ifdef WITH_SHADOW_ATLAS
+    if (count <= 1u)
+#endif
+    {
+        // The static map (or a single cascade). Without WITH_SHADOW_ATLAS the cascade and spot
+        // code below is not compiled: on llvmpipe its dynamically indexed arrays made the
+        // lighting pass ~2x slower even when it never ran.
         float lit = shadow_lit(shadow.s.light_view_proj, 0u, cells, p + n * shadow.s.params.w, pixel);
         return 1.0 - shadow.s.params.x * (1.0 - lit);
     }
+#ifdef WITH_SHADOW_ATLAS
     // View axis (also for orthographic viewing cameras): near plane to a plane further out.
     vec3 fwd = normalize(reconstruct_position(frame.f.inv_view_proj, vec2(0.5), 0.5) - reconstruct_position(frame.f.inv_view_proj, vec2(0.5), 1.0));
     float z = dot(pos, fwd);
@@ -83,11 +90,13 @@ float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
         lit = mix(lit, next, (z - blend_start) / max(shadow.s.splits[c] - blend_start, 1e-6));
     }
     return 1.0 - shadow.s.params.x * (1.0 - lit);
+#endif
 }
 
 // Spot light `i`'s shadow (1 when it has no map): its perspective cell, normal offset growing
 // with the distance to the light.
 float spot_visibility(uint i, vec3 pos, vec3 n, float dist, ivec2 pixel) {
+#ifdef WITH_SHADOW_ATLAS
     uint spots = uint(shadow.s.spot.x);
     for (uint k = 0u; k < spots && k < 4u; ++k) {
         if (shadow.s.spot_lights[k] != float(i)) continue;
@@ -95,6 +104,7 @@ float spot_visibility(uint i, vec3 pos, vec3 n, float dist, ivec2 pixel) {
         float lit = shadow_lit(shadow.s.spot_view_proj[k], uint(shadow.s.spot.y) + k, uint(shadow.s.cascade.z), p, pixel);
         return 1.0 - shadow.s.params.x * (1.0 - lit);
     }
+#endif
     return 1.0;
 }
 #endif

@@ -168,7 +168,15 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
     let mut lit = p.lighting.add(
         g,
-        LightingInputs { gbuffer: &gbuffer, frame: i.buffers, shadow_map: shadow.as_ref(), ao: ssao.as_ref().map(|a| &a.ao), tiles: tiles.as_ref() },
+        LightingInputs {
+            gbuffer: &gbuffer,
+            frame: i.buffers,
+            shadow_map: shadow.as_ref(),
+            // Cascades or spot-light cells (a spot-only frame has one cell, but it is not the static map).
+            shadow_atlas: i.data.shadow.as_ref().map(|sh| sh.cells.len() > 1 || sh.constants.spot[0] > 0.0).unwrap_or(false),
+            ao: ssao.as_ref().map(|a| &a.ao),
+            tiles: tiles.as_ref(),
+        },
     );
     if s.sky.enabled {
         let texture = i.post.sky.as_ref().map(|(img, kind)| (g.import("post.sky", sampled_import(img)), *kind));
