@@ -69,7 +69,7 @@ impl GpuVoxelSource {
         let linear = Sampler::new(gpu, "gpu_voxels.sampler", SamplerInfo { wrap_u: vk::SamplerAddressMode::CLAMP_TO_EDGE, ..SamplerInfo::LINEAR_CLAMP })?;
         let nearest = Sampler::new(gpu, "gpu_voxels.occupancy.sampler", SamplerInfo::NEAREST_CLAMP)?;
         let pool = DescriptorPool::new(gpu, "gpu_voxels.pool", 3, 3)?;
-        let images = [(0, image.view, linear.raw), (1, bricks.view, nearest.raw), (2, coarse.view, nearest.raw)];
+        let [march_set, accum_set, raster_set] = layouts.allocate(&pool, &image, &bricks, &coarse, &linear, &nearest)?;
         let f = |v: [f32; 3]| DVec3::from(v.map(f64::from));
         let render = VolumeGpu {
             name: "gpu_voxels".into(),
@@ -77,9 +77,9 @@ impl GpuVoxelSource {
             origin: f(mapping.origin),
             voxel_size: f(mapping.voxel_size),
             scalar: false,
-            march_set: pool.allocate_images(layouts.march, &images)?,
-            accum_set: pool.allocate_images(layouts.accum, &images)?,
-            raster_set: pool.allocate_images(layouts.raster, &images)?,
+            march_set,
+            accum_set,
+            raster_set,
             image,
             bricks,
             coarse,

@@ -121,7 +121,7 @@ impl TerrainStream {
         let lin = Sampler::new(gpu, "volume.terrain.sampler", SamplerInfo::LINEAR_CLAMP)?;
         let near = Sampler::new(gpu, "volume.terrain.occupancy.sampler", SamplerInfo::NEAREST_CLAMP)?;
         let pool = DescriptorPool::new(gpu, "volume.terrain.pool", 3, 3)?;
-        let images = [(0, image.view, lin.raw), (1, bricks.view, near.raw), (2, coarse.view, near.raw)];
+        let [march_set, accum_set, raster_set] = layouts.allocate(&pool, &image, &bricks, &coarse, &lin, &near)?;
         let window = source.window_min(eye);
         let volume = VolumeGpu {
             name: "terrain".into(),
@@ -129,9 +129,9 @@ impl TerrainStream {
             origin: source.volume_origin(window),
             voxel_size: DVec3::splat(source.voxel_size),
             scalar: false,
-            march_set: pool.allocate_images(layouts.march, &images)?,
-            accum_set: pool.allocate_images(layouts.accum, &images)?,
-            raster_set: pool.allocate_images(layouts.raster, &images)?,
+            march_set,
+            accum_set,
+            raster_set,
             image,
             bricks,
             coarse,

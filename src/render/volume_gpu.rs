@@ -22,6 +22,15 @@ pub struct VolumeLayouts {
     pub raster: vk::DescriptorSetLayout,
 }
 
+impl VolumeLayouts {
+    /// One volume's march / accumulate / raster sets: its colour image (filtered by `linear`)
+    /// and its brick and coarse occupancy (`nearest`), at bindings 0, 1, 2 of each layout.
+    pub fn allocate(&self, pool: &DescriptorPool, image: &Image, bricks: &Image, coarse: &Image, linear: &Sampler, nearest: &Sampler) -> GfxResult<[vk::DescriptorSet; 3]> {
+        let images = [(0, image.view, linear.raw), (1, bricks.view, nearest.raw), (2, coarse.view, nearest.raw)];
+        Ok([pool.allocate_images(self.march, &images)?, pool.allocate_images(self.accum, &images)?, pool.allocate_images(self.raster, &images)?])
+    }
+}
+
 pub struct VolumeGpu {
     pub name: String,
     pub dims: [u32; 3],
@@ -142,16 +151,16 @@ fn upload(
     push.params = [s.iso, 0.0, face_capacity as f32, 0.0];
     let build_ms = build.run(gpu, &VolumeBuildTargets { volume: &image, bricks: &bricks, coarse: &coarse, faces: &faces, indirect: &indirect }, push)?;
     let (lin, near) = samplers;
-    let images = [(0, image.view, lin.raw), (1, bricks.view, near.raw), (2, coarse.view, near.raw)];
+        let [march_set, accum_set, raster_set] = layouts.allocate(pool, &image, &bricks, &coarse, lin, near)?;
     Ok(VolumeGpu {
         name: v.name.clone(),
         dims: v.dims,
         origin: v.origin,
         voxel_size: v.voxel_size,
         scalar: v.is_scalar(),
-        march_set: pool.allocate_images(layouts.march, &images)?,
-        accum_set: pool.allocate_images(layouts.accum, &images)?,
-        raster_set: pool.allocate_images(layouts.raster, &images)?,
+        march_set,
+        accum_set,
+        raster_set,
         image,
         bricks,
         coarse,
