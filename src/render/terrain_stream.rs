@@ -210,10 +210,18 @@ impl TerrainStream {
         let max = (self.staging.size / self.source.chunk_bytes()) as usize;
         let mut batch = Vec::new();
         let mut rest = Vec::new();
+        // All-air chunks that arrived during a window move become resident only after the move
+        // has decided what to keep: they were never in the old window, so they must not be
+        // "moved" from it (that copied another chunk's voxels into their empty region).
+        let mut air = Vec::new();
         for k in std::mem::take(&mut self.queue) {
             match self.manager.get(k) {
                 Some(c) if c.solid_voxels == 0 => {
-                    self.resident.insert(k);
+                    if old.is_some() {
+                        air.push(k);
+                    } else {
+                        self.resident.insert(k);
+                    }
                     self.stats.chunks_empty += 1;
                 }
                 Some(_) if batch.len() < max => batch.push(k),
@@ -262,6 +270,8 @@ impl TerrainStream {
                 }
             }
             self.resident = kept;
+            // Their regions were just cleared with every other region the move did not keep.
+            self.resident.extend(air.iter().copied());
             self.stats.shifts += 1;
             self.stats.chunks_cleared += clears.len() as u64;
         }
