@@ -5,6 +5,7 @@
 //! old voxels until requested; the pass list per frame; an unsupported resolution is an error
 //! that leaves the previous volume drawn; a golden.
 mod common;
+use common::voxel::{coverage, iou};
 use glam::DVec3;
 use voxen::render::headless::Headless;
 use voxen::render::passes::voxelize_gpu::{VoxelizeGpuPass, VoxelizeGpuSettings};
@@ -28,16 +29,6 @@ fn view(mut s: RenderSettings, c: DebugChannel) -> RenderSettings {
     s.view = View::Xray(c);
     s.debug_depth_range = DepthRange(20.0);
     s
-}
-
-fn coverage(img: &image::RgbaImage) -> Vec<bool> {
-    img.pixels().map(|p| p[0] > 0).collect()
-}
-
-fn iou(a: &[bool], b: &[bool]) -> f64 {
-    let inter = a.iter().zip(b).filter(|(x, y)| **x && **y).count();
-    let union = a.iter().zip(b).filter(|(x, y)| **x || **y).count();
-    inter as f64 / union.max(1) as f64
 }
 
 fn changed(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {

@@ -4,6 +4,7 @@
 //! mesh/voxel depth compositing picks the nearer surface, far-from-origin renders match, axis
 //! rays from inside a volume all hit, and no voxel pass exists without volumes or when off.
 mod common;
+use common::voxel::{coverage, iou};
 use glam::{DVec3, Vec4Swizzles};
 use voxen::render::headless::Headless;
 use voxen::scene::{load_scene_blocking, Camera, Scene, SceneVolume};
@@ -24,17 +25,6 @@ fn depth_view(mut s: RenderSettings, range: f32) -> RenderSettings {
     s.view = View::Xray(DebugChannel::Depth);
     s.debug_depth_range = DepthRange(range);
     s
-}
-
-/// Pixels that show something (the depth view is black where nothing was drawn).
-fn coverage(img: &image::RgbaImage) -> Vec<bool> {
-    img.pixels().map(|p| p[0] > 0).collect()
-}
-
-fn iou(a: &[bool], b: &[bool]) -> f64 {
-    let inter = a.iter().zip(b).filter(|(x, y)| **x && **y).count();
-    let union = a.iter().zip(b).filter(|(x, y)| **x || **y).count();
-    inter as f64 / union.max(1) as f64
 }
 
 /// Inverse of the depth view's mapping (sRGB-encoded 1 - log2(1 + z) / log2(1 + range)).

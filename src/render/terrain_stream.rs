@@ -62,16 +62,9 @@ pub struct TerrainStream {
 /// Longest a part-full batch waits for more chunks while the workers are busy.
 pub const COALESCE: std::time::Duration = std::time::Duration::from_millis(100);
 
-fn barrier(img: vk::Image, from: (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout), to: (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout)) -> vk::ImageMemoryBarrier2<'static> {
-    vk::ImageMemoryBarrier2::default()
-        .image(img)
-        .src_stage_mask(from.0)
-        .src_access_mask(from.1)
-        .old_layout(from.2)
-        .dst_stage_mask(to.0)
-        .dst_access_mask(to.1)
-        .new_layout(to.2)
-        .subresource_range(vk::ImageSubresourceRange { aspect_mask: vk::ImageAspectFlags::COLOR, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 })
+/// Barrier of the volume's single mip.
+fn barrier(img: vk::Image, from: (S, A, L), to: (S, A, L)) -> vk::ImageMemoryBarrier2<'static> {
+    crate::vk::mip_barrier(img, 0, 1, from, to)
 }
 
 use vk::AccessFlags2 as A;

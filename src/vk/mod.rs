@@ -30,6 +30,7 @@ pub use error::{GfxError, GfxResult, VkContext};
 pub use frame::{FrameRing, FRAMES_IN_FLIGHT};
 pub use gpu::Gpu;
 pub use image::{aspect_of, Image, ImageInfo};
+pub use upload::mip_barrier;
 pub use instance::InstanceOptions;
 pub use pipeline::{GraphicsDesc, Interface, Pipeline, Stage};
 pub use query::{TimestampPool, MAX_TIMED_PASSES};

@@ -137,7 +137,9 @@ fn layer(mip: u32) -> vk::ImageSubresourceLayers {
     vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: mip, base_array_layer: 0, layer_count: 1 }
 }
 
-fn mip_barrier(
+/// A sync2 barrier of colour mips `mip .. mip + count` (layer 0) of `image`, from one
+/// (stages, access, layout) state to another.
+pub fn mip_barrier(
     image: vk::Image,
     mip: u32,
     count: u32,

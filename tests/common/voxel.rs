@@ -168,3 +168,15 @@ pub mod peers {
         fast_surface_nets::surface_nets(sdf, &shape, [0; 3], [n - 1; 3], buf);
     }
 }
+
+/// Pixels that show something (the depth and albedo views are black where nothing was drawn).
+pub fn coverage(img: &image::RgbaImage) -> Vec<bool> {
+    img.pixels().map(|p| p[0] > 0).collect()
+}
+
+/// Intersection over union of two coverage masks.
+pub fn iou(a: &[bool], b: &[bool]) -> f64 {
+    let inter = a.iter().zip(b).filter(|(x, y)| **x && **y).count();
+    let union = a.iter().zip(b).filter(|(x, y)| **x || **y).count();
+    inter as f64 / union.max(1) as f64
+}
