@@ -2,7 +2,7 @@
 # System packages voxen needs on Debian 12 (run as root): Vulkan on the CPU (lavapipe) with the
 # Khronos validation layer, Debian's shaderc/glslang static libraries (linked by
 # .cargo/config.toml instead of a source build), Xvfb + winit's X11 libraries for the windowed
-# tests, and RenderDoc for --capture-frame.
+# tests, RenderDoc for --capture-frame, and Graphviz (`dot`: the test of `voxen graph --dot`).
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 SUDO=""
@@ -12,7 +12,7 @@ PKGS=(
   libshaderc-dev glslang-dev glslc spirv-tools
   xvfb xauth libx11-6 libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon0 libxkbcommon-x11-0
   librenderdoc renderdoccmd
-  xdotool g++ pkg-config
+  xdotool g++ pkg-config graphviz
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -1,4 +1,239 @@
 #version 460
+// Lighting pass, compiled once per valid feature key (src/shaders/variants.rs: WITH_SHADOWS,
+// WITH_SHADOW_ATLAS, WITH_AO, WITH_TILES defined or not; render::passes::lighting::LightingFeatures):
+// a disabled feature has no binding at all (no dummy images).
+// Deferred Blinn-Phong (or Phong, as the original engine) or Cook-Torrance PBR (brdf.glsl) over
+// every light, or with WITH_TILES over the pixel's tile list (light_cull.comp); positions from
+// depth.
 #extension GL_GOOGLE_include_directive : require
-// Lighting pass variant without shadows or AO (body in include/lighting_main.glsl).
-#include "lighting_main.glsl"
+#include "common.glsl"
+#include "gbuffer.glsl"
+#include "brdf.glsl"
+#include "light_tiles.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform FrameBlock { FrameConstants f; } frame;
+layout(set = 0, binding = 1, std430) readonly buffer LightBlock { GpuLight l[]; } lights;
+layout(set = 0, binding = 2) uniform sampler2D depth_tex;
+layout(set = 0, binding = 3) uniform sampler2D normal_tex;
+layout(set = 0, binding = 4) uniform sampler2D albedo_tex;
+layout(set = 0, binding = 5) uniform sampler2D material_tex;
+layout(set = 0, binding = 6) uniform sampler2D emissive_tex;
+layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D hdr_out;
+#ifdef WITH_SHADOWS
+layout(set = 0, binding = 8) uniform ShadowBlock { ShadowConstants s; } shadow;
+layout(set = 0, binding = 9) uniform sampler2D shadow_map;
+
+// Cascade that shaded this pixel (-1: none / the static map), for the cascades xray.
+int g_cascade = -1;
+
+// Lit fraction (before strength) in atlas cell `c` of `count` (one cell: the static map):
+// PCF over (2r+1)^2 taps, optionally rotated per pixel, taps clamped inside the cell.
+float shadow_lit(mat4 m, uint c, uint count, vec3 p, ivec2 pixel) {
+    vec4 lp = m * vec4(p, 1.0);
+    if (lp.w <= 0.0) return 1.0;
+    vec3 ndc = lp.xyz / lp.w;
+    vec2 uv = ndc.xy * 0.5 + 0.5;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z >= 1.0) return 1.0;
+    float n = float(count);
+    uv.x = (uv.x + float(c)) / n;
+    float lo = float(c) / n + 0.5 * shadow.s.texel.x;
+    float hi = float(c + 1u) / n - 0.5 * shadow.s.texel.x;
+    int r = int(shadow.s.params.y);
+    float a = shadow.s.params.z > 0.5 ? fract(sin(dot(vec2(pixel), vec2(12.9898, 78.233))) * 43758.5453) * 6.2831853 : 0.0;
+    mat2 rot = mat2(cos(a), sin(a), -sin(a), cos(a));
+    float lit = 0.0;
+    float taps = 0.0;
+    for (int y = -r; y <= r; ++y) {
+        for (int x = -r; x <= r; ++x) {
+            vec2 t = uv + rot * vec2(x, y) * shadow.s.texel.xy;
+            t.x = clamp(t.x, lo, hi);
+            lit += ndc.z <= texture(shadow_map, t).r ? 1.0 : 0.0;
+            taps += 1.0;
+        }
+    }
+    return lit / taps;
+}
+
+mat4 cascade_matrix(uint c) {
+    return c == 0u ? shadow.s.light_view_proj : shadow.s.cascade_view_proj[min(c, 3u) - 1u];
+}
+
+// Fraction of the shadow light reaching `pos` (camera-relative): the static map, or the
+// cascade whose depth range holds the pixel's view depth, blended into the next cascade over
+// the last `blend` fraction of its range.
+float shadow_visibility(vec3 pos, vec3 n, ivec2 pixel) {
+    vec3 p = pos + shadow.s.camera_offset.xyz;
+    uint count = uint(shadow.s.cascade.x);
+    uint cells = uint(shadow.s.cascade.z);
+#ifdef WITH_SHADOW_ATLAS
+    if (count <= 1u)
+#endif
+    {
+        // The static map (or a single cascade). Without WITH_SHADOW_ATLAS the cascade and spot
+        // code below is not compiled: on llvmpipe its dynamically indexed arrays made the
+        // lighting pass ~2x slower even when it never ran.
+        float lit = shadow_lit(shadow.s.light_view_proj, 0u, cells, p + n * shadow.s.params.w, pixel);
+        return 1.0 - shadow.s.params.x * (1.0 - lit);
+    }
+#ifdef WITH_SHADOW_ATLAS
+    // View axis (also for orthographic viewing cameras): near plane to a plane further out.
+    vec3 fwd = normalize(reconstruct_position(frame.f.inv_view_proj, vec2(0.5), 0.5) - reconstruct_position(frame.f.inv_view_proj, vec2(0.5), 1.0));
+    float z = dot(pos, fwd);
+    uint c = 0u;
+    while (c < count && z > shadow.s.splits[c]) c++;
+    if (c >= count) return 1.0;
+    g_cascade = int(c);
+    float lit = shadow_lit(cascade_matrix(c), c, cells, p + n * shadow.s.cascade_texel[c], pixel);
+    float begin = c == 0u ? 0.0 : shadow.s.splits[c - 1u];
+    float blend_start = shadow.s.splits[c] - shadow.s.cascade.y * (shadow.s.splits[c] - begin);
+    if (c + 1u < count && shadow.s.cascade.y > 0.0 && z > blend_start) {
+        float next = shadow_lit(cascade_matrix(c + 1u), c + 1u, cells, p + n * shadow.s.cascade_texel[c + 1u], pixel);
+        lit = mix(lit, next, (z - blend_start) / max(shadow.s.splits[c] - blend_start, 1e-6));
+    }
+    return 1.0 - shadow.s.params.x * (1.0 - lit);
+#endif
+}
+
+// Spot light `i`'s shadow (1 when it has no map): its perspective cell, normal offset growing
+// with the distance to the light.
+float spot_visibility(uint i, vec3 pos, vec3 n, float dist, ivec2 pixel) {
+#ifdef WITH_SHADOW_ATLAS
+    uint spots = uint(shadow.s.spot.x);
+    for (uint k = 0u; k < spots && k < 4u; ++k) {
+        if (shadow.s.spot_lights[k] != float(i)) continue;
+        vec3 p = pos + shadow.s.camera_offset.xyz + n * shadow.s.spot_texel[k] * dist;
+        float lit = shadow_lit(shadow.s.spot_view_proj[k], uint(shadow.s.spot.y) + k, uint(shadow.s.cascade.z), p, pixel);
+        return 1.0 - shadow.s.params.x * (1.0 - lit);
+    }
+#endif
+    return 1.0;
+}
+#endif
+#ifdef WITH_AO
+layout(set = 0, binding = 10) uniform sampler2D ao_tex;
+#endif
+#ifdef WITH_TILES
+// Per-tile light lists from light_cull.comp (layout in include/light_tiles.glsl).
+layout(set = 0, binding = 11) uniform usampler2D light_tiles;
+#endif
+
+// Background until the skybox pass exists: the background colour towards the zenith, paler at
+// the horizon, darker below it.
+vec3 sky(vec3 dir) {
+    // Radiance scale: the background colour is what the zenith shows after tone mapping.
+    vec3 bg = frame.f.background.rgb * 2.5;
+    vec3 zenith = bg;
+    vec3 horizon = mix(bg, vec3(2.2), 0.5);
+    vec3 ground = bg * 0.3;
+    return dir.y >= 0.0 ? mix(horizon, zenith, pow(dir.y, 0.6)) : mix(horizon, ground, pow(-dir.y, 0.5));
+}
+
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = imageSize(hdr_out);
+    if (p.x >= size.x || p.y >= size.y) return;
+    vec2 uv = (vec2(p) + 0.5) / vec2(size);
+    float depth = texelFetch(depth_tex, p, 0).r;
+    if (depth <= 0.0) {
+        // Reverse-Z infinite far: depth 0 is the background; w = 0 gives the view direction.
+        vec4 d = frame.f.inv_view_proj * vec4(uv * 2.0 - 1.0, 0.0, 1.0);
+        imageStore(hdr_out, p, vec4(sky(normalize(d.xyz)), 1.0));
+        return;
+    }
+    vec3 pos = reconstruct_position(frame.f.inv_view_proj, uv, depth);
+    vec3 n = decode_normal(texelFetch(normal_tex, p, 0).rg);
+    vec4 alb = texelFetch(albedo_tex, p, 0);
+    vec4 mat = texelFetch(material_tex, p, 0);
+    vec3 albedo = alb.rgb;
+    float spec_intensity = alb.a;
+    float shininess = decode_shininess(mat.r);
+    float ao = mat.a;
+#ifdef WITH_AO
+    ao *= texture(ao_tex, uv).r;
+#endif
+    vec3 v = normalize(-pos);
+    bool phong = frame.f.counts.y == 1u;
+    if (frame.f.counts.y == 2u) {
+        // Lighting switched off: unlit albedo + emissive.
+        imageStore(hdr_out, p, vec4(finite_or_zero(albedo + texelFetch(emissive_tex, p, 0).rgb), 1.0));
+        return;
+    }
+
+    // Shading 3: Cook-Torrance metallic-roughness (include/brdf.glsl) from the G-buffer's
+    // albedo, metallic (material.g) and roughness (material.b).
+    bool pbr = frame.f.counts.y == 3u;
+    float metallic = mat.g;
+    float roughness = mat.b;
+    vec3 amb_response = pbr ? pbr_ambient(albedo, metallic) : albedo;
+    vec3 color = frame.f.ambient.rgb * amb_response * ao;
+    uint count = frame.f.counts.x;
+#ifdef WITH_TILES
+    ivec2 tile = (p / TILE_SIZE) * TILE_SIZE;
+    uint listed = texelFetch(light_tiles, tile, 0).r;
+    if (listed != TILE_OVERFLOW) count = listed;
+#endif
+    for (uint k = 0u; k < count; ++k) {
+        uint i = k;
+#ifdef WITH_TILES
+        if (listed != TILE_OVERFLOW) i = texelFetch(light_tiles, tile_texel(tile, k + 1u), 0).r;
+#endif
+        GpuLight L = lights.l[i];
+        uint kind = uint(L.position.w);
+        vec3 l;
+        float atten = 1.0;
+        if (kind == LIGHT_DIRECTIONAL) {
+            l = -normalize(L.direction.xyz);
+        } else {
+            vec3 d = L.position.xyz - pos;
+            float dist = length(d);
+            l = d / max(dist, 1e-6);
+            atten = range_window(dist, L.ambient.w) / (1.0 + L.attenuation.x * dist + L.attenuation.y * dist * dist);
+            if (kind == LIGHT_SPOT) {
+                float c = dot(-l, normalize(L.direction.xyz));
+                atten *= smoothstep(L.attenuation.w, L.attenuation.z, c);
+            }
+            // Beyond the range or outside the cone: nothing to add (and no shadow lookups).
+            if (atten <= 0.0) continue;
+        }
+        float intensity = L.direction.w;
+#ifdef WITH_SHADOWS
+        if (float(i) == shadow.s.camera_offset.w) intensity *= shadow_visibility(pos, n, p);
+        if (kind == LIGHT_SPOT) intensity *= spot_visibility(i, pos, n, length(L.position.xyz - pos), p);
+#endif
+        if (pbr) {
+            // Radiance scaled by PI so a white Lambertian surface gets albedo * n.l, the same
+            // as the Blinn-Phong diffuse term (lights keep their meaning across modes).
+            color += atten * (L.ambient.rgb * amb_response * ao
+                              + intensity * PI * L.diffuse.rgb * pbr_direct(n, v, l, albedo, metallic, roughness));
+            continue;
+        }
+        float ndl = max(dot(n, l), 0.0);
+        float s = 0.0;
+        if (ndl > 0.0) {
+            s = phong ? pow(max(dot(reflect(-l, n), v), 0.0), shininess)
+                      : pow(max(dot(n, normalize(l + v)), 0.0), shininess);
+        }
+        color += atten * (L.ambient.rgb * albedo * ao
+                          + intensity * (L.diffuse.rgb * albedo * ndl + L.specular.rgb * spec_intensity * s));
+    }
+    color += texelFetch(emissive_tex, p, 0).rgb;
+    // Rim light (the original's multiplier / start / end on 1 - n.v).
+    if (frame.f.fog_rim.y > 0.0) {
+        float rim = smoothstep(frame.f.fog_rim.z, frame.f.fog_rim.w, 1.0 - max(dot(n, v), 0.0));
+        color += rim * frame.f.fog_rim.y * albedo;
+    }
+    // Distance fog: 1 - exp(-(density * distance)^exponent).
+    if (frame.f.fog.w > 0.0) {
+        float f = 1.0 - exp(-pow(frame.f.fog.w * length(pos), frame.f.fog_rim.x));
+        color = mix(color, frame.f.fog.rgb, clamp(f, 0.0, 1.0));
+    }
+#ifdef WITH_SHADOWS
+    // Cascades xray (DebugChannel::Cascades = 31): tint by the cascade that shaded the pixel.
+    if (frame.f.counts.z == 31u && g_cascade >= 0) {
+        const vec3 tint[4] = vec3[4](vec3(1.0, 0.25, 0.25), vec3(0.25, 1.0, 0.25), vec3(0.3, 0.4, 1.0), vec3(1.0, 1.0, 0.2));
+        color = mix(color, tint[g_cascade] * max(luminance(color), 0.2) * 2.0, 0.6);
+    }
+#endif
+    imageStore(hdr_out, p, vec4(finite_or_zero(color), 1.0));
+}

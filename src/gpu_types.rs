@@ -291,5 +291,64 @@ pub struct VoxelShadowPush {
     pub params: [f32; 4],
 }
 const _: () = assert!(std::mem::size_of::<VolumePush>() == 96);
+
+/// Push block of the volume build shaders (`volume_occupancy`, `volume_occupancy_coarse`,
+/// `voxel_faces`): the part of the volume one dispatch rebuilds, so a streamed volume rebuilds
+/// only what changed.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct VolumeBuildPush {
+    /// xyz: the volume's dimensions in voxels, w: flags (VOLUME_SCALAR), as `VolumePush::dims`.
+    pub dims: [u32; 4],
+    /// x: iso value (scalar volumes), as `VolumePush::params`; w: the chunk's side (faces: its
+    /// core and shell lists, 0 for one list; occupancy: with OCCUPANCY_ADD).
+    pub params: [f32; 4],
+    /// xyz: first cell of the region (voxels for faces, bricks / coarse cells for occupancy);
+    /// w (faces): capacity of the shell list.
+    pub lo: [i32; 4],
+    /// xyz: end of the region (exclusive, clamped to the volume); w (faces): what to emit,
+    /// FACES_CORE / FACES_SHELL of the chunk in the box, or FACES_SHELL_ONLY (its shell voxels
+    /// by index: lo 0, hi [16, 16, shell voxels / 256 rounded up]); w (occupancy): 0 or
+    /// OCCUPANCY_ADD.
+    pub hi: [i32; 4],
+    /// Faces: x / y: draw commands counting the core / shell faces, z / w: first face of each
+    /// list (a whole-volume build uses one list: x == y, z == w).
+    pub lists: [u32; 4],
+    /// xyz: the chunk's corner (faces: subtracted from every stored position, the draw adds it
+    /// back as its firstInstance; occupancy: with OCCUPANCY_ADD), w (faces): capacity of the
+    /// core list.
+    pub local: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<VolumeBuildPush>() == 96);
+
+/// Face-build emit modes (`VolumeBuildPush::hi[3]`).
+pub const FACES_CORE: i32 = 1;
+pub const FACES_SHELL: i32 = 2;
+pub const FACES_SHELL_ONLY: i32 = 4 | FACES_SHELL;
+/// Occupancy mode (`hi[3]`): count only the chunk `local .. local + params[3]` and keep the
+/// brick's larger value (voxels were only added, inside that chunk).
+pub const OCCUPANCY_ADD: i32 = 8;
+
+impl VolumeBuildPush {
+    /// The whole volume of `v` (dims, flags, iso, face capacity in `params.z`) into one list:
+    /// draw command 0, faces from 0.
+    pub fn whole(v: &VolumePush) -> Self {
+        let d = v.dims;
+        let cap = v.params[2].max(0.0) as u32;
+        Self {
+            dims: d,
+            params: [v.params[0], 0.0, 0.0, 0.0],
+            lo: [0, 0, 0, cap as i32],
+            hi: [d[0] as i32, d[1] as i32, d[2] as i32, FACES_CORE | FACES_SHELL],
+            lists: [0; 4],
+            local: [0, 0, 0, cap],
+        }
+    }
+
+    /// The same build restricted to cells `lo .. hi` (units of the pass).
+    pub fn region(&self, lo: [i32; 3], hi: [i32; 3]) -> Self {
+        Self { lo: [lo[0], lo[1], lo[2], 0], hi: [hi[0], hi[1], hi[2], self.hi[3]], ..*self }
+    }
+}
 pub const VOLUME_SCALAR: u32 = 1;
 pub const VOLUME_SHOW_NORMALS: u32 = 2;

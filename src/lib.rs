@@ -10,3 +10,5 @@ pub mod settings;
 pub mod app;
 pub mod ui;
 pub mod voxel;
+pub mod reference;
+pub mod quality;

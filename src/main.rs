@@ -1,9 +1,8 @@
-//! voxen command line: view | render | voxelize | mesh | info | bench.
+//! voxen command line: view | render | graph | voxelize | mesh | info | bench.
 #![deny(unsafe_code)]
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
-use voxen::app::{bench, info, render_cmd, viewer};
-use voxen::scene::LoadError;
+use voxen::app::{bench, graph_cmd, info, render_cmd, viewer};
 use voxen::voxel::cli::{run_mesh, run_voxelize, MeshArgs, VoxelizeArgs};
 
 #[derive(Parser)]
@@ -11,10 +10,16 @@ use voxen::voxel::cli::{run_mesh, run_voxelize, MeshArgs, VoxelizeArgs};
     long_about = "Renders polygon scenes and voxel data together on a hand-written Vulkan backend.\n\n\
     With no command: opens the built-in demo in a window when a display is present (DISPLAY or \
     WAYLAND_DISPLAY), otherwise renders it headless to voxen-demo.png.\n\n\
-    Exit codes: 0 ok, 1 error, 2 a scene or file could not be loaded.")]
+    Exit codes: 0 ok; 1 internal failure (no usable Vulkan device, a Vulkan or validation \
+    error, an output that cannot be written); 2 bad input (a missing or malformed scene, volume \
+    or texture file, a bad argument value).")]
 struct Cli {
     #[command(subcommand)]
     command: Option<Cmd>,
+    /// Let files name other files (glTF URIs, MTL textures, .dat ObjectFileName, NRRD data
+    /// file) by absolute paths or paths outside their own folder (refused by default).
+    #[arg(long, global = true)]
+    allow_outside_paths: bool,
 }
 
 #[derive(Subcommand)]
@@ -23,6 +28,8 @@ enum Cmd {
     View(viewer::ViewArgs),
     /// Render a scene headless to a PNG.
     Render(render_cmd::RenderArgs),
+    /// Write the compiled render graph of one frame as Graphviz DOT (--dot) and/or JSON (--json).
+    Graph(graph_cmd::GraphArgs),
     /// Print the Vulkan device, its features, limits and memory heaps.
     Info {
         /// Enable the validation layer.
@@ -37,25 +44,14 @@ enum Cmd {
     Bench(bench::BenchArgs),
 }
 
-fn exit_code(e: &anyhow::Error) -> ExitCode {
-    let load = |c: &(dyn std::error::Error + 'static)| {
-        c.downcast_ref::<LoadError>().is_some()
-            || c.downcast_ref::<voxen::voxel::io::IoError>().is_some()
-            || c.downcast_ref::<voxen::voxel::input::InputError>().is_some()
-    };
-    if e.chain().any(load) {
-        ExitCode::from(2)
-    } else {
-        ExitCode::from(1)
-    }
-}
-
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
+    voxen::scene::load::set_allow_outside_paths(cli.allow_outside_paths);
     let result = match cli.command {
         Some(Cmd::View(a)) => viewer::run(&a),
         Some(Cmd::Render(a)) => render_cmd::run(&a),
+        Some(Cmd::Graph(a)) => graph_cmd::run(&a),
         Some(Cmd::Info { validate }) => info::run(validate),
         Some(Cmd::Bench(a)) => bench::run(&a),
         Some(Cmd::Voxelize(a)) => run_voxelize(&a),
@@ -92,6 +88,7 @@ fn main() -> ExitCode {
                 gpu_voxelize: None,
                 voxels_only: false,
                 terrain_budget: None,
+                reference: Default::default(),
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);
             render_cmd::run(&args)
@@ -101,7 +98,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            exit_code(&e)
+            ExitCode::from(voxen::app::exit::exit_code(&e))
         }
     }
 }

@@ -5,6 +5,7 @@
 mod common;
 use common::golden;
 use glam::DVec3;
+use voxen::graph::PassId;
 use voxen::render::headless::Headless;
 use voxen::scene::{Camera, Projection};
 use voxen::settings::{LightCulling, Quality, RenderSettings, Shading};
@@ -52,15 +53,12 @@ fn all_effects_on_sponza() {
     h.renderer.set_scene(&scene, &all).expect("upload");
     // A few frames: auto exposure adapts from its first value.
     let img = h.render(&scene, &all, 4).expect("render");
-    let names: Vec<String> = h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect();
-    for pass in ["gbuffer", "ssao", "light_cull", "lighting", "sky", "tonemap", "fxaa"] {
-        assert!(names.iter().any(|n| n == pass), "pass {pass} missing from the all-effects frame: {names:?}");
+    let names: Vec<PassId> = h.renderer.gpu_timings().iter().map(|(p, _)| *p).collect();
+    for pass in [PassId::Gbuffer, PassId::Ssao, PassId::LightCull, PassId::Lighting, PassId::Sky, PassId::Tonemap, PassId::Fxaa, PassId::BloomBright, PassId::ExposureAdapt] {
+        assert!(names.contains(&pass), "pass {pass} missing from the all-effects frame: {names:?}");
     }
-    for prefix in ["bloom", "exposure"] {
-        assert!(names.iter().any(|n| n.starts_with(prefix)), "no {prefix} pass in the all-effects frame: {names:?}");
-    }
-    let all_bytes = h.renderer.stats.transient_bytes;
-    let all_passes = h.renderer.stats.live_passes;
+    let all_bytes = h.renderer.stats().transient_bytes;
+    let all_passes = h.renderer.stats().live_passes;
     let distinct = {
         let mut c: Vec<[u8; 3]> = img.pixels().map(|p| [p[0], p[1], p[2]]).collect();
         c.sort_unstable();
@@ -88,10 +86,10 @@ fn all_effects_on_sponza() {
         let d = mean_abs_diff(&img, &other);
         eprintln!("{name} off: mean abs diff {d:.3}");
         assert!(d > 0.1, "turning {name} off changed nothing (mean abs diff {d:.3})");
-        assert!(h.renderer.stats.live_passes <= all_passes, "{name} off: more passes than everything on");
+        assert!(h.renderer.stats().live_passes <= all_passes, "{name} off: more passes than everything on");
     }
     let plain = h.render(&scene, &RenderSettings::default(), 1).expect("render");
-    assert!(h.renderer.stats.transient_bytes < all_bytes, "default settings use as much transient memory as everything on");
+    assert!(h.renderer.stats().transient_bytes < all_bytes, "default settings use as much transient memory as everything on");
     assert!(mean_abs_diff(&img, &plain) > 1.0, "everything on looks like the default render");
     h.finish().expect("finish");
     drop(h);

@@ -19,6 +19,12 @@ const GLTF_MAX_FLIP: f32 = 0.03;
 /// Sponza: ~66k triangles, many thin ones only a pixel wide at 160×90.
 const SPONZA_MAX_FLIP: f32 = 0.05;
 
+/// Xray views whose intermediate the demo's default frame does not have (bloom is off, 5
+/// lights are drawn without tiles, cascades are off): they show the final image, asserted
+/// directly. Their effect-on goldens: post_bloom_bright / post_bloom (tests/post_effects.rs),
+/// lighting_light_tiles and lighting_csm_cascades (tests/lighting.rs).
+const FALLS_BACK_TO_FINAL: [DebugChannel; 4] = [DebugChannel::Bloom, DebugChannel::BloomBright, DebugChannel::LightTiles, DebugChannel::Cascades];
+
 fn xray(channel: DebugChannel) -> RenderSettings {
     RenderSettings { view: View::Xray(channel), ..Default::default() }
 }
@@ -101,8 +107,15 @@ fn demo_xray_channels() {
     let mut h = Headless::new(&gpu, 160, 90).expect("headless");
     h.renderer.set_scene(&scene, &RenderSettings::default()).expect("upload");
     let mut results = Vec::new();
+    let final_img = h.render(&scene, &RenderSettings::default(), 1).expect("render");
     for c in DebugChannel::ALL {
         let img = h.render(&scene, &xray(c), 1).expect("render");
+        if FALLS_BACK_TO_FINAL.contains(&c) {
+            // the demo's default frame has no such intermediate: the view is the final image
+            golden::assert_identical(&format!("demo_xray_{}_is_final", c.name()), &img, &final_img);
+            assert!(!golden::reference_path(&format!("demo_xray_{}", c.name())).exists(), "{}: a golden of a fallback view would copy demo_final", c.name());
+            continue;
+        }
         results.push(golden::check(&format!("demo_xray_{}", c.name()), &img, XRAY_MAX_FLIP));
     }
     golden::assert_all(&results);
@@ -357,4 +370,29 @@ fn flip_harness_discriminates() {
     let err = golden::check("does_not_exist_harness_check", &rgba, 0.02).expect_err("missing reference must fail");
     assert!(err.contains("VOXEN_BLESS=1"), "{err}");
     let _ = std::fs::remove_file(common::out_dir().join("does_not_exist_harness_check.actual.png"));
+}
+
+/// No GPU: erasing a small feature (the sun disc of post_sky_sun, ~0.2% of the pixels) barely
+/// moves the mean FLIP, so a mean-only check would pass; the p99/max bounds fail it.
+#[test]
+fn golden_tolerance_catches_a_vanished_small_feature() {
+    let Ok(sun) = image::open(golden::reference_path("post_sky_sun")).map(|i| i.into_rgb8()) else {
+        panic!("tests/golden/post_sky_sun.png missing");
+    };
+    let lum = |p: &image::Rgb<u8>| 0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32;
+    let hot: Vec<(u32, u32)> = sun.enumerate_pixels().filter(|(_, _, p)| lum(p) > 245.0).map(|(x, y, _)| (x, y)).collect();
+    assert!(!hot.is_empty() && hot.len() < 100, "{} sun pixels", hot.len());
+    let (cx, cy) = (hot[0].0, hot[0].1);
+    let sky = *sun.get_pixel(cx.saturating_sub(12), cy);
+    let mut erased = sun.clone();
+    for &(x, y) in &hot {
+        erased.put_pixel(x, y, sky);
+    }
+    let (s, _) = golden::flip(&sun, &erased);
+    eprintln!("sun erased ({} px): {s}", hot.len());
+    let tol = golden::Tolerance::mean(0.02);
+    assert!(s.mean < tol.mean, "the mean alone would catch it: {s}");
+    assert!(tol.exceeded_by(&s), "the default tolerance ({tol}) must reject a missing sun disc: {s}");
+    let (same, _) = golden::flip(&sun, &sun);
+    assert!(!tol.exceeded_by(&same), "{same}");
 }

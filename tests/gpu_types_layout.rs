@@ -97,7 +97,8 @@ fn light_instance_material_match() {
 
 #[test]
 fn shadow_constants_match() {
-    check(gen::lighting_shadow_comp::SPIRV, "lighting_shadow.comp", "ShadowConstants", &[
+    let shadow = gen::lighting_comp::variant(voxen::render::passes::lighting::LightingFeatures::SHADOW.bits()).expect("the shadow variant");
+    check(shadow, "lighting.comp[WITH_SHADOWS]", "ShadowConstants", &[
         ("light_view_proj", offset_of!(ShadowConstants, light_view_proj)),
         ("camera_offset", offset_of!(ShadowConstants, camera_offset)),
         ("params", offset_of!(ShadowConstants, params)),
@@ -163,13 +164,33 @@ fn volume_push_matches() {
         (gen::volume_march_frag::SPIRV, "volume_march.frag"),
         (gen::volume_accum_comp::SPIRV, "volume_accum.comp"),
         (gen::voxel_raster_geom::SPIRV, "voxel_raster.geom"),
-        (gen::voxel_faces_comp::SPIRV, "voxel_faces.comp"),
-        (gen::volume_occupancy_comp::SPIRV, "volume_occupancy.comp"),
     ] {
         check(spv, file, "VolumePush", &fields);
         let r = rspirv_reflect::Reflection::new_from_spirv(spv).expect("reflect");
         let pc = r.get_push_constant_range().expect("push range").expect("has push constants");
         assert_eq!((pc.offset + pc.size) as usize, std::mem::size_of::<VolumePush>(), "{file}: push block size");
+    }
+}
+
+#[test]
+fn volume_build_push_matches() {
+    let fields = [
+        ("dims", offset_of!(VolumeBuildPush, dims)),
+        ("params", offset_of!(VolumeBuildPush, params)),
+        ("lo", offset_of!(VolumeBuildPush, lo)),
+        ("hi", offset_of!(VolumeBuildPush, hi)),
+        ("lists", offset_of!(VolumeBuildPush, lists)),
+        ("local", offset_of!(VolumeBuildPush, local)),
+    ];
+    for (spv, file) in [
+        (gen::voxel_faces_comp::SPIRV, "voxel_faces.comp"),
+        (gen::volume_occupancy_comp::SPIRV, "volume_occupancy.comp"),
+        (gen::volume_occupancy_coarse_comp::SPIRV, "volume_occupancy_coarse.comp"),
+    ] {
+        check(spv, file, "VolumeBuildPush", &fields);
+        let r = rspirv_reflect::Reflection::new_from_spirv(spv).expect("reflect");
+        let pc = r.get_push_constant_range().expect("push range").expect("has push constants");
+        assert_eq!((pc.offset + pc.size) as usize, std::mem::size_of::<VolumeBuildPush>(), "{file}: push block size");
     }
 }
 
@@ -185,4 +206,117 @@ fn voxel_shadow_push_matches() {
     let r = rspirv_reflect::Reflection::new_from_spirv(gen::voxel_shadow_geom::SPIRV).expect("reflect");
     let pc = r.get_push_constant_range().expect("push range").expect("has push constants");
     assert_eq!((pc.offset + pc.size) as usize, std::mem::size_of::<VoxelShadowPush>(), "voxel_shadow.geom: push block size");
+}
+
+/// Rust layout of a shared struct: (name, [(field, offset)], size). Padding fields (`_pad*`)
+/// are left out on both sides.
+macro_rules! layout {
+    ($t:ident { $($f:ident),* $(,)? }) => {
+        (stringify!($t), vec![$((stringify!($f), offset_of!($t, $f))),*], std::mem::size_of::<$t>())
+    };
+}
+
+/// Structs in `src/gpu_types.rs` that no GLSL block mirrors, with the reason.
+const NOT_IN_GLSL: &[(&str, &str)] = &[("VoxelizeVertex", "vertex attributes (locations), not a GLSL struct")];
+
+/// The `#[repr(C)]` structs of `src/gpu_types.rs` and their non-padding field names, read from
+/// the source text, so a struct or field added there without a check below fails this test.
+fn rust_structs() -> Vec<(String, Vec<String>)> {
+    let src = include_str!("../src/gpu_types.rs");
+    let mut out = Vec::new();
+    let mut lines = src.lines().peekable();
+    let mut repr_c = false;
+    while let Some(l) = lines.next() {
+        let t = l.trim();
+        if t.starts_with("#[repr(C)]") {
+            repr_c = true;
+        } else if let Some(rest) = t.strip_prefix("pub struct ") {
+            let name = rest.split(|c: char| !c.is_alphanumeric() && c != '_').next().unwrap_or("").to_string();
+            let mut fields = Vec::new();
+            for f in lines.by_ref() {
+                let f = f.trim();
+                if f.starts_with('}') {
+                    break;
+                }
+                if let Some(field) = f.strip_prefix("pub ").and_then(|x| x.split(':').next()) {
+                    if !field.starts_with("_pad") {
+                        fields.push(field.trim().to_string());
+                    }
+                }
+            }
+            if repr_c {
+                out.push((name, fields));
+            }
+            repr_c = false;
+        } else if !t.starts_with("#[") && !t.starts_with("///") && !t.is_empty() {
+            repr_c = false;
+        }
+    }
+    out
+}
+
+/// Every `#[repr(C)]` struct shared with GLSL: the Rust fields are all listed, the struct is
+/// found (by reflection) in at least one compiled shader, and in every shader that has it each
+/// member's name and offset equal the Rust `offset_of!`, and the Rust size covers the block.
+#[test]
+fn every_shared_struct_matches_every_shader_that_uses_it() {
+    let table = vec![
+        layout!(FrameConstants { view_proj, inv_view_proj, view, viewport, ambient, background, camera, counts, fog, fog_rim }),
+        layout!(GpuLight { position, direction, ambient, diffuse, specular, attenuation }),
+        layout!(GpuInstance { model, normal }),
+        layout!(GpuMaterial { base_color, emissive, ambient, diffuse, specular, pbr, extra, flags }),
+        layout!(ShadowConstants { light_view_proj, camera_offset, params, texel, cascade_view_proj, splits, cascade_texel, cascade, spot_view_proj, spot_lights, spot_texel, spot }),
+        layout!(ShadowPush { light_view_proj, instance }),
+        layout!(SsaoConstants { kernel, params, blur }),
+        layout!(FxaaPush { params, texel }),
+        layout!(DrawPush { instance, material, parallax }),
+        layout!(TonemapPush { params, mode, post }),
+        layout!(DebugPush { mode, params }),
+        layout!(VoxelizeVertex { position, uv }),
+        layout!(VoxelizePush { origin, voxel_size, dims, base_color, flags }),
+        layout!(BloomPush { params, weights }),
+        layout!(ExposurePush { params, flags }),
+        layout!(SkyPush { sun_dir, sun_color, params }),
+        layout!(VolumePush { origin, voxel_size, dims, params, tf_lo, tf_hi }),
+        layout!(VoxelShadowPush { light_view_proj, origin, voxel_size, params }),
+        layout!(VolumeBuildPush { dims, params, lo, hi, lists, local }),
+    ];
+    // 1. the table lists every struct and every field of src/gpu_types.rs
+    let src = rust_structs();
+    assert!(src.len() >= 18, "parsed only {} structs from src/gpu_types.rs", src.len());
+    for (name, fields) in &src {
+        let Some((_, listed, _)) = table.iter().find(|(n, _, _)| n == name) else {
+            panic!("src/gpu_types.rs: struct {name} has no layout check in this test; add it to the table");
+        };
+        let listed: Vec<&str> = listed.iter().map(|(f, _)| *f).collect();
+        assert_eq!(listed, fields.iter().map(String::as_str).collect::<Vec<_>>(), "{name}: the table's fields differ from src/gpu_types.rs");
+    }
+    // 2. every shader's reflected copy agrees
+    type Structs = HashMap<String, Vec<(String, u32)>>;
+    // every compiled variant of every shader (feature keys of e.g. lighting.comp)
+    let reflected: Vec<(String, Structs)> =
+        gen::ALL.iter().flat_map(|(file, variants)| variants.iter().map(move |(key, spv)| (format!("{file}[{key:#x}]"), reflect_structs(spv)))).collect();
+    let mut problems = Vec::new();
+    for (name, fields, size) in &table {
+        let users: Vec<(&str, &Vec<(String, u32)>)> = reflected.iter().filter_map(|(f, m)| m.get(*name).map(|s| (f.as_str(), s))).collect();
+        let exempt = NOT_IN_GLSL.iter().any(|(n, _)| n == name);
+        if exempt {
+            assert!(users.is_empty(), "{name} is exempt as {:?} but {} has it", NOT_IN_GLSL, users[0].0);
+            continue;
+        }
+        if users.is_empty() {
+            problems.push(format!("{name}: no compiled shader has this struct in a block"));
+        }
+        let want: Vec<(String, u32)> = fields.iter().map(|(f, o)| (f.to_string(), *o as u32)).collect();
+        for (file, got) in users {
+            let got: Vec<(String, u32)> = got.iter().filter(|(m, _)| !m.starts_with("_pad")).cloned().collect();
+            if got != want {
+                problems.push(format!("{file}: {name} members/offsets {got:?}, src/gpu_types.rs {want:?}"));
+            }
+            if let Some((_, last)) = got.last() {
+                assert!((*last as usize) < *size, "{file}: {name} last member at {last} beyond the Rust size {size}");
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
 }

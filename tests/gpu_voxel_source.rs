@@ -7,6 +7,7 @@
 mod common;
 use common::voxel::{coverage, iou};
 use glam::DVec3;
+use voxen::graph::PassId;
 use voxen::render::headless::Headless;
 use voxen::render::passes::voxelize_gpu::{VoxelizeGpuPass, VoxelizeGpuSettings};
 use voxen::render::voxel_volume::VoxelVolume;
@@ -58,8 +59,8 @@ fn volume_scene(volume: SceneVolume, c: DVec3, r: f64) -> Scene {
     with_camera(s, c, r)
 }
 
-fn pass_names(h: &Headless) -> Vec<String> {
-    h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect()
+fn passes(h: &Headless) -> Vec<PassId> {
+    h.renderer.gpu_timings().iter().map(|(p, _)| *p).collect()
 }
 
 #[test]
@@ -92,7 +93,7 @@ fn in_frame_duck_matches_cpu_and_readback_voxelizations() {
         let plain = RenderSettings { voxel: s.voxel, ..Default::default() };
         let gpu_depth = h.render(&scene, &view(s, DebugChannel::Depth), 1).expect("render");
         if mode == VoxelRenderMode::RayMarch {
-            assert!(pass_names(&h).iter().any(|n| n == "voxelize_gpu"), "the first frame voxelizes");
+            assert!(passes(&h).contains(&PassId::Voxelize), "the first frame voxelizes");
         }
         ref_h.renderer.set_scene(&cpu_scene, &plain).expect("upload");
         let cpu_depth = ref_h.render(&cpu_scene, &view(plain, DebugChannel::Depth), 1).expect("render");
@@ -153,23 +154,24 @@ fn auto_refresh_follows_a_moved_mesh_and_on_demand_waits_for_a_request() {
 fn voxelize_pass_per_frame_follows_the_settings() {
     let Some(gpu) = common::gpu() else { return };
     let Some((scene, _, _)) = duck() else { return };
-    let count = |names: &[String], p: &str| names.iter().filter(|n| *n == p).count();
+    let count = |names: &[PassId], p: PassId| names.iter().filter(|n| **n == p).count();
     let mut h = Headless::new(&gpu, W, H).expect("headless");
     h.renderer.set_scene(&scene, &RenderSettings::default()).expect("upload");
     // Off: no pass of the source at all.
     let off = RenderSettings { gpu_voxels: GpuVoxelSettings { enabled: false, ..settings(VoxelRenderMode::RayMarch, true).gpu_voxels }, ..settings(VoxelRenderMode::RayMarch, true) };
     for _ in 0..2 {
         h.render(&scene, &off, 1).expect("render");
-        let names = pass_names(&h);
-        assert!(!names.iter().any(|n| n.starts_with("voxelize_gpu") || n.starts_with("voxel_convert") || n == "voxel_publish" || n == "volume_march"), "{names:?}");
+        let names = passes(&h);
+        assert!(!names.iter().any(|n| matches!(n, PassId::VoxelizeClear | PassId::Voxelize | PassId::VoxelConvert | PassId::VolumeMarch)), "{names:?}");
     }
-    assert!(h.renderer.gpu_voxels.is_none(), "a disabled source allocates nothing");
+    assert!(h.renderer.gpu_voxels().is_none(), "a disabled source allocates nothing");
     // Auto-refresh: one voxelization (and one conversion) every frame.
     let auto = settings(VoxelRenderMode::RayMarch, true);
     for _ in 0..3 {
         h.render(&scene, &auto, 1).expect("render");
-        let names = pass_names(&h);
-        for p in ["voxelize_gpu.clear", "voxelize_gpu", "voxel_convert", "volume_occupancy", "voxel_faces", "voxel_publish", "volume_march"] {
+        let names = passes(&h);
+        // The source's build is the frame's first volume build (the duck scene has no volumes).
+        for p in [PassId::VoxelizeClear, PassId::Voxelize, PassId::VoxelConvert, PassId::VolumeOccupancy(0), PassId::VolumeOccupancyCoarse(0), PassId::VoxelFaces(0), PassId::VolumeMarch] {
             assert_eq!(count(&names, p), 1, "auto-refresh: {p} once per frame: {names:?}");
         }
     }
@@ -181,9 +183,9 @@ fn voxelize_pass_per_frame_follows_the_settings() {
             h.renderer.request_revoxelize();
         }
         h.render(&scene, &demand, 1).expect("render");
-        let names = pass_names(&h);
-        assert_eq!(count(&names, "volume_march"), 1, "the voxels are drawn every frame: {names:?}");
-        runs.push(count(&names, "voxelize_gpu"));
+        let names = passes(&h);
+        assert_eq!(count(&names, PassId::VolumeMarch), 1, "the voxels are drawn every frame: {names:?}");
+        runs.push(count(&names, PassId::Voxelize));
     }
     assert_eq!(runs, vec![0, 0, 1, 0], "on demand: voxelize only on the requested frame");
     h.finish().expect("finish");
@@ -201,12 +203,12 @@ fn unsupported_resolution_is_an_error_and_the_previous_volume_stays() {
     let good = h.render(&scene, &s, 1).expect("render");
     let e = h.renderer.set_gpu_voxel_source(&scene, max + 1).expect_err("too large").to_string();
     assert!(e.contains("maxImageDimension3D") && e.contains(&(max + 1).to_string()), "{e}");
-    assert_eq!(h.renderer.gpu_voxels.as_ref().map(|v| v.resolution), Some(RES), "the previous source stays");
+    assert_eq!(h.renderer.gpu_voxels().map(|v| v.resolution), Some(RES), "the previous source stays");
     // Through the settings: the frame still renders (no panic, no error), with the old voxels.
     let big = RenderSettings { gpu_voxels: GpuVoxelSettings { resolution: max + 1, ..s.gpu_voxels }, ..s };
     h.renderer.request_revoxelize();
     let still = h.render(&scene, &big, 1).expect("a frame with an unsupported resolution still renders");
-    let err = h.renderer.gpu_voxel_error.clone().expect("the error is kept for the UI");
+    let err = h.renderer.gpu_voxel_error().cloned().expect("the error is kept for the UI");
     assert_eq!(err.0, max + 1);
     assert!(err.1.contains("maxImageDimension3D"), "{}", err.1);
     assert!(changed(&good, &still) < 10, "the previous volume is still drawn");

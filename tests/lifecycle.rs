@@ -38,21 +38,12 @@ fn nothing_leaks_at_shutdown_and_deletion_is_deferred() {
 #[test]
 fn broken_shader_keeps_the_previous_pipeline_and_reports_file_and_line() {
     let Some(gpu) = common::gpu() else { return };
-    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
-    let dir = common::temp_dir("hot_reload");
-    std::fs::create_dir_all(dir.join("include")).expect("dir");
-    for sub in ["", "include"] {
-        for e in std::fs::read_dir(src.join(sub)).expect("read").flatten() {
-            if e.path().is_file() {
-                std::fs::copy(e.path(), dir.join(sub).join(e.file_name())).expect("copy");
-            }
-        }
-    }
+    let dir = common::shader_copy("hot_reload");
     let scene = demo_scene();
     let settings = RenderSettings::default();
     let mut h = Headless::new(&gpu, 48, 32).expect("headless");
     h.renderer.set_scene(&scene, &settings).expect("upload");
-    h.renderer.shaders.set_dir(Some(dir.clone()));
+    h.renderer.shaders_mut().set_dir(Some(dir.clone()));
     let before = h.render(&scene, &settings, 1).expect("render");
 
     // Break the tone-mapping body (an include shared by the four tonemap variants): every
@@ -60,25 +51,32 @@ fn broken_shader_keeps_the_previous_pipeline_and_reports_file_and_line() {
     let tonemap = dir.join("include/tonemap_main.glsl");
     let good = std::fs::read_to_string(&tonemap).expect("read");
     assert!(good.contains("o_color = vec4(c, 1.0);"), "tonemap_main.glsl changed: update this test");
-    std::thread::sleep(std::time::Duration::from_millis(20));
-    std::fs::write(&tonemap, good.replace("o_color = vec4(c, 1.0);", "o_color = vec4(c, 1.0) + undefined_symbol;")).expect("write");
+    write_newer(&tonemap, &good.replace("o_color = vec4(c, 1.0);", "o_color = vec4(c, 1.0) + undefined_symbol;"), 1);
     let changed = h.renderer.hot_reload();
     assert!(changed.is_empty(), "{changed:?}");
-    let errors = h.renderer.shaders.errors();
+    let errors = h.renderer.shaders().errors();
     assert!(errors.iter().any(|e| e.0 == "tonemap.frag"), "{errors:?}");
     assert!(errors.iter().all(|e| e.1.contains("tonemap_main.glsl:") && e.1.contains("undefined_symbol")), "{errors:?}");
     let still = h.render(&scene, &settings, 1).expect("render with the previous pipeline");
     assert_eq!(before.as_raw(), still.as_raw());
 
     // A valid change is picked up: output everything black.
-    std::thread::sleep(std::time::Duration::from_millis(20));
-    std::fs::write(&tonemap, good.replace("o_color = vec4(c, 1.0);", "o_color = vec4(0.0, 0.0, 0.0, 1.0);")).expect("write");
+    write_newer(&tonemap, &good.replace("o_color = vec4(c, 1.0);", "o_color = vec4(0.0, 0.0, 0.0, 1.0);"), 2);
     let changed = h.renderer.hot_reload();
     assert!(changed.contains(&"tonemap.frag".to_string()), "{changed:?}");
-    assert!(h.renderer.shaders.errors().is_empty());
+    assert!(h.renderer.shaders().errors().is_empty());
     let black = h.render(&scene, &settings, 1).expect("render");
     assert!(black.pixels().all(|p| p[0] == 0 && p[1] == 0 && p[2] == 0));
     h.finish().expect("finish");
     drop(h);
     common::assert_clean(&gpu);
+}
+
+/// Writes `text` and stamps the file `step` minutes in the future, so the hot reloader sees a
+/// strictly newer modification time for every step without sleeping (file systems with coarse
+/// timestamps would otherwise hide a quick second write).
+fn write_newer(path: &std::path::Path, text: &str, step: u64) {
+    std::fs::write(path, text).expect("write");
+    let t = std::time::SystemTime::now() + std::time::Duration::from_secs(60 * step);
+    std::fs::File::options().write(true).open(path).and_then(|f| f.set_modified(t)).expect("set mtime");
 }

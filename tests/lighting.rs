@@ -3,6 +3,7 @@
 mod common;
 use glam::{DAffine3, DVec3, Vec3};
 use image::RgbaImage;
+use voxen::graph::PassId;
 use voxen::render::headless::Headless;
 use voxen::scene::demo::demo_scene;
 use voxen::scene::light::Light;
@@ -10,6 +11,16 @@ use voxen::scene::material::Material;
 use voxen::scene::model::{Model, Node};
 use voxen::scene::{primitives, Camera, Scene};
 use voxen::settings::{DebugChannel, RenderSettings, Shading, View};
+
+
+/// Stated effect sizes: the fraction of pixels each golden must change visibly (FLIP > 0.1)
+/// against the same render without the effect. Measured on lavapipe: PBR vs Blinn-Phong 32.9%,
+/// cascaded shadows vs none 2.43%, spot shadow vs none 0.78%, parallax 23.2%; the bounds are
+/// about half of that.
+const PBR_VISIBLE: f32 = 0.15;
+const CSM_VISIBLE: f32 = 0.012;
+const SPOT_VISIBLE: f32 = 0.004;
+const PARALLAX_VISIBLE: f32 = 0.10;
 
 fn luminance(p: &image::Rgba<u8>) -> f32 {
     0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32
@@ -69,7 +80,7 @@ fn pbr_goldens_of_the_demo_and_damaged_helmet() {
     let bp = h.render(&scene, &RenderSettings::default(), 1).expect("render");
     let differ = img.pixels().zip(bp.pixels()).filter(|(a, b)| (luminance(a) - luminance(b)).abs() > 4.0).count();
     assert!(differ > 500, "PBR shading differs from Blinn-Phong: {differ} pixels");
-    common::golden::check("lighting_pbr_demo", &img, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check_effect("lighting_pbr_demo", &img, &bp, PBR_VISIBLE, 0.02).unwrap_or_else(|e| panic!("{e}"));
     if let Some(assets) = common::assets() {
         let path = assets.join("gltf_samples/DamagedHelmet/glTF/DamagedHelmet.gltf");
         let mut helmet = voxen::scene::load_scene_blocking(&path).expect("DamagedHelmet");
@@ -138,8 +149,8 @@ fn culling(mode: voxen::settings::LightCulling, base: RenderSettings) -> RenderS
     RenderSettings { light_culling: voxen::settings::LightCullingSettings { mode, ..base.light_culling }, ..base }
 }
 
-fn pass_names(h: &Headless) -> Vec<String> {
-    h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect()
+fn passes(h: &Headless) -> Vec<PassId> {
+    h.renderer.gpu_timings().iter().map(|(p, _)| *p).collect()
 }
 
 /// 256 scattered point lights (plus the demo's own): tiled culling gives the same image as
@@ -160,13 +171,13 @@ fn tiled_culling_of_256_lights_matches_brute_force() {
     h.renderer.set_scene(&scene, &base).expect("upload");
     use voxen::settings::LightCulling;
     let few = h.render(&night, &base, 1).expect("render");
-    assert!(!pass_names(&h).contains(&"light_cull".to_string()), "Auto: 5 lights are not culled");
+    assert!(!passes(&h).contains(&PassId::LightCull), "Auto: 5 lights are not culled");
     for shading in [Shading::BlinnPhong, Shading::Pbr] {
         let s = RenderSettings { lighting: voxen::settings::LightingSettings { shading, ..base.lighting }, ..base };
         let tiled = h.render(&scene, &culling(LightCulling::Auto, s), 1).expect("tiled");
-        assert!(pass_names(&h).contains(&"light_cull".to_string()), "Auto: 261 lights are culled");
+        assert!(passes(&h).contains(&PassId::LightCull), "Auto: 261 lights are culled");
         let brute = h.render(&scene, &culling(LightCulling::Off, s), 1).expect("brute");
-        assert!(!pass_names(&h).contains(&"light_cull".to_string()));
+        assert!(!passes(&h).contains(&PassId::LightCull));
         let max_diff = tiled.pixels().zip(brute.pixels()).map(|(a, b)| (0..3).map(|c| (a[c] as i32 - b[c] as i32).abs()).max().unwrap_or(0)).max().unwrap_or(0);
         let flip = common::golden::flip_pair(&format!("tiled_vs_brute_{shading:?}"), &tiled, &brute);
         assert!(max_diff <= 2 && flip.mean < 0.005, "{shading:?}: tiled vs brute force: max channel diff {max_diff}, mean FLIP {}", flip.mean);
@@ -188,14 +199,13 @@ fn tiled_culling_of_256_lights_matches_brute_force() {
     let mut heat_settings = RenderSettings { view: View::Xray(DebugChannel::LightTiles), ..culling(LightCulling::Tiled, base) };
     heat_settings.light_culling.heat_max = 200;
     let heat = h.render(&scene, &heat_settings, 1).expect("heat");
-    assert!(pass_names(&h).contains(&"light_tiles_view".to_string()));
+    assert!(passes(&h).contains(&PassId::LightTilesView));
     let mut colours: Vec<[u8; 3]> = heat.pixels().map(|p| [p[0], p[1], p[2]]).collect();
     colours.sort_unstable();
     colours.dedup();
     heat.save(common::out_dir().join("light_tiles_heat.png")).ok();
     let white = heat.pixels().filter(|p| p[0] == 255 && p[1] == 255 && p[2] == 255).count();
     assert!(colours.len() >= 8 && white == 0, "{} heat colours, {white} overflow pixels", colours.len());
-    common::golden::check("lighting_light_tiles", &heat, 0.02).unwrap_or_else(|e| panic!("{e}"));
     common::golden::check("lighting_light_tiles", &heat, 0.02).unwrap_or_else(|e| panic!("{e}"));
     h.finish().expect("finish");
     drop(h);
@@ -228,7 +238,7 @@ fn cascaded_shadows_golden_cascades_view_and_no_shimmer() {
     let no_shadow = h.render(&scene, &RenderSettings { shadow: voxen::settings::ShadowSettings { enabled: false, ..base.shadow }, ..base }, 1).expect("render");
     let darker = csm.pixels().zip(no_shadow.pixels()).filter(|(a, b)| luminance(a) + 8.0 < luminance(b)).count();
     assert!(darker > 150, "cascaded shadows darken {darker} pixels");
-    common::golden::check("lighting_csm", &csm, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check_effect("lighting_csm", &csm, &no_shadow, CSM_VISIBLE, 0.02).unwrap_or_else(|e| panic!("{e}"));
     let view = h.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Cascades), ..cascaded(base, true) }, 1).expect("render");
     let dominant = |c: usize| view.pixels().filter(|p| (0..3).all(|k| k == c || p[c] as i32 > p[k] as i32 + 25)).count();
     let yellow = view.pixels().filter(|p| p[0] as i32 > p[2] as i32 + 40 && p[1] as i32 > p[2] as i32 + 40).count();
@@ -253,7 +263,7 @@ fn cascaded_shadows_golden_cascades_view_and_no_shimmer() {
         for k in 1..=6 {
             scene.cameras[0].position = cam0.position + DVec3::new(0.37, 0.11, -0.23) * texel * k as f64;
             let moved = h.render(&scene, &s, 1).expect("render");
-            rerendered += pass_names(&h).iter().any(|n| n == "shadow") as usize;
+            rerendered += passes(&h).contains(&PassId::Shadow) as usize;
             changed = changed.max(changed_pixels(&first, &moved, 2));
         }
         // Snapped, the atlas is re-rendered when a cascade crosses a whole texel (the moves reach
@@ -326,7 +336,7 @@ fn spot_light_shadow_darkens_the_floor_behind_an_occluder() {
     let (x2, y2) = px(&scene, DVec3::new(1.0, 0.0, 0.9));
     let (a, b) = (luminance(shadowed.get_pixel(x2, y2)), luminance(unshadowed.get_pixel(x2, y2)));
     assert!(a > 60.0 && (a - b).abs() <= 2.0, "lit floor in the cone: {a} vs {b}");
-    common::golden::check("lighting_spot_shadow", &shadowed, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check_effect("lighting_spot_shadow", &shadowed, &unshadowed, SPOT_VISIBLE, 0.02).unwrap_or_else(|e| panic!("{e}"));
     h.finish().expect("finish");
     drop(h);
     common::assert_clean(&gpu);
@@ -404,7 +414,7 @@ fn parallax_shift_grows_with_view_angle_and_off_matches_no_parallax() {
     let on = render(&with_height, &parallax(true));
     let moved = changed_pixels(&on, &off, 8);
     assert!(moved > 300, "parallax visibly moves the tile pattern at a grazing view: {moved} pixels");
-    common::golden::check("lighting_parallax_wall", &on, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check_effect("lighting_parallax_wall", &on, &off, PARALLAX_VISIBLE, 0.02).unwrap_or_else(|e| panic!("{e}"));
     on.save(common::out_dir().join("parallax_on.png")).ok();
     off.save(common::out_dir().join("parallax_off.png")).ok();
     h.finish().expect("finish");

@@ -2,6 +2,7 @@
 //! sanitisation on a synthetic HDR input), auto exposure, the colour-grading LUT, the sky, and
 //! quality presets; turning an effect off removes its passes and its transient memory.
 mod common;
+use voxen::graph::PassId;
 use voxen::graph::{Executor, Graph, ImportedImage};
 use voxen::render::headless::Headless;
 use voxen::render::passes::bloom::BloomPass;
@@ -12,6 +13,14 @@ use voxen::scene::demo::demo_scene;
 use voxen::settings::{BloomSettings, DebugChannel, FxaaSettings, RenderSettings, TonemapSettings, View};
 use voxen::shaders::ShaderLibrary;
 use voxen::vk::{raw as vk, Access, Buffer, Gpu, Image, ImageInfo, MemoryLocation};
+
+
+/// Stated effect sizes: the fraction of pixels each golden must change visibly (FLIP > 0.1)
+/// against the same render without the effect. Measured on lavapipe: bloom 11.9%, warm LUT
+/// 100%, sun disc (vs the flat background) 1.67%; the bounds are about half of that.
+const BLOOM_VISIBLE: f32 = 0.05;
+const LUT_VISIBLE: f32 = 0.5;
+const SUN_VISIBLE: f32 = 0.008;
 
 fn luminance(p: &image::Rgba<u8>) -> f32 {
     0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32
@@ -25,8 +34,8 @@ fn bloom_on(base: RenderSettings) -> RenderSettings {
     RenderSettings { bloom: BloomSettings { enabled: true, ..base.bloom }, ..base }
 }
 
-fn pass_names(h: &Headless) -> Vec<String> {
-    h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect()
+fn passes(h: &Headless) -> Vec<PassId> {
+    h.renderer.gpu_timings().iter().map(|(p, _)| *p).collect()
 }
 
 /// Pixels set in `mask` grown by `r` (Chebyshev distance).
@@ -58,11 +67,11 @@ fn bloom_glows_around_bright_emissive_and_shows_in_xray() {
     let off = no_fxaa();
     hl.renderer.set_scene(&scene, &off).expect("upload");
     let plain = hl.render(&scene, &off, 1).expect("render");
-    assert!(!pass_names(&hl).iter().any(|n| n.starts_with("bloom")));
+    assert!(!passes(&hl).iter().any(|p| matches!(p, PassId::BloomBright | PassId::BloomBlur { .. })));
     let on = bloom_on(off);
     let bloomed = hl.render(&scene, &on, 1).expect("render");
-    let names = pass_names(&hl);
-    assert!(names.contains(&"bloom.bright".into()) && names.iter().filter(|n| n.starts_with("bloom.blur.")).count() == 2 * on.bloom.passes as usize, "{names:?}");
+    let names = passes(&hl);
+    assert!(names.contains(&PassId::BloomBright) && names.iter().filter(|p| matches!(p, PassId::BloomBlur { .. })).count() == 2 * on.bloom.passes as usize, "{names:?}");
     // Bloom only adds light, and a visible amount of it.
     let darker = plain.pixels().zip(bloomed.pixels()).filter(|(a, b)| luminance(b) + 1.0 < luminance(a)).count();
     let brighter: Vec<bool> = plain.pixels().zip(bloomed.pixels()).map(|(a, b)| luminance(b) > luminance(a) + 4.0).collect();
@@ -74,7 +83,7 @@ fn bloom_glows_around_bright_emissive_and_shows_in_xray() {
     let emitters: Vec<bool> = emissive.pixels().map(|p| luminance(p) > 40.0).collect();
     let halo = brighter.iter().zip(&emitters).filter(|(b, e)| **b && !**e).count();
     assert!(halo > 50, "glow outside the emitters: {halo}");
-    common::golden::check("post_bloom", &bloomed, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check_effect("post_bloom", &bloomed, &plain, BLOOM_VISIBLE, 0.02).unwrap_or_else(|e| panic!("{e}"));
     // Xray views of the bright pass and the blurred bloom.
     let bright = hl.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::BloomBright), ..on }, 1).expect("xray");
     let blurred = hl.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Bloom), ..on }, 1).expect("xray");
@@ -289,14 +298,14 @@ fn auto_exposure_adapts_over_time_and_respects_its_clamps() {
     let auto = RenderSettings { auto_exposure: voxen::settings::AutoExposureSettings { enabled: true, ..Default::default() }, ..manual };
     hl.renderer.set_scene(&normal, &auto).expect("upload");
     let n_manual = hl.render(&normal, &manual, 1).expect("render");
-    assert!(!pass_names(&hl).iter().any(|n| n.starts_with("exposure")));
+    assert!(!passes(&hl).iter().any(|p| matches!(p, PassId::ExposureReduce | PassId::ExposureAdapt)));
     hl.renderer.set_scene(&bright, &auto).expect("upload");
     let b_manual = hl.render(&bright, &manual, 1).expect("render");
     // First auto frame: no history, the exposure is the target at once.
     hl.renderer.set_scene(&normal, &auto).expect("upload");
     let n_auto = hl.render(&normal, &auto, 1).expect("render");
-    let names = pass_names(&hl);
-    assert!(names.contains(&"exposure.reduce".into()) && names.contains(&"exposure.adapt".into()), "{names:?}");
+    let names = passes(&hl);
+    assert!(names.contains(&PassId::ExposureReduce) && names.contains(&PassId::ExposureAdapt), "{names:?}");
     // The scene gets 6x brighter: one frame later the exposure has barely moved ...
     hl.renderer.set_scene(&bright, &auto).expect("upload");
     let b_first = hl.render(&bright, &auto, 1).expect("render");
@@ -370,7 +379,7 @@ fn lut_identity_invert_swap_grade_and_errors() {
     let graded = hl.render(&scene, &with_lut(off), 1).expect("render");
     let warmth = |img: &image::RgbaImage| img.pixels().map(|p| p[0] as f32 - p[2] as f32).sum::<f32>() / (img.width() * img.height()) as f32;
     assert!(warmth(&graded) > warmth(&plain) + 20.0, "warm grade: {} vs {}", warmth(&graded), warmth(&plain));
-    common::golden::check("post_lut_warm", &graded, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check_effect("post_lut_warm", &graded, &plain, LUT_VISIBLE, 0.02).unwrap_or_else(|e| panic!("{e}"));
     // Bad files: a clear error naming the file, and the previous LUT stays.
     let bad = dir.join("short.png");
     image::RgbaImage::new(255, 16).save(&bad).expect("write");
@@ -411,13 +420,13 @@ fn procedural_sky_has_the_sun_disc_where_the_light_comes_from() {
     let on = RenderSettings { shadow: voxen::settings::ShadowSettings { auto_refresh: true, ..Default::default() }, ..no_fxaa() };
     hl.renderer.set_scene(&scene, &on).expect("upload");
     let sky = hl.render(&scene, &on, 1).expect("render");
-    let (passes_on, bytes_on) = (hl.renderer.stats.live_passes, hl.renderer.stats.transient_bytes);
-    assert!(pass_names(&hl).contains(&"sky".into()));
+    let (passes_on, bytes_on) = (hl.renderer.stats().live_passes, hl.renderer.stats().transient_bytes);
+    assert!(passes(&hl).contains(&PassId::Sky));
     let flat = hl.render(&scene, &sky_off(on), 1).expect("render");
-    assert!(!pass_names(&hl).contains(&"sky".into()));
+    assert!(!passes(&hl).contains(&PassId::Sky));
     // The sky pass writes in place: one pass less, no transient memory of its own.
-    assert_eq!(hl.renderer.stats.live_passes, passes_on - 1);
-    assert_eq!(hl.renderer.stats.transient_bytes, bytes_on);
+    assert_eq!(hl.renderer.stats().live_passes, passes_on - 1);
+    assert_eq!(hl.renderer.stats().transient_bytes, bytes_on);
     // The sun: a small saturated disc that the flat background does not have; elsewhere the
     // sky is the same gradient.
     let hot: Vec<(u32, u32)> = sky.enumerate_pixels().filter(|(_, _, p)| luminance(p) > 245.0).map(|(x, y, _)| (x, y)).collect();
@@ -430,7 +439,7 @@ fn procedural_sky_has_the_sun_disc_where_the_light_comes_from() {
     assert!((cx as f32 - w as f32 / 2.0).abs() < 6.0 && (cy as f32 - expect_y).abs() < 6.0, "sun at ({cx},{cy}), expected near ({}, {expect_y})", w / 2);
     let far = sky.enumerate_pixels().zip(flat.pixels()).filter(|((x, y, a), b)| a != b && (*x as i32 - cx as i32).abs().max((*y as i32 - cy as i32).abs()) > 24).count();
     assert_eq!(far, 0, "away from the sun the sky is the flat background's gradient");
-    common::golden::check("post_sky_sun", &sky, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::golden::check_effect("post_sky_sun", &sky, &flat, SUN_VISIBLE, 0.02).unwrap_or_else(|e| panic!("{e}"));
     // With bloom the sun glows.
     let bloomed = hl.render(&scene, &bloom_on(on), 1).expect("render");
     let glow = bloomed.pixels().zip(sky.pixels()).filter(|(a, b)| luminance(a) > luminance(b) + 4.0).count();
@@ -454,7 +463,7 @@ fn sky_from_equirect_and_cubemap_images_and_their_errors() {
     image::RgbaImage::from_fn(64, 32, |_, y| if y < 16 { image::Rgba([220, 40, 40, 255]) } else { image::Rgba([40, 220, 40, 255]) }).save(&equi).expect("write");
     hl.renderer.set_post_assets(&voxen::settings::PostAssets { sky: voxen::settings::SkySource::Equirect(equi.clone()), ..Default::default() }).expect("load sky");
     let img = hl.render(&scene, &s, 1).expect("render");
-    assert!(pass_names(&hl).contains(&"sky".into()));
+    assert!(passes(&hl).contains(&PassId::Sky));
     assert_eq!(dominant(img.get_pixel(80, 5)), 0, "upper sky from the image: {:?}", img.get_pixel(80, 5));
     assert_eq!(dominant(img.get_pixel(20, 30)), 0, "{:?}", img.get_pixel(20, 30));
     // Cubemap faces +X -X +Y -Y +Z -Z in distinct colours.
@@ -508,22 +517,23 @@ fn turning_post_effects_off_removes_their_passes_and_memory() {
     hl.renderer.set_scene(&scene, &all).expect("upload");
     let mut run = |s: &RenderSettings| {
         hl.render(&scene, s, 1).expect("render");
-        (hl.renderer.stats.live_passes, hl.renderer.stats.transient_bytes, pass_names(&hl))
+        (hl.renderer.stats().live_passes, hl.renderer.stats().transient_bytes, passes(&hl))
     };
     let (n_all, b_all, names) = run(&all);
-    for p in ["sky", "bloom.bright", "bloom.blur.h0", "bloom.blur.v0", "exposure.reduce", "exposure.adapt", "tonemap"] {
-        assert!(names.contains(&p.to_string()), "{p} in {names:?}");
+    let blur = |vertical| PassId::BloomBlur { vertical, level: 0 };
+    for p in [PassId::Sky, PassId::BloomBright, blur(false), blur(true), PassId::ExposureReduce, PassId::ExposureAdapt, PassId::Tonemap] {
+        assert!(names.contains(&p), "{p} in {names:?}");
     }
     // Bloom: its bright pass and 2 x passes blurs, and its half-resolution ping-pong images.
     let (n, b, names) = run(&RenderSettings { bloom: BloomSettings { enabled: false, ..all.bloom }, ..all });
     assert_eq!(n, n_all - 1 - 2 * all.bloom.passes as usize);
-    assert!(!names.iter().any(|n| n.starts_with("bloom")));
+    assert!(!names.iter().any(|p| matches!(p, PassId::BloomBright | PassId::BloomBlur { .. })));
     let half = 48 * 27 * 8; // one RGBA16F image at half resolution
     assert!(b + 2 * half <= b_all, "bloom off frees at least two half-res images: {b} vs {b_all}");
     // Auto exposure: its two passes and the tile image.
     let (n, b, names) = run(&RenderSettings { auto_exposure: voxen::settings::AutoExposureSettings { enabled: false, ..all.auto_exposure }, ..all });
     assert_eq!(n, n_all - 2);
-    assert!(!names.iter().any(|n| n.starts_with("exposure")));
+    assert!(!names.iter().any(|p| matches!(p, PassId::ExposureReduce | PassId::ExposureAdapt)));
     assert_eq!(b, b_all - 2 * 16, "the 2x1 RGBA32F tile image (64x64-pixel tiles)");
     // Sky: one pass; it writes in place, so no memory of its own.
     let (n, b, _) = run(&sky_off(all));
@@ -550,7 +560,7 @@ fn quality_presets_cost_more_from_low_to_ultra() {
         hl.renderer.set_scene(&scene, &s).expect("upload");
         let img = hl.render(&scene, &s, 1).expect("render");
         assert!(img.pixels().any(|p| p[0] > 0), "{q:?} renders");
-        costs.push((q, hl.renderer.stats.live_passes, hl.renderer.stats.transient_bytes, s.shadow.resolution, s.ssao.samples * s.ssao.enabled as u32));
+        costs.push((q, hl.renderer.stats().live_passes, hl.renderer.stats().transient_bytes, s.shadow.resolution, s.ssao.samples * s.ssao.enabled as u32));
         hl.finish().expect("finish");
     }
     eprintln!("{costs:?}");

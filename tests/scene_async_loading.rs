@@ -43,7 +43,7 @@ fn texture_failure_is_reported_and_done_still_arrives() {
     assert!(loader.wait_idle(Duration::from_secs(30)));
     let ev = loader.poll();
     assert!(matches!(ev[0], AssetEvent::SceneLoaded { .. }));
-    assert!(matches!(&ev[1], AssetEvent::Failed { path, .. } if *path == dir.join("gone.png")));
+    assert!(matches!(&ev[1], AssetEvent::Failed { path, error, .. } if *path == dir.join("gone.png") && error.contains("q.obj") && error.contains("gone.png")), "{:?}", ev[1]);
     assert!(matches!(ev[2], AssetEvent::Done { request } if request == r));
     drop(loader); // joins workers
 }

@@ -1,5 +1,6 @@
 //! Hand-made broken and edge-case files: errors name the file and the culprit, never panic.
 mod common;
+use common::loader::malformed_reason;
 
 use std::path::Path;
 use voxen::scene::*;
@@ -59,16 +60,6 @@ fn write_gltf(dir: &Path, poscount: u32, mode: u32, idx2: u32, image: Option<&st
     p
 }
 
-fn malformed_reason(r: Result<(Scene, Vec<PendingTexture>), LoadError>, path: &Path) -> String {
-    match r {
-        Err(LoadError::Malformed { path: p, reason }) => {
-            assert_eq!(p, path);
-            reason
-        }
-        other => panic!("expected Malformed, got {:?}", other.map(|_| ())),
-    }
-}
-
 #[test]
 fn valid_triangle_with_texture_and_extensions() {
     let dir = common::temp_dir("valid");
@@ -124,10 +115,13 @@ fn missing_bin() {
     let dir = common::temp_dir("bin");
     let p = write_gltf(&dir, 3, 4, 2, None);
     std::fs::remove_file(dir.join("tri.bin")).unwrap();
-    match load_scene(&p) {
-        Err(LoadError::NotFound { path }) => assert_eq!(path, dir.join("tri.bin")),
-        other => panic!("{:?}", other.map(|_| ())),
-    }
+    let e = load_scene(&p).map(|_| ()).expect_err("missing .bin must fail");
+    // the error names the glTF and the missing buffer file
+    assert_eq!(e.path(), p);
+    assert_eq!(e.referenced(), Some(dir.join("tri.bin").as_path()));
+    assert!(matches!(e.root_cause(), LoadError::NotFound { .. }), "{e:?}");
+    let msg = e.to_string();
+    assert!(msg.contains("tri.gltf") && msg.contains("tri.bin") && msg.contains("buffer 0"), "{msg}");
 }
 
 #[test]
@@ -137,12 +131,11 @@ fn missing_image_names_the_image() {
     let (scene, pending) = load_scene(&p).unwrap();
     assert_eq!((scene.textures.len(), pending.len()), (1, 1));
     let img = dir.join("missing tex.png");
-    match decode_texture(&pending[0]) {
-        Err(LoadError::NotFound { path }) => assert_eq!(path, img),
-        other => panic!("{other:?}"),
-    }
+    let e = decode_texture(&pending[0]).map(|_| ()).expect_err("missing image must fail");
+    assert_eq!((e.path(), e.referenced()), (p.as_path(), Some(img.as_path())));
+    assert!(matches!(e.root_cause(), LoadError::NotFound { .. }), "{e:?}");
     let e = load_scene_blocking(&p).err().unwrap().to_string();
-    assert!(e.contains("missing tex.png"), "{e}");
+    assert!(e.contains("missing tex.png") && e.contains("tri.gltf"), "{e}");
 }
 
 #[test]
@@ -151,18 +144,20 @@ fn unsupported_image_format() {
     std::fs::write(dir.join("tex.gif"), b"GIF89a\x01\x00\x01\x00\x00\x00\x00;").unwrap();
     let p = write_gltf(&dir, 3, 4, 2, Some("tex.gif"));
     let (_, pending) = load_scene(&p).unwrap();
-    match decode_texture(&pending[0]) {
-        Err(LoadError::Unsupported { path, reason }) => {
-            assert_eq!(path, dir.join("tex.gif"));
+    let e = decode_texture(&pending[0]).map(|_| ()).expect_err("gif must fail");
+    assert_eq!(e.path(), p, "the error names the glTF first");
+    match e.root_cause() {
+        LoadError::Unsupported { path, reason } => {
+            assert_eq!(path, &dir.join("tex.gif"));
             assert!(reason.contains("Gif"), "{reason}");
         }
         other => panic!("{other:?}"),
     }
     // garbage bytes claiming to be PNG
     std::fs::write(dir.join("tex.gif"), b"not an image at all").unwrap();
-    assert!(matches!(decode_texture(&pending[0]), Err(LoadError::Malformed { .. })));
+    assert!(matches!(decode_texture(&pending[0]).map_err(|e| e.root_cause().to_string()), Err(m) if m.contains("not a recognised image")));
     std::fs::write(dir.join("tex.gif"), b"\x89PNG\r\n\x1a\n truncated").unwrap();
-    assert!(matches!(decode_texture(&pending[0]), Err(LoadError::Malformed { .. })));
+    assert!(matches!(decode_texture(&pending[0]).map_err(|e| e.root_cause().to_string()), Err(m) if m.contains("cannot decode Png")));
 }
 
 #[test]
@@ -183,7 +178,7 @@ fn primitive_modes() {
 }
 
 #[test]
-fn node_cycle_does_not_hang() {
+fn node_cycle_is_rejected_naming_the_node() {
     let dir = common::temp_dir("cycle");
     let p = write_gltf(&dir, 3, 4, 2, None);
     let json = std::fs::read_to_string(&p).unwrap().replace(
@@ -191,13 +186,9 @@ fn node_cycle_does_not_hang() {
         r#""nodes": [{"name": "root", "mesh": 0, "children": [1]}, {"name": "loop", "mesh": 0, "children": [0, 1]}]"#,
     );
     std::fs::write(&p, json).unwrap();
-    match load_scene(&p) {
-        Ok((s, _)) => {
-            assert_eq!(s.instances().len(), 2);
-            assert!(!s.node_issues().is_empty());
-        }
-        Err(e) => assert!(matches!(e, LoadError::Malformed { .. }), "{e}"),
-    }
+    // node 1 lists itself: rejected, naming it
+    let r = malformed_reason(load_scene(&p), &p);
+    assert!(r.contains("node 1 'loop'") && r.contains("forest"), "{r}");
 }
 
 #[test]
@@ -250,7 +241,12 @@ fn truncations_and_garbage_never_panic() {
     for i in 0..40 {
         let cut = json.len() * i / 40;
         std::fs::write(&p, &json[..cut]).unwrap();
-        let _ = load_scene(&p);
+        // a cut JSON document is never valid: an error naming the file (a panic fails the test:
+        // test builds do not catch loader panics)
+        match load_scene(&p) {
+            Err(e) => assert_eq!(e.path(), p, "{e}"),
+            Ok(_) => panic!("JSON cut at {cut} of {} bytes loaded", json.len()),
+        }
     }
     std::fs::write(&p, &json).unwrap();
     for cut in [0, 1, bin.len() / 2, bin.len() - 1] {

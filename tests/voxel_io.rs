@@ -84,8 +84,10 @@ fn corrupt_and_truncated_vox_give_errors_not_panics() {
             let i = rng.below(b.len() as u32) as usize;
             b[i] = rng.next_u64() as u8;
         }
-        let r = std::panic::catch_unwind(|| VoxScene::from_bytes(&f, &b).map(|s| s.flatten().0.count()));
-        assert!(r.is_ok(), "panic on corrupt input");
+        // called directly: a panic fails the test with its message
+        if let Err(e) = VoxScene::from_bytes(&f, &b).map(|s| s.flatten().0.count()) {
+            assert!(e.to_string().contains("chr_knight.vox"), "{e}");
+        }
     }
 }
 
@@ -246,9 +248,8 @@ fn corrupt_ply_and_headers_never_panic() {
             b[i] = rng.next_u64() as u8;
         }
         let cut = rng.below(b.len() as u32 + 1) as usize;
-        let r = std::panic::catch_unwind(|| parse_ply(Path::new("f.ply"), &b[..cut]).map(|p| p.positions.len()));
-        assert!(r.is_ok(), "panic on corrupt PLY");
-        if let Ok(Err(e)) = r {
+        // called directly: a panic fails the test with its message
+        if let Err(e) = parse_ply(Path::new("f.ply"), &b[..cut]).map(|p| p.positions.len()) {
             assert!(e.to_string().contains("f.ply"), "{e}");
         }
     }

@@ -6,6 +6,7 @@
 mod common;
 use common::voxel::{coverage, iou};
 use glam::{DVec3, Vec4Swizzles};
+use voxen::graph::PassId;
 use voxen::render::headless::Headless;
 use voxen::scene::{load_scene_blocking, Camera, Scene, SceneVolume};
 use voxen::settings::{DebugChannel, DepthRange, RenderSettings, ScalarMode, View, VoxelRenderMode, VoxelRenderSettings};
@@ -34,11 +35,11 @@ fn view_distance(byte: u8, range: f32) -> f32 {
     (2f32).powf((1.0 - lin) * (1.0 + range).log2()) - 1.0
 }
 
-fn render(gpu: &Gpu, scene: &Scene, s: &RenderSettings) -> (image::RgbaImage, Vec<String>) {
+fn render(gpu: &Gpu, scene: &Scene, s: &RenderSettings) -> (image::RgbaImage, Vec<PassId>) {
     let mut h = Headless::new(gpu, W, H).expect("headless");
     h.renderer.set_scene(scene, s).expect("upload");
     let img = h.render(scene, s, 1).expect("render");
-    let names = h.renderer.gpu_timings().iter().map(|(n, _)| n.clone()).collect();
+    let names = h.renderer.gpu_timings().iter().map(|(p, _)| *p).collect();
     h.finish().expect("finish");
     (img, names)
 }
@@ -78,9 +79,9 @@ fn vox_scene_ray_march_and_cubes_agree_and_match_the_cpu_dda() {
     let Some(gpu) = common::gpu() else { return };
     let Some(scene) = vox_scene("chr_knight.vox") else { return };
     let (march, names) = render(&gpu, &scene, &mode(VoxelRenderMode::RayMarch));
-    assert!(names.contains(&"volume_march".to_string()) && !names.contains(&"voxel_raster".to_string()), "{names:?}");
+    assert!(names.contains(&PassId::VolumeMarch) && !names.contains(&PassId::VoxelRaster(0)), "{names:?}");
     let (cubes, names) = render(&gpu, &scene, &mode(VoxelRenderMode::Cubes));
-    assert!(names.contains(&"voxel_raster".to_string()) && !names.contains(&"volume_march".to_string()), "{names:?}");
+    assert!(names.contains(&PassId::VoxelRaster(0)) && !names.contains(&PassId::VolumeMarch), "{names:?}");
     common::golden::check("voxel_vox_knight_march", &march, 0.03).unwrap_or_else(|e| panic!("{e}"));
     common::golden::check("voxel_vox_knight_cubes", &cubes, 0.03).unwrap_or_else(|e| panic!("{e}"));
     // Same volume, same camera: the two methods cover the same pixels and look alike.
@@ -163,7 +164,7 @@ fn duck_voxelized_beside_its_mesh_in_both_modes() {
     let (march, _) = render(&gpu, &scene, &mode(VoxelRenderMode::RayMarch));
     let (cubes, _) = render(&gpu, &scene, &mode(VoxelRenderMode::Cubes));
     let (off, names) = render(&gpu, &scene, &mode(VoxelRenderMode::Off));
-    assert!(!names.iter().any(|n| n.starts_with("volume_") || n.starts_with("voxel_")), "{names:?}");
+    assert!(!names.iter().any(|p| is_voxel_pass(*p)), "{names:?}");
     common::golden::check("voxel_duck_march", &march, 0.03).unwrap_or_else(|e| panic!("{e}"));
     common::golden::check("voxel_duck_cubes", &cubes, 0.03).unwrap_or_else(|e| panic!("{e}"));
     // The voxel duck appears on the right half only; the mesh duck (left) is unchanged.
@@ -260,7 +261,7 @@ fn hydrogen_atom_accumulates_through_the_transfer_function() {
     let acc = VoxelRenderSettings { mode: VoxelRenderMode::RayMarch, scalar: ScalarMode::Accumulate, ramp_start: 0.02, ramp_end: 0.5, max_opacity: 0.6, ..Default::default() };
     let s = RenderSettings { voxel: acc, ..Default::default() };
     let (img, names) = render(&gpu, &scene, &s);
-    assert!(names.contains(&"volume_accum".to_string()) && !names.contains(&"volume_march".to_string()), "{names:?}");
+    assert!(names.contains(&PassId::VolumeAccum) && !names.contains(&PassId::VolumeMarch), "{names:?}");
     let (off, _) = render(&gpu, &scene, &mode(VoxelRenderMode::Off));
     common::golden::check("voxel_hydrogen_accumulate", &img, 0.03).unwrap_or_else(|e| panic!("{e}"));
     // The "Hot" ramp adds red: the glow is where the volume is, and nowhere outside its box.
@@ -292,7 +293,7 @@ fn hydrogen_atom_accumulates_through_the_transfer_function() {
     // Iso mode on the same volume: a lit surface instead.
     let iso = RenderSettings { voxel: VoxelRenderSettings { iso: 0.1, ..Default::default() }, ..Default::default() };
     let (surf, names) = render(&gpu, &scene, &iso);
-    assert!(names.contains(&"volume_march".to_string()), "{names:?}");
+    assert!(names.contains(&PassId::VolumeMarch), "{names:?}");
     common::golden::check("voxel_hydrogen_iso", &surf, 0.03).unwrap_or_else(|e| panic!("{e}"));
     common::assert_clean(&gpu);
 }
@@ -343,15 +344,15 @@ fn no_voxel_pass_without_volumes_or_when_off() {
     let demo = voxen::scene::demo::demo_scene();
     for m in [VoxelRenderMode::RayMarch, VoxelRenderMode::Cubes] {
         let (_, names) = render(&gpu, &demo, &mode(m));
-        assert!(!names.iter().any(|n| n.starts_with("volume_") || n.starts_with("voxel_")), "{m:?}: {names:?}");
+        assert!(!names.iter().any(|p| is_voxel_pass(*p)), "{m:?}: {names:?}");
     }
     let mut s = demo.clone();
     s.volumes.push(shell(8, DVec3::new(0.0, 2.0, 0.0), 0.1, [255, 0, 0, 255]));
     let (_, names) = render(&gpu, &s, &mode(VoxelRenderMode::Off));
-    assert!(!names.iter().any(|n| n.starts_with("volume_") || n.starts_with("voxel_")), "{names:?}");
+    assert!(!names.iter().any(|p| is_voxel_pass(*p)), "{names:?}");
     let (_, names) = render(&gpu, &s, &mode(VoxelRenderMode::RayMarch));
-    let at = |n: &str| names.iter().position(|x| x == n).unwrap_or_else(|| panic!("{n} missing: {names:?}"));
-    assert!(at("gbuffer") < at("volume_march") && at("volume_march") < at("lighting"), "{names:?}");
+    let at = |n: PassId| names.iter().position(|x| *x == n).unwrap_or_else(|| panic!("{n} missing: {names:?}"));
+    assert!(at(PassId::Gbuffer) < at(PassId::VolumeMarch) && at(PassId::VolumeMarch) < at(PassId::Lighting), "{names:?}");
     common::assert_clean(&gpu);
 }
 
@@ -459,10 +460,10 @@ fn voxels_cast_shadows_on_meshes() {
             s
         };
         let (lit, names) = render(&gpu, &scene, &with(mode(m)));
-        assert!(names.contains(&"voxel_shadow".to_string()), "{m:?}: {names:?}");
+        assert!(names.contains(&PassId::VoxelShadow(0)), "{m:?}: {names:?}");
         lit.save(common::out_dir().join(format!("voxel_shadow_{m:?}_{cascades}.png"))).expect("save");
         let (off, names) = render(&gpu, &scene, &with(mode(VoxelRenderMode::Off)));
-        assert!(!names.contains(&"voxel_shadow".to_string()), "{names:?}");
+        assert!(!names.contains(&PassId::VoxelShadow(0)), "{names:?}");
         let (d_on, _) = render(&gpu, &scene, &depth_view(mode(m), 100.0));
         let (d_off, _) = render(&gpu, &scene, &depth_view(mode(VoxelRenderMode::Off), 100.0));
         let lum = |p: &image::Rgba<u8>| 0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32;
@@ -484,4 +485,10 @@ fn voxels_cast_shadows_on_meshes() {
         assert!(brighter < shadowed / 10, "{m:?}: shadows only remove light ({brighter} brighter)");
     }
     common::assert_clean(&gpu);
+}
+
+/// A pass that draws or builds voxels (none of them exists in a frame without volumes).
+fn is_voxel_pass(p: PassId) -> bool {
+    use PassId::*;
+    matches!(p, VolumeMarch | VolumeAccum | VoxelRaster(_) | VoxelShadow(_) | VolumeOccupancy(_) | VolumeOccupancyCoarse(_) | VoxelFacesReset(_) | VoxelFaces(_) | VoxelConvert)
 }

@@ -41,7 +41,7 @@ fn covered(img: &image::RgbaImage) -> usize {
 fn stream_until_complete(h: &mut Headless, scene: &Scene, s: &RenderSettings) -> u32 {
     let t0 = std::time::Instant::now();
     let mut n = 0;
-    while !h.renderer.terrain.as_ref().expect("terrain").complete() {
+    while !h.renderer.terrain().expect("terrain").complete() {
         assert!(t0.elapsed().as_secs() < 30, "terrain did not finish streaming");
         h.render(scene, s, 1).expect("render");
         n += 1;
@@ -51,8 +51,8 @@ fn stream_until_complete(h: &mut Headless, scene: &Scene, s: &RenderSettings) ->
 }
 
 fn gpu_voxels(h: &Headless) -> Vec<[u8; 4]> {
-    let t = h.renderer.terrain.as_ref().expect("terrain");
-    t.read_back(&h.renderer.gpu, &h.renderer.volumes.volumes[t.volume_index]).expect("readback")
+    let t = h.renderer.terrain().expect("terrain");
+    t.read_back(h.renderer.gpu(), h.renderer.terrain_volume().expect("terrain volume")).expect("readback")
 }
 
 fn colors(v: &voxen::scene::SceneVolume) -> &[[u8; 4]] {
@@ -74,11 +74,11 @@ fn streamed_volume_equals_the_cpu_chunks_and_converges_to_the_plain_upload() {
     let first = h.render(&scene, &s, 1).expect("frame 1");
     let frames = stream_until_complete(&mut h, &scene, &s);
     let last = h.render(&scene, &s, 1).expect("final");
-    let t = h.renderer.terrain.as_ref().expect("terrain");
+    let t = h.renderer.terrain().expect("terrain");
     let st = t.stats.clone();
     let min = t.window();
-    // Budget one chunk: never more than one per update, so the solid chunks took as many updates.
-    assert_eq!(st.chunks_uploaded, st.updates, "{st:?}");
+    // Budget one chunk: never more than one per frame, so the solid chunks took as many frames.
+    assert_eq!(st.chunks_uploaded, st.upload_frames, "{st:?}");
     assert!(st.chunks_uploaded >= 8 && st.chunks_uploaded + st.chunks_empty == 32, "{st:?}");
     assert!(frames as u64 >= st.chunks_uploaded - 1, "{frames} frames for {st:?}");
     // (a) the GPU volume holds exactly the CPU chunks.
@@ -131,16 +131,16 @@ fn moving_the_camera_shifts_the_window_without_stale_chunks() {
     h.renderer.set_scene(&scene, &s).expect("upload");
     stream_until_complete(&mut h, &scene, &s);
     let before = h.render(&scene, &s, 1).expect("before");
-    let old = h.renderer.terrain.as_ref().expect("terrain").window();
+    let old = h.renderer.terrain().expect("terrain").window();
     // One chunk east (+x) stays within the hysteresis: no shift.
     let step = src.chunk_size() as f64 * src.voxel_size;
     scene.active_camera_mut().expect("camera").position += DVec3::new(step, 0.0, 0.0);
     h.render(&scene, &s, 1).expect("small move");
-    assert_eq!(h.renderer.terrain.as_ref().expect("terrain").window(), old, "within the hysteresis");
+    assert_eq!(h.renderer.terrain().expect("terrain").window(), old, "within the hysteresis");
     // Two chunks east and one north (-z) in all: the window is re-centred, (+2, +1) terrain chunks.
     scene.active_camera_mut().expect("camera").position += DVec3::new(step, 0.0, -step);
     h.render(&scene, &s, 1).expect("shift frame");
-    let t = h.renderer.terrain.as_ref().expect("terrain");
+    let t = h.renderer.terrain().expect("terrain");
     let min = t.window();
     assert_eq!(min, [old[0] + 2, old[1] + 1, old[2]]);
     assert_eq!(t.stats.shifts, 1);
@@ -194,7 +194,7 @@ fn terrain_scene_golden_and_bad_window_sizes() {
     h.renderer.set_scene(&scene, &s).expect("upload");
     stream_until_complete(&mut h, &scene, &s);
     let img = h.render(&scene, &s, 1).expect("render");
-    let t = h.renderer.terrain.as_ref().expect("terrain");
+    let t = h.renderer.terrain().expect("terrain");
     assert_eq!(t.resident_count(), 128);
     h.finish().expect("finish");
     // The sky is above the horizon, the terrain below it: the bottom row is green ground.
@@ -236,4 +236,145 @@ fn cli_renders_the_terrain_scene_and_rejects_a_bad_budget() {
     let bad = run(&["--terrain-budget", "nan"]);
     let stderr = String::from_utf8_lossy(&bad.stderr);
     assert!(!bad.status.success() && stderr.contains("--terrain-budget"), "{stderr}");
+}
+
+/// CPU brick occupancy of a colour volume (volume_occupancy.comp): the maximum alpha over each
+/// 8^3 brick dilated by one voxel, clipped to the volume.
+fn cpu_bricks(v: &[[u8; 4]], d: [u32; 3]) -> Vec<f32> {
+    let d = d.map(|x| x as i32);
+    let at = |p: [i32; 3]| -> u8 {
+        if (0..3).any(|i| p[i] < 0 || p[i] >= d[i]) {
+            return 0;
+        }
+        v[(p[0] + d[0] * (p[1] + d[1] * p[2])) as usize][3]
+    };
+    let b = d.map(|x| x / 8);
+    let mut out = Vec::new();
+    for bz in 0..b[2] {
+        for by in 0..b[1] {
+            for bx in 0..b[0] {
+                let mut m = 0u8;
+                for z in bz * 8 - 1..bz * 8 + 9 {
+                    for y in by * 8 - 1..by * 8 + 9 {
+                        for x in bx * 8 - 1..bx * 8 + 9 {
+                            m = m.max(at([x, y, z]));
+                        }
+                    }
+                }
+                out.push(m as f32 / 255.0);
+            }
+        }
+    }
+    out
+}
+
+/// CPU visible faces of a colour volume (voxel_faces.comp): (position, face flags) of every
+/// solid voxel with an empty (or outside) neighbour.
+fn cpu_faces(v: &[[u8; 4]], d: [u32; 3]) -> std::collections::HashSet<([u32; 3], u32)> {
+    let d = d.map(|x| x as i32);
+    let solid = |p: [i32; 3]| (0..3).all(|i| p[i] >= 0 && p[i] < d[i]) && v[(p[0] + d[0] * (p[1] + d[1] * p[2])) as usize][3] > 0;
+    let offs = [[-1, 0, 0], [1, 0, 0], [0, -1, 0], [0, 1, 0], [0, 0, -1], [0, 0, 1]];
+    let mut out = std::collections::HashSet::new();
+    for z in 0..d[2] {
+        for y in 0..d[1] {
+            for x in 0..d[0] {
+                if !solid([x, y, z]) {
+                    continue;
+                }
+                let mut mask = 0;
+                for (f, o) in offs.iter().enumerate() {
+                    if !solid([x + o[0], y + o[1], z + o[2]]) {
+                        mask |= 1 << f;
+                    }
+                }
+                if mask != 0 {
+                    out.insert(([x as u32, y as u32, z as u32], mask));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Checks the streamed window against the CPU build of the same window: colour voxel for
+/// voxel, brick occupancy brick for brick, and the face lists (all slots together) face for face.
+fn assert_window_matches(h: &Headless, src: &TerrainSource, what: &str) {
+    let t = h.renderer.terrain().expect("terrain");
+    let v = h.renderer.terrain_volume().expect("terrain volume");
+    let reference = src.window_volume(t.window());
+    let want = colors(&reference);
+    let got = t.read_back(h.renderer.gpu(), v).expect("readback");
+    let diff = got.iter().zip(want).filter(|(a, b)| a != b).count();
+    assert_eq!(diff, 0, "{what}: {diff} voxels differ from the CPU window");
+    let bricks = t.read_back_bricks(h.renderer.gpu(), v).expect("bricks");
+    let cpu = cpu_bricks(want, src.dims());
+    let bad: Vec<usize> = (0..cpu.len()).filter(|&i| (bricks[i] - cpu[i]).abs() > 1e-6).collect();
+    assert!(bad.is_empty(), "{what}: {} of {} bricks differ (first {:?}: GPU {} CPU {})", bad.len(), cpu.len(), bad.first(), bricks[bad[0]], cpu[bad[0]]);
+    let faces = t.read_back_faces(h.renderer.gpu(), v).expect("faces");
+    let set: std::collections::HashSet<([u32; 3], u32)> = faces.iter().copied().collect();
+    assert_eq!(set.len(), faces.len(), "{what}: a face is listed twice");
+    let cpu = cpu_faces(want, src.dims());
+    let missing = cpu.difference(&set).count();
+    let extra = set.difference(&cpu).count();
+    assert!(missing == 0 && extra == 0, "{what}: face lists differ from the CPU: {missing} missing, {extra} extra of {}", cpu.len());
+}
+
+#[test]
+fn flying_through_the_terrain_keeps_the_window_voxel_for_voxel() {
+    // Three chunks per frame: each one's bricks updated by adding its voxels.
+    fly_through(3);
+}
+
+#[test]
+fn flying_through_with_a_large_budget_keeps_the_window_voxel_for_voxel() {
+    // Twelve chunks per frame: the bricks around them merged into boxes and recomputed.
+    fly_through(12);
+}
+
+fn fly_through(budget_chunks: u64) {
+    let Some(gpu) = common::gpu() else { return };
+    let src = small(budget_chunks);
+    let eye = DVec3::new(3.0, 9.0, 2.0);
+    let mut scene = scene_with(Some(src.clone()), eye);
+    let s = depth();
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    stream_until_complete(&mut h, &scene, &s);
+    assert_window_matches(&h, &src, "after the fill");
+    // Fly north-east without waiting for the stream: the window shifts while chunks are still
+    // arriving (kept chunks move, exposed ones are cleared, uploads land in the moved volume).
+    let step = src.chunk_size() as f64 * src.voxel_size;
+    let mut shifts_seen = 0;
+    for i in 0..40 {
+        let dir = if i % 3 == 2 { DVec3::new(0.0, 0.0, -1.0) } else { DVec3::new(1.0, 0.0, 0.0) };
+        scene.active_camera_mut().expect("camera").position += dir * step * 0.35;
+        h.render(&scene, &s, 1).expect("fly frame");
+        let t = h.renderer.terrain().expect("terrain");
+        if t.stats.shifts > shifts_seen {
+            shifts_seen = t.stats.shifts;
+            // Right after a shift: resident chunks hold their true voxels, the rest are empty.
+            let min = t.window();
+            let reference = src.window_volume(min);
+            let got = gpu_voxels(&h);
+            let cs = src.chunk_size() as usize;
+            let d = src.dims().map(|v| v as usize);
+            for k in src.window_chunks(min) {
+                let o = src.chunk_offset(min, k).map(|v| v as usize);
+                let resident = t.is_resident(k);
+                for z in 0..cs {
+                    for y in 0..cs {
+                        let i = o[0] + d[0] * (o[1] + y + d[1] * (o[2] + z));
+                        let want = if resident { &colors(&reference)[i..i + cs] } else { &[[0u8; 4]; 64][..cs] };
+                        assert_eq!(&got[i..i + cs], want, "shift {shifts_seen}: chunk {k:?} (resident {resident}) row {y} {z}");
+                    }
+                }
+            }
+        }
+    }
+    let st = h.renderer.terrain().expect("terrain").stats.clone();
+    assert!(st.shifts >= 3, "the path shifts the window at least three times: {st:?}");
+    stream_until_complete(&mut h, &scene, &s);
+    assert_window_matches(&h, &src, "after the fly-through");
+    h.finish().expect("finish");
+    common::assert_clean(&gpu);
 }

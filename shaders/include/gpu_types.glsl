@@ -140,6 +140,16 @@ struct VolumePush {
     vec4 tf_lo;
     vec4 tf_hi;
 };
+// The volume build shaders' push block: the part of the volume one dispatch rebuilds (see
+// src/gpu_types.rs VolumeBuildPush).
+struct VolumeBuildPush {
+    uvec4 dims;
+    vec4 params;
+    ivec4 lo;
+    ivec4 hi;
+    uvec4 lists;
+    uvec4 local;
+};
 // Voxel faces into one shadow-atlas cell: the cell's matrix and the volume placement relative
 // to the shadow origin (params.z: face-list capacity, as VolumePush).
 struct VoxelShadowPush {

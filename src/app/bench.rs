@@ -6,6 +6,7 @@
 //! its clear) per scene, resolution and triangle count (`--copies` replicates the input to scale
 //! the triangle count at constant coverage), next to the CPU exact voxelizer's wall time.
 #![deny(unsafe_code)]
+use crate::graph::PassId;
 use super::scene_source::{load_blocking, parse_size};
 use crate::render::headless::Headless;
 use crate::settings::RenderSettings;
@@ -15,7 +16,9 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct BenchArgs {
-    /// What to measure: "frame" (per-pass frame times) or "voxelize" (GPU voxelizer).
+    /// What to measure: "frame" (per-pass frame times), "voxelize" (GPU voxelizer) or "stream"
+    /// (terrain streaming: per-frame CPU/GPU ms percentiles while the window fills and while the
+    /// camera flies through it; `app::bench_stream`).
     #[arg(default_value = "frame")]
     pub what: String,
     /// Scenes: "demo", "sponza" (../shared/assets/sponza_dabrovic_obj/sponza.obj) or files.
@@ -53,6 +56,21 @@ pub struct BenchArgs {
     /// resolution, drawn with the voxel mode (`--gpu-voxelize 64 128 256`).
     #[arg(long = "gpu-voxelize", num_args = 1..)]
     pub gpu_voxelize: Vec<u32>,
+    /// Stream mode: frames of the scripted fly-through (0.4 m per frame).
+    #[arg(long = "fly-frames", default_value_t = 240)]
+    pub fly_frames: u32,
+    /// Stream mode: the terrain's upload budget per frame in MiB (default: the scene's).
+    #[arg(long = "terrain-budget")]
+    pub terrain_budget: Option<f64>,
+    /// Stream mode: shadows off (separates the streaming cost from the static shadow map
+    /// re-renders that terrain changes and camera moves cause).
+    #[arg(long = "no-shadows")]
+    pub no_shadows: bool,
+    /// Stream mode: also write the figures as JSON to FILE ("-": JSON on stdout instead of the table).
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub quality_args: super::bench_quality::QualityArgs,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -63,16 +81,16 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
-fn push_all(acc: &mut Vec<(String, Vec<f64>)>, sample: &[(String, f64)]) {
-    for (name, ms) in sample {
-        match acc.iter_mut().find(|(n, _)| n == name) {
+fn push_all(acc: &mut Vec<(PassId, Vec<f64>)>, sample: &[(PassId, f64)]) {
+    for (pass, ms) in sample {
+        match acc.iter_mut().find(|(n, _)| n == pass) {
             Some((_, v)) => v.push(*ms),
-            None => acc.push((name.clone(), vec![*ms])),
+            None => acc.push((*pass, vec![*ms])),
         }
     }
 }
 
-fn scene_path(s: &str) -> Option<PathBuf> {
+pub fn scene_path(s: &str) -> Option<PathBuf> {
     match s {
         "demo" => None,
         "sponza" => Some(PathBuf::from(std::env::var("VOXEN_ASSETS").unwrap_or_else(|_| "../shared/assets".into())).join("sponza_dabrovic_obj/sponza.obj")),
@@ -84,7 +102,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     match args.what.as_str() {
         "frame" => {}
         "voxelize" => return run_voxelize(args),
-        other => anyhow::bail!("unknown benchmark '{other}': 'frame' or 'voxelize'"),
+        "quality" => return super::bench_quality::run(args, &args.quality_args),
+        // --size is the quality flag's (320x180 by default).
+        "stream" => return super::bench_stream::run(args.quality_args.size, args.fly_frames, !args.no_shadows, args.terrain_budget, args.json.as_deref(), args.validate),
+        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'quality' or 'stream'")),
     }
     let gpu = Gpu::headless(args.validate)?;
     println!("device: {}", gpu.device().name());
@@ -138,16 +159,17 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
 fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettings, label: &str, (w, h): (u32, u32), frames: u32) -> anyhow::Result<()> {
     let mut hl = Headless::new(gpu, w, h)?;
     hl.renderer.set_scene(scene, settings)?;
-    for v in &hl.renderer.volumes.volumes {
-        let t: Vec<String> = v.build_ms.iter().map(|(n, ms)| format!("{n} {ms:.3} ms")).collect();
-        println!("{label}: volume {} {:?}: build {}", v.name, v.dims, t.join(", "));
-    }
     for _ in 0..3 {
         hl.render(scene, settings, 1)?;
     }
+    // The volumes were built inside the first frame that drew them.
+    for v in hl.renderer.volumes() {
+        let t: Vec<String> = v.build_ms.iter().map(|(n, ms)| format!("{n} {ms:.3} ms")).collect();
+        println!("{label}: volume {} {:?}: build {}", v.name, v.dims, t.join(", "));
+    }
     // Pass order as recorded.
-    let mut gpu_ms: Vec<(String, Vec<f64>)> = Vec::new();
-    let mut cpu_ms: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut gpu_ms: Vec<(PassId, Vec<f64>)> = Vec::new();
+    let mut cpu_ms: Vec<(PassId, Vec<f64>)> = Vec::new();
     let mut frame_ms = Vec::new();
     for _ in 0..frames.max(1) {
         let t = Instant::now();
@@ -158,7 +180,20 @@ fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettin
     }
     let mut total_gpu = 0.0;
     // Real-time GPU voxelization: the passes it adds and the march that draws it.
-    let gv_pass = |n: &str| n.starts_with("voxelize_gpu") || n.starts_with("volume_occupancy") || ["voxel_convert", "voxel_faces", "voxel_publish", "volume_march", "voxel_raster"].contains(&n);
+    let gv_pass = |p: &PassId| {
+        matches!(
+            p,
+            PassId::VoxelizeClear
+                | PassId::Voxelize
+                | PassId::VoxelConvert
+                | PassId::VoxelFacesReset(_)
+                | PassId::VolumeOccupancy(_)
+                | PassId::VolumeOccupancyCoarse(_)
+                | PassId::VoxelFaces(_)
+                | PassId::VolumeMarch
+                | PassId::VoxelRaster(_)
+        )
+    };
     let mut gv_ms = 0.0;
     for (pass, v) in gpu_ms.iter_mut() {
         if gv_pass(pass) {
@@ -167,7 +202,7 @@ fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettin
         let g = median(v);
         total_gpu += g;
         let c = cpu_ms.iter_mut().find(|(n, _)| n == pass).map(|(_, v)| median(v)).unwrap_or(f64::NAN);
-        println!("{:<18} {:>10} {:<12} {:>10.3} {:>10.3}", label, format!("{w}x{h}"), pass, c, g);
+        println!("{:<18} {:>10} {:<12} {:>10.3} {:>10.3}", label, format!("{w}x{h}"), pass.to_string(), c, g);
     }
     println!(
         "{:<18} {:>10} {:<12} {:>10.3} {:>10.3}   (frame wall time incl. submit+wait+readback; draws {}; transient images {:.2} MiB)",
@@ -176,11 +211,11 @@ fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettin
         "frame",
         median(&mut frame_ms),
         total_gpu,
-        hl.renderer.stats.draws,
-        hl.renderer.stats.transient_bytes as f64 / (1024.0 * 1024.0)
+        hl.renderer.stats().draws,
+        hl.renderer.stats().transient_bytes as f64 / (1024.0 * 1024.0)
     );
     if settings.gpu_voxels.enabled {
-        let dims = hl.renderer.gpu_voxels.as_ref().map(|v| v.render.dims);
+        let dims = hl.renderer.gpu_voxels().map(|v| v.render.dims);
         println!("{label}: GPU voxelization {dims:?} real-time cost (voxelize + convert + build + draw) {gv_ms:.3} ms GPU per frame");
     }
     Ok(())

@@ -69,6 +69,8 @@ pub struct RenderArgs {
     /// Streamed terrain: upload budget per frame in MiB (at least one chunk per frame).
     #[arg(long = "terrain-budget")]
     pub terrain_budget: Option<f64>,
+    #[command(flatten)]
+    pub reference: super::reference_cmd::ReferenceArgs,
 }
 
 /// Parses `--voxel-mode`.
@@ -97,30 +99,8 @@ pub fn validate_default(flag: bool) -> bool {
     flag || cfg!(debug_assertions) || std::env::var("VOXEN_VALIDATE").map(|v| v == "1").unwrap_or(false)
 }
 
-/// Loading problems are returned as `LoadError` inside the anyhow error (exit code 2).
-pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
-    let t0 = Instant::now();
-    let mut scene = load_blocking(args.scene.as_deref())?;
-    override_camera(&mut scene, args.camera, args.look_at, args.fov);
-    if let (Some(mb), Some(t)) = (args.terrain_budget, scene.terrain.as_mut()) {
-        if !(mb.is_finite() && mb >= 0.0) {
-            return Err(anyhow!("--terrain-budget {mb}: must be a non-negative number of MiB"));
-        }
-        t.budget_bytes = (mb * 1048576.0) as u64;
-    }
-    let mut capture = None;
-    if let Some(n) = args.capture_frame {
-        if n == 0 || n > args.frames {
-            return Err(anyhow!("--capture-frame {n}: must be within 1..={} (the number of --frames)", args.frames));
-        }
-        Capture::preload().map_err(|e| anyhow!("--capture-frame: {e}"))?;
-    }
-    let validate = validate_default(args.validate);
-    let gpu = Gpu::headless(validate).context("creating the Vulkan device")?;
-    if args.capture_frame.is_some() {
-        capture = Some(Capture::new("voxen-capture").map_err(|e| anyhow!("--capture-frame: {e}"))?);
-    }
-    let (w, h) = args.size;
+/// The render settings the flags ask for (without the GPU voxelization, set up with the device).
+pub fn settings_of(args: &RenderArgs) -> RenderSettings {
     let mut settings = RenderSettings { view: args.view, ..args.post.settings() };
     if args.phong {
         settings.lighting.shading = crate::settings::Shading::Phong;
@@ -131,6 +111,37 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     settings.cascades.enabled = args.cascades;
     settings.parallax.enabled = args.parallax;
     (settings.voxel.mode, settings.voxel.scalar) = args.voxel_mode;
+    settings
+}
+
+/// Loading problems are returned as `LoadError` inside the anyhow error (exit code 2).
+pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
+    let t0 = Instant::now();
+    let mut scene = load_blocking(args.scene.as_deref())?;
+    override_camera(&mut scene, args.camera, args.look_at, args.fov);
+    if args.reference.reference {
+        return super::reference_cmd::run(&scene, args);
+    }
+    if let (Some(mb), Some(t)) = (args.terrain_budget, scene.terrain.as_mut()) {
+        if !(mb.is_finite() && mb >= 0.0) {
+            return crate::app::exit::bad_input(format!("--terrain-budget {mb}: must be a non-negative number of MiB"));
+        }
+        t.budget_bytes = (mb * 1048576.0) as u64;
+    }
+    let mut capture = None;
+    if let Some(n) = args.capture_frame {
+        if n == 0 || n > args.frames {
+            return crate::app::exit::bad_input(format!("--capture-frame {n}: must be within 1..={} (the number of --frames)", args.frames));
+        }
+        Capture::preload().map_err(|e| anyhow!("--capture-frame: {e}"))?;
+    }
+    let validate = validate_default(args.validate);
+    let gpu = Gpu::headless(validate).context("creating the Vulkan device")?;
+    if args.capture_frame.is_some() {
+        capture = Some(Capture::new("voxen-capture").map_err(|e| anyhow!("--capture-frame: {e}"))?);
+    }
+    let (w, h) = args.size;
+    let mut settings = settings_of(args);
     let mut headless = Headless::new(&gpu, w, h)?;
     headless.renderer.set_scene(&scene, &settings)?;
     if let Some(res) = args.gpu_voxelize {
@@ -142,14 +153,14 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // Streamed terrain: render frames until the window around the camera is complete (at most
     // TERRAIN_WAIT), then the requested frames.
     if scene.terrain.is_some() {
-        while !headless.renderer.terrain.as_ref().map(|t| t.complete()).unwrap_or(true) && t_render.elapsed() < TERRAIN_WAIT {
+        while !headless.renderer.terrain().map(|t| t.complete()).unwrap_or(true) && t_render.elapsed() < TERRAIN_WAIT {
             headless.render(&scene, &settings, 1)?;
             std::thread::sleep(std::time::Duration::from_millis(2));
         }
-        if let Some(t) = &headless.renderer.terrain {
+        if let Some(t) = headless.renderer.terrain() {
             let st = &t.stats;
             println!(
-                "terrain: {}{} chunks resident after {:.0} ms; {} uploaded ({:.1} MB), {} all air, {} updates, copy {:.1} ms, rebuild {:.1} ms GPU",
+                "terrain: {}{} chunks resident after {:.0} ms; {} uploaded ({:.1} MB), {} all air, {} frames with updates, {} bricks / {} face lists / {} shells rebuilt, {:.1} ms CPU",
                 t.resident_count(),
                 if t.complete() { "" } else { " (incomplete: timed out)" },
                 t_render.elapsed().as_secs_f64() * 1e3,
@@ -157,13 +168,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
                 st.bytes_uploaded as f64 / 1e6,
                 st.chunks_empty,
                 st.updates,
-                st.copy_ms,
-                st.build_gpu_ms
+                st.bricks_rebuilt,
+                st.face_lists_rebuilt,
+                st.shells_rebuilt,
+                st.cpu_ms
             );
-            if let Some(v) = headless.renderer.volumes.volumes.get(t.volume_index) {
-                let last: Vec<String> = v.build_ms.iter().map(|(n, ms)| format!("{n} {ms:.2} ms")).collect();
-                println!("terrain: last rebuild (whole volume {}x{}x{}): {}", v.dims[0], v.dims[1], v.dims[2], last.join(", "));
-            }
         }
     }
     let image = headless.render_frames(&scene, &settings, args.frames, |frame, before| {

@@ -4,14 +4,13 @@
 use super::input::{Command, InputState};
 use super::render_cmd::validate_default;
 use super::scene_source::parse_size;
-use crate::render::passes::readback;
+use crate::render::frame_driver::{Begin, FrameDriver};
 use crate::render::Renderer;
 use crate::scene::{apply_texture, demo::demo_scene, AssetEvent, AssetLoader, FpsController, Scene};
 use crate::settings::RenderSettings;
 use crate::ui::panel::{self, PanelModel, UiAction};
 use crate::ui::UiLayer;
-use crate::vk::{raw as vk, window_extensions, Access, Acquire, Buffer, Capture, FrameRing, Gpu, InstanceOptions, MemoryLocation, Recorder, Swapchain};
-use crate::graph::ImportedImage;
+use crate::vk::{window_extensions, Capture, Gpu, InstanceOptions};
 use anyhow::{anyhow, Context};
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use std::path::PathBuf;
@@ -59,9 +58,9 @@ struct Counters {
 struct Running {
     ui: UiLayer,
     renderer: Renderer,
-    ring: FrameRing,
-    swapchain: Swapchain,
-    screenshot: Option<(u64, Buffer, vk::Extent2D, PathBuf)>,
+    driver: FrameDriver,
+    /// The frame a requested screenshot is read back from, and where it goes.
+    screenshot: Option<(u64, PathBuf)>,
     gpu: Gpu,
     window: Arc<Window>,
 }
@@ -79,8 +78,6 @@ struct App {
     input: InputState,
     controller: FpsController,
     captured: bool,
-    dirty: bool,
-    minimised: bool,
     capture: Option<Capture>,
     last: Instant,
     start: Instant,
@@ -125,8 +122,6 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         input: InputState::default(),
         controller: FpsController::default(),
         captured: false,
-        dirty: false,
-        minimised: false,
         capture: None,
         last: Instant::now(),
         start: Instant::now(),
@@ -168,15 +163,12 @@ impl App {
             self.capture = Some(Capture::new("voxen-capture").map_err(|e| anyhow!("--capture-frame: {e}"))?);
         }
         let size = window.inner_size();
-        let swapchain = Swapchain::new(&gpu, display, handle, vk::Extent2D { width: size.width.max(1), height: size.height.max(1) }, !self.args.no_vsync)?;
-        let format = swapchain.format.format;
-        let srgb = matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB);
-        let mut renderer = Renderer::new(&gpu, format)?;
+        let driver = FrameDriver::window(&gpu, display, handle, size.width, size.height, !self.args.no_vsync)?;
+        let mut renderer = Renderer::new(&gpu, driver.format())?;
         renderer.set_scene(&self.scene, &self.settings)?;
         renderer.set_post_assets(&self.args.post.assets())?;
-        let ui = UiLayer::new(&gpu, &window, format, srgb)?;
-        let ring = FrameRing::new(&gpu)?;
-        self.running = Some(Running { ui, renderer, ring, swapchain, screenshot: None, gpu, window });
+        let ui = UiLayer::new(&gpu, &window, driver.format(), driver.is_srgb())?;
+        self.running = Some(Running { ui, renderer, driver, screenshot: None, gpu, window });
         Ok(())
     }
 
@@ -260,10 +252,15 @@ impl App {
                 }
                 UiAction::Screenshot => self.want_screenshot = true,
                 UiAction::Shutdown => el.exit(),
+                UiAction::CaptureGraph(on) => {
+                    if let Some(r) = self.running.as_mut() {
+                        r.renderer.capture_graph(on);
+                    }
+                }
                 UiAction::Revoxelize => {
                     if let Some(r) = self.running.as_mut() {
                         r.renderer.request_revoxelize();
-                        if let Some((res, e)) = r.renderer.gpu_voxel_error.as_ref() {
+                        if let Some((res, e)) = r.renderer.gpu_voxel_error() {
                             self.status.push(format!("GPU voxelization at {res}: {e}"));
                         }
                     }
@@ -306,8 +303,9 @@ impl App {
     }
 
     fn on_resize(&mut self, w: u32, h: u32) {
-        self.minimised = w == 0 || h == 0;
-        self.dirty = true;
+        if let Some(r) = self.running.as_mut() {
+            r.driver.resize(w, h);
+        }
     }
 
     fn frame(&mut self, el: &ActiveEventLoop) -> anyhow::Result<()> {
@@ -318,7 +316,7 @@ impl App {
         self.handle_actions(el);
         self.resize_script(el);
         let Some(r) = self.running.as_mut() else { return Ok(()) };
-        if self.minimised {
+        if r.driver.is_minimised() {
             self.counters.skipped += 1;
             std::thread::sleep(Duration::from_millis(5));
             return Ok(());
@@ -333,40 +331,20 @@ impl App {
         if let Some(cam) = self.scene.active_camera_mut() {
             self.controller.update(cam, &mv, dt);
         }
-        if self.dirty {
-            let s = r.window.inner_size();
-            if !r.swapchain.recreate(vk::Extent2D { width: s.width, height: s.height })? {
-                return Ok(());
-            }
-            self.dirty = false;
-            self.counters.recreated += 1;
-        }
-        let (slot, prev) = r.ring.wait_next()?;
-        if prev > 0 {
-            r.renderer.frame_finished(slot, prev);
-            r.ui.frame_completed(prev);
-            if let Some((frame, _, _, _)) = &r.screenshot {
-                if *frame <= prev {
-                    if let Some((_, buf, extent, path)) = r.screenshot.take() {
-                        save_screenshot(&buf, extent, r.swapchain.format.format, &path, &mut self.status);
-                    }
-                }
-            }
-        }
-        let index = match r.swapchain.acquire(r.ring.slots[slot].acquired)? {
-            Acquire::Image { index, suboptimal } => {
-                if suboptimal {
-                    self.dirty = true;
-                }
-                index
-            }
-            Acquire::OutOfDate => {
-                self.dirty = true;
-                return Ok(());
-            }
+        let mut f = match r.driver.begin(&mut r.renderer)? {
+            Begin::Frame(f) => f,
+            Begin::Minimised | Begin::Skipped => return Ok(()),
         };
-        r.ring.start(slot)?;
-        let frame = r.ring.frame;
+        self.counters.recreated = r.driver.recreations();
+        if f.completed > 0 {
+            r.ui.frame_completed(f.completed);
+        }
+        for shot in r.driver.take_readbacks() {
+            if let Some((_, path)) = r.screenshot.take_if(|s| s.0 == shot.frame) {
+                save_screenshot(&shot.image, &path, &mut self.status);
+            }
+        }
+        let frame = f.number;
         let capture_now = self.args.capture_frame.map(u64::from) == Some(frame);
         if capture_now {
             if let Some(c) = self.capture.as_mut() {
@@ -376,15 +354,17 @@ impl App {
         // UI for this frame.
         let gpu_t = r.renderer.gpu_timings().to_vec();
         let cpu_t = r.renderer.cpu_timings().to_vec();
-        let stats = r.renderer.stats.clone();
-        let shaders = r.renderer.shaders.files();
-        let mut shader_errors = r.renderer.shaders.errors();
-        if let Some(e) = &r.renderer.pipeline_error {
-            shader_errors.push(("pipelines".into(), e.clone()));
+        let stats = r.renderer.stats().clone();
+        let shaders = r.renderer.shaders().files();
+        let mut shader_errors = r.renderer.shaders().errors();
+        if let Some(e) = r.renderer.pipeline_error() {
+            shader_errors.push(("pipelines".into(), e.to_string()));
         }
         let device = r.gpu.device().name();
         let validation_errors = r.gpu.validation().error_count();
         let (fps, frame_ms) = (self.fps, self.frame_ms);
+        let graph_capture = r.renderer.capturing_graph();
+        let graph = r.renderer.last_graph();
         {
             let Self { settings, scene, scene_path, status, actions, .. } = self;
             r.ui.run(&r.window, frame, |ui| {
@@ -407,42 +387,21 @@ impl App {
                         shader_errors: shader_errors.clone(),
                         validation_errors,
                         actions,
+                        graph,
+                        graph_capture,
                     },
                 )
             })?;
         }
-        let extent = r.swapchain.extent;
         if std::mem::take(&mut self.want_screenshot) && r.screenshot.is_none() {
-            let buf = Buffer::new(&r.gpu, "screenshot", extent.width as u64 * extent.height as u64 * 4, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+            r.driver.read_back(&mut f)?;
             self.screenshots += 1;
-            r.screenshot = Some((frame, buf, extent, PathBuf::from(format!("voxen-screenshot-{}.png", self.screenshots))));
+            r.screenshot = Some((frame, PathBuf::from(format!("voxen-screenshot-{}.png", self.screenshots))));
         }
-        let target = ImportedImage {
-            image: r.swapchain.images[index as usize],
-            view: r.swapchain.views[index as usize],
-            format: r.swapchain.format.format,
-            extent,
-            initial_layout: vk::ImageLayout::UNDEFINED,
-            initial_stages: vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
-            initial_access: vk::AccessFlags2::empty(),
-        };
-        let cmd = r.ring.slots[slot].cmd;
-        let gpu = r.gpu.clone();
-        let mut rec = Recorder::new(&gpu, cmd);
         let time = self.start.elapsed().as_secs_f32();
-        let shot = r.screenshot.as_ref().filter(|s| s.0 == frame).map(|s| &s.1);
         let ui = &mut r.ui;
-        r.renderer.record(&mut rec, slot, frame, &self.scene, &self.settings, target, Access::Present, time, |g, out| {
-            if let Some(buf) = shot {
-                readback::add(g, out, buf);
-            }
-            ui.add(g, out);
-        })?;
-        let rendered = r.swapchain.rendered[index as usize];
-        r.ring.submit(slot, Some((r.ring.slots[slot].acquired, vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)), Some(rendered))?;
-        if r.swapchain.present(index)? {
-            self.dirty = true;
-        }
+        r.driver.record(&mut r.renderer, &f, &self.scene, &self.settings, time, |g, out| ui.add(g, out))?;
+        r.driver.end(f)?;
         if capture_now {
             if let Some(c) = self.capture.as_mut() {
                 c.end();
@@ -460,18 +419,10 @@ impl App {
     }
 }
 
-fn save_screenshot(buf: &Buffer, extent: vk::Extent2D, format: vk::Format, path: &std::path::Path, status: &mut Vec<String>) {
-    let Ok(bytes) = buf.read() else { return };
-    let mut bytes = bytes.to_vec();
-    if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
-        for px in bytes.chunks_exact_mut(4) {
-            px.swap(0, 2);
-        }
-    }
-    match image::RgbaImage::from_raw(extent.width, extent.height, bytes).map(|img| img.save(path)) {
-        Some(Ok(())) => status.push(format!("screenshot saved to {}", path.display())),
-        Some(Err(e)) => status.push(format!("screenshot {}: {e}", path.display())),
-        None => status.push("screenshot: size mismatch".into()),
+fn save_screenshot(img: &image::RgbaImage, path: &std::path::Path, status: &mut Vec<String>) {
+    match img.save(path) {
+        Ok(()) => status.push(format!("screenshot saved to {}", path.display())),
+        Err(e) => status.push(format!("screenshot {}: {e}", path.display())),
     }
 }
 

@@ -17,18 +17,19 @@ use super::passes::exposure::{ExposureInput, ExposurePass};
 use super::passes::sky::{SkyInputs, SkyPass};
 use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
-use super::passes::volume_accum::VolumeAccumPass;
-use super::passes::volume_build::VolumeBuildPass;
-use super::passes::volume_march::VolumeMarchPass;
-use super::passes::voxel_raster::VoxelRasterPass;
-use super::passes::voxel_shadow::VoxelShadowPass;
-use super::volume_gpu::{VolumeGpu, VolumesGpu};
+use super::passes::volume_accum::{VolumeAccumInputs, VolumeAccumPass};
+use super::passes::volume_build::{VolumeBuildInputs, VolumeBuildPass};
+use super::passes::volume_march::{VolumeMarchInputs, VolumeMarchPass};
+use super::passes::voxel_raster::{VoxelRasterInputs, VoxelRasterPass};
+use super::passes::voxel_shadow::{VoxelShadowInputs, VoxelShadowPass};
+use super::terrain_stream::{FramePlan, TerrainStream};
+use super::volume_gpu::{VolumeGpu, VolumeHandles, VolumesGpu};
 use crate::settings::{ScalarMode, VoxelRenderMode, VoxelRenderSettings};
-use crate::graph::{Graph, Handle, Image, ImageDesc, ImportedImage, SizeClass};
+use crate::graph::{Graph, Handle, Image, ImageDesc, SizeClass};
 use crate::settings::{DebugChannel, RenderSettings, View};
 use crate::vk::Access;
 use super::gpu_voxels::GpuVoxelSource;
-use super::passes::voxel_convert::VoxelConvertPass;
+use super::passes::voxel_convert::{VoxelConvertInputs, VoxelConvertPass};
 use super::passes::voxelize_gpu::{VoxelizeGpuInputs, VoxelizeGpuPass, VoxelizeGpuSettings};
 
 pub struct Passes {
@@ -53,11 +54,15 @@ pub struct Passes {
     pub voxel_convert: VoxelConvertPass,
 }
 
-/// The persistent shadow map this frame, and whether it must be re-rendered.
-#[derive(Clone, Copy)]
+/// The persistent shadow map this frame (a graph `persistent` image of this size), and whether
+/// it must be re-rendered (it is also rendered when the image is fresh).
+#[derive(Clone)]
 pub struct ShadowMapInput {
-    pub image: ImportedImage,
+    pub size: (u32, u32),
     pub render: bool,
+    /// Face-list blocks of a volume (index in `volumes`) added since the map was rendered (a
+    /// streamed terrain's new chunks): drawn into the kept map when it is not re-rendered.
+    pub added: Option<(usize, Vec<u32>)>,
 }
 
 pub struct FrameInputs<'a> {
@@ -73,53 +78,44 @@ pub struct FrameInputs<'a> {
     pub exposure: Option<ExposureInput>,
     /// The scene's voxel volumes and the camera position they are placed relative to.
     pub volumes: &'a VolumesGpu,
+    /// Volumes (index into `volumes`, build constants) whose occupancy and faces this frame builds.
+    pub builds: Vec<(usize, crate::gpu_types::VolumePush)>,
     pub eye: glam::DVec3,
     /// The GPU-voxelized scene (drawn like a volume) and whether this frame re-voxelizes it.
     pub gpu_voxels: Option<(&'a GpuVoxelSource, bool)>,
+    /// The streamed terrain and this frame's plan for its volume: its passes (uploads, shift,
+    /// region rebuilds) import the volume instead of `VolumeGpu::import`.
+    pub terrain: Option<(&'a TerrainStream, FramePlan)>,
 }
 
-/// Volumes drawn by the first-hit ray march, by the accumulation, and as cubes this frame.
-pub fn voxel_pass_volumes<'v>(volumes: &'v VolumesGpu, s: &VoxelRenderSettings) -> (Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>) {
-    let all = volumes.volumes.iter();
+/// Which of `all` (the scene's volumes, then the GPU-voxelized scene at `gpu`, a colour volume)
+/// the first-hit ray march, the accumulation and the cubes draw this frame (indices into `all`).
+pub fn voxel_pass_lists(all: &[&VolumeGpu], gpu: Option<usize>, s: &VoxelRenderSettings) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
+    let n = all.len();
     match s.mode {
         VoxelRenderMode::Off => (vec![], vec![], vec![]),
-        VoxelRenderMode::Cubes => (vec![], vec![], all.collect()),
+        VoxelRenderMode::Cubes => (vec![], vec![], (0..n).collect()),
         VoxelRenderMode::RayMarch => {
-            let accum = |v: &&VolumeGpu| v.scalar && s.scalar == ScalarMode::Accumulate;
-            (all.clone().filter(|v| !accum(v)).collect(), all.filter(accum).collect(), vec![])
+            let accum = |k: &usize| Some(*k) != gpu && all[*k].scalar && s.scalar == ScalarMode::Accumulate;
+            ((0..n).filter(|k| !accum(k)).collect(), (0..n).filter(accum).collect(), vec![])
         }
     }
 }
 
-/// `voxel_pass_volumes` plus the GPU-voxelized scene (a colour volume: ray-marched or cubes).
-pub fn voxel_pass_volumes_with<'v>(volumes: &'v VolumesGpu, gpu_voxels: Option<&'v GpuVoxelSource>, s: &VoxelRenderSettings) -> (Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>, Vec<&'v VolumeGpu>) {
-    let (mut march, accum, mut cubes) = voxel_pass_volumes(volumes, s);
-    match (gpu_voxels, s.mode) {
-        (Some(src), VoxelRenderMode::RayMarch) => march.push(&src.render),
-        (Some(src), VoxelRenderMode::Cubes) => cubes.push(&src.render),
-        _ => {}
-    }
-    (march, accum, cubes)
-}
-
 /// Re-voxelizes the scene's meshes into `src` inside the graph: clear + voxelize_gpu (packed
-/// R32_UINT), voxel_convert (render colour, face count reset), the occupancy / face build, and
-/// voxel_publish (everything readable by the voxel passes, which bind it outside the graph).
-fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a Passes, src: &'a GpuVoxelSource) {
+/// R32_UINT), voxel_convert (render colour, face count reset) and the occupancy / face build
+/// into the render volume's graph handles `h`, published for the voxel passes of this and the
+/// later frames (which bind the images outside the graph, in pooled sets).
+fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a Passes, src: &'a GpuVoxelSource, h: &mut VolumeHandles, index: u16) {
     let (packed, normal) = src.volume.import_discard(g, "gpu_voxels.packed");
     let settings = VoxelizeGpuSettings::default();
     let vox = p.voxelize_gpu.add(g, VoxelizeGpuInputs { geometry: &src.geometry, mapping: src.mapping, color: packed, normal }, &settings);
-    let r = &src.render;
-    let discard = |img: &crate::vk::Image| ImportedImage::owned(img, crate::vk::raw::ImageLayout::UNDEFINED, crate::vk::raw::PipelineStageFlags2::ALL_COMMANDS, crate::vk::raw::AccessFlags2::empty());
-    let mut color = g.import("gpu_voxels.color", discard(&r.image));
-    let mut bricks = g.import("gpu_voxels.bricks", discard(&r.bricks));
-    let mut coarse = g.import("gpu_voxels.coarse", discard(&r.coarse));
-    p.voxel_convert.add(g, &vox.color, &mut color, &r.indirect, r.dims);
-    p.volume_build.add(g, &color, &mut bricks, &mut coarse, &r.faces, &r.indirect, src.build_push());
-    p.voxel_convert.add_publish(g, [&color, &bricks, &coarse]);
-    for h in [&color, &bricks, &coarse] {
-        g.export(h, Access::Sampled);
-    }
+    let conv = p.voxel_convert.add(g, VoxelConvertInputs { packed: &vox.color, color: h.image.clone(), indirect: h.indirect.clone(), dims: src.render.dims });
+    (h.image, h.indirect) = (conv.color, conv.indirect);
+    let built = p.volume_build.add(g, VolumeBuildInputs { volume: &h.image, targets: h.targets(), index, push: src.build_push(), reset_count: false });
+    built.export(g);
+    h.built(built);
+    g.export(&h.image, Access::AnyRead);
     g.export(&vox.color, Access::StorageRead);
     g.export(&vox.normal, Access::StorageRead);
 }
@@ -128,40 +124,73 @@ fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a Passes, src: &'a GpuVoxelSourc
 pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handle<Image>) {
     let p = i.passes;
     let s = i.settings;
-    if let Some((src, true)) = i.gpu_voxels {
-        add_gpu_voxelize(g, p, src);
+    // Every volume's images and buffers in this frame's graph; queued builds (new volumes, a
+    // changed iso value) and the GPU voxelization first, so that every reader follows them.
+    let mut all: Vec<&'a VolumeGpu> = i.volumes.volumes.iter().collect();
+    let mut terrain = i.terrain;
+    let mut handles: Vec<VolumeHandles> = all
+        .iter()
+        .enumerate()
+        .map(|(k, v)| match terrain.take_if(|(t, _)| t.volume_index == k) {
+            Some((t, plan)) => t.add_passes(g, plan, &p.volume_build, v),
+            None => v.import(g),
+        })
+        .collect();
+    for &(k, push) in &i.builds {
+        let Some(h) = handles.get_mut(k) else { continue };
+        let built = p.volume_build.add(g, VolumeBuildInputs { volume: &h.image, targets: h.targets(), index: k as u16, push, reset_count: true });
+        built.export(g);
+        h.built(built);
     }
-    let gpu_voxels = i.gpu_voxels.map(|(src, _)| src);
+    let gpu_index = i.gpu_voxels.map(|(src, voxelize)| {
+        let mut h = src.render.import(g);
+        if voxelize {
+            add_gpu_voxelize(g, p, src, &mut h, all.len() as u16);
+        }
+        all.push(&src.render);
+        handles.push(h);
+        all.len() - 1
+    });
+    let (march, accum, cubes) = voxel_pass_lists(&all, gpu_index, &s.voxel);
     let shadow = match (i.shadow_map, i.data.shadow.as_ref(), i.scene) {
         (Some(map), Some(frame), Some(scene)) => {
-            let mut h = g.import("shadow.map", map.image);
-            if map.render {
+            let desc = ImageDesc::new(super::passes::shadow::SHADOW_FORMAT, SizeClass::Absolute { width: map.size.0, height: map.size.1 });
+            let (mut h, fresh) = g.persistent("shadow.map", desc);
+            if map.render || fresh {
                 p.shadow.add(g, ShadowInputs { scene, frame, instances: &i.buffers.shadow_instances }, &mut h, &s.shadow);
                 // Solid voxels (first hit or cubes; not accumulated ones) cast shadows too.
-                let (march, _, cubes) = voxel_pass_volumes_with(i.volumes, gpu_voxels, &s.voxel);
                 let o = frame.constants.camera_offset;
                 let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
-                for (k, v) in march.into_iter().chain(cubes).enumerate() {
-                    let mut push = v.raster_push(shadow_origin, &s.voxel);
+                for (k, &vi) in march.iter().chain(&cubes).enumerate() {
+                    let mut push = all[vi].raster_push(shadow_origin, &s.voxel);
                     push.voxel_size[3] = 1.0;
-                    p.voxel_shadow.add(g, &mut h, &frame.cells, frame.map_size.1, k, v, push, &s.shadow);
+                    let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: None, push };
+                    p.voxel_shadow.add(g, inputs, &s.shadow);
+                }
+            } else if let Some((tv, blocks)) = map.added {
+                // Only new voxels since the map was rendered: drawing them into it is exact.
+                let o = frame.constants.camera_offset;
+                let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
+                for (k, &vi) in march.iter().chain(&cubes).enumerate().filter(|(_, &vi)| vi == tv) {
+                    let mut push = all[vi].raster_push(shadow_origin, &s.voxel);
+                    push.voxel_size[3] = 1.0;
+                    let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: Some(blocks.clone()), push };
+                    p.voxel_shadow.add(g, inputs, &s.shadow);
                 }
             }
-            // Persistent: leave it readable for the next frames.
-            g.export(&h, Access::Sampled);
             Some(h)
         }
         _ => None,
     };
     let mut gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws, parallax: s.parallax.push() }, &s.gbuffer);
     // Voxel volumes into the same G-buffer (none of these passes exists without volumes).
-    let (march, accum, cubes) = voxel_pass_volumes_with(i.volumes, gpu_voxels, &s.voxel);
     if !march.is_empty() {
-        let list = march.into_iter().map(|v| (v, v.push(i.eye, &s.voxel))).collect();
-        p.volume_march.add(g, &mut gbuffer, i.buffers, list, i.data.constants.camera[0]);
+        let volumes = march.iter().map(|&k| (all[k], &handles[k], all[k].push(i.eye, &s.voxel))).collect();
+        p.volume_march.add(g, VolumeMarchInputs { gbuffer: &mut gbuffer, frame: i.buffers, volumes, near: i.data.constants.camera[0] });
     }
-    for (k, v) in cubes.into_iter().enumerate() {
-        p.voxel_raster.add(g, &mut gbuffer, i.buffers, k, v, v.raster_push(i.eye, &s.voxel));
+    for (k, &vi) in cubes.iter().enumerate() {
+        let v = all[vi];
+        p.voxel_raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel) });
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));
@@ -187,18 +216,15 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     }
     // Accumulated (transfer-function) volumes over the lit image and the sky, before bloom.
     if !accum.is_empty() {
-        let list = accum.into_iter().map(|v| (v, v.push(i.eye, &s.voxel))).collect();
-        p.volume_accum.add(g, &mut lit.hdr, &gbuffer.depth, i.buffers, list);
+        let volumes = accum.iter().map(|&k| (all[k], &handles[k], all[k].push(i.eye, &s.voxel))).collect();
+        p.volume_accum.add(g, VolumeAccumInputs { hdr: &mut lit.hdr, depth: &gbuffer.depth, frame: i.buffers, volumes });
     }
     // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
     let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));
     let lut = g.import("post.lut", sampled_import(&i.post.lut));
     let exposure = match (s.auto_exposure.enabled, i.exposure) {
         (true, Some(e)) => {
-            let state = p.exposure.add(g, &lit.hdr, e, &s.auto_exposure);
-            // Persistent: the next frame adapts from it.
-            g.export(&state, Access::StorageRead);
-            Some(state)
+            Some(p.exposure.add(g, &lit.hdr, e, &s.auto_exposure))
         }
         _ => None,
     };

@@ -85,6 +85,7 @@ impl GpuVoxelSource {
             coarse,
             faces,
             indirect,
+            draws: super::volume_gpu::FaceDraws::ONE,
             face_capacity: capacity,
             faces_iso: 0.0,
             build_ms: Vec::new(),
@@ -95,10 +96,13 @@ impl GpuVoxelSource {
         Ok(Self { geometry, mapping, resolution, volume, render, voxelized: false, scene_key: scene_key(scene), _pool: pool, _samplers: [linear, nearest] })
     }
 
-    /// Re-uploads the voxelizer's geometry from `scene` (its nodes moved); the grid stays.
+    /// Replaces the voxelizer's vertices from `scene` (its nodes moved: a host-written buffer,
+    /// no submit); a scene whose meshes changed is uploaded again. The grid stays.
     pub fn update_geometry(&mut self, gpu: &Gpu, pass: &VoxelizeGpuPass, scene: &Scene) -> GfxResult<()> {
         let inputs = crate::voxel::input::from_scene(scene);
-        self.geometry = pass.upload(gpu, &inputs)?;
+        if !self.geometry.update_vertices(gpu, &inputs)? {
+            self.geometry = pass.upload(gpu, &inputs)?;
+        }
         self.scene_key = scene_key(scene);
         Ok(())
     }

@@ -4,25 +4,28 @@
 pub mod extract;
 pub mod frame;
 pub mod frame_buffers;
+pub mod frame_driver;
 pub mod gbuffer_layout;
 pub mod headless;
 pub mod passes;
+pub mod pipeline_cache;
 pub mod post_assets;
 pub mod scene_gpu;
 pub mod voxel_volume;
+pub mod terrain_plan;
 pub mod terrain_stream;
 pub mod volume_gpu;
 pub mod shadow_setup;
+pub mod accessors;
 pub mod brdf;
 pub mod cascade_setup;
 pub mod gpu_voxels;
 
-use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage};
+use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage, PassId};
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 use crate::shaders::ShaderLibrary;
-use crate::vk::{raw as vk, Access, GfxResult, Gpu, ImageInfo, Recorder, FRAMES_IN_FLIGHT};
-use passes::shadow::SHADOW_FORMAT;
+use crate::vk::{raw as vk, Access, GfxResult, Gpu, Recorder, FRAMES_IN_FLIGHT};
 use extract::{extract, FrameData};
 use frame::{build_frame, FrameInputs, Passes, ShadowMapInput};
 use frame_buffers::FrameBuffers;
@@ -35,47 +38,47 @@ pub struct FrameStats {
     pub draws: usize,
     pub total_instances: usize,
     pub lights: usize,
-    pub culled_passes: Vec<String>,
+    pub culled_passes: Vec<PassId>,
     pub live_passes: usize,
     /// Bytes of the transient images the compiled graph allocated (after aliasing).
     pub transient_bytes: u64,
 }
 
 pub struct Renderer {
-    pub gpu: Gpu,
-    pub shaders: ShaderLibrary,
+    gpu: Gpu,
+    shaders: ShaderLibrary,
     passes: Passes,
-    pub output_format: vk::Format,
+    output_format: vk::Format,
     executor: Executor,
     buffers: Vec<FrameBuffers>,
     data: Vec<Option<FrameData>>,
-    pub scene: Option<SceneGpu>,
-    pub stats: FrameStats,
+    scene: Option<SceneGpu>,
+    stats: FrameStats,
     /// Pipelines rebuilt from this shader generation.
     shader_generation: u64,
     /// Last pipeline rebuild error (the previous pipelines stay in use).
-    pub pipeline_error: Option<String>,
+    pipeline_error: Option<String>,
     /// Material sets must be rebuilt against the new pipelines' layout (next `record`).
     rebind_materials: bool,
-    /// The persistent shadow map and the key of what it holds (None: never rendered).
-    shadow_map: Option<(crate::vk::Image, Option<u64>)>,
+    /// Key of what the persistent shadow map ("shadow.map", owned by the graph executor) holds
+    /// (None: must be re-rendered).
+    shadow_key: Option<u64>,
     /// LUT and sky images (identity LUT, procedural sky until `set_post_assets`).
     post: post_assets::PostImages,
-    /// Auto exposure: the persistent 1x1 state image, whether it holds a value, and the time of
-    /// the frame that wrote it.
-    exposure_state: Option<(crate::vk::Image, bool)>,
+    /// Auto exposure: the time of the frame that last adapted the persistent state image
+    /// ("exposure.state", owned by the graph executor).
     exposure_time: Option<f32>,
     /// The scene's voxel volumes on the GPU (uploaded by `set_scene`).
-    pub volumes: volume_gpu::VolumesGpu,
+    volumes: volume_gpu::VolumesGpu,
     /// GPU voxelization of the scene's meshes (settings.gpu_voxels), its pending on-demand
     /// request, how many frames voxelized, and the last creation error (with its resolution:
     /// not retried until the resolution or the scene changes).
-    pub gpu_voxels: Option<gpu_voxels::GpuVoxelSource>,
+    gpu_voxels: Option<gpu_voxels::GpuVoxelSource>,
     revoxelize_requested: bool,
-    pub gpu_voxelize_count: u64,
-    pub gpu_voxel_error: Option<(u32, String)>,
+    gpu_voxelize_count: u64,
+    gpu_voxel_error: Option<(u32, String)>,
     /// The scene's terrain streamed into `volumes` (its last volume), when it has one.
-    pub terrain: Option<terrain_stream::TerrainStream>,
+    terrain: Option<terrain_stream::TerrainStream>,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
@@ -120,9 +123,8 @@ impl Renderer {
             shader_generation: 0,
             pipeline_error: None,
             rebind_materials: false,
-            shadow_map: None,
+            shadow_key: None,
             post: post_assets::PostImages::new(gpu)?,
-            exposure_state: None,
             exposure_time: None,
             volumes: volume_gpu::VolumesGpu::empty(),
             gpu_voxels: None,
@@ -141,22 +143,20 @@ impl Renderer {
             accum: self.passes.volume_accum.volume_layout(),
             raster: self.passes.voxel_raster.volume_layout(),
         };
-        self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, &self.passes.volume_build, layouts, &settings.voxel)?;
+        self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, layouts, &settings.voxel)?;
         self.terrain = None;
         if let Some(src) = &scene.terrain {
             let eye = extract::camera_of(scene).position;
-            let (mut t, v) = terrain_stream::TerrainStream::new(&self.gpu, src, eye, &self.passes.volume_build, layouts, &settings.voxel)?;
+            let (mut t, v) = terrain_stream::TerrainStream::new(&self.gpu, src, eye, layouts)?;
             t.volume_index = self.volumes.volumes.len();
             self.volumes.volumes.push(v);
             self.terrain = Some(t);
         }
         self.scene = Some(gpu_scene);
         self.invalidate_shadow_map();
-        // The GPU voxel source follows the new scene (recreated by the next frame that wants it).
-        if self.gpu_voxels.is_some() {
-            self.gpu.wait_idle()?;
-            self.gpu_voxels = None;
-        }
+        // The GPU voxel source follows the new scene (recreated by the next frame that wants it;
+        // frames in flight keep the old one alive through the deletion queue).
+        self.gpu_voxels = None;
         self.gpu_voxel_error = None;
         Ok(())
     }
@@ -176,8 +176,8 @@ impl Renderer {
         };
         match gpu_voxels::GpuVoxelSource::new(&self.gpu, &self.passes.voxelize_gpu, scene, resolution, layouts) {
             Ok(src) => {
-                // Frames in flight may still read the previous source.
-                self.gpu.wait_idle()?;
+                // Frames in flight may still read the previous source: dropping it defers the
+                // destruction of its images and buffers to the current frame's fence.
                 self.gpu_voxels = Some(src);
                 self.gpu_voxel_error = None;
                 self.revoxelize_requested = true;
@@ -207,8 +207,8 @@ impl Renderer {
         let vs = passes::voxelize_gpu::VoxelizeGpuSettings { enabled: true, resolution: s.resolution, auto_refresh: s.auto_refresh, ..Default::default() };
         let run = vs.should_run(std::mem::take(&mut self.revoxelize_requested) || !src.voxelized);
         if run && gpu_voxels::scene_key(scene) != src.scene_key {
-            // The nodes moved: the voxelizer reads world-space vertices.
-            self.gpu.wait_idle()?;
+            // The nodes moved: the voxelizer reads world-space vertices (new host-written
+            // buffers; the old ones go to the deletion queue).
             src.update_geometry(&self.gpu, &self.passes.voxelize_gpu, scene)?;
         }
         if run {
@@ -224,62 +224,29 @@ impl Renderer {
         self.post.load(&self.gpu, assets)
     }
 
-    /// The auto-exposure state image for a frame at `time` (created on first use).
-    fn exposure_input(&mut self, time: f32) -> GfxResult<passes::exposure::ExposureInput> {
-        if self.exposure_state.is_none() {
-            let info = ImageInfo::d2(passes::exposure::STATE_FORMAT, 1, 1, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED);
-            self.exposure_state = Some((crate::vk::Image::new(&self.gpu, "exposure.state", info)?, false));
-        }
-        let Some((img, valid)) = self.exposure_state.as_mut() else { return Err(crate::vk::GfxError::Invalid("exposure state".into())) };
-        let reset = !*valid;
-        *valid = true;
+    /// The auto-exposure input of a frame at `time` (seconds since the last adaptation).
+    fn exposure_input(&mut self, time: f32) -> passes::exposure::ExposureInput {
         let dt = match self.exposure_time {
             Some(t) if time > t && time - t < 1.0 => time - t,
             _ => 1.0 / 60.0,
         };
         self.exposure_time = Some(time);
-        Ok(passes::exposure::ExposureInput {
-            // The previous frame's adaptation (compute) and tone mapping (fragment).
-            state: ImportedImage::owned(
-                img,
-                if reset { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::GENERAL },
-                vk::PipelineStageFlags2::COMPUTE_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER,
-                vk::AccessFlags2::SHADER_STORAGE_WRITE,
-            ),
-            reset,
-            dt,
-        })
+        passes::exposure::ExposureInput { dt }
     }
 
     /// Forces the static shadow map to be re-rendered next frame.
     pub fn invalidate_shadow_map(&mut self) {
-        if let Some((_, key)) = self.shadow_map.as_mut() {
-            *key = None;
-        }
+        self.shadow_key = None;
     }
 
-    /// Makes sure the shadow map exists at the requested size; returns the graph import and
-    /// whether it must be rendered this frame (and remembers that it will hold `key`).
-    fn shadow_map_input(&mut self, key: u64, size: (u32, u32), settings: &crate::settings::ShadowSettings) -> GfxResult<ShadowMapInput> {
+    /// The shadow map's size this frame and whether it must be rendered (its key changed or
+    /// auto-refresh; the graph also renders it when the persistent image is fresh).
+    fn shadow_map_input(&mut self, key: u64, size: (u32, u32), settings: &crate::settings::ShadowSettings) -> ShadowMapInput {
         let max = self.gpu.limits().max_image_dimension2_d;
-        let (w, h) = (size.0.clamp(16, max), size.1.clamp(16, max));
-        if self.shadow_map.as_ref().map(|(img, _)| (img.info.extent.width, img.info.extent.height) != (w, h)).unwrap_or(true) {
-            let info = ImageInfo::d2(SHADOW_FORMAT, w, h, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED);
-            self.shadow_map = Some((crate::vk::Image::new(&self.gpu, "shadow.map", info)?, None));
-        }
-        let Some((img, held)) = self.shadow_map.as_mut() else { return Err(crate::vk::GfxError::Invalid("shadow map".into())) };
-        let render = settings.auto_refresh || *held != Some(key);
-        *held = Some(key);
-        Ok(ShadowMapInput {
-            // The previous frames' readers (lighting, xray).
-            image: ImportedImage::owned(
-                img,
-                if render { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL },
-                vk::PipelineStageFlags2::COMPUTE_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER,
-                vk::AccessFlags2::empty(),
-            ),
-            render,
-        })
+        let size = (size.0.clamp(16, max), size.1.clamp(16, max));
+        let render = settings.auto_refresh || self.shadow_key != Some(key);
+        self.shadow_key = Some(key);
+        ShadowMapInput { size, render, added: None }
     }
 
     pub fn texture_arrived(&mut self, scene: &Scene, index: usize) -> GfxResult<()> {
@@ -297,11 +264,9 @@ impl Renderer {
             self.shader_generation = self.shaders.generation;
             match build_passes(&self.gpu, &self.shaders, self.output_format) {
                 Ok(p) => {
-                    // The GPU voxel source's sets came from the old pipelines: rebuilt on demand.
-                    if self.gpu_voxels.is_some() {
-                        let _ = self.gpu.wait_idle();
-                        self.gpu_voxels = None;
-                    }
+                    // The GPU voxel source's sets came from the old pipelines: rebuilt on demand
+                    // (the old one is destroyed after the frames in flight).
+                    self.gpu_voxels = None;
                     self.passes = p;
                     self.pipeline_error = None;
                     self.rebind_materials = true;
@@ -343,18 +308,24 @@ impl Renderer {
                 s.rebind(&self.gpu, scene, layout)?;
             }
         }
-        // Streamed terrain: follow the camera, upload finished chunks (within the budget).
+        // Streamed terrain: follow the camera, take finished chunks (within the budget) and plan
+        // this frame's terrain passes (this slot's staging buffer is free: its fence signalled).
+        let mut terrain_added = None;
         if let Some(t) = self.terrain.as_mut() {
             let eye = extract::camera_of(scene).position;
             if let Some(v) = self.volumes.volumes.get_mut(t.volume_index) {
-                if t.update(&self.gpu, eye, v, &self.passes.volume_build, &settings.voxel)? {
-                    self.invalidate_shadow_map();
+                match t.update(eye, v, slot)? {
+                    terrain_stream::Change::None => {}
+                    // New chunks only: drawn into the kept shadow map (unless it is re-rendered).
+                    terrain_stream::Change::Added(blocks) => terrain_added = Some((t.volume_index, blocks)),
+                    terrain_stream::Change::Replaced => self.invalidate_shadow_map(),
                 }
             }
         }
+        let terrain_plan = self.terrain.as_mut().and_then(|t| t.take_plan());
         // Cubes and voxel shadows draw the face lists, built for one iso value.
         if settings.voxel.mode != crate::settings::VoxelRenderMode::Off {
-            self.volumes.refresh_faces(&self.gpu, scene, &self.passes.volume_build, &settings.voxel)?;
+            self.volumes.refresh_faces(&self.gpu, scene, &settings.voxel)?;
         }
         let extent = target.extent;
         let voxelize_now = self.prepare_gpu_voxels(scene, settings)?;
@@ -383,20 +354,24 @@ impl Renderer {
         let shadow_key = data.shadow.as_ref().map(|s| (s.key ^ voxel_key, s.map_size));
         self.data[slot] = Some(data);
         let shadow_map = match (shadow_key, self.scene.is_some()) {
-            (Some((key, size)), true) => Some(self.shadow_map_input(key, size, &settings.shadow)?),
+            (Some((key, size)), true) => Some(ShadowMapInput { added: terrain_added, ..self.shadow_map_input(key, size, &settings.shadow) }),
             _ => None,
         };
-        let exposure = if settings.auto_exposure.enabled { Some(self.exposure_input(time)?) } else { None };
+        let exposure = if settings.auto_exposure.enabled { Some(self.exposure_input(time)) } else { None };
         let eye = extract::camera_of(scene).position;
         let gpu_voxels_in = match (&self.gpu_voxels, settings.gpu_voxels.enabled) {
             (Some(src), true) if src.voxelized => Some((src, voxelize_now)),
             _ => None,
         };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, .. } = self;
+        // The queued volume builds are recorded in the first frame that draws voxels.
+        let builds = if settings.voxel.mode != crate::settings::VoxelRenderMode::Off { std::mem::take(&mut self.volumes.pending_builds) } else { Vec::new() };
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, .. } = self;
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
-        let mut g = Graph::new(extent);
+        let mut g = executor.graph(extent);
         let mut out = g.import("output", target);
-        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, eye, gpu_voxels: gpu_voxels_in };
+        // The terrain's uploads and rebuilds replace its volume's import (before every reader).
+        let terrain = terrain.as_ref().zip(terrain_plan);
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
@@ -407,22 +382,96 @@ impl Renderer {
         Ok(compiled)
     }
 
+    /// The graph `record` would build for the next frame of `scene` with `settings`, compiled
+    /// (culling, usage, aliasing, barriers) but not recorded: no GPU work and no change to the
+    /// renderer's per-frame state (the terrain stream, the GPU voxel source and the queued
+    /// volume builds are taken as they are; a GPU voxel source voxelizes in the report when it
+    /// holds no voxelization yet). `target` only gives the output's format and extent.
+    pub fn inspect(&self, scene: &Scene, settings: &RenderSettings, target: ImportedImage, final_access: Access, time: f32) -> GfxResult<crate::graph::GraphReport> {
+        let extent = target.extent;
+        let mut data = extract(scene, extent.width, extent.height, settings, 0, time);
+        if settings.gpu_voxels.enabled && settings.gpu_voxels.hide_meshes && self.gpu_voxels.is_some() {
+            data.draws.clear();
+            if let Some(sh) = data.shadow.as_mut() {
+                sh.draws.clear();
+            }
+        }
+        let max = self.gpu.limits().max_image_dimension2_d;
+        let shadow_map = match (data.shadow.as_ref(), self.scene.is_some()) {
+            (Some(s), true) => {
+                let size = (s.map_size.0.clamp(16, max), s.map_size.1.clamp(16, max));
+                // The key also hashes the voxel settings (see `record`): unknown here, so the map
+                // is shown re-rendered unless auto-refresh is off and a key is held.
+                Some(ShadowMapInput { size, render: settings.shadow.auto_refresh || self.shadow_key.is_none(), added: None })
+            }
+            _ => None,
+        };
+        let exposure = settings.auto_exposure.enabled.then_some(passes::exposure::ExposureInput { dt: 1.0 / 60.0 });
+        let gpu_voxels_in = match (&self.gpu_voxels, settings.gpu_voxels.enabled) {
+            (Some(src), true) => Some((src, !src.voxelized)),
+            _ => None,
+        };
+        let builds = if settings.voxel.mode != crate::settings::VoxelRenderMode::Off { self.volumes.pending_builds.clone() } else { Vec::new() };
+        let eye = extract::camera_of(scene).position;
+        let mut g = self.executor.graph(extent);
+        let mut out = g.import("output", target);
+        let inputs = FrameInputs {
+            passes: &self.passes,
+            buffers: &self.buffers[0],
+            data: &data,
+            scene: self.scene.as_ref(),
+            settings,
+            shadow_map,
+            post: &self.post,
+            exposure,
+            volumes: &self.volumes,
+            builds,
+            eye,
+            gpu_voxels: gpu_voxels_in.filter(|(src, now)| src.voxelized || *now),
+            terrain: None,
+        };
+        build_frame(&mut g, inputs, &mut out);
+        g.export(&out, final_access);
+        let compiled = self.executor.compile(&mut g)?;
+        Ok(crate::graph::GraphReport::new(&g, &compiled))
+    }
+
     /// Slot `slot`'s previous frame `frame` has completed on the GPU.
     pub fn frame_finished(&mut self, slot: usize, frame: u64) {
         self.executor.frame_finished(slot, frame);
+        self.volumes.note_build_times(&self.executor.timings);
     }
 
     /// GPU milliseconds per pass of the most recently read-back frame.
-    pub fn gpu_timings(&self) -> &[(String, f64)] {
+    pub fn gpu_timings(&self) -> &[(PassId, f64)] {
         &self.executor.timings
     }
 
     /// CPU milliseconds per pass spent recording the last frame.
-    pub fn cpu_timings(&self) -> &[(String, f64)] {
+    pub fn cpu_timings(&self) -> &[(PassId, f64)] {
         &self.executor.cpu_timings
+    }
+
+    /// Keep a report of every executed frame graph (`last_graph`).
+    pub fn capture_graph(&mut self, on: bool) {
+        self.executor.capture = on;
+        if !on {
+            self.executor.last_report = None;
+        }
+    }
+
+    /// Whether executed frame graphs are being reported (`capture_graph`).
+    pub fn capturing_graph(&self) -> bool {
+        self.executor.capture
+    }
+
+    /// The last executed frame graph (passes, resources, accesses), when `capture_graph` is on.
+    pub fn last_graph(&self) -> Option<&crate::graph::GraphReport> {
+        self.executor.last_report.as_ref()
     }
 
     pub fn graph_images_created(&self) -> usize {
         self.executor.images_created()
     }
 }
+

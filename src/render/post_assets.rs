@@ -69,7 +69,12 @@ fn open_rgba(path: &Path, what: &str) -> Result<image::RgbaImage, LoadError> {
     if !path.is_file() {
         return Err(LoadError::NotFound { path: path.into() });
     }
-    image::open(path).map(|i| i.into_rgba8()).map_err(|e| LoadError::Malformed { path: path.into(), reason: format!("cannot read the {what} image: {e}") })
+    // the scene loaders' decoder: PNG/JPEG/TGA within the same memory limits
+    let bytes = std::fs::read(path).map_err(|e| LoadError::Io { path: path.into(), source: e })?;
+    crate::scene::load::decode_image_bytes(path, &bytes, None).map_err(|e| match e {
+        LoadError::Malformed { path, reason } => LoadError::Malformed { path, reason: format!("cannot read the {what} image: {reason}") },
+        e => e,
+    })
 }
 
 /// How a loaded sky image is laid out.
@@ -180,6 +185,6 @@ impl PostImages {
 }
 
 /// A graph import of an image left in SHADER_READ_ONLY_OPTIMAL by its upload.
-pub fn sampled_import(img: &Image) -> crate::graph::ImportedImage {
+pub fn sampled_import(img: &Image) -> crate::graph::ImageImport {
     crate::graph::ImportedImage::owned(img, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE)
 }

@@ -82,6 +82,11 @@ pub fn shadow_frame_with(scene: &Scene, s: &ShadowSettings, cascades: Option<(&C
     let mut instances = Vec::new();
     let mut draws = Vec::new();
     let mut h = std::collections::hash_map::DefaultHasher::new();
+    // The map is rendered relative to the origin: when it moves (a streamed terrain's bounds
+    // follow the camera) the map must be re-rendered even if no instance moved relative to it.
+    for c in origin.to_array() {
+        c.to_bits().hash(&mut h);
+    }
     for inst in scene.instances() {
         let rel = DMat4::from_translation(-origin) * inst.world;
         for c in rel.to_cols_array() {

@@ -1,9 +1,12 @@
 //! The scene's voxel volumes on the GPU: the voxel data as a sampled 3D image (RGBA8 sRGB colour
-//! or R16 scalar), brick / coarse occupancy (R32F, built by a compute pass), the visible-face
-//! list with its indirect draw (built by a compute pass), and one descriptor set (set 1) per
-//! voxel pipeline. Everything is immutable after `VolumesGpu::new`.
+//! or R16 scalar), brick / coarse occupancy (R32F) and the visible-face list with its indirect
+//! draw (built by the `volume_build` passes inside the first frame after an upload, and again
+//! in the frame after an iso-value change), and one descriptor set (set 1) per voxel pipeline.
+//! Every frame imports each volume's images and buffers into its graph (`VolumeGpu::import`):
+//! images enter SHADER_READ_ONLY (builds publish them so), buffers are tracked by the executor.
 #![deny(unsafe_code)]
-use super::passes::volume_build::{VolumeBuildPass, VolumeBuildTargets};
+use super::passes::volume_build::VolumeBuildOutputs;
+use crate::graph::{Buffer as GraphBuffer, Graph, Handle, Image as GraphImage, ImportedBuffer, ImportedImage};
 use crate::gpu_types::{VolumePush, VOLUME_SCALAR, VOLUME_SHOW_NORMALS};
 use crate::scene::{Scene, SceneVolume, VolumeData};
 use crate::settings::VoxelRenderSettings;
@@ -42,8 +45,10 @@ pub struct VolumeGpu {
     pub coarse: Image,
     /// (position 10:10:10, face flags) per voxel with a visible face.
     pub faces: Buffer,
-    /// `VkDrawIndirectCommand` whose vertex count the face pass wrote.
+    /// `VkDrawIndirectCommand`s whose vertex counts the face pass wrote (see `draws`).
     pub indirect: Buffer,
+    /// Where the face lists' draw commands lie in `indirect`.
+    pub draws: FaceDraws,
     pub face_capacity: u32,
     /// Iso value the face list of a scalar volume was built for.
     pub faces_iso: f32,
@@ -54,10 +59,47 @@ pub struct VolumeGpu {
     pub build_ms: Vec<(String, f64)>,
 }
 
+/// How a volume's indirect buffer holds the draws of its face lists: `lists` commands at the
+/// start of each of `blocks` blocks of `stride` bytes. An ordinary volume has one list (one
+/// block of one command); a streamed terrain one block per chunk slot with its core and shell
+/// lists, whose firstInstance carries the chunk's offset (added to its list's positions).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FaceDraws {
+    pub blocks: u32,
+    pub lists: u32,
+    pub stride: u32,
+}
+
+impl FaceDraws {
+    pub const ONE: FaceDraws = FaceDraws { blocks: 1, lists: 1, stride: 16 };
+}
+
 pub struct VolumesGpu {
     pub volumes: Vec<VolumeGpu>,
+    /// Volumes (index, build constants) whose occupancy and face list the next frame builds.
+    pub pending_builds: Vec<(usize, VolumePush)>,
     _pool: Option<DescriptorPool>,
     _samplers: Vec<Sampler>,
+}
+
+/// One volume's images and buffers in this frame's graph.
+#[derive(Clone)]
+pub struct VolumeHandles {
+    pub image: Handle<GraphImage>,
+    pub bricks: Handle<GraphImage>,
+    pub coarse: Handle<GraphImage>,
+    pub faces: Handle<GraphBuffer>,
+    pub indirect: Handle<GraphBuffer>,
+}
+
+impl VolumeHandles {
+    pub fn targets(&self) -> VolumeBuildOutputs {
+        VolumeBuildOutputs { bricks: self.bricks.clone(), coarse: self.coarse.clone(), faces: self.faces.clone(), indirect: self.indirect.clone() }
+    }
+    /// After a build: the new versions.
+    pub fn built(&mut self, o: VolumeBuildOutputs) {
+        (self.bricks, self.coarse, self.faces, self.indirect) = (o.bricks, o.coarse, o.faces, o.indirect);
+    }
 }
 
 fn side3(d: [u32; 3], s: u32) -> [u32; 3] {
@@ -66,10 +108,10 @@ fn side3(d: [u32; 3], s: u32) -> [u32; 3] {
 
 impl VolumesGpu {
     pub fn empty() -> Self {
-        Self { volumes: Vec::new(), _pool: None, _samplers: Vec::new() }
+        Self { volumes: Vec::new(), pending_builds: Vec::new(), _pool: None, _samplers: Vec::new() }
     }
 
-    pub fn new(gpu: &Gpu, scene: &Scene, build: &VolumeBuildPass, layouts: VolumeLayouts, s: &VoxelRenderSettings) -> GfxResult<Self> {
+    pub fn new(gpu: &Gpu, scene: &Scene, layouts: VolumeLayouts, s: &VoxelRenderSettings) -> GfxResult<Self> {
         if scene.volumes.is_empty() {
             return Ok(Self::empty());
         }
@@ -77,31 +119,48 @@ impl VolumesGpu {
         let nearest = Sampler::new(gpu, "volume.occupancy.sampler", SamplerInfo::NEAREST_CLAMP)?;
         let pool = DescriptorPool::new(gpu, "volumes.pool", scene.volumes.len() as u32 * 3, 3)?;
         let mut volumes = Vec::new();
-        for v in &scene.volumes {
-            volumes.push(upload(gpu, v, build, &pool, layouts, (&linear, &nearest), s)?);
+        let mut pending_builds = Vec::new();
+        for (i, v) in scene.volumes.iter().enumerate() {
+            let g = upload(gpu, v, &pool, layouts, (&linear, &nearest), s)?;
+            pending_builds.push((i, g.build_push()));
+            volumes.push(g);
         }
-        Ok(Self { volumes, _pool: Some(pool), _samplers: vec![linear, nearest] })
+        Ok(Self { volumes, pending_builds, _pool: Some(pool), _samplers: vec![linear, nearest] })
     }
 }
 
 impl VolumesGpu {
-    /// Rebuilds the face lists (cubes, voxel shadows) of scalar volumes whose iso value changed
-    /// since they were built. Waits for the device first (the lists may be read by frames in flight).
-    pub fn refresh_faces(&mut self, gpu: &Gpu, scene: &Scene, build: &VolumeBuildPass, s: &VoxelRenderSettings) -> GfxResult<()> {
+    /// Queues a rebuild (in the next frame's graph) of the face lists (cubes, voxel shadows) of
+    /// scalar volumes whose iso value changed since they were built. The new lists are new
+    /// buffers (sized for the new iso value); the old ones are dropped into the deletion queue,
+    /// destroyed once the frames in flight that draw them have finished. Nothing waits.
+    pub fn refresh_faces(&mut self, gpu: &Gpu, scene: &Scene, s: &VoxelRenderSettings) -> GfxResult<()> {
         let stale: Vec<usize> = self.volumes.iter().enumerate().filter(|(_, v)| v.scalar && v.faces_iso != s.iso).map(|(i, _)| i).collect();
-        if stale.is_empty() {
-            return Ok(());
-        }
-        gpu.wait_idle()?;
         for i in stale {
             let (Some(src), Some(v)) = (scene.volumes.get(i), self.volumes.get_mut(i)) else { continue };
             let (faces, indirect, capacity) = face_buffers(gpu, src, s.iso)?;
-            let mut push = VolumePush { dims: [v.dims[0], v.dims[1], v.dims[2], VOLUME_SCALAR], ..Default::default() };
-            push.params = [s.iso, 0.0, capacity as f32, 0.0];
-            v.build_ms = build.run(gpu, &VolumeBuildTargets { volume: &v.image, bricks: &v.bricks, coarse: &v.coarse, faces: &faces, indirect: &indirect }, push)?;
             (v.faces, v.indirect, v.face_capacity, v.faces_iso) = (faces, indirect, capacity, s.iso);
+            let push = v.build_push();
+            self.pending_builds.retain(|(k, _)| *k != i);
+            self.pending_builds.push((i, push));
         }
         Ok(())
+    }
+
+    /// Records the GPU milliseconds of the builds in the last read-back frame (`build_ms`).
+    pub fn note_build_times(&mut self, timings: &[(crate::graph::PassId, f64)]) {
+        use crate::graph::PassId;
+        for (k, v) in self.volumes.iter_mut().enumerate() {
+            let k = k as u16;
+            let t: Vec<(String, f64)> = timings
+                .iter()
+                .filter(|(p, _)| matches!(p, PassId::VolumeOccupancy(i) | PassId::VolumeOccupancyCoarse(i) | PassId::VoxelFacesReset(i) | PassId::VoxelFaces(i) if *i == k))
+                .map(|(p, ms)| (p.to_string(), *ms))
+                .collect();
+            if !t.is_empty() {
+                v.build_ms = t;
+            }
+        }
     }
 }
 
@@ -111,11 +170,12 @@ fn face_buffers(gpu: &Gpu, v: &SceneVolume, iso: f32) -> GfxResult<(Buffer, Buff
     let solid = v.occupied_count(iso);
     let capacity = (solid + solid / 100 + 64) as u32;
     let faces = Buffer::new(gpu, &format!("volume.{}.faces", v.name), capacity as u64 * 8, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuOnly)?;
-    let indirect = Buffer::with_data(
+    let indirect = Buffer::new(
         gpu,
         &format!("volume.{}.indirect", v.name),
-        bytemuck::cast_slice(&[0u32, 1, 0, 0]),
-        vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::INDIRECT_BUFFER,
+        16,
+        vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::INDIRECT_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+        MemoryLocation::GpuOnly,
     )?;
     Ok((faces, indirect, capacity))
 }
@@ -123,7 +183,6 @@ fn face_buffers(gpu: &Gpu, v: &SceneVolume, iso: f32) -> GfxResult<(Buffer, Buff
 fn upload(
     gpu: &Gpu,
     v: &SceneVolume,
-    build: &VolumeBuildPass,
     pool: &DescriptorPool,
     layouts: VolumeLayouts,
     samplers: (&Sampler, &Sampler),
@@ -147,9 +206,6 @@ fn upload(
     let bricks = Image::new(gpu, &format!("volume.{}.bricks", v.name), ImageInfo::d3(OCCUPANCY_FORMAT, side3(v.dims, 8), occ_usage))?;
     let coarse = Image::new(gpu, &format!("volume.{}.coarse", v.name), ImageInfo::d3(OCCUPANCY_FORMAT, side3(v.dims, 32), occ_usage))?;
     let (faces, indirect, face_capacity) = face_buffers(gpu, v, s.iso)?;
-    let mut push = VolumePush { dims: [v.dims[0], v.dims[1], v.dims[2], if v.is_scalar() { VOLUME_SCALAR } else { 0 }], ..Default::default() };
-    push.params = [s.iso, 0.0, face_capacity as f32, 0.0];
-    let build_ms = build.run(gpu, &VolumeBuildTargets { volume: &image, bricks: &bricks, coarse: &coarse, faces: &faces, indirect: &indirect }, push)?;
     let (lin, near) = samplers;
         let [march_set, accum_set, raster_set] = layouts.allocate(pool, &image, &bricks, &coarse, lin, near)?;
     Ok(VolumeGpu {
@@ -166,13 +222,52 @@ fn upload(
         coarse,
         faces,
         indirect,
+        draws: FaceDraws::ONE,
         face_capacity,
         faces_iso: s.iso,
-        build_ms,
+        build_ms: Vec::new(),
     })
 }
 
 impl VolumeGpu {
+    /// Records the indirect draws of every face list (voxel raster, voxel shadows) from `args`,
+    /// the graph's view of `indirect`.
+    pub fn draw_faces(&self, rec: &crate::vk::Recorder, args: crate::vk::BufferRef) {
+        for l in 0..self.draws.lists {
+            rec.draw_indirect_multi(args, l as u64 * 16, self.draws.blocks, self.draws.stride);
+        }
+    }
+
+    /// Records the indirect draws of the face lists of `blocks` only.
+    pub fn draw_face_blocks(&self, rec: &crate::vk::Recorder, args: crate::vk::BufferRef, blocks: &[u32]) {
+        for &b in blocks.iter().filter(|&&b| b < self.draws.blocks) {
+            for l in 0..self.draws.lists {
+                rec.draw_indirect_multi(args, b as u64 * self.draws.stride as u64 + l as u64 * 16, 1, self.draws.stride);
+            }
+        }
+    }
+
+    /// Push constants of the occupancy / face build (the face list's iso value and capacity).
+    pub fn build_push(&self) -> VolumePush {
+        let mut push = VolumePush { dims: [self.dims[0], self.dims[1], self.dims[2], if self.scalar { VOLUME_SCALAR } else { 0 }], ..Default::default() };
+        push.params = [self.faces_iso, 0.0, self.face_capacity as f32, 0.0];
+        push
+    }
+
+    /// Imports the volume's images (SHADER_READ_ONLY, read by anything before: a write waits
+    /// for those readers) and buffers (states carried by the executor) into `g`.
+    pub fn import(&self, g: &mut Graph<'_>) -> VolumeHandles {
+        let read = |img: &Image| ImportedImage::owned(img, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::NONE);
+        let n = &self.name;
+        VolumeHandles {
+            image: g.import(&format!("volume.{n}"), read(&self.image)),
+            bricks: g.import(&format!("volume.{n}.bricks"), read(&self.bricks)),
+            coarse: g.import(&format!("volume.{n}.coarse"), read(&self.coarse)),
+            faces: g.import_buffer(&format!("volume.{n}.faces"), ImportedBuffer::owned(&self.faces)),
+            indirect: g.import_buffer(&format!("volume.{n}.indirect"), ImportedBuffer::owned(&self.indirect)),
+        }
+    }
+
     /// This frame's push constants: the origin relative to the camera `eye` (subtracted in f64).
     pub fn push(&self, eye: DVec3, s: &VoxelRenderSettings) -> VolumePush {
         let o = (self.origin - eye).as_vec3();

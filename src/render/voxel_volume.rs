@@ -46,16 +46,8 @@ impl VoxelVolume {
         self.dims.iter().map(|&d| d as u64).product()
     }
 
-    fn imported(&self, img: &Image, initial: (vk::ImageLayout, vk::PipelineStageFlags2, vk::AccessFlags2)) -> ImportedImage {
-        ImportedImage {
-            image: img.raw,
-            view: img.view,
-            format: VOLUME_FORMAT,
-            extent: vk::Extent2D { width: self.dims[0], height: self.dims[1] },
-            initial_layout: initial.0,
-            initial_stages: initial.1,
-            initial_access: initial.2,
-        }
+    fn imported(&self, img: &Image, initial: (vk::ImageLayout, vk::PipelineStageFlags2, vk::AccessFlags2)) -> crate::graph::ImageImport {
+        ImportedImage::owned(img, initial.0, initial.1, initial.2)
     }
 
     /// Imports both images into `g` with their contents discarded (a voxelization clears them
@@ -212,6 +204,27 @@ impl VoxelizeGeometry {
             _sampler: sampler,
             _pool: pool,
         })
+    }
+
+    /// Replaces the vertices with those of `inputs` (the same meshes moved: equal vertex and
+    /// index counts) in a new host-written buffer, with no submit; the old buffer goes to the
+    /// deletion queue (frames in flight keep reading it). Returns false when the meshes differ
+    /// (the caller uploads a new geometry).
+    pub fn update_vertices(&mut self, gpu: &Gpu, inputs: &[VoxelizeInput]) -> GfxResult<bool> {
+        let same = inputs.len() == self.meshes.len() && inputs.iter().zip(&self.meshes).all(|(m, g)| m.indices.len() as u32 == g.index_count);
+        let mut vertices = Vec::new();
+        for m in inputs {
+            for (k, p) in m.positions.iter().enumerate() {
+                let uv = m.uvs.as_ref().and_then(|u| u.get(k)).copied().unwrap_or([0.0; 2]);
+                vertices.push(VoxelizeVertex { position: *p, uv });
+            }
+        }
+        if !same || vertices.len() as u64 * std::mem::size_of::<VoxelizeVertex>() as u64 != self.vertices.size {
+            return Ok(false);
+        }
+        self.vertices = Buffer::with_data(gpu, "voxelize.vertices", bytemuck::cast_slice(&vertices), vk::BufferUsageFlags::VERTEX_BUFFER)?;
+        self.bounds = VoxelizeInput::bounds(inputs);
+        Ok(true)
     }
 
     /// The grid mapping the CPU voxelizer would fit to these bounds at `resolution`³.

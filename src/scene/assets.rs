@@ -87,7 +87,13 @@ fn run_job(shared: &Shared, job: Job) {
     match job {
         Job::Shutdown => {}
         Job::Scene { request, path } => {
-            match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| load_scene(&path))) {
+            // With `no-panic-catch` (test builds) a panic propagates and fails the test.
+            let loaded = if cfg!(feature = "no-panic-catch") {
+                Ok(load_scene(&path))
+            } else {
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| load_scene(&path)))
+            };
+            match loaded {
                 Ok(Ok((scene, pending))) => {
                     send(shared, AssetEvent::SceneLoaded { request, path: path.clone(), scene });
                     if pending.is_empty() {
@@ -117,7 +123,8 @@ fn run_job(shared: &Shared, job: Job) {
         Job::Texture { request, pending, remaining } => {
             match decode_texture_caught(&pending) {
                 Ok(texture) => send(shared, AssetEvent::TextureLoaded { request, index: pending.index, texture }),
-                Err(e) => send(shared, AssetEvent::Failed { request, path: e.path().to_path_buf(), error: e.to_string() }),
+                // the failing file (the image); the message names the scene file too
+                Err(e) => send(shared, AssetEvent::Failed { request, path: e.referenced().unwrap_or(e.path()).to_path_buf(), error: e.to_string() }),
             }
             if remaining.fetch_sub(1, Ordering::AcqRel) == 1 {
                 send(shared, AssetEvent::Done { request });

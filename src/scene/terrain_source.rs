@@ -21,7 +21,10 @@ pub struct TerrainSource {
     pub base_chunk: i32,
     /// World size of one voxel.
     pub voxel_size: f64,
-    /// Upload budget per frame in bytes (at least one chunk is uploaded per frame).
+    /// Upload budget per frame in bytes (at least one chunk is uploaded per frame). Each
+    /// uploaded chunk also costs its region's rebuild (bricks, face lists, neighbours' shells),
+    /// so this bounds the frame's streaming work: the default, two 32^3 chunks, keeps a
+    /// streaming frame within 2x of a quiet one on lavapipe; real GPUs take MiBs.
     pub budget_bytes: u64,
     /// Chunk generator threads.
     pub threads: usize,
@@ -32,7 +35,7 @@ pub struct TerrainSource {
 
 impl Default for TerrainSource {
     fn default() -> Self {
-        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 8 << 20, threads: 2, hysteresis: 1 }
+        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: 2, hysteresis: 1 }
     }
 }
 

@@ -130,15 +130,7 @@ impl SceneVolume {
 pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("volume").to_string();
-    let map_err = |e: crate::voxel::io::IoError| match &e {
-        crate::voxel::io::IoError::Io { path: p, source } if source.kind() == std::io::ErrorKind::NotFound && p == path => LoadError::NotFound { path: path.to_path_buf() },
-        _ => {
-            // IoError's message starts with the path, which LoadError adds again.
-            let msg = e.to_string();
-            let prefix = format!("{}: ", path.display());
-            LoadError::malformed(path, msg.strip_prefix(&prefix).unwrap_or(&msg))
-        }
-    };
+    let map_err = load_error_from_io;
     let place = |dims: [u32; 3]| {
         let side = dims.iter().copied().max().unwrap_or(1).max(1) as f64;
         let s = extent / side;
@@ -147,16 +139,8 @@ pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadE
     };
     let volume = match ext.as_str() {
         "vox" => {
-            let vox = crate::voxel::io::vox::load_vox(path).map_err(map_err)?;
-            let (map, _) = vox.flatten();
+            let (map, _) = crate::voxel::io::vox::load_vox_volume(path, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS).map_err(map_err)?;
             let d = map.dims();
-            let total = d.iter().map(|&s| s as u64).product::<u64>();
-            if d.iter().any(|&s| s > MAX_VOLUME_SIDE) || total > MAX_VOLUME_VOXELS {
-                return Err(LoadError::unsupported(
-                    path,
-                    format!("volume {}x{}x{} exceeds {MAX_VOLUME_SIDE} voxels per side or {MAX_VOLUME_VOXELS} voxels", d[0], d[1], d[2]),
-                ));
-            }
             // MagicaVoxel z-up (x, y, z) -> y-up (x, z, -y): a rotation, not a mirror.
             let dims = [d[0], d[2], d[1]];
             let mut g = DenseGrid::new(dims);
@@ -167,7 +151,7 @@ pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadE
             SceneVolume::from_voxels(&name, &g, origin, size).map_err(|e| LoadError::malformed(path, e))?
         }
         "dat" | "nrrd" | "nhdr" => {
-            let g = crate::voxel::io::raw::load_volume(path).map_err(map_err)?;
+            let g = crate::voxel::io::raw::load_volume_checked(path, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS).map_err(map_err)?;
             let (origin, size) = place(g.dims);
             let origin = origin - DVec3::new(0.0, g.dims[1] as f64 * size.y * 0.5, 0.0);
             SceneVolume::from_density(&name, &g, origin, size).map_err(|e| LoadError::unsupported(path, e))?
@@ -177,6 +161,24 @@ pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadE
     let mut scene = super::Scene::new(name);
     scene.volumes.push(volume);
     Ok(scene)
+}
+
+/// A voxel I/O error as a [`LoadError`] on the same file: a missing file stays
+/// [`LoadError::NotFound`], an error about the samples behind a header stays
+/// [`LoadError::Referenced`] (naming both files).
+pub fn load_error_from_io(e: crate::voxel::io::IoError) -> LoadError {
+    use crate::voxel::io::IoError;
+    match e {
+        IoError::Io { path, source } => LoadError::io(&path, source),
+        IoError::Referenced { path, what, source } => LoadError::Referenced { path, what, source: Box::new(load_error_from_io(*source)) },
+        e => {
+            // IoError's message starts with the path, which LoadError adds again.
+            let path = e.path().to_path_buf();
+            let msg = e.to_string();
+            let prefix = format!("{}: ", path.display());
+            LoadError::malformed(&path, msg.strip_prefix(&prefix).unwrap_or(&msg))
+        }
+    }
 }
 
 /// Whether `path` names a volume file (by extension).

@@ -1,7 +1,8 @@
 //! GLSL → SPIR-V with shaderc. Shared by `build.rs` (every shader at build time) and the
 //! viewer's hot reload (a changed file at run time), so both see the same rules:
 //! Vulkan 1.3 / SPIR-V 1.5, warnings as errors, `#include` relative to the including file and
-//! then `shaders/include/`, errors as `file:line: message`.
+//! then `shaders/include/`, errors as `file:line: message`. A variant (`variants.rs`) is the same
+//! file compiled with extra `#define`s.
 #![allow(dead_code)]
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -22,12 +23,12 @@ pub fn stage_of(path: &Path) -> Option<shaderc::ShaderKind> {
     })
 }
 
-pub fn compile_file(path: &Path, include_dir: &Path) -> Result<CompiledShader, String> {
+pub fn compile_file(path: &Path, include_dir: &Path, defines: &[&str]) -> Result<CompiledShader, String> {
     let source = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    compile_source(path, &source, include_dir)
+    compile_source(path, &source, include_dir, defines)
 }
 
-pub fn compile_source(path: &Path, source: &str, include_dir: &Path) -> Result<CompiledShader, String> {
+pub fn compile_source(path: &Path, source: &str, include_dir: &Path, defines: &[&str]) -> Result<CompiledShader, String> {
     // Debug info embeds the source text; the SPIR-V reflection parser rejects non-ASCII in it.
     for (i, line) in source.lines().enumerate() {
         if !line.is_ascii() {
@@ -45,6 +46,9 @@ pub fn compile_source(path: &Path, source: &str, include_dir: &Path) -> Result<C
     opts.set_warnings_as_errors();
     opts.set_generate_debug_info();
     opts.set_optimization_level(shaderc::OptimizationLevel::Zero);
+    for d in defines {
+        opts.add_macro_definition(d, None);
+    }
     opts.set_include_callback(|name, _ty, from, _depth| {
         let from_dir = Path::new(from).parent().map(Path::to_path_buf).unwrap_or_default();
         let candidates = [from_dir.join(name), inc_dir.join(name)];
@@ -59,7 +63,7 @@ pub fn compile_source(path: &Path, source: &str, include_dir: &Path) -> Result<C
     let file_name = path.display().to_string();
     let artifact = compiler
         .compile_into_spirv(source, kind, &file_name, "main", Some(&opts))
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| if defines.is_empty() { e.to_string() } else { format!("{e} (with {})", defines.join(", ")) })?;
     drop(opts);
     Ok(CompiledShader { spirv: artifact.as_binary().to_vec(), includes: includes.into_inner() })
 }

@@ -2,6 +2,7 @@
 #![deny(unsafe_code)]
 pub mod compile;
 pub mod reload;
+pub mod variants;
 
 /// A descriptor binding as reflected from a shader: set, binding number and GLSL name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -10,6 +11,9 @@ pub struct Binding {
     pub binding: u32,
     pub name: &'static str,
 }
+
+/// A shader's (variant key, SPIR-V bytes) list, key 0 first (`variants.rs`).
+pub type Variants = &'static [(u32, &'static [u8])];
 
 /// The generated modules: `shaders::gen::<file>_<stage>::{FILE, SPIRV, <BINDING>...}`.
 pub mod gen {

@@ -1,6 +1,9 @@
 //! The shader library: built-in SPIR-V from build time, replaced at run time when a source file
 //! changes (hot reload). A failed recompile keeps the previous SPIR-V and reports the error.
+//! A shader compiled in variants (`variants.rs`) is one entry holding every variant: a change
+//! recompiles all of them, and only if all compile are they replaced.
 use super::compile::compile_file;
+use super::variants;
 use crate::vk::{GfxError, GfxResult, Stage};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -13,7 +16,8 @@ pub enum ShaderSource {
 }
 
 struct Entry {
-    stage: Stage,
+    /// (variant key, SPIR-V) of every valid key; key 0 first.
+    stages: Vec<(u32, Stage)>,
     source: ShaderSource,
     /// Newest modification time seen for the file and its includes.
     seen: Option<SystemTime>,
@@ -31,11 +35,9 @@ pub struct ShaderLibrary {
 impl ShaderLibrary {
     pub fn builtin() -> GfxResult<Self> {
         let mut entries = HashMap::new();
-        for (file, bytes) in super::gen::ALL {
-            entries.insert(
-                file.to_string(),
-                Entry { stage: Stage::from_bytes(file, bytes)?, source: ShaderSource::BuiltIn, seen: None, error: None },
-            );
+        for (file, list) in super::gen::ALL {
+            let stages = list.iter().map(|(key, bytes)| Ok((*key, Stage::from_bytes(&label(file, *key), bytes)?))).collect::<GfxResult<Vec<_>>>()?;
+            entries.insert(file.to_string(), Entry { stages, source: ShaderSource::BuiltIn, seen: None, error: None });
         }
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
         let dir = dir.is_dir().then_some(dir);
@@ -82,11 +84,18 @@ impl ShaderLibrary {
         }
     }
 
+    /// The shader `file` (its variant 0: no feature defines).
     pub fn get(&self, file: &str) -> GfxResult<Stage> {
-        self.entries
-            .get(file)
-            .map(|e| e.stage.clone())
-            .ok_or_else(|| GfxError::Shader { name: file.into(), reason: "no such shader".into() })
+        self.variant(file, 0)
+    }
+
+    /// Variant `key` of `file` (`variants.rs`: bit i defines `defines[i]`).
+    pub fn variant(&self, file: &str, key: u32) -> GfxResult<Stage> {
+        let e = self.entries.get(file).ok_or_else(|| GfxError::Shader { name: file.into(), reason: "no such shader".into() })?;
+        e.stages.iter().find(|(k, _)| *k == key).map(|(_, s)| s.clone()).ok_or_else(|| GfxError::Shader {
+            name: file.into(),
+            reason: format!("no variant {key:#b} (valid keys: {:?})", e.stages.iter().map(|(k, _)| *k).collect::<Vec<_>>()),
+        })
     }
 
     /// Recompiles every shader whose file (or an include) changed. Returns the files that
@@ -100,9 +109,14 @@ impl ShaderLibrary {
                 continue;
             }
             e.seen = t;
-            match compile_file(&dir.join(file.as_str()), &dir.join("include")) {
-                Ok(c) => {
-                    e.stage = Stage { file: file.clone(), spirv: c.spirv };
+            let path = dir.join(file.as_str());
+            let compiled: Result<Vec<(u32, Stage)>, String> = variants::keys_of(file)
+                .into_iter()
+                .map(|key| compile_file(&path, &dir.join("include"), &variants::defines_of(file, key)).map(|c| (key, Stage { file: label(file, key), spirv: c.spirv })))
+                .collect();
+            match compiled {
+                Ok(stages) => {
+                    e.stages = stages;
                     e.source = ShaderSource::Reloaded(t.unwrap_or(SystemTime::UNIX_EPOCH));
                     e.error = None;
                     changed.push(file.clone());
@@ -138,4 +152,9 @@ impl ShaderLibrary {
         v.sort_by(|a, b| a.0.cmp(&b.0));
         v
     }
+}
+
+/// The name of one variant (debug names, errors): the file, plus its defines.
+fn label(file: &str, key: u32) -> String {
+    variants::spec_of(file).map(|s| s.label(key)).unwrap_or_else(|| file.to_string())
 }

@@ -1,8 +1,9 @@
 //! egui integration: input from winit, the developer panel, and a graph pass that draws it.
 #![deny(unsafe_code)]
+pub mod graph_view;
 pub mod panel;
 
-use crate::graph::{Graph, Handle, Image};
+use crate::graph::{Graph, Handle, Image, PassId};
 use crate::vk::{raw as vk, GfxResult, Gpu, PassKind, UiRenderer};
 use winit::window::Window;
 
@@ -61,6 +62,6 @@ impl UiLayer {
         let extent = g.extent(target);
         let Self { renderer, primitives, pixels_per_point, .. } = self;
         let ppp = *pixels_per_point;
-        g.pass("ui", PassKind::Graphics).color(target, None).record(move |ctx| renderer.draw(ctx.rec.cmd, extent, ppp, primitives));
+        g.pass(PassId::Ui, PassKind::Graphics).color(target, None).record(move |ctx| renderer.draw(ctx.rec.cmd, extent, ppp, primitives));
     }
 }

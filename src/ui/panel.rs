@@ -1,6 +1,7 @@
 //! The developer side panel: metrics, per-pass GPU times and toggles, view (xray) selection,
 //! cameras, scene loading and shaders. (The full tool set of the original is a later issue.)
 #![deny(unsafe_code)]
+use crate::graph::PassId;
 use crate::scene::Scene;
 use crate::settings::{DebugChannel, RenderSettings, Shading, ToneOperator, View};
 use crate::shaders::ShaderSource;
@@ -15,15 +16,17 @@ pub enum UiAction {
     Shutdown,
     /// Re-voxelize the scene's meshes (GPU voxel source, on-demand mode).
     Revoxelize,
+    /// Keep (or stop keeping) a report of each executed frame graph for the render-graph view.
+    CaptureGraph(bool),
 }
 
 pub struct PanelModel<'a> {
     pub fps: f32,
     pub frame_ms: f32,
     pub device: &'a str,
-    pub gpu_timings: &'a [(String, f64)],
-    pub cpu_timings: &'a [(String, f64)],
-    pub culled: &'a [String],
+    pub gpu_timings: &'a [(PassId, f64)],
+    pub cpu_timings: &'a [(PassId, f64)],
+    pub culled: &'a [PassId],
     pub draws: usize,
     pub instances: usize,
     pub settings: &'a mut RenderSettings,
@@ -34,6 +37,9 @@ pub struct PanelModel<'a> {
     pub shader_errors: Vec<(String, String)>,
     pub validation_errors: usize,
     pub actions: &'a mut Vec<UiAction>,
+    /// The last executed frame graph (while `graph_capture` is on).
+    pub graph: Option<&'a crate::graph::GraphReport>,
+    pub graph_capture: bool,
 }
 
 pub fn show(ui: &mut egui::Ui, m: PanelModel) {
@@ -62,6 +68,7 @@ pub fn show(ui: &mut egui::Ui, m: PanelModel) {
             cameras(ui, m.scene);
             scene(ui, m.scene_path, m.status, m.actions);
             shaders(ui, &m.shaders, &m.shader_errors, m.actions);
+            super::graph_view::show(ui, m.graph, m.graph_capture, m.actions);
             ui.small("Esc: mouse to camera/UI · right Ctrl: hide panel · WASD/QE, Shift fast · F12 screenshot · Ctrl+Q quit");
         });
     });
@@ -74,16 +81,17 @@ fn profiler(ui: &mut egui::Ui, m: &PanelModel) {
             ui.label("GPU ms");
             ui.label("CPU ms");
             ui.end_row();
-            for (name, gpu) in m.gpu_timings {
-                ui.label(name);
+            for (pass, gpu) in m.gpu_timings {
+                ui.label(pass.to_string());
                 ui.label(format!("{gpu:.3}"));
-                let cpu = m.cpu_timings.iter().find(|(n, _)| n == name).map(|(_, c)| format!("{c:.3}")).unwrap_or_default();
+                let cpu = m.cpu_timings.iter().find(|(n, _)| n == pass).map(|(_, c)| format!("{c:.3}")).unwrap_or_default();
                 ui.label(cpu);
                 ui.end_row();
             }
         });
         if !m.culled.is_empty() {
-            ui.small(format!("culled: {}", m.culled.join(", ")));
+            let names: Vec<String> = m.culled.iter().map(PassId::to_string).collect();
+            ui.small(format!("culled: {}", names.join(", ")));
         }
     });
 }

@@ -30,6 +30,43 @@ impl Descriptor {
     pub fn storage(b: &Buffer) -> Self {
         Descriptor::StorageBuffer { buffer: b.raw, offset: 0, range: b.size }
     }
+    pub fn storage_ref(b: BufferRef) -> Self {
+        Descriptor::StorageBuffer { buffer: b.raw, offset: b.offset, range: b.size }
+    }
+    pub fn uniform_ref(b: BufferRef) -> Self {
+        Descriptor::UniformBuffer { buffer: b.raw, offset: b.offset, range: b.size }
+    }
+}
+
+/// A buffer (or a range of one) to record commands on: from an owned `Buffer`, or resolved by
+/// the render graph from a graph buffer. Only the crate makes them, so the handle is alive
+/// for the frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BufferRef {
+    pub(crate) raw: vk::Buffer,
+    pub offset: u64,
+    pub size: u64,
+}
+
+impl BufferRef {
+    pub(crate) fn new(raw: vk::Buffer, offset: u64, size: u64) -> Self {
+        Self { raw, offset, size }
+    }
+    pub fn raw(&self) -> vk::Buffer {
+        self.raw
+    }
+}
+
+impl From<&Buffer> for BufferRef {
+    fn from(b: &Buffer) -> Self {
+        Self { raw: b.raw, offset: 0, size: b.size }
+    }
+}
+
+impl From<&BufferRef> for BufferRef {
+    fn from(b: &BufferRef) -> Self {
+        *b
+    }
 }
 
 /// A colour or depth attachment for dynamic rendering.
@@ -235,14 +272,16 @@ impl<'a> Recorder<'a> {
         unsafe { self.dev().cmd_bind_descriptor_sets(self.cmd, p.bind_point, p.layout, set, &[ds], &[]) };
     }
 
-    pub fn bind_vertex_buffer(&self, b: &Buffer) {
+    pub fn bind_vertex_buffer(&self, b: impl Into<BufferRef>) {
+        let b = b.into();
         // SAFETY: live buffer created with VERTEX_BUFFER usage.
-        unsafe { self.dev().cmd_bind_vertex_buffers(self.cmd, 0, &[b.raw], &[0]) };
+        unsafe { self.dev().cmd_bind_vertex_buffers(self.cmd, 0, &[b.raw], &[b.offset]) };
     }
 
-    pub fn bind_index_buffer(&self, b: &Buffer) {
+    pub fn bind_index_buffer(&self, b: impl Into<BufferRef>) {
+        let b = b.into();
         // SAFETY: live buffer created with INDEX_BUFFER usage.
-        unsafe { self.dev().cmd_bind_index_buffer(self.cmd, b.raw, 0, vk::IndexType::UINT32) };
+        unsafe { self.dev().cmd_bind_index_buffer(self.cmd, b.raw, b.offset, vk::IndexType::UINT32) };
     }
 
     pub fn draw(&self, vertices: u32, instances: u32) {
@@ -256,10 +295,11 @@ impl<'a> Recorder<'a> {
     }
 
     /// One indirect draw whose `VkDrawIndirectCommand` is at the start of `args`.
-    pub fn draw_indirect(&self, args: &Buffer) {
+    pub fn draw_indirect(&self, args: impl Into<BufferRef>) {
+        let args = args.into();
         // SAFETY: a graphics pipeline is bound inside dynamic rendering; `args` was created
         // with INDIRECT_BUFFER usage and holds one command (callers' buffers are 16+ bytes).
-        unsafe { self.dev().cmd_draw_indirect(self.cmd, args.raw, 0, 1, 16) };
+        unsafe { self.dev().cmd_draw_indirect(self.cmd, args.raw, args.offset, 1, 16) };
     }
 
     pub fn dispatch(&self, x: u32, y: u32, z: u32) {
@@ -267,20 +307,66 @@ impl<'a> Recorder<'a> {
         unsafe { self.dev().cmd_dispatch(self.cmd, x.max(1), y.max(1), z.max(1)) };
     }
 
-    pub fn copy_image_to_buffer(&self, image: vk::Image, layout: vk::ImageLayout, extent: vk::Extent2D, buffer: &Buffer) {
+    /// A dispatch whose `VkDispatchIndirectCommand` is at the start of `args` (written by an
+    /// earlier pass).
+    pub fn dispatch_indirect(&self, args: impl Into<BufferRef>) {
+        let args = args.into();
+        // SAFETY: a compute pipeline is bound; `args` has INDIRECT_BUFFER usage and 12+ bytes.
+        unsafe { self.dev().cmd_dispatch_indirect(self.cmd, args.raw, args.offset) };
+    }
+
+    /// Copies `size` bytes between two buffers.
+    pub fn copy_buffer(&self, src: impl Into<BufferRef>, dst: impl Into<BufferRef>, src_offset: u64, dst_offset: u64, size: u64) {
+        let (s, d) = (src.into(), dst.into());
+        let region = vk::BufferCopy { src_offset: s.offset + src_offset, dst_offset: d.offset + dst_offset, size };
+        // SAFETY: TRANSFER_SRC / TRANSFER_DST buffers; the caller keeps the range inside both.
+        unsafe { self.dev().cmd_copy_buffer(self.cmd, s.raw, d.raw, &[region]) };
+    }
+
+    /// Clears every mip and layer of an image to zero (colour) or depth 0 / stencil 0.
+    pub fn clear_image_zero(&self, image: vk::Image, format: vk::Format, mips: u32, layers: u32) {
+        let aspect = super::image::aspect_of(format);
+        let range = vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: mips, base_array_layer: 0, layer_count: layers };
+        // SAFETY: image in TRANSFER_DST_OPTIMAL (graph barrier), created with TRANSFER_DST.
+        unsafe {
+            if aspect.contains(vk::ImageAspectFlags::COLOR) {
+                self.dev().cmd_clear_color_image(self.cmd, image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &vk::ClearColorValue { uint32: [0; 4] }, &[range]);
+            } else {
+                let v = vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 };
+                self.dev().cmd_clear_depth_stencil_image(self.cmd, image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &v, &[range]);
+            }
+        }
+    }
+
+    pub fn copy_image_to_buffer(&self, image: vk::Image, layout: vk::ImageLayout, extent: vk::Extent2D, buffer: impl Into<BufferRef>) {
+        let buffer = buffer.into();
         let region = vk::BufferImageCopy::default()
             .image_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
+            .buffer_offset(buffer.offset)
             .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
         // SAFETY: image in TRANSFER_SRC layout (graph barrier), buffer large enough (caller).
         unsafe { self.dev().cmd_copy_image_to_buffer(self.cmd, image, layout, buffer.raw, &[region]) };
     }
 
     /// Copies a whole single-mip colour image (2D or 3D) into `buffer`, tightly packed.
-    pub fn copy_image3d_to_buffer(&self, image: vk::Image, layout: vk::ImageLayout, extent: vk::Extent3D, buffer: &Buffer) {
+    pub fn copy_image3d_to_buffer(&self, image: vk::Image, layout: vk::ImageLayout, extent: vk::Extent3D, buffer: impl Into<BufferRef>) {
+        let buffer = buffer.into();
         let region = vk::BufferImageCopy::default()
             .image_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
+            .buffer_offset(buffer.offset)
             .image_extent(extent);
         // SAFETY: image in TRANSFER_SRC layout (graph barrier), buffer large enough (caller).
+        unsafe { self.dev().cmd_copy_image_to_buffer(self.cmd, image, layout, buffer.raw, &[region]) };
+    }
+
+    /// Copies mip `mip` (layer 0, `extent` texels) of a colour image into `buffer`, tightly packed.
+    pub fn copy_image_mip_to_buffer(&self, image: vk::Image, layout: vk::ImageLayout, mip: u32, extent: vk::Extent3D, buffer: impl Into<BufferRef>) {
+        let buffer = buffer.into();
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: mip, base_array_layer: 0, layer_count: 1 })
+            .buffer_offset(buffer.offset)
+            .image_extent(extent);
+        // SAFETY: that mip in TRANSFER_SRC layout (graph barrier), buffer large enough (caller).
         unsafe { self.dev().cmd_copy_image_to_buffer(self.cmd, image, layout, buffer.raw, &[region]) };
     }
 

@@ -31,6 +31,9 @@ pub struct EnabledFeatures {
     /// VK_EXT_conservative_rasterization (overestimation): the voxelizer then lets the
     /// rasterizer do the conservative coverage instead of expanding triangles itself.
     pub conservative_rasterization: bool,
+    /// multiDrawIndirect: a streamed terrain's face lists (one per chunk) in one draw call;
+    /// without it, one call per list.
+    pub multi_draw_indirect: bool,
 }
 
 /// Everything a device must have, checked one by one so the error can list all missing items.
@@ -66,6 +69,8 @@ fn missing_requirements(instance: &Instance, pd: vk::PhysicalDevice, need_swapch
         (f.geometry_shader, "geometryShader"),
         (f.fragment_stores_and_atomics, "fragmentStoresAndAtomics"),
         (f.shader_storage_image_write_without_format, "shaderStorageImageWriteWithoutFormat"),
+        // Face lists with chunk-relative positions draw with the chunk's offset as firstInstance.
+        (f.draw_indirect_first_instance, "drawIndirectFirstInstance"),
     ];
     for (have, name) in checks {
         if have == vk::FALSE {
@@ -160,11 +165,14 @@ impl Device {
             sampler_anisotropy: supported.sampler_anisotropy == vk::TRUE,
             timestamps: properties.limits.timestamp_compute_and_graphics == vk::TRUE,
             conservative_rasterization: conservative,
+            multi_draw_indirect: supported.multi_draw_indirect == vk::TRUE,
         };
         let core = vk::PhysicalDeviceFeatures::default()
             .geometry_shader(true)
             .fragment_stores_and_atomics(true)
             .shader_storage_image_write_without_format(true)
+            .draw_indirect_first_instance(true)
+            .multi_draw_indirect(features.multi_draw_indirect)
             .fill_mode_non_solid(features.fill_mode_non_solid)
             .sampler_anisotropy(features.sampler_anisotropy);
         let core13 = properties.api_version >= vk::API_VERSION_1_3;

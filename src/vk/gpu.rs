@@ -152,6 +152,33 @@ impl Gpu {
         self.shared.deletion.lock().map(|q| q.len()).unwrap_or(0)
     }
 
+    /// What the device can do with `format` in optimal tiling.
+    pub fn format_features(&self, format: vk::Format) -> vk::FormatFeatureFlags {
+        // SAFETY: valid physical device of this instance.
+        unsafe { self.shared.instance.raw.get_physical_device_format_properties(self.shared.device.physical, format) }.optimal_tiling_features
+    }
+
+    /// Every image usage `format` supports (images whose later uses are not known yet).
+    pub fn supported_usage(&self, format: vk::Format) -> vk::ImageUsageFlags {
+        use vk::FormatFeatureFlags as F;
+        use vk::ImageUsageFlags as U;
+        let f = self.format_features(format);
+        let mut u = U::empty();
+        for (feature, usage) in [
+            (F::SAMPLED_IMAGE, U::SAMPLED),
+            (F::STORAGE_IMAGE, U::STORAGE),
+            (F::COLOR_ATTACHMENT, U::COLOR_ATTACHMENT),
+            (F::DEPTH_STENCIL_ATTACHMENT, U::DEPTH_STENCIL_ATTACHMENT),
+            (F::TRANSFER_SRC, U::TRANSFER_SRC),
+            (F::TRANSFER_DST, U::TRANSFER_DST),
+        ] {
+            if f.contains(feature) {
+                u |= usage;
+            }
+        }
+        u
+    }
+
     pub fn limits(&self) -> &vk::PhysicalDeviceLimits {
         &self.shared.device.properties.limits
     }

@@ -132,10 +132,19 @@ impl Image {
             .view_type(view_ty)
             .format(info.format)
             .subresource_range(full_range(&info));
-        // SAFETY: the image is bound to memory.
-        let view = unsafe { dev.create_image_view(&vi, None) }.ctx("vkCreateImageView")?;
+        // A view needs a usage that views allow (a copy-only image has none: null view).
+        use vk::ImageUsageFlags as U;
+        let viewable = info.usage.intersects(U::SAMPLED | U::STORAGE | U::COLOR_ATTACHMENT | U::DEPTH_STENCIL_ATTACHMENT | U::INPUT_ATTACHMENT | U::TRANSIENT_ATTACHMENT);
+        let view = if viewable {
+            // SAFETY: the image is bound to memory.
+            unsafe { dev.create_image_view(&vi, None) }.ctx("vkCreateImageView")?
+        } else {
+            vk::ImageView::null()
+        };
         gpu.device().set_name(raw, name);
-        gpu.device().set_name(view, &format!("{name}.view"));
+        if viewable {
+            gpu.device().set_name(view, &format!("{name}.view"));
+        }
         Ok(Self { shared: gpu.shared.clone(), raw, view, allocation: Some(allocation), info, name: name.into() })
     }
 
@@ -156,9 +165,39 @@ pub fn full_range(info: &ImageInfo) -> vk::ImageSubresourceRange {
 
 impl Drop for Image {
     fn drop(&mut self) {
-        self.shared.defer(Deletable::ImageView(self.view));
+        if self.view != vk::ImageView::null() {
+            self.shared.defer(Deletable::ImageView(self.view));
+        }
         if let Some(a) = self.allocation.take() {
             self.shared.defer(Deletable::Image(self.raw, a));
         }
+    }
+}
+
+/// An extra view of part of an image (one mip, one layer), destroyed through the deletion queue.
+pub struct ImageView {
+    shared: Arc<Shared>,
+    pub raw: vk::ImageView,
+}
+
+impl ImageView {
+    /// A view of `range` of `image` (2D, 2D array or 3D, as `ty` and the layer count say).
+    pub fn new(gpu: &Gpu, name: &str, image: vk::Image, ty: vk::ImageType, format: vk::Format, range: vk::ImageSubresourceRange) -> GfxResult<Self> {
+        let view_ty = match ty {
+            vk::ImageType::TYPE_3D => vk::ImageViewType::TYPE_3D,
+            _ if range.layer_count > 1 => vk::ImageViewType::TYPE_2D_ARRAY,
+            _ => vk::ImageViewType::TYPE_2D,
+        };
+        let vi = vk::ImageViewCreateInfo::default().image(image).view_type(view_ty).format(format).subresource_range(range);
+        // SAFETY: the caller's image is alive (the graph holds it for the frame); valid range.
+        let raw = unsafe { gpu.raw().create_image_view(&vi, None) }.ctx("vkCreateImageView")?;
+        gpu.device().set_name(raw, name);
+        Ok(Self { shared: gpu.shared.clone(), raw })
+    }
+}
+
+impl Drop for ImageView {
+    fn drop(&mut self) {
+        self.shared.defer(Deletable::ImageView(self.raw));
     }
 }

@@ -8,8 +8,6 @@ pub const MAX_TIMED_PASSES: u32 = 64;
 pub struct TimestampPool {
     gpu: Gpu,
     pub raw: vk::QueryPool,
-    /// Pass names in the order their pairs were written this frame.
-    pub labels: Vec<String>,
 }
 
 impl TimestampPool {
@@ -18,15 +16,16 @@ impl TimestampPool {
         // SAFETY: valid device.
         let raw = unsafe { gpu.raw().create_query_pool(&info, None) }.ctx("vkCreateQueryPool")?;
         gpu.device().set_name(raw, name);
-        Ok(Self { gpu: gpu.clone(), raw, labels: Vec::new() })
+        Ok(Self { gpu: gpu.clone(), raw })
     }
 
-    /// Milliseconds per labelled pass of the last completed use (call after its fence).
-    pub fn read_ms(&self) -> Vec<(String, f64)> {
-        let n = self.labels.len();
+    /// Milliseconds of the first `n` timestamp pairs of the last completed use, by pair index
+    /// (pairs not written are left out; call after its fence).
+    pub fn read_indexed(&self, n: usize) -> Vec<(usize, f64)> {
         if n == 0 || !self.gpu.device().features.timestamps {
             return Vec::new();
         }
+        let n = n.min(MAX_TIMED_PASSES as usize);
         let mut data = vec![[0u64; 2]; n * 2];
         // SAFETY: queries 0..2n were written in the completed submission.
         let r = unsafe {
@@ -36,12 +35,10 @@ impl TimestampPool {
             return Vec::new();
         }
         let period = self.gpu.limits().timestamp_period as f64;
-        self.labels
-            .iter()
-            .enumerate()
-            .filter_map(|(i, l)| {
+        (0..n)
+            .filter_map(|i| {
                 let (b, e) = (data[2 * i], data[2 * i + 1]);
-                (b[1] != 0 && e[1] != 0).then(|| (l.clone(), e[0].saturating_sub(b[0]) as f64 * period * 1e-6))
+                (b[1] != 0 && e[1] != 0).then(|| (i, e[0].saturating_sub(b[0]) as f64 * period * 1e-6))
             })
             .collect()
     }

@@ -1,7 +1,6 @@
 //! Region copies for volumes that are updated piece by piece (streamed terrain): buffer ->
 //! image sub-regions, image -> image regions and buffer fills.
-use super::buffer::Buffer;
-use super::cmd::Recorder;
+use super::cmd::{BufferRef, Recorder};
 use ash::vk;
 
 /// One box of texels: `offset` / `extent` in the image, `buffer_offset` in the buffer (tightly packed).
@@ -18,7 +17,8 @@ fn color_layer() -> vk::ImageSubresourceLayers {
 
 impl Recorder<'_> {
     /// Copies tightly packed boxes of texels from `buffer` into a single-mip colour image.
-    pub fn copy_buffer_to_image_regions(&self, buffer: &Buffer, image: vk::Image, layout: vk::ImageLayout, regions: &[Region3]) {
+    pub fn copy_buffer_to_image_regions(&self, buffer: impl Into<BufferRef>, image: vk::Image, layout: vk::ImageLayout, regions: &[Region3]) {
+        let buffer = buffer.into();
         if regions.is_empty() {
             return;
         }
@@ -26,7 +26,7 @@ impl Recorder<'_> {
             .iter()
             .map(|g| {
                 vk::BufferImageCopy::default()
-                    .buffer_offset(g.buffer_offset)
+                    .buffer_offset(buffer.offset + g.buffer_offset)
                     .image_subresource(color_layer())
                     .image_offset(vk::Offset3D { x: g.offset[0], y: g.offset[1], z: g.offset[2] })
                     .image_extent(vk::Extent3D { width: g.extent[0], height: g.extent[1], depth: g.extent[2] })
@@ -58,9 +58,18 @@ impl Recorder<'_> {
         unsafe { self.gpu.raw().cmd_copy_image(self.cmd, src, src_layout, dst, dst_layout, &r) };
     }
 
-    /// Fills `size` bytes of `buffer` from `offset` (multiples of 4) with `value`.
-    pub fn fill_buffer(&self, buffer: &Buffer, offset: u64, size: u64, value: u32) {
+    /// Writes `data` (at most 65536 bytes, a multiple of 4) into `buffer` at `offset` inline in
+    /// the command buffer (vkCmdUpdateBuffer: small GPU-side resets such as indirect arguments).
+    pub fn update_buffer(&self, buffer: impl Into<BufferRef>, offset: u64, data: &[u8]) {
+        let buffer = buffer.into();
         // SAFETY: buffer created with TRANSFER_DST; the caller keeps the range inside it.
-        unsafe { self.gpu.raw().cmd_fill_buffer(self.cmd, buffer.raw, offset, size, value) };
+        unsafe { self.gpu.raw().cmd_update_buffer(self.cmd, buffer.raw, buffer.offset + offset, data) };
+    }
+
+    /// Fills `size` bytes of `buffer` from `offset` (multiples of 4) with `value`.
+    pub fn fill_buffer(&self, buffer: impl Into<BufferRef>, offset: u64, size: u64, value: u32) {
+        let buffer = buffer.into();
+        // SAFETY: buffer created with TRANSFER_DST; the caller keeps the range inside it.
+        unsafe { self.gpu.raw().cmd_fill_buffer(self.cmd, buffer.raw, buffer.offset + offset, size, value) };
     }
 }

@@ -1,5 +1,6 @@
 //! The access table: what a declared access means in pipeline stages, access masks, image
-//! layouts and usage flags. The render graph derives every barrier from it.
+//! layouts and usage flags, for images and buffers. The render graph derives every barrier
+//! from it (buffer accesses ignore the layout column).
 use ash::vk;
 
 /// How a pass touches a resource.
@@ -23,6 +24,19 @@ pub enum Access {
     TransferDst,
     /// Handed to the presentation engine.
     Present,
+    /// Buffer read as indirect draw / dispatch arguments.
+    IndirectRead,
+    /// Buffer read as vertex attributes.
+    VertexRead,
+    /// Buffer read as indices.
+    IndexRead,
+    /// Buffer read as a uniform buffer in the pass's shader stages.
+    UniformRead,
+    /// Read by the host after the frame's fence (readbacks).
+    HostRead,
+    /// Read by anything later (a resource left for passes that bind it outside the graph:
+    /// pooled descriptor sets, later submissions). Images end in SHADER_READ_ONLY_OPTIMAL.
+    AnyRead,
 }
 
 /// Which shader stages a pass runs.
@@ -76,6 +90,12 @@ impl Access {
             Access::TransferSrc => (S::COPY | S::BLIT, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
             Access::TransferDst => (S::COPY | S::BLIT | S::CLEAR, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
             Access::Present => (S::NONE, A::NONE, L::PRESENT_SRC_KHR),
+            Access::IndirectRead => (S::DRAW_INDIRECT, A::INDIRECT_COMMAND_READ, L::UNDEFINED),
+            Access::VertexRead => (S::VERTEX_ATTRIBUTE_INPUT, A::VERTEX_ATTRIBUTE_READ, L::UNDEFINED),
+            Access::IndexRead => (S::INDEX_INPUT, A::INDEX_READ, L::UNDEFINED),
+            Access::UniformRead => (shader_stages, A::UNIFORM_READ, L::UNDEFINED),
+            Access::HostRead => (S::HOST, A::HOST_READ, L::UNDEFINED),
+            Access::AnyRead => (S::ALL_COMMANDS, A::MEMORY_READ, L::SHADER_READ_ONLY_OPTIMAL),
         };
         AccessInfo { stages, access, layout }
     }
@@ -90,7 +110,8 @@ impl Access {
             Access::StorageRead | Access::StorageWrite => U::STORAGE,
             Access::TransferSrc => U::TRANSFER_SRC,
             Access::TransferDst => U::TRANSFER_DST,
-            Access::Present => U::empty(),
+            Access::Present | Access::AnyRead => U::empty(),
+            Access::IndirectRead | Access::VertexRead | Access::IndexRead | Access::UniformRead | Access::HostRead => U::empty(),
         }
     }
 
@@ -99,7 +120,10 @@ impl Access {
         use vk::BufferUsageFlags as U;
         match self {
             Access::StorageRead | Access::StorageWrite => U::STORAGE_BUFFER,
-            Access::Sampled => U::UNIFORM_BUFFER,
+            Access::UniformRead => U::UNIFORM_BUFFER,
+            Access::IndirectRead => U::INDIRECT_BUFFER,
+            Access::VertexRead => U::VERTEX_BUFFER,
+            Access::IndexRead => U::INDEX_BUFFER,
             Access::TransferSrc => U::TRANSFER_SRC,
             Access::TransferDst => U::TRANSFER_DST,
             _ => U::empty(),

@@ -119,9 +119,19 @@ pub fn brick_coord(k: u64) -> [u32; 3] {
     [(k & 0x1f_ffff) as u32, ((k >> 21) & 0x1f_ffff) as u32, ((k >> 42) & 0x1f_ffff) as u32]
 }
 
+/// Largest side of a [`BrickMap`] (brick coordinates are packed into 21 bits per axis).
+pub const MAX_SIDE: u32 = 1 << 24;
+
 impl BrickMap {
     pub fn new(dims: [u32; 3]) -> Self {
         Self { dims, bricks: BrickHashMap::default(), count: 0 }
+    }
+    /// [`BrickMap::new`], or a message naming the size when a side exceeds [`MAX_SIDE`].
+    pub fn try_new(dims: [u32; 3]) -> Result<Self, String> {
+        if dims.iter().any(|&d| d > MAX_SIDE) {
+            return Err(format!("{}x{}x{} voxels: a side exceeds the brick map's maximum of {MAX_SIDE}", dims[0], dims[1], dims[2]));
+        }
+        Ok(Self::new(dims))
     }
     /// Brick-grid dimensions (number of bricks per axis, rounded up).
     pub fn brick_dims(&self) -> [u32; 3] {

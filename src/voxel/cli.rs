@@ -5,7 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{bail, Context};
+use anyhow::Context;
+
+use crate::app::exit::{bad_input, OutputFailed};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::bricks::BrickMap;
@@ -72,11 +74,13 @@ pub struct MeshArgs {
 
 pub fn parse_resolution(s: &str) -> anyhow::Result<Resolution> {
     let parts: Vec<&str> = s.split(['x', 'X', '×']).collect();
-    let nums: Vec<u32> = parts.iter().map(|p| p.trim().parse::<u32>()).collect::<Result<_, _>>().with_context(|| format!("bad --res '{s}'"))?;
+    let Ok(nums) = parts.iter().map(|p| p.trim().parse::<u32>()).collect::<Result<Vec<u32>, _>>() else {
+        return bad_input(format!("bad --res '{s}': expected N or NXxNYxNZ with positive integers"));
+    };
     match nums.as_slice() {
         [n] if *n > 0 => Ok(Resolution::Cube(*n)),
         [x, y, z] if *x > 0 && *y > 0 && *z > 0 => Ok(Resolution::Dims([*x, *y, *z])),
-        _ => bail!("bad --res '{s}': expected N or NXxNYxNZ with positive values"),
+        _ => bad_input(format!("bad --res '{s}': expected N or NXxNYxNZ with positive values")),
     }
 }
 
@@ -117,7 +121,8 @@ pub fn run_voxelize(args: &VoxelizeArgs) -> anyhow::Result<()> {
     .with_context(|| format!("voxelizing {}", args.model.display()))?;
     pb.finish_and_clear();
     if let Some(out) = &args.out {
-        write_voxels(out, &v.voxels, args.method.into())?;
+        check_output(out, &["vox", "raw", "gltf", "glb", "obj"])?;
+        write_voxels(out, &v.voxels, args.method.into()).map_err(|e| OutputFailed(format!("writing {}: {e:#}", out.display())))?;
     }
     println!("{} (dims {:?}, voxel size {:?})", summary(&v.voxels, t.elapsed().as_secs_f64()), v.mapping.dims, v.mapping.voxel_size);
     Ok(())
@@ -143,23 +148,36 @@ fn write_voxels(out: &Path, map: &BrickMap, method: Method) -> anyhow::Result<()
             let mesh = mesh_volume(map, method);
             export::write_mesh(out, &mesh)?;
         }
-        other => bail!("{}: unknown output format '.{other}' (use .vox, .raw, .gltf, .glb or .obj)", out.display()),
+        other => return bad_input(format!("{}: unknown output format '.{other}' (use .vox, .raw, .gltf, .glb or .obj)", out.display())),
     }
     Ok(())
 }
 
+/// Refuses an output path whose extension is not one of `exts` (before any work is done).
+fn check_output(out: &Path, exts: &[&str]) -> anyhow::Result<()> {
+    let e = ext(out);
+    if exts.contains(&e.as_str()) {
+        Ok(())
+    } else {
+        bad_input(format!("{}: unknown output format '.{e}' (use {})", out.display(), exts.iter().map(|x| format!(".{x}")).collect::<Vec<_>>().join(", ")))
+    }
+}
+
+/// `voxen mesh` loads volumes through the same guarded loaders (and size limits) as `render`.
 pub fn run_mesh(args: &MeshArgs) -> anyhow::Result<()> {
+    use crate::scene::volume::{MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS};
     let t = Instant::now();
+    check_output(&args.out, &["gltf", "glb", "obj"])?;
     let map = match ext(&args.input).as_str() {
-        "vox" => vox::load_vox(&args.input)?.flatten().0,
-        "dat" | "nrrd" | "nhdr" => BrickMap::from_read(&raw::load_volume(&args.input)?.threshold(args.iso)),
-        other => bail!("{}: unknown input format '.{other}'", args.input.display()),
+        "vox" => vox::load_vox_volume(&args.input, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS)?.0,
+        "dat" | "nrrd" | "nhdr" => BrickMap::from_read(&raw::load_volume_checked(&args.input, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS)?.threshold(args.iso)),
+        other => return bad_input(format!("{}: unknown input format '.{other}' (use .vox, .dat, .nrrd or .nhdr)", args.input.display())),
     };
     let pb = ProgressBar::new_spinner();
     pb.set_message("meshing");
     let mesh = mesh_volume(&map, args.method.into());
     pb.finish_and_clear();
-    export::write_mesh(&args.out, &mesh)?;
+    export::write_mesh(&args.out, &mesh).map_err(|e| OutputFailed(format!("writing {}: {e:#}", args.out.display())))?;
     println!("{}, triangles {}, vertices {}", summary(&map, t.elapsed().as_secs_f64()), mesh.triangle_count(), mesh.vertices.len());
     Ok(())
 }

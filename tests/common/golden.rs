@@ -1,9 +1,16 @@
 //! Golden-image comparison with NVIDIA FLIP (nv-flip).
 //!
-//! References live in `tests/golden/<name>.png` (RGB8, sRGB). `VOXEN_BLESS=1` writes/overwrites
-//! the reference instead of comparing. On failure (or a missing reference) the render is written
-//! to `target/test-out/<name>.actual.png` and, when a reference exists, the FLIP error map
-//! (magma LUT) to `target/test-out/<name>.diff.png`.
+//! References live in `tests/golden/<name>.png` (RGB8, sRGB). A check passes when the FLIP
+//! error against the reference stays within a [`Tolerance`] on the mean, the 99th percentile
+//! *and* the maximum, so a small feature (a sun disc, a spot shadow) that vanishes fails even
+//! when the mean hardly moves. On failure (or a missing reference) the render is written to
+//! `target/test-out/<name>.actual.png` and, when a reference exists, the FLIP error map (magma
+//! LUT) to `target/test-out/<name>.diff.png`.
+//!
+//! `VOXEN_BLESS=1` never overwrites a reference: it writes the render to
+//! `target/test-out/proposed/<name>.png` and a side-by-side `<name>.review.png` (reference |
+//! proposed | FLIP map) to look at; `scripts/accept-goldens.sh` copies the proposed images into
+//! `tests/golden/` once reviewed. Blessing is refused when `CI` is set.
 #![allow(dead_code)]
 use std::path::PathBuf;
 
@@ -18,11 +25,55 @@ pub struct FlipStats {
     /// 99th (unweighted) percentile of the per-pixel error.
     pub p99: f32,
     pub max: f32,
+    /// Fraction of pixels whose error exceeds [`VISIBLE`] (a difference one notices).
+    pub visible: f32,
 }
+
+/// Per-pixel FLIP error above which a difference counts as visible in [`FlipStats::visible`].
+pub const VISIBLE: f32 = 0.1;
 
 impl std::fmt::Display for FlipStats {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "FLIP mean {:.4}, median {:.4}, p99 {:.4}, max {:.4}", self.mean, self.median, self.p99, self.max)
+        write!(
+            f,
+            "FLIP mean {:.4}, median {:.4}, p99 {:.4}, max {:.4}, {:.2}% of pixels > {VISIBLE}",
+            self.mean,
+            self.median,
+            self.p99,
+            self.max,
+            self.visible * 100.0
+        )
+    }
+}
+
+/// How far a render may be from its reference (FLIP, per statistic).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerance {
+    pub mean: f32,
+    pub p99: f32,
+    pub max: f32,
+}
+
+/// Default p99 bound: lavapipe renders the references bit-exactly on the CI's Mesa; the
+/// headroom covers small rasterisation / filtering differences of other Mesa versions on a
+/// few edge pixels, far below a missing feature's error.
+pub const DEFAULT_P99: f32 = 0.15;
+/// Default max bound: a vanished sun disc or spot shadow gives per-pixel FLIP errors of 0.6+.
+pub const DEFAULT_MAX: f32 = 0.5;
+
+impl Tolerance {
+    /// `mean` with the default p99 and max bounds.
+    pub const fn mean(mean: f32) -> Self {
+        Tolerance { mean, p99: DEFAULT_P99, max: DEFAULT_MAX }
+    }
+    pub fn exceeded_by(&self, s: &FlipStats) -> bool {
+        s.mean.is_nan() || s.mean > self.mean || s.p99 > self.p99 || s.max > self.max
+    }
+}
+
+impl std::fmt::Display for Tolerance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "mean {}, p99 {}, max {}", self.mean, self.p99, self.max)
     }
 }
 
@@ -34,8 +85,17 @@ pub fn reference_path(name: &str) -> PathBuf {
     golden_dir().join(format!("{name}.png"))
 }
 
+/// Whether `VOXEN_BLESS=1` asks for proposed references. Panics when `CI` is set as well:
+/// references are never (re)made on CI.
 pub fn blessing() -> bool {
-    std::env::var("VOXEN_BLESS").map(|v| v == "1").unwrap_or(false)
+    let bless = std::env::var("VOXEN_BLESS").map(|v| v == "1").unwrap_or(false);
+    assert!(!(bless && std::env::var_os("CI").is_some()), "VOXEN_BLESS is refused when CI is set: bless locally, look at the proposed images, commit them");
+    bless
+}
+
+/// Where blessing puts proposed references and their review images.
+pub fn proposed_dir() -> PathBuf {
+    super::out_dir().join("proposed")
 }
 
 pub fn to_rgb(img: &RgbaImage) -> RgbImage {
@@ -50,11 +110,14 @@ pub fn flip(reference: &RgbImage, test: &RgbImage) -> (FlipStats, RgbImage) {
     let t = nv_flip::FlipImageRgb8::with_data(w, h, test.as_raw());
     let err = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
     let mut pool = nv_flip::FlipPool::from_image(&err);
+    let values = err.to_vec();
+    let visible = values.iter().filter(|&&v| v > VISIBLE).count() as f32 / values.len().max(1) as f32;
     let stats = FlipStats {
         mean: pool.mean(),
         median: pool.get_percentile(0.5, true),
         p99: pool.get_percentile(0.99, false),
         max: pool.max_value(),
+        visible,
     };
     let vis = err.apply_color_lut(&nv_flip::magma_lut());
     let map = RgbImage::from_raw(vis.width(), vis.height(), vis.to_vec()).expect("flip map size");
@@ -73,10 +136,49 @@ pub fn flip_pair(name: &str, a: &RgbaImage, b: &RgbaImage) -> FlipStats {
     stats
 }
 
-/// Compares `img` with `tests/golden/<name>.png` (mean FLIP ≤ `max_mean`). With VOXEN_BLESS=1
-/// writes the reference instead (printing the FLIP against the previous one, if any).
+/// Images side by side on one row (for review), heights padded with black.
+fn side_by_side(images: &[&RgbImage]) -> RgbImage {
+    let w: u32 = images.iter().map(|i| i.width()).sum::<u32>() + 4 * (images.len() as u32).saturating_sub(1);
+    let h = images.iter().map(|i| i.height()).max().unwrap_or(1);
+    let mut out = RgbImage::new(w, h);
+    let mut x0 = 0;
+    for img in images {
+        image::imageops::replace(&mut out, *img, x0 as i64, 0);
+        x0 += img.width() + 4;
+    }
+    out
+}
+
+/// Writes a proposed reference and its review image (reference | proposed | FLIP map).
+fn propose(name: &str, actual: &RgbImage, old: Option<&RgbImage>) -> Result<FlipStats, String> {
+    let dir = proposed_dir();
+    let _ = std::fs::create_dir_all(&dir);
+    let proposed = dir.join(format!("{name}.png"));
+    let review = dir.join(format!("{name}.review.png"));
+    actual.save(&proposed).map_err(|e| format!("{name}: cannot write {}: {e}", proposed.display()))?;
+    let stats = match old.filter(|o| o.dimensions() == actual.dimensions()) {
+        Some(o) => {
+            let (s, map) = flip(o, actual);
+            let _ = side_by_side(&[o, actual, &map]).save(&review);
+            s
+        }
+        None => {
+            let _ = actual.save(&review);
+            FlipStats { mean: f32::NAN, median: f32::NAN, p99: f32::NAN, max: f32::NAN, visible: f32::NAN }
+        }
+    };
+    eprintln!(
+        "golden {name}: PROPOSED {} (vs the current reference: {stats}); review {} then run scripts/accept-goldens.sh",
+        proposed.display(),
+        review.display()
+    );
+    Ok(stats)
+}
+
+/// Compares `img` with `tests/golden/<name>.png` within `tol` (mean, p99 and max FLIP). With
+/// VOXEN_BLESS=1 writes a proposed reference instead (see the module docs).
 /// Returns the statistics, or an error message naming the files written.
-pub fn check(name: &str, img: &RgbaImage, max_mean: f32) -> Result<FlipStats, String> {
+pub fn check_with(name: &str, img: &RgbaImage, tol: Tolerance) -> Result<FlipStats, String> {
     let actual = to_rgb(img);
     let reference = reference_path(name);
     let out = super::out_dir();
@@ -84,25 +186,12 @@ pub fn check(name: &str, img: &RgbaImage, max_mean: f32) -> Result<FlipStats, St
     let diff_path = out.join(format!("{name}.diff.png"));
     let old = image::open(&reference).ok().map(|i| i.into_rgb8());
     if blessing() {
-        let _ = std::fs::create_dir_all(golden_dir());
-        actual.save(&reference).map_err(|e| format!("{name}: cannot write {}: {e}", reference.display()))?;
-        let stats = match old.filter(|o| o.dimensions() == actual.dimensions()) {
-            Some(o) => {
-                let (s, _) = flip(&o, &actual);
-                eprintln!("golden {name}: blessed {} (vs previous reference: {s})", reference.display());
-                s
-            }
-            None => {
-                eprintln!("golden {name}: blessed new reference {}", reference.display());
-                FlipStats { mean: 0.0, median: 0.0, p99: 0.0, max: 0.0 }
-            }
-        };
-        return Ok(stats);
+        return propose(name, &actual, old.as_ref());
     }
     let Some(old) = old else {
         let _ = actual.save(&actual_path);
         return Err(format!(
-            "{name}: no reference image {} (render written to {}); create it with `VOXEN_BLESS=1 cargo test --test <this test>` and look at it before committing",
+            "{name}: no reference image {} (render written to {}); propose one with `VOXEN_BLESS=1 cargo test --test <this test>`, look at it, then scripts/accept-goldens.sh",
             reference.display(),
             actual_path.display()
         ));
@@ -117,18 +206,55 @@ pub fn check(name: &str, img: &RgbaImage, max_mean: f32) -> Result<FlipStats, St
         ));
     }
     let (stats, map) = flip(&old, &actual);
-    eprintln!("golden {name}: {stats} (threshold mean {max_mean})");
-    if stats.mean.is_nan() || stats.mean > max_mean {
+    eprintln!("golden {name}: {stats} (tolerance {tol})");
+    if tol.exceeded_by(&stats) {
         let _ = actual.save(&actual_path);
         let _ = map.save(&diff_path);
         return Err(format!(
-            "{name}: {stats} exceeds mean {max_mean}; actual {}, FLIP map {}, reference {}",
+            "{name}: {stats} exceeds the tolerance ({tol}); actual {}, FLIP map {}, reference {}",
             actual_path.display(),
             diff_path.display(),
             reference.display()
         ));
     }
     Ok(stats)
+}
+
+/// [`check_with`] with `max_mean` and the default p99 / max bounds.
+pub fn check(name: &str, img: &RgbaImage, max_mean: f32) -> Result<FlipStats, String> {
+    check_with(name, img, Tolerance::mean(max_mean))
+}
+
+/// The effect a golden is meant to show is in it: FLIP between the render with the effect
+/// (`on`) and without it (`off`) marks at least `min_visible` of the pixels as visibly
+/// different (FLIP > [`VISIBLE`]). Panics naming the effect otherwise; returns the statistics.
+pub fn assert_effect_visible(name: &str, on: &RgbaImage, off: &RgbaImage, min_visible: f32) -> FlipStats {
+    let s = flip_pair(&format!("{name}.effect"), off, on);
+    eprintln!("golden {name}: effect on vs off: {s} (needs >= {:.2}% visible)", min_visible * 100.0);
+    assert!(
+        s.visible >= min_visible,
+        "{name}: the effect is not visible enough: {:.3}% of pixels differ from the effect-off render, at least {:.3}% expected ({s})",
+        s.visible * 100.0,
+        min_visible * 100.0
+    );
+    s
+}
+
+/// [`assert_effect_visible`], then the golden check of `on`.
+pub fn check_effect(name: &str, on: &RgbaImage, off: &RgbaImage, min_visible: f32, max_mean: f32) -> Result<FlipStats, String> {
+    assert_effect_visible(name, on, off, min_visible);
+    check(name, on, max_mean)
+}
+
+/// Two renders are identical pixel for pixel (e.g. an xray view that falls back to the final
+/// image when its intermediate does not exist).
+pub fn assert_identical(what: &str, a: &RgbaImage, b: &RgbaImage) {
+    assert_eq!(a.dimensions(), b.dimensions(), "{what}: sizes differ");
+    let differ = a.pixels().zip(b.pixels()).filter(|(x, y)| x != y).count();
+    if differ > 0 {
+        let _ = flip_pair(what, a, b);
+    }
+    assert_eq!(differ, 0, "{what}: {differ} pixels differ (written to target/test-out/{what}.{{a,b,diff}}.png)");
 }
 
 /// `check` that panics on failure.

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 use voxen::vk::Gpu;
 
 pub mod golden;
+pub mod loader;
 pub mod voxel;
 #[allow(unused_imports)]
 pub use voxel::*;
@@ -60,4 +61,20 @@ pub fn temp_dir(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("temp dir");
     d
+}
+
+/// A fresh temp dir holding a copy of the project's `shaders/` (top level and `include/`), for
+/// hot-reload tests that edit shader sources.
+pub fn shader_copy(name: &str) -> PathBuf {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let dir = temp_dir(name);
+    std::fs::create_dir_all(dir.join("include")).expect("dir");
+    for sub in ["", "include"] {
+        for e in std::fs::read_dir(src.join(sub)).expect("read").flatten() {
+            if e.path().is_file() {
+                std::fs::copy(e.path(), dir.join(sub).join(e.file_name())).expect("copy");
+            }
+        }
+    }
+    dir
 }

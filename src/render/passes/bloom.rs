@@ -4,7 +4,7 @@
 //! tonemap pass adds the result back with a strength.
 #![deny(unsafe_code)]
 use crate::gpu_types::BloomPush;
-use crate::graph::{Graph, Handle, Image, ImageDesc, SizeClass};
+use crate::graph::{Graph, Handle, Image, ImageDesc, PassId, SizeClass};
 use crate::settings::BloomSettings;
 use crate::shaders::gen::{bloom_blur_comp as blur_sh, bloom_bright_comp as sh};
 use crate::shaders::ShaderLibrary;
@@ -42,7 +42,7 @@ impl BloomPass {
         let push = BloomPush { params: [s.threshold.max(0.0), max_value, f as f32, 0.0], weights: [w[0], w[1], w[2], 0.0] };
         let mut bright = g.create("bloom.bright", ImageDesc::rgba16f(size));
         let n = SamplerInfo::NEAREST_CLAMP;
-        g.pass("bloom.bright", PassKind::Compute).sampled_with(sh::HDR, hdr, n).storage_write(sh::BRIGHT_OUT, &mut bright).record(move |ctx| {
+        g.pass(PassId::BloomBright, PassKind::Compute).sampled_with(sh::HDR, hdr, n).storage_write(sh::BRIGHT_OUT, &mut bright).record(move |ctx| {
             ctx.bind(&self.bright)?;
             ctx.rec.push_constants(&self.bright, bytemuck::bytes_of(&push))?;
             ctx.rec.dispatch(groups.0, groups.1, 1);
@@ -50,10 +50,10 @@ impl BloomPass {
         });
         let mut src = bright.clone();
         for i in 0..s.passes.clamp(1, MAX_PASSES) {
-            for (axis, dir) in [("h", [1.0, 0.0]), ("v", [0.0, 1.0])] {
+            for (axis, dir, vertical) in [("h", [1.0, 0.0], false), ("v", [0.0, 1.0], true)] {
                 let mut dst = g.create(&format!("bloom.blur{i}{axis}"), ImageDesc::rgba16f(size));
                 let push = BloomPush { params: [dir[0], dir[1], max_value, 0.0], weights: [0.0; 4] };
-                g.pass(&format!("bloom.blur.{axis}{i}"), PassKind::Compute).sampled_with(blur_sh::SRC_TEX, &src, n).storage_write(blur_sh::BLUR_OUT, &mut dst).record(move |ctx| {
+                g.pass(PassId::BloomBlur { vertical, level: i as u8 }, PassKind::Compute).sampled_with(blur_sh::SRC_TEX, &src, n).storage_write(blur_sh::BLUR_OUT, &mut dst).record(move |ctx| {
                     ctx.bind(&self.blur)?;
                     ctx.rec.push_constants(&self.blur, bytemuck::bytes_of(&push))?;
                     ctx.rec.dispatch(groups.0, groups.1, 1);

@@ -1,7 +1,7 @@
 //! Xray of an intermediate image (shadow map, SSAO before and after the blur): its red channel
 //! as grey, filling the output.
 #![deny(unsafe_code)]
-use crate::graph::{Graph, Handle, Image};
+use crate::graph::{Graph, Handle, Image, PassId};
 use crate::shaders::gen::{debug_image_frag as sh, debug_image_rgb_frag, fullscreen_vert};
 use crate::shaders::ShaderLibrary;
 use crate::vk::{raw as vk, GfxResult, Gpu, GraphicsDesc, PassKind, Pipeline, SamplerInfo};
@@ -20,7 +20,7 @@ impl DebugImagePass {
     }
 
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, image: &Handle<Image>, target: &mut Handle<Image>) {
-        g.pass("debug_image", PassKind::Graphics)
+        g.pass(PassId::DebugImage, PassKind::Graphics)
             .sampled_with(sh::IMAGE_TEX, image, SamplerInfo::NEAREST_CLAMP)
             .color(target, Some([0.0, 0.0, 0.0, 1.0]))
             .record(move |ctx| {
@@ -30,7 +30,7 @@ impl DebugImagePass {
 
     /// Shows an HDR colour image (rgb / (1 + rgb)).
     pub fn add_rgb<'a>(&'a self, g: &mut Graph<'a>, image: &Handle<Image>, target: &mut Handle<Image>) {
-        g.pass("debug_image", PassKind::Graphics)
+        g.pass(PassId::DebugImage, PassKind::Graphics)
             .sampled_with(debug_image_rgb_frag::IMAGE_TEX, image, SamplerInfo::NEAREST_CLAMP)
             .color(target, Some([0.0, 0.0, 0.0, 1.0]))
             .record(move |ctx| ctx.draw_fullscreen(&self.rgb, &[]));

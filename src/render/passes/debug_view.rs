@@ -2,7 +2,7 @@
 #![deny(unsafe_code)]
 use super::gbuffer::GbufferOutputs;
 use crate::gpu_types::DebugPush;
-use crate::graph::{Graph, Handle, Image};
+use crate::graph::{Graph, Handle, Image, PassId};
 use crate::render::frame_buffers::FrameBuffers;
 use crate::settings::DebugChannel;
 use crate::shaders::gen::{debug_view_frag as sh, fullscreen_vert};
@@ -29,7 +29,7 @@ impl DebugViewPass {
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: DebugViewInputs<'_, 'a>, channel: DebugChannel, target: &mut Handle<Image>) {
         let push = DebugPush { mode: [channel as u32, 0, 0, 0], params: [i.near, i.depth_range.max(1e-3), 0.0, 0.0] };
         let n = SamplerInfo::NEAREST_CLAMP;
-        g.pass("debug_view", PassKind::Graphics)
+        g.pass(PassId::DebugView, PassKind::Graphics)
             .uniform(sh::FRAME, &i.frame.constants)
             .sampled_with(sh::DEPTH_TEX, &i.gbuffer.depth, n)
             .sampled_with(sh::NORMAL_TEX, &i.gbuffer.normal, n)

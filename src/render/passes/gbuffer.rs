@@ -1,7 +1,7 @@
 //! G-buffer pass: draws every visible mesh into depth (reverse-Z), octahedral normals, albedo,
 //! material parameters and emissive. Positions are reconstructed from depth later.
 #![deny(unsafe_code)]
-use crate::graph::{Graph, Handle, Image, ImageDesc, SizeClass};
+use crate::graph::{Graph, Handle, Image, ImageDesc, PassId, SizeClass};
 use crate::render::extract::Draw;
 use crate::render::frame_buffers::FrameBuffers;
 use crate::render::scene_gpu::SceneGpu;
@@ -87,7 +87,7 @@ impl GbufferPass {
         let mut emissive = g.create("gbuffer.emissive", ImageDesc::new(EMISSIVE_FORMAT, SizeClass::FULL));
         let draw = s.enabled;
         let parallax = i.parallax;
-        g.pass("gbuffer", PassKind::Graphics)
+        g.pass(PassId::Gbuffer, PassKind::Graphics)
             .depth(&mut depth, Some(0.0))
             .color(&mut normal, Some([0.0, 0.0, 0.0, 0.0]))
             .color(&mut albedo, Some([0.0, 0.0, 0.0, 0.0]))

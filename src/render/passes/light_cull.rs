@@ -7,7 +7,7 @@
 #![deny(unsafe_code)]
 use super::gbuffer::GbufferOutputs;
 use crate::gpu_types::DebugPush;
-use crate::graph::{Graph, Handle, Image, ImageDesc, SizeClass};
+use crate::graph::{Graph, Handle, Image, ImageDesc, PassId, SizeClass};
 use crate::render::frame_buffers::FrameBuffers;
 use crate::scene::{Light, LightKind};
 use crate::shaders::gen::{fullscreen_vert, light_cull_comp as sh, light_tiles_view_frag as view_sh};
@@ -54,7 +54,7 @@ impl LightCullPass {
         let (tx, ty) = (g.output.width.div_ceil(TILE_SIZE), g.output.height.div_ceil(TILE_SIZE));
         let size = SizeClass::Absolute { width: tx * TILE_SIZE, height: ty * TILE_SIZE };
         let mut tiles = g.create("light_cull.tiles", ImageDesc::new(TILE_FORMAT, size));
-        g.pass("light_cull", PassKind::Compute)
+        g.pass(PassId::LightCull, PassKind::Compute)
             .uniform(sh::FRAME, &frame.constants)
             .storage_buffer(sh::LIGHTS, &frame.lights)
             .sampled_with(sh::DEPTH_TEX, &gbuffer.depth, SamplerInfo::NEAREST_CLAMP)
@@ -70,7 +70,7 @@ impl LightCullPass {
     /// Heat map of lights per tile into `target`; `full` lights show as red.
     pub fn add_view<'a>(&'a self, g: &mut Graph<'a>, tiles: &Handle<Image>, target: &mut Handle<Image>, full: u32) {
         let push = DebugPush { mode: [0; 4], params: [full.max(1) as f32, 0.0, 0.0, 0.0] };
-        g.pass("light_tiles_view", PassKind::Graphics)
+        g.pass(PassId::LightTilesView, PassKind::Graphics)
             .sampled_with(view_sh::LIGHT_TILES, tiles, SamplerInfo::NEAREST_CLAMP)
             .color(target, Some([0.0, 0.0, 0.0, 1.0]))
             .record(move |ctx| ctx.draw_fullscreen(&self.view, bytemuck::bytes_of(&push)));

@@ -1,20 +1,52 @@
 //! Lighting pass (compute): Blinn-Phong or Phong over every light from the G-buffer, into HDR,
-//! with the main light's shadow map and SSAO when present. One pipeline per combination
-//! (`lighting[_tiled][_shadow|_atlas][_ao].comp`), so a disabled feature binds nothing; `_atlas`
-//! adds cascade selection and spot-light cells to the static map's code.
+//! with the main light's shadow map and SSAO when present. `lighting.comp` is compiled once per
+//! valid `LightingFeatures` key (generated `#define` sets, `shaders::variants::LIGHTING`), so a
+//! disabled feature binds nothing; the pipeline of a key is created the first time a frame
+//! uses it. `ATLAS` adds cascade selection and spot-light cells to the static map's code.
 #![deny(unsafe_code)]
 use super::gbuffer::GbufferOutputs;
 use crate::graph::{Graph, Handle, Image, ImageDesc, SizeClass};
 use crate::render::frame_buffers::FrameBuffers;
-use crate::shaders::gen::{lighting_ao_comp, lighting_comp as sh, lighting_shadow_ao_comp, lighting_shadow_comp};
-use crate::shaders::gen::{lighting_tiled_ao_comp, lighting_tiled_comp, lighting_tiled_shadow_ao_comp, lighting_tiled_shadow_comp};
-use crate::shaders::gen::{lighting_atlas_ao_comp, lighting_atlas_comp, lighting_tiled_atlas_ao_comp, lighting_tiled_atlas_comp};
-use crate::shaders::{Binding, ShaderLibrary};
-use crate::vk::{GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
+use crate::render::pipeline_cache::ComputeVariants;
+use crate::shaders::gen::lighting_comp as sh;
+use crate::shaders::variants::LIGHTING;
+use crate::shaders::ShaderLibrary;
+use crate::vk::{GfxResult, Gpu, PassKind, SamplerInfo};
+
+bitflags::bitflags! {
+    /// The optional inputs of one lighting variant; bit i is `shaders::variants::LIGHTING.defines[i]`.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub struct LightingFeatures: u32 {
+        /// The shadow map (`WITH_SHADOWS`).
+        const SHADOW = 1 << 0;
+        /// The map is an atlas: cascades and spot-light cells (`WITH_SHADOW_ATLAS`; needs SHADOW).
+        const ATLAS = 1 << 1;
+        /// SSAO (`WITH_AO`).
+        const AO = 1 << 2;
+        /// Per-tile light lists (`WITH_TILES`).
+        const TILES = 1 << 3;
+    }
+}
+
+impl LightingFeatures {
+    /// The `#define`s this key compiles `lighting.comp` with.
+    pub fn defines(self) -> Vec<&'static str> {
+        LIGHTING.defines_of(self.bits())
+    }
+
+    /// What a frame's inputs need (the atlas only with a map).
+    pub fn of(i: &LightingInputs) -> Self {
+        let mut f = Self::empty();
+        f.set(Self::SHADOW, i.shadow_map.is_some());
+        f.set(Self::ATLAS, i.shadow_map.is_some() && i.shadow_atlas);
+        f.set(Self::AO, i.ao.is_some());
+        f.set(Self::TILES, i.tiles.is_some());
+        f
+    }
+}
 
 pub struct LightingPass {
-    /// Indexed by `shadow + 3 * ao + 6 * tiles`, shadow 0: none, 1: static map, 2: atlas.
-    pipelines: Vec<Pipeline>,
+    pipelines: ComputeVariants,
 }
 
 pub struct LightingInputs<'h, 'a> {
@@ -33,33 +65,14 @@ pub struct LightingOutputs {
     pub hdr: Handle<Image>,
 }
 
-// Binding numbers are the same in every variant (one include); these come from the variant
-// that declares them.
-const SHADOW: Binding = lighting_shadow_comp::SHADOW;
-const SHADOW_MAP: Binding = lighting_shadow_comp::SHADOW_MAP;
-const AO_TEX: Binding = lighting_ao_comp::AO_TEX;
-const LIGHT_TILES: Binding = lighting_tiled_comp::LIGHT_TILES;
-
 impl LightingPass {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
-        let mut pipelines = Vec::new();
-        for (name, file) in [
-            ("lighting", sh::FILE),
-            ("lighting.shadow", lighting_shadow_comp::FILE),
-            ("lighting.atlas", lighting_atlas_comp::FILE),
-            ("lighting.ao", lighting_ao_comp::FILE),
-            ("lighting.shadow_ao", lighting_shadow_ao_comp::FILE),
-            ("lighting.atlas_ao", lighting_atlas_ao_comp::FILE),
-            ("lighting.tiled", lighting_tiled_comp::FILE),
-            ("lighting.tiled_shadow", lighting_tiled_shadow_comp::FILE),
-            ("lighting.tiled_atlas", lighting_tiled_atlas_comp::FILE),
-            ("lighting.tiled_ao", lighting_tiled_ao_comp::FILE),
-            ("lighting.tiled_shadow_ao", lighting_tiled_shadow_ao_comp::FILE),
-            ("lighting.tiled_atlas_ao", lighting_tiled_atlas_ao_comp::FILE),
-        ] {
-            pipelines.push(Pipeline::compute(gpu, name, &shaders.get(file)?)?);
-        }
-        Ok(Self { pipelines })
+        Ok(Self { pipelines: ComputeVariants::new(gpu, shaders, &LIGHTING, "lighting")? })
+    }
+
+    /// The feature keys whose pipeline has been created (by a frame that used it).
+    pub fn variants_created(&self) -> Vec<LightingFeatures> {
+        self.pipelines.created().into_iter().map(LightingFeatures::from_bits_retain).collect()
     }
 
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: LightingInputs<'_, 'a>) -> LightingOutputs {
@@ -77,25 +90,61 @@ impl LightingPass {
             .sampled_with(sh::EMISSIVE_TEX, &i.gbuffer.emissive, n)
             .storage_write(sh::HDR_OUT, &mut hdr);
         if let Some(map) = i.shadow_map {
-            pass = pass.uniform(SHADOW, &i.frame.shadow).sampled_with(SHADOW_MAP, map, n);
+            pass = pass.uniform(sh::SHADOW, &i.frame.shadow).sampled_with(sh::SHADOW_MAP, map, n);
         }
         if let Some(ao) = i.ao {
-            pass = pass.sampled(AO_TEX, ao);
+            pass = pass.sampled(sh::AO_TEX, ao);
         }
         if let Some(tiles) = i.tiles {
-            pass = pass.sampled_with(LIGHT_TILES, tiles, n);
+            pass = pass.sampled_with(sh::LIGHT_TILES, tiles, n);
         }
-        let shadow = match (i.shadow_map.is_some(), i.shadow_atlas) {
-            (false, _) => 0,
-            (true, false) => 1,
-            (true, true) => 2,
-        };
-        let pipeline = &self.pipelines[shadow + 3 * i.ao.is_some() as usize + 6 * i.tiles.is_some() as usize];
+        let key = LightingFeatures::of(&i).bits();
+        let pipelines = &self.pipelines;
         pass.record(move |ctx| {
-            ctx.bind(pipeline)?;
+            ctx.bind(pipelines.get(key)?)?;
             ctx.rec.dispatch(extent.width.div_ceil(8), extent.height.div_ceil(8), 1);
             Ok(())
         });
         LightingOutputs { hdr }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LightingFeatures as F;
+    use crate::shaders::gen::lighting_comp;
+    use crate::shaders::variants::LIGHTING;
+
+    #[test]
+    fn feature_keys_map_to_their_defines() {
+        assert!(F::empty().defines().is_empty());
+        assert_eq!(F::SHADOW.defines(), ["WITH_SHADOWS"]);
+        assert_eq!((F::SHADOW | F::ATLAS).defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS"]);
+        assert_eq!((F::AO | F::TILES).defines(), ["WITH_AO", "WITH_TILES"]);
+        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES"]);
+        // One define per flag, and every flag is a key bit of the table.
+        assert_eq!(F::all().bits(), (1 << LIGHTING.defines.len()) - 1);
+        // The atlas needs the map; every other combination is a variant.
+        assert!(!LIGHTING.is_valid(F::ATLAS.bits()) && !LIGHTING.is_valid((F::ATLAS | F::AO).bits()));
+        assert!(LIGHTING.is_valid((F::SHADOW | F::ATLAS | F::AO | F::TILES).bits()));
+        assert!(!LIGHTING.is_valid(1 << 4), "an unknown bit is not a variant");
+        assert_eq!(LIGHTING.keys().len(), 12);
+    }
+
+    #[test]
+    fn every_define_is_used_by_the_shader_and_every_variant_is_built_distinct() {
+        let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/lighting.comp")).expect("lighting.comp");
+        for d in LIGHTING.defines {
+            assert!(src.contains(&format!("#ifdef {d}")), "lighting.comp never tests {d}");
+        }
+        let keys: Vec<u32> = lighting_comp::VARIANTS.iter().map(|v| v.0).collect();
+        assert_eq!(keys, LIGHTING.keys(), "build.rs compiled every valid key, key 0 first");
+        // The defines reached the compiler: no two variants are the same SPIR-V.
+        for (i, a) in lighting_comp::VARIANTS.iter().enumerate() {
+            for b in &lighting_comp::VARIANTS[i + 1..] {
+                assert_ne!(a.1, b.1, "variants {:#06b} and {:#06b} compiled identically", a.0, b.0);
+            }
+        }
+        assert!(lighting_comp::variant(F::ATLAS.bits()).is_none());
     }
 }

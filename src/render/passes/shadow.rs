@@ -3,7 +3,7 @@
 //! changes (or every frame with auto-refresh), as the original's static shadow map.
 #![deny(unsafe_code)]
 use crate::gpu_types::ShadowPush;
-use crate::graph::{Graph, Handle, Image};
+use crate::graph::{Graph, Handle, Image, PassId};
 use crate::render::gbuffer_layout::position_layout;
 use crate::render::scene_gpu::SceneGpu;
 use crate::render::shadow_setup::ShadowFrame;
@@ -46,7 +46,7 @@ impl ShadowPass {
     /// Renders the map into `map` (cleared to the far plane).
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: ShadowInputs<'a>, map: &mut Handle<Image>, s: &ShadowSettings) {
         let (bias_c, bias_s) = (s.bias_constant, s.bias_slope);
-        g.pass("shadow", PassKind::Graphics).depth(map, Some(1.0)).storage_buffer(sh::INSTANCES, i.instances).record(move |ctx| {
+        g.pass(PassId::Shadow, PassKind::Graphics).depth(map, Some(1.0)).storage_buffer(sh::INSTANCES, i.instances).record(move |ctx| {
             let (Some(vb), Some(ib)) = (&i.scene.vertices, &i.scene.indices) else { return Ok(()) };
             ctx.bind(&self.pipeline)?;
             ctx.rec.set_depth_bias(bias_c, bias_s);

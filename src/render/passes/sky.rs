@@ -5,7 +5,7 @@
 #![deny(unsafe_code)]
 use super::gbuffer::GbufferOutputs;
 use crate::gpu_types::{GpuLight, SkyPush, LIGHT_DIRECTIONAL};
-use crate::graph::{Graph, Handle, Image};
+use crate::graph::{Graph, Handle, Image, PassId};
 use crate::render::frame_buffers::FrameBuffers;
 use crate::render::post_assets::SkyKind;
 use crate::settings::SkySettings;
@@ -61,7 +61,7 @@ impl SkyPass {
         let extent = g.extent(hdr);
         let groups = (extent.width.div_ceil(8), extent.height.div_ceil(8));
         let mut pass = g
-            .pass("sky", PassKind::Compute)
+            .pass(PassId::Sky, PassKind::Compute)
             .uniform(sh::FRAME, &i.frame.constants)
             .sampled_with(sh::DEPTH_TEX, &i.gbuffer.depth, SamplerInfo::NEAREST_CLAMP)
             .storage_rw(sh::HDR_OUT, hdr);

@@ -3,7 +3,7 @@
 #![deny(unsafe_code)]
 use super::gbuffer::GbufferOutputs;
 use crate::gpu_types::SsaoConstants;
-use crate::graph::{Graph, Handle, Image, ImageDesc, SizeClass};
+use crate::graph::{Graph, Handle, Image, ImageDesc, PassId, SizeClass};
 use crate::render::frame_buffers::FrameBuffers;
 use crate::settings::SsaoSettings;
 use crate::shaders::gen::{ssao_blur_comp as blur_sh, ssao_comp as sh};
@@ -66,7 +66,7 @@ impl SsaoPass {
         let extent = size.resolve(g.output);
         let groups = (extent.width.div_ceil(8), extent.height.div_ceil(8));
         let n = SamplerInfo::NEAREST_CLAMP;
-        g.pass("ssao", PassKind::Compute)
+        g.pass(PassId::Ssao, PassKind::Compute)
             .uniform(sh::FRAME, &i.frame.constants)
             .uniform(sh::SSAO, &i.frame.ssao)
             .sampled_with(sh::DEPTH_TEX, &i.gbuffer.depth, n)
@@ -81,7 +81,7 @@ impl SsaoPass {
             return SsaoOutputs { ao: raw.clone(), raw };
         }
         let mut ao = g.create("ssao.blur", ImageDesc::new(AO_FORMAT, size));
-        g.pass("ssao.blur", PassKind::Compute)
+        g.pass(PassId::SsaoBlur, PassKind::Compute)
             .uniform(blur_sh::SSAO, &i.frame.ssao)
             .sampled_with(blur_sh::AO_RAW, &raw, n)
             .storage_write(blur_sh::AO_OUT, &mut ao)

@@ -3,7 +3,7 @@
 //! auto exposure (`tonemap[_bloom][_auto].frag`), so a disabled feature binds nothing.
 #![deny(unsafe_code)]
 use crate::gpu_types::TonemapPush;
-use crate::graph::{Graph, Handle, Image};
+use crate::graph::{Graph, Handle, Image, PassId};
 use crate::settings::{ToneOperator, ToneOutput, TonemapSettings};
 use crate::shaders::gen::{fullscreen_vert, tonemap_auto_frag, tonemap_bloom_auto_frag, tonemap_bloom_frag, tonemap_frag as sh};
 use crate::shaders::{Binding, ShaderLibrary};
@@ -61,7 +61,7 @@ impl TonemapPass {
         };
         let strength = i.bloom.map(|(_, k)| if k.is_finite() { k.max(0.0) } else { 0.0 }).unwrap_or(0.0);
         let push = TonemapPush { params: [exposure, s.gamma, s.contrast, s.brightness], mode: [op, s.lut as u32, output, 0], post: [strength, 0.0, 0.0, 0.0] };
-        let mut pass = g.pass("tonemap", PassKind::Graphics).sampled(sh::HDR, i.hdr).sampled(sh::LUT, i.lut);
+        let mut pass = g.pass(PassId::Tonemap, PassKind::Graphics).sampled(sh::HDR, i.hdr).sampled(sh::LUT, i.lut);
         if let Some((bloom, _)) = i.bloom {
             pass = pass.sampled(BLOOM_TEX, bloom);
         }

@@ -3,12 +3,12 @@
 //! at the G-buffer depth and at opacity 0.99.
 #![deny(unsafe_code)]
 use crate::gpu_types::VolumePush;
-use crate::graph::{Graph, Handle, Image};
+use crate::graph::{Graph, Handle, Image, PassId};
 use crate::render::frame_buffers::FrameBuffers;
-use crate::render::volume_gpu::VolumeGpu;
+use crate::render::volume_gpu::{VolumeGpu, VolumeHandles};
 use crate::shaders::gen::volume_accum_comp as sh;
 use crate::shaders::ShaderLibrary;
-use crate::vk::{raw as vk, GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
+use crate::vk::{raw as vk, Access, GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
 
 pub struct VolumeAccumPass {
     pipeline: Pipeline,
@@ -23,14 +23,20 @@ impl VolumeAccumPass {
         self.pipeline.set_layout(sh::VOLUME_TEX.set).unwrap_or_default()
     }
 
-    pub fn add<'a>(&'a self, g: &mut Graph<'a>, hdr: &mut Handle<Image>, depth: &Handle<Image>, frame: &'a FrameBuffers, volumes: Vec<(&'a VolumeGpu, VolumePush)>) {
+    /// Accumulates every volume of the inputs over `hdr` (read and written), behind `depth`.
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: VolumeAccumInputs<'a, '_>) -> VolumeAccumOutputs {
         let p = &self.pipeline;
         let extent = g.output;
-        g.pass("volume_accum", PassKind::Compute)
-            .uniform(sh::FRAME, &frame.constants)
-            .sampled_with(sh::DEPTH_TEX, depth, SamplerInfo::NEAREST_CLAMP)
-            .storage_rw(sh::HDR, hdr)
-            .record(move |ctx| {
+        let mut b = g
+            .pass(PassId::VolumeAccum, PassKind::Compute)
+            .uniform(sh::FRAME, &i.frame.constants)
+            .sampled_with(sh::DEPTH_TEX, i.depth, SamplerInfo::NEAREST_CLAMP)
+            .storage_rw(sh::HDR, i.hdr);
+        for (_, h, _) in &i.volumes {
+            b = b.reads(&h.image, Access::Sampled).reads(&h.bricks, Access::Sampled).reads(&h.coarse, Access::Sampled);
+        }
+        let volumes: Vec<(&'a VolumeGpu, VolumePush)> = i.volumes.iter().map(|(v, _, p)| (*v, *p)).collect();
+        b.record(move |ctx| {
                 ctx.bind(p)?;
                 for (v, push) in &volumes {
                     ctx.rec.bind_set(p, sh::VOLUME_TEX.set, v.accum_set);
@@ -39,5 +45,17 @@ impl VolumeAccumPass {
                 }
                 Ok(())
             });
+        VolumeAccumOutputs
     }
 }
+
+pub struct VolumeAccumInputs<'a, 'h> {
+    /// The lit image (read and written).
+    pub hdr: &'h mut Handle<Image>,
+    pub depth: &'h Handle<Image>,
+    pub frame: &'a FrameBuffers,
+    pub volumes: Vec<(&'a VolumeGpu, &'h VolumeHandles, VolumePush)>,
+}
+
+/// The volumes are accumulated into the `hdr` handle of the inputs (nothing new).
+pub struct VolumeAccumOutputs;

@@ -6,12 +6,12 @@
 #![deny(unsafe_code)]
 use super::gbuffer::{GbufferOutputs, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
 use crate::gpu_types::VolumePush;
-use crate::graph::Graph;
+use crate::graph::{Graph, PassId};
 use crate::render::frame_buffers::FrameBuffers;
-use crate::render::volume_gpu::VolumeGpu;
+use crate::render::volume_gpu::{VolumeGpu, VolumeHandles};
 use crate::shaders::gen::{fullscreen_vert, volume_march_frag as sh, volume_march_vert};
 use crate::shaders::ShaderLibrary;
-use crate::vk::{raw as vk, GfxResult, Gpu, GraphicsDesc, PassKind, Pipeline};
+use crate::vk::{raw as vk, Access, GfxResult, Gpu, GraphicsDesc, PassKind, Pipeline};
 
 pub struct VolumeMarchPass {
     /// Full-screen triangle (camera inside or near the box).
@@ -59,18 +59,25 @@ impl VolumeMarchPass {
         self.pipeline.set_layout(sh::VOLUME_TEX.set).unwrap_or_default()
     }
 
-    /// One pass drawing every volume of `volumes` (with this frame's push constants); `near` is
-    /// the camera's near distance (a box closer than a few times it is drawn full screen).
-    pub fn add<'a>(&'a self, g: &mut Graph<'a>, gbuffer: &mut GbufferOutputs, frame: &'a FrameBuffers, volumes: Vec<(&'a VolumeGpu, VolumePush)>, near: f32) {
+    /// One pass drawing every volume of the inputs (with this frame's push constants).
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: VolumeMarchInputs<'a, '_>) -> VolumeMarchOutputs {
         let (full, boxed) = (&self.pipeline, &self.boxed);
-        g.pass("volume_march", PassKind::Graphics)
+        let gbuffer = i.gbuffer;
+        let near = i.near;
+        let mut b = g
+            .pass(PassId::VolumeMarch, PassKind::Graphics)
             .depth(&mut gbuffer.depth, None)
             .color(&mut gbuffer.normal, None)
             .color(&mut gbuffer.albedo, None)
             .color(&mut gbuffer.material, None)
             .color(&mut gbuffer.emissive, None)
-            .uniform(sh::FRAME, &frame.constants)
-            .record(move |ctx| {
+            .uniform(sh::FRAME, &i.frame.constants);
+        // Set 1 (pooled) of each volume: the volume and its occupancy.
+        for (_, h, _) in &i.volumes {
+            b = b.reads(&h.image, Access::Sampled).reads(&h.bricks, Access::Sampled).reads(&h.coarse, Access::Sampled);
+        }
+        let volumes: Vec<(&'a VolumeGpu, VolumePush)> = i.volumes.iter().map(|(v, _, p)| (*v, *p)).collect();
+        b.record(move |ctx| {
                 for (v, push) in &volumes {
                     // The near plane's corners are within 2 * near of the eye for fov < 120 deg.
                     let outside = camera_outside(push, near * 4.0);
@@ -82,5 +89,19 @@ impl VolumeMarchPass {
                 }
                 Ok(())
             });
+        VolumeMarchOutputs
     }
 }
+
+pub struct VolumeMarchInputs<'a, 'h> {
+    /// The G-buffer drawn into (loaded, depth tested and written).
+    pub gbuffer: &'h mut GbufferOutputs,
+    pub frame: &'a FrameBuffers,
+    /// The volumes, their graph handles and this frame's push constants.
+    pub volumes: Vec<(&'a VolumeGpu, &'h VolumeHandles, VolumePush)>,
+    /// The camera's near distance (a box closer than a few times it is drawn full screen).
+    pub near: f32,
+}
+
+/// The volumes are drawn into the G-buffer handles of the inputs (nothing new).
+pub struct VolumeMarchOutputs;

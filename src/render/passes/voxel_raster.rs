@@ -5,12 +5,12 @@
 #![deny(unsafe_code)]
 use super::gbuffer::{GbufferOutputs, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
 use crate::gpu_types::VolumePush;
-use crate::graph::Graph;
+use crate::graph::{Graph, PassId};
 use crate::render::frame_buffers::FrameBuffers;
-use crate::render::volume_gpu::VolumeGpu;
+use crate::render::volume_gpu::{VolumeGpu, VolumeHandles};
 use crate::shaders::gen::{voxel_raster_frag, voxel_raster_geom as geom, voxel_raster_vert as vert};
 use crate::shaders::ShaderLibrary;
-use crate::vk::{raw as vk, GfxResult, Gpu, GraphicsDesc, PassKind, Pipeline};
+use crate::vk::{raw as vk, Access, GfxResult, Gpu, GraphicsDesc, PassKind, Pipeline};
 
 pub struct VoxelRasterPass {
     pipeline: Pipeline,
@@ -39,24 +39,48 @@ impl VoxelRasterPass {
         self.pipeline.set_layout(vert::VOLUME_TEX.set).unwrap_or_default()
     }
 
-    /// One pass per volume (`voxel_raster`, `voxel_raster.1`, ...): each binds its face list.
-    pub fn add<'a>(&'a self, g: &mut Graph<'a>, gbuffer: &mut GbufferOutputs, frame: &'a FrameBuffers, index: usize, v: &'a VolumeGpu, push: VolumePush) {
+    /// One pass per volume (`voxel_raster`, `voxel_raster.1`, ...): an indirect draw of the
+    /// volume's face list (graph buffers: the draw waits for a build in the same frame).
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: VoxelRasterInputs<'a, '_>) -> VoxelRasterOutputs {
         let p = &self.pipeline;
-        let name = if index == 0 { "voxel_raster".to_string() } else { format!("voxel_raster.{index}") };
-        g.pass(&name, PassKind::Graphics)
-            .depth(&mut gbuffer.depth, None)
-            .color(&mut gbuffer.normal, None)
-            .color(&mut gbuffer.albedo, None)
-            .color(&mut gbuffer.material, None)
-            .color(&mut gbuffer.emissive, None)
-            .uniform(geom::FRAME, &frame.constants)
-            .storage_buffer(vert::FACES, &v.faces)
+        let (v, h, push) = (i.volume, i.handles, i.push);
+        let gb = i.gbuffer;
+        let indirect = h.indirect.clone();
+        g.pass(PassId::VoxelRaster(i.index as u16), PassKind::Graphics)
+            .depth(&mut gb.depth, None)
+            .color(&mut gb.normal, None)
+            .color(&mut gb.albedo, None)
+            .color(&mut gb.material, None)
+            .color(&mut gb.emissive, None)
+            .uniform(geom::FRAME, &i.frame.constants)
+            .storage_read(vert::FACES, &h.faces)
+            .indirect(&h.indirect)
+            // Set 1 (pooled): the volume and its occupancy.
+            .reads(&h.image, Access::Sampled)
+            .reads(&h.bricks, Access::Sampled)
+            .reads(&h.coarse, Access::Sampled)
             .record(move |ctx| {
                 ctx.bind(p)?;
                 ctx.rec.bind_set(p, vert::VOLUME_TEX.set, v.raster_set);
                 ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
-                ctx.rec.draw_indirect(&v.indirect);
+                let args = ctx.buffer(&indirect)?;
+                v.draw_faces(ctx.rec, args);
                 Ok(())
             });
+        VoxelRasterOutputs
     }
 }
+
+pub struct VoxelRasterInputs<'a, 'h> {
+    /// The G-buffer drawn into (loaded, depth tested and written).
+    pub gbuffer: &'h mut GbufferOutputs,
+    pub frame: &'a FrameBuffers,
+    /// Which volume of the frame (the pass index).
+    pub index: usize,
+    pub volume: &'a VolumeGpu,
+    pub handles: &'h VolumeHandles,
+    pub push: VolumePush,
+}
+
+/// The cubes are drawn into the G-buffer handles of the inputs (nothing new).
+pub struct VoxelRasterOutputs;

@@ -4,8 +4,8 @@
 #![deny(unsafe_code)]
 use super::shadow::SHADOW_FORMAT;
 use crate::gpu_types::{VolumePush, VoxelShadowPush};
-use crate::graph::{Graph, Handle, Image};
-use crate::render::volume_gpu::VolumeGpu;
+use crate::graph::{Graph, Handle, Image, PassId};
+use crate::render::volume_gpu::{VolumeGpu, VolumeHandles};
 use crate::settings::ShadowSettings;
 use crate::shaders::gen::{voxel_shadow_geom as geom, voxel_shadow_vert as vert};
 use crate::shaders::ShaderLibrary;
@@ -34,24 +34,55 @@ impl VoxelShadowPass {
         Ok(Self { pipeline })
     }
 
-    /// One pass per volume (`voxel_shadow`, `voxel_shadow.1`, ...) into `map` (loaded), drawn
-    /// into every atlas cell (`cells`: the cells' light matrices, `side`: a cell's side, as the
-    /// mesh shadow pass); `push.origin` is relative to the shadow map's origin.
-    #[allow(clippy::too_many_arguments)]
-    pub fn add<'a>(&'a self, g: &mut Graph<'a>, map: &mut Handle<Image>, cells: &'a [glam::Mat4], side: u32, index: usize, v: &'a VolumeGpu, push: VolumePush, s: &ShadowSettings) {
+    /// One pass per volume (`voxel_shadow`, `voxel_shadow.1`, ...) into the map (loaded),
+    /// drawn into every atlas cell (as the mesh shadow pass); `push.origin` is relative to the
+    /// shadow map's origin. With `blocks`, only those blocks of the volume's face lists (a
+    /// streamed terrain's chunks that arrived since the map was rendered: depth testing makes
+    /// adding them equal to a full render).
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: VoxelShadowInputs<'a, '_>, s: &ShadowSettings) -> VoxelShadowOutputs {
         let p = &self.pipeline;
         let (bias_c, bias_s) = (s.bias_constant, s.bias_slope);
-        let name = if index == 0 { "voxel_shadow".to_string() } else { format!("voxel_shadow.{index}") };
-        g.pass(&name, PassKind::Graphics).depth(map, None).storage_buffer(vert::FACES, &v.faces).record(move |ctx| {
-            ctx.bind(p)?;
-            ctx.rec.set_depth_bias(bias_c, bias_s);
-            for (c, view_proj) in cells.iter().enumerate() {
-                ctx.rec.set_viewport_rect(c as u32 * side, 0, side, side);
-                let cell = VoxelShadowPush { light_view_proj: view_proj.to_cols_array_2d(), origin: push.origin, voxel_size: push.voxel_size, params: push.params };
-                ctx.rec.push_constants(p, bytemuck::bytes_of(&cell))?;
-                ctx.rec.draw_indirect(&v.indirect);
-            }
-            Ok(())
-        });
+        let (cells, side, push) = (i.cells, i.side, i.push);
+        let indirect = i.handles.indirect.clone();
+        let (v, blocks) = (i.volume, i.blocks);
+        g.pass(PassId::VoxelShadow(i.index as u16), PassKind::Graphics)
+            .depth(i.map, None)
+            .storage_read(vert::FACES, &i.handles.faces)
+            .indirect(&i.handles.indirect)
+            .record(move |ctx| {
+                ctx.bind(p)?;
+                ctx.rec.set_depth_bias(bias_c, bias_s);
+                let args = ctx.buffer(&indirect)?;
+                for (c, view_proj) in cells.iter().enumerate() {
+                    ctx.rec.set_viewport_rect(c as u32 * side, 0, side, side);
+                    let cell = VoxelShadowPush { light_view_proj: view_proj.to_cols_array_2d(), origin: push.origin, voxel_size: push.voxel_size, params: push.params };
+                    ctx.rec.push_constants(p, bytemuck::bytes_of(&cell))?;
+                    match &blocks {
+                        Some(b) => v.draw_face_blocks(ctx.rec, args, b),
+                        None => v.draw_faces(ctx.rec, args),
+                    }
+                }
+                Ok(())
+            });
+        VoxelShadowOutputs
     }
 }
+
+pub struct VoxelShadowInputs<'a, 'h> {
+    /// The shadow map (loaded, depth written).
+    pub map: &'h mut Handle<Image>,
+    /// The atlas cells' light matrices and a cell's side.
+    pub cells: &'a [glam::Mat4],
+    pub side: u32,
+    /// Which volume of the frame (the pass index).
+    pub index: usize,
+    pub handles: &'h VolumeHandles,
+    /// The volume (how its face lists' draws lie in the indirect buffer).
+    pub volume: &'a VolumeGpu,
+    /// Only these blocks of its face lists (None: all).
+    pub blocks: Option<Vec<u32>>,
+    pub push: VolumePush,
+}
+
+/// The faces are drawn into the map handle of the inputs (nothing new).
+pub struct VoxelShadowOutputs;

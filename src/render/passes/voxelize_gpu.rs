@@ -9,7 +9,7 @@
 //! therefore a superset of the CPU exact set (same grid, same closed-box rule).
 #![deny(unsafe_code)]
 use crate::gpu_types::{VoxelizePush, VoxelizeVertex};
-use crate::graph::{Executor, Graph, Handle, Image};
+use crate::graph::{Executor, Graph, Handle, Image, PassId};
 use crate::render::voxel_volume::{VolumeReadback, VoxelVolume, VoxelizeGeometry};
 use crate::shaders::gen::{voxelize_frag, voxelize_geom, voxelize_hw_geom, voxelize_vert};
 use crate::shaders::ShaderLibrary;
@@ -108,7 +108,7 @@ impl VoxelizeGpuPass {
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: VoxelizeGpuInputs<'a>, s: &VoxelizeGpuSettings) -> VoxelizeGpuOutputs {
         let (mut color, mut normal) = (i.color, i.normal);
         let (hc, hn) = (color.clone(), normal.clone());
-        g.pass("voxelize_gpu.clear", PassKind::Transfer).transfer_dst(&mut color).transfer_dst(&mut normal).record(move |ctx| {
+        g.pass(PassId::VoxelizeClear, PassKind::Transfer).transfer_dst(&mut color).transfer_dst(&mut normal).record(move |ctx| {
             for h in [&hc, &hn] {
                 ctx.rec.clear_color_image_u32(ctx.image(h)?.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, 0);
             }
@@ -124,7 +124,7 @@ impl VoxelizeGpuPass {
         };
         let geo = i.geometry;
         let p = &self.pipeline;
-        g.pass("voxelize_gpu", PassKind::Graphics)
+        g.pass(PassId::Voxelize, PassKind::Graphics)
             .storage_rw(voxelize_frag::COLOR_VOLUME, &mut color)
             .storage_rw(voxelize_frag::NORMAL_VOLUME, &mut normal)
             .render_area(vk::Extent2D { width: side, height: side })
@@ -178,7 +178,7 @@ impl VoxelizeGpuPass {
         }
         gpu.one_shot(|rec| executor.execute(g, rec, 0).map(|_| ()))?;
         executor.frame_finished(0, gpu.shared.current_frame());
-        let ms = |name: &str| executor.timings.iter().find(|(n, _)| n == name).map(|(_, t)| *t).unwrap_or(f64::NAN);
+        let ms = |p: PassId| executor.timing(p).unwrap_or(f64::NAN);
         let readback = match &buffers {
             Some((bc, bn)) => Some(VolumeReadback {
                 dims: volume.dims,
@@ -187,7 +187,7 @@ impl VoxelizeGpuPass {
             }),
             None => None,
         };
-        Ok(VoxelizeGpuRun { clear_ms: ms("voxelize_gpu.clear"), voxelize_ms: ms("voxelize_gpu"), readback })
+        Ok(VoxelizeGpuRun { clear_ms: ms(PassId::VoxelizeClear), voxelize_ms: ms(PassId::Voxelize), readback })
     }
 }
 
@@ -195,10 +195,21 @@ impl VoxelizeGpuPass {
 fn add_readback<'a>(g: &mut Graph<'a>, out: &VoxelizeGpuOutputs, dims: [u32; 3], color: &'a Buffer, normal: &'a Buffer) {
     let (hc, hn) = (out.color.clone(), out.normal.clone());
     let extent = vk::Extent3D { width: dims[0], height: dims[1], depth: dims[2] };
-    g.pass("voxelize_gpu.readback", PassKind::Transfer).transfer_src(&out.color).transfer_src(&out.normal).side_effect().record(move |ctx| {
-        ctx.rec.copy_image3d_to_buffer(ctx.image(&hc)?.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, extent, color);
-        ctx.rec.copy_image3d_to_buffer(ctx.image(&hn)?.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, extent, normal);
-        ctx.rec.host_read_barrier();
-        Ok(())
-    });
+    // Graph buffers: the exports publish the copies to the host.
+    let mut bc = g.import_buffer("voxelize.readback.color", crate::graph::ImportedBuffer::owned(color));
+    let mut bn = g.import_buffer("voxelize.readback.normal", crate::graph::ImportedBuffer::owned(normal));
+    let (rc, rn) = (bc.clone(), bn.clone());
+    g.pass(PassId::VoxelizeReadback, PassKind::Transfer)
+        .transfer_src(&out.color)
+        .transfer_src(&out.normal)
+        .transfer_dst(&mut bc)
+        .transfer_dst(&mut bn)
+        .side_effect()
+        .record(move |ctx| {
+            ctx.rec.copy_image3d_to_buffer(ctx.image(&hc)?.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, extent, ctx.buffer(&rc)?);
+            ctx.rec.copy_image3d_to_buffer(ctx.image(&hn)?.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, extent, ctx.buffer(&rn)?);
+            Ok(())
+        });
+    g.export(&bc, crate::vk::Access::HostRead);
+    g.export(&bn, crate::vk::Access::HostRead);
 }

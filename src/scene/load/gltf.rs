@@ -20,21 +20,209 @@ use crate::scene::texture::{Filter, SamplerDesc, TextureRef, Wrap};
 /// Extensions this loader understands (a file that *requires* another one is rejected).
 pub const SUPPORTED_REQUIRED_EXTENSIONS: &[&str] = &["KHR_materials_emissive_strength"];
 
-fn read_uri(path: &Path, base: &Path, uri: &str, what: &str) -> Result<Vec<u8>, LoadError> {
+fn read_uri(path: &Path, uri: &str, what: &str) -> Result<Vec<u8>, LoadError> {
     if uri.starts_with("data:") {
         gltf::buffer::Data::from_source(gltf::buffer::Source::Uri(uri), None)
             .map(|d| d.0)
             .map_err(|e| LoadError::malformed(path, format!("{what}: bad data URI: {e}")))
-    } else if uri.contains(':') {
-        Err(LoadError::unsupported(path, format!("{what}: URI scheme of '{uri}' (only relative paths and data: URIs)")))
     } else {
-        let p = base.join(percent_decode(uri));
-        std::fs::read(&p).map_err(|e| LoadError::io(&p, e))
+        let p = referenced_path(path, uri, what)?;
+        std::fs::read(&p).map_err(|e| LoadError::io(&p, e).in_file(path, what))
     }
 }
 
+/// The file a relative URI names (percent-decoded, inside the model's folder unless outside
+/// paths are allowed); other URI schemes are unsupported.
+fn referenced_path(path: &Path, uri: &str, what: &str) -> Result<PathBuf, LoadError> {
+    if uri.contains(':') {
+        return Err(LoadError::unsupported(path, format!("{what}: URI scheme of '{uri}' (only relative paths and data: URIs)")));
+    }
+    super::paths::resolve(path, &percent_decode(uri)).map_err(|r| LoadError::malformed(path, format!("{what}: {r}")))
+}
+
+/// The GLB header's total length must cover the 12-byte header and fit the file: the `gltf`
+/// crate subtracts 12 from it unchecked (found by fuzzing: a length below 12 overflowed).
+fn check_glb_header(path: &Path, b: &[u8]) -> Result<(), LoadError> {
+    if !b.starts_with(b"glTF") {
+        return Ok(());
+    }
+    if b.len() < 12 {
+        return Err(LoadError::malformed(path, format!("truncated GLB: {} bytes, the header needs 12", b.len())));
+    }
+    let length = u32::from_le_bytes([b[8], b[9], b[10], b[11]]) as usize;
+    if length < 12 {
+        return Err(LoadError::malformed(path, format!("GLB header declares a total length of {length} bytes, less than the header itself (12)")));
+    }
+    if length > b.len() {
+        return Err(LoadError::malformed(path, format!("truncated GLB: the header declares {length} bytes, the file has {}", b.len())));
+    }
+    Ok(())
+}
+
+/// Every index in the JSON (accessors, buffer views, buffers, images, samplers, textures,
+/// materials, meshes, nodes, cameras) must name an existing object; checked before the `gltf`
+/// crate's accessors, which unwrap them, are called. The message names the JSON path.
+fn check_indices(root: &gltf::json::Root) -> Result<(), String> {
+    fn idx<T>(at: &str, what: &str, i: gltf::json::Index<T>, len: usize) -> Result<(), String> {
+        if i.value() < len {
+            Ok(())
+        } else {
+            Err(format!("{at}: {what} {} does not exist (the file has {len})", i.value()))
+        }
+    }
+    let (na, nv, nb) = (root.accessors.len(), root.buffer_views.len(), root.buffers.len());
+    for (i, v) in root.buffer_views.iter().enumerate() {
+        idx(&format!("bufferViews[{i}].buffer"), "buffer", v.buffer, nb)?;
+    }
+    for (i, a) in root.accessors.iter().enumerate() {
+        if let Some(v) = a.buffer_view {
+            idx(&format!("accessors[{i}].bufferView"), "bufferView", v, nv)?;
+        }
+        if let Some(sp) = &a.sparse {
+            idx(&format!("accessors[{i}].sparse.indices.bufferView"), "bufferView", sp.indices.buffer_view, nv)?;
+            idx(&format!("accessors[{i}].sparse.values.bufferView"), "bufferView", sp.values.buffer_view, nv)?;
+        }
+    }
+    for (i, img) in root.images.iter().enumerate() {
+        if let Some(v) = img.buffer_view {
+            idx(&format!("images[{i}].bufferView"), "bufferView", v, nv)?;
+        }
+    }
+    for (i, t) in root.textures.iter().enumerate() {
+        idx(&format!("textures[{i}].source"), "image", t.source, root.images.len())?;
+        if let Some(sm) = t.sampler {
+            idx(&format!("textures[{i}].sampler"), "sampler", sm, root.samplers.len())?;
+        }
+    }
+    let nt = root.textures.len();
+    for (i, m) in root.materials.iter().enumerate() {
+        let pbr = &m.pbr_metallic_roughness;
+        let infos = [
+            ("pbrMetallicRoughness.baseColorTexture", pbr.base_color_texture.as_ref().map(|t| t.index)),
+            ("pbrMetallicRoughness.metallicRoughnessTexture", pbr.metallic_roughness_texture.as_ref().map(|t| t.index)),
+            ("emissiveTexture", m.emissive_texture.as_ref().map(|t| t.index)),
+        ];
+        for (field, t) in infos {
+            if let Some(t) = t {
+                idx(&format!("materials[{i}].{field}.index"), "texture", t, nt)?;
+            }
+        }
+        if let Some(t) = &m.normal_texture {
+            idx(&format!("materials[{i}].normalTexture.index"), "texture", t.index, nt)?;
+        }
+        if let Some(t) = &m.occlusion_texture {
+            idx(&format!("materials[{i}].occlusionTexture.index"), "texture", t.index, nt)?;
+        }
+    }
+    for (i, mesh) in root.meshes.iter().enumerate() {
+        for (j, p) in mesh.primitives.iter().enumerate() {
+            let at = format!("meshes[{i}].primitives[{j}]");
+            for (sem, a) in &p.attributes {
+                let name = match sem {
+                    gltf::json::validation::Checked::Valid(s) => s.to_string(),
+                    gltf::json::validation::Checked::Invalid => "?".into(),
+                };
+                idx(&format!("{at}.attributes.{name}"), "accessor", *a, na)?;
+            }
+            if let Some(a) = p.indices {
+                idx(&format!("{at}.indices"), "accessor", a, na)?;
+            }
+            if let Some(m) = p.material {
+                idx(&format!("{at}.material"), "material", m, root.materials.len())?;
+            }
+            for (k, t) in p.targets.iter().flatten().enumerate() {
+                for a in [t.positions, t.normals, t.tangents].into_iter().flatten() {
+                    idx(&format!("{at}.targets[{k}]"), "accessor", a, na)?;
+                }
+            }
+        }
+    }
+    let nn = root.nodes.len();
+    for (i, n) in root.nodes.iter().enumerate() {
+        if let Some(m) = n.mesh {
+            idx(&format!("nodes[{i}].mesh"), "mesh", m, root.meshes.len())?;
+        }
+        if let Some(c) = n.camera {
+            idx(&format!("nodes[{i}].camera"), "camera", c, root.cameras.len())?;
+        }
+        for c in n.children.iter().flatten() {
+            idx(&format!("nodes[{i}].children"), "node", *c, nn)?;
+        }
+    }
+    for (i, sc) in root.scenes.iter().enumerate() {
+        for n in &sc.nodes {
+            idx(&format!("scenes[{i}].nodes"), "node", *n, nn)?;
+        }
+    }
+    if let Some(sc) = root.scene {
+        idx("scene", "scene", sc, root.scenes.len())?;
+    }
+    Ok(())
+}
+
+fn node_label(root: &gltf::json::Root, i: usize) -> String {
+    match root.nodes.get(i).and_then(|n| n.name.as_deref()) {
+        Some(name) => format!("node {i} '{name}'"),
+        None => format!("node {i}"),
+    }
+}
+
+/// glTF nodes must form disjoint trees (a forest): every node has at most one parent, no node
+/// is its own ancestor, and scene roots have no parent. The error names the node.
+fn check_forest(root: &gltf::json::Root) -> Result<(), String> {
+    let n = root.nodes.len();
+    let mut parent: Vec<Option<usize>> = vec![None; n];
+    for (p, node) in root.nodes.iter().enumerate() {
+        for c in node.children.iter().flatten() {
+            let c = c.value();
+            if c == p {
+                return Err(format!("{} lists itself as a child (the node graph must be a forest)", node_label(root, c)));
+            }
+            if let Some(q) = parent[c] {
+                let how = if q == p { "twice by the same parent".to_string() } else { format!("by {} and {}", node_label(root, q), node_label(root, p)) };
+                return Err(format!("{} is a child {how} (the node graph must be a forest)", node_label(root, c)));
+            }
+            parent[c] = Some(p);
+        }
+    }
+    // With at most one parent each, a node is on a cycle iff walking up never ends.
+    let mut state = vec![0u8; n]; // 0 unknown, 1 on the current walk, 2 reaches a root
+    for start in 0..n {
+        let mut path = Vec::new();
+        let mut i = start;
+        loop {
+            match state[i] {
+                2 => break,
+                1 => return Err(format!("{} is its own ancestor (a cycle; the node graph must be a forest)", node_label(root, i))),
+                _ => {}
+            }
+            state[i] = 1;
+            path.push(i);
+            match parent[i] {
+                Some(p) => i = p,
+                None => break,
+            }
+        }
+        for j in path {
+            state[j] = 2;
+        }
+    }
+    for (s, sc) in root.scenes.iter().enumerate() {
+        let mut seen = std::collections::HashSet::new();
+        for r in &sc.nodes {
+            let r = r.value();
+            if let Some(p) = parent[r] {
+                return Err(format!("scene {s} lists {} as a root, but it is a child of {}", node_label(root, r), node_label(root, p)));
+            }
+            if !seen.insert(r) {
+                return Err(format!("scene {s} lists {} twice", node_label(root, r)));
+            }
+        }
+    }
+    Ok(())
+}
+
 fn load_buffers(path: &Path, doc: &gltf::Document, mut blob: Option<Vec<u8>>) -> Result<Vec<Vec<u8>>, LoadError> {
-    let base = path.parent().unwrap_or(Path::new("."));
     let mut out = Vec::new();
     for b in doc.buffers() {
         let what = format!("buffer {}{}", b.index(), b.name().map(|n| format!(" '{n}'")).unwrap_or_default());
@@ -42,7 +230,7 @@ fn load_buffers(path: &Path, doc: &gltf::Document, mut blob: Option<Vec<u8>>) ->
             gltf::buffer::Source::Bin => blob
                 .take()
                 .ok_or_else(|| LoadError::malformed(path, format!("{what} refers to the GLB binary chunk, which is missing")))?,
-            gltf::buffer::Source::Uri(uri) => read_uri(path, base, uri, &what)?,
+            gltf::buffer::Source::Uri(uri) => read_uri(path, uri, &what)?,
         };
         if data.len() < b.length() {
             return Err(LoadError::malformed(path, format!("{what} has {} bytes but declares byteLength {}", data.len(), b.length())));
@@ -195,7 +383,7 @@ fn material(m: &gltf::Material) -> Material {
 fn triangle_list(path: &Path, ctx: &str, mode: Mode, idx: Vec<u32>) -> Result<Vec<u32>, LoadError> {
     match mode {
         Mode::Triangles => {
-            if idx.len() % 3 != 0 {
+            if !idx.len().is_multiple_of(3) {
                 return Err(LoadError::malformed(path, format!("{ctx}: {} indices is not a whole number of triangles", idx.len())));
             }
             Ok(idx)
@@ -327,7 +515,6 @@ fn node_local(t: gltf::scene::Transform) -> DAffine3 {
 }
 
 fn image_source(path: &Path, buffers: &[Vec<u8>], img: &gltf::Image) -> Result<(TextureSource, String), LoadError> {
-    let base = path.parent().unwrap_or(Path::new("."));
     let label = format!("image {}", img.index());
     let origin = || PathBuf::from(format!("{}#image{}", path.display(), img.index()));
     match img.source() {
@@ -341,17 +528,16 @@ fn image_source(path: &Path, buffers: &[Vec<u8>], img: &gltf::Image) -> Result<(
         }
         gltf::image::Source::Uri { uri, mime_type } => {
             if uri.starts_with("data:") {
-                let bytes = read_uri(path, base, uri, &label)?;
+                let bytes = read_uri(path, uri, &label)?;
                 let mime = mime_type
                     .map(str::to_string)
                     .or_else(|| uri.strip_prefix("data:").and_then(|r| r.split([';', ',']).next()).map(str::to_string));
                 let name = img.name().map(str::to_string).unwrap_or_else(|| format!("image{}", img.index()));
                 Ok((TextureSource::Embedded { origin: origin(), bytes: Arc::from(bytes), mime }, name))
-            } else if uri.contains(':') {
-                Err(LoadError::unsupported(path, format!("{label}: URI scheme of '{uri}' (only relative paths and data: URIs)")))
             } else {
+                let file = referenced_path(path, uri, &label)?;
                 let name = img.name().map(str::to_string).unwrap_or_else(|| uri.to_string());
-                Ok((TextureSource::File(base.join(percent_decode(uri))), name))
+                Ok((TextureSource::File(file), name))
             }
         }
     }
@@ -360,8 +546,19 @@ fn image_source(path: &Path, buffers: &[Vec<u8>], img: &gltf::Image) -> Result<(
 /// Loads a .gltf or .glb file (see the module docs).
 pub fn load(path: &Path) -> Result<(Scene, Vec<PendingTexture>), LoadError> {
     let bytes = std::fs::read(path).map_err(|e| LoadError::io(path, e))?;
-    let gltf::Gltf { document: doc, blob } =
-        gltf::Gltf::from_slice(&bytes).map_err(|e| LoadError::malformed(path, format!("invalid glTF: {e}")))?;
+    load_bytes(path, &bytes)
+}
+
+/// Loads a .gltf or .glb held in memory; `path` names it in errors and anchors its relative
+/// URIs (the fuzz targets call this).
+pub fn load_bytes(path: &Path, bytes: &[u8]) -> Result<(Scene, Vec<PendingTexture>), LoadError> {
+    check_glb_header(path, bytes)?;
+    let gltf::Gltf { document: raw, blob } =
+        gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| LoadError::malformed(path, format!("invalid glTF: {e}")))?;
+    let json = raw.into_json();
+    check_indices(&json).map_err(|r| LoadError::malformed(path, r))?;
+    check_forest(&json).map_err(|r| LoadError::malformed(path, r))?;
+    let doc = gltf::Document::from_json(json).map_err(|e| LoadError::malformed(path, e.to_string()))?;
     for ext in doc.extensions_required() {
         if !SUPPORTED_REQUIRED_EXTENSIONS.contains(&ext) {
             return Err(LoadError::unsupported(path, format!("required extension {ext}")));
@@ -451,7 +648,7 @@ pub fn load(path: &Path) -> Result<(Scene, Vec<PendingTexture>), LoadError> {
     let mut pending = Vec::new();
     for img in doc.images() {
         let (source, name) = image_source(path, &buffers, &img)?;
-        pending.push(PendingTexture { index: img.index(), source, name });
+        pending.push(PendingTexture { index: img.index(), source, name, owner: path.to_path_buf() });
         scene.textures.push(None);
     }
     Ok((scene, pending))

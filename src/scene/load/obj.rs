@@ -51,17 +51,28 @@ pub(crate) fn parse_map(s: &str) -> Option<MapSpec> {
 }
 
 struct Textures<'a> {
-    base: &'a Path,
+    /// The OBJ file (texture paths are relative to its folder).
+    obj: &'a Path,
     by_path: HashMap<PathBuf, usize>,
     pending: Vec<PendingTexture>,
+    /// The first texture path refused by the outside-path rule.
+    refused: Option<String>,
 }
 
 impl Textures<'_> {
     fn get(&mut self, file: &str, srgb: bool) -> TextureRef {
-        let p = self.base.join(file.replace('\\', "/"));
+        let written = file.replace('\\', "/");
+        let p = match super::paths::resolve(self.obj, &written) {
+            Ok(p) => p,
+            Err(r) => {
+                self.refused.get_or_insert(format!("texture {r}"));
+                self.obj.with_file_name(&written)
+            }
+        };
         let next = self.by_path.len();
+        let owner = self.obj.to_path_buf();
         let index = *self.by_path.entry(p.clone()).or_insert_with(|| {
-            self.pending.push(PendingTexture { index: next, source: TextureSource::File(p), name: file.to_string() });
+            self.pending.push(PendingTexture { index: next, source: TextureSource::File(p), name: file.to_string(), owner });
             next
         });
         TextureRef::new(index, srgb)
@@ -131,19 +142,95 @@ pub fn load(path: &Path) -> Result<(Scene, Vec<PendingTexture>), LoadError> {
     if !path.is_file() {
         return Err(LoadError::NotFound { path: path.to_path_buf() });
     }
+    let bytes = std::fs::read(path).map_err(|e| LoadError::io(path, e))?;
+    load_bytes(path, &bytes)
+}
+
+/// Face (and line / point) indices must name an existing position, texture coordinate or
+/// normal: 1..=count, or a negative index relative to those defined so far. tobj multiplies
+/// them unchecked (found by fuzzing: a relative index before the first normal overflowed), so
+/// they are checked here first, naming the line.
+fn check_indices(path: &Path, bytes: &[u8]) -> Result<(), LoadError> {
+    let text = String::from_utf8_lossy(bytes);
+    let kind = |l: &str| match l.split_whitespace().next() {
+        Some("v") => Some(0),
+        Some("vt") => Some(1),
+        Some("vn") => Some(2),
+        _ => None,
+    };
+    let mut total = [0i64; 3];
+    for l in text.lines() {
+        if let Some(k) = kind(l) {
+            total[k] += 1;
+        }
+    }
+    const WHAT: [&str; 3] = ["position", "texture coordinate", "normal"];
+    let mut so_far = [0i64; 3];
+    for (n, l) in text.lines().enumerate() {
+        let mut words = l.split_whitespace();
+        match words.next() {
+            Some("f" | "l" | "p") => {}
+            _ => {
+                if let Some(k) = kind(l) {
+                    so_far[k] += 1;
+                }
+                continue;
+            }
+        }
+        for vertex in words {
+            for (k, idx) in vertex.split('/').enumerate().take(3) {
+                let Ok(i) = idx.parse::<i64>() else { continue }; // empty or not a number: tobj reports it
+                let bad = |why: String| LoadError::malformed(path, format!("line {}: {} index {i} {why}", n + 1, WHAT[k]));
+                if i == 0 {
+                    return Err(bad("(OBJ indices start at 1)".into()));
+                }
+                if i < 0 && so_far[k] + i < 0 {
+                    return Err(bad(format!("refers before the first one ({} defined so far)", so_far[k])));
+                }
+                if i > total[k] {
+                    return Err(bad(format!("is beyond the {} in the file", total[k])));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Loads an OBJ held in memory; `path` names it in errors and anchors `mtllib` and texture
+/// names (the fuzz targets call this).
+pub fn load_bytes(path: &Path, bytes: &[u8]) -> Result<(Scene, Vec<PendingTexture>), LoadError> {
+    check_indices(path, bytes)?;
+    load_reader(path, &mut std::io::Cursor::new(bytes))
+}
+
+fn load_reader(path: &Path, reader: &mut impl std::io::BufRead) -> Result<(Scene, Vec<PendingTexture>), LoadError> {
     let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
-    let (models, mats) = tobj::load_obj(path, &opts).map_err(|e| match e {
+    // `mtllib` names are resolved here so that the outside-path rule applies to them too.
+    let mtl_refused = std::cell::RefCell::new(None::<String>);
+    let loaded = tobj::load_obj_buf(reader, &opts, |mtl: &Path| match super::paths::resolve(path, &mtl.to_string_lossy()) {
+        Ok(full) => tobj::load_mtl(full),
+        Err(r) => {
+            mtl_refused.borrow_mut().get_or_insert(format!("mtllib {r}"));
+            Err(tobj::LoadError::OpenFileFailed)
+        }
+    });
+    if let Some(r) = mtl_refused.into_inner() {
+        return Err(LoadError::malformed(path, r));
+    }
+    let (models, mats) = loaded.map_err(|e| match e {
         tobj::LoadError::OpenFileFailed => LoadError::NotFound { path: path.to_path_buf() },
         tobj::LoadError::ReadError => LoadError::Io { path: path.to_path_buf(), source: std::io::Error::other("read failed") },
         other => LoadError::malformed(path, format!("invalid OBJ: {other}")),
     })?;
-    let base = path.parent().unwrap_or(Path::new("."));
-    let mut tex = Textures { base, by_path: HashMap::new(), pending: Vec::new() };
+    let mut tex = Textures { obj: path, by_path: HashMap::new(), pending: Vec::new(), refused: None };
     let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("obj").to_string();
     let mut scene = Scene::new(stem.clone());
     match mats {
         Ok(ms) => scene.materials = ms.iter().map(|m| material(m, &mut tex)).collect(),
         Err(e) => log::warn!("{}: no usable MTL ({e}); using a default material", path.display()),
+    }
+    if let Some(r) = tex.refused.take() {
+        return Err(LoadError::malformed(path, r));
     }
     let default_material = scene.materials.len();
     let mut needs_default = false;

@@ -18,9 +18,25 @@ pub enum IoError {
     Field { path: PathBuf, field: String, message: String },
     #[error("{path}: {message}")]
     Other { path: PathBuf, message: String },
+    /// The file named inside `path` (the raw samples behind a `.dat` or `.nhdr` header) failed.
+    #[error("{path}: {what}: {source}")]
+    Referenced { path: PathBuf, what: String, source: Box<IoError> },
 }
 
 impl IoError {
+    /// The top-level file the error belongs to.
+    pub fn path(&self) -> &Path {
+        match self {
+            IoError::Io { path, .. } | IoError::Format { path, .. } | IoError::Field { path, .. } | IoError::Other { path, .. } | IoError::Referenced { path, .. } => path,
+        }
+    }
+    /// Wraps an error about a file named inside `top` (no-op when it is about `top` itself).
+    pub fn in_file(self, top: &Path, what: impl Into<String>) -> Self {
+        if self.path() == top {
+            return self;
+        }
+        IoError::Referenced { path: top.to_path_buf(), what: what.into(), source: Box::new(self) }
+    }
     pub fn format(path: &Path, offset: u64, message: impl Into<String>) -> Self {
         IoError::Format { path: path.to_path_buf(), offset, message: message.into() }
     }

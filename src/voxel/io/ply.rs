@@ -155,6 +155,11 @@ pub fn parse_ply(path: &Path, b: &[u8]) -> Result<PointCloud, IoError> {
                 let (Some(name), Some(count)) = (t.get(1), t.get(2).and_then(|c| c.parse().ok())) else {
                     return Err(IoError::field(path, "element", format!("malformed '{line}'")));
                 };
+                // one vertex element (found by fuzzing: a second one mixed points with and
+                // without colours)
+                if *name == "vertex" && elems.iter().any(|e| e.name == "vertex") {
+                    return Err(IoError::field(path, "element", "'vertex' declared twice"));
+                }
                 elems.push(Element { name: name.to_string(), count, props: Vec::new() });
             }
             Some("property") => {
@@ -184,10 +189,29 @@ pub fn parse_ply(path: &Path, b: &[u8]) -> Result<PointCloud, IoError> {
             return Err(IoError::field(path, "vertex", "needs x, y and z properties"));
         }
         let has_rgb = is_vertex && rgb[..3].iter().all(|i| i.is_some());
+        if e.props.is_empty() {
+            continue; // rows without properties occupy no bytes
+        }
+        // Every row takes at least this many bytes, so the count the header declares is
+        // checked against the bytes really left before anything is reserved or read.
+        let min_row = match fmt {
+            Format::Ascii => 2 * e.props.len(),
+            _ => e.props.iter().map(|p| match p {
+                Prop::Scalar(t, _) => t.size(),
+                Prop::List(ct, _) => ct.size(),
+            }).sum(),
+        };
+        let left = b.len().saturating_sub(r.o);
+        if e.count.checked_mul(min_row).is_none_or(|need| need > left + usize::from(fmt == Format::Ascii)) {
+            return Err(r.err(format!(
+                "truncated: element '{}' declares {} rows of at least {min_row} bytes, but {left} bytes are left",
+                e.name, e.count
+            )));
+        }
         if is_vertex {
-            pc.positions.reserve(e.count.min(1 << 26));
+            pc.positions.reserve(e.count);
             if has_rgb {
-                pc.colors = Some(Vec::new());
+                pc.colors = Some(Vec::with_capacity(e.count));
             }
         }
         let mut vals = vec![0f64; e.props.len()];
@@ -252,7 +276,7 @@ pub fn points_to_voxels(pc: &PointCloud, voxel_size: f32) -> Option<(BrickMap, [
         return None;
     }
     let dims = [0, 1, 2].map(|k| (((hi[k] - lo[k]) / voxel_size).floor() as u32).saturating_add(1));
-    if dims.iter().any(|&d| d > 1 << 24) {
+    if dims.iter().any(|&d| d > crate::voxel::bricks::MAX_SIDE) {
         return None; // beyond the brick map's address range
     }
     let mut m = BrickMap::new(dims);

@@ -121,11 +121,32 @@ fn parse_dims(path: &Path, field: &str, v: &str) -> Result<[u32; 3], IoError> {
     Ok([d[0], d[1], d[2]])
 }
 
-/// Inviwo `.dat`: `ObjectFileName`, `Resolution`, `Format`, optional `ByteOrder`
-/// (`LittleEndian`/`BigEndian`), `ByteOffset`.
-pub fn load_dat(path: &Path) -> Result<DensityGrid, IoError> {
-    let b = read_file(path)?;
-    let text = header_text(path, &b)?;
+/// Where a header's samples are: in another file, or in the header file after `offset`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SampleSource {
+    /// A file named by the header (`ObjectFileName`, NRRD `data file`), resolved against the
+    /// header's folder; the field names which header field named it.
+    File { path: PathBuf, field: &'static str },
+    /// Attached NRRD data (the samples follow the header in the same file).
+    Attached,
+}
+
+/// A parsed volume header: where the samples are and how to read them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VolumeHeader {
+    pub source: SampleSource,
+    pub spec: RawSpec,
+}
+
+fn referenced(path: &Path, field: &'static str, written: &str) -> Result<SampleSource, IoError> {
+    let p = crate::scene::load::paths::resolve(path, written).map_err(|r| IoError::field(path, field, r))?;
+    Ok(SampleSource::File { path: p, field })
+}
+
+/// Parses an Inviwo `.dat` header: `ObjectFileName`, `Resolution`, `Format`, optional
+/// `ByteOrder` (`LittleEndian`/`BigEndian`), `ByteOffset`.
+pub fn parse_dat(path: &Path, b: &[u8]) -> Result<VolumeHeader, IoError> {
+    let text = header_text(path, b)?;
     let mut file = None;
     let mut dims = None;
     let mut ty = None;
@@ -146,14 +167,13 @@ pub fn load_dat(path: &Path) -> Result<DensityGrid, IoError> {
     let file = file.ok_or_else(|| IoError::field(path, "ObjectFileName", "missing"))?;
     let dims = dims.ok_or_else(|| IoError::field(path, "Resolution", "missing"))?;
     let ty = ty.ok_or_else(|| IoError::field(path, "Format", "missing"))?;
-    let raw: PathBuf = path.parent().map(|p| p.join(&file)).unwrap_or_else(|| PathBuf::from(&file));
-    load_raw(&raw, &RawSpec { dims, ty, endian, offset })
+    Ok(VolumeHeader { source: referenced(path, "ObjectFileName", &file)?, spec: RawSpec { dims, ty, endian, offset } })
 }
 
-/// NRRD (`NRRD000x` magic): `type`, `dimension: 3`, `sizes`, `endian`, `encoding: raw`,
-/// `byte skip`, and `data file` for detached headers; otherwise the data follows the blank line.
-pub fn load_nrrd(path: &Path) -> Result<DensityGrid, IoError> {
-    let b = read_file(path)?;
+/// Parses an NRRD header (`NRRD000x` magic): `type`, `dimension: 3`, `sizes`, `endian`,
+/// `encoding: raw`, `byte skip`, and `data file` for detached headers; otherwise the data
+/// follows the blank line (the spec's offset then counts from the start of the file).
+pub fn parse_nrrd(path: &Path, b: &[u8]) -> Result<VolumeHeader, IoError> {
     if !b.starts_with(b"NRRD") {
         return Err(IoError::format(path, 0, "missing NRRD magic"));
     }
@@ -194,13 +214,64 @@ pub fn load_nrrd(path: &Path) -> Result<DensityGrid, IoError> {
     }
     let ty = ty.ok_or_else(|| IoError::field(path, "type", "missing"))?;
     let dims = dims.ok_or_else(|| IoError::field(path, "sizes", "missing"))?;
-    match datafile {
-        Some(f) => {
-            let raw = path.parent().map(|p| p.join(&f)).unwrap_or_else(|| PathBuf::from(&f));
-            load_raw(&raw, &RawSpec { dims, ty, endian, offset: skip })
+    Ok(match datafile {
+        Some(f) => VolumeHeader { source: referenced(path, "data file", &f)?, spec: RawSpec { dims, ty, endian, offset: skip } },
+        None => {
+            let offset = (header_end as u64).checked_add(skip).ok_or_else(|| IoError::field(path, "byte skip", format!("{skip} overflows")))?;
+            VolumeHeader { source: SampleSource::Attached, spec: RawSpec { dims, ty, endian, offset } }
         }
-        None => decode_raw(path, &b, &RawSpec { dims, ty, endian, offset: header_end as u64 + skip }),
+    })
+}
+
+/// Reads the samples a parsed header describes. An error about the referenced sample file
+/// names the header file too.
+pub fn load_header_samples(path: &Path, header_bytes: &[u8], h: &VolumeHeader) -> Result<DensityGrid, IoError> {
+    match &h.source {
+        SampleSource::File { path: raw, field } => load_raw(raw, &h.spec).map_err(|e| e.in_file(path, format!("samples named by `{field}`"))),
+        SampleSource::Attached => decode_raw(path, header_bytes, &h.spec),
     }
+}
+
+/// Inviwo `.dat` (see [`parse_dat`]).
+pub fn load_dat(path: &Path) -> Result<DensityGrid, IoError> {
+    let b = read_file(path)?;
+    load_header_samples(path, &b, &parse_dat(path, &b)?)
+}
+
+/// NRRD, attached or detached (see [`parse_nrrd`]).
+pub fn load_nrrd(path: &Path) -> Result<DensityGrid, IoError> {
+    let b = read_file(path)?;
+    load_header_samples(path, &b, &parse_nrrd(path, &b)?)
+}
+
+/// [`load_volume`] refusing, before reading any sample, a grid with a side above `max_side`
+/// or more than `max_voxels` samples (the header field `dims`/`sizes` is named).
+pub fn load_volume_checked(path: &Path, max_side: u32, max_voxels: u64) -> Result<DensityGrid, IoError> {
+    let b = read_file(path)?;
+    let h = match ext(path).as_deref() {
+        Some("dat") => parse_dat(path, &b)?,
+        Some("nrrd") | Some("nhdr") => parse_nrrd(path, &b)?,
+        _ => return Err(unknown_header(path)),
+    };
+    let d = h.spec.dims;
+    let field = if ext(path).as_deref() == Some("dat") { "Resolution" } else { "sizes" };
+    let total = d.iter().map(|&s| s as u64).product::<u64>();
+    if d.iter().any(|&s| s == 0 || s > max_side) || total > max_voxels {
+        return Err(IoError::field(
+            path,
+            field,
+            format!("{}x{}x{} is outside 1..={max_side} per side or above {max_voxels} voxels", d[0], d[1], d[2]),
+        ));
+    }
+    load_header_samples(path, &b, &h)
+}
+
+fn ext(path: &Path) -> Option<String> {
+    path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase())
+}
+
+fn unknown_header(path: &Path) -> IoError {
+    IoError::other(path, "unknown volume header (expected .dat, .nrrd or .nhdr; use load_raw with a RawSpec)")
 }
 
 /// Writes a density grid as raw samples plus an NRRD detached header (`F.nhdr` next to `F.raw`).
@@ -211,9 +282,9 @@ pub fn save_raw_u8(path: &Path, grid: &DensityGrid) -> Result<(), IoError> {
 
 /// Loads `.dat` (Inviwo) or `.nrrd`/`.nhdr` by extension.
 pub fn load_volume(path: &Path) -> Result<DensityGrid, IoError> {
-    match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+    match ext(path).as_deref() {
         Some("dat") => load_dat(path),
         Some("nrrd") | Some("nhdr") => load_nrrd(path),
-        _ => Err(IoError::other(path, "unknown volume header (expected .dat, .nrrd or .nhdr; use load_raw with a RawSpec)")),
+        _ => Err(unknown_header(path)),
     }
 }

@@ -69,6 +69,7 @@ fn check_chunks(path: &Path, b: &[u8]) -> Result<(), IoError> {
             let total = content.checked_add(children).and_then(|t| t.checked_add(body));
             match total {
                 Some(t) if t <= end => {
+                    check_content(path, id, body, &b[body..body + content])?;
                     if children > 0 && depth < 4 {
                         walk(path, b, body + content, body + content + children, depth + 1, u32_at)?;
                     }
@@ -79,7 +80,7 @@ fn check_chunks(path: &Path, b: &[u8]) -> Result<(), IoError> {
                         path,
                         o as u64,
                         format!(
-                            "chunk '{}' declares {} + {} bytes but only {} remain",
+                            "truncated: chunk '{}' declares {} + {} bytes but only {} remain",
                             String::from_utf8_lossy(id),
                             content,
                             children,
@@ -96,6 +97,51 @@ fn check_chunks(path: &Path, b: &[u8]) -> Result<(), IoError> {
     }
     walk(path, b, 8, b.len(), 0, &u32_at)
 }
+
+/// Counts inside the chunks dot_vox reads must fit the bytes present (a `XYZI` voxel count,
+/// the `SIZE` triple, the palette): dot_vox would otherwise skip the chunk and give an empty
+/// model.
+fn check_content(path: &Path, id: &[u8], at: usize, c: &[u8]) -> Result<(), IoError> {
+    let name = String::from_utf8_lossy(id);
+    let u32_at = |o: usize| c.get(o..o + 4).map(|s| u32::from_le_bytes([s[0], s[1], s[2], s[3]]));
+    match id {
+        b"SIZE" => {
+            if c.len() < 12 {
+                return Err(IoError::format(path, at as u64, format!("truncated: chunk 'SIZE' has {} bytes, 12 needed", c.len())));
+            }
+            let s = [0, 4, 8].map(|o| u32_at(o).unwrap_or(0));
+            if s.iter().any(|&d| d == 0 || d > MAX_MODEL_SIDE) {
+                return Err(IoError::format(path, at as u64, format!("model size {}x{}x{} outside 1..={MAX_MODEL_SIDE} per side", s[0], s[1], s[2])));
+            }
+        }
+        b"XYZI" => {
+            let n = u32_at(0).ok_or_else(|| IoError::format(path, at as u64, format!("truncated: chunk 'XYZI' has {} bytes, 4 needed for the voxel count", c.len())))?;
+            let need = 4 + n as u64 * 4;
+            if need > c.len() as u64 {
+                return Err(IoError::format(
+                    path,
+                    at as u64,
+                    format!("truncated: chunk 'XYZI' declares {n} voxels ({need} bytes) but holds {} bytes", c.len()),
+                ));
+            }
+        }
+        b"RGBA" if c.len() < 1024 => {
+            return Err(IoError::format(path, at as u64, format!("truncated: chunk '{name}' has {} bytes, 1024 needed for 256 colours", c.len())));
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// Most scene-graph node visits while flattening instances (shared nodes are expanded once per
+/// path to them).
+pub const MAX_SCENE_VISITS: usize = 1 << 20;
+
+/// Largest model side in a `.vox` file (voxel coordinates are bytes).
+pub const MAX_MODEL_SIDE: u32 = 256;
+/// Largest accepted `|translation|` component of a scene-graph node (keeps every voxel
+/// position, doubled, inside `i32`).
+pub const MAX_TRANSLATION: i64 = 1 << 24;
 
 fn parse_ints(s: &str) -> Option<Vec<i32>> {
     s.split_whitespace().map(|t| t.parse().ok()).collect()
@@ -129,6 +175,29 @@ fn mat_vec(a: [[i32; 3]; 3], v: [i32; 3]) -> [i32; 3] {
     [0, 1, 2].map(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
 }
 
+/// How many chunks with `id` the (already checked) chunk tree holds.
+fn count_chunks(b: &[u8], id: &[u8; 4]) -> usize {
+    fn walk(b: &[u8], mut o: usize, end: usize, depth: u32, id: &[u8; 4], n: &mut usize) {
+        while o + 12 <= end {
+            let u = |p: usize| u32::from_le_bytes([b[p], b[p + 1], b[p + 2], b[p + 3]]) as usize;
+            let (content, children) = (u(o + 4), u(o + 8));
+            if &b[o..o + 4] == id {
+                *n += 1;
+            }
+            let body = o + 12;
+            if children > 0 && depth < 4 {
+                walk(b, body + content, body + content + children, depth + 1, id, n);
+            }
+            o = body + content + children;
+        }
+    }
+    let mut n = 0;
+    if b.len() >= 20 {
+        walk(b, 8, b.len(), 0, id, &mut n);
+    }
+    n
+}
+
 impl VoxScene {
     pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Self, IoError> {
         check_chunks(path, bytes)?;
@@ -138,6 +207,27 @@ impl VoxScene {
             .iter()
             .map(|m| VoxModel { size: [m.size.x, m.size.y, m.size.z], voxels: m.voxels.iter().map(|v| [v.x, v.y, v.z, v.i]).collect() })
             .collect();
+        for (mi, m) in models.iter().enumerate() {
+            if m.size.iter().any(|&d| d == 0 || d > MAX_MODEL_SIDE) {
+                return Err(IoError::field(path, "SIZE", format!("model {mi}: size {:?} outside 1..={MAX_MODEL_SIDE} per side", m.size)));
+            }
+            if let Some(v) = m.voxels.iter().find(|v| (0..3).any(|k| v[k] as u32 >= m.size[k])) {
+                return Err(IoError::field(path, "XYZI", format!("model {mi}: voxel ({}, {}, {}) outside its size {:?}", v[0], v[1], v[2], m.size)));
+            }
+        }
+        // dot_vox skips a chunk it cannot parse; every chunk voxen uses must have been parsed
+        let declared = count_chunks(bytes, b"XYZI");
+        if declared != models.len() {
+            return Err(IoError::other(path, format!("truncated or corrupt: {declared} XYZI chunks but {} models parsed", models.len())));
+        }
+        let nodes = count_chunks(bytes, b"nTRN") + count_chunks(bytes, b"nGRP") + count_chunks(bytes, b"nSHP");
+        if nodes != data.scenes.len() {
+            return Err(IoError::other(path, format!("truncated or corrupt: {nodes} nTRN/nGRP/nSHP chunks but {} scene nodes parsed", data.scenes.len())));
+        }
+        let matl = count_chunks(bytes, b"MATL");
+        if matl != data.materials.len() {
+            return Err(IoError::other(path, format!("truncated or corrupt: {matl} MATL chunks but {} materials parsed", data.materials.len())));
+        }
         let mut palette: Vec<[u8; 4]> = data.palette.iter().map(|c| [c.r, c.g, c.b, c.a]).collect();
         palette.resize(256, [0, 0, 0, 255]);
         let materials = data.materials.iter().map(|m| VoxMaterial { id: m.id, properties: m.properties.iter().map(|(k, v)| (k.clone(), v.clone())).collect() }).collect();
@@ -147,7 +237,13 @@ impl VoxScene {
         } else {
             // iterative traversal with a depth limit (cycles in corrupt files)
             let mut stack = vec![(0u32, [0i32; 3], IDENTITY, 0u32)];
+            let mut visited = 0usize;
             while let Some((node, t, r, depth)) = stack.pop() {
+                // a node shared by many groups is expanded for each: bound the work
+                visited += 1;
+                if visited > MAX_SCENE_VISITS {
+                    return Err(IoError::field(path, "nGRP", format!("scene graph expands to more than {MAX_SCENE_VISITS} nodes")));
+                }
                 if depth > 64 {
                     return Err(IoError::field(path, "nTRN/nGRP", "scene graph deeper than 64 (cycle?)"));
                 }
@@ -157,11 +253,23 @@ impl VoxScene {
                 match n {
                     dot_vox::SceneNode::Transform { frames, child, .. } => {
                         let f = frames.first();
-                        let lt = f.and_then(|f| f.attributes.get("_t")).and_then(|s| parse_ints(s)).unwrap_or_default();
-                        let lt = if lt.len() == 3 { [lt[0], lt[1], lt[2]] } else { [0; 3] };
+                        let lt = match f.and_then(|f| f.attributes.get("_t")) {
+                            None => [0; 3],
+                            Some(text) => match parse_ints(text).as_deref() {
+                                Some(&[x, y, z]) => [x, y, z],
+                                _ => return Err(IoError::field(path, "nTRN _t", format!("node {node}: translation '{text}' is not three 32-bit integers"))),
+                            },
+                        };
                         let lr = f.and_then(|f| f.attributes.get("_r")).and_then(|s| s.trim().parse::<u8>().ok()).map(rotation_matrix).unwrap_or(IDENTITY);
+                        if lt.iter().any(|&c| (c as i64).abs() > MAX_TRANSLATION) {
+                            return Err(IoError::field(path, "nTRN _t", format!("translation {lt:?} of node {node} exceeds ±{MAX_TRANSLATION}")));
+                        }
                         let nt = mat_vec(r, lt);
-                        stack.push((*child, [t[0] + nt[0], t[1] + nt[1], t[2] + nt[2]], mat_mul(r, lr), depth + 1));
+                        let sum = [0, 1, 2].map(|k| t[k] as i64 + nt[k] as i64);
+                        if sum.iter().any(|c| c.abs() > MAX_TRANSLATION) {
+                            return Err(IoError::field(path, "nTRN _t", format!("accumulated translation {sum:?} at node {node} exceeds ±{MAX_TRANSLATION}")));
+                        }
+                        stack.push((*child, sum.map(|c| c as i32), mat_mul(r, lr), depth + 1));
                     }
                     dot_vox::SceneNode::Group { children, .. } => {
                         for c in children {
@@ -200,7 +308,43 @@ impl VoxScene {
         out
     }
 
+    /// [`VoxScene::flatten`] with the extent checked first: `Err` names the size when a side
+    /// exceeds `max_side` or the voxel count `max_voxels` (before anything is allocated).
+    pub fn flatten_checked(&self, max_side: u32, max_voxels: u64) -> Result<(BrickMap, [i32; 3]), String> {
+        let d = self.extent();
+        let total = d.iter().map(|&s| s as u64).product::<u64>();
+        if d.iter().any(|&s| s > max_side) || total > max_voxels {
+            return Err(format!("the models span {}x{}x{} voxels, more than {max_side} per side or {max_voxels} in all", d[0], d[1], d[2]));
+        }
+        Ok(self.flatten())
+    }
+
+    /// The size of the box holding every instance's voxels (1x1x1 when there are none).
+    pub fn extent(&self) -> [u32; 3] {
+        let mut lo = [i64::MAX; 3];
+        let mut hi = [i64::MIN; 3];
+        for inst in &self.instances {
+            let Some(m) = self.models.get(inst.model) else { continue };
+            if m.voxels.is_empty() {
+                continue;
+            }
+            // the rotated model box around its centre, doubled (as world_voxels)
+            let half = [0, 1, 2].map(|k| m.size[k] as i32);
+            let r = mat_vec(inst.rotation, half).map(|c| c.abs());
+            for k in 0..3 {
+                let c = 2 * inst.translation[k] as i64;
+                lo[k] = lo[k].min((c - r[k] as i64).div_euclid(2));
+                hi[k] = hi[k].max((c + r[k] as i64).div_euclid(2));
+            }
+        }
+        if lo[0] > hi[0] {
+            return [1; 3];
+        }
+        [0, 1, 2].map(|k| (hi[k] - lo[k]).clamp(1, u32::MAX as i64) as u32)
+    }
+
     /// All instances in one brick map; returns it with the world position of voxel (0,0,0).
+    /// Memory grows with the voxels (sparse bricks); see [`VoxScene::flatten_checked`].
     pub fn flatten(&self) -> (BrickMap, [i32; 3]) {
         let w = self.world_voxels();
         if w.is_empty() {
@@ -354,6 +498,14 @@ fn rotation_byte(m: [[i32; 3]; 3]) -> u8 {
 pub fn load_vox(path: &Path) -> Result<VoxScene, IoError> {
     let b = read_file(path)?;
     VoxScene::from_bytes(path, &b)
+}
+
+/// Loads a `.vox` file and flattens every instance into one brick map, refusing (before
+/// allocating) a scene wider than `max_side` or larger than `max_voxels`. `render`, `view` and
+/// `mesh` all load `.vox` files through this.
+pub fn load_vox_volume(path: &Path, max_side: u32, max_voxels: u64) -> Result<(BrickMap, [i32; 3]), IoError> {
+    let scene = load_vox(path)?;
+    scene.flatten_checked(max_side, max_voxels).map_err(|m| IoError::other(path, m))
 }
 
 pub fn save_vox_scene(path: &Path, scene: &VoxScene) -> Result<(), IoError> {

@@ -75,7 +75,7 @@ pub fn visible_quads(c: &PaddedChunk, out: &mut Vec<Quad>) {
                     let x = b.trailing_zeros() as usize;
                     b &= b - 1;
                     let key = c.keys[(x + 1) + p0 * ((y + 1) + p1 * (z + 1))];
-                    out.push(Quad { face: face as u8, min: [x as u32, y as u32, z as u32], w: 1, h: 1, key });
+                    out.push(Quad { face: face as u8, min: [x as u32, y as u32, z as u32], w: 1, h: 1, key, ao: 0xFF });
                 }
             }
         }
@@ -93,7 +93,111 @@ pub fn ao_level(side1: bool, side2: bool, corner: bool) -> u8 {
 }
 
 /// Cube mesh of the chunk interior in chunk-local voxel units (voxel (x,y,z) spans [x,x+1]).
+///
+/// Occupancy is packed once into one `u128` bit row per padded (y, z) row (chunks up to 126
+/// wide; wider ones take [`mesh_cubes_reference`]); visible faces are AND-NOTs of rows and the
+/// AO of every corner is three bit tests, so the voxel keys are read once per solid voxel with
+/// a visible face. The output is identical to [`mesh_cubes_reference`] (same vertex order,
+/// same diagonals).
 pub fn mesh_cubes(c: &PaddedChunk) -> Mesh {
+    let pd = c.padded_dims();
+    if pd[0] > 128 || c.size.contains(&0) {
+        return mesh_cubes_reference(c);
+    }
+    let (p0, p1, p2) = (pd[0] as usize, pd[1] as usize, pd[2] as usize);
+    let mut occ = vec![0u128; p1 * p2];
+    let mut faces = 0usize;
+    for (r, row) in c.keys.chunks_exact(p0).enumerate() {
+        let mut bits = 0u128;
+        for (x, &k) in row.iter().enumerate() {
+            bits |= ((k != 0) as u128) << x;
+        }
+        occ[r] = bits;
+    }
+    let interior: u128 = ((1u128 << c.size[0]) - 1) << 1;
+    let face_masks = |r: usize| -> [u128; 6] {
+        let o = occ[r] & interior;
+        [o & !(occ[r] << 1), o & !(occ[r] >> 1), o & !occ[r - 1], o & !occ[r + 1], o & !occ[r - p1], o & !occ[r + p1]]
+    };
+    for z in 1..p2 - 1 {
+        for y in 1..p1 - 1 {
+            faces += face_masks(y + p1 * z).iter().map(|m| m.count_ones() as usize).sum::<usize>();
+        }
+    }
+    let mut m = Mesh { vertices: Vec::with_capacity(faces * 4), indices: Vec::with_capacity(faces * 6) };
+    // Per face and corner: the (x, row) offsets of the two side voxels and the corner voxel in
+    // front of the face (rows are (y, z) = y + p1 z), and the corner's position offset.
+    let step = [(1isize, 0isize), (0, 1), (0, p1 as isize)];
+    let mut probe = [[[(0isize, 0isize); 3]; 4]; 6];
+    let mut offs = [[[0f32; 3]; 4]; 6];
+    let mut nrms = [[0f32; 3]; 6];
+    for face in 0..6 {
+        let a = face / 2;
+        let positive = face % 2 == 1;
+        let (u, v) = ((a + 1) % 3, (a + 2) % 3);
+        let sg = if positive { 1 } else { -1 };
+        let front = (step[a].0 * sg, step[a].1 * sg);
+        nrms[face][a] = sg as f32;
+        let corners: [(usize, usize); 4] = if positive { [(0, 0), (1, 0), (1, 1), (0, 1)] } else { [(0, 0), (0, 1), (1, 1), (1, 0)] };
+        for (k, &(du, dv)) in corners.iter().enumerate() {
+            let su = if du == 1 { 1 } else { -1 };
+            let sv = if dv == 1 { 1 } else { -1 };
+            let pu = (front.0 + su * step[u].0, front.1 + su * step[u].1);
+            let pv = (front.0 + sv * step[v].0, front.1 + sv * step[v].1);
+            probe[face][k] = [pu, pv, (pu.0 + sv * step[v].0, pu.1 + sv * step[v].1)];
+            let mut o = [0f32; 3];
+            if positive {
+                o[a] = 1.0;
+            }
+            o[u] += du as f32;
+            o[v] += dv as f32;
+            offs[face][k] = o;
+        }
+    }
+    let solid = |x: isize, r: isize| (occ[r as usize] >> x as u32) & 1 != 0;
+    for z in 1..p2 - 1 {
+        for y in 1..p1 - 1 {
+            let r = y + p1 * z;
+            let fm = face_masks(r);
+            let mut any = fm[0] | fm[1] | fm[2] | fm[3] | fm[4] | fm[5];
+            while any != 0 {
+                let x = any.trailing_zeros() as usize;
+                any &= any - 1;
+                let color = c.keys[x + p0 * r].to_le_bytes();
+                let origin = [x as f32 - 1.0, y as f32 - 1.0, z as f32 - 1.0];
+                let (xi, ri) = (x as isize, r as isize);
+                for (face, mask) in fm.iter().enumerate() {
+                    if (mask >> x) & 1 == 0 {
+                        continue;
+                    }
+                    let base = m.vertices.len() as u32;
+                    let mut ao = [0u8; 4];
+                    for k in 0..4 {
+                        let [p1_, p2_, p3_] = probe[face][k];
+                        ao[k] = ao_level(solid(xi + p1_.0, ri + p1_.1), solid(xi + p2_.0, ri + p2_.1), solid(xi + p3_.0, ri + p3_.1));
+                        let o = offs[face][k];
+                        m.vertices.push(MeshVertex {
+                            position: [origin[0] + o[0], origin[1] + o[1], origin[2] + o[2]],
+                            normal: nrms[face],
+                            color,
+                            ao: ao[k] as f32 / 3.0,
+                        });
+                    }
+                    if ao[0] as u32 + ao[2] as u32 >= ao[1] as u32 + ao[3] as u32 {
+                        m.indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
+                    } else {
+                        m.indices.extend_from_slice(&[base + 1, base + 2, base + 3, base + 1, base + 3, base]);
+                    }
+                }
+            }
+        }
+    }
+    m
+}
+
+/// The per-voxel cube mesher (keys read for every neighbour): the reference [`mesh_cubes`] is
+/// tested against, and the path for chunks wider than 126.
+pub fn mesh_cubes_reference(c: &PaddedChunk) -> Mesh {
     let flags = face_flags(c);
     let s = c.size;
     let faces: usize = flags.iter().map(|f| f.count_ones() as usize).sum();

@@ -16,6 +16,10 @@ pub struct Quad {
     pub w: u32,
     pub h: u32,
     pub key: u32,
+    /// Ambient-occlusion levels (0..=3, 3 = unoccluded) of the four corners, 2 bits each:
+    /// corner (du, dv) along (u, v) at bits `2 (du + 2 dv)`. `0xFF` = no occlusion (meshers
+    /// without AO).
+    pub ao: u8,
 }
 
 /// Transposes a 64×64 bit matrix in place: afterwards bit `c` of row `r` is the old bit `r` of
@@ -36,8 +40,9 @@ pub fn transpose64(m: &mut [u64; 64]) {
     }
 }
 
+/// The `w` lowest bits set (all 64 for `w >= 64`).
 #[inline]
-fn low_bits(w: u32) -> u64 {
+pub(super) fn low_bits(w: u32) -> u64 {
     if w >= 64 {
         u64::MAX
     } else {
@@ -182,7 +187,7 @@ pub fn greedy_quads(c: &PaddedChunk, out: &mut Vec<Quad>) {
                 *row = occ[ro(j + 1, d + 1)] & !occ[ro(j + 1, zn)];
             }
             merge_slice(&mut rows[..s1], uni, |i, j| keys[idx(i as usize, j, d)], |i, j, w, h, key| {
-                out.push(Quad { face, min: [i, j as u32, d as u32], w, h, key });
+                out.push(Quad { face, min: [i, j as u32, d as u32], w, h, key, ao: 0xFF });
             });
         }
     }
@@ -194,7 +199,7 @@ pub fn greedy_quads(c: &PaddedChunk, out: &mut Vec<Quad>) {
                 *row = occ[ro(d + 1, j + 1)] & !occ[ro(yn, j + 1)];
             }
             merge_slice(&mut rows[..s2], uni, |i, j| keys[idx(i as usize, d, j)], |i, j, w, h, key| {
-                out.push(Quad { face, min: [i, d as u32, j as u32], w: h, h: w, key });
+                out.push(Quad { face, min: [i, d as u32, j as u32], w: h, h: w, key, ao: 0xFF });
             });
         }
     }
@@ -222,7 +227,7 @@ pub fn greedy_quads(c: &PaddedChunk, out: &mut Vec<Quad>) {
                 *row = tx[j][d];
             }
             merge_slice(&mut rows[..s2], uni, |i, j| keys[idx(d, i as usize, j)], |i, j, w, h, key| {
-                out.push(Quad { face, min: [d as u32, i, j as u32], w, h, key });
+                out.push(Quad { face, min: [d as u32, i, j as u32], w, h, key, ao: 0xFF });
             });
         }
     }
@@ -244,13 +249,21 @@ pub fn quads_to_mesh(quads: &[Quad]) -> Mesh {
         let corners: [(u32, u32); 4] =
             if positive { [(0, 0), (q.w, 0), (q.w, q.h), (0, q.h)] } else { [(0, 0), (0, q.h), (q.w, q.h), (q.w, 0)] };
         let base = m.vertices.len() as u32;
-        for (du, dv) in corners {
+        let mut ao = [3u8; 4];
+        for (k, (du, dv)) in corners.into_iter().enumerate() {
             let mut p = o;
             p[u] += du as f32;
             p[v] += dv as f32;
-            m.vertices.push(MeshVertex { position: p, normal: n, color: q.key.to_le_bytes(), ao: 1.0 });
+            let l = (q.ao >> (2 * ((du != 0) as u32 + 2 * (dv != 0) as u32))) & 3;
+            ao[k] = l;
+            m.vertices.push(MeshVertex { position: p, normal: n, color: q.key.to_le_bytes(), ao: l as f32 / 3.0 });
         }
-        m.indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
+        // flip the diagonal so the brighter pair is interpolated along it (as the cubes mesher)
+        if ao[0] as u32 + ao[2] as u32 >= ao[1] as u32 + ao[3] as u32 {
+            m.indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
+        } else {
+            m.indices.extend_from_slice(&[base + 1, base + 2, base + 3, base + 1, base + 3, base]);
+        }
     }
     m
 }

@@ -1,11 +1,14 @@
 //! Meshing of voxel chunks: visible-face cubes with ambient occlusion ([`cubes`]), greedy quads
-//! ([`greedy`]), naive surface nets on density/SDF fields ([`surface_nets`]), and exporters
-//! ([`export`]). All meshers produce upload-ready [`Mesh`] buffers (`bytemuck::Pod` vertices,
-//! u32 indices, counter-clockwise front faces, unit normals).
+//! ([`greedy`]), binary greedy quads with baked AO on chunks that keep 64-bit column masks
+//! ([`binary`]), naive surface nets and marching cubes on density/SDF fields ([`surface_nets`],
+//! [`marching_cubes`]), and exporters ([`export`]). All meshers produce upload-ready [`Mesh`]
+//! buffers (`bytemuck::Pod` vertices, u32 indices, counter-clockwise front faces, unit normals).
 
+pub mod binary;
 pub mod cubes;
 pub mod export;
 pub mod greedy;
+pub mod marching_cubes;
 pub mod surface_nets;
 
 use bytemuck::{Pod, Zeroable};

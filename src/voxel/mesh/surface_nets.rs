@@ -88,14 +88,16 @@ const EDGE_TABLE: [u16; 256] = {
     t
 };
 
-const CORNERS: [[usize; 3]; 8] =
+/// Corner `k` of a cell is at `(k & 1, (k >> 1) & 1, (k >> 2) & 1)` (also marching cubes').
+pub(super) const CORNERS: [[usize; 3]; 8] =
     [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [0, 0, 1], [1, 0, 1], [0, 1, 1], [1, 1, 1]];
-const EDGES: [[usize; 2]; 12] =
+/// Edges as corner pairs, the first corner at the lower coordinate.
+pub(super) const EDGES: [[usize; 2]; 12] =
     [[0, 1], [0, 2], [0, 4], [1, 3], [1, 5], [2, 3], [2, 6], [3, 7], [4, 5], [4, 6], [5, 7], [6, 7]];
 
 /// `v < 0.0` on the bit pattern (negative, non-zero, not NaN), branch free.
 #[inline(always)]
-fn is_negative(v: f32) -> bool {
+pub(super) fn is_negative(v: f32) -> bool {
     v.to_bits().wrapping_sub(0x8000_0001) < 0x7f80_0000
 }
 

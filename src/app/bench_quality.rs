@@ -1,0 +1,115 @@
+//! `voxen bench quality`: the speed/accuracy trade of every quality knob against the CPU
+//! reference renderer (`crate::quality`); writes DIR/quality.csv, DIR/quality.md and one PNG
+//! plot per scene × knob.
+#![deny(unsafe_code)]
+use super::bench::BenchArgs;
+use super::scene_source::{load_blocking, parse_size};
+use crate::quality::{knobs, plot, report, sweep};
+use crate::settings::RenderSettings;
+use crate::vk::Gpu;
+use anyhow::Context;
+use std::path::PathBuf;
+
+/// Flags of `voxen bench quality` (next to `--scenes`, `--frames`, `--quality`, `--validate`).
+#[derive(clap::Args, Debug, Clone)]
+pub struct QualityArgs {
+    /// Quality: knobs to sweep ("all" or names: ssao.samples ssao.blur ssao.resolution
+    /// shadow.resolution shadow.pcf shadow.cascades fxaa bloom.passes light_culling).
+    #[arg(long, num_args = 1.., default_values = ["all"], value_parser = parse_knob)]
+    pub knobs: Vec<String>,
+    /// Quality and stream: image size WIDTHxHEIGHT.
+    #[arg(long, default_value = "320x180", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Quality: output directory for quality.csv, quality.md and the plots.
+    #[arg(long, default_value = "quality")]
+    pub out: PathBuf,
+    /// Quality: reference samples per pixel.
+    #[arg(long = "ref-spp", default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub ref_spp: u32,
+    /// Quality: also write every render, its FLIP map and the reference images to DIR/images.
+    #[arg(long = "save-images")]
+    pub save_images: bool,
+    /// Quality: instead of the sweep, print the reference's convergence: FLIP between
+    /// independent renders at N and 2N spp for N = 1, 2, 4 ... up to --ref-spp (CPU only).
+    #[arg(long)]
+    pub convergence: bool,
+}
+
+fn parse_knob(s: &str) -> Result<String, String> {
+    knobs::select(&[s.to_string()]).map(|_| s.to_string())
+}
+
+/// FLIP(N spp, 2N spp) of independent reference renders (different seeds), N = 1, 2, 4 ...
+pub fn convergence(scene: &crate::scene::Scene, settings: &RenderSettings, size: (u32, u32), max_spp: u32) -> Vec<(u32, crate::quality::metrics::FlipStats, f64)> {
+    let mut out = Vec::new();
+    let mut n = 1;
+    while n <= max_spp.max(1) {
+        let t = std::time::Instant::now();
+        let a = crate::reference::render_simple(scene, settings, size, n, 2 * n as u64).final_srgb8();
+        let b = crate::reference::render_simple(scene, settings, size, 2 * n, 2 * n as u64 + 1).final_srgb8();
+        out.push((n, crate::quality::metrics::flip(&a, &b).0, t.elapsed().as_secs_f64()));
+        n *= 2;
+    }
+    out
+}
+
+pub fn run(args: &BenchArgs, q: &QualityArgs) -> anyhow::Result<()> {
+    if q.convergence {
+        let base = args.quality.first().map(|&p| RenderSettings::preset(p)).unwrap_or_default();
+        println!("reference convergence at {}x{} on {} CPU threads: FLIP between independent N and 2N spp renders", q.size.0, q.size.1, rayon::current_num_threads());
+        for name in &args.scenes {
+            let scene = load_blocking(super::bench::scene_path(name).as_deref())?;
+            let mut below = None;
+            for (n, f, secs) in convergence(&scene, &base, q.size, q.ref_spp) {
+                println!("{name:<8} N {n:>5}  FLIP mean {:.4} p95 {:.4} max {:.4}  ({secs:.1} s)", f.mean, f.p95, f.max);
+                if f.mean < 0.01 && below.is_none() {
+                    below = Some(n);
+                }
+            }
+            match below {
+                Some(n) => println!("{name}: FLIP(N, 2N) mean below 0.01 from N = {n} spp"),
+                None => println!("{name}: FLIP(N, 2N) mean not below 0.01 up to N = {}", q.ref_spp),
+            }
+        }
+        return Ok(());
+    }
+    let knobs = knobs::select(&q.knobs).map_err(|e| anyhow::anyhow!(e))?;
+    let base = args.quality.first().map(|&p| RenderSettings::preset(p)).unwrap_or_default();
+    std::fs::create_dir_all(&q.out).with_context(|| format!("creating {}", q.out.display()))?;
+    let images = q.save_images.then(|| q.out.join("images"));
+    if let Some(d) = &images {
+        std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
+    }
+    let gpu = Gpu::headless(args.validate)?;
+    let device = gpu.device().name().to_string();
+    println!("device: {device}; reference: {} spp on {} CPU threads", q.ref_spp, rayon::current_num_threads());
+    let opts = sweep::SweepOptions { size: q.size, spp: q.ref_spp, frames: args.frames, base, images };
+    let mut rows = Vec::new();
+    for name in &args.scenes {
+        let path = super::bench::scene_path(name);
+        let scene = load_blocking(path.as_deref())?;
+        let (r, _) = sweep::sweep_scene(&gpu, name, &scene, &knobs, &opts)?;
+        rows.extend(r);
+    }
+    let csv = q.out.join("quality.csv");
+    std::fs::write(&csv, report::csv(&rows)).with_context(|| format!("writing {}", csv.display()))?;
+    let header = format!(
+        "Device: {device}. Size {}x{}, reference {} spp, GPU ms = median of {} frames (GPU timestamps). Base settings: {}. \
+         Error = NVIDIA FLIP of the engine frame against the CPU reference (exact visibility, ray-traced AO, supersampled).",
+        q.size.0,
+        q.size.1,
+        q.ref_spp,
+        args.frames.max(1),
+        args.quality.first().map(|p| format!("preset {}", p.name())).unwrap_or_else(|| "defaults".into())
+    );
+    let md = q.out.join("quality.md");
+    std::fs::write(&md, report::markdown(&rows, &header)).with_context(|| format!("writing {}", md.display()))?;
+    let mut plots = 0;
+    for g in report::groups(&rows) {
+        let p = q.out.join(format!("{}_{}.png", g[0].scene, g[0].knob).replace(['/', ' '], "_"));
+        plot::plot(&g, &device, &p)?;
+        plots += 1;
+    }
+    println!("wrote {}, {} and {plots} plots", csv.display(), md.display());
+    super::render_cmd::report_validation(&gpu)
+}

@@ -1,0 +1,181 @@
+//! Typed pass identity: timings, culling reports, tests and UI rows name passes by `PassId`,
+//! never by matching strings. The human-readable name (`Display`) is the debug label.
+use std::fmt;
+
+/// Which pass. Passes that exist once per volume / level carry their index; `Other` is for
+/// tools and tests that add ad-hoc passes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum PassId {
+    Shadow,
+    VoxelShadow(u16),
+    Gbuffer,
+    VolumeMarch,
+    VoxelRaster(u16),
+    Ssao,
+    SsaoBlur,
+    LightCull,
+    LightTilesView,
+    Lighting,
+    Sky,
+    VolumeAccum,
+    BloomBright,
+    /// Separable blur `level` along x (`vertical` false) or y.
+    BloomBlur { vertical: bool, level: u8 },
+    ExposureReduce,
+    ExposureAdapt,
+    Tonemap,
+    Fxaa,
+    DebugView,
+    DebugImage,
+    Ui,
+    Readback,
+    VoxelizeClear,
+    Voxelize,
+    VoxelizeReadback,
+    VoxelConvert,
+    /// Resets a volume's face count before `VoxelFaces` appends to it.
+    VoxelFacesReset(u16),
+    /// Brick occupancy of volume build `n` (a volume rebuilt in this frame).
+    VolumeOccupancy(u16),
+    VolumeOccupancyCoarse(u16),
+    VoxelFaces(u16),
+    /// Terrain streaming: the window shift, chunk clears and chunk uploads.
+    TerrainShift,
+    TerrainUpload,
+    /// Clears history / persistent images before their first read (prologue of the graph).
+    HistoryClear,
+    Other(&'static str),
+}
+
+impl PassId {
+    /// The base name (without an index).
+    pub fn base(&self) -> &'static str {
+        use PassId::*;
+        match self {
+            Shadow => "shadow",
+            VoxelShadow(_) => "voxel_shadow",
+            Gbuffer => "gbuffer",
+            VolumeMarch => "volume_march",
+            VoxelRaster(_) => "voxel_raster",
+            Ssao => "ssao",
+            SsaoBlur => "ssao.blur",
+            LightCull => "light_cull",
+            LightTilesView => "light_tiles_view",
+            Lighting => "lighting",
+            Sky => "sky",
+            VolumeAccum => "volume_accum",
+            BloomBright => "bloom.bright",
+            BloomBlur { .. } => "bloom.blur",
+            ExposureReduce => "exposure.reduce",
+            ExposureAdapt => "exposure.adapt",
+            Tonemap => "tonemap",
+            Fxaa => "fxaa",
+            DebugView => "debug_view",
+            DebugImage => "debug_image",
+            Ui => "ui",
+            Readback => "readback",
+            VoxelizeClear => "voxelize_gpu.clear",
+            Voxelize => "voxelize_gpu",
+            VoxelizeReadback => "voxelize_gpu.readback",
+            VoxelConvert => "voxel_convert",
+            VoxelFacesReset(_) => "voxel_faces.reset",
+            VolumeOccupancy(_) => "volume_occupancy",
+            VolumeOccupancyCoarse(_) => "volume_occupancy.coarse",
+            VoxelFaces(_) => "voxel_faces",
+            TerrainShift => "terrain.shift",
+            TerrainUpload => "terrain.upload",
+            HistoryClear => "history.clear",
+            Other(s) => s,
+        }
+    }
+
+    /// The per-volume / per-level index (0 for single passes).
+    pub fn index(&self) -> u32 {
+        use PassId::*;
+        match *self {
+            VoxelShadow(i) | VoxelRaster(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) => i as u32,
+            BloomBlur { level, .. } => level as u32,
+            _ => 0,
+        }
+    }
+
+    /// This pass's kind with another index (`PassId::VoxelRaster(0).nth(2)`).
+    pub fn nth(self, i: usize) -> Self {
+        let i16 = i.min(u16::MAX as usize) as u16;
+        use PassId::*;
+        match self {
+            VoxelShadow(_) => VoxelShadow(i16),
+            VoxelRaster(_) => VoxelRaster(i16),
+            VoxelFacesReset(_) => VoxelFacesReset(i16),
+            VolumeOccupancy(_) => VolumeOccupancy(i16),
+            VolumeOccupancyCoarse(_) => VolumeOccupancyCoarse(i16),
+            VoxelFaces(_) => VoxelFaces(i16),
+            BloomBlur { vertical, .. } => BloomBlur { vertical, level: i.min(255) as u8 },
+            other => other,
+        }
+    }
+
+    /// Same kind of pass, any index (`VoxelRaster(1).same_kind(VoxelRaster(0))`).
+    pub fn same_kind(&self, o: PassId) -> bool {
+        self.base() == o.base()
+    }
+}
+
+impl fmt::Display for PassId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            PassId::BloomBlur { vertical, level } => write!(f, "bloom.blur.{}{level}", if vertical { "v" } else { "h" }),
+            p if p.index() > 0 => write!(f, "{}.{}", p.base(), p.index()),
+            p => f.write_str(p.base()),
+        }
+    }
+}
+
+/// Every single pass (index 0) whose name `From<&str>` recognises.
+const NAMED: &[PassId] = &[
+    PassId::Shadow,
+    PassId::VoxelShadow(0),
+    PassId::Gbuffer,
+    PassId::VolumeMarch,
+    PassId::VoxelRaster(0),
+    PassId::Ssao,
+    PassId::SsaoBlur,
+    PassId::LightCull,
+    PassId::LightTilesView,
+    PassId::Lighting,
+    PassId::Sky,
+    PassId::VolumeAccum,
+    PassId::BloomBright,
+    PassId::ExposureReduce,
+    PassId::ExposureAdapt,
+    PassId::Tonemap,
+    PassId::Fxaa,
+    PassId::DebugView,
+    PassId::DebugImage,
+    PassId::Ui,
+    PassId::Readback,
+    PassId::VoxelizeClear,
+    PassId::Voxelize,
+    PassId::VoxelizeReadback,
+    PassId::VoxelConvert,
+    PassId::VoxelFacesReset(0),
+    PassId::VolumeOccupancy(0),
+    PassId::VolumeOccupancyCoarse(0),
+    PassId::VoxelFaces(0),
+    PassId::TerrainShift,
+    PassId::TerrainUpload,
+    PassId::HistoryClear,
+];
+
+/// A known base name maps to its variant (index 0); anything else is `Other`.
+impl From<&'static str> for PassId {
+    fn from(s: &'static str) -> Self {
+        NAMED.iter().copied().find(|p| p.base() == s).unwrap_or(PassId::Other(s))
+    }
+}
+
+impl serde::Serialize for PassId {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}

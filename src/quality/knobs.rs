@@ -1,0 +1,190 @@
+//! The quality knobs `voxen bench quality` sweeps: for each, its values, how a value is applied
+//! to `RenderSettings`, the passes whose GPU time it affects, the effect-specific error metric,
+//! and the value each quality preset uses.
+#![deny(unsafe_code)]
+use crate::settings::{LightCulling, Quality, RenderSettings};
+
+/// The effect's own error metric, next to FLIP.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EffectMetric {
+    None,
+    /// RMSE of the AO term against the reference's ray-traced AO.
+    AoRmse,
+    /// Fraction of (shadow-light facing) pixels whose shadow state differs from ray-traced visibility.
+    ShadowMismatch,
+}
+
+impl EffectMetric {
+    pub fn name(self) -> &'static str {
+        match self {
+            EffectMetric::None => "",
+            EffectMetric::AoRmse => "ao_rmse",
+            EffectMetric::ShadowMismatch => "shadow_mismatch",
+        }
+    }
+}
+
+pub struct Knob {
+    pub name: &'static str,
+    /// Value labels, in sweep order.
+    pub values: &'static [&'static str],
+    pub apply: fn(&mut RenderSettings, usize),
+    /// Graph pass-name prefixes whose GPU time the knob changes.
+    pub passes: &'static [&'static str],
+    pub metric: EffectMetric,
+    /// Index into `values` of each preset's setting (None: the preset sets it differently
+    /// from every swept value, e.g. turns the effect off where "off" is not swept).
+    pub preset: fn(Quality) -> Option<usize>,
+    pub doc: &'static str,
+}
+
+fn q(qu: Quality, v: [usize; 4]) -> Option<usize> {
+    Some(v[Quality::ALL.iter().position(|&x| x == qu).unwrap_or(0)])
+}
+
+pub const KNOBS: &[Knob] = &[
+    Knob {
+        name: "ssao.samples",
+        values: &["off", "2", "4", "8", "16", "32"],
+        apply: |s, i| {
+            s.ssao.enabled = i > 0;
+            s.ssao.samples = [16, 2, 4, 8, 16, 32][i];
+        },
+        passes: &["ssao", "lighting"],
+        metric: EffectMetric::AoRmse,
+        preset: |p| q(p, [0, 3, 4, 5]),
+        doc: "SSAO kernel samples (full resolution, blur 2)",
+    },
+    Knob {
+        name: "ssao.blur",
+        values: &["0", "1", "2", "3", "4"],
+        apply: |s, i| {
+            s.ssao.enabled = true;
+            s.ssao.blur_radius = i as u32;
+        },
+        passes: &["ssao"],
+        metric: EffectMetric::AoRmse,
+        preset: |p| if p == Quality::Low { None } else { q(p, [0, 2, 2, 3]) },
+        doc: "SSAO blur radius in texels (16 samples)",
+    },
+    Knob {
+        name: "ssao.resolution",
+        values: &["full", "half"],
+        apply: |s, i| {
+            s.ssao.enabled = true;
+            s.ssao.half_resolution = i == 1;
+        },
+        passes: &["ssao", "lighting"],
+        metric: EffectMetric::AoRmse,
+        preset: |p| if p == Quality::Low { None } else { q(p, [0, 1, 0, 0]) },
+        doc: "SSAO at full or half resolution (16 samples, blur 2)",
+    },
+    Knob {
+        name: "shadow.resolution",
+        values: &["256", "512", "1024", "2048", "4096"],
+        apply: |s, i| s.shadow.resolution = [256, 512, 1024, 2048, 4096][i],
+        passes: &["shadow", "lighting"],
+        metric: EffectMetric::ShadowMismatch,
+        preset: |p| q(p, [2, 3, 3, 4]),
+        doc: "static sun shadow map side in texels (3x3 PCF; re-rendered every frame to time it)",
+    },
+    Knob {
+        name: "shadow.pcf",
+        values: &["1x1", "3x3", "5x5", "7x7", "9x9"],
+        apply: |s, i| s.shadow.pcf_radius = i as u32,
+        passes: &["lighting"],
+        metric: EffectMetric::ShadowMismatch,
+        preset: |p| q(p, [0, 1, 1, 2]),
+        doc: "PCF kernel (2048 map)",
+    },
+    Knob {
+        name: "shadow.cascades",
+        values: &["static", "1", "2", "3", "4"],
+        apply: |s, i| {
+            s.cascades.enabled = i > 0;
+            s.cascades.count = i.max(1) as u32;
+        },
+        passes: &["shadow", "lighting"],
+        metric: EffectMetric::ShadowMismatch,
+        preset: |p| q(p, [0, 0, 0, 0]),
+        doc: "static map or 1-4 cascades of 1024 texels",
+    },
+    Knob {
+        name: "fxaa",
+        values: &["off", "on"],
+        apply: |s, i| s.fxaa.enabled = i == 1,
+        passes: &["fxaa"],
+        metric: EffectMetric::None,
+        preset: |p| q(p, [0, 1, 1, 1]),
+        doc: "FXAA (against the 1-sample-per-pixel aliasing of the supersampled reference)",
+    },
+    Knob {
+        name: "bloom.passes",
+        values: &["off", "2", "4", "6"],
+        apply: |s, i| {
+            s.bloom.enabled = i > 0;
+            s.bloom.passes = [4, 2, 4, 6][i];
+        },
+        passes: &["bloom", "tonemap"],
+        metric: EffectMetric::None,
+        preset: |p| if p == Quality::Medium { None } else { q(p, [0, 0, 2, 3]) },
+        doc: "bloom blur passes (an artistic effect: the reference has no bloom, so it only adds error)",
+    },
+    Knob {
+        name: "light_culling",
+        values: &["off", "tiled"],
+        apply: |s, i| s.light_culling.mode = if i == 1 { LightCulling::Tiled } else { LightCulling::Off },
+        passes: &["light_cull", "lighting"],
+        metric: EffectMetric::None,
+        preset: |_| None,
+        doc: "every light per pixel or tiled light lists (exact: the error must not change)",
+    },
+];
+
+/// Knobs named on the command line (`all` = every knob); an unknown name is an error listing them.
+pub fn select(names: &[String]) -> Result<Vec<&'static Knob>, String> {
+    if names.is_empty() || names.iter().any(|n| n == "all") {
+        return Ok(KNOBS.iter().collect());
+    }
+    names
+        .iter()
+        .map(|n| KNOBS.iter().find(|k| k.name == n).ok_or_else(|| format!("unknown knob '{n}'; one of: all, {}", KNOBS.iter().map(|k| k.name).collect::<Vec<_>>().join(", "))))
+        .collect()
+}
+
+/// Settings every sweep starts from: `base` with the shadow map re-rendered every frame (so its
+/// cost is measured, not cached) and auto exposure off (it adapts over frames).
+pub fn sweep_base(base: &RenderSettings) -> RenderSettings {
+    let mut s = *base;
+    s.shadow.auto_refresh = true;
+    s.auto_exposure.enabled = false;
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn every_knob_changes_the_settings_and_presets_index_its_values() {
+        for k in KNOBS {
+            let base = RenderSettings::default();
+            let all: Vec<RenderSettings> = (0..k.values.len())
+                .map(|i| {
+                    let mut s = base;
+                    (k.apply)(&mut s, i);
+                    s
+                })
+                .collect();
+            for i in 1..all.len() {
+                assert_ne!(all[i - 1], all[i], "{}: values {} and {} give the same settings", k.name, i - 1, i);
+            }
+            for p in Quality::ALL {
+                if let Some(i) = (k.preset)(p) {
+                    assert!(i < k.values.len(), "{} {p:?}", k.name);
+                }
+            }
+        }
+        assert!(select(&["nope".into()]).is_err());
+        assert_eq!(select(&["all".into()]).map(|v| v.len()), Ok(KNOBS.len()));
+    }
+}

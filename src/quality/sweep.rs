@@ -1,0 +1,168 @@
+//! `voxen bench quality`: per scene, one reference render (CPU, `crate::reference`) at the
+//! bench size, then every value of every selected knob rendered on the GPU with everything
+//! else at the base settings, timed (median GPU timestamps per pass) and compared with the
+//! reference (FLIP + the knob's own metric); then the four presets as a whole.
+#![deny(unsafe_code)]
+use super::knobs::{sweep_base, EffectMetric, Knob};
+use super::metrics::{decode_grey, flip, rmse, shadow_mismatch, to_rgb, FlipStats};
+use crate::reference::ReferenceImages;
+use crate::render::headless::Headless;
+use crate::scene::Scene;
+use crate::settings::{DebugChannel, Quality, RenderSettings, View};
+use crate::vk::Gpu;
+use std::path::PathBuf;
+use std::time::Instant;
+
+pub struct SweepOptions {
+    pub size: (u32, u32),
+    pub spp: u32,
+    /// Measured frames per value (after 2 warm-up frames).
+    pub frames: u32,
+    pub base: RenderSettings,
+    /// Where the reference and error-map images go (None: not written).
+    pub images: Option<PathBuf>,
+}
+
+/// One measured configuration.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub scene: String,
+    /// Knob name, or "preset".
+    pub knob: String,
+    pub value: String,
+    /// Presets that use this value (e.g. "medium high").
+    pub presets: Vec<Quality>,
+    /// Median GPU ms of the knob's passes, and of the whole frame (sum of pass medians).
+    pub pass_ms: f64,
+    pub frame_ms: f64,
+    pub flip: FlipStats,
+    pub metric: EffectMetric,
+    pub effect: Option<f32>,
+}
+
+impl Row {
+    /// The error the Pareto front and the plots use: the knob's own metric where it has one
+    /// (FLIP mean barely moves with a knob whose effect covers a small part of the frame),
+    /// else FLIP mean.
+    pub fn error(&self) -> f64 {
+        self.effect.map(|e| e as f64).unwrap_or(self.flip.mean as f64)
+    }
+
+    pub fn error_name(&self) -> &'static str {
+        if self.effect.is_some() {
+            self.metric.name()
+        } else {
+            "FLIP mean"
+        }
+    }
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+/// Renders `frames` timed frames; returns the last image and the per-pass GPU medians.
+fn measure(hl: &mut Headless, scene: &Scene, s: &RenderSettings, frames: u32) -> anyhow::Result<(image::RgbaImage, Vec<(String, f64)>)> {
+    for _ in 0..2 {
+        hl.render(scene, s, 1)?;
+    }
+    let mut acc: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut img = None;
+    for _ in 0..frames.max(1) {
+        img = Some(hl.render(scene, s, 1)?);
+        for (id, ms) in hl.renderer.gpu_timings() {
+            // Grouped by the pass's display name: a knob names the passes it affects by prefix.
+            let n = id.to_string();
+            match acc.iter_mut().find(|(a, _)| *a == n) {
+                Some((_, v)) => v.push(*ms),
+                None => acc.push((n, vec![*ms])),
+            }
+        }
+    }
+    let img = img.ok_or_else(|| anyhow::anyhow!("no frame rendered"))?;
+    Ok((img, acc.into_iter().map(|(n, mut v)| (n, median(&mut v))).collect()))
+}
+
+fn affected(timings: &[(String, f64)], prefixes: &[&str]) -> f64 {
+    timings.iter().filter(|(n, _)| prefixes.iter().any(|p| n == p || n.starts_with(&format!("{p}.")) || n.starts_with(&format!("{p}_")))).map(|(_, ms)| ms).sum::<f64>() + 0.0
+}
+
+/// The AO term the frame used: the SSAO (blurred) xray decoded, or 1 without SSAO.
+fn engine_ao(hl: &mut Headless, scene: &Scene, s: &RenderSettings) -> anyhow::Result<Vec<f32>> {
+    let (w, h) = (hl.extent.width, hl.extent.height);
+    if !s.ssao.enabled {
+        return Ok(vec![1.0; w as usize * h as usize]);
+    }
+    let ch = if s.ssao.blur_radius > 0 { DebugChannel::SsaoBlur } else { DebugChannel::Ssao };
+    let v = RenderSettings { view: View::Xray(ch), ..*s };
+    Ok(decode_grey(&hl.render(scene, &v, 1)?))
+}
+
+/// Sweeps `knobs` (and the presets) on `scene` against a reference rendered here.
+pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &SweepOptions) -> anyhow::Result<(Vec<Row>, ReferenceImages)> {
+    let (w, h) = o.size;
+    let t = Instant::now();
+    let base = sweep_base(&o.base);
+    let reference = crate::reference::render_simple(scene, &base, o.size, o.spp, 0);
+    let ref_img = reference.final_srgb8();
+    println!("{name}: reference {w}x{h} at {} spp in {:.1} s", reference.spp, t.elapsed().as_secs_f64());
+    if let Some(dir) = &o.images {
+        reference.write(&dir.join(format!("{name}.reference.png")))?;
+    }
+    let mut hl = Headless::new(gpu, w, h)?;
+    hl.renderer.set_scene(scene, &base)?;
+    let no_shadow = RenderSettings { shadow: crate::settings::ShadowSettings { enabled: false, ..base.shadow }, ..base };
+    let unshadowed = hl.render(scene, &no_shadow, 2)?;
+    let mut rows = Vec::new();
+    let mut eval = |hl: &mut Headless, knob: &str, value: &str, presets: Vec<Quality>, s: &RenderSettings, passes: &[&str], metric: EffectMetric| -> anyhow::Result<()> {
+        let (img, timings) = measure(hl, scene, s, o.frames)?;
+        let (stats, map) = flip(&ref_img, &to_rgb(&img));
+        let effect = match metric {
+            EffectMetric::None => None,
+            EffectMetric::AoRmse => Some(rmse(&engine_ao(hl, scene, s)?, &reference.ao)),
+            EffectMetric::ShadowMismatch => Some(shadow_mismatch(&img, &unshadowed, &reference.sun_visibility, 3.0).0),
+        };
+        if let Some(dir) = &o.images {
+            let stem = format!("{name}.{knob}.{value}").replace(['/', ' '], "_");
+            img.save(dir.join(format!("{stem}.png")))?;
+            map.save(dir.join(format!("{stem}.flip.png")))?;
+        }
+        let frame_ms: f64 = timings.iter().map(|(_, ms)| ms).sum();
+        let pass_ms = if passes.is_empty() { frame_ms } else { affected(&timings, passes) };
+        println!(
+            "{name:<8} {knob:<18} {value:<8} pass {pass_ms:>8.3} ms  frame {frame_ms:>8.3} ms  FLIP mean {:.4} p95 {:.4} max {:.4}{}",
+            stats.mean,
+            stats.p95,
+            stats.max,
+            effect.map(|e| format!("  {} {e:.4}", metric.name())).unwrap_or_default()
+        );
+        rows.push(Row { scene: name.into(), knob: knob.into(), value: value.into(), presets, pass_ms, frame_ms, flip: stats, metric, effect });
+        Ok(())
+    };
+    for k in knobs {
+        for (i, v) in k.values.iter().enumerate() {
+            let mut s = base;
+            (k.apply)(&mut s, i);
+            let presets = Quality::ALL.iter().copied().filter(|&p| (k.preset)(p) == Some(i)).collect();
+            eval(&mut hl, k.name, v, presets, &s, k.passes, k.metric)?;
+        }
+    }
+    for p in Quality::ALL {
+        let s = sweep_base(&RenderSettings::preset(p));
+        eval(&mut hl, "preset", p.name(), vec![p], &s, &[], EffectMetric::None)?;
+    }
+    // The presets without the two effects the reference does not model (bloom, parallax):
+    // how they compare on what it does model.
+    for p in Quality::ALL {
+        let mut s = sweep_base(&RenderSettings::preset(p));
+        s.bloom.enabled = false;
+        s.parallax.enabled = false;
+        eval(&mut hl, "preset.modelled", p.name(), vec![p], &s, &[], EffectMetric::None)?;
+    }
+    drop(hl);
+    Ok((rows, reference))
+}

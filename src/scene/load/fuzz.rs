@@ -1,0 +1,156 @@
+//! One entry point per loader for fuzzing (`fuzz/` targets, `examples/fuzz_mutate.rs`) and for
+//! the regression corpus that `cargo test` replays (`tests/fuzz_regressions.rs`). Each runs the
+//! loader on bytes and checks what must hold either way: a loaded result is internally
+//! consistent, an error names the input file. A violated invariant panics, so a fuzzer reports
+//! it like a crash. Referenced files resolve under a folder that does not exist, so nothing
+//! outside the input is read.
+#![deny(unsafe_code)]
+
+use std::path::{Path, PathBuf};
+
+use crate::voxel::storage::VoxelRead;
+
+/// The loaders that take untrusted files.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// `.gltf` JSON or `.glb` (by content).
+    Gltf,
+    /// OBJ (its `mtllib` and maps resolve to missing files).
+    Obj,
+    /// MagicaVoxel `.vox`, flattened within the volume limits.
+    Vox,
+    /// Inviwo `.dat` header.
+    Dat,
+    /// NRRD with attached data (or a detached header).
+    Nrrd,
+    /// PLY point cloud, voxelized when small.
+    Ply,
+    /// Texture / LUT decoding (PNG, JPEG, TGA within the decoder limits).
+    Image,
+}
+
+impl Target {
+    pub const ALL: [Target; 7] = [Target::Gltf, Target::Obj, Target::Vox, Target::Dat, Target::Nrrd, Target::Ply, Target::Image];
+
+    /// The target's name (fuzz target, corpus and regression folder).
+    pub fn name(self) -> &'static str {
+        match self {
+            Target::Gltf => "gltf",
+            Target::Obj => "obj",
+            Target::Vox => "vox",
+            Target::Dat => "dat",
+            Target::Nrrd => "nrrd",
+            Target::Ply => "ply",
+            Target::Image => "image",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Target> {
+        Target::ALL.into_iter().find(|t| t.name() == name)
+    }
+
+    /// File extensions of seed files for this target.
+    pub fn seed_extensions(self) -> &'static [&'static str] {
+        match self {
+            Target::Gltf => &["gltf", "glb"],
+            Target::Obj => &["obj"],
+            Target::Vox => &["vox"],
+            Target::Dat => &["dat"],
+            Target::Nrrd => &["nrrd", "nhdr"],
+            Target::Ply => &["ply"],
+            Target::Image => &["png", "jpg", "jpeg", "tga"],
+        }
+    }
+
+    /// The (nonexistent) path the input is loaded as.
+    pub fn input_path(self) -> PathBuf {
+        let ext = match self {
+            Target::Image => "png",
+            t => t.seed_extensions()[0],
+        };
+        PathBuf::from(format!("/nonexistent-voxen-fuzz/input.{ext}"))
+    }
+
+    /// Runs the loader on `data`; panics when an invariant is broken.
+    pub fn run(self, data: &[u8]) {
+        let path = self.input_path();
+        let named = |msg: String| assert!(msg.contains(path.to_str().unwrap_or("")), "error does not name the input: {msg}");
+        match self {
+            Target::Gltf => scene(&path, super::gltf::load_bytes(&path, data)),
+            Target::Obj => scene(&path, super::obj::load_bytes(&path, data)),
+            Target::Vox => match crate::voxel::io::vox::VoxScene::from_bytes(&path, data) {
+                Ok(v) => {
+                    let extent = v.extent();
+                    if let Ok((map, _)) = v.flatten_checked(256, 1 << 22) {
+                        let d = map.dims();
+                        assert!((0..3).all(|k| d[k] <= extent[k]), "flattened {d:?} beyond the extent {extent:?}");
+                    }
+                }
+                Err(e) => named(e.to_string()),
+            },
+            Target::Dat => match crate::voxel::io::raw::parse_dat(&path, data) {
+                Ok(h) => assert!(matches!(h.source, crate::voxel::io::raw::SampleSource::File { .. })),
+                Err(e) => named(e.to_string()),
+            },
+            Target::Nrrd => match crate::voxel::io::raw::parse_nrrd(&path, data) {
+                Ok(h) => {
+                    let n: u64 = h.spec.dims.iter().map(|&d| d as u64).product();
+                    if n <= 1 << 20 {
+                        match crate::voxel::io::raw::load_header_samples(&path, data, &h) {
+                            Ok(g) => assert_eq!(g.data.len() as u64, n, "samples for {:?}", h.spec.dims),
+                            Err(e) => named(e.to_string()),
+                        }
+                    }
+                }
+                Err(e) => named(e.to_string()),
+            },
+            Target::Ply => match crate::voxel::io::ply::parse_ply(&path, data) {
+                Ok(pc) => {
+                    if let Some(c) = &pc.colors {
+                        assert_eq!(c.len(), pc.positions.len(), "one colour per point");
+                    }
+                    if pc.positions.len() <= 4096 {
+                        if let Some((map, _)) = crate::voxel::io::ply::points_to_voxels(&pc, 1.0) {
+                            let finite = pc.positions.iter().filter(|p| p.iter().all(|c| c.is_finite())).count();
+                            assert!(map.count() <= finite, "{} voxels from {finite} points", map.count());
+                        }
+                    }
+                }
+                Err(e) => named(e.to_string()),
+            },
+            Target::Image => {
+                for p in [path.clone(), path.with_extension("tga")] {
+                    match super::decode_image_bytes(&p, data, None) {
+                        Ok(img) => {
+                            assert!(img.width() > 0 && img.height() > 0);
+                            assert!(img.width() <= super::MAX_TEXTURE_SIDE && img.height() <= super::MAX_TEXTURE_SIDE);
+                        }
+                        Err(e) => assert_eq!(e.path(), p, "{e}"),
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn scene(path: &Path, r: Result<(super::Scene, Vec<super::PendingTexture>), super::LoadError>) {
+    match r {
+        Ok((s, pending)) => {
+            for m in &s.meshes {
+                if let Err(e) = m.validate() {
+                    panic!("loaded mesh '{}' is inconsistent: {e}", m.name);
+                }
+                assert!(m.material < s.materials.len(), "mesh '{}' material {} of {}", m.name, m.material, s.materials.len());
+            }
+            assert_eq!(s.textures.len(), pending.len().max(s.textures.len()));
+            for p in &pending {
+                assert!(p.index < s.textures.len(), "pending texture {} of {}", p.index, s.textures.len());
+            }
+            for n in &s.nodes {
+                assert!(n.children.iter().all(|&c| c < s.nodes.len()) && n.meshes.iter().all(|&m| m < s.meshes.len()));
+            }
+            let _ = s.instances();
+        }
+        Err(e) => assert_eq!(e.path(), path, "{e}"),
+    }
+}

@@ -1,0 +1,102 @@
+//! `voxen render --reference` and `voxen bench quality` from the command line: outputs,
+//! reports and plots, bad input (exit code 2).
+mod common;
+use std::process::Command;
+
+fn voxen() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_voxen"))
+}
+
+#[test]
+fn render_reference_writes_hdr_and_components() {
+    let dir = common::temp_dir("reference_cli");
+    let out = voxen().args(["render", "demo", "--reference", "--spp", "2", "--size", "40x24", "--out"]).arg(dir.join("r.png")).output().expect("run");
+    assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    for f in ["r.png", "r.exr", "r.direct.png", "r.direct.exr", "r.indirect.png", "r.indirect.exr", "r.ao.png", "r.ao.exr"] {
+        assert!(dir.join(f).is_file(), "{f} missing; stdout {}", String::from_utf8_lossy(&out.stdout));
+    }
+    let hdr = image::open(dir.join("r.exr")).expect("exr").into_rgb32f();
+    assert_eq!(hdr.dimensions(), (40, 24));
+    assert!(hdr.pixels().all(|p| p.0.iter().all(|c| c.is_finite() && *c >= 0.0)));
+    assert!(hdr.pixels().any(|p| p.0[0] > 1.0), "HDR values above 1 survive in the EXR");
+    let png = image::open(dir.join("r.png")).expect("png").into_rgb8();
+    assert_eq!(png.dimensions(), (40, 24));
+    let bad = voxen().args(["render", "demo", "--reference", "--spp", "0", "--out"]).arg(dir.join("x.png")).output().expect("run");
+    assert_eq!(bad.status.code(), Some(2), "{}", String::from_utf8_lossy(&bad.stderr));
+}
+
+#[test]
+fn bench_quality_rejects_unknown_knobs() {
+    let out = voxen().args(["bench", "quality", "--knobs", "ssao.nonsense"]).output().expect("run");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("ssao.nonsense") && err.contains("ssao.samples"), "{err}");
+    let out = voxen().args(["bench", "quality", "--size", "12by4"]).output().expect("run");
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn bench_quality_writes_csv_markdown_and_plots() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = common::temp_dir("bench_quality");
+    let out = voxen()
+        .args(["bench", "quality", "--scenes", "demo", "--knobs", "fxaa", "shadow.pcf", "--size", "64x36", "--frames", "1", "--ref-spp", "4", "--validate", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "stdout {}\nstderr: {}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("quality.csv")).expect("csv");
+    let lines: Vec<&str> = csv.lines().collect();
+    // header + fxaa (2 values) + shadow.pcf (5) + 4 presets + 4 presets without bloom/parallax
+    assert_eq!(lines.len(), 1 + 2 + 5 + 4 + 4, "{csv}");
+    assert!(lines[0].starts_with("scene,knob,value,presets,pass_gpu_ms,frame_gpu_ms,flip_mean,flip_p95,flip_max"));
+    for l in &lines[1..] {
+        let f: Vec<&str> = l.split(',').collect();
+        let flip: f32 = f[6].parse().expect("flip mean");
+        assert!(flip > 0.0 && flip < 1.0, "{l}");
+        if f[1] == "shadow.pcf" {
+            let m: f32 = f[10].parse().expect("shadow mismatch");
+            assert!((0.0..=1.0).contains(&m), "{l}");
+        }
+    }
+    let md = std::fs::read_to_string(dir.join("quality.md")).expect("md");
+    assert!(md.contains("## demo — fxaa") && md.contains("shadow_mismatch"), "{md}");
+    for p in ["demo_fxaa.png", "demo_shadow.pcf.png", "demo_preset.png"] {
+        let img = image::open(dir.join(p)).unwrap_or_else(|e| panic!("{p}: {e}"));
+        assert_eq!(img.width(), 640);
+    }
+}
+
+#[test]
+fn ctrl_c_keeps_the_samples_so_far() {
+    use std::io::Read;
+    let dir = common::temp_dir("reference_interrupt");
+    let mut child = voxen()
+        .args(["render", "demo", "--reference", "--spp", "100000", "--size", "32x18", "--out"])
+        .arg(dir.join("i.png"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    // Let it take some samples (it would need minutes for all of them), then SIGINT.
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill");
+    assert!(status.success());
+    let started = std::time::Instant::now();
+    let code = loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            break s;
+        }
+        assert!(started.elapsed().as_secs() < 60, "did not stop after Ctrl+C");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    let mut out = String::new();
+    child.stdout.take().expect("stdout").read_to_string(&mut out).expect("read");
+    assert!(code.success(), "exit {code:?}; stdout {out}");
+    assert!(out.contains("interrupted"), "{out}");
+    let spp: u32 = out.split(" spp").next().and_then(|s| s.rsplit(' ').next()).and_then(|n| n.parse().ok()).unwrap_or_else(|| panic!("spp in {out}"));
+    assert!((1..100_000).contains(&spp), "{out}");
+    assert!(dir.join("i.png").is_file() && dir.join("i.exr").is_file());
+}

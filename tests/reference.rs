@@ -1,0 +1,140 @@
+//! The CPU reference renderer: analytic checks (exact shadows, AO with the SSAO radius against
+//! the closed form under an infinite occluder, how the final image is composed), convergence,
+//! and a like-for-like comparison with the engine (lavapipe, validation on).
+mod common;
+use glam::{DAffine3, DVec3, Vec3};
+use voxen::quality::metrics::{flip, shadow_mismatch, to_rgb};
+use voxen::reference::render_simple;
+use voxen::render::headless::Headless;
+use voxen::scene::{primitives, Camera, Light, Material, Model, Node, Scene};
+use voxen::settings::RenderSettings;
+
+/// A 100 x 100 floor lit by a shadow-casting sun straight down, seen from 1 m above; with
+/// `roof`, the same plane 2 m above the floor.
+fn floor_scene(roof: bool) -> Scene {
+    let mut s = Scene::new("floor");
+    s.materials.push(Material { base_color: [0.8, 0.8, 0.8, 1.0], diffuse: [0.8; 3], double_sided: true, ..Material::default() });
+    s.meshes.push(primitives::plane(100.0, 100.0, 1, 1, 1.0));
+    s.nodes.push(Node::new("floor", DAffine3::IDENTITY).with_meshes(vec![0]));
+    let mut roots = vec![0];
+    if roof {
+        s.nodes.push(Node::new("roof", DAffine3::from_translation(DVec3::new(0.0, 2.0, 0.0))).with_meshes(vec![0]));
+        roots.push(1);
+    }
+    s.models.push(Model::new("m", roots));
+    let mut sun = Light::directional("sun", Vec3::NEG_Y, Vec3::ONE, 1.0);
+    sun.casts_shadow = true;
+    s.lights.push(sun);
+    s.cameras.push(Camera::look_at("c", DVec3::new(0.0, 1.0, 0.3), DVec3::ZERO, 50f32.to_radians()));
+    s
+}
+
+fn centre<T: Copy>(v: &[T], w: usize, h: usize) -> Vec<T> {
+    let mut out = Vec::new();
+    for y in h / 2 - 3..h / 2 + 3 {
+        for x in w / 2 - 3..w / 2 + 3 {
+            out.push(v[y * w + x]);
+        }
+    }
+    out
+}
+
+#[test]
+fn exact_shadows_and_ao_match_the_closed_form() {
+    let mut settings = RenderSettings::default();
+    // Roof at height 2, AO radius 4: a cosine-weighted ray reaches the roof within the radius
+    // when cos(theta) > 2/4, which has probability 1 - 0.5^2 = 0.75; visibility 0.25, AO term
+    // 0.25^strength (2) = 0.0625.
+    settings.ssao.radius = 4.0;
+    let (w, h) = (32u32, 18u32);
+    let open = render_simple(&floor_scene(false), &settings, (w, h), 48, 1);
+    let roofed = render_simple(&floor_scene(true), &settings, (w, h), 48, 2);
+    let k = settings.shadow.strength;
+    for i in 0..(w * h) as usize {
+        assert_eq!(open.sun_visibility[i], 1.0, "nothing blocks the sun: pixel {i}");
+        assert_eq!(open.ao[i], 1.0, "nothing within the radius: pixel {i}");
+        assert_eq!(roofed.sun_visibility[i], 0.0, "the roof blocks the sun: pixel {i}");
+        assert!(open.coverage[i] == 1.0 && roofed.coverage[i] == 1.0);
+        // Composition: final = ambient x AO + direct (x (1 - strength) in shadow).
+        let ambient = open.final_hdr[i] - open.direct[i];
+        let expect = ambient * roofed.ao[i] + open.direct[i] * (1.0 - k);
+        assert!((roofed.final_hdr[i] - expect).abs().max_element() < 0.02 * expect.max_element().max(0.1), "pixel {i}: {} vs {expect}", roofed.final_hdr[i]);
+        assert!((roofed.direct[i] - open.direct[i] * (1.0 - k)).abs().max_element() < 1e-3);
+    }
+    // Direct light of a white-ish Lambertian floor under a unit sun: albedo 0.8 x n.l 1, plus
+    // a Blinn-Phong highlight of at most the specular 0.5.
+    let d = centre(&open.direct, w as usize, h as usize);
+    assert!(d.iter().all(|c| c.x >= 0.79 && c.x <= 1.31), "{d:?}");
+    let ao = centre(&roofed.ao, w as usize, h as usize);
+    let mean = ao.iter().sum::<f32>() / ao.len() as f32;
+    assert!((mean - 0.0625).abs() < 0.02, "AO under the roof {mean}, closed form 0.0625");
+    // The AO image is what the final image's ambient uses: a roof without AO would be brighter.
+    assert!(roofed.ao.iter().all(|&a| a < 0.3));
+}
+
+#[test]
+fn converges_as_samples_double() {
+    // FLIP between independent renders at N and 2N spp falls as N grows.
+    let scene = voxen::scene::demo_scene();
+    let s = RenderSettings::default();
+    let size = (64, 36);
+    let at = |n: u32, seed: u64| render_simple(&scene, &s, size, n, seed).final_srgb8();
+    let e_low = flip(&at(1, 1), &at(2, 2)).0.mean;
+    let e_high = flip(&at(16, 3), &at(32, 4)).0.mean;
+    assert!(e_high < e_low * 0.6, "FLIP(16 vs 32 spp) {e_high} should be well below FLIP(1 vs 2) {e_low}");
+    assert!(e_high < 0.08, "{e_high}");
+}
+
+#[test]
+fn reference_matches_the_engine_like_for_like() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = voxen::scene::demo_scene();
+    let (w, h) = (128u32, 72u32);
+    let s = RenderSettings::default();
+    let reference = render_simple(&scene, &s, (w, h), 16, 0);
+    let ref_img = reference.final_srgb8();
+    let _ = ref_img.save(common::out_dir().join("reference_demo.png"));
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    hl.renderer.set_scene(&scene, &s).expect("scene");
+    let engine_rgba = hl.render(&scene, &s, 2).expect("render");
+    let engine = to_rgb(&engine_rgba);
+    let _ = engine.save(common::out_dir().join("reference_demo_engine.png"));
+    let same = flip(&ref_img, &engine).0;
+    // Negative control: the engine from a camera 0.5 m to the side.
+    let mut moved = scene.clone();
+    if let Some(c) = moved.active_camera_mut() {
+        c.position += DVec3::new(0.5, 0.0, 0.0);
+    }
+    let other = to_rgb(&hl.render(&moved, &s, 2).expect("render"));
+    let shifted = flip(&ref_img, &other).0;
+    // Shadows off in the engine: further from the reference (which has exact shadows).
+    let no_shadow = RenderSettings { shadow: voxen::settings::ShadowSettings { enabled: false, ..s.shadow }, ..s };
+    let unshadowed_rgba = hl.render(&scene, &no_shadow, 2).expect("render");
+    let without = flip(&ref_img, &to_rgb(&unshadowed_rgba)).0;
+    // Shadow state: where the engine's shadow map darkens the frame vs where rays see the sun.
+    let (mismatch, counted) = shadow_mismatch(&engine_rgba, &unshadowed_rgba, &reference.sun_visibility, 3.0);
+    let mut vis = image::RgbImage::new(w, h);
+    for (i, px) in vis.pixels_mut().enumerate() {
+        let (a, b) = (engine_rgba.as_raw()[i * 4 + 1] as f32, unshadowed_rgba.as_raw()[i * 4 + 1] as f32);
+        let v = reference.sun_visibility[i];
+        let e = b - a > 3.0;
+        let r = v.is_finite() && v < 0.5;
+        px.0 = [if e { 255 } else { 0 }, if r { 255 } else { 0 }, if v.is_finite() { 60 } else { 0 }];
+    }
+    let _ = vis.save(common::out_dir().join("reference_demo_shadow_state.png"));
+    let shadowed = reference.sun_visibility.iter().filter(|v| v.is_finite() && **v < 0.5).count();
+    let coarse = RenderSettings { shadow: voxen::settings::ShadowSettings { resolution: 32, pcf_radius: 0, ..s.shadow }, ..s };
+    let coarse_rgba = hl.render(&scene, &coarse, 2).expect("render");
+    let (coarse_mismatch, _) = shadow_mismatch(&coarse_rgba, &unshadowed_rgba, &reference.sun_visibility, 3.0);
+    drop(hl);
+    common::assert_clean(&gpu);
+    eprintln!("FLIP reference vs engine {same:?}; moved camera {shifted:?}; engine without shadows {without:?}; shadow state differs on {mismatch} of {counted} pixels (32-texel map: {coarse_mismatch}), reference shadowed {shadowed}");
+    assert!(same.mean < 0.12, "the reference should render the engine's image: {same:?}");
+    assert!(shifted.mean > same.mean * 1.5, "a moved camera must be further away: {shifted:?} vs {same:?}");
+    assert!(without.mean > same.mean, "shadows must bring the engine closer to the reference: {without:?} vs {same:?}");
+    let shadowed_fraction = shadowed as f32 / counted.max(1) as f32;
+    assert!(shadowed_fraction > 0.01, "the demo has sun shadows: {shadowed} of {counted}");
+    // No shadows at all would differ on every reference-shadowed pixel.
+    assert!(mismatch < shadowed_fraction, "the shadow map puts shadows where rays find them: {mismatch} differ, {shadowed_fraction} shadowed");
+    assert!(coarse_mismatch > mismatch * 1.3, "a 32-texel map misplaces more shadow: {coarse_mismatch} vs {mismatch}");
+}
