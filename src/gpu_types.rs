@@ -352,3 +352,31 @@ impl VolumeBuildPush {
 }
 pub const VOLUME_SCALAR: u32 = 1;
 pub const VOLUME_SHOW_NORMALS: u32 = 2;
+
+/// One point of a point cloud (`point_splat.vert`), position relative to the cloud's origin.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuPoint {
+    pub position: [f32; 3],
+    /// sRGB colour packed RGBA8 (r in the low byte).
+    pub color: u32,
+    /// xyz: unit normal, w: 1 when the point has one (0: shade the splat's sphere normal).
+    pub normal: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<GpuPoint>() == 32);
+
+/// Push block of `point_splat.{vert,frag}`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct PointPush {
+    /// xyz: camera-relative world position of the cloud's origin, w: size (pixels for screen
+    /// points, world units for splats; the diameter).
+    pub origin: [f32; 4],
+    /// x: projection[0][0], y: projection[1][1] (pixel size of screen points), zw: unused.
+    pub proj: [f32; 4],
+    /// x: mode (POINT_SCREEN, POINT_WORLD), y: point count, zw: unused.
+    pub params: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<PointPush>() == 48);
+pub const POINT_SCREEN: u32 = 0;
+pub const POINT_WORLD: u32 = 1;

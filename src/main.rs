@@ -65,6 +65,7 @@ fn main() -> ExitCode {
             exit_after: None,
             resize_test: false,
             post: Default::default(),
+            points: Default::default(),
         }),
         None => {
             println!("no display found (DISPLAY/WAYLAND_DISPLAY unset): rendering the demo headless");
@@ -81,6 +82,7 @@ fn main() -> ExitCode {
                 capture_frame: None,
                 phong: false,
                 post: Default::default(),
+                points: Default::default(),
                 pbr: false,
                 cascades: false,
                 parallax: false,

@@ -100,3 +100,50 @@ fn outside_paths_exit_2_unless_allowed() {
     let h = String::from_utf8_lossy(&help.stdout);
     assert!(h.contains("--allow-outside-paths") && h.contains("2 bad input") && h.contains("1 internal failure"), "{h}");
 }
+
+/// The formats of issue 14: malformed gzip NRRD, PLY and slice folders exit 2 from `render`
+/// (the scene loads before any GPU work), `voxelize` and `mesh`, naming the file.
+#[test]
+fn new_volume_and_point_formats_exit_2_when_malformed() {
+    use std::io::Write;
+    let dir = common::temp_dir("exit_formats");
+    let out = dir.join("o.png");
+    // gzip NRRD: a cut stream, a bomb, bzip2
+    let mut z = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    z.write_all(&vec![0u8; 1 << 20]).unwrap();
+    let z = z.finish().unwrap();
+    let hdr = |enc: &str| format!("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: {enc}\n\n").into_bytes();
+    let bomb = dir.join("bomb.nrrd");
+    std::fs::write(&bomb, [hdr("gzip"), z.clone()].concat()).unwrap();
+    assert_code(&run(&["render", s(&bomb), "--out", s(&out)]), 2, &["bomb.nrrd", "more than the 64 bytes"]);
+    assert_code(&run(&["mesh", s(&bomb), "--out", s(&dir.join("m.obj"))]), 2, &["bomb.nrrd"]);
+    let cut = dir.join("cut.nrrd");
+    std::fs::write(&cut, [hdr("gzip"), z[..z.len() / 3].to_vec()].concat()).unwrap();
+    assert_code(&run(&["render", s(&cut), "--out", s(&out)]), 2, &["cut.nrrd", "gzip"]);
+    let bz = dir.join("bz.nrrd");
+    std::fs::write(&bz, [hdr("bzip2"), b"BZh91AY".to_vec()].concat()).unwrap();
+    assert_code(&run(&["render", s(&bz), "--out", s(&out)]), 2, &["bz.nrrd", "encoding", "bzip2"]);
+    // PLY: truncated binary, bad face index, no vertices
+    let ply = dir.join("bad.ply");
+    std::fs::write(&ply, b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n\0\0\0\0").unwrap();
+    assert_code(&run(&["render", s(&ply), "--out", s(&out)]), 2, &["bad.ply", "truncated"]);
+    assert_code(&run(&["voxelize", s(&ply), "--res", "8"]), 2, &["bad.ply", "truncated"]);
+    let face = dir.join("face.ply");
+    std::fs::write(&face, b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n").unwrap();
+    assert_code(&run(&["render", s(&face), "--out", s(&out)]), 2, &["face.ply", "out of range"]);
+    assert_code(&run(&["voxelize", s(&face), "--res", "8"]), 2, &["face.ply", "out of range"]);
+    let nan = dir.join("nan.ply");
+    std::fs::write(&nan, b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\nnan nan nan\n").unwrap();
+    assert_code(&run(&["render", s(&nan), "--out", s(&out)]), 2, &["nan.ply", "no finite points"]);
+    assert_code(&run(&["render", s(&nan), "--out", s(&out), "--point-size", "-3"]), 2, &["point-size"]);
+    // a slice folder with a mismatched slice, and an empty one
+    let stack = dir.join("stack");
+    std::fs::create_dir_all(&stack).unwrap();
+    image::GrayImage::new(4, 4).save(stack.join("a1.png")).unwrap();
+    image::GrayImage::new(5, 4).save(stack.join("a2.png")).unwrap();
+    assert_code(&run(&["render", s(&stack), "--out", s(&out)]), 2, &["stack", "a2.png", "5x4"]);
+    let empty = dir.join("empty_stack");
+    std::fs::create_dir_all(&empty).unwrap();
+    assert_code(&run(&["render", s(&empty), "--out", s(&out)]), 2, &["empty_stack", "no .png"]);
+    assert!(!out.exists(), "no image for bad input");
+}

@@ -320,3 +320,17 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
+
+#[test]
+fn point_splat_types_match() {
+    check(gen::point_splat_vert::SPIRV, "point_splat.vert", "GpuPoint", &[
+        ("position", offset_of!(GpuPoint, position)),
+        ("color", offset_of!(GpuPoint, color)),
+        ("normal", offset_of!(GpuPoint, normal)),
+    ]);
+    check(gen::point_splat_vert::SPIRV, "point_splat.vert", "PointPush", &[
+        ("origin", offset_of!(PointPush, origin)),
+        ("proj", offset_of!(PointPush, proj)),
+        ("params", offset_of!(PointPush, params)),
+    ]);
+}

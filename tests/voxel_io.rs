@@ -125,9 +125,10 @@ fn nrrd_attached_and_header_errors() {
     assert_eq!(g.data[23], 11.5);
     std::fs::write(&p, &b[..b.len() - 3]).expect("write");
     assert!(matches!(load_nrrd(&p), Err(IoError::Format { .. })));
-    let bad = b"NRRD0004\ntype: float\ndimension: 3\nsizes: 2 3 4\nencoding: gzip\n\n".to_vec();
+    // bzip2 is refused naming the field (gzip is supported: tests/volume_formats.rs)
+    let bad = b"NRRD0004\ntype: float\ndimension: 3\nsizes: 2 3 4\nencoding: bzip2\n\n".to_vec();
     std::fs::write(&p, &bad).expect("write");
-    let e = load_nrrd(&p).expect_err("gzip");
+    let e = load_nrrd(&p).expect_err("bzip2");
     assert!(e.to_string().contains("encoding"), "{e}");
 }
 

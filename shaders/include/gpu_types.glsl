@@ -161,4 +161,18 @@ struct VoxelShadowPush {
 #define VOLUME_SCALAR 1u
 #define VOLUME_SHOW_NORMALS 2u
 
+struct GpuPoint {
+    vec3 position;
+    uint color;
+    vec4 normal;
+};
+
+#define POINT_SCREEN 0u
+#define POINT_WORLD 1u
+struct PointPush {
+    vec4 origin;
+    vec4 proj;
+    uvec4 params;
+};
+
 #endif

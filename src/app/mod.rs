@@ -6,6 +6,7 @@ pub mod exit;
 pub mod graph_cmd;
 pub mod info;
 pub mod input;
+pub mod point_args;
 pub mod post_args;
 pub mod reference_cmd;
 pub mod render_cmd;

@@ -10,7 +10,8 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
-    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr), "demo" (default) or "terrain".
+    /// Scene file (.gltf, .glb, .obj, .ply), voxel volume (.vox, .dat, .nrrd, .nhdr, a folder of
+    /// PNG/TIFF slices), "demo" (default) or "terrain".
     pub scene: Option<PathBuf>,
     /// Output PNG.
     #[arg(long, default_value = "voxen.png")]
@@ -46,6 +47,8 @@ pub struct RenderArgs {
     pub phong: bool,
     #[command(flatten)]
     pub post: super::post_args::PostArgs,
+    #[command(flatten)]
+    pub points: super::point_args::PointArgs,
     /// Cook-Torrance metallic-roughness (PBR) shading instead of Blinn-Phong.
     #[arg(long, conflicts_with = "phong")]
     pub pbr: bool,
@@ -117,7 +120,14 @@ pub fn settings_of(args: &RenderArgs) -> RenderSettings {
 /// Loading problems are returned as `LoadError` inside the anyhow error (exit code 2).
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let t0 = Instant::now();
+    args.points.apply();
     let mut scene = load_blocking(args.scene.as_deref())?;
+    for v in &scene.volumes {
+        println!("{}", v.summary());
+    }
+    for c in &scene.point_clouds {
+        println!("point cloud '{}': {} points, {:?}", c.name, c.len(), c.size);
+    }
     override_camera(&mut scene, args.camera, args.look_at, args.fov);
     if args.reference.reference {
         return super::reference_cmd::run(&scene, args);

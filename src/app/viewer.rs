@@ -23,7 +23,8 @@ use winit::window::{CursorGrabMode, Window, WindowId};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct ViewArgs {
-    /// Scene file (.gltf, .glb, .obj), voxel volume (.vox, .dat, .nrrd, .nhdr), "demo" (default) or "terrain".
+    /// Scene file (.gltf, .glb, .obj, .ply), voxel volume (.vox, .dat, .nrrd, .nhdr, a folder of
+    /// PNG/TIFF slices), "demo" (default) or "terrain".
     pub scene: Option<PathBuf>,
     /// Initial window size WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
@@ -45,6 +46,8 @@ pub struct ViewArgs {
     pub resize_test: bool,
     #[command(flatten)]
     pub post: super::post_args::PostArgs,
+    #[command(flatten)]
+    pub points: super::point_args::PointArgs,
 }
 
 /// Counters printed at exit (tests read them).
@@ -97,6 +100,7 @@ pub fn has_display() -> bool {
 }
 
 pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
+    args.points.apply();
     if args.capture_frame.is_some() {
         Capture::preload().map_err(|e| anyhow!("--capture-frame: {e}"))?;
     }

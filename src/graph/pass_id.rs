@@ -11,6 +11,8 @@ pub enum PassId {
     Gbuffer,
     VolumeMarch,
     VoxelRaster(u16),
+    /// Point cloud `n` drawn as points / splats into the G-buffer.
+    PointSplat(u16),
     Ssao,
     SsaoBlur,
     LightCull,
@@ -57,6 +59,7 @@ impl PassId {
             Gbuffer => "gbuffer",
             VolumeMarch => "volume_march",
             VoxelRaster(_) => "voxel_raster",
+            PointSplat(_) => "point_splat",
             Ssao => "ssao",
             SsaoBlur => "ssao.blur",
             LightCull => "light_cull",
@@ -93,7 +96,7 @@ impl PassId {
     pub fn index(&self) -> u32 {
         use PassId::*;
         match *self {
-            VoxelShadow(i) | VoxelRaster(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) => i as u32,
+            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) => i as u32,
             BloomBlur { level, .. } => level as u32,
             _ => 0,
         }
@@ -106,6 +109,7 @@ impl PassId {
         match self {
             VoxelShadow(_) => VoxelShadow(i16),
             VoxelRaster(_) => VoxelRaster(i16),
+            PointSplat(_) => PointSplat(i16),
             VoxelFacesReset(_) => VoxelFacesReset(i16),
             VolumeOccupancy(_) => VolumeOccupancy(i16),
             VolumeOccupancyCoarse(_) => VolumeOccupancyCoarse(i16),
@@ -138,6 +142,7 @@ const NAMED: &[PassId] = &[
     PassId::Gbuffer,
     PassId::VolumeMarch,
     PassId::VoxelRaster(0),
+    PassId::PointSplat(0),
     PassId::Ssao,
     PassId::SsaoBlur,
     PassId::LightCull,

@@ -21,6 +21,7 @@ use super::passes::volume_accum::{VolumeAccumInputs, VolumeAccumPass};
 use super::passes::volume_build::{VolumeBuildInputs, VolumeBuildPass};
 use super::passes::volume_march::{VolumeMarchInputs, VolumeMarchPass};
 use super::passes::voxel_raster::{VoxelRasterInputs, VoxelRasterPass};
+use super::passes::point_splat::{PointSplatInputs, PointSplatPass};
 use super::passes::voxel_shadow::{VoxelShadowInputs, VoxelShadowPass};
 use super::terrain_stream::{FramePlan, TerrainStream};
 use super::volume_gpu::{VolumeGpu, VolumeHandles, VolumesGpu};
@@ -49,6 +50,7 @@ pub struct Passes {
     pub volume_march: VolumeMarchPass,
     pub volume_accum: VolumeAccumPass,
     pub voxel_raster: VoxelRasterPass,
+    pub point_splat: PointSplatPass,
     pub voxel_shadow: VoxelShadowPass,
     pub voxelize_gpu: VoxelizeGpuPass,
     pub voxel_convert: VoxelConvertPass,
@@ -191,6 +193,12 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     for (k, &vi) in cubes.iter().enumerate() {
         let v = all[vi];
         p.voxel_raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel) });
+    }
+    // Point clouds into the same G-buffer (drawn with the meshes: off when the mesh pass is).
+    if let Some(scene) = i.scene.filter(|_| s.gbuffer.enabled) {
+        for (k, cloud) in scene.point_clouds.iter().enumerate() {
+            p.point_splat.add(g, PointSplatInputs { gbuffer: &mut gbuffer, frame: i.buffers, constants: &i.data.constants, index: k, cloud, eye: i.eye });
+        }
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));

@@ -1,5 +1,6 @@
 //! The GPU copy of a scene: one vertex and one index buffer for every mesh, textures (default
-//! ones until the real ones stream in), samplers, and the material table.
+//! ones until the real ones stream in), samplers, the material table, and one point buffer per
+//! point cloud.
 #![deny(unsafe_code)]
 use crate::gpu_types::*;
 use crate::scene::{AlphaMode, Filter, Material, SamplerDesc, Scene, TextureRef, Vertex, Wrap};
@@ -23,7 +24,31 @@ pub fn material_bindings() -> [u32; 7] {
     [f::BASE_COLOR_MAP, f::NORMAL_MAP, f::METALLIC_ROUGHNESS_MAP, f::SPECULAR_MAP, f::EMISSIVE_MAP, f::OCCLUSION_MAP, f::HEIGHT_MAP].map(|b| b.binding)
 }
 
+/// One point cloud on the GPU: its points (`GpuPoint`, a storage buffer) and placement.
+pub struct PointCloudGpu {
+    pub points: Buffer,
+    pub count: u32,
+    /// World position the points are relative to.
+    pub origin: glam::DVec3,
+    pub size: crate::scene::PointSize,
+}
+
+impl PointCloudGpu {
+    pub fn new(gpu: &Gpu, c: &crate::scene::ScenePointCloud) -> GfxResult<Self> {
+        let points: Vec<GpuPoint> = (0..c.len())
+            .map(|i| {
+                let n = c.normals.as_ref().map(|n| [n[i].x, n[i].y, n[i].z, 1.0]).unwrap_or([0.0; 4]);
+                GpuPoint { position: c.positions[i].to_array(), color: u32::from_le_bytes(c.colors[i]), normal: n }
+            })
+            .collect();
+        let points = gpu.upload_buffer(&format!("points.{}", c.name), bytemuck::cast_slice(&points), vk::BufferUsageFlags::STORAGE_BUFFER)?;
+        Ok(Self { points, count: c.len() as u32, origin: c.origin, size: c.size })
+    }
+}
+
 pub struct SceneGpu {
+    /// One per `Scene::point_clouds` entry (non-empty clouds only).
+    pub point_clouds: Vec<PointCloudGpu>,
     pub vertices: Option<Buffer>,
     pub indices: Option<Buffer>,
     pub meshes: Vec<MeshRange>,
@@ -136,7 +161,10 @@ impl SceneGpu {
             scene.materials.iter().map(|m| gpu_material(m, use_maps)).collect()
         };
         let materials = Buffer::with_data(gpu, "scene.materials", bytemuck::cast_slice(&material_data), vk::BufferUsageFlags::STORAGE_BUFFER)?;
+        let point_clouds = scene.point_clouds.iter().filter(|c| !c.is_empty()).map(|c| PointCloudGpu::new(gpu, c)).collect::<GfxResult<Vec<_>>>()?;
+        let point_bytes = point_clouds.iter().map(|c| c.count as u64 * std::mem::size_of::<GpuPoint>() as u64).sum::<u64>();
         let mut s = Self {
+            point_clouds,
             vertices: vb,
             indices: ib,
             meshes,
@@ -148,7 +176,7 @@ impl SceneGpu {
             textures: HashMap::new(),
             samplers: HashMap::new(),
             defaults,
-            bytes: (vbytes.len() + ibytes.len()) as u64,
+            bytes: (vbytes.len() + ibytes.len()) as u64 + point_bytes,
         };
         for i in 0..scene.textures.len() {
             s.upload_texture(gpu, scene, i)?;

@@ -12,6 +12,7 @@ pub mod load;
 pub mod material;
 pub mod mesh;
 pub mod model;
+pub mod point_cloud;
 pub mod primitives;
 #[allow(clippy::module_inception)]
 pub mod scene;
@@ -32,4 +33,5 @@ pub use load::{decode_texture, load_scene, load_scene_blocking, LoadError, Pendi
 pub use assets::{apply_texture, AssetEvent, AssetLoader};
 pub use demo::demo_scene;
 pub use volume::{SceneVolume, VolumeData};
+pub use point_cloud::{PlyAs, PointSize, ScenePointCloud};
 pub use terrain_source::{terrain_scene, TerrainSource};

@@ -39,6 +39,8 @@ pub struct Scene {
     pub volumes: Vec<super::volume::SceneVolume>,
     /// A procedural terrain streamed to the GPU around the camera (`render::terrain_stream`).
     pub terrain: Option<super::terrain_source::TerrainSource>,
+    /// Point clouds (PLY files without faces), drawn as points or splats into the G-buffer.
+    pub point_clouds: Vec<super::point_cloud::ScenePointCloud>,
 }
 
 impl Default for Scene {
@@ -57,6 +59,7 @@ impl Default for Scene {
             ambient: Vec3::splat(0.03),
             volumes: Vec::new(),
             terrain: None,
+            point_clouds: Vec::new(),
         }
     }
 }
@@ -128,6 +131,7 @@ impl Scene {
     pub fn bounds(&self) -> Aabb {
         let meshes = self.instances().iter().fold(Aabb::empty(), |b, i| b.union(&i.world_bounds));
         let b = self.volumes.iter().fold(meshes, |b, v| b.union(&v.bounds()));
+        let b = self.point_clouds.iter().fold(b, |b, c| b.union(&c.bounds()));
         match (&self.terrain, self.active_camera()) {
             (Some(t), Some(c)) => b.union(&t.bounds_around(c.position)),
             _ => b,

@@ -162,7 +162,15 @@ impl TerrainSource {
                 }
             }
         }
-        SceneVolume { name: "terrain".into(), dims: d, origin: self.volume_origin(min), voxel_size: DVec3::splat(self.voxel_size), data: VolumeData::Color(data) }
+        SceneVolume {
+            name: "terrain".into(),
+            dims: d,
+            origin: self.volume_origin(min),
+            voxel_size: DVec3::splat(self.voxel_size),
+            data: VolumeData::Color(data),
+            value_range: (0.0, 1.0),
+            rotation: glam::DMat3::IDENTITY,
+        }
     }
 }
 

@@ -1,12 +1,13 @@
 //! Voxel volumes placed in a scene: a grid of voxels with a world placement (the corner of voxel
-//! (0,0,0) and the voxel size; axis-aligned), holding colours (from the CPU or GPU voxelizer, a
-//! `.vox` file) or scalars (raw / `.dat` / NRRD volumes, normalised to 0..1).
+//! (0,0,0), the per-axis voxel size and an orientation), holding colours (from the CPU or GPU
+//! voxelizer, a `.vox` file, a point cloud) or scalars (raw / `.dat` / NRRD volumes, slice
+//! stacks, normalised to 0..1 with the data's real range kept in `value_range`).
 #![deny(unsafe_code)]
 use super::load::LoadError;
 use super::mesh::Aabb;
 use crate::voxel::grid::{DenseGrid, DensityGrid};
 use crate::voxel::storage::{Voxel, VoxelRead, VoxelWrite};
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use std::path::Path;
 
 /// Largest accepted side (the raster path packs positions in 10 bits; lavapipe's 3D limit is 4096).
@@ -29,9 +30,19 @@ pub struct SceneVolume {
     pub dims: [u32; 3],
     /// World position of the corner of voxel (0,0,0) (f64: volumes may be far from the origin).
     pub origin: DVec3,
-    /// World size of one voxel along x, y, z.
+    /// World size of one voxel along the volume's x, y, z axes (anisotropic for scans whose
+    /// header gives different spacings).
     pub voxel_size: DVec3,
     pub data: VolumeData,
+    /// The data's real minimum and maximum before normalisation (scalar volumes: the values
+    /// 0 and 1 of `VolumeData::Scalar` stand for these; colour volumes: (0, 1), alpha occupancy).
+    pub value_range: (f64, f64),
+    /// World-from-volume axes (columns: where the volume's x, y, z axes point; orthonormal),
+    /// applied about `origin`: a volume point `p` (in voxels) is at
+    /// `origin + rotation * (p * voxel_size)`. Identity unless a header's `space directions`
+    /// are not axis-aligned. NOTE: the GPU renderers (ray march, cubes raster) do not read it
+    /// yet and draw every volume axis-aligned; [`SceneVolume::bounds`] does honour it.
+    pub rotation: DMat3,
 }
 
 fn check_dims(name: &str, dims: [u32; 3], len: usize) -> Result<(), String> {
@@ -59,16 +70,39 @@ impl SceneVolume {
             let i = p[0] as usize + dims[0] as usize * (p[1] as usize + dims[1] as usize * p[2] as usize);
             data[i] = [v.rgba[0], v.rgba[1], v.rgba[2], 255];
         });
-        Ok(Self { name: name.into(), dims, origin, voxel_size, data: VolumeData::Color(data) })
+        Ok(Self { name: name.into(), dims, origin, voxel_size, data: VolumeData::Color(data), value_range: (0.0, 1.0), rotation: DMat3::IDENTITY })
     }
 
     /// A scalar volume, normalised by the grid's finite range (non-finite values become 0).
     pub fn from_density(name: &str, g: &DensityGrid, origin: DVec3, voxel_size: DVec3) -> Result<Self, String> {
         check_dims(name, g.dims, g.data.len())?;
         let (lo, hi) = g.range().unwrap_or((0.0, 1.0));
+        // in f64: for wide integer data (u32, i64) an f32 (v - lo) / span loses the low steps
+        let (lo, hi) = (lo as f64, hi as f64);
         let span = if hi > lo { hi - lo } else { 1.0 };
-        let data = g.data.iter().map(|&v| if v.is_finite() { (((v - lo) / span).clamp(0.0, 1.0) * 65535.0).round() as u16 } else { 0 }).collect();
-        Ok(Self { name: name.into(), dims: g.dims, origin, voxel_size, data: VolumeData::Scalar(data) })
+        let data = g
+            .data
+            .iter()
+            .map(|&v| if v.is_finite() { (((v as f64 - lo) / span).clamp(0.0, 1.0) * 65535.0).round() as u16 } else { 0 })
+            .collect();
+        Ok(Self { name: name.into(), dims: g.dims, origin, voxel_size, data: VolumeData::Scalar(data), value_range: (lo, hi), rotation: DMat3::IDENTITY })
+    }
+
+    /// The same volume with world-from-volume axes `rotation` (see the field).
+    pub fn with_rotation(mut self, rotation: DMat3) -> Self {
+        self.rotation = rotation;
+        self
+    }
+
+    /// The normalised scalar at `p` mapped back to the data's units (`value_range`).
+    pub fn value(&self, p: [u32; 3]) -> Option<f64> {
+        match &self.data {
+            VolumeData::Scalar(s) if p.iter().zip(self.dims).all(|(&c, d)| c < d) => {
+                let (lo, hi) = self.value_range;
+                Some(lo + (hi - lo) * s[self.index(p)] as f64 / 65535.0)
+            }
+            _ => None,
+        }
     }
 
     pub fn is_scalar(&self) -> bool {
@@ -118,45 +152,100 @@ impl SceneVolume {
         g
     }
 
+    /// One line for users: name, size, voxel size, and for scalars the real value range.
+    pub fn summary(&self) -> String {
+        let d = self.dims;
+        let v = self.voxel_size;
+        let mut s = format!("volume '{}': {}x{}x{} voxels of {:.4}x{:.4}x{:.4}", self.name, d[0], d[1], d[2], v.x, v.y, v.z);
+        if self.is_scalar() {
+            s += &format!(", values {} .. {}", self.value_range.0, self.value_range.1);
+        }
+        if self.rotation != DMat3::IDENTITY {
+            s += " (rotated; drawn axis-aligned)";
+        }
+        s
+    }
+
+    /// Size of the whole grid along the volume's own axes.
+    pub fn extent(&self) -> DVec3 {
+        DVec3::new(self.dims[0] as f64, self.dims[1] as f64, self.dims[2] as f64) * self.voxel_size
+    }
+
+    /// World bounds (of the rotated box when `rotation` is not the identity).
     pub fn bounds(&self) -> Aabb {
-        let size = DVec3::new(self.dims[0] as f64, self.dims[1] as f64, self.dims[2] as f64) * self.voxel_size;
-        Aabb::new(self.origin, self.origin + size)
+        let size = self.extent();
+        if self.rotation == DMat3::IDENTITY {
+            return Aabb::new(self.origin, self.origin + size);
+        }
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for i in 0..8 {
+            let c = DVec3::new(
+                if i & 1 == 0 { 0.0 } else { size.x },
+                if i & 2 == 0 { 0.0 } else { size.y },
+                if i & 4 == 0 { 0.0 } else { size.z },
+            );
+            let w = self.origin + self.rotation * c;
+            lo = lo.min(w);
+            hi = hi.max(w);
+        }
+        Aabb::new(lo, hi)
     }
 }
 
-/// Loads a `.vox` (MagicaVoxel, z-up: turned to y-up) or a scalar volume (`.dat`, `.nrrd`,
-/// `.nhdr`) as a scene holding one volume centred on the origin, about `extent` world units
-/// across (voxels stay cubic).
+/// Voxel size and corner placing a grid of `dims` voxels spaced `spacing` (header units, per
+/// axis) about `extent` world units across along its longest side, centred on the origin in x
+/// and z and, when `centre_y`, in y too (else standing on y = 0). `axes` turns the box
+/// (world-from-volume); the centre of the turned box stays where the unturned one's would be.
+pub fn place_volume(dims: [u32; 3], spacing: [f64; 3], axes: DMat3, extent: f64, centre_y: bool) -> (DVec3, DVec3) {
+    let physical = DVec3::new(dims[0] as f64 * spacing[0], dims[1] as f64 * spacing[1], dims[2] as f64 * spacing[2]);
+    let longest = physical.max_element();
+    let s = if longest > 0.0 && longest.is_finite() { extent / longest } else { 1.0 };
+    let voxel = DVec3::from_array(spacing) * s;
+    let size = physical * s;
+    let centre = DVec3::new(0.0, if centre_y { 0.0 } else { size.y * 0.5 }, 0.0);
+    // corner = centre - axes * (size / 2): the box's middle lands on `centre`
+    (centre - axes * (size * 0.5), voxel)
+}
+
+/// Loads a `.vox` (MagicaVoxel, z-up: turned to y-up), a scalar volume (`.dat`, `.nrrd`,
+/// `.nhdr`) or a folder of PNG/TIFF slices as a scene holding one volume centred on the origin,
+/// about `extent` world units along its longest side. Scalar volumes keep the header's per-axis
+/// spacing (`.dat` `SliceThickness`, NRRD `spacings` / `space directions`), so an anisotropic
+/// scan keeps its proportions; non-axis-aligned `space directions` set `SceneVolume::rotation`.
 pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("volume").to_string();
     let map_err = load_error_from_io;
-    let place = |dims: [u32; 3]| {
-        let side = dims.iter().copied().max().unwrap_or(1).max(1) as f64;
-        let s = extent / side;
-        let size = DVec3::new(dims[0] as f64, dims[1] as f64, dims[2] as f64) * s;
-        (DVec3::new(-size.x * 0.5, 0.0, -size.z * 0.5), DVec3::splat(s))
-    };
-    let volume = match ext.as_str() {
-        "vox" => {
-            let (map, _) = crate::voxel::io::vox::load_vox_volume(path, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS).map_err(map_err)?;
-            let d = map.dims();
-            // MagicaVoxel z-up (x, y, z) -> y-up (x, z, -y): a rotation, not a mirror.
-            let dims = [d[0], d[2], d[1]];
-            let mut g = DenseGrid::new(dims);
-            map.for_each_occupied(&mut |p, v| {
-                g.set([p[0], p[2], d[1] - 1 - p[1]], v);
-            });
-            let (origin, size) = place(dims);
-            SceneVolume::from_voxels(&name, &g, origin, size).map_err(|e| LoadError::malformed(path, e))?
+    let volume = if path.is_dir() {
+        let g = crate::voxel::io::slices::load_slice_stack(path, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS).map_err(map_err)?;
+        let (origin, size) = place_volume(g.dims, [1.0; 3], DMat3::IDENTITY, extent, true);
+        SceneVolume::from_density(&name, &g, origin, size).map_err(|e| LoadError::unsupported(path, e))?
+    } else {
+        match ext.as_str() {
+            "vox" => {
+                let (map, _) = crate::voxel::io::vox::load_vox_volume(path, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS).map_err(map_err)?;
+                let d = map.dims();
+                // MagicaVoxel z-up (x, y, z) -> y-up (x, z, -y): a rotation, not a mirror.
+                let dims = [d[0], d[2], d[1]];
+                let mut g = DenseGrid::new(dims);
+                map.for_each_occupied(&mut |p, v| {
+                    g.set([p[0], p[2], d[1] - 1 - p[1]], v);
+                });
+                let (origin, size) = place_volume(dims, [1.0; 3], DMat3::IDENTITY, extent, false);
+                SceneVolume::from_voxels(&name, &g, origin, size).map_err(|e| LoadError::malformed(path, e))?
+            }
+            "dat" | "nrrd" | "nhdr" => {
+                let (g, geo) = crate::voxel::io::raw::load_volume_with_geometry(path, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS).map_err(map_err)?;
+                let (origin, size) = place_volume(g.dims, geo.spacing, geo.axes, extent, true);
+                SceneVolume::from_density(&name, &g, origin, size).map_err(|e| LoadError::unsupported(path, e))?.with_rotation(geo.axes)
+            }
+            _ => {
+                return Err(LoadError::unsupported(
+                    path,
+                    format!("file type '.{ext}' is not a volume (expected .vox, .dat, .nrrd, .nhdr or a folder of slices)"),
+                ))
+            }
         }
-        "dat" | "nrrd" | "nhdr" => {
-            let g = crate::voxel::io::raw::load_volume_checked(path, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS).map_err(map_err)?;
-            let (origin, size) = place(g.dims);
-            let origin = origin - DVec3::new(0.0, g.dims[1] as f64 * size.y * 0.5, 0.0);
-            SceneVolume::from_density(&name, &g, origin, size).map_err(|e| LoadError::unsupported(path, e))?
-        }
-        _ => return Err(LoadError::unsupported(path, format!("file type '.{ext}' is not a volume (expected .vox, .dat, .nrrd or .nhdr)"))),
     };
     let mut scene = super::Scene::new(name);
     scene.volumes.push(volume);
@@ -181,9 +270,9 @@ pub fn load_error_from_io(e: crate::voxel::io::IoError) -> LoadError {
     }
 }
 
-/// Whether `path` names a volume file (by extension).
+/// Whether `path` names a volume file (by extension) or a folder (a slice stack).
 pub fn is_volume_file(path: &Path) -> bool {
-    matches!(
+    path.is_dir() || matches!(
         path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref(),
         Some("vox") | Some("dat") | Some("nrrd") | Some("nhdr")
     )

@@ -38,7 +38,8 @@ impl From<MeshMethod> for Method {
 /// `voxen voxelize MODEL --res N [--solid] [--out F.vox|F.raw|F.gltf|F.glb|F.obj]`
 #[derive(clap::Args, Debug, Clone)]
 pub struct VoxelizeArgs {
-    /// Mesh to voxelize (.obj, .gltf, .glb).
+    /// Mesh to voxelize (.obj, .gltf, .glb, .ply with faces), or a PLY point cloud (occupancy
+    /// + average colour per voxel; --res N only, --solid does not apply).
     pub model: PathBuf,
     /// Resolution: N (longest side, cubic voxels) or NXxNYxNZ.
     #[arg(long, default_value = "128")]
@@ -108,9 +109,34 @@ pub fn summary(map: &BrickMap, seconds: f64) -> String {
     )
 }
 
+/// `voxen voxelize CLOUD.ply`: the points' occupancy and average colour at `res`.
+fn run_voxelize_points(args: &VoxelizeArgs, res: Resolution, pc: &super::io::ply::PointCloud, t: Instant) -> anyhow::Result<()> {
+    let Resolution::Cube(n) = res else {
+        return bad_input(format!("{}: a point cloud takes --res N (voxels along the longest side), not per-axis sizes", args.model.display()));
+    };
+    if args.solid {
+        return bad_input(format!("{}: --solid needs a closed mesh; a point cloud has no inside", args.model.display()));
+    }
+    let name = args.model.file_stem().and_then(|s| s.to_str()).unwrap_or("points");
+    let vol = crate::scene::point_cloud::points_to_volume(name, pc, n).map_err(|e| crate::app::exit::BadInput(format!("{}: {e}", args.model.display())))?;
+    let map = BrickMap::from_read(&vol.to_dense(0.5));
+    if let Some(out) = &args.out {
+        check_output(out, &["vox", "raw", "gltf", "glb", "obj"])?;
+        write_voxels(out, &map, args.method.into()).map_err(|e| OutputFailed(format!("writing {}: {e:#}", out.display())))?;
+    }
+    println!("{} (points {}, dims {:?}, voxel size {:?})", summary(&map, t.elapsed().as_secs_f64()), pc.positions.len(), vol.dims, vol.voxel_size.x);
+    Ok(())
+}
+
 pub fn run_voxelize(args: &VoxelizeArgs) -> anyhow::Result<()> {
     let t = Instant::now();
     let res = parse_resolution(&args.res)?;
+    if ext(&args.model) == "ply" {
+        let pc = super::io::ply::load_ply(&args.model)?;
+        if !pc.is_mesh() {
+            return run_voxelize_points(args, res, &pc, t);
+        }
+    }
     let inputs = load_model(&args.model).with_context(|| format!("loading {}", args.model.display()))?;
     let opts = VoxelizeOptions { resolution: res, bounds: None, solid: args.solid, allow_open: args.allow_open };
     let pb = bar(0, "voxelizing");

@@ -23,14 +23,23 @@ pub enum Target {
     Dat,
     /// NRRD with attached data (or a detached header).
     Nrrd,
-    /// PLY point cloud, voxelized when small.
+    /// The gzip stream of an attached `encoding: gzip` NRRD (`uint16`, 8x8x8 after a fixed
+    /// header): the decompressor and its exact-size (bomb) check.
+    NrrdGzip,
+    /// PLY point cloud (voxelized when small) or mesh (faces → a validated mesh).
     Ply,
+    /// One slice of a slice stack (8/16-bit grey PNG or TIFF).
+    Slice,
     /// Texture / LUT decoding (PNG, JPEG, TGA within the decoder limits).
     Image,
 }
 
 impl Target {
-    pub const ALL: [Target; 7] = [Target::Gltf, Target::Obj, Target::Vox, Target::Dat, Target::Nrrd, Target::Ply, Target::Image];
+    pub const ALL: [Target; 9] =
+        [Target::Gltf, Target::Obj, Target::Vox, Target::Dat, Target::Nrrd, Target::NrrdGzip, Target::Ply, Target::Slice, Target::Image];
+
+    /// The header [`Target::NrrdGzip`] puts before its input.
+    pub const GZIP_HEADER: &'static [u8] = b"NRRD0004\ntype: uint16\ndimension: 3\nsizes: 8 8 8\nendian: big\nencoding: gzip\n\n";
 
     /// The target's name (fuzz target, corpus and regression folder).
     pub fn name(self) -> &'static str {
@@ -40,7 +49,9 @@ impl Target {
             Target::Vox => "vox",
             Target::Dat => "dat",
             Target::Nrrd => "nrrd",
+            Target::NrrdGzip => "nrrd_gzip",
             Target::Ply => "ply",
+            Target::Slice => "slice",
             Target::Image => "image",
         }
     }
@@ -57,7 +68,9 @@ impl Target {
             Target::Vox => &["vox"],
             Target::Dat => &["dat"],
             Target::Nrrd => &["nrrd", "nhdr"],
+            Target::NrrdGzip => &["gz"],
             Target::Ply => &["ply"],
+            Target::Slice => &["tif", "tiff", "png"],
             Target::Image => &["png", "jpg", "jpeg", "tga"],
         }
     }
@@ -66,6 +79,7 @@ impl Target {
     pub fn input_path(self) -> PathBuf {
         let ext = match self {
             Target::Image => "png",
+            Target::NrrdGzip => "nrrd",
             t => t.seed_extensions()[0],
         };
         PathBuf::from(format!("/nonexistent-voxen-fuzz/input.{ext}"))
@@ -104,10 +118,40 @@ impl Target {
                 }
                 Err(e) => named(e.to_string()),
             },
+            Target::NrrdGzip => {
+                let mut file = Self::GZIP_HEADER.to_vec();
+                file.extend_from_slice(data);
+                match crate::voxel::io::raw::parse_nrrd(&path, &file).and_then(|h| crate::voxel::io::raw::load_header_samples(&path, &file, &h)) {
+                    Ok(g) => assert_eq!(g.data.len(), 512, "8x8x8 samples"),
+                    Err(e) => named(e.to_string()),
+                }
+            }
+            Target::Slice => match crate::voxel::io::slices::decode_slice(&path, data) {
+                Ok(s) => {
+                    assert_eq!(s.values.len() as u64, s.width as u64 * s.height as u64, "one value per pixel");
+                    assert!(s.width <= super::MAX_TEXTURE_SIDE && s.height <= super::MAX_TEXTURE_SIDE);
+                }
+                Err(e) => named(e.to_string()),
+            },
             Target::Ply => match crate::voxel::io::ply::parse_ply(&path, data) {
                 Ok(pc) => {
                     if let Some(c) = &pc.colors {
                         assert_eq!(c.len(), pc.positions.len(), "one colour per point");
+                    }
+                    if let Some(n) = &pc.normals {
+                        assert_eq!(n.len(), pc.positions.len(), "one normal per point");
+                    }
+                    assert!(pc.faces.iter().flatten().all(|&i| (i as usize) < pc.positions.len()), "face index out of range");
+                    if pc.is_mesh() && pc.positions.len() <= 1 << 16 && pc.faces.len() <= 1 << 16 {
+                        if let Err(e) = crate::scene::point_cloud::mesh_from_ply("fuzz", &pc) {
+                            panic!("mesh from a parsed PLY is inconsistent: {e}");
+                        }
+                    }
+                    if !pc.is_mesh() && pc.positions.len() <= 4096 {
+                        if let Ok(v) = crate::scene::point_cloud::points_to_volume("fuzz", &pc, 16) {
+                            let finite = pc.positions.iter().filter(|p| p.iter().all(|c| c.is_finite())).count();
+                            assert!(v.occupied_count(0.5) <= finite && v.occupied_count(0.5) >= 1, "{} voxels from {finite} points", v.occupied_count(0.5));
+                        }
                     }
                     if pc.positions.len() <= 4096 {
                         if let Some((map, _)) = crate::voxel::io::ply::points_to_voxels(&pc, 1.0) {

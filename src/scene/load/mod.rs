@@ -1,4 +1,5 @@
-//! File loading: glTF (.gltf/.glb) and OBJ (+MTL). Geometry and materials load immediately;
+//! File loading: glTF (.gltf/.glb), OBJ (+MTL), PLY (meshes, point clouds), voxel and scalar
+//! volumes (.vox, .dat, .nrrd, .nhdr, folders of slices). Geometry and materials load immediately;
 //! textures come back as [`PendingTexture`] jobs to decode (possibly on other threads).
 #![deny(unsafe_code)]
 
@@ -6,8 +7,10 @@ pub mod fuzz;
 pub mod gltf;
 pub mod obj;
 pub mod paths;
+pub mod ply_mode;
 
 pub use paths::{allow_outside_paths, set_allow_outside_paths};
+pub use ply_mode::{ply_mode, set_ply_mode};
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -222,13 +225,18 @@ pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "no message".into())
 }
 
-/// Loads geometry, materials, nodes and cameras by extension (.gltf, .glb, .obj, any case).
+/// Loads geometry, materials, nodes and cameras by extension (.gltf, .glb, .obj, .ply, any
+/// case), a volume (.vox, .dat, .nrrd, .nhdr) or a folder of PNG/TIFF slices (a volume).
 /// `Scene::textures` are all `None`; decode the returned jobs with [`decode_texture`].
 /// Lights and cameras are NOT defaulted here (see `Scene::add_default_lighting_and_camera`).
 pub fn load_scene(path: &Path) -> Result<(Scene, Vec<PendingTexture>), LoadError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
+    if path.is_dir() {
+        return catch(path, || super::volume::load_volume_scene(path, 4.0)).map(|s| (s, Vec::new()));
+    }
     match ext.as_str() {
         "gltf" | "glb" => catch(path, || gltf::load(path)),
+        "ply" => catch(path, || super::point_cloud::load_ply_scene(path, ply_mode())).map(|s| (s, Vec::new())),
         "obj" => catch(path, || obj::load(path)),
         // Voxel volumes: a scene with one volume (about 4 units across), no meshes.
         "vox" | "dat" | "nrrd" | "nhdr" => catch(path, || super::volume::load_volume_scene(path, 4.0)).map(|s| (s, Vec::new())),
@@ -236,7 +244,7 @@ pub fn load_scene(path: &Path) -> Result<(Scene, Vec<PendingTexture>), LoadError
             if !path.exists() {
                 return Err(LoadError::NotFound { path: path.to_path_buf() });
             }
-            Err(LoadError::unsupported(path, format!("file type '.{ext}' (expected .gltf, .glb, .obj, .vox, .dat, .nrrd or .nhdr)")))
+            Err(LoadError::unsupported(path, format!("file type '.{ext}' (expected .gltf, .glb, .obj, .ply, .vox, .dat, .nrrd, .nhdr or a folder of slices)")))
         }
     }
 }

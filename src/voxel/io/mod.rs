@@ -1,9 +1,11 @@
 //! Voxel file formats: MagicaVoxel `.vox` ([`vox`]), raw / Inviwo `.dat` / NRRD scalar volumes
-//! ([`raw`]) and PLY point clouds ([`ply`]). Every error names the file and the byte offset or
+//! ([`raw`], [`nrrd`]), folders of PNG/TIFF slices ([`slices`]) and PLY point clouds ([`ply`]). Every error names the file and the byte offset or
 //! header field at fault; malformed input never panics.
 
+pub mod nrrd;
 pub mod ply;
 pub mod raw;
+pub mod slices;
 pub mod vox;
 
 use std::path::{Path, PathBuf};

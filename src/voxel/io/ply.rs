@@ -1,6 +1,8 @@
-//! PLY point clouds (ASCII, binary little/big endian). Only the `vertex` element's `x y z`
-//! (and optional `red green blue [alpha]`) are kept; every other element (faces, the scanner's
-//! `range_grid`, ...) and property is parsed and skipped, lists included.
+//! PLY point clouds and meshes (ASCII, binary little/big endian). Kept: the `vertex` element's
+//! `x y z`, optional `red green blue [alpha]` (integers 0..255, or floats 0..1) and
+//! `nx ny nz`, and the `face` element's `vertex_indices` (or `vertex_index`) lists, fanned into
+//! triangles. Every other element (the scanner's `range_grid`, ...) and property is parsed and
+//! skipped, lists included.
 
 use std::path::Path;
 
@@ -12,6 +14,18 @@ use crate::voxel::storage::{Voxel, VoxelWrite};
 pub struct PointCloud {
     pub positions: Vec<[f32; 3]>,
     pub colors: Option<Vec<[u8; 4]>>,
+    /// Per-point normals (`nx ny nz`), as written (not renormalised).
+    pub normals: Option<Vec<[f32; 3]>>,
+    /// Triangles (indices into `positions`, checked in range); polygons are fanned. Empty for a
+    /// pure point cloud.
+    pub faces: Vec<[u32; 3]>,
+}
+
+impl PointCloud {
+    /// Whether the file described a surface (it has faces).
+    pub fn is_mesh(&self) -> bool {
+        !self.faces.is_empty()
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,7 +66,7 @@ impl Ty {
 #[derive(Clone, Debug)]
 enum Prop {
     Scalar(Ty, String),
-    List(Ty, Ty),
+    List(Ty, Ty, String),
 }
 
 #[derive(Clone, Debug)]
@@ -168,7 +182,7 @@ pub fn parse_ply(path: &Path, b: &[u8]) -> Result<PointCloud, IoError> {
                 if t.get(1) == Some(&"list") {
                     let ct = t.get(2).and_then(|s| Ty::parse(s)).ok_or_else(bad)?;
                     let it = t.get(3).and_then(|s| Ty::parse(s)).ok_or_else(bad)?;
-                    e.props.push(Prop::List(ct, it));
+                    e.props.push(Prop::List(ct, it, t.get(4).unwrap_or(&"").to_string()));
                 } else {
                     let ty = t.get(1).and_then(|s| Ty::parse(s)).ok_or_else(bad)?;
                     e.props.push(Prop::Scalar(ty, t.get(2).unwrap_or(&"").to_string()));
@@ -185,6 +199,22 @@ pub fn parse_ply(path: &Path, b: &[u8]) -> Result<PointCloud, IoError> {
         let find = |n: &str| e.props.iter().position(|p| matches!(p, Prop::Scalar(_, name) if name == n));
         let xyz = [find("x"), find("y"), find("z")];
         let rgb = [find("red"), find("green"), find("blue"), find("alpha")];
+        let nrm = [find("nx"), find("ny"), find("nz")];
+        let has_nrm = is_vertex && nrm.iter().all(|i| i.is_some());
+        // integer colours are 0..255, float colours 0..1
+        let rgb_scale: Vec<f64> = rgb
+            .iter()
+            .map(|i| match i.map(|i| &e.props[i]) {
+                Some(Prop::Scalar(Ty::F32 | Ty::F64, _)) => 255.0,
+                _ => 1.0,
+            })
+            .collect();
+        let is_face = e.name == "face";
+        let face_list = if is_face {
+            e.props.iter().position(|p| matches!(p, Prop::List(_, _, n) if n == "vertex_indices" || n == "vertex_index"))
+        } else {
+            None
+        };
         if is_vertex && xyz.iter().any(|i| i.is_none()) {
             return Err(IoError::field(path, "vertex", "needs x, y and z properties"));
         }
@@ -198,7 +228,7 @@ pub fn parse_ply(path: &Path, b: &[u8]) -> Result<PointCloud, IoError> {
             Format::Ascii => 2 * e.props.len(),
             _ => e.props.iter().map(|p| match p {
                 Prop::Scalar(t, _) => t.size(),
-                Prop::List(ct, _) => ct.size(),
+                Prop::List(ct, _, _) => ct.size(),
             }).sum(),
         };
         let left = b.len().saturating_sub(r.o);
@@ -213,19 +243,40 @@ pub fn parse_ply(path: &Path, b: &[u8]) -> Result<PointCloud, IoError> {
             if has_rgb {
                 pc.colors = Some(Vec::with_capacity(e.count));
             }
+            if has_nrm {
+                pc.normals = Some(Vec::with_capacity(e.count));
+            }
+        }
+        if face_list.is_some() {
+            pc.faces.reserve(e.count);
         }
         let mut vals = vec![0f64; e.props.len()];
+        let mut poly: Vec<u32> = Vec::new();
         for _ in 0..e.count {
             for (k, p) in e.props.iter().enumerate() {
                 match p {
                     Prop::Scalar(t, _) => vals[k] = r.value(*t)?,
-                    Prop::List(ct, it) => {
+                    Prop::List(ct, it, _) => {
                         let at = r.o;
                         let n = r.value(*ct)?;
                         if !(0.0..=1e7).contains(&n) || n.fract() != 0.0 {
                             return Err(IoError::format(path, at as u64, format!("bad list length {n}")));
                         }
-                        if fmt != Format::Ascii {
+                        if face_list == Some(k) {
+                            poly.clear();
+                            for _ in 0..n as usize {
+                                let at = r.o;
+                                let v = r.value(*it)?;
+                                if !(0.0..=u32::MAX as f64).contains(&v) || v.fract() != 0.0 {
+                                    return Err(IoError::format(path, at as u64, format!("bad vertex index {v}")));
+                                }
+                                poly.push(v as u32);
+                            }
+                            // a fan: (0, i, i+1); fewer than 3 corners make no triangle
+                            for i in 1..poly.len().saturating_sub(1) {
+                                pc.faces.push([poly[0], poly[i], poly[i + 1]]);
+                            }
+                        } else if fmt != Format::Ascii {
                             let skip = n as usize * it.size();
                             if r.o + skip > b.len() {
                                 return Err(r.err("truncated list".into()));
@@ -243,11 +294,18 @@ pub fn parse_ply(path: &Path, b: &[u8]) -> Result<PointCloud, IoError> {
                 let p = xyz.map(|i| vals[i.unwrap_or(0)] as f32);
                 pc.positions.push(p);
                 if let Some(c) = pc.colors.as_mut() {
-                    let ch = |i: Option<usize>, d: f64| i.map(|i| vals[i]).unwrap_or(d).clamp(0.0, 255.0) as u8;
-                    c.push([ch(rgb[0], 255.0), ch(rgb[1], 255.0), ch(rgb[2], 255.0), ch(rgb[3], 255.0)]);
+                    let ch = |k: usize| rgb[k].map(|i| vals[i] * rgb_scale[k]).unwrap_or(255.0).clamp(0.0, 255.0).round() as u8;
+                    c.push([ch(0), ch(1), ch(2), ch(3)]);
+                }
+                if let Some(n) = pc.normals.as_mut() {
+                    n.push(nrm.map(|i| vals[i.unwrap_or(0)] as f32));
                 }
             }
         }
+    }
+    let n = pc.positions.len();
+    if let Some(bad) = pc.faces.iter().flatten().find(|&&i| i as usize >= n) {
+        return Err(IoError::field(path, "face", format!("vertex index {bad} out of range ({n} vertices)")));
     }
     Ok(pc)
 }

@@ -1,11 +1,17 @@
 //! Raw scalar volumes → [`DensityGrid`]: dimensions/type from arguments ([`RawSpec`]), from an
-//! Inviwo `.dat` header, or from an NRRD header (attached or detached, `raw` encoding). Values
-//! are converted to f32 unchanged (no normalisation).
+//! Inviwo `.dat` header, or from an NRRD header ([`super::nrrd`]: attached or detached, `raw` or
+//! `gzip` encoding). Values are converted to f32 unchanged (no normalisation); the header's voxel
+//! spacing and axis directions come back as a [`VolumeGeometry`].
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
+
+use glam::{DMat3, DVec3};
 
 use super::{read_file, IoError};
 use crate::voxel::grid::DensityGrid;
+
+pub use super::nrrd::parse_nrrd;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ScalarType {
@@ -15,6 +21,8 @@ pub enum ScalarType {
     I16,
     U32,
     I32,
+    U64,
+    I64,
     F32,
     F64,
 }
@@ -25,19 +33,24 @@ impl ScalarType {
             ScalarType::U8 | ScalarType::I8 => 1,
             ScalarType::U16 | ScalarType::I16 => 2,
             ScalarType::U32 | ScalarType::I32 | ScalarType::F32 => 4,
-            ScalarType::F64 => 8,
+            ScalarType::U64 | ScalarType::I64 | ScalarType::F64 => 8,
         }
     }
-    /// Parses Inviwo (`UCHAR`, `USHORT`, `FLOAT`, `UINT8`, ...) and NRRD (`uchar`, `unsigned
-    /// short`, `float`, ...) type names.
+    /// Parses Inviwo (`UCHAR`, `USHORT`, `FLOAT`, `UINT8`, ...) and NRRD type names with every
+    /// alias the NRRD format lists (teem.sourceforge.net/nrrd/format.html#type: `signed char`,
+    /// `uchar`, `short int`, `unsigned short int`, `longlong`, `unsigned long long int`,
+    /// `int64_t`, ...). Case and runs of spaces do not matter.
     pub fn parse(s: &str) -> Option<Self> {
-        Some(match s.trim().to_ascii_lowercase().as_str() {
+        let norm = s.split_whitespace().collect::<Vec<_>>().join(" ").to_ascii_lowercase();
+        Some(match norm.as_str() {
             "uchar" | "uint8" | "uint8_t" | "unsigned char" => ScalarType::U8,
             "char" | "int8" | "int8_t" | "signed char" => ScalarType::I8,
             "ushort" | "uint16" | "uint16_t" | "unsigned short" | "unsigned short int" => ScalarType::U16,
-            "short" | "int16" | "int16_t" | "short int" | "signed short" => ScalarType::I16,
+            "short" | "int16" | "int16_t" | "short int" | "signed short" | "signed short int" => ScalarType::I16,
             "uint" | "uint32" | "uint32_t" | "unsigned int" => ScalarType::U32,
             "int" | "int32" | "int32_t" | "signed int" => ScalarType::I32,
+            "ulonglong" | "uint64" | "uint64_t" | "unsigned long long" | "unsigned long long int" => ScalarType::U64,
+            "longlong" | "int64" | "int64_t" | "long long" | "long long int" | "signed long long" | "signed long long int" => ScalarType::I64,
             "float" | "float32" => ScalarType::F32,
             "double" | "float64" => ScalarType::F64,
             _ => return None,
@@ -93,6 +106,8 @@ pub fn decode_raw(path: &Path, bytes: &[u8], spec: &RawSpec) -> Result<DensityGr
             ScalarType::I16 => i16::from_le_bytes([b[0], b[1]]) as f32,
             ScalarType::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32,
             ScalarType::I32 => i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32,
+            ScalarType::U64 => u64::from_le_bytes(b) as f32,
+            ScalarType::I64 => i64::from_le_bytes(b) as f32,
             ScalarType::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
             ScalarType::F64 => f64::from_le_bytes(b) as f32,
         };
@@ -105,11 +120,11 @@ pub fn load_raw(path: &Path, spec: &RawSpec) -> Result<DensityGrid, IoError> {
     decode_raw(path, &read_file(path)?, spec)
 }
 
-fn header_text<'a>(path: &Path, b: &'a [u8]) -> Result<&'a str, IoError> {
+pub(super) fn header_text<'a>(path: &Path, b: &'a [u8]) -> Result<&'a str, IoError> {
     std::str::from_utf8(b).map_err(|e| IoError::format(path, e.valid_up_to() as u64, "header is not UTF-8 text"))
 }
 
-fn parse_dims(path: &Path, field: &str, v: &str) -> Result<[u32; 3], IoError> {
+pub(super) fn parse_dims(path: &Path, field: &str, v: &str) -> Result<[u32; 3], IoError> {
     let d: Vec<u32> = v
         .split_whitespace()
         .map(|t| t.parse::<u32>())
@@ -117,6 +132,19 @@ fn parse_dims(path: &Path, field: &str, v: &str) -> Result<[u32; 3], IoError> {
         .map_err(|e| IoError::field(path, field, format!("'{v}': {e}")))?;
     if d.len() != 3 {
         return Err(IoError::field(path, field, format!("'{v}': expected 3 sizes")));
+    }
+    Ok([d[0], d[1], d[2]])
+}
+
+/// Three finite positive numbers (a voxel spacing), separated by spaces.
+pub(super) fn parse_spacing(path: &Path, field: &str, v: &str) -> Result<[f64; 3], IoError> {
+    let d: Vec<f64> = v
+        .split_whitespace()
+        .map(|t| t.parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| IoError::field(path, field, format!("'{v}': {e}")))?;
+    if d.len() != 3 || d.iter().any(|x| !x.is_finite() || *x <= 0.0) {
+        return Err(IoError::field(path, field, format!("'{v}': expected 3 finite positive spacings")));
     }
     Ok([d[0], d[1], d[2]])
 }
@@ -131,20 +159,50 @@ pub enum SampleSource {
     Attached,
 }
 
+/// How the sample bytes are stored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Encoding {
+    /// As they are; [`RawSpec::offset`] counts from the start of the sample file.
+    Raw,
+    /// One gzip stream (or several concatenated) starting at byte `start` of the sample file;
+    /// [`RawSpec::offset`] (NRRD `byte skip`) counts in the decompressed bytes.
+    Gzip { start: u64 },
+}
+
+/// Where the voxels are in the scanner's space: per-axis spacing and unit axis directions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VolumeGeometry {
+    /// Distance between sample centres along the volume's i, j, k axes (header units, e.g. mm).
+    pub spacing: [f64; 3],
+    /// Columns: the unit directions of the i, j, k axes in space (NRRD `space directions`,
+    /// orthonormalised); identity for `spacings` or `.dat` headers.
+    pub axes: DMat3,
+    /// NRRD `space origin` (the centre of sample (0,0,0)), when the header gives one.
+    pub origin: Option<DVec3>,
+}
+
+impl Default for VolumeGeometry {
+    fn default() -> Self {
+        Self { spacing: [1.0; 3], axes: DMat3::IDENTITY, origin: None }
+    }
+}
+
 /// A parsed volume header: where the samples are and how to read them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VolumeHeader {
     pub source: SampleSource,
     pub spec: RawSpec,
+    pub encoding: Encoding,
+    pub geometry: VolumeGeometry,
 }
 
-fn referenced(path: &Path, field: &'static str, written: &str) -> Result<SampleSource, IoError> {
+pub(super) fn referenced(path: &Path, field: &'static str, written: &str) -> Result<SampleSource, IoError> {
     let p = crate::scene::load::paths::resolve(path, written).map_err(|r| IoError::field(path, field, r))?;
     Ok(SampleSource::File { path: p, field })
 }
 
 /// Parses an Inviwo `.dat` header: `ObjectFileName`, `Resolution`, `Format`, optional
-/// `ByteOrder` (`LittleEndian`/`BigEndian`), `ByteOffset`.
+/// `ByteOrder` (`LittleEndian`/`BigEndian`), `ByteOffset`, `SliceThickness` (x y z spacing).
 pub fn parse_dat(path: &Path, b: &[u8]) -> Result<VolumeHeader, IoError> {
     let text = header_text(path, b)?;
     let mut file = None;
@@ -152,6 +210,7 @@ pub fn parse_dat(path: &Path, b: &[u8]) -> Result<VolumeHeader, IoError> {
     let mut ty = None;
     let mut endian = Endian::Little;
     let mut offset = 0u64;
+    let mut geometry = VolumeGeometry::default();
     for line in text.lines() {
         let Some((k, v)) = line.split_once(':') else { continue };
         let (k, v) = (k.trim(), v.trim());
@@ -161,74 +220,64 @@ pub fn parse_dat(path: &Path, b: &[u8]) -> Result<VolumeHeader, IoError> {
             "format" => ty = Some(ScalarType::parse(v).ok_or_else(|| IoError::field(path, k, format!("unknown type '{v}'")))?),
             "byteorder" => endian = if v.to_ascii_lowercase().starts_with("big") { Endian::Big } else { Endian::Little },
             "byteoffset" => offset = v.parse().map_err(|e| IoError::field(path, k, format!("'{v}': {e}")))?,
+            "slicethickness" | "spacing" => geometry.spacing = parse_spacing(path, k, v)?,
             _ => {}
         }
     }
     let file = file.ok_or_else(|| IoError::field(path, "ObjectFileName", "missing"))?;
     let dims = dims.ok_or_else(|| IoError::field(path, "Resolution", "missing"))?;
     let ty = ty.ok_or_else(|| IoError::field(path, "Format", "missing"))?;
-    Ok(VolumeHeader { source: referenced(path, "ObjectFileName", &file)?, spec: RawSpec { dims, ty, endian, offset } })
+    Ok(VolumeHeader {
+        source: referenced(path, "ObjectFileName", &file)?,
+        spec: RawSpec { dims, ty, endian, offset },
+        encoding: Encoding::Raw,
+        geometry,
+    })
 }
 
-/// Parses an NRRD header (`NRRD000x` magic): `type`, `dimension: 3`, `sizes`, `endian`,
-/// `encoding: raw`, `byte skip`, and `data file` for detached headers; otherwise the data
-/// follows the blank line (the spec's offset then counts from the start of the file).
-pub fn parse_nrrd(path: &Path, b: &[u8]) -> Result<VolumeHeader, IoError> {
-    if !b.starts_with(b"NRRD") {
-        return Err(IoError::format(path, 0, "missing NRRD magic"));
+/// Decompresses a gzip stream that must hold exactly `expected` bytes. At most `expected + 1`
+/// bytes are ever produced (the output grows with the data, nothing is reserved from the
+/// header), so a decompression bomb stops at the first byte past what the header describes.
+pub fn gunzip_exact(path: &Path, compressed: &[u8], start: u64, expected: usize) -> Result<Vec<u8>, IoError> {
+    let mut out = Vec::new();
+    let limit = (expected as u64).saturating_add(1);
+    let mut dec = flate2::read::MultiGzDecoder::new(compressed).take(limit);
+    dec.read_to_end(&mut out)
+        .map_err(|e| IoError::format(path, start, format!("gzip data is corrupt or truncated ({e}; {} bytes decompressed before it)", out.len())))?;
+    if out.len() > expected {
+        return Err(IoError::format(path, start, format!("gzip data decompresses to more than the {expected} bytes the header's sizes and type describe (refused)")));
     }
-    // header ends at the first empty line
-    let mut end = None;
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'\n' && (b.get(i + 1) == Some(&b'\n') || (b.get(i + 1) == Some(&b'\r') && b.get(i + 2) == Some(&b'\n'))) {
-            end = Some(if b[i + 1] == b'\n' { i + 2 } else { i + 3 });
-            break;
-        }
-        i += 1;
+    if out.len() < expected {
+        return Err(IoError::format(path, start, format!("truncated: gzip data decompresses to {} bytes, the header's sizes and type need {expected}", out.len())));
     }
-    let header_end = end.unwrap_or(b.len());
-    let text = header_text(path, &b[..header_end])?;
-    let (mut ty, mut dims, mut endian, mut skip, mut datafile, mut dimension) = (None, None, Endian::Little, 0u64, None, None);
-    for line in text.lines().skip(1) {
-        if line.starts_with('#') {
-            continue;
-        }
-        let Some((k, v)) = line.split_once(':') else { continue };
-        let v = v.trim_start_matches('=').trim();
-        match k.trim().to_ascii_lowercase().as_str() {
-            "type" => ty = Some(ScalarType::parse(v).ok_or_else(|| IoError::field(path, "type", format!("unknown type '{v}'")))?),
-            "dimension" => dimension = Some(v.to_string()),
-            "sizes" => dims = Some(parse_dims(path, "sizes", v)?),
-            "endian" => endian = if v == "big" { Endian::Big } else { Endian::Little },
-            "encoding" if v != "raw" => {
-                return Err(IoError::field(path, "encoding", format!("'{v}' not supported (only raw)")));
-            }
-            "byte skip" | "byteskip" => skip = v.parse().map_err(|e| IoError::field(path, "byte skip", format!("'{v}': {e}")))?,
-            "data file" | "datafile" => datafile = Some(v.to_string()),
-            _ => {}
+    Ok(out)
+}
+
+/// Decodes the samples in `bytes` (a whole sample file) as the header's encoding says.
+fn decode_encoded(path: &Path, bytes: &[u8], h: &VolumeHeader) -> Result<DensityGrid, IoError> {
+    match h.encoding {
+        Encoding::Raw => decode_raw(path, bytes, &h.spec),
+        Encoding::Gzip { start } => {
+            let n = h.spec.dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d as usize));
+            let need = n
+                .and_then(|n| n.checked_mul(h.spec.ty.size()))
+                .and_then(|b| b.checked_add(h.spec.offset as usize))
+                .ok_or_else(|| IoError::field(path, "sizes", format!("{:?} overflows", h.spec.dims)))?;
+            let body = bytes.get(start as usize..).ok_or_else(|| IoError::format(path, bytes.len() as u64, "truncated: no gzip data after the header"))?;
+            let plain = gunzip_exact(path, body, start, need)?;
+            decode_raw(path, &plain, &h.spec)
         }
     }
-    if dimension.as_deref() != Some("3") {
-        return Err(IoError::field(path, "dimension", format!("{dimension:?}: only 3 is supported")));
-    }
-    let ty = ty.ok_or_else(|| IoError::field(path, "type", "missing"))?;
-    let dims = dims.ok_or_else(|| IoError::field(path, "sizes", "missing"))?;
-    Ok(match datafile {
-        Some(f) => VolumeHeader { source: referenced(path, "data file", &f)?, spec: RawSpec { dims, ty, endian, offset: skip } },
-        None => {
-            let offset = (header_end as u64).checked_add(skip).ok_or_else(|| IoError::field(path, "byte skip", format!("{skip} overflows")))?;
-            VolumeHeader { source: SampleSource::Attached, spec: RawSpec { dims, ty, endian, offset } }
-        }
-    })
 }
 
 /// Reads the samples a parsed header describes. An error about the referenced sample file
 /// names the header file too.
 pub fn load_header_samples(path: &Path, header_bytes: &[u8], h: &VolumeHeader) -> Result<DensityGrid, IoError> {
     match &h.source {
-        SampleSource::File { path: raw, field } => load_raw(raw, &h.spec).map_err(|e| e.in_file(path, format!("samples named by `{field}`"))),
-        SampleSource::Attached => decode_raw(path, header_bytes, &h.spec),
+        SampleSource::File { path: raw, field } => {
+            read_file(raw).and_then(|b| decode_encoded(raw, &b, h)).map_err(|e| e.in_file(path, format!("samples named by `{field}`")))
+        }
+        SampleSource::Attached => decode_encoded(path, header_bytes, h),
     }
 }
 
@@ -247,6 +296,11 @@ pub fn load_nrrd(path: &Path) -> Result<DensityGrid, IoError> {
 /// [`load_volume`] refusing, before reading any sample, a grid with a side above `max_side`
 /// or more than `max_voxels` samples (the header field `dims`/`sizes` is named).
 pub fn load_volume_checked(path: &Path, max_side: u32, max_voxels: u64) -> Result<DensityGrid, IoError> {
+    load_volume_with_geometry(path, max_side, max_voxels).map(|(g, _)| g)
+}
+
+/// [`load_volume_checked`] also returning the header's spacing and axes.
+pub fn load_volume_with_geometry(path: &Path, max_side: u32, max_voxels: u64) -> Result<(DensityGrid, VolumeGeometry), IoError> {
     let b = read_file(path)?;
     let h = match ext(path).as_deref() {
         Some("dat") => parse_dat(path, &b)?,
@@ -263,7 +317,7 @@ pub fn load_volume_checked(path: &Path, max_side: u32, max_voxels: u64) -> Resul
             format!("{}x{}x{} is outside 1..={max_side} per side or above {max_voxels} voxels", d[0], d[1], d[2]),
         ));
     }
-    load_header_samples(path, &b, &h)
+    Ok((load_header_samples(path, &b, &h)?, h.geometry))
 }
 
 fn ext(path: &Path) -> Option<String> {
