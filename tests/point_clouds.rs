@@ -14,8 +14,12 @@ use voxen::scene::{load_scene, Scene, VolumeData};
 use voxen::settings::{DebugChannel, RenderSettings, View};
 use voxen::voxel::io::ply::{parse_ply, PointCloud};
 
+/// A file in this test binary's temp folder (created once, shared by the parallel tests: each
+/// test uses its own file names).
 fn tmp(name: &str) -> PathBuf {
-    common::temp_dir("point_clouds").join(name)
+    let d = std::env::temp_dir().join(format!("voxen_point_clouds_{}", std::process::id()));
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d.join(name)
 }
 
 #[derive(Clone, Copy, PartialEq)]

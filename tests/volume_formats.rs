@@ -13,8 +13,12 @@ use voxen::scene::{load_scene, LoadError, SceneVolume, VolumeData};
 use voxen::voxel::io::raw::{load_nrrd, load_volume_with_geometry, parse_nrrd, Encoding, ScalarType};
 use voxen::voxel::io::slices::{list_slices, load_slice_stack};
 
+/// A file in this test binary's temp folder (created once, shared by the parallel tests: each
+/// test uses its own file names).
 fn tmp(name: &str) -> PathBuf {
-    common::temp_dir("volume_formats").join(name)
+    let d = std::env::temp_dir().join(format!("voxen_volume_formats_{}", std::process::id()));
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d.join(name)
 }
 
 fn gzip(b: &[u8]) -> Vec<u8> {
