@@ -311,16 +311,39 @@ fn bunny_splats_render_into_the_gbuffer_and_match_the_golden() {
     let (nimg, _) = render(&gpu, &scene, &nv);
     let distinct: std::collections::HashSet<[u8; 3]> = nimg.pixels().zip(&cov).filter(|(_, &c)| c).map(|(p, _)| [p[0] / 16, p[1] / 16, p[2] / 16]).collect();
     assert!(distinct.len() > 20, "{} distinct normals", distinct.len());
-    // screen-size points: 1-pixel points cover less than the default splats
+    // 1-pixel screen points land on the pixels the CPU projection of the points marks
     let Some(points) = bunny_scene(Some(PointSize::Screen(1.0))) else { return };
     let (dp, _) = render(&gpu, &points, &depth);
-    let np = common::voxel::coverage(&dp).iter().filter(|&&c| c).count();
-    assert!(np < n && np > n / 10, "1-pixel points cover {np}, splats {n}");
+    let j1 = common::voxel::iou(&common::voxel::coverage(&dp), &cpu);
+    assert!(j1 > 0.9, "1-pixel points vs projected points IoU {j1:.3}");
     // the effect-off image (no point clouds) differs
     let mut empty = scene.clone();
     empty.point_clouds.clear();
     let (off, names) = render(&gpu, &empty, &s);
     assert!(!names.contains(&PassId::PointSplat(0)));
     common::golden::assert_effect_visible("points_bunny_splats_vs_none", &img, &off, 0.05);
+    common::assert_clean(&gpu);
+}
+
+/// One point at distance 3 in front of the camera: a screen point of 20 px covers a disc of
+/// radius 10 px, a world splat of 0.5 covers radius 0.25 * P11 / 3 * H / 2 px (pixel counts
+/// within 15% of pi r^2; the disc is cut from the quad, not the quad itself).
+#[test]
+fn one_point_covers_the_disc_its_size_asks_for() {
+    let Some(gpu) = common::gpu() else { return };
+    let fov = 60f32.to_radians();
+    let p11 = 1.0 / (fov as f64 * 0.5).tan();
+    for (size, radius_px) in [(PointSize::Screen(20.0), 10.0), (PointSize::World(0.5), 0.25 * p11 / 3.0 * H as f64 / 2.0)] {
+        let pc = PointCloud { positions: vec![[0.0, 0.0, 0.0]], ..Default::default() };
+        let mut scene = Scene::new("one");
+        scene.point_clouds.push(ScenePointCloud::from_points("one", &pc, Some(size)).expect("cloud"));
+        scene.cameras.push(voxen::scene::Camera::look_at("c", glam::DVec3::new(0.0, 0.0, 3.0), glam::DVec3::ZERO, fov));
+        scene.add_default_lighting_and_camera();
+        let depth = RenderSettings { view: View::Xray(DebugChannel::Depth), ..Default::default() };
+        let (d, _) = render(&gpu, &scene, &depth);
+        let n = common::voxel::coverage(&d).iter().filter(|&&c| c).count() as f64;
+        let want = std::f64::consts::PI * radius_px * radius_px;
+        assert!((n - want).abs() < 0.15 * want, "{size:?}: {n} pixels, a disc of radius {radius_px:.2} px has {want:.0}");
+    }
     common::assert_clean(&gpu);
 }
