@@ -135,7 +135,7 @@ fn new_volume_and_point_formats_exit_2_when_malformed() {
     let nan = dir.join("nan.ply");
     std::fs::write(&nan, b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\nnan nan nan\n").unwrap();
     assert_code(&run(&["render", s(&nan), "--out", s(&out)]), 2, &["nan.ply", "no finite points"]);
-    assert_code(&run(&["render", s(&nan), "--out", s(&out), "--point-size", "-3"]), 2, &["point-size"]);
+    assert_code(&run(&["render", s(&nan), "--out", s(&out), "--point-size=-3"]), 2, &["point-size", "positive"]);
     // a slice folder with a mismatched slice, and an empty one
     let stack = dir.join("stack");
     std::fs::create_dir_all(&stack).unwrap();

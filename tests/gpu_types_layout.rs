@@ -280,6 +280,8 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
         layout!(VolumePush { origin, voxel_size, dims, params, tf_lo, tf_hi }),
         layout!(VoxelShadowPush { light_view_proj, origin, voxel_size, params }),
         layout!(VolumeBuildPush { dims, params, lo, hi, lists, local }),
+        layout!(GpuPoint { position, color, normal }),
+        layout!(PointPush { origin, proj, params }),
     ];
     // 1. the table lists every struct and every field of src/gpu_types.rs
     let src = rust_structs();
