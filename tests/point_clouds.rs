@@ -347,3 +347,28 @@ fn one_point_covers_the_disc_its_size_asks_for() {
     }
     common::assert_clean(&gpu);
 }
+
+/// `voxen voxelize` takes a PLY with faces through the mesh voxelizer: the same box as PLY and
+/// as OBJ gives the same voxels.
+#[test]
+fn ply_mesh_voxelizes_like_the_same_obj() {
+    let (p, idx) = common::voxel::box_mesh([0.0, 0.0, 0.0], [1.0, 0.5, 0.75]);
+    let ply = tmp("box.ply");
+    let pc = PointCloud { positions: p.clone(), faces: idx.chunks(3).map(|t| [t[0], t[1], t[2]]).collect(), ..Default::default() };
+    std::fs::write(&ply, ply_bytes(Fmt::Le, &pc)).expect("ply");
+    let obj = tmp("box.obj");
+    let mut text: String = p.iter().map(|v| format!("v {} {} {}\n", v[0], v[1], v[2])).collect();
+    for t in idx.chunks(3) {
+        text += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    std::fs::write(&obj, text).expect("obj");
+    let voxels = |f: &Path| {
+        let o = Command::new(env!("CARGO_BIN_EXE_voxen")).args(["voxelize", f.to_str().unwrap(), "--res", "16", "--solid"]).output().expect("voxen");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        out.split(',').next().unwrap_or("").to_string()
+    };
+    let (a, b) = (voxels(&ply), voxels(&obj));
+    assert_eq!(a, b);
+    assert!(a.starts_with("voxels ") && a != "voxels 0", "{a}");
+}
