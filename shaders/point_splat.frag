@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Splat fragments: the quad cut to a disc, with the depth and normal of the sphere of the same
 // radius (a sphere impostor), so splats intersect meshes and each other correctly and are lit
-// and shadowed like meshes. A point's own normal (PLY nx ny nz) shades it when it has one.
+// and shadowed like meshes. A point's own normal (PLY nx ny nz, or estimated from its neighbours
+// on load) shades it when it has one.
 #include "common.glsl"
 #include "gbuffer.glsl"
 

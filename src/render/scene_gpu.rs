@@ -37,7 +37,7 @@ impl PointCloudGpu {
     pub fn new(gpu: &Gpu, c: &crate::scene::ScenePointCloud) -> GfxResult<Self> {
         let points: Vec<GpuPoint> = (0..c.len())
             .map(|i| {
-                let n = c.normals.as_ref().map(|n| [n[i].x, n[i].y, n[i].z, 1.0]).unwrap_or([0.0; 4]);
+                let n = c.normals.as_ref().map(|n| n[i]).filter(|n| *n != glam::Vec3::ZERO).map(|n| [n.x, n.y, n.z, 1.0]).unwrap_or([0.0; 4]);
                 GpuPoint { position: c.positions[i].to_array(), color: u32::from_le_bytes(c.colors[i]), normal: n }
             })
             .collect();

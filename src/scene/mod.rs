@@ -13,6 +13,7 @@ pub mod material;
 pub mod mesh;
 pub mod model;
 pub mod point_cloud;
+pub mod point_normals;
 pub mod primitives;
 #[allow(clippy::module_inception)]
 pub mod scene;

@@ -33,8 +33,9 @@ pub struct ScenePointCloud {
     pub positions: Vec<Vec3>,
     /// sRGB colour per point (white when the file has none).
     pub colors: Vec<[u8; 4]>,
-    /// Unit normal per point, when the file has them (otherwise the splat's sphere normal
-    /// shades it).
+    /// Unit normal per point: the file's, else estimated from the neighbours
+    /// ([`super::point_normals`]); `Vec3::ZERO` where none could be found (the splat's sphere
+    /// normal then shades it). `None` only for clouds built without normals.
     pub normals: Option<Vec<Vec3>>,
     pub size: PointSize,
 }
@@ -54,9 +55,14 @@ impl ScenePointCloud {
         let origin = b.center();
         let positions: Vec<Vec3> = keep.iter().map(|&i| (to_d(pc.positions[i]) - origin).as_vec3()).collect();
         let colors = keep.iter().map(|&i| pc.colors.as_ref().map(|c| c[i]).unwrap_or([255; 4])).collect();
-        let normals = pc.normals.as_ref().map(|n| keep.iter().map(|&i| Vec3::from_array(n[i]).try_normalize().unwrap_or(Vec3::Y)).collect());
-        let size = size.unwrap_or_else(|| PointSize::World(auto_splat_size(&b, keep.len())));
-        Ok(Self { name: name.into(), origin, positions, colors, normals, size })
+        let auto = auto_splat_size(&b, keep.len());
+        let normals = match &pc.normals {
+            Some(n) => keep.iter().map(|&i| Vec3::from_array(n[i]).try_normalize().unwrap_or(Vec3::ZERO)).collect(),
+            // neighbours within ~2.5 point spacings (about 20 points on a scanned surface)
+            None => super::point_normals::estimate_normals(&positions, auto / 1.5 * 2.5),
+        };
+        let size = size.unwrap_or(PointSize::World(auto));
+        Ok(Self { name: name.into(), origin, positions, colors, normals: Some(normals), size })
     }
 
     pub fn len(&self) -> usize {
