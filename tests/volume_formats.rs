@@ -320,3 +320,26 @@ fn slice_stack_mismatches_and_bad_slices_are_errors_naming_the_file() {
         other => panic!("{other:?}"),
     }
 }
+
+/// Users see the real value range: `voxen render` prints each volume's size, voxel size and
+/// values before rendering.
+#[test]
+fn render_prints_the_real_value_range_and_spacing() {
+    let vals: [u16; 8] = [1000, 1500, 2000, 3000, 4000, 5000, 6000, 9000];
+    let body: Vec<u8> = vals.iter().flat_map(|v| v.to_be_bytes()).collect();
+    let p = write("printed.nrrd", &[&header("ushort", [2, 2, 2], "big", "gzip", "spacings: 1 1 3\n"), &gzip(&body)]);
+    let v = one_volume(&p);
+    let line = v.summary();
+    assert!(line.contains("values 1000 .. 9000") && line.contains("2x2x2") && line.contains("0.6667x0.6667x2.0000"), "{line}");
+    if common::gpu().is_none() {
+        return;
+    }
+    let out = tmp("printed.png");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_voxen"))
+        .args(["render", p.to_str().unwrap(), "--size", "64x48", "--out", out.to_str().unwrap()])
+        .output()
+        .expect("voxen");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains(&line), "{stdout}");
+}
