@@ -343,3 +343,23 @@ fn render_prints_the_real_value_range_and_spacing() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(stdout.contains(&line), "{stdout}");
 }
+
+/// `voxen mesh FOLDER`: a slice stack thresholded at --iso; a 2x2x2 bright block in a 4x4x4
+/// stack meshes (greedy) to one box: 12 triangles.
+#[test]
+fn mesh_command_takes_a_slice_folder() {
+    let dir = tmp("mesh_stack");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    for z in 0..4u32 {
+        save_gray(&dir.join(format!("z{z}.png")), 4, 4, |x, y| if (1..3).contains(&x) && (1..3).contains(&y) && (1..3).contains(&z) { 200 } else { 0 }, false);
+    }
+    let out = tmp("mesh_stack.obj");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_voxen"))
+        .args(["mesh", dir.to_str().unwrap(), "--method", "greedy", "--iso", "128", "--out", out.to_str().unwrap()])
+        .output()
+        .expect("voxen");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("voxels 8,") && stdout.contains("triangles 12"), "{stdout}");
+}

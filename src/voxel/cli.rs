@@ -61,7 +61,8 @@ pub struct VoxelizeArgs {
 /// `voxen mesh IN.vox --method cubes|greedy|surface-nets --out F.gltf|F.obj`
 #[derive(clap::Args, Debug, Clone)]
 pub struct MeshArgs {
-    /// Input voxels: .vox, or a scalar volume (.dat, .nrrd, .nhdr) thresholded at --iso.
+    /// Input voxels: .vox, or a scalar volume (.dat, .nrrd, .nhdr, a folder of PNG/TIFF slices)
+    /// thresholded at --iso.
     pub input: PathBuf,
     #[arg(long, value_enum, default_value = "greedy")]
     pub method: MeshMethod,
@@ -195,6 +196,9 @@ pub fn run_mesh(args: &MeshArgs) -> anyhow::Result<()> {
     let t = Instant::now();
     check_output(&args.out, &["gltf", "glb", "obj"])?;
     let map = match ext(&args.input).as_str() {
+        _ if args.input.is_dir() => {
+            BrickMap::from_read(&super::io::slices::load_slice_stack(&args.input, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS)?.threshold(args.iso))
+        }
         "vox" => vox::load_vox_volume(&args.input, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS)?.0,
         "dat" | "nrrd" | "nhdr" => BrickMap::from_read(&raw::load_volume_checked(&args.input, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS)?.threshold(args.iso)),
         other => return bad_input(format!("{}: unknown input format '.{other}' (use .vox, .dat, .nrrd or .nhdr)", args.input.display())),
