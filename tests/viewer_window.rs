@@ -175,3 +175,26 @@ fn f12_saves_a_screenshot_of_the_frame_without_the_panel() {
     let left = img.get_pixel(5, 20);
     assert!(left[2] > 120, "sky expected at the top-left, got {left:?}");
 }
+
+/// The viewer opens a PLY point cloud (splats) and a slice folder from the command line
+/// (loaded through the asynchronous Scene path) and runs validation-clean.
+#[test]
+fn viewer_opens_a_point_cloud_and_a_slice_folder() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let Some(a) = common::assets() else { return };
+    let dir = common::temp_dir("viewer_points");
+    let stack = dir.join("stack");
+    std::fs::create_dir_all(&stack).expect("dir");
+    for z in 0..6u32 {
+        image::GrayImage::from_fn(8, 8, |x, y| image::Luma([((x + y + z) * 20) as u8])).save(stack.join(format!("s{z}.png"))).expect("slice");
+    }
+    let bunny = a.join("pointcloud/stanford_bunny/bun000.ply");
+    for scene in [bunny.to_str().unwrap(), stack.to_str().unwrap()] {
+        let out = viewer_output(&["view", scene, "--exit-after", "20", "--size", "320x200"], &dir);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{scene}: {}\n{stderr}", String::from_utf8_lossy(&out.stdout));
+        assert!(!stderr.contains("validation error"), "{stderr}");
+    }
+}
