@@ -218,6 +218,7 @@ fn bunny_voxelizes_from_the_cli_and_matches_the_cpu_occupancy() {
         .collect();
     let inter = ours.intersection(&reference).count() as f64;
     let iou = inter / ours.union(&reference).count() as f64;
+    eprintln!("bunny voxels vs CPU reference IoU {iou:.4}");
     assert!(iou > 0.999, "IoU against the CPU reference {iou:.4}");
     // bun000 is one range scan seen along z: a surface, so every (x, y) column the points
     // project to holds at least one voxel (lower bound), and a surface fills far less than a
@@ -305,6 +306,7 @@ fn bunny_splats_render_into_the_gbuffer_and_match_the_golden() {
         }
     }
     let j = common::voxel::iou(&cov, &cpu);
+    eprintln!("splat silhouette vs projected points IoU {j:.3}, {n} pixels");
     assert!(j > 0.8, "splat silhouette vs projected points IoU {j:.3}");
     // normals view: lit like a surface, not flat (the sphere normals vary across the bunny)
     let nv = RenderSettings { view: View::Xray(DebugChannel::Normal), ..Default::default() };
@@ -315,6 +317,7 @@ fn bunny_splats_render_into_the_gbuffer_and_match_the_golden() {
     let Some(points) = bunny_scene(Some(PointSize::Screen(1.0))) else { return };
     let (dp, _) = render(&gpu, &points, &depth);
     let j1 = common::voxel::iou(&common::voxel::coverage(&dp), &cpu);
+    eprintln!("1-pixel points vs projected points IoU {j1:.3}");
     assert!(j1 > 0.9, "1-pixel points vs projected points IoU {j1:.3}");
     // the effect-off image (no point clouds) differs
     let mut empty = scene.clone();
@@ -343,6 +346,7 @@ fn one_point_covers_the_disc_its_size_asks_for() {
         let (d, _) = render(&gpu, &scene, &depth);
         let n = common::voxel::coverage(&d).iter().filter(|&&c| c).count() as f64;
         let want = std::f64::consts::PI * radius_px * radius_px;
+        eprintln!("{size:?}: {n} pixels, disc {want:.0}");
         assert!((n - want).abs() < 0.15 * want, "{size:?}: {n} pixels, a disc of radius {radius_px:.2} px has {want:.0}");
     }
     common::assert_clean(&gpu);
@@ -371,4 +375,25 @@ fn ply_mesh_voxelizes_like_the_same_obj() {
     let (a, b) = (voxels(&ply), voxels(&obj));
     assert_eq!(a, b);
     assert!(a.starts_with("voxels ") && a != "voxels 0", "{a}");
+}
+
+/// `--point-voxels`: the bunny as a colour volume (drawn by the voxel ray march) covers the
+/// same silhouette as its splats from the same camera.
+#[test]
+fn bunny_as_voxels_covers_the_splat_silhouette() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(p) = bunny() else { return };
+    let Some(splats) = bunny_scene(None) else { return };
+    let mut voxels = load_ply_scene(&p, PlyAs::Voxels(96)).expect("voxels");
+    voxels.cameras = splats.cameras.clone();
+    voxels.add_default_lighting_and_camera();
+    let depth = RenderSettings { view: View::Xray(DebugChannel::Depth), ..Default::default() };
+    let (a, _) = render(&gpu, &splats, &depth);
+    let (b, names) = render(&gpu, &voxels, &depth);
+    assert!(names.contains(&PassId::VolumeMarch) && !names.contains(&PassId::PointSplat(0)), "{names:?}");
+    let (ca, cb) = (common::voxel::coverage(&a), common::voxel::coverage(&b));
+    let j = common::voxel::iou(&ca, &cb);
+    eprintln!("voxel vs splat silhouette IoU {j:.3}");
+    assert!(j > 0.8, "voxel vs splat silhouette IoU {j:.3}");
+    common::assert_clean(&gpu);
 }
