@@ -14,7 +14,7 @@ const MIN_NEIGHBOURS: usize = 5;
 /// One unit normal per point from the neighbours within `radius`; `Vec3::ZERO` where fewer than
 /// [`MIN_NEIGHBOURS`] points are that close (the splat's own sphere normal then shades it).
 pub fn estimate_normals(positions: &[Vec3], radius: f32) -> Vec<Vec3> {
-    if !(radius > 0.0) || !radius.is_finite() {
+    if radius.is_nan() || radius <= 0.0 || radius.is_infinite() {
         return vec![Vec3::ZERO; positions.len()];
     }
     let cell = |p: Vec3| -> (i32, i32, i32) {
@@ -59,7 +59,7 @@ pub fn least_variance_direction(points: &[Vec3]) -> Option<DVec3> {
         c += DMat3::from_cols(d * d.x, d * d.y, d * d.z);
     }
     let trace = c.x_axis.x + c.y_axis.y + c.z_axis.z;
-    if !(trace > 0.0) {
+    if trace.is_nan() || trace <= 0.0 {
         return None;
     }
     let m = DMat3::from_diagonal(DVec3::splat(trace)) - c;
