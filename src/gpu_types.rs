@@ -380,3 +380,16 @@ pub struct PointPush {
 const _: () = assert!(std::mem::size_of::<PointPush>() == 48);
 pub const POINT_SCREEN: u32 = 0;
 pub const POINT_WORLD: u32 = 1;
+
+/// Push block of `point_shadow.{vert,frag}`: one shadow-atlas cell's matrix and the cloud's
+/// placement relative to the shadow origin.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct PointShadowPush {
+    pub light_view_proj: [[f32; 4]; 4],
+    /// xyz: the cloud's origin relative to the shadow map's origin, w: splat diameter (world).
+    pub origin: [f32; 4],
+    /// x: point count, yzw: unused.
+    pub params: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<PointShadowPush>() == 96);

@@ -282,6 +282,7 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
         layout!(VolumeBuildPush { dims, params, lo, hi, lists, local }),
         layout!(GpuPoint { position, color, normal }),
         layout!(PointPush { origin, proj, params }),
+        layout!(PointShadowPush { light_view_proj, origin, params }),
     ];
     // 1. the table lists every struct and every field of src/gpu_types.rs
     let src = rust_structs();

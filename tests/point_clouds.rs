@@ -397,3 +397,52 @@ fn bunny_as_voxels_covers_the_splat_silhouette() {
     assert!(j > 0.8, "voxel vs splat silhouette IoU {j:.3}");
     common::assert_clean(&gpu);
 }
+
+/// Point clouds cast shadows: the bunny on a ground quad under a low sun from the side darkens
+/// the ground beside it; with `casts_shadow` off those pixels are lit. Shadows only darken, so
+/// no pixel gets brighter.
+#[test]
+fn bunny_splats_cast_shadows_on_the_ground() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(p) = bunny() else { return };
+    let mut scene = load_ply_scene(&p, PlyAs::Points(None)).expect("bunny");
+    let b = scene.point_clouds[0].bounds();
+    let (lo, hi, c) = (b.min.as_vec3(), b.max.as_vec3(), b.center().as_vec3());
+    let e = (hi - lo).max_element() * 1.5;
+    let y = lo.y;
+    let v = |x: f32, z: f32| voxen::scene::Vertex::new([c.x + x, y, c.z + z], [0.0, 1.0, 0.0], [0.0, 0.0]);
+    let ground = voxen::scene::Mesh::new("ground", vec![v(-e, -e), v(-e, e), v(e, e), v(e, -e)], vec![0, 1, 2, 0, 2, 3], 0);
+    scene.materials.push(voxen::scene::Material::default());
+    scene.meshes.push(ground);
+    let mut node = voxen::scene::Node::new("ground", glam::DAffine3::IDENTITY);
+    node.meshes.push(0);
+    scene.nodes.push(node);
+    scene.models.push(voxen::scene::Model::new("ground", vec![0]));
+    let mut sun = voxen::scene::Light::directional("sun", glam::Vec3::new(-1.0, -0.6, -0.2), glam::Vec3::ONE, 3.0);
+    sun.casts_shadow = true;
+    scene.lights.push(sun);
+    scene.add_default_lighting_and_camera();
+    let s = RenderSettings::default();
+    let (on, names) = render(&gpu, &scene, &s);
+    assert!(names.contains(&PassId::PointShadow(0)), "{names:?}");
+    scene.point_clouds[0].casts_shadow = false;
+    let (off, names) = render(&gpu, &scene, &s);
+    assert!(!names.contains(&PassId::PointShadow(0)), "{names:?}");
+    let lum = |p: &image::Rgba<u8>| p[0] as f32 + p[1] as f32 + p[2] as f32;
+    let (mut darker, mut brighter) = (0, 0);
+    for (a, b) in on.pixels().zip(off.pixels()) {
+        if lum(a) < lum(b) * 0.85 {
+            darker += 1;
+        }
+        if lum(a) > lum(b) * 1.15 + 6.0 {
+            brighter += 1;
+        }
+    }
+    eprintln!("point shadows: {darker} pixels darker, {brighter} brighter");
+    let _ = on.save(common::out_dir().join("points_shadow_on.png"));
+    let _ = off.save(common::out_dir().join("points_shadow_off.png"));
+    // the shadow beside the bunny covers about 100 pixels at 128x96 (seen: points_shadow_on.png)
+    assert!(darker > 50, "the bunny's shadow: only {darker} pixels darker");
+    assert!(brighter < 20, "{brighter} pixels brighter with shadows on");
+    common::assert_clean(&gpu);
+}

@@ -175,4 +175,10 @@ struct PointPush {
     uvec4 params;
 };
 
+struct PointShadowPush {
+    mat4 light_view_proj;
+    vec4 origin;
+    uvec4 params;
+};
+
 #endif

@@ -13,6 +13,8 @@ pub enum PassId {
     VoxelRaster(u16),
     /// Point cloud `n` drawn as points / splats into the G-buffer.
     PointSplat(u16),
+    /// Point cloud `n` drawn as discs into the shadow map.
+    PointShadow(u16),
     Ssao,
     SsaoBlur,
     LightCull,
@@ -60,6 +62,7 @@ impl PassId {
             VolumeMarch => "volume_march",
             VoxelRaster(_) => "voxel_raster",
             PointSplat(_) => "point_splat",
+            PointShadow(_) => "point_shadow",
             Ssao => "ssao",
             SsaoBlur => "ssao.blur",
             LightCull => "light_cull",
@@ -96,7 +99,7 @@ impl PassId {
     pub fn index(&self) -> u32 {
         use PassId::*;
         match *self {
-            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) => i as u32,
+            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) => i as u32,
             BloomBlur { level, .. } => level as u32,
             _ => 0,
         }
@@ -110,6 +113,7 @@ impl PassId {
             VoxelShadow(_) => VoxelShadow(i16),
             VoxelRaster(_) => VoxelRaster(i16),
             PointSplat(_) => PointSplat(i16),
+            PointShadow(_) => PointShadow(i16),
             VoxelFacesReset(_) => VoxelFacesReset(i16),
             VolumeOccupancy(_) => VolumeOccupancy(i16),
             VolumeOccupancyCoarse(_) => VolumeOccupancyCoarse(i16),
@@ -143,6 +147,7 @@ const NAMED: &[PassId] = &[
     PassId::VolumeMarch,
     PassId::VoxelRaster(0),
     PassId::PointSplat(0),
+    PassId::PointShadow(0),
     PassId::Ssao,
     PassId::SsaoBlur,
     PassId::LightCull,

@@ -21,6 +21,7 @@ use super::passes::volume_accum::{VolumeAccumInputs, VolumeAccumPass};
 use super::passes::volume_build::{VolumeBuildInputs, VolumeBuildPass};
 use super::passes::volume_march::{VolumeMarchInputs, VolumeMarchPass};
 use super::passes::voxel_raster::{VoxelRasterInputs, VoxelRasterPass};
+use super::passes::point_shadow::{PointShadowInputs, PointShadowPass};
 use super::passes::point_splat::{PointSplatInputs, PointSplatPass};
 use super::passes::voxel_shadow::{VoxelShadowInputs, VoxelShadowPass};
 use super::terrain_stream::{FramePlan, TerrainStream};
@@ -51,6 +52,7 @@ pub struct Passes {
     pub volume_accum: VolumeAccumPass,
     pub voxel_raster: VoxelRasterPass,
     pub point_splat: PointSplatPass,
+    pub point_shadow: PointShadowPass,
     pub voxel_shadow: VoxelShadowPass,
     pub voxelize_gpu: VoxelizeGpuPass,
     pub voxel_convert: VoxelConvertPass,
@@ -168,6 +170,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                     push.voxel_size[3] = 1.0;
                     let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: None, push };
                     p.voxel_shadow.add(g, inputs, &s.shadow);
+                }
+                // Point clouds too (drawn with the meshes: not when the mesh pass is off).
+                for (k, cloud) in scene.point_clouds.iter().filter(|c| c.casts_shadow && s.gbuffer.enabled).enumerate() {
+                    let inputs = PointShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, cloud, shadow_origin };
+                    p.point_shadow.add(g, inputs, &s.shadow);
                 }
             } else if let Some((tv, blocks)) = map.added {
                 // Only new voxels since the map was rendered: drawing them into it is exact.

@@ -100,6 +100,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         volume_accum: passes::volume_accum::VolumeAccumPass::new(gpu, shaders)?,
         voxel_raster: passes::voxel_raster::VoxelRasterPass::new(gpu, shaders)?,
         point_splat: passes::point_splat::PointSplatPass::new(gpu, shaders)?,
+        point_shadow: passes::point_shadow::PointShadowPass::new(gpu, shaders)?,
         voxel_shadow: passes::voxel_shadow::VoxelShadowPass::new(gpu, shaders)?,
         voxelize_gpu: passes::voxelize_gpu::VoxelizeGpuPass::new(gpu, shaders)?,
         voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,

@@ -31,6 +31,10 @@ pub struct PointCloudGpu {
     /// World position the points are relative to.
     pub origin: glam::DVec3,
     pub size: crate::scene::PointSize,
+    /// World diameter of the discs the cloud casts into the shadow map (the splat size, or for
+    /// screen-size points the size their spacing gives).
+    pub shadow_size: f32,
+    pub casts_shadow: bool,
 }
 
 impl PointCloudGpu {
@@ -42,7 +46,11 @@ impl PointCloudGpu {
             })
             .collect();
         let points = gpu.upload_buffer(&format!("points.{}", c.name), bytemuck::cast_slice(&points), vk::BufferUsageFlags::STORAGE_BUFFER)?;
-        Ok(Self { points, count: c.len() as u32, origin: c.origin, size: c.size })
+        let shadow_size = match c.size {
+            crate::scene::PointSize::World(w) => w,
+            crate::scene::PointSize::Screen(_) => crate::scene::point_cloud::auto_splat_size(&c.bounds(), c.len()),
+        };
+        Ok(Self { points, count: c.len() as u32, origin: c.origin, size: c.size, shadow_size, casts_shadow: c.casts_shadow })
     }
 }
 

@@ -38,6 +38,8 @@ pub struct ScenePointCloud {
     /// normal then shades it). `None` only for clouds built without normals.
     pub normals: Option<Vec<Vec3>>,
     pub size: PointSize,
+    /// Whether the points cast shadows (discs into the shadow map; on by default).
+    pub casts_shadow: bool,
 }
 
 impl ScenePointCloud {
@@ -62,7 +64,7 @@ impl ScenePointCloud {
             None => super::point_normals::estimate_normals(&positions, auto / 1.5 * 2.5),
         };
         let size = size.unwrap_or(PointSize::World(auto));
-        Ok(Self { name: name.into(), origin, positions, colors, normals: Some(normals), size })
+        Ok(Self { name: name.into(), origin, positions, colors, normals: Some(normals), size, casts_shadow: true })
     }
 
     pub fn len(&self) -> usize {

@@ -6,6 +6,7 @@ pub mod exposure;
 pub mod fxaa;
 pub mod gbuffer;
 pub mod lighting;
+pub mod point_shadow;
 pub mod point_splat;
 pub mod light_cull;
 pub mod readback;
