@@ -1,6 +1,7 @@
 //! Point clouds in a scene (from PLY files without faces) and the two other ways a PLY becomes
 //! scene content: a triangle mesh (files with faces) and a colour volume (occupancy + average
-//! colour per voxel). Points are drawn by `render::passes::point_splat` into the G-buffer.
+//! colour per voxel). Points are drawn by `render::passes::point_splat` into the G-buffer and by
+//! `render::passes::point_shadow` into the shadow map.
 #![deny(unsafe_code)]
 use std::path::Path;
 
