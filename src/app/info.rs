@@ -12,11 +12,19 @@ pub fn run(validate: bool) -> anyhow::Result<()> {
     println!("api         Vulkan {}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v));
     println!("driver      {:#x}   vendor {:#06x}   device {:#06x}", p.driver_version, p.vendor_id, p.device_id);
     println!("validation  {}", if gpu.shared.instance.validation { "on (core + synchronization)" } else { "off (use --validate)" });
-    println!("features    required: Vulkan 1.3 dynamicRendering synchronization2 maintenance4 geometryShader fragmentStoresAndAtomics VK_KHR_push_descriptor");
+    println!("features    required: Vulkan 1.3 dynamicRendering synchronization2 maintenance4 VK_KHR_push_descriptor");
     println!(
-        "            optional: fillModeNonSolid={} samplerAnisotropy={} timestamps={} conservativeRasterization={}",
-        d.features.fill_mode_non_solid, d.features.sampler_anisotropy, d.features.timestamps, d.features.conservative_rasterization
+        "            optional: fillModeNonSolid={} samplerAnisotropy={} timestamps={} conservativeRasterization={} geometryShader={} fragmentStoresAndAtomics={}",
+        d.features.fill_mode_non_solid,
+        d.features.sampler_anisotropy,
+        d.features.timestamps,
+        d.features.conservative_rasterization,
+        d.features.geometry_shader,
+        d.features.fragment_stores_and_atomics
     );
+    if let Some(msg) = d.features.disabled_message() {
+        println!("            {msg}");
+    }
     println!("limits      maxImageDimension2D {}   maxImageDimension3D {}", l.max_image_dimension2_d, l.max_image_dimension3_d);
     println!("            maxPushConstantsSize {}   maxPerStageDescriptorStorageImages {}", l.max_push_constants_size, l.max_per_stage_descriptor_storage_images);
     println!("            maxComputeWorkGroupInvocations {}   timestampPeriod {} ns", l.max_compute_work_group_invocations, l.timestamp_period);

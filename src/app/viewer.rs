@@ -157,7 +157,7 @@ impl App {
         let display = window.display_handle().map_err(|e| anyhow!("display handle: {e}"))?.as_raw();
         let handle = window.window_handle().map_err(|e| anyhow!("window handle: {e}"))?.as_raw();
         let validate = validate_default(self.args.validate);
-        let opts = InstanceOptions { validation: validate, sync_validation: validate, window_extensions: window_extensions(display)? };
+        let opts = InstanceOptions { validation: validate, sync_validation: validate, window_extensions: window_extensions(display)?, masked_features: vec![] };
         let gpu = Gpu::new(&opts, true).context("creating the Vulkan device")?;
         if self.args.capture_frame.is_some() {
             self.capture = Some(Capture::new("voxen-capture").map_err(|e| anyhow!("--capture-frame: {e}"))?);

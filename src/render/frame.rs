@@ -48,9 +48,11 @@ pub struct Passes {
     pub volume_build: VolumeBuildPass,
     pub volume_march: VolumeMarchPass,
     pub volume_accum: VolumeAccumPass,
-    pub voxel_raster: VoxelRasterPass,
-    pub voxel_shadow: VoxelShadowPass,
-    pub voxelize_gpu: VoxelizeGpuPass,
+    /// The passes with geometry shaders: absent on a device without them (or without the
+    /// voxelizer's fragment-stage atomics), see `vk::device::EnabledFeatures`.
+    pub voxel_raster: Option<VoxelRasterPass>,
+    pub voxel_shadow: Option<VoxelShadowPass>,
+    pub voxelize_gpu: Option<VoxelizeGpuPass>,
     pub voxel_convert: VoxelConvertPass,
 }
 
@@ -107,9 +109,11 @@ pub fn voxel_pass_lists(all: &[&VolumeGpu], gpu: Option<usize>, s: &VoxelRenderS
 /// into the render volume's graph handles `h`, published for the voxel passes of this and the
 /// later frames (which bind the images outside the graph, in pooled sets).
 fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a Passes, src: &'a GpuVoxelSource, h: &mut VolumeHandles, index: u16) {
+    // A source exists only where the voxelizer does (`Renderer::set_gpu_voxel_source`).
+    let Some(voxelize) = p.voxelize_gpu.as_ref() else { return };
     let (packed, normal) = src.volume.import_discard(g, "gpu_voxels.packed");
     let settings = VoxelizeGpuSettings::default();
-    let vox = p.voxelize_gpu.add(g, VoxelizeGpuInputs { geometry: &src.geometry, mapping: src.mapping, color: packed, normal }, &settings);
+    let vox = voxelize.add(g, VoxelizeGpuInputs { geometry: &src.geometry, mapping: src.mapping, color: packed, normal }, &settings);
     let conv = p.voxel_convert.add(g, VoxelConvertInputs { packed: &vox.color, color: h.image.clone(), indirect: h.indirect.clone(), dims: src.render.dims });
     (h.image, h.indirect) = (conv.color, conv.indirect);
     let built = p.volume_build.add(g, VolumeBuildInputs { volume: &h.image, targets: h.targets(), index, push: src.build_push(), reset_count: false });
@@ -152,6 +156,8 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         all.len() - 1
     });
     let (march, accum, cubes) = voxel_pass_lists(&all, gpu_index, &s.voxel);
+    // Without geometry shaders there is no cube raster: cubes fall back to the first-hit march.
+    let (march, cubes) = if p.voxel_raster.is_some() { (march, cubes) } else { ([march, cubes].concat(), Vec::new()) };
     let shadow = match (i.shadow_map, i.data.shadow.as_ref(), i.scene) {
         (Some(map), Some(frame), Some(scene)) => {
             let desc = ImageDesc::new(super::passes::shadow::SHADOW_FORMAT, SizeClass::Absolute { width: map.size.0, height: map.size.1 });
@@ -165,7 +171,9 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                     let mut push = all[vi].raster_push(shadow_origin, &s.voxel);
                     push.voxel_size[3] = 1.0;
                     let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: None, push };
-                    p.voxel_shadow.add(g, inputs, &s.shadow);
+                    if let Some(vs) = p.voxel_shadow.as_ref() {
+                        vs.add(g, inputs, &s.shadow);
+                    }
                 }
             } else if let Some((tv, blocks)) = map.added {
                 // Only new voxels since the map was rendered: drawing them into it is exact.
@@ -175,7 +183,9 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                     let mut push = all[vi].raster_push(shadow_origin, &s.voxel);
                     push.voxel_size[3] = 1.0;
                     let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: Some(blocks.clone()), push };
-                    p.voxel_shadow.add(g, inputs, &s.shadow);
+                    if let Some(vs) = p.voxel_shadow.as_ref() {
+                        vs.add(g, inputs, &s.shadow);
+                    }
                 }
             }
             Some(h)
@@ -189,8 +199,8 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         p.volume_march.add(g, VolumeMarchInputs { gbuffer: &mut gbuffer, frame: i.buffers, volumes, near: i.data.constants.camera[0] });
     }
     for (k, &vi) in cubes.iter().enumerate() {
-        let v = all[vi];
-        p.voxel_raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel) });
+        let (v, Some(raster)) = (all[vi], p.voxel_raster.as_ref()) else { break };
+        raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel) });
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));

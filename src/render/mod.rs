@@ -82,6 +82,11 @@ pub struct Renderer {
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
+    // Passes whose pipelines need device features that may be missing (see
+    // `EnabledFeatures::disabled_message`, logged once when the device is created).
+    let f = gpu.device().features;
+    let raster = f.missing_for_voxel_raster().is_empty();
+    let voxelizer = f.missing_for_gpu_voxelizer().is_empty();
     Ok(Passes {
         shadow: ShadowPass::new(gpu, shaders)?,
         gbuffer: GbufferPass::new(gpu, shaders)?,
@@ -98,9 +103,9 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         volume_build: passes::volume_build::VolumeBuildPass::new(gpu, shaders)?,
         volume_march: passes::volume_march::VolumeMarchPass::new(gpu, shaders)?,
         volume_accum: passes::volume_accum::VolumeAccumPass::new(gpu, shaders)?,
-        voxel_raster: passes::voxel_raster::VoxelRasterPass::new(gpu, shaders)?,
-        voxel_shadow: passes::voxel_shadow::VoxelShadowPass::new(gpu, shaders)?,
-        voxelize_gpu: passes::voxelize_gpu::VoxelizeGpuPass::new(gpu, shaders)?,
+        voxel_raster: raster.then(|| passes::voxel_raster::VoxelRasterPass::new(gpu, shaders)).transpose()?,
+        voxel_shadow: raster.then(|| passes::voxel_shadow::VoxelShadowPass::new(gpu, shaders)).transpose()?,
+        voxelize_gpu: voxelizer.then(|| passes::voxelize_gpu::VoxelizeGpuPass::new(gpu, shaders)).transpose()?,
         voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,
     })
 }
@@ -141,7 +146,7 @@ impl Renderer {
         let layouts = volume_gpu::VolumeLayouts {
             march: self.passes.volume_march.volume_layout(),
             accum: self.passes.volume_accum.volume_layout(),
-            raster: self.passes.voxel_raster.volume_layout(),
+            raster: self.raster_layout(),
         };
         self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, layouts, &settings.voxel)?;
         self.terrain = None;
@@ -161,6 +166,12 @@ impl Renderer {
         Ok(())
     }
 
+    /// The layout of the volumes' raster sets: the cube raster's, or on a device without it the
+    /// march layout (same three bindings; such sets are allocated but never bound).
+    fn raster_layout(&self) -> vk::DescriptorSetLayout {
+        self.passes.voxel_raster.as_ref().map_or_else(|| self.passes.volume_march.volume_layout(), |p| p.volume_layout())
+    }
+
     /// Re-voxelizes the scene's meshes (GPU voxel source) in the next recorded frame.
     pub fn request_revoxelize(&mut self) {
         self.revoxelize_requested = true;
@@ -172,9 +183,15 @@ impl Renderer {
         let layouts = volume_gpu::VolumeLayouts {
             march: self.passes.volume_march.volume_layout(),
             accum: self.passes.volume_accum.volume_layout(),
-            raster: self.passes.voxel_raster.volume_layout(),
+            raster: self.raster_layout(),
         };
-        match gpu_voxels::GpuVoxelSource::new(&self.gpu, &self.passes.voxelize_gpu, scene, resolution, layouts) {
+        let Some(voxelizer) = self.passes.voxelize_gpu.as_ref() else {
+            let missing = self.gpu.device().features.missing_for_gpu_voxelizer().join(" and ");
+            let e = crate::vk::GfxError::Invalid(format!("GPU voxelization needs the device feature {missing}, which '{}' lacks", self.gpu.device().name()));
+            self.gpu_voxel_error = Some((resolution, e.to_string()));
+            return Err(e);
+        };
+        match gpu_voxels::GpuVoxelSource::new(&self.gpu, voxelizer, scene, resolution, layouts) {
             Ok(src) => {
                 // Frames in flight may still read the previous source: dropping it defers the
                 // destruction of its images and buffers to the current frame's fence.
@@ -209,7 +226,9 @@ impl Renderer {
         if run && gpu_voxels::scene_key(scene) != src.scene_key {
             // The nodes moved: the voxelizer reads world-space vertices (new host-written
             // buffers; the old ones go to the deletion queue).
-            src.update_geometry(&self.gpu, &self.passes.voxelize_gpu, scene)?;
+            if let Some(voxelizer) = self.passes.voxelize_gpu.as_ref() {
+                src.update_geometry(&self.gpu, voxelizer, scene)?;
+            }
         }
         if run {
             src.voxelized = true;

@@ -113,6 +113,19 @@ impl<'a> Recorder<'a> {
         if images.is_empty() && buffers.is_empty() && memory.is_empty() {
             return;
         }
+        // Stages the device does not have (geometry shaders where the feature is off) are
+        // dropped from the masks: accesses name every stage of their pass kind.
+        let unsupported = self.gpu.device().unsupported_stages();
+        if !unsupported.is_empty() {
+            let keep = !unsupported;
+            let images: Vec<_> = images.iter().map(|b| b.src_stage_mask(b.src_stage_mask & keep).dst_stage_mask(b.dst_stage_mask & keep)).collect();
+            let buffers: Vec<_> = buffers.iter().map(|b| b.src_stage_mask(b.src_stage_mask & keep).dst_stage_mask(b.dst_stage_mask & keep)).collect();
+            let memory: Vec<_> = memory.iter().map(|b| b.src_stage_mask(b.src_stage_mask & keep).dst_stage_mask(b.dst_stage_mask & keep)).collect();
+            let dep = vk::DependencyInfo::default().image_memory_barriers(&images).buffer_memory_barriers(&buffers).memory_barriers(&memory);
+            // SAFETY: barriers reference live resources; the vectors outlive the call.
+            unsafe { self.gpu.device().cmd_pipeline_barrier2(self.cmd, &dep) };
+            return;
+        }
         let dep = vk::DependencyInfo::default()
             .image_memory_barriers(images)
             .buffer_memory_barriers(buffers)

@@ -34,6 +34,60 @@ pub struct EnabledFeatures {
     /// multiDrawIndirect: a streamed terrain's face lists (one per chunk) in one draw call;
     /// without it, one call per list.
     pub multi_draw_indirect: bool,
+    /// geometryShader: the voxel cube raster, voxel shadow casting and the GPU voxelizer
+    /// (triangle expansion / dominant-axis projection) use geometry shaders.
+    pub geometry_shader: bool,
+    /// fragmentStoresAndAtomics: the GPU voxelizer's fragment shader writes a 3D storage image
+    /// with atomics.
+    pub fragment_stores_and_atomics: bool,
+}
+
+/// Features that `InstanceOptions::masked_features` (or `VOXEN_MASK_FEATURES`, comma-separated)
+/// may hide from device selection, as Vulkan spells them: a device is then treated as if it
+/// lacked them (tests of the degraded paths on any device).
+pub const MASKABLE_FEATURES: [&str; 2] = ["geometryShader", "fragmentStoresAndAtomics"];
+
+impl EnabledFeatures {
+    /// The features the voxel cube raster and voxel shadow casting need that are missing.
+    pub fn missing_for_voxel_raster(&self) -> Vec<&'static str> {
+        if self.geometry_shader { vec![] } else { vec!["geometryShader"] }
+    }
+
+    /// The one message that says what is off on this device and why (None: nothing is).
+    pub fn disabled_message(&self) -> Option<String> {
+        let raster = self.missing_for_voxel_raster();
+        let voxelizer = self.missing_for_gpu_voxelizer();
+        if !raster.is_empty() {
+            Some(format!("lacks {}: voxel cubes, voxel shadow casting and the GPU voxelizer are disabled (volumes are still ray-marched)", voxelizer.join(" and ")))
+        } else if !voxelizer.is_empty() {
+            Some(format!("lacks {}: the GPU voxelizer is disabled", voxelizer.join(" and ")))
+        } else {
+            None
+        }
+    }
+
+    /// The features the GPU voxelizer needs that are missing.
+    pub fn missing_for_gpu_voxelizer(&self) -> Vec<&'static str> {
+        let mut m = self.missing_for_voxel_raster();
+        if !self.fragment_stores_and_atomics {
+            m.push("fragmentStoresAndAtomics");
+        }
+        m
+    }
+}
+
+/// The masked feature names: `masked` plus `VOXEN_MASK_FEATURES`; an unknown name is an error
+/// listing the valid ones.
+pub fn masked_features(masked: &[String]) -> GfxResult<Vec<String>> {
+    let env = std::env::var("VOXEN_MASK_FEATURES").unwrap_or_default();
+    let mut out = Vec::new();
+    for name in masked.iter().map(String::as_str).chain(env.split(',')).map(str::trim).filter(|n| !n.is_empty()) {
+        if !MASKABLE_FEATURES.contains(&name) {
+            return Err(GfxError::Invalid(format!("cannot mask device feature '{name}': maskable features are {}", MASKABLE_FEATURES.join(", "))));
+        }
+        out.push(name.to_string());
+    }
+    Ok(out)
 }
 
 /// Everything a device must have, checked one by one so the error can list all missing items.
@@ -66,8 +120,6 @@ fn missing_requirements(instance: &Instance, pd: vk::PhysicalDevice, need_swapch
         (dr.dynamic_rendering, "dynamicRendering"),
         (s2.synchronization2, "synchronization2"),
         (m4.maintenance4, "maintenance4"),
-        (f.geometry_shader, "geometryShader"),
-        (f.fragment_stores_and_atomics, "fragmentStoresAndAtomics"),
         (f.shader_storage_image_write_without_format, "shaderStorageImageWriteWithoutFormat"),
         // Face lists with chunk-relative positions draw with the chunk's offset as firstInstance.
         (f.draw_indirect_first_instance, "drawIndirectFirstInstance"),
@@ -104,7 +156,10 @@ pub fn device_name(props: &vk::PhysicalDeviceProperties) -> String {
 impl Device {
     /// Picks the first device meeting every requirement, preferring discrete GPUs. The env var
     /// `VOXEN_DEVICE` (substring of the device name) forces a choice.
-    pub fn new(instance: &Instance, need_swapchain: bool) -> GfxResult<Self> {
+    /// Features named in `masked` (see `MASKABLE_FEATURES`) are neither required nor enabled.
+    pub fn new(instance: &Instance, need_swapchain: bool, masked: &[String]) -> GfxResult<Self> {
+        let masked = masked_features(masked)?;
+        let unmasked = |name: &str| !masked.iter().any(|m| m == name);
         // SAFETY: enumeration on a valid instance.
         let pds = unsafe { instance.raw.enumerate_physical_devices() }.ctx("vkEnumeratePhysicalDevices")?;
         if pds.is_empty() {
@@ -166,10 +221,15 @@ impl Device {
             timestamps: properties.limits.timestamp_compute_and_graphics == vk::TRUE,
             conservative_rasterization: conservative,
             multi_draw_indirect: supported.multi_draw_indirect == vk::TRUE,
+            geometry_shader: supported.geometry_shader == vk::TRUE && unmasked("geometryShader"),
+            fragment_stores_and_atomics: supported.fragment_stores_and_atomics == vk::TRUE && unmasked("fragmentStoresAndAtomics"),
         };
+        if let Some(msg) = features.disabled_message() {
+            log::warn!("device '{}': {msg}", device_name(&properties));
+        }
         let core = vk::PhysicalDeviceFeatures::default()
-            .geometry_shader(true)
-            .fragment_stores_and_atomics(true)
+            .geometry_shader(features.geometry_shader)
+            .fragment_stores_and_atomics(features.fragment_stores_and_atomics)
             .shader_storage_image_write_without_format(true)
             .draw_indirect_first_instance(true)
             .multi_draw_indirect(features.multi_draw_indirect)
@@ -269,6 +329,16 @@ impl Device {
                 Some((_, s2)) => s2.queue_submit2(self.queue, submits, fence),
                 None => self.raw.queue_submit2(self.queue, submits, fence),
             }
+        }
+    }
+
+    /// Pipeline stages barriers must not name on this device (geometry shaders when the
+    /// feature is off).
+    pub fn unsupported_stages(&self) -> vk::PipelineStageFlags2 {
+        if self.features.geometry_shader {
+            vk::PipelineStageFlags2::empty()
+        } else {
+            vk::PipelineStageFlags2::GEOMETRY_SHADER
         }
     }
 

@@ -86,7 +86,7 @@ pub struct Gpu {
 impl Gpu {
     pub fn new(opts: &InstanceOptions, need_swapchain: bool) -> GfxResult<Self> {
         let instance = Instance::new(opts)?;
-        let device = Device::new(&instance, need_swapchain)?;
+        let device = Device::new(&instance, need_swapchain, &opts.masked_features)?;
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: instance.raw.clone(),
             device: device.raw.clone(),
@@ -111,7 +111,7 @@ impl Gpu {
     /// Headless, with validation (and synchronization validation) as the environment asks:
     /// always in debug builds and tests, or when `validate` is set.
     pub fn headless(validate: bool) -> GfxResult<Self> {
-        Self::new(&InstanceOptions { validation: validate, sync_validation: validate, window_extensions: vec![] }, false)
+        Self::new(&InstanceOptions { validation: validate, sync_validation: validate, window_extensions: vec![], masked_features: vec![] }, false)
     }
 
     pub fn device(&self) -> &Device {

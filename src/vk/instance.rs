@@ -17,6 +17,9 @@ pub struct InstanceOptions {
     pub sync_validation: bool,
     /// Surface extensions required by a window (from ash-window); empty when headless.
     pub window_extensions: Vec<&'static CStr>,
+    /// Device features to treat as missing (`vk::device::MASKABLE_FEATURES`; the environment
+    /// variable `VOXEN_MASK_FEATURES` adds to them): tests of the degraded paths.
+    pub masked_features: Vec<String>,
 }
 
 pub struct Instance {
