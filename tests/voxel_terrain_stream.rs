@@ -378,3 +378,32 @@ fn fly_through(budget_chunks: u64) {
     h.finish().expect("finish");
     common::assert_clean(&gpu);
 }
+
+/// The camera moves between `set_scene` and the first frame (the soak found this): the first
+/// update both initialises and shifts the window. Nothing is kept, the old images were never
+/// written, and the next shifts (which do copy from them) must see defined layouts.
+#[test]
+fn a_shift_in_the_first_frame_keeps_validation_clean() {
+    let Some(gpu) = common::gpu() else { return };
+    let src = small(64);
+    let eye = DVec3::new(3.0, 9.0, 2.0);
+    let mut scene = scene_with(Some(src.clone()), eye);
+    let s = depth();
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    let step = src.chunk_size() as f64 * src.voxel_size;
+    scene.active_camera_mut().expect("camera").position += DVec3::new(8.0 * step, 0.0, 0.0);
+    h.render(&scene, &s, 1).expect("first frame");
+    assert_eq!(h.renderer.terrain().expect("terrain").stats.shifts, 1, "the first frame shifted");
+    stream_until_complete(&mut h, &scene, &s);
+    assert_window_matches(&h, &src, "after a first-frame shift");
+    // Two more shifts: the first copies from the images the first frame left unwritten.
+    for _ in 0..2 {
+        scene.active_camera_mut().expect("camera").position += DVec3::new(3.0 * step, 0.0, 0.0);
+        h.render(&scene, &s, 1).expect("shift");
+        stream_until_complete(&mut h, &scene, &s);
+    }
+    assert_eq!(h.renderer.terrain().expect("terrain").stats.shifts, 3);
+    assert_window_matches(&h, &src, "after two more shifts");
+    common::assert_clean(&gpu);
+}

@@ -464,7 +464,10 @@ impl TerrainStream {
             });
         }
         let zeros = g.import_buffer("terrain.zeros", ImportedBuffer::with_state(&self.zeros, vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE));
-        if let Some(sp) = plan.shift {
+        // A shift in the first frame (the camera moved between `new` and the first update)
+        // keeps nothing: the init clear makes the new volume, and the old images were never
+        // written (importing them as shader-read would be a lie about their layout).
+        if let Some(sp) = plan.shift.filter(|_| !plan.init) {
             // The previous images (now the spare set) were last read by earlier frames. The
             // new volume starts cleared; kept solid chunks are copied to their new offsets, the
             // bricks of every chunk in both windows likewise, the others' bricks cleared.
