@@ -64,6 +64,8 @@ fn main() -> ExitCode {
             no_vsync: false,
             exit_after: None,
             resize_test: false,
+            soak_test: None,
+            shader_dir: None,
             post: Default::default(),
         }),
         None => {

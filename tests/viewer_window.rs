@@ -175,3 +175,33 @@ fn f12_saves_a_screenshot_of_the_frame_without_the_panel() {
     let left = img.get_pixel(5, 20);
     assert!(left[2] > 120, "sky expected at the top-left, got {left:?}");
 }
+
+/// The viewer soak (`--soak-test`, `app::viewer::soak`) on the Duck: 1,000 frames (five
+/// cycles) of resizes, minimise/restore, reloading the scene through the asynchronous loader, a
+/// missing scene (the Duck stays), and a tone-map include that stops compiling (the previous
+/// pipelines stay) and is fixed (reloaded); the process stays up, every check passes and
+/// validation stays clean. The 2,000-frame run is in the notes.
+#[test]
+fn viewer_soak_with_reloads_bad_scenes_and_shader_edits() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let Some(assets) = common::assets() else { return };
+    let dir = common::shader_copy("viewer_soak");
+    let duck = assets.join("gltf_samples/Duck/glTF/Duck.gltf");
+    let (duck, dir_s) = (duck.to_string_lossy().into_owned(), dir.to_string_lossy().into_owned());
+    let out = viewer_output(&["view", &duck, "--size", "320x200", "--soak-test", "1000", "--shader-dir", &dir_s], &common::temp_dir("viewer_soak_cwd"));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "viewer soak failed:\n{stdout}\n{stderr}");
+    let line = stdout.lines().find(|l| l.starts_with("soak:")).unwrap_or_else(|| panic!("no soak summary: {stdout}"));
+    let nums: Vec<u64> = line.split(|c: char| !c.is_ascii_digit()).filter_map(|s| s.parse().ok()).collect();
+    let [cycles, resizes, minimised, loads, kept, breaks, fixes, failures] = nums[..] else { panic!("{line}") };
+    assert!(cycles >= 4 && resizes >= 5 && minimised >= 5 && loads >= 5, "{line}");
+    assert!(kept >= 5 && breaks >= 5 && fixes >= 5, "every cycle's checks ran: {line}");
+    assert_eq!(failures, 0, "{line}");
+    assert!(!stderr.contains("validation error"), "{stderr}");
+    // The shader copy ends as it started (the last fix restored it).
+    let now = std::fs::read_to_string(dir.join("include/tonemap_main.glsl")).expect("read");
+    assert!(!now.contains("soak_undefined_symbol"));
+}

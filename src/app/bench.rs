@@ -16,9 +16,11 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct BenchArgs {
-    /// What to measure: "frame" (per-pass frame times), "voxelize" (GPU voxelizer) or "stream"
+    /// What to measure: "frame" (per-pass frame times), "voxelize" (GPU voxelizer), "stream"
     /// (terrain streaming: per-frame CPU/GPU ms percentiles while the window fills and while the
-    /// camera flies through it; `app::bench_stream`).
+    /// camera flies through it; `app::bench_stream`), "quality" (error against the reference
+    /// renderer per knob) or "soak" (N frames with every effect on under validation: leaks,
+    /// memory growth; `app::bench_soak`, use `--size 160x90`).
     #[arg(default_value = "frame")]
     pub what: String,
     /// Scenes: "demo", "sponza" (../shared/assets/sponza_dabrovic_obj/sponza.obj) or files.
@@ -27,9 +29,10 @@ pub struct BenchArgs {
     /// Sizes WIDTHxHEIGHT.
     #[arg(long, num_args = 1.., default_values = ["320x180", "1280x720"], value_parser = parse_size)]
     pub sizes: Vec<(u32, u32)>,
-    /// Measured frames per scene and size (after 3 warm-up frames).
-    #[arg(long, default_value_t = 20)]
-    pub frames: u32,
+    /// Measured frames per scene and size (after 3 warm-up frames; default 20), or the soak's
+    /// frames (default 10000).
+    #[arg(long)]
+    pub frames: Option<u32>,
     /// Voxelize mode: resolutions (voxels along the longest side).
     #[arg(long, num_args = 1.., default_values_t = [64u32, 128, 256, 512])]
     pub resolutions: Vec<u32>,
@@ -73,6 +76,13 @@ pub struct BenchArgs {
     pub quality_args: super::bench_quality::QualityArgs,
 }
 
+impl BenchArgs {
+    /// Measured frames (frame, voxelize and quality modes).
+    pub fn frames(&self) -> u32 {
+        self.frames.unwrap_or(20)
+    }
+}
+
 fn median(v: &mut [f64]) -> f64 {
     if v.is_empty() {
         return f64::NAN;
@@ -104,8 +114,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "voxelize" => return run_voxelize(args),
         "quality" => return super::bench_quality::run(args, &args.quality_args),
         // --size is the quality flag's (320x180 by default).
+        "soak" => return super::bench_soak::run(args.frames.unwrap_or(10_000), args.quality_args.size, args.json.as_deref()),
         "stream" => return super::bench_stream::run(args.quality_args.size, args.fly_frames, !args.no_shadows, args.terrain_budget, args.json.as_deref(), args.validate),
-        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'quality' or 'stream'")),
+        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'quality', 'stream' or 'soak'")),
     }
     let gpu = Gpu::headless(args.validate)?;
     println!("device: {}", gpu.device().name());
@@ -142,11 +153,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
                 if !scene.volumes.is_empty() {
                     println!("{label} {w}x{h}: voxel mode {vmode:?} (scalar {smode:?})");
                 }
-                measure_frame(&gpu, &scene, &settings, &label, (w, h), args.frames)?;
+                measure_frame(&gpu, &scene, &settings, &label, (w, h), args.frames())?;
                 for &res in &args.gpu_voxelize {
                     let mut gv = settings;
                     gv.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: true, hide_meshes: false };
-                    measure_frame(&gpu, &scene, &gv, &format!("{label}+gv{res}"), (w, h), args.frames)?;
+                    measure_frame(&gpu, &scene, &gv, &format!("{label}+gv{res}"), (w, h), args.frames())?;
                 }
             }
         }
@@ -254,7 +265,7 @@ fn run_voxelize(args: &BenchArgs) -> anyhow::Result<()> {
                 // Warm-up (lavapipe compiles shaders lazily on first use).
                 pass.run_blocking(&gpu, &mut exec, &geometry, &volume, mapping, &settings, false)?;
                 let (mut clear, mut vox) = (Vec::new(), Vec::new());
-                for _ in 0..args.frames.max(1) {
+                for _ in 0..args.frames().max(1) {
                     let r = pass.run_blocking(&gpu, &mut exec, &geometry, &volume, mapping, &settings, false)?;
                     clear.push(r.clear_ms);
                     vox.push(r.voxelize_ms);

@@ -83,7 +83,7 @@ pub fn run(args: &BenchArgs, q: &QualityArgs) -> anyhow::Result<()> {
     let gpu = Gpu::headless(args.validate)?;
     let device = gpu.device().name().to_string();
     println!("device: {device}; reference: {} spp on {} CPU threads", q.ref_spp, rayon::current_num_threads());
-    let opts = sweep::SweepOptions { size: q.size, spp: q.ref_spp, frames: args.frames, base, images };
+    let opts = sweep::SweepOptions { size: q.size, spp: q.ref_spp, frames: args.frames(), base, images };
     let mut rows = Vec::new();
     for name in &args.scenes {
         let path = super::bench::scene_path(name);
@@ -99,7 +99,7 @@ pub fn run(args: &BenchArgs, q: &QualityArgs) -> anyhow::Result<()> {
         q.size.0,
         q.size.1,
         q.ref_spp,
-        args.frames.max(1),
+        args.frames().max(1),
         args.quality.first().map(|p| format!("preset {}", p.name())).unwrap_or_else(|| "defaults".into())
     );
     let md = q.out.join("quality.md");

@@ -1,6 +1,7 @@
 //! The application edge: CLI commands, the viewer loop, the headless runner.
 pub mod bench;
 pub mod bench_quality;
+pub mod bench_soak;
 pub mod bench_stream;
 pub mod exit;
 pub mod graph_cmd;

@@ -43,6 +43,15 @@ pub struct ViewArgs {
     /// Scripted window test: resizes, a minimise (0x0) and a restore, then quits.
     #[arg(long = "resize-test")]
     pub resize_test: bool,
+    /// Scripted soak: N frames of resizes, minimise/restore, scene reloads, a missing scene (the
+    /// previous one is kept) and, with --shader-dir, a shader that stops compiling and is fixed
+    /// (`app::viewer::soak`); exits non-zero if any check fails.
+    #[arg(long = "soak-test", value_name = "FRAMES")]
+    pub soak_test: Option<u64>,
+    /// Compile and hot-reload the shaders from this directory (a copy of `shaders/`) instead of
+    /// the built-in sources.
+    #[arg(long = "shader-dir", value_name = "DIR")]
+    pub shader_dir: Option<PathBuf>,
     #[command(flatten)]
     pub post: super::post_args::PostArgs,
 }
@@ -90,7 +99,10 @@ struct App {
     last_reload_check: Instant,
     script_step: u8,
     script_mark: u64,
+    soak: soak::SoakScript,
 }
+
+mod soak;
 
 pub fn has_display() -> bool {
     std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some()
@@ -134,6 +146,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         last_reload_check: Instant::now(),
         script_step: 0,
         script_mark: 0,
+        soak: soak::SoakScript::default(),
     };
     event_loop.run_app(&mut app).context("event loop")?;
     let validation = app.running.as_ref().map(|r| r.gpu.clone());
@@ -142,6 +155,12 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
     drop(app.running.take());
     if let Some(e) = app.error {
         return Err(e);
+    }
+    if args.soak_test.is_some() {
+        println!("{}", app.soak.summary());
+        if !app.soak.failures.is_empty() {
+            anyhow::bail!("viewer soak failed:\n{}", app.soak.failures.join("\n"));
+        }
     }
     match validation {
         Some(gpu) => super::render_cmd::report_validation(&gpu),
@@ -165,6 +184,10 @@ impl App {
         let size = window.inner_size();
         let driver = FrameDriver::window(&gpu, display, handle, size.width, size.height, !self.args.no_vsync)?;
         let mut renderer = Renderer::new(&gpu, driver.format())?;
+        if let Some(dir) = &self.args.shader_dir {
+            anyhow::ensure!(dir.join("include").is_dir(), "--shader-dir {}: not a copy of shaders/ (no include/ folder)", dir.display());
+            renderer.shaders_mut().set_dir(Some(dir.clone()));
+        }
         renderer.set_scene(&self.scene, &self.settings)?;
         renderer.set_post_assets(&self.args.post.assets())?;
         let ui = UiLayer::new(&gpu, &window, driver.format(), driver.is_srgb())?;
@@ -315,6 +338,7 @@ impl App {
         self.poll_assets();
         self.handle_actions(el);
         self.resize_script(el);
+        self.soak_script(el);
         let Some(r) = self.running.as_mut() else { return Ok(()) };
         if r.driver.is_minimised() {
             self.counters.skipped += 1;
