@@ -136,19 +136,16 @@ impl Light {
         if !(t < 1.0) {
             return 0.0;
         }
-        let (l, q) = (self.linear.max(0.0), self.quadratic.max(0.0));
-        let c = 1.0 - 1.0 / t; // < 0
-        let r = if q > 0.0 {
-            (-l + (l * l - 4.0 * q * c).sqrt()) / (2.0 * q)
-        } else if l > 0.0 {
-            -c / l
-        } else {
-            f32::INFINITY
-        };
+        let (l, q) = (self.linear.max(0.0) as f64, self.quadratic.max(0.0) as f64);
+        let c = 1.0 - 1.0 / t as f64; // < 0
+        // The positive root of q r² + l r + c = 0 in the form without cancellation,
+        // 2(-c) / (l + sqrt(l² - 4qc)), in f64: with l, q ~ 1e30 the textbook form overflowed
+        // to an infinite range (a light that lights nothing was put in every tile).
+        let r = if q > 0.0 || l > 0.0 { 2.0 * -c / (l + (l * l - 4.0 * q * c).sqrt()) } else { f64::INFINITY };
         if r.is_nan() {
             f32::INFINITY
         } else {
-            r
+            r as f32
         }
     }
 
@@ -232,6 +229,15 @@ mod tests {
         let mut lin = p.clone();
         lin.quadratic = 0.0;
         assert!((lin.attenuation(lin.range(0.1)) - 0.1).abs() < 1e-5);
+        // Extreme falloffs: finite, tiny ranges (the textbook root overflowed to infinity).
+        let mut steep = p.clone();
+        (steep.linear, steep.quadratic) = (1e30, 1e30);
+        let r = steep.range(0.01);
+        assert!(r.is_finite() && r < 1e-27, "{r}");
+        let mut gentle = p.clone();
+        (gentle.linear, gentle.quadratic) = (0.0, 1e-30);
+        let r = gentle.range(0.01);
+        assert!(r.is_finite() && (gentle.attenuation(r) - 0.01).abs() < 1e-3, "{r}");
         let s = Light::spot("s", DVec3::ZERO, Vec3::NEG_Y, 0.5, 0.3, Vec3::ONE, 1.0);
         assert!(matches!(s.kind, LightKind::Spot { inner_cone, outer_cone, .. } if inner_cone == 0.3 && outer_cone == 0.5));
         assert_eq!(s.cone_factor(1.0), 1.0);
