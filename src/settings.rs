@@ -543,6 +543,24 @@ impl RenderSettings {
     /// | ultra | 4096 | 2 (5x5) | 32 samples, blur 3 | 6 passes, half res | on |
     ///
     /// Auto exposure is left as it is by default (off): it changes the look, not the cost.
+    /// Every effect on at once: the ultra preset plus cascades, parallax, PBR, tiled culling
+    /// (auto, with the scattered lights' cutoff), auto exposure, fog, rim and the LUT (the
+    /// all-effects test and the soak).
+    pub fn all_effects() -> Self {
+        let mut s = Self::preset(Quality::Ultra);
+        s.cascades.enabled = true;
+        s.parallax.enabled = true;
+        s.lighting.shading = Shading::Pbr;
+        s.light_culling.mode = LightCulling::Auto;
+        s.light_culling.cutoff = crate::scene::light::SCATTER_CUTOFF;
+        s.auto_exposure.enabled = true;
+        s.atmosphere.fog = true;
+        s.atmosphere.fog_density = 0.03;
+        s.atmosphere.rim = true;
+        s.tonemap.lut = true;
+        s
+    }
+
     pub fn preset(q: Quality) -> Self {
         let d = Self::default();
         let (shadow_res, pcf, ssao, bloom, fxaa) = match q {

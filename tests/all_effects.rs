@@ -8,25 +8,14 @@ use glam::DVec3;
 use voxen::graph::PassId;
 use voxen::render::headless::Headless;
 use voxen::scene::{Camera, Projection};
-use voxen::settings::{LightCulling, Quality, RenderSettings, Shading};
+use voxen::settings::{RenderSettings, Shading};
 
 /// The atrium view of `tests/golden.rs`.
 const EYE: DVec3 = DVec3::new(10.5, 1.1, 0.0);
 const TARGET: DVec3 = DVec3::new(0.0, 3.1, 0.0);
 
 fn everything() -> RenderSettings {
-    let mut s = RenderSettings::preset(Quality::Ultra);
-    s.cascades.enabled = true;
-    s.parallax.enabled = true;
-    s.lighting.shading = Shading::Pbr;
-    s.light_culling.mode = LightCulling::Auto;
-    s.light_culling.cutoff = voxen::scene::light::SCATTER_CUTOFF;
-    s.auto_exposure.enabled = true;
-    s.atmosphere.fog = true;
-    s.atmosphere.fog_density = 0.03;
-    s.atmosphere.rim = true;
-    s.tonemap.lut = true;
-    s
+    RenderSettings::all_effects()
 }
 
 fn mean_abs_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> f32 {

@@ -14,7 +14,7 @@
 #![deny(unsafe_code)]
 use crate::render::headless::Headless;
 use crate::scene::{demo::demo_scene, Scene, SceneVolume};
-use crate::settings::{LightCulling, Quality, RenderSettings, Shading};
+use crate::settings::RenderSettings;
 use crate::vk::{Gpu, InstanceOptions};
 use crate::voxel::grid::DensityGrid;
 use glam::DVec3;
@@ -99,18 +99,9 @@ pub fn soak_scene() -> Scene {
     scene
 }
 
-/// Every effect on (as tests/all_effects.rs), volumes accumulated, GPU voxelization each frame.
+/// Every effect on (`RenderSettings::all_effects`, as tests/all_effects.rs), GPU voxelization each frame.
 pub fn soak_settings() -> RenderSettings {
-    let mut s = RenderSettings::preset(Quality::Ultra);
-    s.cascades.enabled = true;
-    s.parallax.enabled = true;
-    s.lighting.shading = Shading::Pbr;
-    s.light_culling.mode = LightCulling::Auto;
-    s.light_culling.cutoff = crate::scene::light::SCATTER_CUTOFF;
-    s.auto_exposure.enabled = true;
-    s.atmosphere.fog = true;
-    s.atmosphere.rim = true;
-    s.tonemap.lut = true;
+    let mut s = RenderSettings::all_effects();
     s.gpu_voxels.enabled = true;
     s.gpu_voxels.auto_refresh = true;
     s.gpu_voxels.resolution = 32;
