@@ -19,15 +19,19 @@ void main() {
     ivec3 dims = ivec3(push.v.dims.xyz);
     float t0, t1;
     int axis0;
-    if (!volume_interval(o, d, vec3(dims), t0, t1, axis0)) discard;
+    // Scalar volumes are clipped (box and plane, see clipped_interval); the clip box of other
+    // volumes is the whole box.
+    if (!clipped_interval(o, d, vec3(dims), t0, t1, axis0)) discard;
     float t;
     ivec3 cell;
     int axis;
-    if (!march_first(o, d, t0, axis0, solid_threshold(), int(push.v.params.z), t, cell, axis)) discard;
+    if (!march_first(o, d, t0, t1, axis0, solid_threshold(), int(push.v.params.z), t, cell, axis)) discard;
     vec3 n = -normalize(dir);
+    bool cut = false;
     if (axis >= 0) {
-        n = vec3(0.0);
-        n[axis] = d[axis] > 0.0 ? -1.0 : 1.0;
+        n = entry_normal(d, axis, vec3(dims), vs);
+        // Entered through a clip face (not the volume's own boundary): the cut stays flat.
+        cut = axis == 3 || (t > t0 - 1e-5 && t < t0 + 1e-5 && (push.v.clip_lo[axis] > 0.0 || push.v.clip_hi[axis] < 1.0));
     }
     vec3 albedo;
     if (volume_is_scalar()) {
@@ -38,7 +42,7 @@ void main() {
             texelFetch(volume_tex, clamp(cell + ex, ivec3(0), hi), 0).r - texelFetch(volume_tex, clamp(cell - ex, ivec3(0), hi), 0).r,
             texelFetch(volume_tex, clamp(cell + ey, ivec3(0), hi), 0).r - texelFetch(volume_tex, clamp(cell - ey, ivec3(0), hi), 0).r,
             texelFetch(volume_tex, clamp(cell + ez, ivec3(0), hi), 0).r - texelFetch(volume_tex, clamp(cell - ez, ivec3(0), hi), 0).r) / vs;
-        if (length(g) > 1e-6) n = -normalize(g);
+        if (length(g) > 1e-6 && !cut) n = -normalize(g);
         albedo = scalar_albedo();
     } else {
         albedo = texelFetch(volume_tex, cell, 0).rgb;

@@ -266,18 +266,27 @@ const _: () = assert!(std::mem::size_of::<SkyPush>() == 48);
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct VolumePush {
-    /// xyz: camera-relative world position of the volume's corner (voxel 0,0,0), w: unused.
+    /// xyz: camera-relative world position of the volume's corner (voxel 0,0,0), w: index of
+    /// the main directional light in the light buffer (shading), -1 for none.
     pub origin: [f32; 4],
     /// xyz: voxel size (world units), w: cube scale.
     pub voxel_size: [f32; 4],
-    /// xyz: dimensions in voxels, w: flags (VOLUME_SCALAR, VOLUME_SHOW_NORMALS).
+    /// xyz: dimensions in voxels, w: flags (VOLUME_SCALAR, VOLUME_SHOW_NORMALS, VOLUME_SHADING,
+    /// VOLUME_PREINTEGRATED, VOLUME_CLIP_PLANE) | scalar mode << VOLUME_MODE_SHIFT.
     pub dims: [u32; 4],
     /// x: iso value, y: accumulate step (voxels), z: max steps, w: max opacity per voxel.
     pub params: [f32; 4],
-    /// rgb: transfer-function colour at the ramp start, a: ramp start value.
-    pub tf_lo: [f32; 4],
-    /// rgb: colour at the ramp end, a: ramp end value.
-    pub tf_hi: [f32; 4],
+    /// rgb: albedo of iso surfaces / cubes of a scalar volume (the transfer function at the
+    /// iso value), a: data value below which the transfer function is transparent (empty-space
+    /// skipping; -1: nothing is).
+    pub iso_color: [f32; 4],
+    /// xyz: clip box min corner (volume-normalised 0..1), w: data value at the window's low end.
+    pub clip_lo: [f32; 4],
+    /// xyz: clip box max corner, w: data value at the window's high end.
+    pub clip_hi: [f32; 4],
+    /// Clip plane (with VOLUME_CLIP_PLANE): normal xyz and offset w in volume-normalised
+    /// coordinates; points with dot(n, p) >= w are kept.
+    pub clip_plane: [f32; 4],
 }
 
 /// Push block of `voxel_shadow.{vert,geom}`: one shadow-atlas cell's matrix and the volume's
@@ -290,7 +299,7 @@ pub struct VoxelShadowPush {
     pub voxel_size: [f32; 4],
     pub params: [f32; 4],
 }
-const _: () = assert!(std::mem::size_of::<VolumePush>() == 96);
+const _: () = assert!(std::mem::size_of::<VolumePush>() == 128);
 
 /// Push block of the volume build shaders (`volume_occupancy`, `volume_occupancy_coarse`,
 /// `voxel_faces`): the part of the volume one dispatch rebuilds, so a streamed volume rebuilds
@@ -352,3 +361,12 @@ impl VolumeBuildPush {
 }
 pub const VOLUME_SCALAR: u32 = 1;
 pub const VOLUME_SHOW_NORMALS: u32 = 2;
+pub const VOLUME_SHADING: u32 = 4;
+pub const VOLUME_PREINTEGRATED: u32 = 8;
+pub const VOLUME_CLIP_PLANE: u32 = 16;
+/// `VolumePush::dims.w >> VOLUME_MODE_SHIFT & 15`: the projection of volume_accum.
+pub const VOLUME_MODE_SHIFT: u32 = 8;
+pub const VOLUME_MODE_COMPOSITE: u32 = 0;
+pub const VOLUME_MODE_MIP: u32 = 1;
+pub const VOLUME_MODE_MINIP: u32 = 2;
+pub const VOLUME_MODE_AVERAGE: u32 = 3;

@@ -65,6 +65,7 @@ fn main() -> ExitCode {
             exit_after: None,
             resize_test: false,
             post: Default::default(),
+            volume: Default::default(),
         }),
         None => {
             println!("no display found (DISPLAY/WAYLAND_DISPLAY unset): rendering the demo headless");
@@ -88,6 +89,7 @@ fn main() -> ExitCode {
                 gpu_voxelize: None,
                 voxels_only: false,
                 terrain_budget: None,
+                volume: Default::default(),
                 reference: Default::default(),
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);

@@ -588,8 +588,60 @@ pub enum ScalarMode {
     /// First voxel with value >= `iso`, shaded with the gradient normal (into the G-buffer).
     #[default]
     Iso,
-    /// Front-to-back compositing through the transfer function onto the lit image.
+    /// Front-to-back compositing through the transfer function onto the lit image
+    /// ("composite"; optionally shaded and pre-integrated).
     Accumulate,
+    /// Maximum intensity projection: the transfer function at the largest value on the ray.
+    Mip,
+    /// Minimum intensity projection: at the smallest value on the ray.
+    MinIp,
+    /// The transfer function at the mean value along the ray (an X-ray-like projection).
+    Average,
+}
+
+impl ScalarMode {
+    pub const ALL: [ScalarMode; 5] = [ScalarMode::Iso, ScalarMode::Accumulate, ScalarMode::Mip, ScalarMode::MinIp, ScalarMode::Average];
+
+    /// The CLI name (`--scalar-mode`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ScalarMode::Iso => "iso",
+            ScalarMode::Accumulate => "composite",
+            ScalarMode::Mip => "mip",
+            ScalarMode::MinIp => "minip",
+            ScalarMode::Average => "average",
+        }
+    }
+
+    pub fn parse(s: &str) -> Result<ScalarMode, String> {
+        match s.to_ascii_lowercase().as_str() {
+            "accumulate" => Ok(ScalarMode::Accumulate),
+            s => ScalarMode::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| format!("unknown scalar mode '{s}'; one of: iso, composite, mip, minip, average")),
+        }
+    }
+
+    /// Whether the mode draws over the lit image (volume_accum) rather than into the G-buffer.
+    pub fn is_projection(self) -> bool {
+        self != ScalarMode::Iso
+    }
+}
+
+/// Clipping of scalar volumes (iso and projections), in volume-normalised coordinates (0..1 per
+/// axis over the volume's box): an axis-aligned box and one plane.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClipSettings {
+    /// Kept box: min corner and max corner.
+    pub box_min: [f32; 3],
+    pub box_max: [f32; 3],
+    /// Plane (nx, ny, nz, d): the points p with dot(n, p) >= d are kept (the normal points into
+    /// the kept part).
+    pub plane: Option<[f32; 4]>,
+}
+
+impl Default for ClipSettings {
+    fn default() -> Self {
+        Self { box_min: [0.0; 3], box_max: [1.0; 3], plane: None }
+    }
 }
 
 /// Colour and opacity ramps of the accumulate mode (and the colour of iso surfaces).
@@ -638,6 +690,24 @@ pub struct VoxelRenderSettings {
     pub cube_scale: f32,
     /// Show normals (as colour) instead of the voxel colour.
     pub show_normals: bool,
+    /// Scalar transfer function's colours from a built-in colour map (over the whole window,
+    /// with the ramp's opacity); `None`: the `transfer` preset's two-colour ramp. A transfer
+    /// function file (`Renderer::set_transfer_function`) overrides both.
+    #[serde(default)]
+    pub colormap: Option<crate::scene::transfer::Colormap>,
+    /// CT-style window (width, level in normalised data units) mapped onto the transfer
+    /// function; `None`: the function's own range (0..1 for presets and colour maps).
+    #[serde(default)]
+    pub window: Option<crate::scene::transfer::Window>,
+    /// Composite mode: gradient (central differences) Blinn-Phong shading by the main
+    /// directional light.
+    #[serde(default)]
+    pub shading: bool,
+    /// Composite mode: pre-integrated transfer function (Engel et al. 2001), accurate at large steps.
+    #[serde(default)]
+    pub preintegrated: bool,
+    #[serde(default)]
+    pub clip: ClipSettings,
 }
 
 impl Default for VoxelRenderSettings {
@@ -654,6 +724,11 @@ impl Default for VoxelRenderSettings {
             max_opacity: 0.25,
             cube_scale: 1.0,
             show_normals: false,
+            colormap: None,
+            window: None,
+            shading: false,
+            preintegrated: false,
+            clip: ClipSettings::default(),
         }
     }
 }

@@ -157,8 +157,10 @@ fn volume_push_matches() {
         ("voxel_size", offset_of!(VolumePush, voxel_size)),
         ("dims", offset_of!(VolumePush, dims)),
         ("params", offset_of!(VolumePush, params)),
-        ("tf_lo", offset_of!(VolumePush, tf_lo)),
-        ("tf_hi", offset_of!(VolumePush, tf_hi)),
+        ("iso_color", offset_of!(VolumePush, iso_color)),
+        ("clip_lo", offset_of!(VolumePush, clip_lo)),
+        ("clip_hi", offset_of!(VolumePush, clip_hi)),
+        ("clip_plane", offset_of!(VolumePush, clip_plane)),
     ];
     for (spv, file) in [
         (gen::volume_march_frag::SPIRV, "volume_march.frag"),
@@ -277,7 +279,7 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
         layout!(BloomPush { params, weights }),
         layout!(ExposurePush { params, flags }),
         layout!(SkyPush { sun_dir, sun_color, params }),
-        layout!(VolumePush { origin, voxel_size, dims, params, tf_lo, tf_hi }),
+        layout!(VolumePush { origin, voxel_size, dims, params, iso_color, clip_lo, clip_hi, clip_plane }),
         layout!(VoxelShadowPush { light_view_proj, origin, voxel_size, params }),
         layout!(VolumeBuildPush { dims, params, lo, hi, lists, local }),
     ];

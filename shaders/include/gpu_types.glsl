@@ -137,8 +137,10 @@ struct VolumePush {
     vec4 voxel_size;
     uvec4 dims;
     vec4 params;
-    vec4 tf_lo;
-    vec4 tf_hi;
+    vec4 iso_color;
+    vec4 clip_lo;
+    vec4 clip_hi;
+    vec4 clip_plane;
 };
 // The volume build shaders' push block: the part of the volume one dispatch rebuilds (see
 // src/gpu_types.rs VolumeBuildPush).
@@ -160,5 +162,13 @@ struct VoxelShadowPush {
 };
 #define VOLUME_SCALAR 1u
 #define VOLUME_SHOW_NORMALS 2u
+#define VOLUME_SHADING 4u
+#define VOLUME_PREINTEGRATED 8u
+#define VOLUME_CLIP_PLANE 16u
+#define VOLUME_MODE_SHIFT 8u
+#define VOLUME_MODE_COMPOSITE 0u
+#define VOLUME_MODE_MIP 1u
+#define VOLUME_MODE_MINIP 2u
+#define VOLUME_MODE_AVERAGE 3u
 
 #endif

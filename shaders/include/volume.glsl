@@ -33,24 +33,59 @@ float solid_threshold() { return volume_is_scalar() ? push.v.params.x : 0.5 / 25
 // Camera-relative direction through uv, scaled so that t = 1 is on the near plane.
 vec3 pixel_ray(mat4 inv_view_proj, vec2 uv) { return reconstruct_position(inv_view_proj, uv, 1.0); }
 
-// Slab test against [0, dims] from t = 1 (near plane): entry/exit t and the entry axis (-1 when
-// the ray starts inside). Zero direction components never divide.
-bool volume_interval(vec3 o, vec3 d, vec3 dims, out float t0, out float t1, out int axis) {
+// Slab test against the box [lo, hi] (volume space) from t = 1 (near plane): entry/exit t and
+// the entry axis (-1 when the ray starts inside). Zero direction components never divide.
+bool box_interval(vec3 o, vec3 d, vec3 lo, vec3 hi, out float t0, out float t1, out int axis) {
     t0 = 1.0;
     t1 = BIG;
     axis = -1;
     for (int k = 0; k < 3; ++k) {
         if (d[k] == 0.0) {
-            if (o[k] < 0.0 || o[k] > dims[k]) return false;
+            if (o[k] < lo[k] || o[k] > hi[k]) return false;
             continue;
         }
-        float a = (0.0 - o[k]) / d[k];
-        float b = (dims[k] - o[k]) / d[k];
+        float a = (lo[k] - o[k]) / d[k];
+        float b = (hi[k] - o[k]) / d[k];
         if (a > b) { float s = a; a = b; b = s; }
         if (a > t0) { t0 = a; axis = k; }
         t1 = min(t1, b);
     }
     return t0 <= t1;
+}
+
+bool volume_interval(vec3 o, vec3 d, vec3 dims, out float t0, out float t1, out int axis) {
+    return box_interval(o, d, vec3(0.0), dims, t0, t1, axis);
+}
+
+// The part of the ray inside the volume's clip box (push clip_lo / clip_hi, volume-normalised)
+// and on the kept side of the clip plane (dot(n, p / dims) >= w): entry axis 3 means the ray
+// enters through the plane.
+bool clipped_interval(vec3 o, vec3 d, vec3 dims, out float t0, out float t1, out int axis) {
+    vec3 lo = clamp(push.v.clip_lo.xyz, 0.0, 1.0) * dims;
+    vec3 hi = clamp(push.v.clip_hi.xyz, 0.0, 1.0) * dims;
+    if (!box_interval(o, d, lo, hi, t0, t1, axis)) return false;
+    if ((push.v.dims.w & VOLUME_CLIP_PLANE) != 0u) {
+        vec3 n = push.v.clip_plane.xyz / dims;
+        float f0 = dot(n, o) - push.v.clip_plane.w;
+        float f1 = dot(n, d);
+        if (f1 == 0.0) {
+            if (f0 < 0.0) return false;
+        } else {
+            float tp = -f0 / f1;
+            if (f1 > 0.0 && tp > t0) { t0 = tp; axis = 3; }
+            if (f1 < 0.0) t1 = min(t1, tp);
+        }
+    }
+    return t0 <= t1;
+}
+
+// Outward normal (camera-relative world) of the clipped solid where the ray enters it through
+// `axis` (0..2: a box face, 3: the clip plane).
+vec3 entry_normal(vec3 d, int axis, vec3 dims, vec3 vs) {
+    vec3 n = vec3(0.0);
+    if (axis == 3) return -normalize(push.v.clip_plane.xyz / (dims * vs));
+    n[axis] = d[axis] > 0.0 ? -1.0 : 1.0;
+    return n;
 }
 
 // Voxel containing the point at t on a ray, with the boundary rule of src/voxel/dda.rs: a point
@@ -94,7 +129,7 @@ int skip_size(ivec3 v, float threshold) {
 // First voxel with value >= threshold along the ray from t0 (entry axis axis0), within
 // max_steps voxel / brick / coarse steps. The occupancy of the current brick is fetched once
 // per brick, not per voxel step.
-bool march_first(vec3 o, vec3 d, float t0, int axis0, float threshold, int max_steps, out float t_hit, out ivec3 cell, out int axis) {
+bool march_first(vec3 o, vec3 d, float t0, float t_end, int axis0, float threshold, int max_steps, out float t_hit, out ivec3 cell, out int axis) {
     ivec3 dims = ivec3(push.v.dims.xyz);
     ivec3 v = start_voxel(o, d, t0, dims);
     float t = t0;
@@ -104,7 +139,7 @@ bool march_first(vec3 o, vec3 d, float t0, int axis0, float threshold, int max_s
     ivec3 brick = ivec3(-1);
     int s = 1;
     for (int i = 0; i < max_steps; ++i) {
-        if (!inside(v, dims)) return false;
+        if (!inside(v, dims) || t > t_end) return false;
         if (v / BRICK != brick) {
             brick = v / BRICK;
             s = skip_size(v, threshold);
@@ -122,20 +157,9 @@ bool march_first(vec3 o, vec3 d, float t0, int axis0, float threshold, int max_s
     return false;
 }
 
-// Transfer function: colour and opacity per voxel of travel for a normalised value.
-vec4 transfer(float x) {
-    float lo = push.v.tf_lo.a;
-    float hi = max(push.v.tf_hi.a, lo + 1e-4);
-    float s = clamp((x - lo) / (hi - lo), 0.0, 1.0);
-    float a = x <= lo ? 0.0 : s * push.v.params.w;
-    return vec4(mix(push.v.tf_lo.rgb, push.v.tf_hi.rgb, s), a);
-}
-
-// Albedo of solid voxels of a scalar volume: the transfer colour at the iso value, in 0..1.
-vec3 scalar_albedo() {
-    vec3 c = transfer(push.v.params.x).rgb;
-    return c / max(max(c.r, max(c.g, c.b)), 1.0);
-}
+// Albedo of solid voxels of a scalar volume: the transfer function's colour at the iso value
+// (computed on the CPU from the same table volume_accum samples), in 0..1.
+vec3 scalar_albedo() { return push.v.iso_color.rgb; }
 
 #ifdef VOLUME_GBUFFER_OUT
 layout(location = 0) out vec2 o_normal;

@@ -16,9 +16,10 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct BenchArgs {
-    /// What to measure: "frame" (per-pass frame times), "voxelize" (GPU voxelizer) or "stream"
+    /// What to measure: "frame" (per-pass frame times), "voxelize" (GPU voxelizer), "stream"
     /// (terrain streaming: per-frame CPU/GPU ms percentiles while the window fills and while the
-    /// camera flies through it; `app::bench_stream`).
+    /// camera flies through it; `app::bench_stream`) or "volume" (scalar-volume modes and step
+    /// sizes on a volume file given with --scenes, default the hydrogen atom; `app::bench_volume`).
     #[arg(default_value = "frame")]
     pub what: String,
     /// Scenes: "demo", "sponza" (../shared/assets/sponza_dabrovic_obj/sponza.obj) or files.
@@ -102,10 +103,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     match args.what.as_str() {
         "frame" => {}
         "voxelize" => return run_voxelize(args),
+        "volume" => return super::bench_volume::run(args),
         "quality" => return super::bench_quality::run(args, &args.quality_args),
         // --size is the quality flag's (320x180 by default).
         "stream" => return super::bench_stream::run(args.quality_args.size, args.fly_frames, !args.no_shadows, args.terrain_budget, args.json.as_deref(), args.validate),
-        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'quality' or 'stream'")),
+        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'quality', 'stream' or 'volume'")),
     }
     let gpu = Gpu::headless(args.validate)?;
     println!("device: {}", gpu.device().name());

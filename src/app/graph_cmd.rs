@@ -30,7 +30,9 @@ pub fn run(args: &GraphArgs) -> anyhow::Result<()> {
     override_camera(&mut scene, r.camera, r.look_at, r.fov);
     let gpu = Gpu::headless(validate_default(r.validate)).context("creating the Vulkan device")?;
     let mut settings = settings_of(r);
+    r.volume.apply(&mut settings.voxel)?;
     let mut headless = Headless::new(&gpu, r.size.0, r.size.1)?;
+    headless.renderer.set_transfer_function(r.volume.transfer_function()?);
     headless.renderer.set_scene(&scene, &settings)?;
     if let Some(res) = r.gpu_voxelize {
         settings.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: false, hide_meshes: r.voxels_only };

@@ -2,6 +2,7 @@
 pub mod bench;
 pub mod bench_quality;
 pub mod bench_stream;
+pub mod bench_volume;
 pub mod exit;
 pub mod graph_cmd;
 pub mod info;
@@ -11,3 +12,4 @@ pub mod reference_cmd;
 pub mod render_cmd;
 pub mod scene_source;
 pub mod viewer;
+pub mod volume_args;

@@ -70,6 +70,8 @@ pub struct RenderArgs {
     #[arg(long = "terrain-budget")]
     pub terrain_budget: Option<f64>,
     #[command(flatten)]
+    pub volume: super::volume_args::VolumeArgs,
+    #[command(flatten)]
     pub reference: super::reference_cmd::ReferenceArgs,
 }
 
@@ -78,7 +80,7 @@ pub fn parse_voxel_mode(s: &str) -> Result<(crate::settings::VoxelRenderMode, cr
     use crate::settings::{ScalarMode as S, VoxelRenderMode as M};
     match s {
         "raymarch" => Ok((M::RayMarch, S::Iso)),
-        "accumulate" => Ok((M::RayMarch, S::Accumulate)),
+        "accumulate" | "composite" => Ok((M::RayMarch, S::Accumulate)),
         "cubes" => Ok((M::Cubes, S::Iso)),
         "off" => Ok((M::Off, S::Iso)),
         _ => Err(format!("unknown voxel mode '{s}'; one of: raymarch, accumulate, cubes, off")),
@@ -99,7 +101,8 @@ pub fn validate_default(flag: bool) -> bool {
     flag || cfg!(debug_assertions) || std::env::var("VOXEN_VALIDATE").map(|v| v == "1").unwrap_or(false)
 }
 
-/// The render settings the flags ask for (without the GPU voxelization, set up with the device).
+/// The render settings the flags ask for (without the GPU voxelization, set up with the device;
+/// the volume flags are applied by `run`, as they can be bad input).
 pub fn settings_of(args: &RenderArgs) -> RenderSettings {
     let mut settings = RenderSettings { view: args.view, ..args.post.settings() };
     if args.phong {
@@ -142,7 +145,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     }
     let (w, h) = args.size;
     let mut settings = settings_of(args);
+    args.volume.apply(&mut settings.voxel)?;
+    let tf = args.volume.transfer_function()?;
     let mut headless = Headless::new(&gpu, w, h)?;
+    headless.renderer.set_transfer_function(tf);
     headless.renderer.set_scene(&scene, &settings)?;
     if let Some(res) = args.gpu_voxelize {
         settings.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: false, hide_meshes: args.voxels_only };

@@ -45,6 +45,8 @@ pub struct ViewArgs {
     pub resize_test: bool,
     #[command(flatten)]
     pub post: super::post_args::PostArgs,
+    #[command(flatten)]
+    pub volume: super::volume_args::VolumeArgs,
 }
 
 /// Counters printed at exit (tests read them).
@@ -71,6 +73,8 @@ struct App {
     error: Option<anyhow::Error>,
     scene: Scene,
     settings: RenderSettings,
+    /// The `--tf` transfer function (given to every renderer this app creates).
+    transfer: Option<crate::scene::transfer::TransferFunction>,
     loader: AssetLoader,
     request: Option<u64>,
     scene_path: String,
@@ -100,6 +104,10 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
     if args.capture_frame.is_some() {
         Capture::preload().map_err(|e| anyhow!("--capture-frame: {e}"))?;
     }
+    // Bad volume flags / transfer-function files fail before a window opens (exit 2).
+    let mut settings = args.post.settings();
+    args.volume.apply(&mut settings.voxel)?;
+    let transfer = args.volume.transfer_function()?;
     let event_loop = EventLoop::new().context("opening the display (is DISPLAY set?)")?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let loader = AssetLoader::new(2);
@@ -115,7 +123,8 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         running: None,
         error: None,
         scene,
-        settings: args.post.settings(),
+        settings,
+        transfer,
         loader,
         request,
         status,
@@ -165,6 +174,7 @@ impl App {
         let size = window.inner_size();
         let driver = FrameDriver::window(&gpu, display, handle, size.width, size.height, !self.args.no_vsync)?;
         let mut renderer = Renderer::new(&gpu, driver.format())?;
+        renderer.set_transfer_function(self.transfer.clone());
         renderer.set_scene(&self.scene, &self.settings)?;
         renderer.set_post_assets(&self.args.post.assets())?;
         let ui = UiLayer::new(&gpu, &window, driver.format(), driver.is_srgb())?;

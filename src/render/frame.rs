@@ -96,7 +96,7 @@ pub fn voxel_pass_lists(all: &[&VolumeGpu], gpu: Option<usize>, s: &VoxelRenderS
         VoxelRenderMode::Off => (vec![], vec![], vec![]),
         VoxelRenderMode::Cubes => (vec![], vec![], (0..n).collect()),
         VoxelRenderMode::RayMarch => {
-            let accum = |k: &usize| Some(*k) != gpu && all[*k].scalar && s.scalar == ScalarMode::Accumulate;
+            let accum = |k: &usize| Some(*k) != gpu && all[*k].scalar && s.scalar.is_projection();
             ((0..n).filter(|k| !accum(k)).collect(), (0..n).filter(accum).collect(), vec![])
         }
     }
@@ -152,6 +152,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         all.len() - 1
     });
     let (march, accum, cubes) = voxel_pass_lists(&all, gpu_index, &s.voxel);
+    let tf = i.volumes.tf_params();
     let shadow = match (i.shadow_map, i.data.shadow.as_ref(), i.scene) {
         (Some(map), Some(frame), Some(scene)) => {
             let desc = ImageDesc::new(super::passes::shadow::SHADOW_FORMAT, SizeClass::Absolute { width: map.size.0, height: map.size.1 });
@@ -162,7 +163,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                 let o = frame.constants.camera_offset;
                 let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
                 for (k, &vi) in march.iter().chain(&cubes).enumerate() {
-                    let mut push = all[vi].raster_push(shadow_origin, &s.voxel);
+                    let mut push = all[vi].raster_push(shadow_origin, &s.voxel, &tf);
                     push.voxel_size[3] = 1.0;
                     let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: None, push };
                     p.voxel_shadow.add(g, inputs, &s.shadow);
@@ -172,7 +173,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                 let o = frame.constants.camera_offset;
                 let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
                 for (k, &vi) in march.iter().chain(&cubes).enumerate().filter(|(_, &vi)| vi == tv) {
-                    let mut push = all[vi].raster_push(shadow_origin, &s.voxel);
+                    let mut push = all[vi].raster_push(shadow_origin, &s.voxel, &tf);
                     push.voxel_size[3] = 1.0;
                     let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: Some(blocks.clone()), push };
                     p.voxel_shadow.add(g, inputs, &s.shadow);
@@ -185,12 +186,12 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     let mut gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws, parallax: s.parallax.push() }, &s.gbuffer);
     // Voxel volumes into the same G-buffer (none of these passes exists without volumes).
     if !march.is_empty() {
-        let volumes = march.iter().map(|&k| (all[k], &handles[k], all[k].push(i.eye, &s.voxel))).collect();
+        let volumes = march.iter().map(|&k| (all[k], &handles[k], all[k].push(i.eye, &s.voxel, &tf, None))).collect();
         p.volume_march.add(g, VolumeMarchInputs { gbuffer: &mut gbuffer, frame: i.buffers, volumes, near: i.data.constants.camera[0] });
     }
     for (k, &vi) in cubes.iter().enumerate() {
         let v = all[vi];
-        p.voxel_raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel) });
+        p.voxel_raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel, &tf) });
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));
@@ -215,9 +216,18 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
     }
     // Accumulated (transfer-function) volumes over the lit image and the sky, before bloom.
-    if !accum.is_empty() {
-        let volumes = accum.iter().map(|&k| (all[k], &handles[k], all[k].push(i.eye, &s.voxel))).collect();
-        p.volume_accum.add(g, VolumeAccumInputs { hdr: &mut lit.hdr, depth: &gbuffer.depth, frame: i.buffers, volumes });
+    if let (false, Some(vtf)) = (accum.is_empty(), i.volumes.tf.as_ref()) {
+        // Shading uses the main (shadow-casting) directional light, else the first one.
+        let is_dir = |l: &&crate::gpu_types::GpuLight| l.position[3] as u32 == crate::gpu_types::LIGHT_DIRECTIONAL;
+        let main = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
+        let light = main.filter(|&k| i.data.lights.get(k).filter(is_dir).is_some()).or_else(|| i.data.lights.iter().position(|l| is_dir(&l)));
+        let volumes = accum.iter().map(|&k| (all[k], &handles[k], all[k].push(i.eye, &s.voxel, &tf, light))).collect();
+        let table = g.import("volume.tf", sampled_import(&vtf.table_image));
+        let preint = match (&vtf.preint_image, s.voxel.preintegrated && s.voxel.scalar == ScalarMode::Accumulate) {
+            (Some(img), true) => Some(g.import("volume.tf.preintegrated", sampled_import(img))),
+            _ => None,
+        };
+        p.volume_accum.add(g, VolumeAccumInputs { hdr: &mut lit.hdr, depth: &gbuffer.depth, frame: i.buffers, volumes, table: &table, preintegrated: preint.as_ref() });
     }
     // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
     let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));

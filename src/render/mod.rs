@@ -15,6 +15,7 @@ pub mod voxel_volume;
 pub mod terrain_plan;
 pub mod terrain_stream;
 pub mod volume_gpu;
+pub mod volume_tf;
 pub mod shadow_setup;
 pub mod accessors;
 pub mod brdf;
@@ -70,6 +71,10 @@ pub struct Renderer {
     exposure_time: Option<f32>,
     /// The scene's voxel volumes on the GPU (uploaded by `set_scene`).
     volumes: volume_gpu::VolumesGpu,
+    /// Transfer function of scalar volumes from a file (`set_transfer_function`), overriding
+    /// the settings' colour map / preset, and a counter bumped whenever it is set.
+    transfer_file: Option<crate::scene::transfer::TransferFunction>,
+    transfer_generation: u64,
     /// GPU voxelization of the scene's meshes (settings.gpu_voxels), its pending on-demand
     /// request, how many frames voxelized, and the last creation error (with its resolution:
     /// not retried until the resolution or the scene changes).
@@ -127,6 +132,8 @@ impl Renderer {
             post: post_assets::PostImages::new(gpu)?,
             exposure_time: None,
             volumes: volume_gpu::VolumesGpu::empty(),
+            transfer_file: None,
+            transfer_generation: 0,
             gpu_voxels: None,
             revoxelize_requested: false,
             gpu_voxelize_count: 0,
@@ -143,7 +150,7 @@ impl Renderer {
             accum: self.passes.volume_accum.volume_layout(),
             raster: self.passes.voxel_raster.volume_layout(),
         };
-        self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, layouts, &settings.voxel)?;
+        self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, layouts, &settings.voxel, self.transfer_file.as_ref(), self.transfer_generation)?;
         self.terrain = None;
         if let Some(src) = &scene.terrain {
             let eye = extract::camera_of(scene).position;
@@ -216,6 +223,14 @@ impl Renderer {
             self.gpu_voxelize_count += 1;
         }
         Ok(run)
+    }
+
+    /// The transfer function of scalar volumes (e.g. from `scene::transfer::load_transfer_function`),
+    /// used instead of the settings' colour map / preset; `None` returns to those. Takes effect
+    /// in the next frame.
+    pub fn set_transfer_function(&mut self, tf: Option<crate::scene::transfer::TransferFunction>) {
+        self.transfer_file = tf;
+        self.transfer_generation += 1;
     }
 
     /// Loads the post chain's files (LUT, sky images); on error nothing changes and the error
@@ -326,6 +341,7 @@ impl Renderer {
         // Cubes and voxel shadows draw the face lists, built for one iso value.
         if settings.voxel.mode != crate::settings::VoxelRenderMode::Off {
             self.volumes.refresh_faces(&self.gpu, scene, &settings.voxel)?;
+            self.volumes.update_transfer(&self.gpu, &settings.voxel, self.transfer_file.as_ref(), self.transfer_generation)?;
         }
         let extent = target.extent;
         let voxelize_now = self.prepare_gpu_voxels(scene, settings)?;

@@ -7,7 +7,10 @@
 #![deny(unsafe_code)]
 use super::passes::volume_build::VolumeBuildOutputs;
 use crate::graph::{Buffer as GraphBuffer, Graph, Handle, Image as GraphImage, ImportedBuffer, ImportedImage};
-use crate::gpu_types::{VolumePush, VOLUME_SCALAR, VOLUME_SHOW_NORMALS};
+use super::volume_tf::{TfParams, VolumeTf};
+use crate::gpu_types::{VolumePush, VOLUME_CLIP_PLANE, VOLUME_MODE_SHIFT, VOLUME_PREINTEGRATED, VOLUME_SCALAR, VOLUME_SHADING, VOLUME_SHOW_NORMALS};
+use crate::scene::transfer::TransferFunction;
+use crate::settings::ScalarMode;
 use crate::scene::{Scene, SceneVolume, VolumeData};
 use crate::settings::VoxelRenderSettings;
 use crate::vk::{raw as vk, Buffer, DescriptorPool, GfxError, GfxResult, Gpu, Image, ImageInfo, MemoryLocation, Sampler, SamplerInfo};
@@ -78,6 +81,8 @@ pub struct VolumesGpu {
     pub volumes: Vec<VolumeGpu>,
     /// Volumes (index, build constants) whose occupancy and face list the next frame builds.
     pub pending_builds: Vec<(usize, VolumePush)>,
+    /// The scalar volumes' transfer function (tables on the GPU), when there are volumes.
+    pub tf: Option<VolumeTf>,
     _pool: Option<DescriptorPool>,
     _samplers: Vec<Sampler>,
 }
@@ -108,10 +113,12 @@ fn side3(d: [u32; 3], s: u32) -> [u32; 3] {
 
 impl VolumesGpu {
     pub fn empty() -> Self {
-        Self { volumes: Vec::new(), pending_builds: Vec::new(), _pool: None, _samplers: Vec::new() }
+        Self { volumes: Vec::new(), pending_builds: Vec::new(), tf: None, _pool: None, _samplers: Vec::new() }
     }
 
-    pub fn new(gpu: &Gpu, scene: &Scene, layouts: VolumeLayouts, s: &VoxelRenderSettings) -> GfxResult<Self> {
+    /// Uploads the scene's volumes and the transfer function (`file`'s when set, see
+    /// `volume_tf::effective_tf`; `generation` changes whenever the file does).
+    pub fn new(gpu: &Gpu, scene: &Scene, layouts: VolumeLayouts, s: &VoxelRenderSettings, file: Option<&TransferFunction>, generation: u64) -> GfxResult<Self> {
         if scene.volumes.is_empty() {
             return Ok(Self::empty());
         }
@@ -125,7 +132,8 @@ impl VolumesGpu {
             pending_builds.push((i, g.build_push()));
             volumes.push(g);
         }
-        Ok(Self { volumes, pending_builds, _pool: Some(pool), _samplers: vec![linear, nearest] })
+        let tf = Some(VolumeTf::new(gpu, s, file, generation)?);
+        Ok(Self { volumes, pending_builds, tf, _pool: Some(pool), _samplers: vec![linear, nearest] })
     }
 }
 
@@ -145,6 +153,19 @@ impl VolumesGpu {
             self.pending_builds.push((i, push));
         }
         Ok(())
+    }
+
+    /// Follows the transfer-function settings (tables rebuilt only on change).
+    pub fn update_transfer(&mut self, gpu: &Gpu, s: &VoxelRenderSettings, file: Option<&TransferFunction>, generation: u64) -> GfxResult<()> {
+        match self.tf.as_mut() {
+            Some(tf) => tf.update(gpu, s, file, generation),
+            None => Ok(()),
+        }
+    }
+
+    /// This frame's transfer-function values for the push constants (defaults without volumes).
+    pub fn tf_params(&self) -> TfParams {
+        self.tf.as_ref().map(|t| t.params).unwrap_or(TfParams { window: (0.0, 1.0), empty_below: -1.0, iso_albedo: [1.0; 3] })
     }
 
     /// Records the GPU milliseconds of the builds in the last read-back frame (`build_ms`).
@@ -268,28 +289,55 @@ impl VolumeGpu {
         }
     }
 
-    /// This frame's push constants: the origin relative to the camera `eye` (subtracted in f64).
-    pub fn push(&self, eye: DVec3, s: &VoxelRenderSettings) -> VolumePush {
+    /// This frame's push constants: the origin relative to the camera `eye` (subtracted in f64),
+    /// the transfer function's values `tf` and the main directional light's index `light`.
+    /// Clipping, shading and the scalar mode apply to scalar volumes only.
+    pub fn push(&self, eye: DVec3, s: &VoxelRenderSettings, tf: &TfParams, light: Option<usize>) -> VolumePush {
         let o = (self.origin - eye).as_vec3();
         let vs = self.voxel_size.as_vec3();
-        let (lo, hi) = s.transfer.colors();
         let mut flags = if self.scalar { VOLUME_SCALAR } else { 0 };
         if s.show_normals {
             flags |= VOLUME_SHOW_NORMALS;
         }
+        let (mut clip_lo, mut clip_hi, mut plane) = ([0.0; 3], [1.0; 3], [0.0, 0.0, 1.0, -1.0]);
+        if self.scalar {
+            let mode = match s.scalar {
+                ScalarMode::Iso | ScalarMode::Accumulate => crate::gpu_types::VOLUME_MODE_COMPOSITE,
+                ScalarMode::Mip => crate::gpu_types::VOLUME_MODE_MIP,
+                ScalarMode::MinIp => crate::gpu_types::VOLUME_MODE_MINIP,
+                ScalarMode::Average => crate::gpu_types::VOLUME_MODE_AVERAGE,
+            };
+            flags |= mode << VOLUME_MODE_SHIFT;
+            if s.shading {
+                flags |= VOLUME_SHADING;
+            }
+            if s.preintegrated && s.scalar == ScalarMode::Accumulate {
+                flags |= VOLUME_PREINTEGRATED;
+            }
+            let c = &s.clip;
+            clip_lo = c.box_min.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 });
+            clip_hi = c.box_max.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
+            if let Some(p) = c.plane.filter(|p| p.iter().all(|x| x.is_finite()) && p[..3].iter().any(|&x| x != 0.0)) {
+                flags |= VOLUME_CLIP_PLANE;
+                plane = p;
+            }
+        }
+        let (w_lo, w_hi) = tf.window;
         VolumePush {
-            origin: [o.x, o.y, o.z, 0.0],
+            origin: [o.x, o.y, o.z, light.map(|l| l as f32).unwrap_or(-1.0)],
             voxel_size: [vs.x, vs.y, vs.z, s.cube_scale.clamp(0.01, 1.0)],
             dims: [self.dims[0], self.dims[1], self.dims[2], flags],
-            params: [s.iso, s.step_size.max(0.01), s.max_steps.clamp(1, 1 << 16) as f32, s.max_opacity.clamp(0.0, 1.0)],
-            tf_lo: [lo[0], lo[1], lo[2], s.ramp_start],
-            tf_hi: [hi[0], hi[1], hi[2], s.ramp_end],
+            params: [s.iso, s.step_size.clamp(1e-3, 64.0), s.max_steps.clamp(1, 1 << 16) as f32, s.max_opacity.clamp(0.0, 1.0)],
+            iso_color: [tf.iso_albedo[0], tf.iso_albedo[1], tf.iso_albedo[2], tf.empty_below],
+            clip_lo: [clip_lo[0], clip_lo[1], clip_lo[2], w_lo],
+            clip_hi: [clip_hi[0], clip_hi[1], clip_hi[2], w_hi],
+            clip_plane: plane,
         }
     }
 
     /// Push constants of the cube draw (the face list's capacity bounds the vertex shader's reads).
-    pub fn raster_push(&self, eye: DVec3, s: &VoxelRenderSettings) -> VolumePush {
-        let mut p = self.push(eye, s);
+    pub fn raster_push(&self, eye: DVec3, s: &VoxelRenderSettings, tf: &TfParams) -> VolumePush {
+        let mut p = self.push(eye, s, tf, None);
         p.params[2] = self.face_capacity as f32;
         p.params[0] = self.faces_iso;
         p

@@ -17,6 +17,7 @@ pub mod primitives;
 pub mod scene;
 pub mod texture;
 pub mod volume;
+pub mod transfer;
 pub mod terrain_source;
 
 pub use camera::{yaw_pitch_from_direction, Camera, Projection, MAX_PITCH};

@@ -24,8 +24,11 @@ pub const LIGHTING: VariantSpec = VariantSpec {
     requires: &[(0b0010, 0b0001)],
 };
 
+/// Projections of scalar volumes: pre-integrated transfer function (a 2D table) or not.
+pub const VOLUME_ACCUM: VariantSpec = VariantSpec { file: "volume_accum.comp", defines: &["WITH_PREINTEGRATION"], requires: &[] };
+
 /// Every shader that is compiled in variants.
-pub const SPECS: &[VariantSpec] = &[LIGHTING];
+pub const SPECS: &[VariantSpec] = &[LIGHTING, VOLUME_ACCUM];
 
 impl VariantSpec {
     /// A key is valid when it names only known defines and meets every requirement.

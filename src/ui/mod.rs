@@ -2,6 +2,7 @@
 #![deny(unsafe_code)]
 pub mod graph_view;
 pub mod panel;
+pub mod volume_panel;
 
 use crate::graph::{Graph, Handle, Image, PassId};
 use crate::vk::{raw as vk, GfxResult, Gpu, PassKind, UiRenderer};

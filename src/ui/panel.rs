@@ -316,7 +316,7 @@ fn lights_shadows_parallax(ui: &mut egui::Ui, s: &mut RenderSettings) {
 }
 /// Voxel volume passes (volume_march / volume_accum / voxel_raster).
 fn voxels(ui: &mut egui::Ui, s: &mut RenderSettings) {
-    use crate::settings::{ScalarMode, TransferFunction, VoxelRenderMode};
+    use crate::settings::{TransferFunction, VoxelRenderMode};
     egui::CollapsingHeader::new("Voxels").default_open(false).show(ui, |ui| {
         let v = &mut s.voxel;
         ui.horizontal(|ui| {
@@ -324,13 +324,9 @@ fn voxels(ui: &mut egui::Ui, s: &mut RenderSettings) {
             ui.radio_value(&mut v.mode, VoxelRenderMode::Cubes, "cubes");
             ui.radio_value(&mut v.mode, VoxelRenderMode::RayMarch, "ray march");
         });
-        ui.horizontal(|ui| {
-            ui.label("scalar volumes");
-            ui.radio_value(&mut v.scalar, ScalarMode::Iso, "iso surface");
-            ui.radio_value(&mut v.scalar, ScalarMode::Accumulate, "accumulate");
-        });
+        super::volume_panel::scalar_volumes(ui, v);
         ui.add(egui::Slider::new(&mut v.max_steps, 16..=4096).logarithmic(true).text("max steps"));
-        ui.add(egui::Slider::new(&mut v.step_size, 0.05..=2.0).text("accumulate step (voxels)"));
+        ui.add(egui::Slider::new(&mut v.step_size, 0.05..=8.0).logarithmic(true).text("projection step (voxels)"));
         ui.add(egui::Slider::new(&mut v.iso, 0.0..=1.0).text("iso value"));
         egui::ComboBox::from_label("transfer function").selected_text(format!("{:?}", v.transfer)).show_ui(ui, |ui| {
             for t in TransferFunction::ALL {

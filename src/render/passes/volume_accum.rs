@@ -1,50 +1,70 @@
-//! Accumulate mode for scalar volumes (compute, between lighting and tone mapping): front-to-back
-//! compositing through the transfer function onto the lit HDR image (read-modify-write), ending
-//! at the G-buffer depth and at opacity 0.99.
+//! Projections of scalar volumes (compute, between lighting and tone mapping) onto the lit HDR
+//! image (read-modify-write): composite (front-to-back through the transfer function, ending at
+//! opacity 0.99; optionally gradient-shaded and pre-integrated), MIP, MinIP or the mean value,
+//! each ending at the G-buffer depth and inside the clip box / plane. The transfer function is
+//! a 1D table (`volume_tf`); the pre-integrated variant also reads the 2D segment table.
 #![deny(unsafe_code)]
 use crate::gpu_types::VolumePush;
 use crate::graph::{Graph, Handle, Image, PassId};
 use crate::render::frame_buffers::FrameBuffers;
+use crate::render::pipeline_cache::ComputeVariants;
 use crate::render::volume_gpu::{VolumeGpu, VolumeHandles};
 use crate::shaders::gen::volume_accum_comp as sh;
+use crate::shaders::variants::VOLUME_ACCUM;
 use crate::shaders::ShaderLibrary;
-use crate::vk::{raw as vk, Access, GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
+use crate::vk::{raw as vk, Access, GfxResult, Gpu, PassKind, SamplerInfo};
+
+/// Variant key bit of the pre-integrated shader (`shaders::variants::VOLUME_ACCUM`).
+const PREINTEGRATED: u32 = 1;
 
 pub struct VolumeAccumPass {
-    pipeline: Pipeline,
+    pipelines: ComputeVariants,
 }
 
 impl VolumeAccumPass {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
-        Ok(Self { pipeline: Pipeline::compute(gpu, "volume_accum", &shaders.get(sh::FILE)?)? })
+        let pipelines = ComputeVariants::new(gpu, shaders, &VOLUME_ACCUM, "volume_accum")?;
+        // The plain variant always exists: it gives the volumes' set-1 layout.
+        pipelines.get(0)?;
+        Ok(Self { pipelines })
     }
 
+    /// Layout of set 1 (the volume and its occupancy; the same in both variants).
     pub fn volume_layout(&self) -> vk::DescriptorSetLayout {
-        self.pipeline.set_layout(sh::VOLUME_TEX.set).unwrap_or_default()
+        self.pipelines.get(0).ok().and_then(|p| p.set_layout(sh::VOLUME_TEX.set)).unwrap_or_default()
     }
 
-    /// Accumulates every volume of the inputs over `hdr` (read and written), behind `depth`.
+    /// Projects every volume of the inputs over `hdr` (read and written), behind `depth`.
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: VolumeAccumInputs<'a, '_>) -> VolumeAccumOutputs {
-        let p = &self.pipeline;
         let extent = g.output;
+        let linear = SamplerInfo::LINEAR_CLAMP;
         let mut b = g
             .pass(PassId::VolumeAccum, PassKind::Compute)
             .uniform(sh::FRAME, &i.frame.constants)
+            .storage_buffer(sh::LIGHTS, &i.frame.lights)
             .sampled_with(sh::DEPTH_TEX, i.depth, SamplerInfo::NEAREST_CLAMP)
+            .sampled_with(sh::TF_TEX, i.table, linear)
             .storage_rw(sh::HDR, i.hdr);
+        let mut key = 0;
+        if let Some(p) = i.preintegrated {
+            b = b.sampled_with(sh::PREINT_TEX, p, linear);
+            key |= PREINTEGRATED;
+        }
         for (_, h, _) in &i.volumes {
             b = b.reads(&h.image, Access::Sampled).reads(&h.bricks, Access::Sampled).reads(&h.coarse, Access::Sampled);
         }
         let volumes: Vec<(&'a VolumeGpu, VolumePush)> = i.volumes.iter().map(|(v, _, p)| (*v, *p)).collect();
+        let pipelines = &self.pipelines;
         b.record(move |ctx| {
-                ctx.bind(p)?;
-                for (v, push) in &volumes {
-                    ctx.rec.bind_set(p, sh::VOLUME_TEX.set, v.accum_set);
-                    ctx.rec.push_constants(p, bytemuck::bytes_of(push))?;
-                    ctx.rec.dispatch(extent.width.div_ceil(8), extent.height.div_ceil(8), 1);
-                }
-                Ok(())
-            });
+            let p = pipelines.get(key)?;
+            ctx.bind(p)?;
+            for (v, push) in &volumes {
+                ctx.rec.bind_set(p, sh::VOLUME_TEX.set, v.accum_set);
+                ctx.rec.push_constants(p, bytemuck::bytes_of(push))?;
+                ctx.rec.dispatch(extent.width.div_ceil(8), extent.height.div_ceil(8), 1);
+            }
+            Ok(())
+        });
         VolumeAccumOutputs
     }
 }
@@ -55,7 +75,11 @@ pub struct VolumeAccumInputs<'a, 'h> {
     pub depth: &'h Handle<Image>,
     pub frame: &'a FrameBuffers,
     pub volumes: Vec<(&'a VolumeGpu, &'h VolumeHandles, VolumePush)>,
+    /// The transfer function's 1D table.
+    pub table: &'h Handle<Image>,
+    /// The pre-integrated 2D table (composite mode with `preintegrated`), else None.
+    pub preintegrated: Option<&'h Handle<Image>>,
 }
 
-/// The volumes are accumulated into the `hdr` handle of the inputs (nothing new).
+/// The volumes are projected into the `hdr` handle of the inputs (nothing new).
 pub struct VolumeAccumOutputs;
