@@ -44,11 +44,12 @@ fn scene_of(v: SceneVolume, eye: DVec3, light: Option<Vec3>) -> Scene {
     s
 }
 
-/// Plain output: no sky (black background), no FXAA / SSAO, tone mapping a clamp only, so a
-/// pixel is the sRGB encoding of the linear HDR colour.
+/// Plain output: no sky (the lighting pass's background gradient, darkened), no FXAA / SSAO,
+/// tone mapping a clamp only, so a pixel is the sRGB encoding of the linear HDR colour.
 fn plain(voxel: VoxelRenderSettings) -> RenderSettings {
     let mut s = RenderSettings { voxel, ..Default::default() };
     s.sky.enabled = false;
+    s.lighting.background = [0.0; 3];
     s.fxaa.enabled = false;
     s.ssao.enabled = false;
     s.tonemap.operator = ToneOperator::None;
@@ -70,6 +71,11 @@ fn render_tf(gpu: &Gpu, scene: &Scene, s: &RenderSettings, tf: Option<TransferFu
     h.renderer.set_scene(scene, s).expect("upload");
     let img = h.render(scene, s, 1).expect("render");
     h.finish().expect("finish");
+    if let Ok(name) = std::env::var("VOXEN_SAVE_RENDERS") {
+        static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let k = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let _ = img.save(common::out_dir().join(format!("{name}_{k:03}_{:?}.png", s.voxel.scalar)));
+    }
     img
 }
 
@@ -144,13 +150,12 @@ fn mip_minip_and_average_match_the_cpu_projection_of_each_ray() {
     let scene = scene_of(blobs(N), eye, None);
     let cam = scene.cameras[scene.active_camera].clone();
     let v = &scene.volumes[0];
-    let off = render_tf(&gpu, &scene, &plain(VoxelRenderSettings { mode: VoxelRenderMode::Off, ..Default::default() }), None);
-    assert!(off.pixels().all(|p| p[0] == 0 && p[1] == 0 && p[2] == 0), "black background without the volume");
+    // At full opacity the projected value's colour hides the background: a pixel is the value.
     type Reduce = fn(&[f32]) -> f32;
     let cases: [(ScalarMode, Reduce, f64, u8); 3] = [
-        (ScalarMode::Mip, |s| s.iter().copied().fold(f32::MIN, f32::max), 1.0, 4),
-        (ScalarMode::MinIp, |s| s.iter().copied().fold(f32::MAX, f32::min), 1.0, 4),
-        (ScalarMode::Average, |s| s.iter().sum::<f32>() / s.len() as f32, 1.5, 6),
+        (ScalarMode::Mip, |s| s.iter().copied().fold(f32::MIN, f32::max), 0.5, 3),
+        (ScalarMode::MinIp, |s| s.iter().copied().fold(f32::MAX, f32::min), 0.5, 3),
+        (ScalarMode::Average, |s| s.iter().sum::<f32>() / s.len() as f32, 0.5, 3),
     ];
     for (mode, reduce, mean_tol, max_tol) in cases {
         let img = render_tf(&gpu, &scene, &plain(projection(mode)), Some(gray_opaque()));
@@ -183,7 +188,8 @@ fn mip_minip_and_average_match_the_cpu_projection_of_each_ray() {
 fn every_mode_differs_from_composite_and_from_nothing() {
     let Some(gpu) = common::gpu() else { return };
     let scene = scene_of(blobs(N), DVec3::new(3.0, 5.0, 60.0), None);
-    let tf = TransferFunction::colormap(Colormap::Viridis, 0.2, 0.9);
+    // Opacity from 0 up: the floor (0.15) that MinIP shows has some.
+    let tf = TransferFunction::colormap(Colormap::Viridis, 0.0, 0.9);
     let composite = render_tf(&gpu, &scene, &plain(projection(ScalarMode::Accumulate)), Some(tf.clone()));
     let off = render_tf(&gpu, &scene, &plain(VoxelRenderSettings { mode: VoxelRenderMode::Off, ..Default::default() }), None);
     assert!(mean_abs(&composite, &off) > 5.0, "composite draws something");
@@ -211,18 +217,20 @@ fn shading_lights_the_side_facing_the_light() {
         colors: vec![ColorPoint { value: 0.0, rgb: [0.6, 0.6, 0.6] }],
         opacity: vec![OpacityPoint { value: 0.3, opacity: 0.0 }, OpacityPoint { value: 0.5, opacity: 1.0 }],
     };
-    let flat = projection(ScalarMode::Accumulate);
+    let flat = VoxelRenderSettings { max_opacity: 1.0, ..projection(ScalarMode::Accumulate) };
     let unshaded = render_tf(&gpu, &scene, &plain(flat), Some(tf.clone()));
     let shaded = render_tf(&gpu, &scene, &plain(VoxelRenderSettings { shading: true, ..flat }), Some(tf));
     let d = mean_abs(&shaded, &unshaded);
+    // Mean green of the pixels the shell covers (unshaded grey, the background is white), right / left of the centre.
     let half = |img: &image::RgbaImage, right: bool| -> f64 {
         let xs = if right { W / 2 + 4..W } else { 0..W / 2 - 4 };
-        xs.flat_map(|x| (0..H).map(move |y| (x, y))).map(|(x, y)| img.get_pixel(x, y)[1] as f64).sum()
+        let px: Vec<f64> = xs.flat_map(|x| (0..H).map(move |y| (x, y))).filter(|&(x, y)| unshaded.get_pixel(x, y)[2] < 240).map(|(x, y)| img.get_pixel(x, y)[1] as f64).collect();
+        px.iter().sum::<f64>() / px.len().max(1) as f64
     };
-    let (r, l) = (half(&shaded, true) / half(&unshaded, true).max(1.0), half(&shaded, false) / half(&unshaded, false).max(1.0));
-    println!("shading: mean |difference| {d:.2}; brightness shaded/unshaded: lit side {r:.3}, far side {l:.3}");
+    let (r, l) = (half(&shaded, true) - half(&unshaded, true), half(&shaded, false) - half(&unshaded, false));
+    println!("shading: mean |difference| {d:.2}; shaded - unshaded mean green: lit side {r:.2}, far side {l:.2}");
     assert!(d > 2.0, "shading changes the image ({d:.2})");
-    assert!(r > l + 0.1, "the side facing the light is brighter: {r:.3} vs {l:.3}");
+    assert!(r > l + 5.0, "the side facing the light is brighter: {r:.2} vs {l:.2}");
     common::assert_clean(&gpu);
 }
 
@@ -233,7 +241,7 @@ fn preintegration_at_a_large_step_is_closer_to_the_fine_reference() {
     // A thin shell: opacity only in a narrow band of values.
     let tf = TransferFunction {
         range: (0.0, 1.0),
-        colors: vec![ColorPoint { value: 0.0, rgb: [0.2, 0.5, 1.0] }, ColorPoint { value: 1.0, rgb: [1.0, 0.8, 0.3] }],
+        colors: vec![ColorPoint { value: 0.0, rgb: [0.3, 0.01, 0.01] }, ColorPoint { value: 1.0, rgb: [0.6, 0.05, 0.01] }],
         opacity: vec![
             OpacityPoint { value: 0.55, opacity: 0.0 },
             OpacityPoint { value: 0.6, opacity: 1.0 },
@@ -311,11 +319,11 @@ fn extremes_render_finite_images() {
     let off = |scene: &Scene| render_tf(&gpu, scene, &plain(VoxelRenderSettings { mode: VoxelRenderMode::Off, ..Default::default() }), None);
     // A constant volume (normalised to 0 everywhere: nothing has opacity but the first entry).
     let constant = SceneVolume::from_density("constant", &DensityGrid::from_fn([8, 8, 8], |_| 3.0), DVec3::splat(-4.0), DVec3::ONE).expect("constant");
-    let opaque = TransferFunction { range: (0.0, 1.0), colors: vec![ColorPoint { value: 0.0, rgb: [0.5, 0.25, 0.1] }], opacity: vec![OpacityPoint { value: 0.0, opacity: 0.5 }] };
+    let opaque = TransferFunction { range: (0.0, 1.0), colors: vec![ColorPoint { value: 0.0, rgb: [0.5, 0.25, 0.1] }], opacity: vec![OpacityPoint { value: 0.0, opacity: 1.0 }] };
     let scene = scene_of(constant, DVec3::new(0.0, 0.0, 20.0), None);
     for mode in [ScalarMode::Accumulate, ScalarMode::Mip, ScalarMode::MinIp, ScalarMode::Average] {
-        let img = render_tf(&gpu, &scene, &plain(VoxelRenderSettings { shading: true, ..projection(mode) }), Some(opaque.clone()));
-        // The box's centre pixel is the TF colour composited over black, never NaN-black.
+        let img = render_tf(&gpu, &scene, &plain(VoxelRenderSettings { shading: true, max_opacity: 1.0, ..projection(mode) }), Some(opaque.clone()));
+        // The box's centre pixel is the (opaque) TF colour, never NaN-black.
         let c = img.get_pixel(W / 2, H / 2);
         assert!(c[0] > 40 && c[0] > c[1] && c[1] > c[2], "{mode:?}: constant volume centre {c:?}");
     }
@@ -359,10 +367,14 @@ fn hydrogen_goldens_composite_viridis_shaded_and_mip() {
         h.finish().expect("finish");
         img
     };
-    let base = VoxelRenderSettings { mode: VoxelRenderMode::RayMarch, scalar: ScalarMode::Accumulate, ramp_start: 0.02, ramp_end: 0.5, max_opacity: 0.6, colormap: Some(Colormap::Viridis), ..Default::default() };
+    // Window 0..0.5 (the atom's values are mostly low), viridis, the opacity ramp of the
+    // accumulate golden in tests/voxel_render.rs.
+    let window = Some(voxen::scene::transfer::Window { width: 0.5, level: 0.25 });
+    let base = VoxelRenderSettings { mode: VoxelRenderMode::RayMarch, scalar: ScalarMode::Accumulate, ramp_start: 0.02, ramp_end: 0.5, max_opacity: 0.6, colormap: Some(Colormap::Viridis), window, ..Default::default() };
     let flat = render(base);
     let shaded = render(VoxelRenderSettings { shading: true, ..base });
-    let mip = render(VoxelRenderSettings { scalar: ScalarMode::Mip, ..base });
+    // MIP through a narrower window (the maxima are mostly below 0.25).
+    let mip = render(VoxelRenderSettings { scalar: ScalarMode::Mip, window: Some(voxen::scene::transfer::Window { width: 0.25, level: 0.125 }), ..base });
     let results = [
         common::golden::check_effect("volume_hydrogen_viridis_shaded", &shaded, &flat, 0.02, 0.03),
         common::golden::check_effect("volume_hydrogen_mip", &mip, &flat, 0.02, 0.03),

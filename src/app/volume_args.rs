@@ -35,6 +35,13 @@ pub struct VolumeArgs {
     /// Projection sample spacing in voxels (default 0.5).
     #[arg(long)]
     pub step: Option<f32>,
+    /// Composite mode: opacity per voxel of travel where the transfer function is opaque
+    /// (scales it; default 0.25).
+    #[arg(long)]
+    pub opacity: Option<f32>,
+    /// Iso value (normalised data units) of the iso surface and of the cubes (default 0.25).
+    #[arg(long)]
+    pub iso: Option<f32>,
     /// Clip box x0,y0,z0,x1,y1,z1 in volume-normalised coordinates (0..1): what is kept.
     #[arg(long = "clip-box", value_parser = parse_clip_box, allow_negative_numbers = true)]
     pub clip_box: Option<[f32; 6]>,
@@ -90,6 +97,18 @@ impl VolumeArgs {
             }
             v.step_size = step;
         }
+        if let Some(o) = self.opacity {
+            if !(0.0..=1.0).contains(&o) {
+                return crate::app::exit::bad_input(format!("--opacity {o}: must be within 0..=1"));
+            }
+            v.max_opacity = o;
+        }
+        if let Some(iso) = self.iso {
+            if !(0.0..=1.0).contains(&iso) {
+                return crate::app::exit::bad_input(format!("--iso {iso}: must be within 0..=1"));
+            }
+            v.iso = iso;
+        }
         if self.colormap.is_some() {
             v.colormap = self.colormap;
         }
@@ -140,5 +159,10 @@ mod tests {
         assert!(bad.apply(&mut v).is_err());
         let bad = VolumeArgs { step: Some(0.0), ..Default::default() };
         assert!(bad.apply(&mut v).is_err());
+        let bad = VolumeArgs { opacity: Some(1.5), ..Default::default() };
+        assert!(bad.apply(&mut v).is_err());
+        let ok = VolumeArgs { opacity: Some(0.7), iso: Some(0.1), ..Default::default() };
+        ok.apply(&mut v).expect("apply");
+        assert_eq!((v.max_opacity, v.iso), (0.7, 0.1));
     }
 }
