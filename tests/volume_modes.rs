@@ -382,3 +382,31 @@ fn hydrogen_goldens_composite_viridis_shaded_and_mip() {
     common::golden::assert_all(&results);
     common::assert_clean(&gpu);
 }
+
+#[test]
+fn cli_renders_modes_and_explains_bad_transfer_functions() {
+    let Some(assets) = common::assets() else { return };
+    let dat = assets.join("volumes/hydrogen_atom/hydrogenatom.dat");
+    let dir = common::temp_dir("volume_cli");
+    let run = |args: &[&str]| std::process::Command::new(env!("CARGO_BIN_EXE_voxen")).args(args).output().expect("run voxen");
+    let tf = dir.join("tf.json");
+    std::fs::write(&tf, r#"{"range": [0, 0.5], "colormap": "magma", "opacity": [[0.02, 0], [0.3, 0.8]]}"#).expect("tf");
+    let out = dir.join("mip.png");
+    let (d, t, o) = (dat.to_str().expect("utf-8"), tf.to_str().expect("utf-8"), out.to_str().expect("utf-8"));
+    let ok = run(&["render", d, "--size", "64x48", "--scalar-mode", "mip", "--tf", t, "--clip-box", "0,0,0,1,1,0.5", "--out", o]);
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(String::from_utf8_lossy(&ok.stdout).contains("volume_accum"), "the projection pass ran");
+    assert_eq!(image::open(&out).expect("png").width(), 64);
+    // A bad file names itself and the field, a bad flag value the flag: both exit 2.
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, r#"{"colors": [[0, 1, 1, 1]], "opacity": [[0, 0.5], [1, 7]]}"#).expect("bad");
+    let e = run(&["render", d, "--tf", bad.to_str().expect("utf-8"), "--out", o]);
+    let err = String::from_utf8_lossy(&e.stderr);
+    assert!(e.status.code() == Some(2) && err.contains("bad.json") && err.contains("opacity[1]"), "{err}");
+    for args in [["--window", "0", "--level", "0.5"], ["--clip-box", "0,0,0,1,1", "--step", "1"], ["--colormap", "jet", "--step", "1"], ["--scalar-mode", "xray", "--step", "1"]] {
+        let mut a = vec!["render", d, "--out", o];
+        a.extend(args);
+        let e = run(&a);
+        assert_eq!(e.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&e.stderr));
+    }
+}

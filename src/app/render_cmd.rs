@@ -138,15 +138,16 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         }
         Capture::preload().map_err(|e| anyhow!("--capture-frame: {e}"))?;
     }
+    // Bad volume flags or transfer-function files fail before the device is created (exit 2).
+    let mut settings = settings_of(args);
+    args.volume.apply(&mut settings.voxel)?;
+    let tf = args.volume.transfer_function()?;
     let validate = validate_default(args.validate);
     let gpu = Gpu::headless(validate).context("creating the Vulkan device")?;
     if args.capture_frame.is_some() {
         capture = Some(Capture::new("voxen-capture").map_err(|e| anyhow!("--capture-frame: {e}"))?);
     }
     let (w, h) = args.size;
-    let mut settings = settings_of(args);
-    args.volume.apply(&mut settings.voxel)?;
-    let tf = args.volume.transfer_function()?;
     let mut headless = Headless::new(&gpu, w, h)?;
     headless.renderer.set_transfer_function(tf);
     headless.renderer.set_scene(&scene, &settings)?;
