@@ -103,3 +103,31 @@ fn half_texels(entries: &[[f32; 4]]) -> Vec<u8> {
     let bits: Vec<u16> = entries.iter().flatten().map(|&x| half::f16::from_f32(x).to_bits()).collect();
     bytemuck::cast_slice(&bits).to_vec()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::transfer::Colormap;
+
+    #[test]
+    fn file_over_colormap_over_preset_and_the_window_follows_the_settings() {
+        let preset = VoxelRenderSettings::default();
+        let (lo, hi) = preset.transfer.colors();
+        assert_eq!(effective_tf(&preset, None), TransferFunction::ramp(lo, hi, preset.ramp_start, preset.ramp_end));
+        let mapped = VoxelRenderSettings { colormap: Some(Colormap::Magma), ..preset };
+        let tf = effective_tf(&mapped, None);
+        assert_eq!(tf.colors, Colormap::Magma.color_points(0.0, 1.0));
+        let file = TransferFunction::ramp([1.0; 3], [0.0; 3], 0.3, 0.4);
+        assert_eq!(effective_tf(&mapped, Some(&file)), file);
+        let file = TransferFunction { range: (0.2, 0.6), ..file };
+        let (lo, hi) = effective_window(&mapped, &file).bounds();
+        assert!((lo - 0.2).abs() < 1e-6 && (hi - 0.6).abs() < 1e-6, "{lo} {hi}");
+        let w = Window { width: 0.1, level: 0.5 };
+        assert_eq!(effective_window(&VoxelRenderSettings { window: Some(w), ..mapped }, &file), w);
+        // MinIP and the mean skip nothing; composite skips below the ramp start.
+        let t = TfTable::from_tf(&effective_tf(&preset, None));
+        assert_eq!(params(&t, Window::from_range(0.0, 1.0), &VoxelRenderSettings { scalar: ScalarMode::MinIp, ..preset }).empty_below, -1.0);
+        let e = params(&t, Window::from_range(0.0, 1.0), &preset).empty_below;
+        assert!(e > 0.0 && e <= preset.ramp_start, "{e}");
+    }
+}
