@@ -149,6 +149,8 @@ void main() {
             vmin = min(vmin, x);
             vsum += x;
             count += 1;
+            // Nothing can exceed the data range: the projection is settled.
+            if ((mode == VOLUME_MODE_MIP && vmax >= 1.0) || (mode == VOLUME_MODE_MINIP && vmin <= 0.0)) break;
         }
         t += dt;
     }
