@@ -65,6 +65,8 @@ fn gray_opaque() -> TransferFunction {
     TransferFunction { range: (0.0, 1.0), colors: Colormap::Gray.color_points(0.0, 1.0), opacity: vec![OpacityPoint { value: 0.0, opacity: 1.0 }] }
 }
 
+/// One frame at W x H with the transfer function `tf` (`VOXEN_SAVE_RENDERS=PREFIX` also writes
+/// each render to target/test-out/ for a look).
 fn render_tf(gpu: &Gpu, scene: &Scene, s: &RenderSettings, tf: Option<TransferFunction>) -> image::RgbaImage {
     let mut h = Headless::new(gpu, W, H).expect("headless");
     h.renderer.set_transfer_function(tf);
