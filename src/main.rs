@@ -68,6 +68,7 @@ fn main() -> ExitCode {
             shader_dir: None,
             post: Default::default(),
             points: Default::default(),
+            volume: Default::default(),
         }),
         None => {
             println!("no display found (DISPLAY/WAYLAND_DISPLAY unset): rendering the demo headless");
@@ -92,6 +93,7 @@ fn main() -> ExitCode {
                 gpu_voxelize: None,
                 voxels_only: false,
                 terrain_budget: None,
+                volume: Default::default(),
                 reference: Default::default(),
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);

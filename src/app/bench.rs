@@ -19,8 +19,10 @@ pub struct BenchArgs {
     /// What to measure: "frame" (per-pass frame times), "voxelize" (GPU voxelizer), "stream"
     /// (terrain streaming: per-frame CPU/GPU ms percentiles while the window fills and while the
     /// camera flies through it; `app::bench_stream`), "quality" (error against the reference
-    /// renderer per knob) or "soak" (N frames with every effect on under validation: leaks,
-    /// memory growth; `app::bench_soak`, use `--size 160x90`).
+    /// renderer per knob), "volume" (scalar-volume modes and step sizes on a volume file given
+    /// with --scenes, default the hydrogen atom; `app::bench_volume`) or "soak" (N frames with
+    /// every effect on under validation: leaks, memory growth; `app::bench_soak`, use
+    /// `--size 160x90`).
     #[arg(default_value = "frame")]
     pub what: String,
     /// Scenes: "demo", "sponza" (../shared/assets/sponza_dabrovic_obj/sponza.obj) or files.
@@ -112,11 +114,12 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     match args.what.as_str() {
         "frame" => {}
         "voxelize" => return run_voxelize(args),
+        "volume" => return super::bench_volume::run(args),
         "quality" => return super::bench_quality::run(args, &args.quality_args),
         // --size is the quality flag's (320x180 by default).
         "soak" => return super::bench_soak::run(args.frames.unwrap_or(10_000), args.quality_args.size, args.json.as_deref()),
         "stream" => return super::bench_stream::run(args.quality_args.size, args.fly_frames, !args.no_shadows, args.terrain_budget, args.json.as_deref(), args.validate),
-        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'quality', 'stream' or 'soak'")),
+        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'quality', 'stream', 'volume' or 'soak'")),
     }
     let gpu = Gpu::headless(args.validate)?;
     println!("device: {}", gpu.device().name());
