@@ -76,6 +76,27 @@ impl SoakReport {
         }
     }
 
+    /// RSS growth after warm-up as a trend (KiB over the frames after warm-up): the Theil-Sen
+    /// slope (median of the pairwise slopes; Sen 1968) of the samples from the warm-up on, times
+    /// their frame span. A leak grows every frame and moves every pairwise slope; malloc arenas
+    /// and the layers' pools grow in occasional steps, which move few of them. Needs 3 samples.
+    pub fn rss_trend_kib(&self, warmup: u32) -> i64 {
+        let pts: Vec<(f64, f64)> = self.samples.iter().filter(|s| s.frame >= warmup).map(|s| (s.frame as f64, s.rss_kib as f64)).collect();
+        if pts.len() < 3 {
+            return self.rss_growth_kib(warmup);
+        }
+        let mut slopes: Vec<f64> = Vec::new();
+        for (i, a) in pts.iter().enumerate() {
+            for b in &pts[i + 1..] {
+                slopes.push((b.1 - a.1) / (b.0 - a.0));
+            }
+        }
+        slopes.sort_by(|a, b| a.total_cmp(b));
+        let n = slopes.len();
+        let median = if n % 2 == 1 { slopes[n / 2] } else { 0.5 * (slopes[n / 2 - 1] + slopes[n / 2]) };
+        (median * (pts[pts.len() - 1].0 - pts[0].0)).round() as i64
+    }
+
     /// Largest gpu-allocator bytes seen after warm-up minus the warm-up value.
     pub fn gpu_growth_bytes(&self, warmup: u32) -> i64 {
         let Some(a) = self.warm(warmup) else { return 0 };
@@ -196,8 +217,9 @@ pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> any
     );
     let warmup = WARMUP.min(frames);
     println!(
-        "after warm-up (frame {warmup}): RSS {:+} KiB, GPU allocator {:+} bytes; leaked: {} allocations, {} Vulkan objects",
+        "after warm-up (frame {warmup}): RSS {:+} KiB (trend {:+} KiB), GPU allocator {:+} bytes; leaked: {} allocations, {} Vulkan objects",
         r.rss_growth_kib(warmup),
+        r.rss_trend_kib(warmup),
         r.gpu_growth_bytes(warmup),
         r.leaked_allocations,
         r.leaked_objects
@@ -216,8 +238,9 @@ pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> any
 
 /// Frames after which memory must stay flat.
 pub const WARMUP: u32 = 100;
-/// RSS may grow this much after warm-up (KiB): allocator fragmentation and the validation
-/// layers' own bookkeeping, not per-frame growth (10,000 frames of 1 KiB would be 10 MiB).
+/// The RSS trend after warm-up (`SoakReport::rss_trend_kib`) may reach this (KiB): allocator
+/// steps and the validation layers' own bookkeeping, not per-frame growth (10,000 frames of
+/// 1 KiB would be 10 MiB).
 pub const RSS_TOLERANCE_KIB: i64 = 8 * 1024;
 
 /// What failed, empty when the soak passed: validation messages, leaks, GPU memory growth (none
@@ -236,8 +259,12 @@ pub fn verdict(r: &SoakReport, warmup: u32) -> Vec<String> {
     if r.gpu_growth_bytes(warmup) > 0 {
         v.push(format!("GPU allocator grew {} bytes after frame {warmup}", r.gpu_growth_bytes(warmup)));
     }
-    if r.rss_growth_kib(warmup) > RSS_TOLERANCE_KIB {
-        v.push(format!("RSS grew {} KiB after frame {warmup} (tolerance {RSS_TOLERANCE_KIB} KiB)", r.rss_growth_kib(warmup)));
+    if r.rss_trend_kib(warmup) > RSS_TOLERANCE_KIB {
+        v.push(format!(
+            "RSS grew {} KiB after frame {warmup} (trend {} KiB, tolerance {RSS_TOLERANCE_KIB} KiB)",
+            r.rss_growth_kib(warmup),
+            r.rss_trend_kib(warmup)
+        ));
     }
     v
 }
@@ -261,6 +288,13 @@ mod tests {
         assert!(verdict(&gpu, WARMUP).iter().any(|m| m.contains("GPU allocator grew 1 bytes")), "{:?}", verdict(&gpu, WARMUP));
         let rss = report(&[(100, 100_000, 10), (300, 100_000 + RSS_TOLERANCE_KIB as u64 + 1, 10)]);
         assert!(verdict(&rss, WARMUP).iter().any(|m| m.contains("RSS grew")));
+        // A steady 64 KiB per frame over 200 frames (12.5 MiB) fails; one 10 MiB step at the
+        // last sample of an otherwise flat run (a malloc arena growing) does not.
+        let steady: Vec<(u32, u64, u64)> = (0..9).map(|i| (100 + 25 * i, 100_000 + 64 * 25 * i as u64, 10)).collect();
+        assert!(verdict(&report(&steady), WARMUP).iter().any(|m| m.contains("RSS grew")), "{:?}", report(&steady).rss_trend_kib(WARMUP));
+        let mut step: Vec<(u32, u64, u64)> = (0..9).map(|i| (100 + 25 * i, 100_000 + (i % 2) as u64 * 300, 10)).collect();
+        step[8].1 += 10_240;
+        assert!(verdict(&report(&step), WARMUP).is_empty(), "trend {}", report(&step).rss_trend_kib(WARMUP));
         let mut leaks = flat.clone();
         (leaks.leaked_allocations, leaks.leaked_objects, leaks.validation_errors) = (1, 2, 3);
         let v = verdict(&leaks, WARMUP);
