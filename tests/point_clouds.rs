@@ -8,7 +8,6 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use voxen::graph::PassId;
-use voxen::render::headless::Headless;
 use voxen::scene::point_cloud::{load_ply_scene, mesh_from_ply, points_to_volume, PlyAs, PointSize, ScenePointCloud};
 use voxen::scene::{load_scene, Scene, VolumeData};
 use voxen::settings::{DebugChannel, RenderSettings, View};
@@ -264,12 +263,7 @@ const W: u32 = 128;
 const H: u32 = 96;
 
 fn render(gpu: &voxen::vk::Gpu, scene: &Scene, s: &RenderSettings) -> (image::RgbaImage, Vec<PassId>) {
-    let mut h = Headless::new(gpu, W, H).expect("headless");
-    h.renderer.set_scene(scene, s).expect("upload");
-    let img = h.render(scene, s, 1).expect("render");
-    let names = h.renderer.gpu_timings().iter().map(|(p, _)| *p).collect();
-    h.finish().expect("finish");
-    (img, names)
+    common::render_with_passes(gpu, scene, s, (W, H))
 }
 
 fn bunny_scene(size: Option<PointSize>) -> Option<Scene> {

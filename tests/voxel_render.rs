@@ -36,12 +36,7 @@ fn view_distance(byte: u8, range: f32) -> f32 {
 }
 
 fn render(gpu: &Gpu, scene: &Scene, s: &RenderSettings) -> (image::RgbaImage, Vec<PassId>) {
-    let mut h = Headless::new(gpu, W, H).expect("headless");
-    h.renderer.set_scene(scene, s).expect("upload");
-    let img = h.render(scene, s, 1).expect("render");
-    let names = h.renderer.gpu_timings().iter().map(|(p, _)| *p).collect();
-    h.finish().expect("finish");
-    (img, names)
+    common::render_with_passes(gpu, scene, s, (W, H))
 }
 
 /// Makes `cam` the camera in use (the Duck file brings its own).

@@ -78,3 +78,14 @@ pub fn shader_copy(name: &str) -> PathBuf {
     }
     dir
 }
+
+/// Renders one frame of `scene` at `w`x`h` on a fresh headless renderer: the image and the passes
+/// that ran (from the GPU timings).
+pub fn render_with_passes(gpu: &Gpu, scene: &voxen::scene::Scene, s: &voxen::settings::RenderSettings, (w, h): (u32, u32)) -> (image::RgbaImage, Vec<voxen::graph::PassId>) {
+    let mut hl = voxen::render::headless::Headless::new(gpu, w, h).expect("headless");
+    hl.renderer.set_scene(scene, s).expect("upload");
+    let img = hl.render(scene, s, 1).expect("render");
+    let names = hl.renderer.gpu_timings().iter().map(|(p, _)| *p).collect();
+    hl.finish().expect("finish");
+    (img, names)
+}
