@@ -32,10 +32,6 @@ fn render(gpu: &Gpu, scene: &Scene, settings: &RenderSettings) -> image::RgbaIma
     h.render(scene, settings, 2).expect("render")
 }
 
-fn differing(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
-    a.pixels().zip(b.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 8)).count()
-}
-
 #[test]
 fn without_geometry_shaders_meshes_render_and_voxels_degrade() {
     let Some(full) = common::gpu() else { return };
@@ -51,7 +47,7 @@ fn without_geometry_shaders_meshes_render_and_voxels_degrade() {
     let plain = RenderSettings::default();
     let a = render(&gpu, &demo, &plain);
     let b = render(&full, &demo, &plain);
-    assert_eq!(differing(&a, &b), 0, "meshes differ on the masked device");
+    assert_eq!(common::changed_pixels(&a, &b, 8), 0, "meshes differ on the masked device");
 
     // Cubes fall back to the ray march: the volume is drawn, as the ray march draws it.
     let vs = scene_with_volume();
@@ -63,9 +59,9 @@ fn without_geometry_shaders_meshes_render_and_voxels_degrade() {
     march.voxel.mode = VoxelRenderMode::RayMarch;
     let with_cubes = render(&gpu, &vs, &cubes);
     let without = render(&gpu, &vs, &off);
-    assert!(differing(&with_cubes, &without) > 50, "the volume is not drawn without geometry shaders");
+    assert!(common::changed_pixels(&with_cubes, &without, 8) > 50, "the volume is not drawn without geometry shaders");
     let marched = render(&gpu, &vs, &march);
-    assert_eq!(differing(&with_cubes, &marched), 0, "cubes mode should fall back to the ray march");
+    assert_eq!(common::changed_pixels(&with_cubes, &marched, 8), 0, "cubes mode should fall back to the ray march");
 
     // GPU voxelization: refused with the feature named; the frame still renders the meshes.
     let mut gv = plain.clone();
@@ -76,7 +72,7 @@ fn without_geometry_shaders_meshes_render_and_voxels_degrade() {
     let (_, err) = h.renderer.gpu_voxel_error().expect("the voxelizer's absence is reported");
     assert!(err.contains("geometryShader"), "{err}");
     assert!(h.renderer.gpu_voxels().is_none());
-    assert_eq!(differing(&img, &b), 0, "meshes change when GPU voxelization is unavailable");
+    assert_eq!(common::changed_pixels(&img, &b, 8), 0, "meshes change when GPU voxelization is unavailable");
     drop(h);
     common::assert_clean(&gpu);
     common::assert_clean(&full);

@@ -36,10 +36,6 @@ fn nan_like(img: &image::RgbaImage, reference: &image::RgbaImage) -> usize {
     img.pixels().zip(reference.pixels()).filter(|(a, b)| black(a) && !black(b)).count()
 }
 
-fn differing(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
-    a.pixels().zip(b.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2)).count()
-}
-
 /// Adds `mesh` with `material` under its own node and model at `local`; returns the node index.
 fn add_object(s: &mut Scene, mut mesh: voxen::scene::Mesh, material: Material, local: DAffine3) -> usize {
     s.materials.push(material);
@@ -91,7 +87,7 @@ fn thousands_of_lights_zero_range_lights_and_a_light_at_the_eye() {
     many.lights.extend(voxen::scene::light::scatter_point_lights(&base.bounds(), 4096, voxen::scene::light::SCATTER_CUTOFF));
     let img = render(&gpu, &many, &s);
     assert_eq!(nan_like(&img, &reference), 0, "4096 lights");
-    assert!(differing(&img, &reference) > 100, "4096 lights changed nothing");
+    assert!(common::changed_pixels(&img, &reference, 2) > 100, "4096 lights changed nothing");
 
     // Zero-range lights: zero intensity (and no ambient term: a light's ambient is lit within
     // its range whatever its intensity, as in the original), and an attenuation so steep that
@@ -106,7 +102,7 @@ fn thousands_of_lights_zero_range_lights_and_a_light_at_the_eye() {
     zero.lights.push(steep);
     let img = render(&gpu, &zero, &s);
     assert_eq!(nan_like(&img, &reference), 0, "zero-range lights");
-    assert_eq!(differing(&img, &reference), 0, "a zero-range light lit something");
+    assert_eq!(common::changed_pixels(&img, &reference, 2), 0, "a zero-range light lit something");
 
     // A point light exactly at the eye (distance 0 to the camera, not to a surface), and one
     // exactly on a surface point is covered by the floor: a light at y = 0 inside the floor.
@@ -183,7 +179,7 @@ fn degenerate_meshes_nodes_and_normal_maps() {
     let mut zero = demo.clone();
     add_object(&mut zero, primitives::cube(1.0), plain([0.9, 0.1, 0.1, 1.0]), DAffine3::from_scale_rotation_translation(DVec3::ZERO, Default::default(), at));
     let img = render(&gpu, &zero, &s);
-    assert_eq!(differing(&img, &reference), 0, "a zero-scale node changed the image");
+    assert_eq!(common::changed_pixels(&img, &reference, 2), 0, "a zero-scale node changed the image");
 
     // A singular matrix (y scale 0): the cube becomes a square seen from the camera above it;
     // its normals come from a singular normal matrix and must not turn NaN.
@@ -202,7 +198,7 @@ fn degenerate_meshes_nodes_and_normal_maps() {
     add_object(&mut bare, mesh, plain([0.2, 0.8, 0.2, 1.0]), DAffine3::from_rotation_translation(glam::DQuat::from_rotation_arc(DVec3::Z, -c.forward().as_dvec3().normalize()), at));
     let img = render(&gpu, &bare, &s);
     assert_eq!(nan_like(&img, &reference), 0, "mesh without normals / UVs");
-    assert!(differing(&img, &reference) > 20, "the bare triangle is not drawn");
+    assert!(common::changed_pixels(&img, &reference, 2) > 20, "the bare triangle is not drawn");
 
     // A normal map whose texels decode to zero-length normals (128, 128, 128).
     let mut nm = demo.clone();
@@ -212,6 +208,6 @@ fn degenerate_meshes_nodes_and_normal_maps() {
     add_object(&mut nm, primitives::plane(2.0, 2.0, 1, 1, 1.0), m, DAffine3::from_translation(at - DVec3::Y * 0.5));
     let img = render(&gpu, &nm, &s);
     assert_eq!(nan_like(&img, &reference), 0, "zero-length normal-map texels");
-    assert!(differing(&img, &reference) > 20, "the normal-mapped plane is not drawn");
+    assert!(common::changed_pixels(&img, &reference, 2) > 20, "the normal-mapped plane is not drawn");
     common::assert_clean(&gpu);
 }

@@ -216,10 +216,6 @@ fn cascaded(base: RenderSettings, snap: bool) -> RenderSettings {
     RenderSettings { cascades: voxen::settings::CascadeSettings { enabled: true, snap, ..base.cascades }, ..base }
 }
 
-fn changed_pixels(a: &RgbaImage, b: &RgbaImage, tol: i32) -> usize {
-    a.pixels().zip(b.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > tol)).count()
-}
-
 /// Cascaded shadow maps on the demo: a golden, shadows present, >= 3 cascades visible in the
 /// cascades xray, and no shimmer: moving the main (culling) camera, which the cascades are
 /// fitted to, by fractions of a texel leaves the image of the fixed viewing camera unchanged
@@ -264,7 +260,7 @@ fn cascaded_shadows_golden_cascades_view_and_no_shimmer() {
             scene.cameras[0].position = cam0.position + DVec3::new(0.37, 0.11, -0.23) * texel * k as f64;
             let moved = h.render(&scene, &s, 1).expect("render");
             rerendered += passes(&h).contains(&PassId::Shadow) as usize;
-            changed = changed.max(changed_pixels(&first, &moved, 2));
+            changed = changed.max(common::changed_pixels(&first, &moved, 2));
         }
         // Snapped, the atlas is re-rendered when a cascade crosses a whole texel (the moves reach
         // 2.2 texels of cascade 1 and more of cascade 0), and those re-renders must not show.
@@ -410,9 +406,9 @@ fn parallax_shift_grows_with_view_angle_and_off_matches_no_parallax() {
     let without = wall_scene(tiles.clone(), (0, Some(1), None), 0.03, grazing);
     let off = render(&with_height, &parallax(false));
     let none = render(&without, &parallax(false));
-    assert_eq!(changed_pixels(&off, &none, 0), 0, "parallax off renders exactly like no height map");
+    assert_eq!(common::changed_pixels(&off, &none, 0), 0, "parallax off renders exactly like no height map");
     let on = render(&with_height, &parallax(true));
-    let moved = changed_pixels(&on, &off, 8);
+    let moved = common::changed_pixels(&on, &off, 8);
     assert!(moved > 300, "parallax visibly moves the tile pattern at a grazing view: {moved} pixels");
     common::golden::check_effect("lighting_parallax_wall", &on, &off, PARALLAX_VISIBLE, 0.02).unwrap_or_else(|e| panic!("{e}"));
     on.save(common::out_dir().join("parallax_on.png")).ok();

@@ -208,9 +208,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         let volumes = march.iter().map(|&k| (all[k], &handles[k], all[k].push(i.eye, &s.voxel, &tf, None))).collect();
         p.volume_march.add(g, VolumeMarchInputs { gbuffer: &mut gbuffer, frame: i.buffers, volumes, near: i.data.constants.camera[0] });
     }
-    for (k, &vi) in cubes.iter().enumerate() {
-        let (v, Some(raster)) = (all[vi], p.voxel_raster.as_ref()) else { break };
-        raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel, &tf) });
+    if let Some(raster) = p.voxel_raster.as_ref() {
+        for (k, &vi) in cubes.iter().enumerate() {
+            let v = all[vi];
+            raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel, &tf) });
+        }
     }
     // Point clouds into the same G-buffer (drawn with the meshes: off when the mesh pass is).
     if let Some(scene) = i.scene.filter(|_| s.gbuffer.enabled) {

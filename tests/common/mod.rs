@@ -89,3 +89,8 @@ pub fn render_with_passes(gpu: &Gpu, scene: &voxen::scene::Scene, s: &voxen::set
     hl.finish().expect("finish");
     (img, names)
 }
+
+/// Pixels whose red, green or blue differ by more than `tol` levels between `a` and `b`.
+pub fn changed_pixels(a: &image::RgbaImage, b: &image::RgbaImage, tol: i32) -> usize {
+    a.pixels().zip(b.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > tol)).count()
+}

@@ -20,7 +20,7 @@
 use std::sync::OnceLock;
 
 use super::surface_nets::{is_negative, CORNERS, EDGES};
-use super::{Mesh, MeshVertex};
+use super::Mesh;
 
 fn edge_of(a: usize, b: usize) -> usize {
     let (lo, hi) = (a.min(b), a.max(b));
@@ -239,15 +239,7 @@ fn finish_normals(positions: &[[f32; 3]], normals: &mut Vec<[f32; 3]>, indices: 
 
 /// Builds a [`Mesh`] from a marching-cubes buffer (colour `color`, positions offset by `offset`).
 pub fn mc_buffer_to_mesh(b: &MarchingCubesBuffer, color: [u8; 4], offset: [f32; 3]) -> Mesh {
-    Mesh {
-        vertices: b
-            .positions
-            .iter()
-            .zip(&b.normals)
-            .map(|(p, n)| MeshVertex { position: [p[0] + offset[0], p[1] + offset[1], p[2] + offset[2]], normal: *n, color, ao: 1.0 })
-            .collect(),
-        indices: b.indices.clone(),
-    }
+    Mesh::from_smooth(&b.positions, &b.normals, &b.indices, color, offset)
 }
 
 #[cfg(test)]

@@ -33,6 +33,19 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// A smooth mesh from per-vertex positions and normals (surface nets, marching cubes): one
+    /// colour, unoccluded, positions offset by `offset`.
+    pub fn from_smooth(positions: &[[f32; 3]], normals: &[[f32; 3]], indices: &[u32], color: [u8; 4], offset: [f32; 3]) -> Self {
+        Mesh {
+            vertices: positions
+                .iter()
+                .zip(normals)
+                .map(|(p, n)| MeshVertex { position: [p[0] + offset[0], p[1] + offset[1], p[2] + offset[2]], normal: *n, color, ao: 1.0 })
+                .collect(),
+            indices: indices.to_vec(),
+        }
+    }
+
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }

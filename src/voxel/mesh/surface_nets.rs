@@ -8,7 +8,7 @@
 //! Speed: the sign of every sample is packed into 64-bit row masks first, so cells whose eight
 //! corners agree are skipped 64 at a time with bit operations.
 
-use super::{Mesh, MeshVertex, PaddedChunk};
+use super::{Mesh, PaddedChunk};
 
 #[derive(Clone, Debug, Default)]
 pub struct SurfaceNetsBuffer {
@@ -257,15 +257,7 @@ pub fn surface_nets(sdf: &[f32], dims: [u32; 3], out: &mut SurfaceNetsBuffer) {
 
 /// Builds a [`Mesh`] from a surface-nets buffer (colour `color`, positions offset by `offset`).
 pub fn buffer_to_mesh(b: &SurfaceNetsBuffer, color: [u8; 4], offset: [f32; 3]) -> Mesh {
-    Mesh {
-        vertices: b
-            .positions
-            .iter()
-            .zip(&b.normals)
-            .map(|(p, n)| MeshVertex { position: [p[0] + offset[0], p[1] + offset[1], p[2] + offset[2]], normal: *n, color, ao: 1.0 })
-            .collect(),
-        indices: b.indices.clone(),
-    }
+    Mesh::from_smooth(&b.positions, &b.normals, &b.indices, color, offset)
 }
 
 /// Smooth mesh of a block chunk: occupancy → ±1 field sampled at voxel centres (padding
