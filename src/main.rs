@@ -2,7 +2,7 @@
 #![deny(unsafe_code)]
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
-use voxen::app::{bench, graph_cmd, info, render_cmd, viewer};
+use voxen::app::{bench, graph_cmd, info_scene, render_cmd, viewer};
 use voxen::voxel::cli::{run_mesh, run_voxelize, MeshArgs, VoxelizeArgs};
 
 #[derive(Parser)]
@@ -30,12 +30,9 @@ enum Cmd {
     Render(render_cmd::RenderArgs),
     /// Write the compiled render graph of one frame as Graphviz DOT (--dot) and/or JSON (--json).
     Graph(graph_cmd::GraphArgs),
-    /// Print the Vulkan device, its features, limits and memory heaps.
-    Info {
-        /// Enable the validation layer.
-        #[arg(long)]
-        validate: bool,
-    },
+    /// Print the Vulkan device, its features, limits and memory heaps; with a scene (and any
+    /// `render` flags), what rendering it built: passes run, pipelines created, GPU and CPU bytes.
+    Info(info_scene::InfoArgs),
     /// Voxelize a mesh (OBJ/glTF) on the CPU: exact surface or solid voxels, to .vox/.raw/.gltf/.obj.
     Voxelize(VoxelizeArgs),
     /// Mesh a voxel file (.vox, raw volume) with cubes, greedy quads or surface nets.
@@ -52,7 +49,7 @@ fn main() -> ExitCode {
         Some(Cmd::View(a)) => viewer::run(&a),
         Some(Cmd::Render(a)) => render_cmd::run(&a),
         Some(Cmd::Graph(a)) => graph_cmd::run(&a),
-        Some(Cmd::Info { validate }) => info::run(validate),
+        Some(Cmd::Info(a)) => info_scene::run(&a),
         Some(Cmd::Bench(a)) => bench::run(&a),
         Some(Cmd::Voxelize(a)) => run_voxelize(&a),
         Some(Cmd::Mesh(a)) => run_mesh(&a),

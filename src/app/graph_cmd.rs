@@ -24,8 +24,16 @@ pub struct GraphArgs {
     pub json: Option<PathBuf>,
 }
 
-pub fn run(args: &GraphArgs) -> anyhow::Result<()> {
-    let r = &args.render;
+/// A headless renderer with the scene and flags of `r` loaded, and frames 1..N-1 rendered (the
+/// graph that `inspect` builds is then frame N's). Shared by `voxen graph` and `voxen info SCENE`.
+pub struct Prepared {
+    pub gpu: Gpu,
+    pub scene: crate::scene::Scene,
+    pub settings: crate::settings::RenderSettings,
+    pub headless: Headless,
+}
+
+pub fn prepare(r: &RenderArgs) -> anyhow::Result<Prepared> {
     let mut scene = load_blocking(r.scene.as_deref())?;
     override_camera(&mut scene, r.camera, r.look_at, r.fov);
     let gpu = Gpu::headless(validate_default(r.validate)).context("creating the Vulkan device")?;
@@ -39,23 +47,34 @@ pub fn run(args: &GraphArgs) -> anyhow::Result<()> {
         headless.renderer.set_gpu_voxel_source(&scene, res).map_err(|e| anyhow!("--gpu-voxelize {res}: {e}"))?;
     }
     headless.renderer.set_post_assets(&r.post.assets())?;
-    // `--frames N`: the graph of frame N (the frames before it are rendered; the graph itself
-    // is built and compiled without recording, as the headless renderer would record it).
     if r.frames > 1 {
         headless.render(&scene, &settings, r.frames - 1)?;
         headless.finish()?;
     }
+    Ok(Prepared { gpu, scene, settings, headless })
+}
+
+/// The compiled graph of frame `r.frames` (built and compiled without recording, as the
+/// headless renderer would record it).
+pub fn inspect(p: &mut Prepared, r: &RenderArgs) -> anyhow::Result<crate::graph::GraphReport> {
     let target = ImportedImage {
         image: vk::Image::null(),
         view: vk::ImageView::null(),
         format: HEADLESS_FORMAT,
-        extent: headless.extent,
+        extent: p.headless.extent,
         initial_layout: vk::ImageLayout::UNDEFINED,
         initial_stages: vk::PipelineStageFlags2::ALL_COMMANDS,
         initial_access: vk::AccessFlags2::empty(),
     };
     let time = r.frames.saturating_sub(1) as f32 / 60.0;
-    let report = &headless.renderer.inspect(&scene, &settings, target, Access::TransferSrc, time)?;
+    Ok(p.headless.renderer.inspect(&p.scene, &p.settings, target, Access::TransferSrc, time)?)
+}
+
+pub fn run(args: &GraphArgs) -> anyhow::Result<()> {
+    let r = &args.render;
+    // `--frames N`: the graph of frame N (the frames before it are rendered).
+    let mut p = prepare(r)?;
+    let report = &inspect(&mut p, r)?;
     let dot = report.to_dot();
     if let Some(p) = &args.dot {
         std::fs::write(p, &dot).with_context(|| format!("writing {}", p.display()))?;

@@ -7,6 +7,7 @@ pub mod bench_volume;
 pub mod exit;
 pub mod graph_cmd;
 pub mod info;
+pub mod info_scene;
 pub mod input;
 pub mod point_args;
 pub mod post_args;

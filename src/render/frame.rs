@@ -47,6 +47,15 @@ pub struct Passes {
     pub exposure: ExposurePass,
     pub sky: SkyPass,
     pub light_cull: LightCullPass,
+    /// Created the first time a scene has voxels (volumes, a terrain, or GPU voxelization of
+    /// its meshes): a mesh-only scene creates none of their pipelines (`Renderer::ensure_passes`).
+    pub voxel: Option<VoxelPasses>,
+    /// Created the first time a scene has point clouds.
+    pub points: Option<PointPasses>,
+}
+
+/// The passes that draw, build and voxelize voxel volumes.
+pub struct VoxelPasses {
     pub volume_build: VolumeBuildPass,
     pub volume_march: VolumeMarchPass,
     pub volume_accum: VolumeAccumPass,
@@ -55,9 +64,31 @@ pub struct Passes {
     pub voxel_raster: Option<VoxelRasterPass>,
     pub voxel_shadow: Option<VoxelShadowPass>,
     pub voxelize_gpu: Option<VoxelizeGpuPass>,
+    pub voxel_convert: VoxelConvertPass,
+}
+
+/// The passes that splat point clouds into the G-buffer and the shadow map.
+pub struct PointPasses {
     pub point_splat: PointSplatPass,
     pub point_shadow: PointShadowPass,
-    pub voxel_convert: VoxelConvertPass,
+}
+
+/// Which optional pass groups a renderer has (or a scene needs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PassNeeds {
+    pub voxel: bool,
+    pub points: bool,
+}
+
+impl PassNeeds {
+    /// What `scene` needs drawn (GPU voxelization of its meshes asks for `voxel` separately).
+    pub fn of(scene: &crate::scene::Scene) -> Self {
+        Self { voxel: !scene.volumes.is_empty() || scene.terrain.is_some(), points: !scene.point_clouds.is_empty() }
+    }
+
+    pub fn union(self, o: Self) -> Self {
+        Self { voxel: self.voxel || o.voxel, points: self.points || o.points }
+    }
 }
 
 /// The persistent shadow map this frame (a graph `persistent` image of this size), and whether
@@ -112,7 +143,7 @@ pub fn voxel_pass_lists(all: &[&VolumeGpu], gpu: Option<usize>, s: &VoxelRenderS
 /// R32_UINT), voxel_convert (render colour, face count reset) and the occupancy / face build
 /// into the render volume's graph handles `h`, published for the voxel passes of this and the
 /// later frames (which bind the images outside the graph, in pooled sets).
-fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a Passes, src: &'a GpuVoxelSource, h: &mut VolumeHandles, index: u16) {
+fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a VoxelPasses, src: &'a GpuVoxelSource, h: &mut VolumeHandles, index: u16) {
     // A source exists only where the voxelizer does (`Renderer::set_gpu_voxel_source`).
     let Some(voxelize) = p.voxelize_gpu.as_ref() else { return };
     let (packed, normal) = src.volume.import_discard(g, "gpu_voxels.packed");
@@ -134,34 +165,43 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     let s = i.settings;
     // Every volume's images and buffers in this frame's graph; queued builds (new volumes, a
     // changed iso value) and the GPU voxelization first, so that every reader follows them.
-    let mut all: Vec<&'a VolumeGpu> = i.volumes.volumes.iter().collect();
-    let mut terrain = i.terrain;
-    let mut handles: Vec<VolumeHandles> = all
-        .iter()
-        .enumerate()
-        .map(|(k, v)| match terrain.take_if(|(t, _)| t.volume_index == k) {
-            Some((t, plan)) => t.add_passes(g, plan, &p.volume_build, v),
-            None => v.import(g),
-        })
-        .collect();
-    for &(k, push) in &i.builds {
-        let Some(h) = handles.get_mut(k) else { continue };
-        let built = p.volume_build.add(g, VolumeBuildInputs { volume: &h.image, targets: h.targets(), index: k as u16, push, reset_count: true });
-        built.export(g);
-        h.built(built);
-    }
-    let gpu_index = i.gpu_voxels.map(|(src, voxelize)| {
-        let mut h = src.render.import(g);
-        if voxelize {
-            add_gpu_voxelize(g, p, src, &mut h, all.len() as u16);
+    // (Volumes and a GPU voxel source exist only once the voxel passes do.)
+    let vp = p.voxel.as_ref();
+    let mut all: Vec<&'a VolumeGpu> = Vec::new();
+    let mut handles: Vec<VolumeHandles> = Vec::new();
+    let mut gpu_index = None;
+    if let Some(vp) = vp {
+        all = i.volumes.volumes.iter().collect();
+        let mut terrain = i.terrain;
+        handles = all
+            .iter()
+            .enumerate()
+            .map(|(k, v)| match terrain.take_if(|(t, _)| t.volume_index == k) {
+                Some((t, plan)) => t.add_passes(g, plan, &vp.volume_build, v),
+                None => v.import(g),
+            })
+            .collect();
+        for &(k, push) in &i.builds {
+            let Some(h) = handles.get_mut(k) else { continue };
+            let built = vp.volume_build.add(g, VolumeBuildInputs { volume: &h.image, targets: h.targets(), index: k as u16, push, reset_count: true });
+            built.export(g);
+            h.built(built);
         }
-        all.push(&src.render);
-        handles.push(h);
-        all.len() - 1
-    });
+        gpu_index = i.gpu_voxels.map(|(src, voxelize)| {
+            let mut h = src.render.import(g);
+            if voxelize {
+                add_gpu_voxelize(g, vp, src, &mut h, all.len() as u16);
+            }
+            all.push(&src.render);
+            handles.push(h);
+            all.len() - 1
+        });
+    }
     let (march, accum, cubes) = voxel_pass_lists(&all, gpu_index, &s.voxel);
+    let voxel_raster = vp.and_then(|v| v.voxel_raster.as_ref());
+    let voxel_shadow = vp.and_then(|v| v.voxel_shadow.as_ref());
     // Without geometry shaders there is no cube raster: cubes fall back to the first-hit march.
-    let (march, cubes) = if p.voxel_raster.is_some() { (march, cubes) } else { ([march, cubes].concat(), Vec::new()) };
+    let (march, cubes) = if voxel_raster.is_some() { (march, cubes) } else { ([march, cubes].concat(), Vec::new()) };
     let tf = i.volumes.tf_params();
     let shadow = match (i.shadow_map, i.data.shadow.as_ref(), i.scene) {
         (Some(map), Some(frame), Some(scene)) => {
@@ -176,14 +216,16 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                     let mut push = all[vi].raster_push(shadow_origin, &s.voxel, &tf);
                     push.voxel_size[3] = 1.0;
                     let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: None, push };
-                    if let Some(vs) = p.voxel_shadow.as_ref() {
+                    if let Some(vs) = voxel_shadow {
                         vs.add(g, inputs, &s.shadow);
                     }
                 }
                 // Point clouds too (drawn with the meshes: not when the mesh pass is off).
-                for (k, cloud) in scene.point_clouds.iter().filter(|c| c.casts_shadow && s.gbuffer.enabled).enumerate() {
-                    let inputs = PointShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, cloud, shadow_origin };
-                    p.point_shadow.add(g, inputs, &s.shadow);
+                if let Some(pp) = p.points.as_ref() {
+                    for (k, cloud) in scene.point_clouds.iter().filter(|c| c.casts_shadow && s.gbuffer.enabled).enumerate() {
+                        let inputs = PointShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, cloud, shadow_origin };
+                        pp.point_shadow.add(g, inputs, &s.shadow);
+                    }
                 }
             } else if let Some((tv, blocks)) = map.added {
                 // Only new voxels since the map was rendered: drawing them into it is exact.
@@ -193,7 +235,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                     let mut push = all[vi].raster_push(shadow_origin, &s.voxel, &tf);
                     push.voxel_size[3] = 1.0;
                     let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: Some(blocks.clone()), push };
-                    if let Some(vs) = p.voxel_shadow.as_ref() {
+                    if let Some(vs) = voxel_shadow {
                         vs.add(g, inputs, &s.shadow);
                     }
                 }
@@ -204,20 +246,20 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     };
     let mut gbuffer = p.gbuffer.add(g, GbufferInputs { scene: i.scene, frame: i.buffers, draws: &i.data.draws, parallax: s.parallax.push() }, &s.gbuffer);
     // Voxel volumes into the same G-buffer (none of these passes exists without volumes).
-    if !march.is_empty() {
+    if let (false, Some(vp)) = (march.is_empty(), vp) {
         let volumes = march.iter().map(|&k| (all[k], &handles[k], all[k].push(i.eye, &s.voxel, &tf, None))).collect();
-        p.volume_march.add(g, VolumeMarchInputs { gbuffer: &mut gbuffer, frame: i.buffers, volumes, near: i.data.constants.camera[0] });
+        vp.volume_march.add(g, VolumeMarchInputs { gbuffer: &mut gbuffer, frame: i.buffers, volumes, near: i.data.constants.camera[0] });
     }
-    if let Some(raster) = p.voxel_raster.as_ref() {
+    if let Some(raster) = voxel_raster {
         for (k, &vi) in cubes.iter().enumerate() {
             let v = all[vi];
             raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel, &tf) });
         }
     }
     // Point clouds into the same G-buffer (drawn with the meshes: off when the mesh pass is).
-    if let Some(scene) = i.scene.filter(|_| s.gbuffer.enabled) {
+    if let (Some(scene), Some(pp)) = (i.scene.filter(|_| s.gbuffer.enabled), p.points.as_ref()) {
         for (k, cloud) in scene.point_clouds.iter().enumerate() {
-            p.point_splat.add(g, PointSplatInputs { gbuffer: &mut gbuffer, frame: i.buffers, constants: &i.data.constants, index: k, cloud, eye: i.eye });
+            pp.point_splat.add(g, PointSplatInputs { gbuffer: &mut gbuffer, frame: i.buffers, constants: &i.data.constants, index: k, cloud, eye: i.eye });
         }
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
@@ -243,7 +285,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
     }
     // Accumulated (transfer-function) volumes over the lit image and the sky, before bloom.
-    if let (false, Some(vtf)) = (accum.is_empty(), i.volumes.tf.as_ref()) {
+    if let (false, Some(vtf), Some(vp)) = (accum.is_empty(), i.volumes.tf.as_ref(), vp) {
         // Shading uses the main (shadow-casting) directional light, else the first one.
         let is_dir = |l: &&crate::gpu_types::GpuLight| l.position[3] as u32 == crate::gpu_types::LIGHT_DIRECTIONAL;
         let main = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
@@ -254,7 +296,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             (Some(img), true) => Some(g.import("volume.tf.preintegrated", sampled_import(img))),
             _ => None,
         };
-        p.volume_accum.add(g, VolumeAccumInputs { hdr: &mut lit.hdr, depth: &gbuffer.depth, frame: i.buffers, volumes, table: &table, preintegrated: preint.as_ref() });
+        vp.volume_accum.add(g, VolumeAccumInputs { hdr: &mut lit.hdr, depth: &gbuffer.depth, frame: i.buffers, volumes, table: &table, preintegrated: preint.as_ref() });
     }
     // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
     let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));

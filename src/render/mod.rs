@@ -28,7 +28,7 @@ use crate::settings::RenderSettings;
 use crate::shaders::ShaderLibrary;
 use crate::vk::{raw as vk, Access, GfxResult, Gpu, Recorder, FRAMES_IN_FLIGHT};
 use extract::{extract, FrameData};
-use frame::{build_frame, FrameInputs, Passes, ShadowMapInput};
+use frame::{build_frame, FrameInputs, PassNeeds, Passes, PointPasses, ShadowMapInput, VoxelPasses};
 use frame_buffers::FrameBuffers;
 use passes::{debug_image::DebugImagePass, debug_view::DebugViewPass, fxaa::FxaaPass, gbuffer::GbufferPass, lighting::LightingPass, shadow::ShadowPass, ssao::SsaoPass, tonemap::TonemapPass};
 use scene_gpu::SceneGpu;
@@ -86,12 +86,7 @@ pub struct Renderer {
     terrain: Option<terrain_stream::TerrainStream>,
 }
 
-fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
-    // Passes whose pipelines need device features that may be missing (see
-    // `EnabledFeatures::disabled_message`, logged once when the device is created).
-    let f = gpu.device().features;
-    let raster = f.missing_for_voxel_raster().is_empty();
-    let voxelizer = f.missing_for_gpu_voxelizer().is_empty();
+fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format, needs: PassNeeds) -> GfxResult<Passes> {
     Ok(Passes {
         shadow: ShadowPass::new(gpu, shaders)?,
         gbuffer: GbufferPass::new(gpu, shaders)?,
@@ -105,22 +100,47 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         exposure: passes::exposure::ExposurePass::new(gpu, shaders)?,
         sky: passes::sky::SkyPass::new(gpu, shaders)?,
         light_cull: passes::light_cull::LightCullPass::new(gpu, shaders, output)?,
+        voxel: needs.voxel.then(|| build_voxel_passes(gpu, shaders)).transpose()?,
+        points: needs.points.then(|| build_point_passes(gpu, shaders)).transpose()?,
+    })
+}
+
+fn build_voxel_passes(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<VoxelPasses> {
+    // Passes whose pipelines need device features that may be missing (see
+    // `EnabledFeatures::disabled_message`, logged once when the device is created).
+    let f = gpu.device().features;
+    let raster = f.missing_for_voxel_raster().is_empty();
+    let voxelizer = f.missing_for_gpu_voxelizer().is_empty();
+    Ok(VoxelPasses {
         volume_build: passes::volume_build::VolumeBuildPass::new(gpu, shaders)?,
         volume_march: passes::volume_march::VolumeMarchPass::new(gpu, shaders)?,
         volume_accum: passes::volume_accum::VolumeAccumPass::new(gpu, shaders)?,
         voxel_raster: raster.then(|| passes::voxel_raster::VoxelRasterPass::new(gpu, shaders)).transpose()?,
         voxel_shadow: raster.then(|| passes::voxel_shadow::VoxelShadowPass::new(gpu, shaders)).transpose()?,
         voxelize_gpu: voxelizer.then(|| passes::voxelize_gpu::VoxelizeGpuPass::new(gpu, shaders)).transpose()?,
-        point_splat: passes::point_splat::PointSplatPass::new(gpu, shaders)?,
-        point_shadow: passes::point_shadow::PointShadowPass::new(gpu, shaders)?,
         voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,
     })
+}
+
+fn build_point_passes(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<PointPasses> {
+    Ok(PointPasses { point_splat: passes::point_splat::PointSplatPass::new(gpu, shaders)?, point_shadow: passes::point_shadow::PointShadowPass::new(gpu, shaders)? })
+}
+
+/// The descriptor-set layouts volumes are allocated against (the voxel passes' own).
+fn volume_layouts(vp: &VoxelPasses) -> volume_gpu::VolumeLayouts {
+    volume_gpu::VolumeLayouts {
+        march: vp.volume_march.volume_layout(),
+        accum: vp.volume_accum.volume_layout(),
+        // The cube raster's, or on a device without it the march layout (same three bindings;
+        // such sets are allocated but never bound).
+        raster: vp.voxel_raster.as_ref().map_or_else(|| vp.volume_march.volume_layout(), |p| p.volume_layout()),
+    }
 }
 
 impl Renderer {
     pub fn new(gpu: &Gpu, output_format: vk::Format) -> GfxResult<Self> {
         let shaders = ShaderLibrary::builtin()?;
-        let passes = build_passes(gpu, &shaders, output_format)?;
+        let passes = build_passes(gpu, &shaders, output_format, PassNeeds::default())?;
         let buffers = (0..FRAMES_IN_FLIGHT).map(|i| FrameBuffers::new(gpu, i)).collect::<GfxResult<Vec<_>>>()?;
         Ok(Self {
             gpu: gpu.clone(),
@@ -149,22 +169,42 @@ impl Renderer {
         })
     }
 
+    /// Creates the optional pass groups `needs` asks for that do not exist yet (their pipelines
+    /// are created here, once: a scene without voxels or point clouds never pays for them).
+    pub fn ensure_passes(&mut self, needs: PassNeeds) -> GfxResult<()> {
+        if needs.voxel && self.passes.voxel.is_none() {
+            self.passes.voxel = Some(build_voxel_passes(&self.gpu, &self.shaders)?);
+        }
+        if needs.points && self.passes.points.is_none() {
+            self.passes.points = Some(build_point_passes(&self.gpu, &self.shaders)?);
+        }
+        Ok(())
+    }
+
+    /// The optional pass groups this renderer has created.
+    pub fn pass_groups(&self) -> PassNeeds {
+        PassNeeds { voxel: self.passes.voxel.is_some(), points: self.passes.points.is_some() }
+    }
+
     /// Uploads `scene` (replacing the previous GPU copy only once the new one is complete).
     pub fn set_scene(&mut self, scene: &Scene, settings: &RenderSettings) -> GfxResult<()> {
+        let needs = PassNeeds::of(scene);
+        self.ensure_passes(needs)?;
         let gpu_scene = SceneGpu::new(&self.gpu, scene, settings.gbuffer.use_materials, self.passes.gbuffer.material_layout())?;
-        let layouts = volume_gpu::VolumeLayouts {
-            march: self.passes.volume_march.volume_layout(),
-            accum: self.passes.volume_accum.volume_layout(),
-            raster: self.raster_layout(),
-        };
-        self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, layouts, &settings.voxel, self.transfer_file.as_ref(), self.transfer_generation)?;
         self.terrain = None;
-        if let Some(src) = &scene.terrain {
-            let eye = extract::camera_of(scene).position;
-            let (mut t, v) = terrain_stream::TerrainStream::new(&self.gpu, src, eye, layouts)?;
-            t.volume_index = self.volumes.volumes.len();
-            self.volumes.volumes.push(v);
-            self.terrain = Some(t);
+        match self.passes.voxel.as_ref().filter(|_| needs.voxel) {
+            Some(vp) => {
+                let layouts = volume_layouts(vp);
+                self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, layouts, &settings.voxel, self.transfer_file.as_ref(), self.transfer_generation)?;
+                if let Some(src) = &scene.terrain {
+                    let eye = extract::camera_of(scene).position;
+                    let (mut t, v) = terrain_stream::TerrainStream::new(&self.gpu, src, eye, layouts)?;
+                    t.volume_index = self.volumes.volumes.len();
+                    self.volumes.volumes.push(v);
+                    self.terrain = Some(t);
+                }
+            }
+            None => self.volumes = volume_gpu::VolumesGpu::empty(),
         }
         self.scene = Some(gpu_scene);
         self.invalidate_shadow_map();
@@ -175,12 +215,6 @@ impl Renderer {
         Ok(())
     }
 
-    /// The layout of the volumes' raster sets: the cube raster's, or on a device without it the
-    /// march layout (same three bindings; such sets are allocated but never bound).
-    fn raster_layout(&self) -> vk::DescriptorSetLayout {
-        self.passes.voxel_raster.as_ref().map_or_else(|| self.passes.volume_march.volume_layout(), |p| p.volume_layout())
-    }
-
     /// Re-voxelizes the scene's meshes (GPU voxel source) in the next recorded frame.
     pub fn request_revoxelize(&mut self) {
         self.revoxelize_requested = true;
@@ -189,12 +223,10 @@ impl Renderer {
     /// (Re)creates the GPU voxel source from `scene`'s meshes at `resolution`. On error (e.g. a
     /// resolution above maxImageDimension3D) the previous source stays and is still drawn.
     pub fn set_gpu_voxel_source(&mut self, scene: &Scene, resolution: u32) -> GfxResult<()> {
-        let layouts = volume_gpu::VolumeLayouts {
-            march: self.passes.volume_march.volume_layout(),
-            accum: self.passes.volume_accum.volume_layout(),
-            raster: self.raster_layout(),
-        };
-        let Some(voxelizer) = self.passes.voxelize_gpu.as_ref() else {
+        self.ensure_passes(PassNeeds { voxel: true, points: false })?;
+        let vp = self.passes.voxel.as_ref().ok_or_else(|| crate::vk::GfxError::Invalid("voxel passes missing after ensure_passes".into()))?;
+        let layouts = volume_layouts(vp);
+        let Some(voxelizer) = vp.voxelize_gpu.as_ref() else {
             let missing = self.gpu.device().features.missing_for_gpu_voxelizer().join(" and ");
             let e = crate::vk::GfxError::Invalid(format!("GPU voxelization needs the device feature {missing}, which '{}' lacks", self.gpu.device().name()));
             self.gpu_voxel_error = Some((resolution, e.to_string()));
@@ -235,7 +267,7 @@ impl Renderer {
         if run && gpu_voxels::scene_key(scene) != src.scene_key {
             // The nodes moved: the voxelizer reads world-space vertices (new host-written
             // buffers; the old ones go to the deletion queue).
-            if let Some(voxelizer) = self.passes.voxelize_gpu.as_ref() {
+            if let Some(voxelizer) = self.passes.voxel.as_ref().and_then(|v| v.voxelize_gpu.as_ref()) {
                 src.update_geometry(&self.gpu, voxelizer, scene)?;
             }
         }
@@ -298,7 +330,7 @@ impl Renderer {
         let changed = self.shaders.poll_changes();
         if self.shaders.generation != self.shader_generation {
             self.shader_generation = self.shaders.generation;
-            match build_passes(&self.gpu, &self.shaders, self.output_format) {
+            match build_passes(&self.gpu, &self.shaders, self.output_format, self.pass_groups()) {
                 Ok(p) => {
                     // The GPU voxel source's sets came from the old pipelines: rebuilt on demand
                     // (the old one is destroyed after the frames in flight).

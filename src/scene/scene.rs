@@ -64,9 +64,52 @@ impl Default for Scene {
     }
 }
 
+/// CPU memory a scene's data holds, by kind (`Scene::cpu_bytes`; `voxen info SCENE`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SceneBytes {
+    /// Vertices and indices.
+    pub meshes: u64,
+    /// Decoded RGBA8 texels of the textures loaded so far.
+    pub textures: u64,
+    /// Voxel data of the volumes.
+    pub volumes: u64,
+    /// Positions, colours and normals of the point clouds.
+    pub points: u64,
+}
+
+impl SceneBytes {
+    pub fn total(&self) -> u64 {
+        self.meshes + self.textures + self.volumes + self.points
+    }
+}
+
 impl Scene {
     pub fn new(name: impl Into<String>) -> Self {
         Self { name: name.into(), ..Default::default() }
+    }
+
+    /// The bytes of the scene's vertex, index, texel, voxel and point data (not counting the
+    /// small per-object records: nodes, materials, lights).
+    pub fn cpu_bytes(&self) -> SceneBytes {
+        use std::mem::size_of_val;
+        let bytes = |n: usize| n as u64;
+        SceneBytes {
+            meshes: self.meshes.iter().map(|m| bytes(size_of_val(m.vertices.as_slice()) + size_of_val(m.indices.as_slice()))).sum(),
+            textures: self.textures.iter().flatten().map(|t| bytes(t.rgba8.len())).sum(),
+            volumes: self
+                .volumes
+                .iter()
+                .map(|v| match &v.data {
+                    super::volume::VolumeData::Color(c) => bytes(size_of_val(c.as_slice())),
+                    super::volume::VolumeData::Scalar(c) => bytes(size_of_val(c.as_slice())),
+                })
+                .sum(),
+            points: self
+                .point_clouds
+                .iter()
+                .map(|c| bytes(size_of_val(c.positions.as_slice()) + size_of_val(c.colors.as_slice()) + c.normals.as_ref().map_or(0, |n| size_of_val(n.as_slice()))))
+                .sum(),
+        }
     }
 
     /// Every mesh instance with its world transform (model base × node chain). Cycles and bad

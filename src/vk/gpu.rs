@@ -20,6 +20,9 @@ pub struct Shared {
     frame: AtomicU64,
     /// Highest frame number known to have finished on the GPU.
     completed: AtomicU64,
+    /// Names of the pipelines created on this device, in creation order (`voxen info SCENE`
+    /// and the tests that check a scene builds only what it needs).
+    pipelines: Mutex<Vec<String>>,
     // Declared last: dropped after the device.
     pub instance: Instance,
 }
@@ -52,6 +55,13 @@ impl Shared {
 
     pub fn validation(&self) -> &Arc<ValidationLog> {
         &self.instance.log
+    }
+
+    /// Records that pipeline `name` was created (called by `Pipeline::compute` / `graphics`).
+    pub(super) fn pipeline_created(&self, name: &str) {
+        if let Ok(mut p) = self.pipelines.lock() {
+            p.push(name.to_string());
+        }
     }
 }
 
@@ -103,6 +113,7 @@ impl Gpu {
                 deletion: Mutex::new(DeletionQueue::default()),
                 frame: AtomicU64::new(1),
                 completed: AtomicU64::new(0),
+                pipelines: Mutex::new(Vec::new()),
                 instance,
             }),
         })
@@ -179,7 +190,41 @@ impl Gpu {
         u
     }
 
+    /// Names of every pipeline created on this device so far (rebuilt ones repeat).
+    pub fn pipelines_created(&self) -> Vec<String> {
+        self.shared.pipelines.lock().map(|p| p.clone()).unwrap_or_default()
+    }
+
+    /// The live GPU allocations (name and bytes) and the bytes of device memory blocks the
+    /// allocator holds, from gpu-allocator's report.
+    pub fn memory_report(&self) -> GfxResult<MemoryReport> {
+        let r = self.shared.allocator()?.generate_report();
+        Ok(MemoryReport {
+            allocations: r.allocations.iter().map(|a| (a.name.clone(), a.size)).collect(),
+            allocated_bytes: r.total_allocated_bytes,
+            reserved_bytes: r.total_capacity_bytes,
+        })
+    }
+
     pub fn limits(&self) -> &vk::PhysicalDeviceLimits {
         &self.shared.device.properties.limits
+    }
+}
+
+/// What the GPU allocator holds (`Gpu::memory_report`).
+#[derive(Clone, Debug, Default)]
+pub struct MemoryReport {
+    /// Each live allocation's name (the buffer or image name given at creation) and size.
+    pub allocations: Vec<(String, u64)>,
+    /// Bytes of all live allocations.
+    pub allocated_bytes: u64,
+    /// Bytes of the device memory blocks backing them.
+    pub reserved_bytes: u64,
+}
+
+impl MemoryReport {
+    /// Bytes of the allocations whose name starts with one of `prefixes`.
+    pub fn bytes_named(&self, prefixes: &[&str]) -> u64 {
+        self.allocations.iter().filter(|(n, _)| prefixes.iter().any(|p| n.starts_with(p))).map(|(_, b)| b).sum()
     }
 }

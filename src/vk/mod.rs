@@ -29,7 +29,7 @@ pub use descriptors::DescriptorPool;
 pub use device::Device;
 pub use error::{GfxError, GfxResult, VkContext};
 pub use frame::{FrameRing, FRAMES_IN_FLIGHT};
-pub use gpu::Gpu;
+pub use gpu::{Gpu, MemoryReport};
 pub use image::{aspect_of, Image, ImageInfo, ImageView};
 pub use upload::mip_barrier;
 pub use instance::InstanceOptions;

@@ -172,6 +172,7 @@ impl Pipeline {
         destroy_modules(gpu, &[m]);
         let raw = res.map_err(|(_, e)| GfxError::Vk { call: "vkCreateComputePipelines", result: e })?[0];
         gpu.device().set_name(raw, name);
+        gpu.shared.pipeline_created(name);
         Ok(Self {
             shared: gpu.shared.clone(),
             raw,
@@ -288,6 +289,7 @@ impl Pipeline {
             }
         };
         gpu.device().set_name(raw, &desc.name);
+        gpu.shared.pipeline_created(&desc.name);
         Ok(Self {
             shared: gpu.shared.clone(),
             raw,
