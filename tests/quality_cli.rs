@@ -100,3 +100,19 @@ fn ctrl_c_keeps_the_samples_so_far() {
     assert!((1..100_000).contains(&spp), "{out}");
     assert!(dir.join("i.png").is_file() && dir.join("i.exr").is_file());
 }
+
+#[test]
+fn voxel_set_metric_compares_the_gpu_voxelizer_with_the_exact_one() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = voxen::scene::demo::demo_scene();
+    let a = voxen::quality::voxel_set::agreement(&gpu, &scene, 32).expect("agreement");
+    // The GPU set is a conservative superset of the exact set (tests/gpu_voxelize.rs): no
+    // false negatives, a few false positives (measured 0.02-0.05% on the demo at 64-256).
+    assert!(a.cpu > 500 && a.gpu >= a.cpu, "{a:?}");
+    assert_eq!(a.false_negative_rate(), 0.0, "{a:?}");
+    assert!(a.iou() > 0.99 && a.iou() <= 1.0, "{a:?}");
+    // A different resolution is a different set: the metric compares like with like.
+    let b = voxen::quality::voxel_set::agreement(&gpu, &scene, 64).expect("agreement 64");
+    assert!(b.cpu > 2 * a.cpu, "{a:?} {b:?}");
+    common::assert_clean(&gpu);
+}

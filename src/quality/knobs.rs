@@ -12,14 +12,25 @@ pub enum EffectMetric {
     AoRmse,
     /// Fraction of (shadow-light facing) pixels whose shadow state differs from ray-traced visibility.
     ShadowMismatch,
+    /// 1 - IoU of the GPU voxelizer's set against the exact CPU voxelizer's at the same resolution.
+    VoxelIouError,
 }
 
 impl EffectMetric {
+    /// Whether the Pareto front and the plots rank values by this metric (else by FLIP mean).
+    /// The voxel-set IoU measures the GPU voxelizer against the exact one at the *same*
+    /// resolution (a correctness figure, about 1 at every value); how well a resolution
+    /// approximates the meshes is the FLIP of its voxels against the reference image.
+    pub fn ranks(self) -> bool {
+        !matches!(self, EffectMetric::None | EffectMetric::VoxelIouError)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             EffectMetric::None => "",
             EffectMetric::AoRmse => "ao_rmse",
             EffectMetric::ShadowMismatch => "shadow_mismatch",
+            EffectMetric::VoxelIouError => "voxel_1-iou",
         }
     }
 }
@@ -138,6 +149,19 @@ pub const KNOBS: &[Knob] = &[
         metric: EffectMetric::None,
         preset: |_| None,
         doc: "every light per pixel or tiled light lists (exact: the error must not change)",
+    },
+    Knob {
+        name: "voxel.resolution",
+        values: &["32", "64", "128", "256"],
+        apply: |s, i| {
+            // The original's real-time mode: the meshes re-voxelized every frame and drawn as
+            // voxels only, so the pass time is the voxelizer's and FLIP is voxels vs meshes.
+            s.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: [32, 64, 128, 256][i], auto_refresh: true, hide_meshes: true };
+        },
+        passes: &["voxelize_gpu", "voxel_convert", "volume_occupancy", "voxel_faces", "volume_march", "voxel_raster"],
+        metric: EffectMetric::VoxelIouError,
+        preset: |_| None,
+        doc: "GPU voxelization of the meshes every frame, drawn voxels-only (1-IoU against the exact CPU voxelizer)",
     },
 ];
 

@@ -45,11 +45,11 @@ impl Row {
     /// (FLIP mean barely moves with a knob whose effect covers a small part of the frame),
     /// else FLIP mean.
     pub fn error(&self) -> f64 {
-        self.effect.map(|e| e as f64).unwrap_or(self.flip.mean as f64)
+        self.effect.filter(|_| self.metric.ranks()).map(|e| e as f64).unwrap_or(self.flip.mean as f64)
     }
 
     pub fn error_name(&self) -> &'static str {
-        if self.effect.is_some() {
+        if self.effect.is_some() && self.metric.ranks() {
             self.metric.name()
         } else {
             "FLIP mean"
@@ -125,6 +125,11 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
             EffectMetric::None => None,
             EffectMetric::AoRmse => Some(rmse(&engine_ao(hl, scene, s)?, &reference.ao)),
             EffectMetric::ShadowMismatch => Some(shadow_mismatch(&img, &unshadowed, &reference.sun_visibility, 3.0).0),
+            EffectMetric::VoxelIouError => {
+                let a = super::voxel_set::agreement(gpu, scene, s.gpu_voxels.resolution)?;
+                println!("{name:<8} voxel set {}: exact {} gpu {} IoU {:.4} false positives {:.3}% false negatives {:.3}%", s.gpu_voxels.resolution, a.cpu, a.gpu, a.iou(), 100.0 * a.false_positive_rate(), 100.0 * a.false_negative_rate());
+                Some((1.0 - a.iou()) as f32)
+            }
         };
         if let Some(dir) = &o.images {
             let stem = format!("{name}.{knob}.{value}").replace(['/', ' '], "_");
