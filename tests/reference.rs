@@ -138,3 +138,36 @@ fn reference_matches_the_engine_like_for_like() {
     assert!(mismatch < shadowed_fraction, "the shadow map puts shadows where rays find them: {mismatch} differ, {shadowed_fraction} shadowed");
     assert!(coarse_mismatch > mismatch * 1.3, "a 32-texel map misplaces more shadow: {coarse_mismatch} vs {mismatch}");
 }
+
+#[test]
+fn reference_voxels_are_the_exact_dda_first_hit_and_match_the_ray_march() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let path = assets.join("vox/ephtracy_voxel-model/vox/character/chr_knight.vox");
+    let scene = voxen::scene::load::load_scene_blocking(&path).expect("knight");
+    assert!(scene.meshes.is_empty() && scene.volumes.len() == 1);
+    let (w, h) = (160u32, 90u32);
+    // As `bench quality` compares: auto exposure off (it adapts over frames).
+    let s = voxen::quality::knobs::sweep_base(&RenderSettings::default());
+    let reference = render_simple(&scene, &s, (w, h), 16, 0);
+    let ref_img = reference.final_srgb8();
+    let _ = ref_img.save(common::out_dir().join("reference_knight.png"));
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    hl.renderer.set_scene(&scene, &s).expect("scene");
+    let engine = to_rgb(&hl.render(&scene, &s, 4).expect("render"));
+    let _ = engine.save(common::out_dir().join("reference_knight_engine.png"));
+    drop(hl);
+    common::assert_clean(&gpu);
+    let same = flip(&ref_img, &engine).0;
+    // Negative control: a reference without the voxels (voxel mode off: sky only).
+    let off = RenderSettings { voxel: voxen::settings::VoxelRenderSettings { mode: voxen::settings::VoxelRenderMode::Off, ..s.voxel }, ..s };
+    let empty = flip(&render_simple(&scene, &off, (w, h), 8, 0).final_srgb8(), &engine).0;
+    let covered = reference.final_srgb8().pixels().zip(render_simple(&scene, &off, (w, h), 1, 0).final_srgb8().pixels()).filter(|(a, b)| a != b).count();
+    println!("knight {w}x{h}: FLIP(reference, engine) mean {:.4} p95 {:.4}; without voxels {:.4}; {covered} pixels show voxels", same.mean, same.p95, empty.mean);
+    // Measured on lavapipe: mean 0.041, p95 0.22 (voxel edges: 16 spp against 1 spp + FXAA,
+    // and SSAO against ray-traced AO in the creases); without voxels 0.150 (the knight covers
+    // ~40% of the frame). The bound leaves 1.5x margin and stays far below the control.
+    assert!(covered > (w * h / 20) as usize, "the reference shows almost no voxels: {covered} pixels");
+    assert!(same.mean < 0.06, "reference and ray march disagree: FLIP mean {:.4}", same.mean);
+    assert!(empty.mean > 2.0 * same.mean, "the voxels do not matter to the comparison ({:.4} vs {:.4})", empty.mean, same.mean);
+}

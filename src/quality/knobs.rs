@@ -151,6 +151,15 @@ pub const KNOBS: &[Knob] = &[
         doc: "every light per pixel or tiled light lists (exact: the error must not change)",
     },
     Knob {
+        name: "voxel.steps",
+        values: &["8", "16", "32", "64", "512"],
+        apply: |s, i| s.voxel.max_steps = [8, 16, 32, 64, 512][i],
+        passes: &["volume_march"],
+        metric: EffectMetric::None,
+        preset: |_| Some(4),
+        doc: "ray-march iterations per pixel (voxel, brick or coarse-cell steps) against the exact CPU DDA first hit of the reference; only scenes with volumes (.vox, .dat, .nrrd) show it",
+    },
+    Knob {
         name: "voxel.resolution",
         values: &["32", "64", "128", "256"],
         apply: |s, i| {

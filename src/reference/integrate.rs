@@ -7,7 +7,8 @@
 #![deny(unsafe_code)]
 use super::geometry::{Faces, SceneGeometry};
 use super::shade::{fog_color, fog_factor, shade, sky};
-use super::surface::{covered, surface, Textures};
+use super::surface::{covered, surface, Surface, Textures};
+use super::volumes::{RefVolumes, VoxelHit};
 use crate::gpu_types::{FrameConstants, GpuLight, SkyPush};
 use crate::render::extract::extract;
 use crate::scene::Scene;
@@ -45,6 +46,8 @@ pub struct Reference<'s> {
     pub height: u32,
     pub seed: u64,
     pub geo: SceneGeometry,
+    /// The solid voxel volumes (exact DDA first hit).
+    pub volumes: RefVolumes<'s>,
     tex: Textures,
     frame: FrameConstants,
     lights: Vec<GpuLight>,
@@ -93,6 +96,7 @@ impl<'s> Reference<'s> {
         let data = extract(scene, width, height, settings, 0, 0.0);
         let cam = crate::render::extract::camera_of(scene);
         let geo = SceneGeometry::build(scene, cam.position);
+        let volumes = RefVolumes::new(scene, settings, cam.position);
         let tex = Textures::new(scene);
         let mut shadowed = vec![None; data.lights.len()];
         let mut sun_light = None;
@@ -111,7 +115,23 @@ impl<'s> Reference<'s> {
         }
         let sun = if settings.sky.enabled { crate::render::passes::sky::sun(&data.lights, sun_light, &settings.sky) } else { None };
         let inv_view_proj = Mat4::from_cols_array_2d(&data.constants.inv_view_proj);
-        Self { scene, settings: *settings, width, height, seed, geo, tex, frame: data.constants, lights: data.lights, sun, shadowed, sun_light, inv_view_proj }
+        Self { scene, settings: *settings, width, height, seed, geo, volumes, tex, frame: data.constants, lights: data.lights, sun, shadowed, sun_light, inv_view_proj }
+    }
+
+    /// The nearest surface along `o + d t` — a triangle (BVH) or a solid voxel (DDA) — and
+    /// what the G-buffer would hold there.
+    fn trace(&self, o: Vec3, d: Vec3, faces: Faces, cov: &dyn Fn(usize, Vec2) -> bool) -> Option<(f32, Surface)> {
+        let tri = self.geo.closest(o, d, 0.0, f32::INFINITY, faces, cov);
+        let limit = tri.map_or(f32::INFINITY, |h| h.t);
+        if let Some(v) = self.volumes.closest(o, d, 0.0, limit) {
+            return Some((v.t, voxel_surface(&v)));
+        }
+        tri.map(|h| (h.t, surface(self.scene, &self.tex, &self.geo, &h, d, self.settings.gbuffer.use_materials)))
+    }
+
+    /// No triangle and no solid voxel in `[tmin, tmax]`.
+    fn unoccluded(&self, o: Vec3, d: Vec3, tmin: f32, tmax: f32, cov: &dyn Fn(usize, Vec2) -> bool) -> bool {
+        self.geo.unoccluded(o, d, tmin, tmax, cov) && self.volumes.unoccluded(o, d, tmin, tmax)
     }
 
     fn ray_eps(&self, p: Vec3) -> f32 {
@@ -160,13 +180,12 @@ impl<'s> Reference<'s> {
         let (o, d) = self.camera_ray(Vec2::new(x as f32 + jx, y as f32 + jy));
         let cover_u = r(0);
         let cov = |tri: usize, b: Vec2| covered(self.scene, &self.tex, &self.geo, tri, b, cover_u);
-        let Some(hit) = self.geo.closest(o, d, 0.0, f32::INFINITY, Faces::CullBack, &cov) else {
+        let Some((t, surf)) = self.trace(o, d, Faces::CullBack, &cov) else {
             acc.rest += self.sky(d);
             return;
         };
         acc.geo += 1;
-        let pos = o + d * hit.t;
-        let surf = surface(self.scene, &self.tex, &self.geo, &hit, d, self.settings.gbuffer.use_materials);
+        let pos = o + d * t;
         let eps = self.ray_eps(pos);
         let origin = pos + surf.ng * eps;
         let view = (-pos).normalize_or(-d);
@@ -175,7 +194,7 @@ impl<'s> Reference<'s> {
         let shaded = shade(&self.frame, &self.lights, &surf, pos, view, |i, ld, dist| {
             let Some(k) = self.shadowed.get(i).copied().flatten() else { return 1.0 };
             let front = ld.dot(surf.ng) > 0.0;
-            let visible = front && self.geo.unoccluded(origin, ld, 0.0, if dist.is_finite() { dist - 2.0 * eps } else { f32::INFINITY }, &cov);
+            let visible = front && self.unoccluded(origin, ld, 0.0, if dist.is_finite() { dist - 2.0 * eps } else { f32::INFINITY }, &cov);
             // Samples lit from behind their geometric face (a normal map tilts n towards the
             // light) are dark here but not a shadow-map question: not counted in the
             // shadow-state statistics.
@@ -196,21 +215,20 @@ impl<'s> Reference<'s> {
         // about the G-buffer normal; directions below the geometric surface are occluded.
         let radius = self.settings.ssao.radius.max(1e-4);
         let ad = cosine_dir(surf.n, Vec2::new(r(1), r(2)));
-        if ad.dot(surf.ng) > 0.0 && self.geo.unoccluded(origin, ad, 0.0, radius, &cov) {
+        if ad.dot(surf.ng) > 0.0 && self.unoccluded(origin, ad, 0.0, radius, &cov) {
             acc.ao_vis += 1.0;
         }
         // One diffuse bounce: L = albedo_d * L_o(bounce hit) with cosine sampling (the BRDF's
         // 1/pi cancels the pdf's), L_o = direct light (same visibility rule) + emission.
         let bd = cosine_dir(surf.n, Vec2::new(r(3), r(4)));
         if bd.dot(surf.ng) > 0.0 {
-            if let Some(h2) = self.geo.closest(origin, bd, 0.0, f32::INFINITY, Faces::Both, &cov) {
-                let p2 = origin + bd * h2.t;
-                let s2 = surface(self.scene, &self.tex, &self.geo, &h2, bd, self.settings.gbuffer.use_materials);
+            if let Some((t2, s2)) = self.trace(origin, bd, Faces::Both, &cov) {
+                let p2 = origin + bd * t2;
                 let e2 = self.ray_eps(p2);
                 let o2 = p2 + s2.ng * e2;
                 let sh2 = shade(&self.frame, &self.lights, &s2, p2, -bd, |i, ld, dist| {
                     let Some(k) = self.shadowed.get(i).copied().flatten() else { return 1.0 };
-                    let visible = ld.dot(s2.ng) > 0.0 && self.geo.unoccluded(o2, ld, 0.0, if dist.is_finite() { dist - 2.0 * e2 } else { f32::INFINITY }, &cov);
+                    let visible = ld.dot(s2.ng) > 0.0 && self.unoccluded(o2, ld, 0.0, if dist.is_finite() { dist - 2.0 * e2 } else { f32::INFINITY }, &cov);
                     1.0 - k * (1.0 - visible as u32 as f32)
                 });
                 let diffuse = if self.frame.counts[1] == 3 { surf.albedo * (1.0 - surf.metallic) } else { surf.albedo };
@@ -218,4 +236,10 @@ impl<'s> Reference<'s> {
             }
         }
     }
+}
+
+/// What `write_voxel_gbuffer` (shaders/include/volume.glsl) stores for a voxel: diffuse with a
+/// little specular (0.1, shininess 16, roughness 0.8), no metal, no occlusion map, no emission.
+fn voxel_surface(v: &VoxelHit) -> Surface {
+    Surface { albedo: v.albedo.clamp(Vec3::ZERO, Vec3::ONE), spec: 0.1, shininess: 16.0, metallic: 0.0, roughness: 0.8, occlusion: 1.0, emissive: Vec3::ZERO, n: v.n, ng: v.ng }
 }

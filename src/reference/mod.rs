@@ -8,6 +8,7 @@
 //!
 //! - `geometry`: triangles + BVH (obvhs CWBVH); `surface`: the G-buffer values of a hit;
 //! - `shade`: CPU mirror of the lighting pass and the sky; `tonemap`: of the tonemap pass;
+//! - `volumes`: the exact CPU DDA first hit on the scene's solid voxel volumes;
 //! - `integrate`: the per-pixel sampling loop; `output`: images, EXR/PNG files.
 #![deny(unsafe_code)]
 pub mod geometry;
@@ -16,6 +17,7 @@ pub mod output;
 pub mod shade;
 pub mod surface;
 pub mod tonemap;
+pub mod volumes;
 
 pub use integrate::{PixelAcc, Reference};
 pub use output::ReferenceImages;

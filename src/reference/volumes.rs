@@ -1,0 +1,237 @@
+//! The scene's voxel volumes for the reference renderer: the exact first hit of the CPU DDA
+//! (`voxel::dda::raycast`, Amanatides & Woo 1987) with the solid rule, normals and albedo of
+//! `volume_march.frag` — colour volumes: any alpha, the entry face's normal, the voxel's colour;
+//! scalar (iso) volumes: value ≥ iso, the central-difference gradient (as the shader, without
+//! its clip-face case) and the transfer function's colour at the iso value. Which volumes are
+//! solid follows `frame::voxel_pass_lists`: all of them, except scalar volumes in a projection
+//! mode (accumulate, MIP, MinIP, average), which the engine composites over the lit image and the
+//! reference does not model yet. The ray march's own limit (`max_steps`) is not applied: this is
+//! the ground truth it approximates. Volume clipping is not modelled.
+#![deny(unsafe_code)]
+use crate::render::volume_tf::{effective_tf, effective_window};
+use crate::scene::transfer::TfTable;
+use crate::scene::volume::{SceneVolume, VolumeData};
+use crate::scene::Scene;
+use crate::settings::{RenderSettings, VoxelRenderMode};
+use crate::voxel::dda::{raycast, Ray};
+use crate::voxel::storage::{Voxel, VoxelRead};
+use glam::{DVec3, Mat3, Vec3};
+
+/// A first hit on a voxel (camera-relative space, as the triangles).
+#[derive(Clone, Copy, Debug)]
+pub struct VoxelHit {
+    pub t: f32,
+    /// Shading normal (the gradient for scalar volumes) and the entry face's normal.
+    pub n: Vec3,
+    pub ng: Vec3,
+    /// Linear albedo.
+    pub albedo: Vec3,
+}
+
+struct RefVolume<'s> {
+    v: &'s SceneVolume,
+    /// Camera-relative position of voxel (0,0,0)'s corner.
+    origin: Vec3,
+    voxel_size: Vec3,
+    rot: Mat3,
+    /// Scalar solid threshold in 16-bit units (value ≥ it), colour: alpha > 0.
+    iso16: u32,
+    iso_albedo: Vec3,
+}
+
+impl VoxelRead for RefVolume<'_> {
+    fn dims(&self) -> [u32; 3] {
+        self.v.dims
+    }
+
+    fn get(&self, p: [u32; 3]) -> Option<Voxel> {
+        let i = self.index(p)?;
+        match &self.v.data {
+            VolumeData::Color(c) => c.get(i).filter(|c| c[3] > 0).map(|&rgba| Voxel { rgba, normal: 0 }),
+            VolumeData::Scalar(s) => s.get(i).filter(|&&x| x as u32 >= self.iso16).map(|_| Voxel { rgba: [255; 4], normal: 0 }),
+        }
+    }
+
+    fn for_each_occupied(&self, f: &mut dyn FnMut([u32; 3], Voxel)) {
+        let d = self.v.dims;
+        for z in 0..d[2] {
+            for y in 0..d[1] {
+                for x in 0..d[0] {
+                    if let Some(v) = self.get([x, y, z]) {
+                        f([x, y, z], v);
+                    }
+                }
+            }
+        }
+    }
+
+    fn count(&self) -> usize {
+        let mut n = 0;
+        self.for_each_occupied(&mut |_, _| n += 1);
+        n
+    }
+
+    fn memory_bytes(&self) -> usize {
+        0
+    }
+}
+
+fn srgb_to_linear(c: u8) -> f32 {
+    let c = c as f32 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+impl RefVolume<'_> {
+    fn index(&self, p: [u32; 3]) -> Option<usize> {
+        let d = self.v.dims;
+        (p[0] < d[0] && p[1] < d[1] && p[2] < d[2]).then(|| (p[2] as usize * d[1] as usize + p[1] as usize) * d[0] as usize + p[0] as usize)
+    }
+
+    fn scalar(&self, p: [i64; 3]) -> f32 {
+        let d = self.v.dims;
+        let c = |k: usize| p[k].clamp(0, d[k] as i64 - 1) as u32;
+        match (&self.v.data, self.index([c(0), c(1), c(2)])) {
+            (VolumeData::Scalar(s), Some(i)) => s.get(i).map_or(0.0, |&x| x as f32 / 65535.0),
+            _ => 0.0,
+        }
+    }
+
+    /// The ray (camera-relative `o + d t`) in volume space (voxel units, same `t`).
+    fn local_ray(&self, o: Vec3, d: Vec3) -> Ray {
+        let inv = self.rot.transpose();
+        let lo = inv * (o - self.origin) / self.voxel_size;
+        let ld = inv * d / self.voxel_size;
+        Ray { origin: lo.to_array(), dir: ld.to_array() }
+    }
+
+    fn hit(&self, o: Vec3, d: Vec3, tmin: f32, tmax: f32) -> Option<VoxelHit> {
+        let h = raycast(self, &self.local_ray(o, d), tmin, tmax)?;
+        let face = Vec3::new(h.normal[0] as f32, h.normal[1] as f32, h.normal[2] as f32);
+        // A ray starting inside a solid voxel: facing the ray, as the shader.
+        let ng = if face == Vec3::ZERO { -d.normalize_or(Vec3::Z) } else { (self.rot * face).normalize_or(Vec3::Y) };
+        let p = h.voxel.map(|x| x as i64);
+        let (n, albedo) = match &self.v.data {
+            VolumeData::Color(_) => {
+                let c = self.get(h.voxel).map_or([255; 4], |v| v.rgba);
+                (ng, Vec3::new(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2])))
+            }
+            VolumeData::Scalar(_) => {
+                let diff = |k: usize| {
+                    let (mut a, mut b) = (p, p);
+                    a[k] += 1;
+                    b[k] -= 1;
+                    (self.scalar(a) - self.scalar(b)) / self.voxel_size[k]
+                };
+                let g = self.rot * Vec3::new(diff(0), diff(1), diff(2));
+                (if g.length() > 1e-6 { -g.normalize() } else { ng }, self.iso_albedo)
+            }
+        };
+        Some(VoxelHit { t: h.t, n, ng, albedo })
+    }
+}
+
+/// The solid volumes of a scene, relative to the camera at `eye`.
+pub struct RefVolumes<'s> {
+    list: Vec<RefVolume<'s>>,
+}
+
+impl<'s> RefVolumes<'s> {
+    pub fn new(scene: &'s Scene, settings: &RenderSettings, eye: DVec3) -> Self {
+        let s = &settings.voxel;
+        let tf = effective_tf(s, None);
+        let iso_albedo = Vec3::from(TfTable::from_tf(&tf).albedo_at(s.iso, effective_window(s, &tf)));
+        let solid = |v: &SceneVolume| match s.mode {
+            VoxelRenderMode::Off => false,
+            VoxelRenderMode::Cubes => true,
+            VoxelRenderMode::RayMarch => !(matches!(v.data, VolumeData::Scalar(_)) && s.scalar.is_projection()),
+        };
+        let list = scene
+            .volumes
+            .iter()
+            .filter(|v| solid(v))
+            .map(|v| RefVolume {
+                v,
+                origin: (v.origin - eye).as_vec3(),
+                voxel_size: v.voxel_size.as_vec3(),
+                rot: v.rotation.as_mat3(),
+                iso16: (s.iso.clamp(0.0, 1.0) * 65535.0).ceil() as u32,
+                iso_albedo,
+            })
+            .collect();
+        Self { list }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    /// The nearest voxel hit in `[tmin, tmax]`.
+    pub fn closest(&self, o: Vec3, d: Vec3, tmin: f32, tmax: f32) -> Option<VoxelHit> {
+        let mut best: Option<VoxelHit> = None;
+        for v in &self.list {
+            let limit = best.map_or(tmax, |b| b.t);
+            if let Some(h) = v.hit(o, d, tmin, limit) {
+                best = Some(h);
+            }
+        }
+        best
+    }
+
+    pub fn unoccluded(&self, o: Vec3, d: Vec3, tmin: f32, tmax: f32) -> bool {
+        self.list.iter().all(|v| raycast(v, &v.local_ray(o, d), tmin, tmax).is_none())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::volume::SceneVolume;
+
+    fn cube_scene() -> Scene {
+        // A 4³ colour volume with one red voxel at (1, 2, 3), voxels of 0.5 at (10, 0, 0).
+        let mut data = vec![[0u8; 4]; 64];
+        data[(3 * 4 + 2) * 4 + 1] = [255, 0, 0, 255];
+        let mut scene = Scene::new("t");
+        scene.volumes.push(SceneVolume {
+            name: "v".into(),
+            dims: [4, 4, 4],
+            origin: DVec3::new(10.0, 0.0, 0.0),
+            voxel_size: DVec3::splat(0.5),
+            data: VolumeData::Color(data),
+            value_range: (0.0, 1.0),
+            rotation: glam::DMat3::IDENTITY,
+        });
+        scene
+    }
+
+    #[test]
+    fn first_hit_matches_the_voxel_box() {
+        let scene = cube_scene();
+        let vols = RefVolumes::new(&scene, &RenderSettings::default(), DVec3::ZERO);
+        // The red voxel covers x 10.5..11, y 1..1.5, z 1.5..2. A ray along +x at its centre.
+        let h = vols.closest(Vec3::new(0.0, 1.25, 1.75), Vec3::X, 0.0, f32::INFINITY).expect("hit");
+        assert!((h.t - 10.5).abs() < 1e-4, "{h:?}");
+        assert_eq!(h.ng, Vec3::NEG_X);
+        assert!((h.albedo - Vec3::X).length() < 1e-6);
+        // Beside it: a miss; and occlusion agrees with the hit.
+        assert!(vols.closest(Vec3::new(0.0, 0.25, 1.75), Vec3::X, 0.0, f32::INFINITY).is_none());
+        assert!(!vols.unoccluded(Vec3::new(0.0, 1.25, 1.75), Vec3::X, 0.0, 20.0));
+        assert!(vols.unoccluded(Vec3::new(0.0, 1.25, 1.75), Vec3::X, 0.0, 10.4));
+        // The camera moves: the same world ray from a camera at (5, 0, 0).
+        let moved = RefVolumes::new(&scene, &RenderSettings::default(), DVec3::new(5.0, 0.0, 0.0));
+        let h2 = moved.closest(Vec3::new(-5.0, 1.25, 1.75), Vec3::X, 0.0, f32::INFINITY).expect("hit");
+        assert!((h2.t - 10.5).abs() < 1e-4);
+    }
+
+    #[test]
+    fn voxels_off_means_no_solid_volume() {
+        let scene = cube_scene();
+        let mut s = RenderSettings::default();
+        s.voxel.mode = VoxelRenderMode::Off;
+        assert!(RefVolumes::new(&scene, &s, DVec3::ZERO).is_empty());
+    }
+}
