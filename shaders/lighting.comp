@@ -1,6 +1,6 @@
 #version 460
 // Lighting pass, compiled once per valid feature key (src/shaders/variants.rs: WITH_SHADOWS,
-// WITH_SHADOW_ATLAS, WITH_AO, WITH_TILES defined or not; render::passes::lighting::LightingFeatures):
+// WITH_SHADOW_ATLAS, WITH_AO, WITH_TILES, WITH_IBL defined or not; render::passes::lighting::LightingFeatures):
 // a disabled feature has no binding at all (no dummy images).
 // Deferred Blinn-Phong (or Phong, as the original engine) or Cook-Torrance PBR (brdf.glsl) over
 // every light, or with WITH_TILES over the pixel's tile list (light_cull.comp); positions from
@@ -117,6 +117,15 @@ layout(set = 0, binding = 10) uniform sampler2D ao_tex;
 // Per-tile light lists from light_cull.comp (layout in include/light_tiles.glsl).
 layout(set = 0, binding = 11) uniform usampler2D light_tiles;
 #endif
+#ifdef WITH_IBL
+// Image-based lighting (render::passes::ibl): prefiltered specular cube (roughness mips), 9 SH
+// irradiance coefficients, split-sum BRDF LUT; replaces the flat scene ambient.
+#include "ibl_shade.glsl"
+layout(set = 0, binding = 20) uniform sampler2DArray ibl_spec;
+layout(set = 0, binding = 21) uniform sampler2D ibl_sh;
+layout(set = 0, binding = 22) uniform sampler2D ibl_lut;
+layout(push_constant) uniform IblBlock { IblPush p; } ibl_push;
+#endif
 
 // Background until the skybox pass exists: the background colour towards the zenith, paler at
 // the horizon, darker below it.
@@ -167,6 +176,10 @@ void main() {
     float roughness = mat.b;
     vec3 amb_response = pbr ? pbr_ambient(albedo, metallic) : albedo;
     vec3 color = frame.f.ambient.rgb * amb_response * ao;
+#ifdef WITH_IBL
+    color = ao * (pbr ? ibl_pbr(ibl_spec, ibl_sh, ibl_lut, ibl_push.p.params, n, v, albedo, metallic, roughness)
+                      : ibl_lambert(ibl_sh, ibl_push.p.params, n, albedo));
+#endif
     uint count = frame.f.counts.x;
 #ifdef WITH_TILES
     ivec2 tile = (p / TILE_SIZE) * TILE_SIZE;

@@ -260,6 +260,17 @@ pub struct SkyPush {
     pub params: [f32; 4],
 }
 const _: () = assert!(std::mem::size_of::<SkyPush>() == 48);
+
+/// Push constants of the IBL passes and of the lighting pass's `WITH_IBL` variant.
+/// ibl_specular: x roughness, y samples, z source side, w source mips. ibl_sh: x mip read, y its
+/// side. ibl_brdf_lut: x samples. lighting: x specular scale, y diffuse scale, z the specular
+/// map's last mip (roughness 1), w unused.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct IblPush {
+    pub params: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<IblPush>() == 16);
 /// Push constants of the voxel passes (volume_march, volume_accum, voxel_raster, voxel_faces,
 /// volume_occupancy). Volume space: voxel `v` covers `[v, v+1]`; world (camera-relative) =
 /// `origin + v * voxel_size` (the origin is subtracted from the camera in f64 on the CPU).

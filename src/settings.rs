@@ -2,6 +2,9 @@
 #![deny(unsafe_code)]
 use serde::{Deserialize, Serialize};
 
+pub mod ibl;
+pub use ibl::IblSettings;
+
 /// What the output shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum View {
@@ -398,6 +401,9 @@ pub struct RenderSettings {
     /// Scene voxel source: GPU voxelization of the scene's meshes inside the frame.
     #[serde(default)]
     pub gpu_voxels: GpuVoxelSettings,
+    /// Image-based lighting from the sky (off by default).
+    #[serde(default)]
+    pub ibl: IblSettings,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -143,6 +143,8 @@ fn block_sizes_match_reflection() {
         (gen::sky_comp::SPIRV, std::mem::size_of::<SkyPush>(), "sky.comp"),
         (gen::sky_cubemap_comp::SPIRV, std::mem::size_of::<SkyPush>(), "sky_cubemap.comp"),
         (gen::debug_view_frag::SPIRV, std::mem::size_of::<DebugPush>(), "debug_view.frag"),
+        (gen::ibl_specular_comp::SPIRV, std::mem::size_of::<IblPush>(), "ibl_specular.comp"),
+        (gen::ibl_capture_comp::SPIRV, std::mem::size_of::<SkyPush>(), "ibl_capture.comp"),
     ] {
         let r = rspirv_reflect::Reflection::new_from_spirv(spv).expect("reflect");
         let pc = r.get_push_constant_range().expect("push range").expect("has push constants");
@@ -279,6 +281,7 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
         layout!(BloomPush { params, weights }),
         layout!(ExposurePush { params, flags }),
         layout!(SkyPush { sun_dir, sun_color, params }),
+        layout!(IblPush { params }),
         layout!(VolumePush { origin, voxel_size, dims, params, iso_color, clip_lo, clip_hi, clip_plane }),
         layout!(VoxelShadowPush { light_view_proj, origin, voxel_size, params }),
         layout!(VolumeBuildPush { dims, params, lo, hi, lists, local }),

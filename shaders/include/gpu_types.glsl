@@ -132,6 +132,9 @@ struct SkyPush {
     vec4 sun_color;
     vec4 params;
 };
+struct IblPush {
+    vec4 params;
+};
 struct VolumePush {
     vec4 origin;
     vec4 voxel_size;

@@ -17,6 +17,9 @@ pub struct PostArgs {
     /// Sky from six cubemap faces: +X -X +Y -Y +Z -Z.
     #[arg(long = "sky-cubemap", num_args = 6, value_names = ["PX", "NX", "PY", "NY", "PZ", "NZ"])]
     pub sky_cubemap: Option<Vec<PathBuf>>,
+    /// Image-based lighting from the sky (prefiltered specular + SH diffuse irradiance).
+    #[arg(long)]
+    pub ibl: bool,
 }
 
 pub fn parse_quality(s: &str) -> Result<Quality, String> {
@@ -28,6 +31,7 @@ impl PostArgs {
     pub fn settings(&self) -> RenderSettings {
         let mut s = self.quality.map(RenderSettings::preset).unwrap_or_default();
         s.tonemap.lut |= self.lut.is_some();
+        s.ibl.enabled |= self.ibl;
         s
     }
 

@@ -48,6 +48,13 @@ pub enum PassId {
     TerrainUpload,
     /// Clears history / persistent images before their first read (prologue of the graph).
     HistoryClear,
+    /// Image-based lighting: the sky into a cube, its box mips (level n), the GGX-prefiltered
+    /// specular cube (roughness mip n), the SH irradiance and the BRDF LUT (`passes::ibl`).
+    IblCapture,
+    IblDownsample(u8),
+    IblSpecular(u8),
+    IblSh,
+    IblBrdfLut,
     Other(&'static str),
 }
 
@@ -91,6 +98,11 @@ impl PassId {
             TerrainShift => "terrain.shift",
             TerrainUpload => "terrain.upload",
             HistoryClear => "history.clear",
+            IblCapture => "ibl.capture",
+            IblDownsample(_) => "ibl.downsample",
+            IblSpecular(_) => "ibl.specular",
+            IblSh => "ibl.sh",
+            IblBrdfLut => "ibl.brdf_lut",
             Other(s) => s,
         }
     }
@@ -101,6 +113,7 @@ impl PassId {
         match *self {
             VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) => i as u32,
             BloomBlur { level, .. } => level as u32,
+            IblDownsample(l) | IblSpecular(l) => l as u32,
             _ => 0,
         }
     }
@@ -119,6 +132,8 @@ impl PassId {
             VolumeOccupancyCoarse(_) => VolumeOccupancyCoarse(i16),
             VoxelFaces(_) => VoxelFaces(i16),
             BloomBlur { vertical, .. } => BloomBlur { vertical, level: i.min(255) as u8 },
+            IblDownsample(_) => IblDownsample(i.min(255) as u8),
+            IblSpecular(_) => IblSpecular(i.min(255) as u8),
             other => other,
         }
     }
@@ -175,6 +190,11 @@ const NAMED: &[PassId] = &[
     PassId::TerrainShift,
     PassId::TerrainUpload,
     PassId::HistoryClear,
+    PassId::IblCapture,
+    PassId::IblDownsample(0),
+    PassId::IblSpecular(0),
+    PassId::IblSh,
+    PassId::IblBrdfLut,
 ];
 
 /// A known base name maps to its variant (index 0); anything else is `Other`.

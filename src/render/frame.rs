@@ -15,6 +15,7 @@ use super::passes::tonemap::{TonemapInputs, TonemapPass};
 use super::passes::bloom::BloomPass;
 use super::passes::exposure::{ExposureInput, ExposurePass};
 use super::passes::sky::{SkyInputs, SkyPass};
+use super::passes::ibl::{lighting_push, IblInputs};
 use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
 use super::passes::volume_accum::{VolumeAccumInputs, VolumeAccumPass};
@@ -58,6 +59,7 @@ pub struct Passes {
     pub point_splat: PointSplatPass,
     pub point_shadow: PointShadowPass,
     pub voxel_convert: VoxelConvertPass,
+    pub ibl: super::passes::ibl::IblPass,
 }
 
 /// The persistent shadow map this frame (a graph `persistent` image of this size), and whether
@@ -92,6 +94,8 @@ pub struct FrameInputs<'a> {
     /// The streamed terrain and this frame's plan for its volume: its passes (uploads, shift,
     /// region rebuilds) import the volume instead of `VolumeGpu::import`.
     pub terrain: Option<(&'a TerrainStream, FramePlan)>,
+    /// Image-based lighting: the sky changed since its persistent maps were made.
+    pub ibl_recompute: bool,
 }
 
 /// Which of `all` (the scene's volumes, then the GPU-voxelized scene at `gpu`, a colour volume)
@@ -222,6 +226,12 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));
+    // The loaded sky (for the sky pass and the IBL capture).
+    let sky_texture = if s.sky.enabled || s.ibl.enabled { i.post.sky.as_ref().map(|(img, kind)| (g.import("post.sky", sampled_import(img)), *kind)) } else { None };
+    let ibl = s.ibl.enabled.then(|| {
+        let inputs = IblInputs { frame: i.buffers, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)), recompute: i.ibl_recompute };
+        p.ibl.add(g, inputs, &s.sky)
+    });
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
     let mut lit = p.lighting.add(
         g,
@@ -233,13 +243,13 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             shadow_atlas: i.data.shadow.as_ref().map(|sh| sh.cells.len() > 1 || sh.constants.spot[0] > 0.0).unwrap_or(false),
             ao: ssao.as_ref().map(|a| &a.ao),
             tiles: tiles.as_ref(),
+            ibl: ibl.as_ref().map(|o| (o, lighting_push(&s.ibl))),
         },
     );
     if s.sky.enabled {
-        let texture = i.post.sky.as_ref().map(|(img, kind)| (g.import("post.sky", sampled_import(img)), *kind));
         // camera_offset.w: the shadow-casting directional light's index, -1 when only spots cast.
         let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
-        let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: texture.as_ref().map(|(h, k)| (h, *k)) };
+        let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)) };
         p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
     }
     // Accumulated (transfer-function) volumes over the lit image and the sky, before bloom.

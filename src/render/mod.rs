@@ -19,6 +19,7 @@ pub mod volume_tf;
 pub mod shadow_setup;
 pub mod accessors;
 pub mod brdf;
+pub mod ibl;
 pub mod cascade_setup;
 pub mod gpu_voxels;
 
@@ -64,6 +65,9 @@ pub struct Renderer {
     /// Key of what the persistent shadow map ("shadow.map", owned by the graph executor) holds
     /// (None: must be re-rendered).
     shadow_key: Option<u64>,
+    /// Key of the sky the persistent IBL maps ("ibl.specular", "ibl.sh") were made from (None:
+    /// recompute).
+    ibl_key: Option<u64>,
     /// LUT and sky images (identity LUT, procedural sky until `set_post_assets`).
     post: post_assets::PostImages,
     /// Auto exposure: the time of the frame that last adapted the persistent state image
@@ -114,7 +118,18 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         point_splat: passes::point_splat::PointSplatPass::new(gpu, shaders)?,
         point_shadow: passes::point_shadow::PointShadowPass::new(gpu, shaders)?,
         voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,
+        ibl: passes::ibl::IblPass::new(gpu, shaders)?,
     })
+}
+
+/// What the IBL capture reads: the background colour (the procedural sky), the loaded sky
+/// (its generation), its intensity and rotation. The sun disc is not captured (the sun is the
+/// directional light), so moving the sun does not recompute the maps.
+fn ibl_sky_key(background: [f32; 4], s: &RenderSettings, sky_generation: u64) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    (background.map(f32::to_bits), sky_generation, s.sky.texture_intensity.to_bits(), s.sky.rotation_deg.to_bits()).hash(&mut h);
+    h.finish()
 }
 
 impl Renderer {
@@ -136,6 +151,7 @@ impl Renderer {
             pipeline_error: None,
             rebind_materials: false,
             shadow_key: None,
+            ibl_key: None,
             post: post_assets::PostImages::new(gpu)?,
             exposure_time: None,
             volumes: volume_gpu::VolumesGpu::empty(),
@@ -377,6 +393,7 @@ impl Renderer {
             }
         }
         self.buffers[slot].write(&self.gpu, &data)?;
+        let ibl_key = settings.ibl.enabled.then(|| ibl_sky_key(data.constants.background, settings, self.post.generation));
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
         self.stats.lights = data.lights.len();
@@ -402,13 +419,17 @@ impl Renderer {
         };
         // The queued volume builds are recorded in the first frame that draws voxels.
         let builds = if settings.voxel.mode != crate::settings::VoxelRenderMode::Off { std::mem::take(&mut self.volumes.pending_builds) } else { Vec::new() };
+        let ibl_recompute = match ibl_key {
+            Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key),
+            None => false,
+        };
         let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, .. } = self;
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = executor.graph(extent);
         let mut out = g.import("output", target);
         // The terrain's uploads and rebuilds replace its volume's import (before every reader).
         let terrain = terrain.as_ref().zip(terrain_plan);
-        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain };
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, ibl_recompute };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
@@ -466,6 +487,7 @@ impl Renderer {
             eye,
             gpu_voxels: gpu_voxels_in.filter(|(src, now)| src.voxelized || *now),
             terrain: None,
+            ibl_recompute: settings.ibl.enabled && self.ibl_key.is_none(),
         };
         build_frame(&mut g, inputs, &mut out);
         g.export(&out, final_access);

@@ -133,6 +133,8 @@ pub fn load_sky(source: &SkySource) -> Result<Option<SkyTexels>, LoadError> {
 pub struct PostImages {
     pub lut: Image,
     pub sky: Option<(Image, SkyKind)>,
+    /// Bumped whenever the images are replaced (the IBL maps are re-made from a new sky).
+    pub generation: u64,
 }
 
 /// f32 in [0, 1] to IEEE half bits, rounded to nearest.
@@ -163,7 +165,7 @@ pub fn upload_sky(gpu: &Gpu, t: &SkyTexels) -> Result<Image, GfxError> {
 
 impl PostImages {
     pub fn new(gpu: &Gpu) -> Result<Self, GfxError> {
-        Ok(Self { lut: upload_lut(gpu, &identity_lut())?, sky: None })
+        Ok(Self { lut: upload_lut(gpu, &identity_lut())?, sky: None, generation: 0 })
     }
 
     /// Loads every file of `assets` first, then replaces the images (nothing changes on error).
@@ -180,6 +182,7 @@ impl PostImages {
         };
         self.lut = lut;
         self.sky = sky;
+        self.generation += 1;
         Ok(())
     }
 }

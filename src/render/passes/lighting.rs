@@ -25,6 +25,8 @@ bitflags::bitflags! {
         const AO = 1 << 2;
         /// Per-tile light lists (`WITH_TILES`).
         const TILES = 1 << 3;
+        /// Image-based lighting from the sky (`WITH_IBL`, `passes::ibl`).
+        const IBL = 1 << 4;
     }
 }
 
@@ -41,6 +43,7 @@ impl LightingFeatures {
         f.set(Self::ATLAS, i.shadow_map.is_some() && i.shadow_atlas);
         f.set(Self::AO, i.ao.is_some());
         f.set(Self::TILES, i.tiles.is_some());
+        f.set(Self::IBL, i.ibl.is_some());
         f
     }
 }
@@ -59,6 +62,8 @@ pub struct LightingInputs<'h, 'a> {
     pub ao: Option<&'h Handle<Image>>,
     /// Per-tile light lists (`light_cull`); None: every light for every pixel.
     pub tiles: Option<&'h Handle<Image>>,
+    /// Image-based lighting (`passes::ibl`) and its push constants.
+    pub ibl: Option<(&'h super::ibl::IblOutputs, crate::gpu_types::IblPush)>,
 }
 
 pub struct LightingOutputs {
@@ -98,10 +103,20 @@ impl LightingPass {
         if let Some(tiles) = i.tiles {
             pass = pass.sampled_with(sh::LIGHT_TILES, tiles, n);
         }
+        let mut push = None;
+        if let Some((ibl, p)) = i.ibl {
+            let l = SamplerInfo::LINEAR_CLAMP;
+            pass = pass.sampled_with(sh::IBL_SPEC, &ibl.specular, l).sampled_with(sh::IBL_SH, &ibl.sh, n).sampled_with(sh::IBL_LUT, &ibl.lut, l);
+            push = Some(p);
+        }
         let key = LightingFeatures::of(&i).bits();
         let pipelines = &self.pipelines;
         pass.record(move |ctx| {
-            ctx.bind(pipelines.get(key)?)?;
+            let pipeline = pipelines.get(key)?;
+            ctx.bind(pipeline)?;
+            if let Some(p) = push {
+                ctx.rec.push_constants(pipeline, bytemuck::bytes_of(&p))?;
+            }
             ctx.rec.dispatch(extent.width.div_ceil(8), extent.height.div_ceil(8), 1);
             Ok(())
         });
@@ -121,14 +136,15 @@ mod tests {
         assert_eq!(F::SHADOW.defines(), ["WITH_SHADOWS"]);
         assert_eq!((F::SHADOW | F::ATLAS).defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS"]);
         assert_eq!((F::AO | F::TILES).defines(), ["WITH_AO", "WITH_TILES"]);
-        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES"]);
+        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL"]);
+        assert_eq!(F::IBL.defines(), ["WITH_IBL"]);
         // One define per flag, and every flag is a key bit of the table.
         assert_eq!(F::all().bits(), (1 << LIGHTING.defines.len()) - 1);
         // The atlas needs the map; every other combination is a variant.
         assert!(!LIGHTING.is_valid(F::ATLAS.bits()) && !LIGHTING.is_valid((F::ATLAS | F::AO).bits()));
         assert!(LIGHTING.is_valid((F::SHADOW | F::ATLAS | F::AO | F::TILES).bits()));
-        assert!(!LIGHTING.is_valid(1 << 4), "an unknown bit is not a variant");
-        assert_eq!(LIGHTING.keys().len(), 12);
+        assert!(!LIGHTING.is_valid(1 << 5), "an unknown bit is not a variant");
+        assert_eq!(LIGHTING.keys().len(), 24);
     }
 
     #[test]
