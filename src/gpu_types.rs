@@ -271,6 +271,22 @@ pub struct IblPush {
     pub params: [f32; 4],
 }
 const _: () = assert!(std::mem::size_of::<IblPush>() == 16);
+
+/// Push constants of the TAA resolve (`taa.comp`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct TaaPush {
+    /// The previous frame's unjittered view-projection x translation(eye now - eye before):
+    /// takes this frame's camera-relative positions to the last frame's clip space.
+    pub reproject: [[f32; 4]; 4],
+    /// xyz: eye now - eye before (camera-relative offset between the frames), w unused.
+    pub reproject_eye: [f32; 4],
+    /// xy: this frame's jitter in uv units, z: 1 = clamp the history to the neighbourhood.
+    pub jitter: [f32; 4],
+    /// x: current-frame blend weight, y: sharpen, z: depth tolerance, w: 1 when a history exists.
+    pub params: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<TaaPush>() == 112);
 /// Push constants of the voxel passes (volume_march, volume_accum, voxel_raster, voxel_faces,
 /// volume_occupancy). Volume space: voxel `v` covers `[v, v+1]`; world (camera-relative) =
 /// `origin + v * voxel_size` (the origin is subtracted from the camera in f64 on the CPU).

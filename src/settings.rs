@@ -4,6 +4,8 @@ use serde::{Deserialize, Serialize};
 
 pub mod ibl;
 pub use ibl::IblSettings;
+pub mod taa;
+pub use taa::{AaMode, TaaSettings};
 
 /// What the output shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -404,6 +406,9 @@ pub struct RenderSettings {
     /// Image-based lighting from the sky (off by default).
     #[serde(default)]
     pub ibl: IblSettings,
+    /// Temporal anti-aliasing (off by default; replaces FXAA when on).
+    #[serde(default)]
+    pub taa: TaaSettings,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -539,6 +544,23 @@ impl Quality {
 }
 
 impl RenderSettings {
+    /// The anti-aliasing this frame uses: TAA when on, else FXAA when on.
+    pub fn aa_mode(&self) -> AaMode {
+        if self.taa.enabled {
+            AaMode::Taa
+        } else if self.fxaa.enabled {
+            AaMode::Fxaa
+        } else {
+            AaMode::Off
+        }
+    }
+
+    /// Selects one anti-aliasing mode (the others off).
+    pub fn set_aa_mode(&mut self, m: AaMode) {
+        self.taa.enabled = m == AaMode::Taa;
+        self.fxaa.enabled = m == AaMode::Fxaa;
+    }
+
     /// The settings of a quality preset (everything not listed keeps its default):
     ///
     /// | preset | shadow map | PCF | SSAO | bloom | FXAA |

@@ -145,6 +145,7 @@ fn block_sizes_match_reflection() {
         (gen::debug_view_frag::SPIRV, std::mem::size_of::<DebugPush>(), "debug_view.frag"),
         (gen::ibl_specular_comp::SPIRV, std::mem::size_of::<IblPush>(), "ibl_specular.comp"),
         (gen::ibl_capture_comp::SPIRV, std::mem::size_of::<SkyPush>(), "ibl_capture.comp"),
+        (gen::taa_comp::SPIRV, std::mem::size_of::<TaaPush>(), "taa.comp"),
     ] {
         let r = rspirv_reflect::Reflection::new_from_spirv(spv).expect("reflect");
         let pc = r.get_push_constant_range().expect("push range").expect("has push constants");
@@ -282,6 +283,7 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
         layout!(ExposurePush { params, flags }),
         layout!(SkyPush { sun_dir, sun_color, params }),
         layout!(IblPush { params }),
+        layout!(TaaPush { reproject, reproject_eye, jitter, params }),
         layout!(VolumePush { origin, voxel_size, dims, params, iso_color, clip_lo, clip_hi, clip_plane }),
         layout!(VoxelShadowPush { light_view_proj, origin, voxel_size, params }),
         layout!(VolumeBuildPush { dims, params, lo, hi, lists, local }),

@@ -132,6 +132,12 @@ struct SkyPush {
     vec4 sun_color;
     vec4 params;
 };
+struct TaaPush {
+    mat4 reproject;
+    vec4 reproject_eye;
+    vec4 jitter;
+    vec4 params;
+};
 struct IblPush {
     vec4 params;
 };

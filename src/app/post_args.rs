@@ -1,6 +1,6 @@
 //! The look flags `voxen render` and `voxen view` share: quality preset, colour-grading LUT, sky.
 #![deny(unsafe_code)]
-use crate::settings::{PostAssets, Quality, RenderSettings, SkySource};
+use crate::settings::{AaMode, PostAssets, Quality, RenderSettings, SkySource};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -20,6 +20,9 @@ pub struct PostArgs {
     /// Image-based lighting from the sky (prefiltered specular + SH diffuse irradiance).
     #[arg(long)]
     pub ibl: bool,
+    /// Anti-aliasing: off, fxaa (the default settings' choice) or taa.
+    #[arg(long, value_parser = AaMode::parse)]
+    pub aa: Option<AaMode>,
 }
 
 pub fn parse_quality(s: &str) -> Result<Quality, String> {
@@ -32,6 +35,9 @@ impl PostArgs {
         let mut s = self.quality.map(RenderSettings::preset).unwrap_or_default();
         s.tonemap.lut |= self.lut.is_some();
         s.ibl.enabled |= self.ibl;
+        if let Some(m) = self.aa {
+            s.set_aa_mode(m);
+        }
         s
     }
 

@@ -55,6 +55,8 @@ pub enum PassId {
     IblSpecular(u8),
     IblSh,
     IblBrdfLut,
+    /// The TAA resolve (`passes::taa`).
+    Taa,
     Other(&'static str),
 }
 
@@ -103,6 +105,7 @@ impl PassId {
             IblSpecular(_) => "ibl.specular",
             IblSh => "ibl.sh",
             IblBrdfLut => "ibl.brdf_lut",
+            Taa => "taa",
             Other(s) => s,
         }
     }
@@ -195,6 +198,7 @@ const NAMED: &[PassId] = &[
     PassId::IblSpecular(0),
     PassId::IblSh,
     PassId::IblBrdfLut,
+    PassId::Taa,
 ];
 
 /// A known base name maps to its variant (index 0); anything else is `Other`.

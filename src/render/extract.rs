@@ -27,6 +27,10 @@ pub struct FrameData {
     /// The main light's shadow map setup, when shadows are on and a light casts them.
     pub shadow: Option<ShadowFrame>,
     pub ssao: SsaoConstants,
+    /// TAA: the unjittered camera-relative view-projection and this frame's jitter (uv units;
+    /// zero unless TAA is on, when `constants.view_proj` holds the jittered one).
+    pub unjittered_view_proj: Mat4,
+    pub jitter_uv: glam::Vec2,
 }
 
 fn cols(m: Mat4) -> [[f32; 4]; 4] {
@@ -41,7 +45,11 @@ pub fn camera_of(scene: &Scene) -> Camera {
 pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings, frame_index: u64, time: f32) -> FrameData {
     let aspect = width.max(1) as f32 / height.max(1) as f32;
     let cam = camera_of(scene);
-    let view_proj = cam.view_proj_relative(aspect);
+    let unjittered_view_proj = cam.view_proj_relative(aspect);
+    // TAA: a Halton(2,3) sub-pixel offset of the projection, a translation in clip space.
+    let (jx, jy) = if settings.taa.enabled { crate::settings::taa::jitter(frame_index, settings.taa.jitter_samples) } else { (0.0, 0.0) };
+    let j_ndc = glam::Vec2::new(2.0 * jx / width.max(1) as f32, 2.0 * jy / height.max(1) as f32);
+    let view_proj = Mat4::from_translation(j_ndc.extend(0.0)) * unjittered_view_proj;
     let eye = cam.position;
     let total_instances = scene.instances().len();
     let visible = scene.visible_instances(aspect);
@@ -120,5 +128,5 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
     let cascades = Some((&main, aspect, &settings.cascades));
     let shadow = if settings.shadow.enabled { shadow_frame_with(scene, &settings.shadow, cascades, eye) } else { None };
     let ssao = super::passes::ssao::constants(&settings.ssao);
-    FrameData { constants, lights, instances, draws, total_instances, shadow, ssao }
+    FrameData { constants, lights, instances, draws, total_instances, shadow, ssao, unjittered_view_proj, jitter_uv: j_ndc * 0.5 }
 }

@@ -16,6 +16,7 @@ use super::passes::bloom::BloomPass;
 use super::passes::exposure::{ExposureInput, ExposurePass};
 use super::passes::sky::{SkyInputs, SkyPass};
 use super::passes::ibl::{lighting_push, IblInputs};
+use super::passes::taa::{TaaFrame, TaaInputs};
 use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
 use super::passes::volume_accum::{VolumeAccumInputs, VolumeAccumPass};
@@ -60,6 +61,7 @@ pub struct Passes {
     pub point_shadow: PointShadowPass,
     pub voxel_convert: VoxelConvertPass,
     pub ibl: super::passes::ibl::IblPass,
+    pub taa: super::passes::taa::TaaPass,
 }
 
 /// The persistent shadow map this frame (a graph `persistent` image of this size), and whether
@@ -96,6 +98,8 @@ pub struct FrameInputs<'a> {
     pub terrain: Option<(&'a TerrainStream, FramePlan)>,
     /// Image-based lighting: the sky changed since its persistent maps were made.
     pub ibl_recompute: bool,
+    /// TAA on: this frame's camera and the previous frame's (None: no usable history).
+    pub taa: Option<(TaaFrame, Option<TaaFrame>)>,
 }
 
 /// Which of `all` (the scene's volumes, then the GPU-voxelized scene at `gpu`, a colour volume)
@@ -266,6 +270,10 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         };
         p.volume_accum.add(g, VolumeAccumInputs { hdr: &mut lit.hdr, depth: &gbuffer.depth, frame: i.buffers, volumes, table: &table, preintegrated: preint.as_ref() });
     }
+    // TAA on the lit HDR image (sky and accumulated volumes included), before bloom.
+    if let Some((now, previous)) = i.taa {
+        lit.hdr = p.taa.add(g, TaaInputs { gbuffer: &gbuffer, frame: i.buffers, hdr: &lit.hdr, now, previous }, &s.taa).hdr;
+    }
     // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
     let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));
     let lut = g.import("post.lut", sampled_import(&i.post.lut));
@@ -300,7 +308,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             target,
         ),
         // Final, or an intermediate that this frame does not have: the lit image.
-        _ if s.fxaa.enabled => {
+        _ if s.aa_mode() == crate::settings::AaMode::Fxaa => {
             let format = g.resource(target).format();
             let mut ldr = g.create("tonemap.ldr", ImageDesc::new(format, SizeClass::FULL));
             p.tonemap.add(g, tone_in, &mut ldr, &s.tonemap);

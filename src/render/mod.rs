@@ -68,6 +68,8 @@ pub struct Renderer {
     /// Key of the sky the persistent IBL maps ("ibl.specular", "ibl.sh") were made from (None:
     /// recompute).
     ibl_key: Option<u64>,
+    /// TAA: the last frame's camera (None: TAA was off or the history is unusable).
+    taa_previous: Option<passes::taa::TaaFrame>,
     /// LUT and sky images (identity LUT, procedural sky until `set_post_assets`).
     post: post_assets::PostImages,
     /// Auto exposure: the time of the frame that last adapted the persistent state image
@@ -119,6 +121,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         point_shadow: passes::point_shadow::PointShadowPass::new(gpu, shaders)?,
         voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,
         ibl: passes::ibl::IblPass::new(gpu, shaders)?,
+        taa: passes::taa::TaaPass::new(gpu, shaders)?,
     })
 }
 
@@ -152,6 +155,7 @@ impl Renderer {
             rebind_materials: false,
             shadow_key: None,
             ibl_key: None,
+            taa_previous: None,
             post: post_assets::PostImages::new(gpu)?,
             exposure_time: None,
             volumes: volume_gpu::VolumesGpu::empty(),
@@ -419,6 +423,18 @@ impl Renderer {
         };
         // The queued volume builds are recorded in the first frame that draws voxels.
         let builds = if settings.voxel.mode != crate::settings::VoxelRenderMode::Off { std::mem::take(&mut self.volumes.pending_builds) } else { Vec::new() };
+        let taa = settings.taa.enabled.then(|| {
+            let d = self.data[slot].as_ref();
+            let now = passes::taa::TaaFrame {
+                view_proj: d.map(|d| d.unjittered_view_proj).unwrap_or_default(),
+                eye: extract::camera_of(scene).position,
+                jitter_uv: d.map(|d| d.jitter_uv).unwrap_or_default(),
+            };
+            (now, self.taa_previous.replace(now))
+        });
+        if !settings.taa.enabled {
+            self.taa_previous = None;
+        }
         let ibl_recompute = match ibl_key {
             Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key),
             None => false,
@@ -429,7 +445,7 @@ impl Renderer {
         let mut out = g.import("output", target);
         // The terrain's uploads and rebuilds replace its volume's import (before every reader).
         let terrain = terrain.as_ref().zip(terrain_plan);
-        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, ibl_recompute };
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, ibl_recompute, taa };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
@@ -488,6 +504,7 @@ impl Renderer {
             gpu_voxels: gpu_voxels_in.filter(|(src, now)| src.voxelized || *now),
             terrain: None,
             ibl_recompute: settings.ibl.enabled && self.ibl_key.is_none(),
+            taa: settings.taa.enabled.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.taa_previous)),
         };
         build_frame(&mut g, inputs, &mut out);
         g.export(&out, final_access);

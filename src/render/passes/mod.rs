@@ -14,6 +14,7 @@ pub mod readback;
 pub mod shadow;
 pub mod sky;
 pub mod ssao;
+pub mod taa;
 pub mod tonemap;
 pub mod voxelize_gpu;
 pub mod volume_accum;
