@@ -119,6 +119,24 @@ pub const KNOBS: &[Knob] = &[
         doc: "FXAA (against the 1-sample-per-pixel aliasing of the supersampled reference)",
     },
     Knob {
+        name: "aa.mode",
+        values: &["off", "fxaa", "taa"],
+        apply: |s, i| s.set_aa_mode([crate::settings::AaMode::Off, crate::settings::AaMode::Fxaa, crate::settings::AaMode::Taa][i]),
+        passes: &["fxaa", "taa"],
+        metric: EffectMetric::None,
+        preset: |p| q(p, [0, 1, 1, 1]),
+        doc: "anti-aliasing: none, FXAA or TAA (Halton jitter + history; converges over the measured frames)",
+    },
+    Knob {
+        name: "ibl",
+        values: &["off", "on"],
+        apply: |s, i| s.ibl.enabled = i == 1,
+        passes: &["ibl", "lighting"],
+        metric: EffectMetric::None,
+        preset: |_| Some(0),
+        doc: "image-based lighting from the sky (environment maps re-made every frame to time the precompute)",
+    },
+    Knob {
         name: "bloom.passes",
         values: &["off", "2", "4", "6"],
         apply: |s, i| {
@@ -153,10 +171,11 @@ pub fn select(names: &[String]) -> Result<Vec<&'static Knob>, String> {
 }
 
 /// Settings every sweep starts from: `base` with the shadow map re-rendered every frame (so its
-/// cost is measured, not cached) and auto exposure off (it adapts over frames).
+/// cost is measured, not cached), the IBL maps likewise, and auto exposure off (it adapts over frames).
 pub fn sweep_base(base: &RenderSettings) -> RenderSettings {
     let mut s = *base;
     s.shadow.auto_refresh = true;
+    s.ibl.auto_refresh = true;
     s.auto_exposure.enabled = false;
     s
 }

@@ -49,7 +49,7 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
     // TAA: a Halton(2,3) sub-pixel offset of the projection, a translation in clip space.
     let (jx, jy) = if settings.taa.enabled { crate::settings::taa::jitter(frame_index, settings.taa.jitter_samples) } else { (0.0, 0.0) };
     let j_ndc = glam::Vec2::new(2.0 * jx / width.max(1) as f32, 2.0 * jy / height.max(1) as f32);
-    let view_proj = Mat4::from_translation(j_ndc.extend(0.0)) * unjittered_view_proj;
+    let view_proj = if settings.taa.enabled { Mat4::from_translation(j_ndc.extend(0.0)) * unjittered_view_proj } else { unjittered_view_proj };
     let eye = cam.position;
     let total_instances = scene.instances().len();
     let visible = scene.visible_instances(aspect);

@@ -436,7 +436,7 @@ impl Renderer {
             self.taa_previous = None;
         }
         let ibl_recompute = match ibl_key {
-            Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key),
+            Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key) || settings.ibl.auto_refresh,
             None => false,
         };
         let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, .. } = self;

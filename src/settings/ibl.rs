@@ -13,11 +13,14 @@ pub struct IblSettings {
     pub specular: bool,
     /// The SH diffuse irradiance (PBR and Blinn-Phong / Phong shading).
     pub diffuse: bool,
+    /// Re-make the environment maps every frame (to time the precompute; normally they are
+    /// made only when the sky changes).
+    pub auto_refresh: bool,
 }
 
 impl Default for IblSettings {
     fn default() -> Self {
-        Self { enabled: false, intensity: 1.0, specular: true, diffuse: true }
+        Self { enabled: false, intensity: 1.0, specular: true, diffuse: true, auto_refresh: false }
     }
 }
 
