@@ -147,3 +147,9 @@ fn new_volume_and_point_formats_exit_2_when_malformed() {
     assert_code(&run(&["render", s(&empty), "--out", s(&out)]), 2, &["empty_stack", "no .png"]);
     assert!(!out.exists(), "no image for bad input");
 }
+
+#[test]
+fn unknown_anti_aliasing_mode_exits_2() {
+    // `--aa` takes off, fxaa or taa (issue 12); anything else is bad input, not a panic.
+    assert_code(&run(&["render", "--aa", "msaa", "--out", "/nonexistent/x.png"]), 2, &["unknown anti-aliasing mode 'msaa'", "off, fxaa or taa"]);
+}
