@@ -133,3 +133,67 @@ fn ibl_maps_are_made_once_and_remade_only_when_the_sky_changes() {
     drop(h);
     common::assert_clean(&gpu);
 }
+
+/// A white rough dielectric sphere with no lights and no flat ambient: all its light is IBL.
+fn sphere() -> Scene {
+    use glam::{DAffine3, DVec3};
+    use voxen::scene::material::Material;
+    use voxen::scene::model::{Model, Node};
+    let mut s = Scene::new("ibl_sphere");
+    let mut m = Material { name: "white".into(), base_color: [0.8, 0.8, 0.8, 1.0], metallic: 0.0, roughness: 1.0, ..Default::default() };
+    m.derive_blinn_phong();
+    s.materials = vec![m];
+    let mut mesh = voxen::scene::primitives::sphere(1.0, 64, 32);
+    mesh.material = 0;
+    s.meshes = vec![mesh];
+    s.nodes = vec![Node::new("sphere", DAffine3::IDENTITY).with_meshes(vec![0])];
+    s.models = vec![Model::new("sphere", vec![0])];
+    s.ambient = glam::Vec3::ZERO;
+    s.cameras = vec![voxen::scene::Camera::look_at("main", DVec3::new(0.0, 0.0, 3.2), DVec3::ZERO, 50f32.to_radians())];
+    s
+}
+
+/// A loaded sky lights the sphere from the right directions: an equirect with a red upper and a
+/// green lower hemisphere makes the sphere's top red, its bottom green and its front (+Z, facing
+/// the horizon) an even mix (E(+Z) = pi (L_red + L_green) / 2); a cubemap with a blue +Y face and
+/// a yellow -Y face makes the top blue and the bottom yellow (the capture's and the lighting's
+/// face conventions agree with the sky pass's).
+#[test]
+fn a_loaded_sky_lights_the_sphere_from_its_directions() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = sphere();
+    let dir = common::temp_dir("ibl_sky");
+    let mut h = Headless::new(&gpu, SIZE, SIZE).expect("headless");
+    let s = pbr(true);
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    let depth = h.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Depth), ..s }, 1).expect("depth");
+    let rows: Vec<u32> = (0..SIZE).filter(|&y| depth.get_pixel(SIZE / 2, y)[0] > 0).collect();
+    let (top, bottom) = (rows[0] + 4, rows[rows.len() - 1] - 4);
+    let equi = dir.join("equirect.png");
+    image::RgbaImage::from_fn(64, 32, |_, y| if y < 16 { image::Rgba([230, 20, 20, 255]) } else { image::Rgba([20, 230, 20, 255]) }).save(&equi).expect("write");
+    h.renderer.set_post_assets(&voxen::settings::PostAssets { sky: voxen::settings::SkySource::Equirect(equi), ..Default::default() }).expect("equirect");
+    let img = h.render(&scene, &s, 1).expect("equirect render");
+    img.save(common::out_dir().join("ibl_sphere_equirect.png")).ok();
+    let (t, b, c) = (img.get_pixel(SIZE / 2, top), img.get_pixel(SIZE / 2, bottom), img.get_pixel(SIZE / 2, SIZE / 2));
+    eprintln!("equirect sky: top {t:?} centre {c:?} bottom {b:?}");
+    assert!(t[0] as f32 > 1.5 * t[1] as f32, "top lit by the red upper sky: {t:?}");
+    assert!(b[1] as f32 > 1.5 * b[0] as f32, "bottom lit by the green lower sky: {b:?}");
+    assert!((c[0] as f32 - c[1] as f32).abs() < 0.2 * c[0].max(c[1]) as f32 && c[0] > 40, "front: an even mix: {c:?}");
+    let colors = [[128u8, 128, 128], [128, 128, 128], [20, 20, 230], [230, 230, 20], [128, 128, 128], [128, 128, 128]];
+    let faces: [std::path::PathBuf; 6] = std::array::from_fn(|i| {
+        let p = dir.join(format!("face{i}.png"));
+        let [r, g, bl] = colors[i];
+        image::RgbaImage::from_pixel(8, 8, image::Rgba([r, g, bl, 255])).save(&p).expect("write");
+        p
+    });
+    h.renderer.set_post_assets(&voxen::settings::PostAssets { sky: voxen::settings::SkySource::Cubemap(faces), ..Default::default() }).expect("cubemap");
+    let img = h.render(&scene, &s, 1).expect("cubemap render");
+    img.save(common::out_dir().join("ibl_sphere_cubemap.png")).ok();
+    let (t, b) = (img.get_pixel(SIZE / 2, top), img.get_pixel(SIZE / 2, bottom));
+    eprintln!("cubemap sky: top {t:?} bottom {b:?}");
+    assert!(t[2] as f32 > 1.3 * t[0] as f32 && t[2] > t[1], "top lit by the blue +Y face: {t:?}");
+    assert!(b[0] as f32 > 1.3 * b[2] as f32 && b[1] as f32 > 1.3 * b[2] as f32, "bottom lit by the yellow -Y face: {b:?}");
+    h.finish().expect("finish");
+    drop(h);
+    common::assert_clean(&gpu);
+}
