@@ -15,6 +15,8 @@ use super::passes::tonemap::{TonemapInputs, TonemapPass};
 use super::passes::bloom::BloomPass;
 use super::passes::exposure::{ExposureInput, ExposurePass};
 use super::passes::sky::{SkyInputs, SkyPass};
+use super::passes::ibl::{lighting_push, IblInputs};
+use super::passes::taa::{TaaFrame, TaaInputs};
 use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
 use super::passes::volume_accum::{VolumeAccumInputs, VolumeAccumPass};
@@ -47,6 +49,8 @@ pub struct Passes {
     pub exposure: ExposurePass,
     pub sky: SkyPass,
     pub light_cull: LightCullPass,
+    pub ibl: super::passes::ibl::IblPass,
+    pub taa: super::passes::taa::TaaPass,
     /// Created the first time a scene has voxels (volumes, a terrain, or GPU voxelization of
     /// its meshes): a mesh-only scene creates none of their pipelines (`Renderer::ensure_passes`).
     pub voxel: Option<VoxelPasses>,
@@ -123,6 +127,10 @@ pub struct FrameInputs<'a> {
     /// The streamed terrain and this frame's plan for its volume: its passes (uploads, shift,
     /// region rebuilds) import the volume instead of `VolumeGpu::import`.
     pub terrain: Option<(&'a TerrainStream, FramePlan)>,
+    /// Image-based lighting: the sky changed since its persistent maps were made.
+    pub ibl_recompute: bool,
+    /// TAA on: this frame's camera and the previous frame's (None: no usable history).
+    pub taa: Option<(TaaFrame, Option<TaaFrame>)>,
 }
 
 /// Which of `all` (the scene's volumes, then the GPU-voxelized scene at `gpu`, a colour volume)
@@ -264,6 +272,12 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));
+    // The loaded sky (for the sky pass and the IBL capture).
+    let sky_texture = if s.sky.enabled || s.ibl.enabled { i.post.sky.as_ref().map(|(img, kind)| (g.import("post.sky", sampled_import(img)), *kind)) } else { None };
+    let ibl = s.ibl.enabled.then(|| {
+        let inputs = IblInputs { frame: i.buffers, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)), recompute: i.ibl_recompute };
+        p.ibl.add(g, inputs, &s.sky)
+    });
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
     let mut lit = p.lighting.add(
         g,
@@ -275,13 +289,13 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             shadow_atlas: i.data.shadow.as_ref().map(|sh| sh.cells.len() > 1 || sh.constants.spot[0] > 0.0).unwrap_or(false),
             ao: ssao.as_ref().map(|a| &a.ao),
             tiles: tiles.as_ref(),
+            ibl: ibl.as_ref().map(|o| (o, lighting_push(&s.ibl))),
         },
     );
     if s.sky.enabled {
-        let texture = i.post.sky.as_ref().map(|(img, kind)| (g.import("post.sky", sampled_import(img)), *kind));
         // camera_offset.w: the shadow-casting directional light's index, -1 when only spots cast.
         let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
-        let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: texture.as_ref().map(|(h, k)| (h, *k)) };
+        let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)) };
         p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
     }
     // Accumulated (transfer-function) volumes over the lit image and the sky, before bloom.
@@ -297,6 +311,10 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             _ => None,
         };
         vp.volume_accum.add(g, VolumeAccumInputs { hdr: &mut lit.hdr, depth: &gbuffer.depth, frame: i.buffers, volumes, table: &table, preintegrated: preint.as_ref() });
+    }
+    // TAA on the lit HDR image (sky and accumulated volumes included), before bloom.
+    if let Some((now, previous)) = i.taa {
+        lit.hdr = p.taa.add(g, TaaInputs { gbuffer: &gbuffer, frame: i.buffers, hdr: &lit.hdr, now, previous }, &s.taa).hdr;
     }
     // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
     let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));
@@ -332,7 +350,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             target,
         ),
         // Final, or an intermediate that this frame does not have: the lit image.
-        _ if s.fxaa.enabled => {
+        _ if s.aa_mode() == crate::settings::AaMode::Fxaa => {
             let format = g.resource(target).format();
             let mut ldr = g.create("tonemap.ldr", ImageDesc::new(format, SizeClass::FULL));
             p.tonemap.add(g, tone_in, &mut ldr, &s.tonemap);

@@ -19,6 +19,7 @@ pub mod volume_tf;
 pub mod shadow_setup;
 pub mod accessors;
 pub mod brdf;
+pub mod ibl;
 pub mod cascade_setup;
 pub mod gpu_voxels;
 
@@ -64,6 +65,11 @@ pub struct Renderer {
     /// Key of what the persistent shadow map ("shadow.map", owned by the graph executor) holds
     /// (None: must be re-rendered).
     shadow_key: Option<u64>,
+    /// Key of the sky the persistent IBL maps ("ibl.specular", "ibl.sh") were made from (None:
+    /// recompute).
+    ibl_key: Option<u64>,
+    /// TAA: the last frame's camera (None: TAA was off or the history is unusable).
+    taa_previous: Option<passes::taa::TaaFrame>,
     /// LUT and sky images (identity LUT, procedural sky until `set_post_assets`).
     post: post_assets::PostImages,
     /// Auto exposure: the time of the frame that last adapted the persistent state image
@@ -100,6 +106,8 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format, needs: P
         exposure: passes::exposure::ExposurePass::new(gpu, shaders)?,
         sky: passes::sky::SkyPass::new(gpu, shaders)?,
         light_cull: passes::light_cull::LightCullPass::new(gpu, shaders, output)?,
+        ibl: passes::ibl::IblPass::new(gpu, shaders)?,
+        taa: passes::taa::TaaPass::new(gpu, shaders)?,
         voxel: needs.voxel.then(|| build_voxel_passes(gpu, shaders)).transpose()?,
         points: needs.points.then(|| build_point_passes(gpu, shaders)).transpose()?,
     })
@@ -137,6 +145,16 @@ fn volume_layouts(vp: &VoxelPasses) -> volume_gpu::VolumeLayouts {
     }
 }
 
+/// What the IBL capture reads: the background colour (the procedural sky), the loaded sky
+/// (its generation), its intensity and rotation. The sun disc is not captured (the sun is the
+/// directional light), so moving the sun does not recompute the maps.
+fn ibl_sky_key(background: [f32; 4], s: &RenderSettings, sky_generation: u64) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    (background.map(f32::to_bits), sky_generation, s.sky.texture_intensity.to_bits(), s.sky.rotation_deg.to_bits()).hash(&mut h);
+    h.finish()
+}
+
 impl Renderer {
     pub fn new(gpu: &Gpu, output_format: vk::Format) -> GfxResult<Self> {
         let shaders = ShaderLibrary::builtin()?;
@@ -156,6 +174,8 @@ impl Renderer {
             pipeline_error: None,
             rebind_materials: false,
             shadow_key: None,
+            ibl_key: None,
+            taa_previous: None,
             post: post_assets::PostImages::new(gpu)?,
             exposure_time: None,
             volumes: volume_gpu::VolumesGpu::empty(),
@@ -409,6 +429,7 @@ impl Renderer {
             }
         }
         self.buffers[slot].write(&self.gpu, &data)?;
+        let ibl_key = settings.ibl.enabled.then(|| ibl_sky_key(data.constants.background, settings, self.post.generation));
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
         self.stats.lights = data.lights.len();
@@ -434,13 +455,29 @@ impl Renderer {
         };
         // The queued volume builds are recorded in the first frame that draws voxels.
         let builds = if settings.voxel.mode != crate::settings::VoxelRenderMode::Off { std::mem::take(&mut self.volumes.pending_builds) } else { Vec::new() };
+        let taa = settings.taa.enabled.then(|| {
+            let d = self.data[slot].as_ref();
+            let now = passes::taa::TaaFrame {
+                view_proj: d.map(|d| d.unjittered_view_proj).unwrap_or_default(),
+                eye: extract::camera_of(scene).position,
+                jitter_uv: d.map(|d| d.jitter_uv).unwrap_or_default(),
+            };
+            (now, self.taa_previous.replace(now))
+        });
+        if !settings.taa.enabled {
+            self.taa_previous = None;
+        }
+        let ibl_recompute = match ibl_key {
+            Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key) || settings.ibl.auto_refresh,
+            None => false,
+        };
         let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, .. } = self;
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = executor.graph(extent);
         let mut out = g.import("output", target);
         // The terrain's uploads and rebuilds replace its volume's import (before every reader).
         let terrain = terrain.as_ref().zip(terrain_plan);
-        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain };
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, ibl_recompute, taa };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
@@ -498,6 +535,8 @@ impl Renderer {
             eye,
             gpu_voxels: gpu_voxels_in.filter(|(src, now)| src.voxelized || *now),
             terrain: None,
+            ibl_recompute: settings.ibl.enabled && self.ibl_key.is_none(),
+            taa: settings.taa.enabled.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.taa_previous)),
         };
         build_frame(&mut g, inputs, &mut out);
         g.export(&out, final_access);
