@@ -171,3 +171,29 @@ fn reference_voxels_are_the_exact_dda_first_hit_and_match_the_ray_march() {
     assert!(same.mean < 0.06, "reference and ray march disagree: FLIP mean {:.4}", same.mean);
     assert!(empty.mean > 2.0 * same.mean, "the voxels do not matter to the comparison ({:.4} vs {:.4})", empty.mean, same.mean);
 }
+
+#[test]
+fn reference_composites_accumulated_volumes_as_the_converged_integral() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let path = assets.join("volumes/hydrogen_atom/hydrogenatom.dat");
+    let scene = voxen::scene::load::load_scene_blocking(&path).expect("hydrogen atom");
+    let (w, h) = (96u32, 54u32);
+    let mut s = voxen::quality::knobs::sweep_base(&RenderSettings::default());
+    s.voxel.scalar = voxen::settings::ScalarMode::Accumulate;
+    let reference = render_simple(&scene, &s, (w, h), 2, 0).final_srgb8();
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    hl.renderer.set_scene(&scene, &s).expect("scene");
+    let engine = to_rgb(&hl.render(&scene, &s, 2).expect("render"));
+    drop(hl);
+    common::assert_clean(&gpu);
+    let same = flip(&reference, &engine).0;
+    let off = RenderSettings { voxel: voxen::settings::VoxelRenderSettings { mode: voxen::settings::VoxelRenderMode::Off, ..s.voxel }, ..s };
+    let empty = flip(&render_simple(&scene, &off, (w, h), 1, 0).final_srgb8(), &engine).0;
+    println!("hydrogen accumulate {w}x{h}: FLIP(reference, march) mean {:.4} max {:.4}; without the volume: mean {:.4} max {:.4}", same.mean, same.max, empty.mean, empty.max);
+    // Measured on lavapipe: mean 0.012, max 0.050; without the volume max 0.47. (The march's
+    // step correction keeps this smooth field close to the integral even at 8-voxel steps:
+    // FLIP max 0.047, so step size is not asserted on here; `bench quality` reports it.)
+    assert!(same.mean < 0.03 && same.max < 0.15, "{same:?}");
+    assert!(empty.max > 2.0 * same.max, "the volume does not matter to the comparison: {empty:?} vs {same:?}");
+}

@@ -74,7 +74,11 @@ pub fn run(args: &BenchArgs, q: &QualityArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let knobs = knobs::select(&q.knobs).map_err(|e| anyhow::anyhow!(e))?;
-    let base = args.quality.first().map(|&p| RenderSettings::preset(p)).unwrap_or_default();
+    let mut base = args.quality.first().map(|&p| RenderSettings::preset(p)).unwrap_or_default();
+    // `--voxel-modes accumulate`: volumes composited (the voxel.step knob's case).
+    if let Some(&(mode, scalar)) = args.voxel_modes.first() {
+        (base.voxel.mode, base.voxel.scalar) = (mode, scalar);
+    }
     std::fs::create_dir_all(&q.out).with_context(|| format!("creating {}", q.out.display()))?;
     let images = q.save_images.then(|| q.out.join("images"));
     if let Some(d) = &images {

@@ -5,7 +5,7 @@
 use super::render_cmd::RenderArgs;
 use crate::reference::{PixelAcc, Reference, ReferenceImages};
 use crate::scene::Scene;
-use crate::settings::{RenderSettings, Shading};
+use crate::settings::RenderSettings;
 use anyhow::anyhow;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -25,20 +25,6 @@ pub struct ReferenceArgs {
     /// Reference: random seed.
     #[arg(long = "ref-seed", default_value_t = 0, requires = "reference")]
     pub seed: u64,
-}
-
-/// The settings `voxen render` would use for these flags.
-pub fn settings_of(args: &RenderArgs) -> RenderSettings {
-    let mut s = RenderSettings { view: args.view, ..args.post.settings() };
-    if args.phong {
-        s.lighting.shading = Shading::Phong;
-    }
-    if args.pbr {
-        s.lighting.shading = Shading::Pbr;
-    }
-    s.cascades.enabled = args.cascades;
-    s.parallax.enabled = args.parallax;
-    s
 }
 
 /// Renders with a progress bar; Ctrl+C (or `cancel`) stops after the rows in flight.
@@ -69,10 +55,11 @@ pub fn run(scene: &Scene, args: &RenderArgs) -> anyhow::Result<()> {
     if args.view != crate::settings::View::Final {
         return Err(anyhow!("--reference writes the final image and its components (.direct/.indirect/.ao); --view does not apply"));
     }
-    if !scene.volumes.is_empty() || scene.terrain.is_some() {
-        eprintln!("warning: the reference renders triangles only; voxel volumes and terrain are not drawn");
+    if scene.terrain.is_some() {
+        eprintln!("warning: the reference does not draw a streamed terrain");
     }
-    let settings = settings_of(args);
+    let mut settings = super::render_cmd::settings_of(args);
+    args.volume.apply(&mut settings.voxel)?;
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let c = cancel.clone();

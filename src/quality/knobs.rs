@@ -178,6 +178,15 @@ pub const KNOBS: &[Knob] = &[
         doc: "ray-march iterations per pixel (voxel, brick or coarse-cell steps) against the exact CPU DDA first hit of the reference; only scenes with volumes (.vox, .dat, .nrrd) show it",
     },
     Knob {
+        name: "voxel.step",
+        values: &["0.25", "0.5", "1", "2", "4"],
+        apply: |s, i| s.voxel.step_size = [0.25, 0.5, 1.0, 2.0, 4.0][i],
+        passes: &["volume_accum"],
+        metric: EffectMetric::None,
+        preset: |_| Some(1),
+        doc: "accumulate-mode sample spacing in voxels against the converged emission-absorption integral of the reference (scalar volumes with --voxel-modes accumulate)",
+    },
+    Knob {
         name: "voxel.resolution",
         values: &["32", "64", "128", "256"],
         apply: |s, i| {

@@ -8,6 +8,7 @@
 use super::geometry::{Faces, SceneGeometry};
 use super::shade::{fog_color, fog_factor, shade, sky};
 use super::surface::{covered, surface, Surface, Textures};
+use super::volume_composite::RefProjections;
 use super::volumes::{RefVolumes, VoxelHit};
 use crate::gpu_types::{FrameConstants, GpuLight, SkyPush};
 use crate::render::extract::extract;
@@ -48,6 +49,8 @@ pub struct Reference<'s> {
     pub geo: SceneGeometry,
     /// The solid voxel volumes (exact DDA first hit).
     pub volumes: RefVolumes<'s>,
+    /// Scalar volumes the engine accumulates over the lit image (projection modes).
+    pub projections: RefProjections<'s>,
     tex: Textures,
     frame: FrameConstants,
     lights: Vec<GpuLight>,
@@ -115,7 +118,8 @@ impl<'s> Reference<'s> {
         }
         let sun = if settings.sky.enabled { crate::render::passes::sky::sun(&data.lights, sun_light, &settings.sky) } else { None };
         let inv_view_proj = Mat4::from_cols_array_2d(&data.constants.inv_view_proj);
-        Self { scene, settings: *settings, width, height, seed, geo, volumes, tex, frame: data.constants, lights: data.lights, sun, shadowed, sun_light, inv_view_proj }
+        let projections = RefProjections::new(scene, settings, cam.position, &data.lights, sun_light);
+        Self { scene, settings: *settings, width, height, seed, geo, volumes, projections, tex, frame: data.constants, lights: data.lights, sun, shadowed, sun_light, inv_view_proj }
     }
 
     /// The nearest surface along `o + d t` — a triangle (BVH) or a solid voxel (DDA) — and
@@ -181,9 +185,12 @@ impl<'s> Reference<'s> {
         let cover_u = r(0);
         let cov = |tri: usize, b: Vec2| covered(self.scene, &self.tex, &self.geo, tri, b, cover_u);
         let Some((t, surf)) = self.trace(o, d, Faces::CullBack, &cov) else {
-            acc.rest += self.sky(d);
+            let (trans, added) = self.projections.composite(o, d, f32::INFINITY);
+            acc.rest += trans * self.sky(d) + added;
             return;
         };
+        // Accumulated volumes in front of the hit: the pixel is added + trans * surface.
+        let (trans, added) = self.projections.composite(o, d, t);
         acc.geo += 1;
         let pos = o + d * t;
         let eps = self.ray_eps(pos);
@@ -208,8 +215,8 @@ impl<'s> Reference<'s> {
         acc.sun_lit += lit;
         let fog = fog_factor(&self.frame, pos);
         let finite = |v: Vec3| if v.is_finite() { v } else { Vec3::ZERO };
-        acc.amb += finite(shaded.ambient * (1.0 - fog));
-        acc.rest += finite((shaded.direct + shaded.emitted) * (1.0 - fog) + fog_color(&self.frame) * fog);
+        acc.amb += finite(trans * shaded.ambient * (1.0 - fog));
+        acc.rest += finite(trans * ((shaded.direct + shaded.emitted) * (1.0 - fog) + fog_color(&self.frame) * fog) + added);
         acc.direct += finite(shaded.direct);
         // Ambient occlusion: a hit within the SSAO radius along a cosine-weighted direction
         // about the G-buffer normal; directions below the geometric surface are occluded.

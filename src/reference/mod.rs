@@ -9,6 +9,7 @@
 //! - `geometry`: triangles + BVH (obvhs CWBVH); `surface`: the G-buffer values of a hit;
 //! - `shade`: CPU mirror of the lighting pass and the sky; `tonemap`: of the tonemap pass;
 //! - `volumes`: the exact CPU DDA first hit on the scene's solid voxel volumes;
+//!   `volume_composite`: the converged integral of projection-mode (accumulated) volumes;
 //! - `integrate`: the per-pixel sampling loop; `output`: images, EXR/PNG files.
 #![deny(unsafe_code)]
 pub mod geometry;
@@ -17,6 +18,7 @@ pub mod output;
 pub mod shade;
 pub mod surface;
 pub mod tonemap;
+pub mod volume_composite;
 pub mod volumes;
 
 pub use integrate::{PixelAcc, Reference};
