@@ -69,11 +69,13 @@ fn each_feature_creates_its_variant_once_and_changes_the_image_where_it_matters(
     let ao = render(&mut h, &ao_s, F::AO);
     let tiles_s = RenderSettings { light_culling: voxen::settings::LightCullingSettings { mode: LightCulling::Tiled, ..base().light_culling }, ..base() };
     let tiles = render(&mut h, &tiles_s, F::TILES);
-    let all_s = RenderSettings { ssao: ao_s.ssao, light_culling: tiles_s.light_culling, ..atlas_s };
+    let ibl_s = RenderSettings { ibl: voxen::settings::IblSettings { enabled: true, ..base().ibl }, ..base() };
+    let ibl = render(&mut h, &ibl_s, F::IBL);
+    let all_s = RenderSettings { ssao: ao_s.ssao, light_culling: tiles_s.light_culling, ibl: ibl_s.ibl, ..atlas_s };
     render(&mut h, &all_s, F::all());
     // The same key again creates nothing new.
     render(&mut h, &shadow_s, F::SHADOW);
-    assert_eq!(h.renderer.lighting_variants().len(), 6);
+    assert_eq!(h.renderer.lighting_variants().len(), 7);
 
     let (n_shadow, n_ao, ao_brighter) = (darker(&shadow, &plain, 8.0), darker(&ao, &plain, 2.0), darker(&plain, &ao, 2.0));
     let atlas_changed = atlas.pixels().zip(shadow.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)).count();
@@ -84,6 +86,8 @@ fn each_feature_creates_its_variant_once_and_changes_the_image_where_it_matters(
     assert!(n_ao > 30 && ao_brighter == 0, "the AO variant only occludes: {n_ao} pixels darker, {ao_brighter} brighter");
     assert!(n_atlas > 150 && atlas_changed > 20, "the atlas variant shadows from the cascades, not the static map: {n_atlas} pixels darker, {atlas_changed} differ from the static map");
     assert!(tiles_diff <= 2, "the tiled variant lights like the loop over every light: max channel diff {tiles_diff}");
+    let ibl_changed = ibl.pixels().zip(plain.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 4)).count();
+    assert!(ibl_changed > 500, "the IBL variant replaces the flat ambient: {ibl_changed} pixels changed");
     h.finish().expect("finish");
     drop(h);
     common::assert_clean(&gpu);
