@@ -2,7 +2,7 @@
 #![deny(unsafe_code)]
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
-use voxen::app::{bench, graph_cmd, info, render_cmd, viewer};
+use voxen::app::{bench, graph_cmd, info, render_cmd, settings_cmd, viewer};
 use voxen::voxel::cli::{run_mesh, run_voxelize, MeshArgs, VoxelizeArgs};
 
 #[derive(Parser)]
@@ -42,6 +42,8 @@ enum Cmd {
     Mesh(MeshArgs),
     /// Benchmarks (CPU and GPU time per pass).
     Bench(bench::BenchArgs),
+    /// Print the render settings (defaults or a preset) as TOML, or check a settings file.
+    Settings(settings_cmd::SettingsArgs),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Some(Cmd::Bench(a)) => bench::run(&a),
         Some(Cmd::Voxelize(a)) => run_voxelize(&a),
         Some(Cmd::Mesh(a)) => run_mesh(&a),
+        Some(Cmd::Settings(a)) => settings_cmd::run(&a),
         None if viewer::has_display() => viewer::run(&viewer::ViewArgs {
             scene: None,
             size: (1280, 720),

@@ -2,8 +2,12 @@
 #![deny(unsafe_code)]
 use serde::{Deserialize, Serialize};
 
-/// What the output shows.
+pub mod file;
+pub mod ranges;
+
+/// What the output shows. In a settings file: `view = "final"` or a channel name (`"normal"`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(into = "String", try_from = "String")]
 pub enum View {
     /// The lit, tone-mapped image.
     #[default]
@@ -37,6 +41,30 @@ pub enum DebugChannel {
     LightTiles = 30,
     /// The lit image tinted by shadow cascade (red, green, blue, yellow; untinted: static map).
     Cascades = 31,
+}
+
+impl View {
+    /// "final" or the channel's name (the CLI's `--view` and the settings file's `view`).
+    pub fn name(self) -> &'static str {
+        match self {
+            View::Final => "final",
+            View::Xray(c) => c.name(),
+        }
+    }
+}
+
+impl From<View> for String {
+    fn from(v: View) -> String {
+        v.name().to_string()
+    }
+}
+
+impl TryFrom<String> for View {
+    type Error = String;
+    fn try_from(s: String) -> Result<View, String> {
+        let names: Vec<&str> = DebugChannel::ALL.iter().map(|c| c.name()).collect();
+        DebugChannel::parse(&s).ok_or_else(|| format!("unknown view '{s}'; one of: final, {}", names.join(", ")))
+    }
 }
 
 impl DebugChannel {
@@ -116,6 +144,7 @@ pub enum ToneOperator {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct TonemapSettings {
     pub enabled: bool,
     pub exposure: f32,
@@ -149,6 +178,7 @@ impl Default for TonemapSettings {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct LightingSettings {
     /// Off: albedo + emissive, unlit.
     pub enabled: bool,
@@ -165,6 +195,7 @@ impl Default for LightingSettings {
 /// Steep parallax / parallax occlusion mapping for materials with a height map, in the
 /// G-buffer pass. Off by default (see DESIGN-NOTES: the original had it on).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ParallaxSettings {
     pub enabled: bool,
     /// Multiplies each material's height scale (uv units at depth 1).
@@ -193,6 +224,7 @@ impl ParallaxSettings {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct GbufferSettings {
     pub enabled: bool,
     /// Draw every material as wireframe (needs fillModeNonSolid).
@@ -210,6 +242,7 @@ impl Default for GbufferSettings {
 /// Shadow map of the main directional light (the first enabled directional light that casts
 /// shadows), as the original: rendered once and kept (static) unless `auto_refresh`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ShadowSettings {
     pub enabled: bool,
     /// Re-render every frame (otherwise only when the light, the scene or these settings change).
@@ -238,6 +271,7 @@ impl Default for ShadowSettings {
 /// Cascaded shadow maps for the main directional light (instead of the single static map;
 /// bias, PCF and strength come from `ShadowSettings`). Off by default: see DESIGN-NOTES.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct CascadeSettings {
     pub enabled: bool,
     /// Cascades (1..=4).
@@ -263,6 +297,7 @@ impl Default for CascadeSettings {
 /// Screen-space ambient occlusion (hemisphere kernel, tiled 4x4 rotation, blur), scaling the
 /// ambient term.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SsaoSettings {
     pub enabled: bool,
     /// Hemisphere radius in world units.
@@ -287,6 +322,7 @@ impl Default for SsaoSettings {
 
 /// FXAA (Lottes) on the tone-mapped image, with the original's parameters and a show-edges view.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct FxaaSettings {
     pub enabled: bool,
     /// Sub-pixel aliasing removal (0 off .. 1 soft).
@@ -307,6 +343,7 @@ impl Default for FxaaSettings {
 
 /// Distance fog and rim light, applied in the lighting pass (as the original's Effects tool).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct AtmosphereSettings {
     pub fog: bool,
     pub fog_color: [f32; 3],
@@ -341,6 +378,7 @@ pub enum LightCulling {
 
 /// Tiled light culling and the finite light range it relies on.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct LightCullingSettings {
     pub mode: LightCulling,
     /// Lights above which `Auto` culls (below, the culling pass costs more than it saves).
@@ -370,6 +408,7 @@ impl LightCullingSettings {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
 pub struct RenderSettings {
     pub view: View,
     pub gbuffer: GbufferSettings,
@@ -413,6 +452,7 @@ impl Default for DepthRange {
 /// luminance, repeated separable gaussian blurs (ping-pong, at half or quarter resolution),
 /// added back before tone mapping with a strength.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct BloomSettings {
     pub enabled: bool,
     /// Luminance (weighted by `weights`) above which light blooms.
@@ -446,6 +486,7 @@ impl BloomSettings {
 /// Automatic exposure: the log-average luminance of the HDR image sets exposure = key / average,
 /// clamped, and adapted over time. The tone-map `exposure` multiplies it (compensation).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct AutoExposureSettings {
     pub enabled: bool,
     /// Middle grey the average luminance is mapped to.
@@ -467,6 +508,7 @@ impl Default for AutoExposureSettings {
 /// gradient (from `lighting.background`) with a sun disc in the main directional light's
 /// direction. Off: lighting's flat gradient background. Not fogged.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SkySettings {
     pub enabled: bool,
     /// Angular radius of the sun disc in degrees (0: no disc).
@@ -488,6 +530,7 @@ impl Default for SkySettings {
 /// Files the post-processing chain loads (kept apart from the per-frame `RenderSettings`, which
 /// is plain `Copy` data; loading is fallible and done once, by `Renderer::set_post_assets`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
 pub struct PostAssets {
     /// 256x16 strip LUT PNG (16 slices of 16x16; x = red + 16 blue, y = green, top row green 0).
     pub lut: Option<std::path::PathBuf>,
@@ -647,6 +690,7 @@ impl ScalarMode {
 /// Clipping of scalar volumes (iso and projections), in volume-normalised coordinates (0..1 per
 /// axis over the volume's box): an axis-aligned box and one plane.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ClipSettings {
     /// Kept box: min corner and max corner.
     pub box_min: [f32; 3],
@@ -689,6 +733,7 @@ impl TransferFunction {
 
 /// Settings of the voxel passes (volume_march, voxel_raster, volume_accum).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct VoxelRenderSettings {
     pub mode: VoxelRenderMode,
     pub scalar: ScalarMode,
@@ -755,6 +800,7 @@ impl Default for VoxelRenderSettings {
 /// mesh instance on the GPU into a volume placed on the meshes' bounds (fitted when the source
 /// is created) and draws it with the voxel passes, without a CPU round trip. Off by default.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct GpuVoxelSettings {
     pub enabled: bool,
     /// Voxels along the longest side of the meshes' bounds (at most maxImageDimension3D).

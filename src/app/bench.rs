@@ -50,8 +50,12 @@ pub struct BenchArgs {
     #[arg(long)]
     pub validate: bool,
     /// Frame mode: quality presets to measure, each in turn (default: the default settings).
-    #[arg(long, num_args = 1.., value_parser = super::post_args::parse_quality)]
+    #[arg(long, num_args = 1.., value_parser = super::post_args::parse_quality, conflicts_with = "settings_file")]
     pub quality: Vec<crate::settings::Quality>,
+    /// Frame mode: measure the settings of this TOML file (`voxen settings --print`) instead of
+    /// a preset.
+    #[arg(long = "settings", value_name = "FILE")]
+    pub settings_file: Option<PathBuf>,
     /// Frame mode: how voxel volumes (.vox, .dat, .nrrd scenes) are drawn, one run per mode:
     /// raymarch, cubes, accumulate, off.
     #[arg(long = "voxel-modes", num_args = 1.., default_values = ["raymarch"], value_parser = super::render_cmd::parse_voxel_mode)]
@@ -121,6 +125,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "stream" => return super::bench_stream::run(args.quality_args.size, args.fly_frames, !args.no_shadows, args.terrain_budget, args.json.as_deref(), args.validate),
         other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'quality', 'stream', 'volume' or 'soak'")),
     }
+    let from_file = args.settings_file.as_deref().map(crate::settings::file::load).transpose()?;
     let gpu = Gpu::headless(args.validate)?;
     println!("device: {}", gpu.device().name());
     println!("{:<18} {:>10} {:<12} {:>10} {:>10}", "scene", "size", "pass", "cpu ms", "gpu ms");
@@ -139,7 +144,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         let runs: Vec<_> = presets.iter().flat_map(|q| variants.iter().flat_map(move |v| modes.iter().map(move |m| (q, v, m)))).collect();
         for &(w, h) in &args.sizes {
             for &(quality, variant, &(vmode, smode)) in &runs {
-                let mut settings = quality.map(RenderSettings::preset).unwrap_or_default();
+                let mut settings = from_file.unwrap_or_else(|| quality.map(RenderSettings::preset).unwrap_or_default());
                 (settings.voxel.mode, settings.voxel.scalar) = (vmode, smode);
                 let mut scene = loaded.clone();
                 let mut label = match quality {

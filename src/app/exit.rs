@@ -27,6 +27,7 @@ pub fn is_bad_input(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.downcast_ref::<BadInput>().is_some()
             || c.downcast_ref::<crate::scene::LoadError>().is_some()
+            || c.downcast_ref::<crate::settings::file::SettingsFileError>().is_some()
             || c.downcast_ref::<crate::voxel::io::IoError>().is_some()
             || c.downcast_ref::<crate::voxel::input::InputError>().is_some()
             || c.downcast_ref::<crate::voxel::voxelize::VoxelizeError>().is_some()

@@ -29,7 +29,7 @@ pub fn run(args: &GraphArgs) -> anyhow::Result<()> {
     let mut scene = load_blocking(r.scene.as_deref())?;
     override_camera(&mut scene, r.camera, r.look_at, r.fov);
     let gpu = Gpu::headless(validate_default(r.validate)).context("creating the Vulkan device")?;
-    let mut settings = settings_of(r);
+    let mut settings = settings_of(r)?;
     r.volume.apply(&mut settings.voxel)?;
     let mut headless = Headless::new(&gpu, r.size.0, r.size.1)?;
     headless.renderer.set_transfer_function(r.volume.transfer_function()?);

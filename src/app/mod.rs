@@ -13,5 +13,6 @@ pub mod post_args;
 pub mod reference_cmd;
 pub mod render_cmd;
 pub mod scene_source;
+pub mod settings_cmd;
 pub mod viewer;
 pub mod volume_args;

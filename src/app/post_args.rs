@@ -6,8 +6,12 @@ use std::path::PathBuf;
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct PostArgs {
     /// Quality preset: low, medium, high, ultra (default: the default settings).
-    #[arg(long, value_parser = parse_quality)]
+    #[arg(long, value_parser = parse_quality, conflicts_with = "settings_file")]
     pub quality: Option<Quality>,
+    /// Render settings from a TOML file (`voxen settings --print` writes one; missing keys keep
+    /// their defaults). The other look flags apply on top of it.
+    #[arg(long = "settings", value_name = "FILE")]
+    pub settings_file: Option<PathBuf>,
     /// Colour-grading LUT: a 256x16 strip PNG (turns the LUT on).
     #[arg(long)]
     pub lut: Option<PathBuf>,
@@ -24,11 +28,24 @@ pub fn parse_quality(s: &str) -> Result<Quality, String> {
 }
 
 impl PostArgs {
-    /// The preset's settings (defaults without `--quality`), with the LUT on when one is named.
-    pub fn settings(&self) -> RenderSettings {
-        let mut s = self.quality.map(RenderSettings::preset).unwrap_or_default();
+    /// The `--settings` file's settings, or the preset's (defaults without `--quality`), with
+    /// the LUT on when one is named. A bad settings file is bad input (exit 2).
+    pub fn settings(&self) -> anyhow::Result<RenderSettings> {
+        let mut s = match &self.settings_file {
+            Some(p) => crate::settings::file::load(p)?,
+            None => self.quality.map(RenderSettings::preset).unwrap_or_default(),
+        };
         s.tonemap.lut |= self.lut.is_some();
-        s
+        Ok(s)
+    }
+
+    /// The view to render: `--view` unless it was left at "final" and a settings file names one.
+    pub fn view(&self, flag: crate::settings::View, file: &RenderSettings) -> crate::settings::View {
+        if self.settings_file.is_some() && flag == crate::settings::View::Final {
+            file.view
+        } else {
+            flag
+        }
     }
 
     /// The post assets (LUT, sky) the `--lut` / `--sky-*` flags name.

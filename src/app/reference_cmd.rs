@@ -28,17 +28,21 @@ pub struct ReferenceArgs {
 }
 
 /// The settings `voxen render` would use for these flags.
-pub fn settings_of(args: &RenderArgs) -> RenderSettings {
-    let mut s = RenderSettings { view: args.view, ..args.post.settings() };
+pub fn settings_of(args: &RenderArgs) -> anyhow::Result<RenderSettings> {
+    let mut s = {
+        let s = args.post.settings()?;
+        RenderSettings { view: args.post.view(args.view, &s), ..s }
+    };
     if args.phong {
         s.lighting.shading = Shading::Phong;
     }
     if args.pbr {
         s.lighting.shading = Shading::Pbr;
     }
-    s.cascades.enabled = args.cascades;
-    s.parallax.enabled = args.parallax;
-    s
+    let file = args.post.settings_file.is_some();
+    s.cascades.enabled = args.cascades || (file && s.cascades.enabled);
+    s.parallax.enabled = args.parallax || (file && s.parallax.enabled);
+    Ok(s)
 }
 
 /// Renders with a progress bar; Ctrl+C (or `cancel`) stops after the rows in flight.
@@ -72,7 +76,7 @@ pub fn run(scene: &Scene, args: &RenderArgs) -> anyhow::Result<()> {
     if !scene.volumes.is_empty() || scene.terrain.is_some() {
         eprintln!("warning: the reference renders triangles only; voxel volumes and terrain are not drawn");
     }
-    let settings = settings_of(args);
+    let settings = settings_of(args)?;
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let c = cancel.clone();

@@ -105,19 +105,26 @@ pub fn validate_default(flag: bool) -> bool {
 }
 
 /// The render settings the flags ask for (without the GPU voxelization, set up with the device;
-/// the volume flags are applied by `run`, as they can be bad input).
-pub fn settings_of(args: &RenderArgs) -> RenderSettings {
-    let mut settings = RenderSettings { view: args.view, ..args.post.settings() };
+/// the volume flags are applied by `run`, as they can be bad input). With `--settings FILE`
+/// the file decides cascades, parallax and the voxel mode unless their flags are given.
+pub fn settings_of(args: &RenderArgs) -> anyhow::Result<RenderSettings> {
+    let mut settings = {
+        let s = args.post.settings()?;
+        RenderSettings { view: args.post.view(args.view, &s), ..s }
+    };
     if args.phong {
         settings.lighting.shading = crate::settings::Shading::Phong;
     }
     if args.pbr {
         settings.lighting.shading = crate::settings::Shading::Pbr;
     }
-    settings.cascades.enabled = args.cascades;
-    settings.parallax.enabled = args.parallax;
-    (settings.voxel.mode, settings.voxel.scalar) = args.voxel_mode;
-    settings
+    let file = args.post.settings_file.is_some();
+    settings.cascades.enabled = args.cascades || (file && settings.cascades.enabled);
+    settings.parallax.enabled = args.parallax || (file && settings.parallax.enabled);
+    if !file || args.voxel_mode != (crate::settings::VoxelRenderMode::RayMarch, crate::settings::ScalarMode::Iso) {
+        (settings.voxel.mode, settings.voxel.scalar) = args.voxel_mode;
+    }
+    Ok(settings)
 }
 
 /// Loading problems are returned as `LoadError` inside the anyhow error (exit code 2).
@@ -149,7 +156,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         Capture::preload().map_err(|e| anyhow!("--capture-frame: {e}"))?;
     }
     // Bad volume flags or transfer-function files fail before the device is created (exit 2).
-    let mut settings = settings_of(args);
+    let mut settings = settings_of(args)?;
     args.volume.apply(&mut settings.voxel)?;
     let tf = args.volume.transfer_function()?;
     let validate = validate_default(args.validate);

@@ -121,7 +121,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         Capture::preload().map_err(|e| anyhow!("--capture-frame: {e}"))?;
     }
     // Bad volume flags / transfer-function files fail before a window opens (exit 2).
-    let mut settings = args.post.settings();
+    let mut settings = args.post.settings()?;
     args.volume.apply(&mut settings.voxel)?;
     let transfer = args.volume.transfer_function()?;
     let event_loop = EventLoop::new().context("opening the display (is DISPLAY set?)")?;

@@ -43,6 +43,7 @@ pub struct TransferFunction {
 /// CT-style window: the data values `level - width / 2 ..= level + width / 2` span the transfer
 /// function (below: its first entry, above: its last). Normalised data units.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Window {
     pub width: f32,
     pub level: f32,
