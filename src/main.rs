@@ -69,6 +69,7 @@ fn main() -> ExitCode {
             resize_test: false,
             soak_test: None,
             shader_dir: None,
+            ui_layout: None,
             post: Default::default(),
             points: Default::default(),
             volume: Default::default(),

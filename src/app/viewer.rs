@@ -8,7 +8,8 @@ use crate::render::frame_driver::{Begin, FrameDriver};
 use crate::render::Renderer;
 use crate::scene::{apply_texture, demo::demo_scene, AssetEvent, AssetLoader, FpsController, Scene};
 use crate::settings::RenderSettings;
-use crate::ui::panel::{self, PanelModel, UiAction};
+use crate::ui::model::{ToolModel, UiAction};
+use crate::ui::tools::ToolBox;
 use crate::ui::UiLayer;
 use crate::vk::{window_extensions, Capture, Gpu, InstanceOptions};
 use anyhow::{anyhow, Context};
@@ -53,6 +54,10 @@ pub struct ViewArgs {
     /// the built-in sources.
     #[arg(long = "shader-dir", value_name = "DIR")]
     pub shader_dir: Option<PathBuf>,
+    /// Where the developer UI's layout (open tools, window positions) is kept between runs
+    /// (default: `VOXEN_UI_LAYOUT`, else `~/.config/voxen/ui-layout.json`).
+    #[arg(long = "ui-layout", value_name = "FILE")]
+    pub ui_layout: Option<PathBuf>,
     #[command(flatten)]
     pub post: super::post_args::PostArgs,
     #[command(flatten)]
@@ -107,6 +112,10 @@ struct App {
     script_step: u8,
     script_mark: u64,
     soak: soak::SoakScript,
+    tools: ToolBox,
+    layout_path: Option<PathBuf>,
+    /// A material was edited: re-upload the material table before the next frame.
+    materials_dirty: bool,
 }
 
 mod soak;
@@ -160,8 +169,16 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         script_step: 0,
         script_mark: 0,
         soak: soak::SoakScript::default(),
+        tools: ToolBox::default(),
+        layout_path: args.ui_layout.clone().or_else(crate::ui::layout::default_path),
+        materials_dirty: false,
     };
     event_loop.run_app(&mut app).context("event loop")?;
+    if let (Some(r), Some(p)) = (&app.running, &app.layout_path) {
+        if let Err(e) = crate::ui::layout::save(p, &r.ui.ctx, &app.tools) {
+            log::warn!("UI layout not saved: {e}");
+        }
+    }
     let validation = app.running.as_ref().map(|r| r.gpu.clone());
     let c = &app.counters;
     println!("viewer: {} frames, {} swapchain recreations, {} frames skipped while minimised", c.frames, c.recreated, c.skipped);
@@ -205,6 +222,14 @@ impl App {
         renderer.set_scene(&self.scene, &self.settings)?;
         renderer.set_post_assets(&self.args.post.assets())?;
         let ui = UiLayer::new(&gpu, &window, driver.format(), driver.is_srgb())?;
+        if let Some(p) = &self.layout_path {
+            match crate::ui::layout::load(p, &ui.ctx, &mut self.tools) {
+                Ok(_) => {}
+                // An explicit --ui-layout must be readable; the default one is only a convenience.
+                Err(e) if self.args.ui_layout.is_some() => return Err(crate::app::exit::BadInput(e.to_string()).into()),
+                Err(e) => self.status.push(format!("UI layout ignored: {e}")),
+            }
+        }
         self.running = Some(Running { ui, renderer, driver, screenshot: None, gpu, window });
         Ok(())
     }
@@ -281,6 +306,21 @@ impl App {
                     self.status.push(format!("loading {}", p.display()));
                     self.request = Some(self.loader.request(p));
                 }
+                UiAction::ClearScene => {
+                    let mut scene = Scene::new("empty");
+                    scene.add_default_lighting_and_camera();
+                    if let Some(r) = self.running.as_mut() {
+                        match r.renderer.set_scene(&scene, &self.settings) {
+                            Ok(()) => {
+                                self.scene = scene;
+                                self.request = None;
+                                self.status.push("scene cleared".into());
+                            }
+                            Err(e) => self.status.push(format!("clear: {e}")),
+                        }
+                    }
+                }
+                UiAction::MaterialsChanged => self.materials_dirty = true,
                 UiAction::RecompileShaders => {
                     if let Some(r) = self.running.as_mut() {
                         let changed = r.renderer.recompile_all_shaders();
@@ -404,11 +444,11 @@ impl App {
         let graph_capture = r.renderer.capturing_graph();
         let graph = r.renderer.last_graph();
         {
-            let Self { settings, scene, scene_path, status, actions, .. } = self;
+            let Self { settings, scene, scene_path, status, actions, tools, .. } = self;
             r.ui.run(&r.window, frame, |ui| {
-                panel::show(
+                tools.show(
                     ui,
-                    PanelModel {
+                    &mut ToolModel {
                         fps,
                         frame_ms,
                         device: &device,
@@ -430,6 +470,11 @@ impl App {
                     },
                 )
             })?;
+        }
+        // Material edits of this frame's UI reach the GPU before it is recorded.
+        if std::mem::take(&mut self.materials_dirty) || self.actions.contains(&UiAction::MaterialsChanged) {
+            self.actions.retain(|a| *a != UiAction::MaterialsChanged);
+            r.renderer.update_materials(&self.scene, &self.settings)?;
         }
         if std::mem::take(&mut self.want_screenshot) && r.screenshot.is_none() {
             r.driver.read_back(&mut f)?;

@@ -285,6 +285,15 @@ impl Renderer {
         ShadowMapInput { size, render, added: None }
     }
 
+    /// Applies edited material parameters of `scene` (the scene given to `set_scene`) without
+    /// reloading it: the material table is re-uploaded if it differs. Returns whether it did.
+    pub fn update_materials(&mut self, scene: &Scene, settings: &RenderSettings) -> GfxResult<bool> {
+        match self.scene.as_mut() {
+            Some(s) => s.update_materials(&self.gpu, scene, settings.gbuffer.use_materials),
+            None => Ok(false),
+        }
+    }
+
     pub fn texture_arrived(&mut self, scene: &Scene, index: usize) -> GfxResult<()> {
         match self.scene.as_mut() {
             Some(s) => s.texture_arrived(&self.gpu, scene, index, self.passes.gbuffer.material_layout()),

@@ -216,6 +216,23 @@ impl SceneGpu {
         Ok(())
     }
 
+    /// Re-uploads the material table when a material's parameters changed (the developer UI's
+    /// live edits): a fresh host-visible buffer, so frames in flight keep reading the old one
+    /// (dropped into the deletion queue); no wait. Returns whether anything changed.
+    pub fn update_materials(&mut self, gpu: &Gpu, scene: &Scene, use_maps: bool) -> GfxResult<bool> {
+        let data: Vec<GpuMaterial> = if scene.materials.is_empty() {
+            vec![gpu_material(&Material::default(), use_maps)]
+        } else {
+            scene.materials.iter().map(|m| gpu_material(m, use_maps)).collect()
+        };
+        if bytemuck::cast_slice::<GpuMaterial, u8>(&data) == bytemuck::cast_slice::<GpuMaterial, u8>(&self.material_data) {
+            return Ok(false);
+        }
+        self.materials = Buffer::with_data(gpu, "scene.materials", bytemuck::cast_slice(&data), vk::BufferUsageFlags::STORAGE_BUFFER)?;
+        self.material_data = data;
+        Ok(true)
+    }
+
     /// Rebuilds every material's descriptor set in a fresh pool (sets in use by frames in
     /// flight are never updated; the old pool is destroyed once those frames finish).
     pub fn rebind(&mut self, gpu: &Gpu, scene: &Scene, layout: vk::DescriptorSetLayout) -> GfxResult<()> {

@@ -1,10 +1,10 @@
-//! The render-graph view of the developer panel: the last executed frame graph as the executor
+//! The render-graph view (the Render graph tool): the last executed frame graph as the executor
 //! compiled it — passes in submission order (culled ones greyed, with their barrier counts and
 //! accesses) and resources (kind, format, extent, mips/layers, bytes, aliased transients marked).
 //! The report is kept only while the view asks for it (`Renderer::capture_graph`), so a frame
 //! without the view open builds no report.
 #![deny(unsafe_code)]
-use super::panel::UiAction;
+use super::model::UiAction;
 use crate::graph::report::ResourceReport;
 use crate::graph::GraphReport;
 
@@ -65,7 +65,7 @@ fn bytes(b: u64) -> String {
 }
 
 pub fn show(ui: &mut egui::Ui, report: Option<&GraphReport>, capturing: bool, actions: &mut Vec<UiAction>) {
-    egui::CollapsingHeader::new("Render graph").default_open(false).show(ui, |ui| {
+    {
         let mut on = capturing;
         if ui.checkbox(&mut on, "Capture each frame's graph").changed() {
             actions.push(UiAction::CaptureGraph(on));
@@ -91,7 +91,7 @@ pub fn show(ui: &mut egui::Ui, report: Option<&GraphReport>, capturing: bool, ac
                 ui.small(row);
             }
         });
-    });
+    }
 }
 
 #[cfg(test)]

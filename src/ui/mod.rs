@@ -1,8 +1,13 @@
-//! egui integration: input from winit, the developer panel, and a graph pass that draws it.
+//! egui integration: input from winit, the developer tools (`tools`, one window each, opened
+//! from a menu bar), and a graph pass that draws them.
 #![deny(unsafe_code)]
 pub mod graph_view;
-pub mod panel;
+pub mod layout;
+pub mod model;
+pub mod settings_menu;
+pub mod tools;
 pub mod volume_panel;
+pub mod widgets;
 
 use crate::graph::{Graph, Handle, Image, PassId};
 use crate::vk::{raw as vk, GfxResult, Gpu, PassKind, UiRenderer};

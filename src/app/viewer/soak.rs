@@ -7,7 +7,7 @@
 //! is collected; the summary line is printed at exit and any failure makes the viewer exit
 //! non-zero (with validation, any validation message does too).
 use super::App;
-use crate::ui::panel::UiAction;
+use crate::ui::model::UiAction;
 use std::path::PathBuf;
 use winit::event_loop::ActiveEventLoop;
 

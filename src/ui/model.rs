@@ -1,0 +1,49 @@
+//! What the developer tools see and change each frame (`ToolModel`), and what they ask the
+//! viewer to do (`UiAction`).
+#![deny(unsafe_code)]
+use crate::graph::PassId;
+use crate::scene::Scene;
+use crate::settings::RenderSettings;
+use crate::shaders::ShaderSource;
+use std::path::PathBuf;
+
+/// What the user asked for this frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum UiAction {
+    LoadScene(PathBuf),
+    /// Replace the scene with an empty one (no meshes, lights or volumes; one camera).
+    ClearScene,
+    RecompileShaders,
+    Screenshot,
+    Shutdown,
+    /// Re-voxelize the scene's meshes (GPU voxel source, on-demand mode).
+    Revoxelize,
+    /// Keep (or stop keeping) a report of each executed frame graph for the render-graph view.
+    CaptureGraph(bool),
+    /// A material's parameters changed: re-upload the material table (no scene reload).
+    MaterialsChanged,
+}
+
+/// One frame's view of the engine for the tools.
+pub struct ToolModel<'a> {
+    pub fps: f32,
+    pub frame_ms: f32,
+    pub device: &'a str,
+    pub gpu_timings: &'a [(PassId, f64)],
+    pub cpu_timings: &'a [(PassId, f64)],
+    pub culled: &'a [PassId],
+    pub draws: usize,
+    pub instances: usize,
+    pub settings: &'a mut RenderSettings,
+    pub scene: &'a mut Scene,
+    pub scene_path: &'a mut String,
+    /// Messages shown by the Scene tool (loading, saving, errors); tools may add to it.
+    pub status: &'a mut Vec<String>,
+    pub shaders: Vec<(String, ShaderSource)>,
+    pub shader_errors: Vec<(String, String)>,
+    pub validation_errors: usize,
+    pub actions: &'a mut Vec<UiAction>,
+    /// The last executed frame graph (while `graph_capture` is on).
+    pub graph: Option<&'a crate::graph::GraphReport>,
+    pub graph_capture: bool,
+}

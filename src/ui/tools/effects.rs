@@ -1,0 +1,71 @@
+//! Effects: SSAO, fog, rim light, bloom (with its colour weight), FXAA (with show edges) and
+//! parallax mapping, each with its parameters.
+#![deny(unsafe_code)]
+use super::{Tool, ToolModel};
+use crate::ui::widgets::{color, knob};
+
+pub struct Effects;
+
+impl Tool for Effects {
+    fn name(&self) -> &'static str {
+        "Effects"
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
+        let s = &mut *m.settings;
+        ui.checkbox(&mut s.ssao.enabled, "SSAO");
+        if s.ssao.enabled {
+            knob(ui, &mut s.ssao.radius, "ssao.radius");
+            knob(ui, &mut s.ssao.bias, "ssao.bias");
+            knob(ui, &mut s.ssao.strength, "ssao.strength");
+            knob(ui, &mut s.ssao.samples, "ssao.samples");
+            knob(ui, &mut s.ssao.blur_radius, "ssao.blur_radius");
+            ui.checkbox(&mut s.ssao.half_resolution, "SSAO half resolution");
+        }
+        ui.separator();
+        let a = &mut s.atmosphere;
+        ui.checkbox(&mut a.fog, "fog");
+        if a.fog {
+            color(ui, &mut a.fog_color, "atmosphere.fog_color");
+            knob(ui, &mut a.fog_density, "atmosphere.fog_density");
+            knob(ui, &mut a.fog_exponent, "atmosphere.fog_exponent");
+        }
+        ui.checkbox(&mut a.rim, "rim light");
+        if a.rim {
+            knob(ui, &mut a.rim_multiplier, "atmosphere.rim_multiplier");
+            knob(ui, &mut a.rim_start, "atmosphere.rim_start");
+            knob(ui, &mut a.rim_end, "atmosphere.rim_end");
+        }
+        ui.separator();
+        let b = &mut s.bloom;
+        ui.checkbox(&mut b.enabled, "bloom");
+        if b.enabled {
+            knob(ui, &mut b.threshold, "bloom.threshold");
+            for w in &mut b.weights {
+                knob(ui, w, "bloom.weights");
+            }
+            knob(ui, &mut b.strength, "bloom.strength");
+            knob(ui, &mut b.passes, "bloom.passes");
+            ui.checkbox(&mut b.quarter_resolution, "bloom at quarter resolution");
+            knob(ui, &mut b.max_value, "bloom.max_value");
+        }
+        ui.separator();
+        let f = &mut s.fxaa;
+        ui.checkbox(&mut f.enabled, "FXAA");
+        if f.enabled {
+            knob(ui, &mut f.subpixel, "fxaa.subpixel");
+            knob(ui, &mut f.edge_threshold, "fxaa.edge_threshold");
+            knob(ui, &mut f.edge_threshold_min, "fxaa.edge_threshold_min");
+            ui.checkbox(&mut f.show_edges, "FXAA show edges");
+        }
+        ui.separator();
+        let p = &mut s.parallax;
+        ui.checkbox(&mut p.enabled, "parallax mapping");
+        if p.enabled {
+            knob(ui, &mut p.scale, "parallax.scale");
+            knob(ui, &mut p.min_steps, "parallax.min_steps");
+            knob(ui, &mut p.max_steps, "parallax.max_steps");
+            knob(ui, &mut p.refinement_steps, "parallax.refinement_steps");
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! The developer tools: one file per tool, each an egui window opened and closed from the menu
+//! bar (`ToolBox::show`). Plain egui windows rather than egui_dock: they need no extra crate,
+//! overlap the viewport instead of shrinking it, and egui's own memory remembers where each one
+//! was (saved with the open set by `ui::layout`).
+#![deny(unsafe_code)]
+use super::model::{ToolModel, UiAction};
+
+mod cameras;
+mod effects;
+mod graph;
+mod hdr;
+mod lights;
+mod materials;
+mod meshes;
+mod profiler;
+mod rendering;
+mod scene;
+mod shaders;
+mod shadow_map;
+mod textures;
+mod voxelizer;
+mod volume;
+mod xray;
+
+/// One developer tool.
+pub trait Tool {
+    /// Window title and menu entry (also the key in the saved layout).
+    fn name(&self) -> &'static str;
+    /// Called every frame whether the window is open or not (e.g. to record history).
+    fn update(&mut self, _m: &ToolModel) {}
+    /// The window's contents; edits go straight into the model (live).
+    fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel);
+}
+
+/// A tool and whether its window is open.
+pub struct ToolWindow {
+    pub tool: Box<dyn Tool>,
+    pub open: bool,
+}
+
+/// Every tool, in menu order, and the settings-file path of the Settings menu.
+pub struct ToolBox {
+    pub windows: Vec<ToolWindow>,
+    pub settings_path: String,
+}
+
+/// The tools open on a first run (no saved layout).
+pub const DEFAULT_OPEN: [&str; 2] = ["Profiler", "Rendering"];
+
+impl Default for ToolBox {
+    fn default() -> Self {
+        let tools: Vec<Box<dyn Tool>> = vec![
+            Box::new(profiler::Profiler::default()),
+            Box::new(rendering::Rendering),
+            Box::new(effects::Effects),
+            Box::new(hdr::HdrColor),
+            Box::new(shadow_map::ShadowMap),
+            Box::new(xray::Xray),
+            Box::new(lights::Lights::default()),
+            Box::new(materials::Materials::default()),
+            Box::new(meshes::Meshes),
+            Box::new(textures::Textures),
+            Box::new(cameras::Cameras),
+            Box::new(scene::SceneTool::default()),
+            Box::new(shaders::Shaders),
+            Box::new(voxelizer::Voxelizer),
+            Box::new(volume::Volume),
+            Box::new(graph::RenderGraph),
+        ];
+        let windows = tools.into_iter().map(|tool| ToolWindow { open: DEFAULT_OPEN.contains(&tool.name()), tool }).collect();
+        Self { windows, settings_path: "voxen-settings.toml".into() }
+    }
+}
+
+impl ToolBox {
+    pub fn names(&self) -> Vec<&'static str> {
+        self.windows.iter().map(|w| w.tool.name()).collect()
+    }
+
+    pub fn open_names(&self) -> Vec<String> {
+        self.windows.iter().filter(|w| w.open).map(|w| w.tool.name().to_string()).collect()
+    }
+
+    /// Opens exactly the named tools; returns the names that are not tools.
+    pub fn set_open(&mut self, names: &[String]) -> Vec<String> {
+        for w in &mut self.windows {
+            w.open = names.iter().any(|n| n == w.tool.name());
+        }
+        names.iter().filter(|n| !self.windows.iter().any(|w| w.tool.name() == n.as_str())).cloned().collect()
+    }
+
+    pub fn is_open(&self, name: &str) -> bool {
+        self.windows.iter().any(|w| w.open && w.tool.name() == name)
+    }
+
+    /// The menu bar and every open tool window.
+    pub fn show(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
+        for w in &mut self.windows {
+            w.tool.update(m);
+        }
+        egui::Panel::top("voxen.menu").show(ui, |ui| {
+            egui::MenuBar::new().ui(ui, |ui| self.menu_bar(ui, m));
+        });
+        let ctx = ui.ctx().clone();
+        for w in &mut self.windows {
+            let name = w.tool.name();
+            let tool = &mut w.tool;
+            egui::Window::new(name).id(egui::Id::new(("voxen.tool", name))).open(&mut w.open).default_width(320.0).vscroll(true).show(&ctx, |ui| tool.ui(ui, m));
+        }
+    }
+
+    fn menu_bar(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
+        ui.menu_button("Tools", |ui| {
+            for w in &mut self.windows {
+                ui.checkbox(&mut w.open, w.tool.name());
+            }
+        });
+        ui.menu_button("Settings", |ui| super::settings_menu::show(ui, &mut self.settings_path, m));
+        if ui.button("Screenshot").clicked() {
+            m.actions.push(UiAction::Screenshot);
+        }
+        if ui.button("Shutdown").clicked() {
+            m.actions.push(UiAction::Shutdown);
+        }
+        ui.label(format!("{:.0} fps  {:.2} ms  {}", m.fps, m.frame_ms, m.device));
+        if m.validation_errors > 0 {
+            ui.colored_label(egui::Color32::RED, format!("{} validation errors (see log)", m.validation_errors));
+        }
+    }
+}

@@ -1,0 +1,25 @@
+//! Voxelizer: the GPU voxel source (the scene's meshes voxelized on the GPU inside the frame):
+//! on/off, resolution, auto-refresh or Re-Voxelize, voxels only.
+#![deny(unsafe_code)]
+use super::{Tool, ToolModel, UiAction};
+use crate::ui::widgets::knob;
+
+pub struct Voxelizer;
+
+impl Tool for Voxelizer {
+    fn name(&self) -> &'static str {
+        "Voxelizer"
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
+        let g = &mut m.settings.gpu_voxels;
+        ui.checkbox(&mut g.enabled, "voxelize the scene's meshes (drawn with the voxel mode)");
+        knob(ui, &mut g.resolution, "gpu_voxels.resolution");
+        ui.checkbox(&mut g.auto_refresh, "auto-refresh (every frame)");
+        ui.checkbox(&mut g.hide_meshes, "voxels only (hide the meshes)");
+        if ui.add_enabled(g.enabled && !g.auto_refresh, egui::Button::new("Re-voxelize")).clicked() {
+            m.actions.push(UiAction::Revoxelize);
+        }
+        ui.checkbox(&mut m.settings.voxel.show_normals, "show normals as colour");
+    }
+}
