@@ -58,6 +58,8 @@ fn viewer_output(args: &[&str], cwd: &std::path::Path) -> std::process::Output {
             .args(args)
             .env("DISPLAY", &display)
             .env_remove("WAYLAND_DISPLAY")
+            // The UI layout goes to the test's folder, not the user's config dir.
+            .env("VOXEN_UI_LAYOUT", cwd.join("ui-layout.json"))
             .output()
             .expect("run viewer");
         if attempt < 3 && String::from_utf8_lossy(&out.stderr).contains(X_REFUSED) {
@@ -117,6 +119,8 @@ fn f12_saves_a_screenshot_of_the_frame_without_the_panel() {
             .args(["view", "demo", "--size", "320x200"])
             .env("DISPLAY", &display)
             .env_remove("WAYLAND_DISPLAY")
+            // The UI layout goes to the test's folder, not the user's config dir.
+            .env("VOXEN_UI_LAYOUT", dir.join("ui-layout.json"))
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
@@ -227,4 +231,32 @@ fn viewer_soak_with_reloads_bad_scenes_and_shader_edits() {
     // The shader copy ends as it started (the last fix restored it).
     let now = std::fs::read_to_string(dir.join("include/tonemap_main.glsl")).expect("read");
     assert!(!now.contains("soak_undefined_symbol"));
+}
+
+#[test]
+fn every_tool_window_draws_in_the_viewer_and_the_layout_is_saved() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = common::temp_dir("all_tools");
+    let names = voxen::ui::tools::ToolBox::default().names();
+    let layout = dir.join("layout.json");
+    let open: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+    std::fs::write(&layout, format!("{{\"open\": [{}]}}", open.join(", "))).unwrap();
+    let out = viewer_output(&["view", "demo", "--exit-after", "8", "--size", "640x400", "--ui-layout", layout.to_str().unwrap()], &dir);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "viewer with every tool open failed:\n{stdout}\n{stderr}");
+    assert!(stdout.contains("viewer: 8 frames"), "{stdout}");
+    // Saved at exit: the same open set, and egui's memory (the windows' areas) with it.
+    let saved: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&layout).unwrap()).unwrap();
+    let saved_open: Vec<&str> = saved["open"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    assert_eq!(saved_open, names);
+    assert!(saved["egui_memory"].as_str().is_some_and(|m| m.contains("areas")), "{saved}");
+    // A malformed explicit layout is bad input, named.
+    std::fs::write(&layout, "{\"open\": 3}").unwrap();
+    let out = viewer_output(&["view", "demo", "--exit-after", "2", "--size", "320x200", "--ui-layout", layout.to_str().unwrap()], &dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("layout.json") && stderr.contains("open"), "{stderr}");
 }
