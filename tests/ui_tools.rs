@@ -273,3 +273,22 @@ fn layout_round_trips_open_tools_and_window_positions() {
     let e = voxen::ui::layout::load(&file, &ctx, &mut tools).unwrap_err().to_string();
     assert!(e.contains("ui-layout.json") && e.contains("open"), "{e}");
 }
+
+#[test]
+fn shadow_map_voxelizer_and_volume_edit_the_settings() {
+    let mut h = harness();
+    open(&mut h, "ShadowMap");
+    h.get_by_role_and_label(Role::CheckBox, "PCF randomize").click_accesskit();
+    h.run();
+    assert!(h.state().settings.shadow.pcf_randomize);
+    slider_up(&mut h, "shadow strength");
+    assert!(h.state().settings.shadow.strength > 0.85);
+    open(&mut h, "Voxelizer");
+    h.get_by_role_and_label(Role::CheckBox, "auto-refresh (every frame)").click_accesskit();
+    h.run();
+    assert!(h.state().settings.gpu_voxels.auto_refresh);
+    open(&mut h, "Volume");
+    h.get_by_role_and_label(Role::RadioButton, "cubes").click_accesskit();
+    h.run();
+    assert_eq!(h.state().settings.voxel.mode, voxen::settings::VoxelRenderMode::Cubes);
+}

@@ -471,9 +471,12 @@ impl App {
                 )
             })?;
         }
-        // Material edits of this frame's UI reach the GPU before it is recorded.
-        if std::mem::take(&mut self.materials_dirty) || self.actions.contains(&UiAction::MaterialsChanged) {
+        // Material edits of this frame's UI reach the GPU before this frame is recorded.
+        if self.actions.contains(&UiAction::MaterialsChanged) {
             self.actions.retain(|a| *a != UiAction::MaterialsChanged);
+            self.materials_dirty = true;
+        }
+        if std::mem::take(&mut self.materials_dirty) {
             r.renderer.update_materials(&self.scene, &self.settings)?;
         }
         if std::mem::take(&mut self.want_screenshot) && r.screenshot.is_none() {
