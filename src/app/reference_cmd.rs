@@ -58,7 +58,7 @@ pub fn run(scene: &Scene, args: &RenderArgs) -> anyhow::Result<()> {
     if scene.terrain.is_some() {
         eprintln!("warning: the reference does not draw a streamed terrain");
     }
-    let mut settings = super::render_cmd::settings_of(args);
+    let mut settings = super::render_cmd::settings_of(args)?;
     args.volume.apply(&mut settings.voxel)?;
     let cancel = Arc::new(AtomicBool::new(false));
     {
