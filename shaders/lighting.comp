@@ -1,6 +1,6 @@
 #version 460
 // Lighting pass, compiled once per valid feature key (src/shaders/variants.rs: WITH_SHADOWS,
-// WITH_SHADOW_ATLAS, WITH_AO, WITH_TILES defined or not; render::passes::lighting::LightingFeatures):
+// WITH_SHADOW_ATLAS, WITH_AO, WITH_TILES, WITH_GI defined or not; render::passes::lighting::LightingFeatures):
 // a disabled feature has no binding at all (no dummy images).
 // Deferred Blinn-Phong (or Phong, as the original engine) or Cook-Torrance PBR (brdf.glsl) over
 // every light, or with WITH_TILES over the pixel's tile list (light_cull.comp); positions from
@@ -118,6 +118,13 @@ layout(set = 0, binding = 10) uniform sampler2D ao_tex;
 layout(set = 0, binding = 11) uniform usampler2D light_tiles;
 #endif
 
+#ifdef WITH_GI
+// Voxel cone tracing (include/gi.glsl): the radiance volume with its mips, and its placement.
+#include "gi.glsl"
+layout(set = 0, binding = 12) uniform sampler3D gi_volume;
+layout(push_constant) uniform GiPushBlock { GiTrace t; } gi;
+#endif
+
 // Background until the skybox pass exists: the background colour towards the zenith, paler at
 // the horizon, darker below it.
 vec3 sky(vec3 dir) {
@@ -138,7 +145,8 @@ void main() {
     if (depth <= 0.0) {
         // Reverse-Z infinite far: depth 0 is the background; w = 0 gives the view direction.
         vec4 d = frame.f.inv_view_proj * vec4(uv * 2.0 - 1.0, 0.0, 1.0);
-        imageStore(hdr_out, p, vec4(sky(normalize(d.xyz)), 1.0));
+        // The GI xray (DebugChannel::Gi) shows no sky.
+        imageStore(hdr_out, p, vec4(frame.f.counts.z == 32u ? vec3(0.0) : sky(normalize(d.xyz)), 1.0));
         return;
     }
     vec3 pos = reconstruct_position(frame.f.inv_view_proj, uv, depth);
@@ -166,6 +174,23 @@ void main() {
     float metallic = mat.g;
     float roughness = mat.b;
     vec3 amb_response = pbr ? pbr_ambient(albedo, metallic) : albedo;
+#ifdef WITH_GI
+    // Indirect light by cone tracing; its visibility (cone-traced AO) darkens the ambient terms.
+    vec3 gi_indirect = vec3(0.0);
+    {
+        vec4 gd = gi_diffuse(gi_volume, gi.t, pos, n);
+        uint gflags = uint(gi.t.bias.w);
+        if ((gflags & 1u) != 0u) ao *= gd.a;
+        gi_indirect = amb_response * gd.rgb;
+        if ((gflags & 2u) != 0u) {
+            // Blinn-Phong shininess s ~ a Gaussian lobe of width sqrt(2 / (s + 2)); PBR: roughness^2.
+            float tan_half = clamp(pbr ? roughness * roughness : sqrt(2.0 / (shininess + 2.0)), 0.03, 1.0);
+            vec3 f0 = pbr ? mix(vec3(0.04), albedo, metallic) : vec3(spec_intensity);
+            gi_indirect += f0 * gi_specular(gi_volume, gi.t, pos, n, v, tan_half);
+        }
+        gi_indirect *= gi.t.bias.z;
+    }
+#endif
     vec3 color = frame.f.ambient.rgb * amb_response * ao;
     uint count = frame.f.counts.x;
 #ifdef WITH_TILES
@@ -218,6 +243,17 @@ void main() {
                           + intensity * (L.diffuse.rgb * albedo * ndl + L.specular.rgb * spec_intensity * s));
     }
     color += texelFetch(emissive_tex, p, 0).rgb;
+#ifdef WITH_GI
+    color += gi_indirect;
+    // GI xray (DebugChannel::Gi = 32): the indirect light only.
+    if (frame.f.counts.z == 32u) {
+        imageStore(hdr_out, p, vec4(finite_or_zero(gi_indirect), 1.0));
+        return;
+    }
+#else
+    // GI xray without GI: no indirect light.
+    if (frame.f.counts.z == 32u) color = vec3(0.0);
+#endif
     // Rim light (the original's multiplier / start / end on 1 - n.v).
     if (frame.f.fog_rim.y > 0.0) {
         float rim = smoothstep(frame.f.fog_rim.z, frame.f.fog_rim.w, 1.0 - max(dot(n, v), 0.0));

@@ -1,6 +1,8 @@
 //! Plain data for every tweakable value of the renderer (serde, so the viewer can save/load it).
 #![deny(unsafe_code)]
 use serde::{Deserialize, Serialize};
+mod gi;
+pub use gi::{cone_rings, cone_set, GiMode, GiSettings, CONE_COUNTS};
 
 /// What the output shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -37,10 +39,12 @@ pub enum DebugChannel {
     LightTiles = 30,
     /// The lit image tinted by shadow cascade (red, green, blue, yellow; untinted: static map).
     Cascades = 31,
+    /// Indirect light only (voxel cone tracing; black when GI is off).
+    Gi = 32,
 }
 
 impl DebugChannel {
-    pub const ALL: [DebugChannel; 17] = [
+    pub const ALL: [DebugChannel; 18] = [
         DebugChannel::Depth,
         DebugChannel::Normal,
         DebugChannel::Albedo,
@@ -58,6 +62,7 @@ impl DebugChannel {
         DebugChannel::Bloom,
         DebugChannel::LightTiles,
         DebugChannel::Cascades,
+        DebugChannel::Gi,
     ];
 
     pub fn name(self) -> &'static str {
@@ -79,6 +84,7 @@ impl DebugChannel {
             DebugChannel::Bloom => "bloom",
             DebugChannel::LightTiles => "light_tiles",
             DebugChannel::Cascades => "cascades",
+            DebugChannel::Gi => "gi",
         }
     }
 
@@ -398,6 +404,9 @@ pub struct RenderSettings {
     /// Scene voxel source: GPU voxelization of the scene's meshes inside the frame.
     #[serde(default)]
     pub gpu_voxels: GpuVoxelSettings,
+    /// Global illumination (voxel cone tracing; off by default), see `settings::gi`.
+    #[serde(default)]
+    pub gi: GiSettings,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -110,6 +110,12 @@ fn demo_xray_channels() {
     let final_img = h.render(&scene, &RenderSettings::default(), 1).expect("render");
     for c in DebugChannel::ALL {
         let img = h.render(&scene, &xray(c), 1).expect("render");
+        if c == DebugChannel::Gi {
+            // GI is off by default: the indirect-only view is black (tests/gi.rs covers GI on).
+            let max = img.pixels().map(|p| p[0].max(p[1]).max(p[2])).max().unwrap_or(0);
+            assert!(max <= 2, "gi view with GI off: max channel {max}");
+            continue;
+        }
         if FALLS_BACK_TO_FINAL.contains(&c) {
             // the demo's default frame has no such intermediate: the view is the final image
             golden::assert_identical(&format!("demo_xray_{}_is_final", c.name()), &img, &final_img);

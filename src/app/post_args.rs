@@ -17,6 +17,13 @@ pub struct PostArgs {
     /// Sky from six cubemap faces: +X -X +Y -Y +Z -Z.
     #[arg(long = "sky-cubemap", num_args = 6, value_names = ["PX", "NX", "PY", "NY", "PZ", "NZ"])]
     pub sky_cubemap: Option<Vec<PathBuf>>,
+    /// Global illumination: off, vct (voxel cone tracing over the scene's static meshes).
+    #[arg(long, value_parser = parse_gi)]
+    pub gi: Option<crate::settings::GiMode>,
+}
+
+pub fn parse_gi(s: &str) -> Result<crate::settings::GiMode, String> {
+    crate::settings::GiMode::parse(s)
 }
 
 pub fn parse_quality(s: &str) -> Result<Quality, String> {
@@ -28,6 +35,9 @@ impl PostArgs {
     pub fn settings(&self) -> RenderSettings {
         let mut s = self.quality.map(RenderSettings::preset).unwrap_or_default();
         s.tonemap.lut |= self.lut.is_some();
+        if let Some(m) = self.gi {
+            s.gi.mode = m;
+        }
         s
     }
 

@@ -48,6 +48,9 @@ pub enum PassId {
     TerrainUpload,
     /// Clears history / persistent images before their first read (prologue of the graph).
     HistoryClear,
+    /// GI: direct light injected into the radiance volume (mip 0), and its mip `n` (1..).
+    GiInject,
+    GiMip(u16),
     Other(&'static str),
 }
 
@@ -91,6 +94,8 @@ impl PassId {
             TerrainShift => "terrain.shift",
             TerrainUpload => "terrain.upload",
             HistoryClear => "history.clear",
+            GiInject => "gi.inject",
+            GiMip(_) => "gi.mip",
             Other(s) => s,
         }
     }
@@ -99,7 +104,7 @@ impl PassId {
     pub fn index(&self) -> u32 {
         use PassId::*;
         match *self {
-            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) => i as u32,
+            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) | GiMip(i) => i as u32,
             BloomBlur { level, .. } => level as u32,
             _ => 0,
         }
@@ -118,6 +123,7 @@ impl PassId {
             VolumeOccupancy(_) => VolumeOccupancy(i16),
             VolumeOccupancyCoarse(_) => VolumeOccupancyCoarse(i16),
             VoxelFaces(_) => VoxelFaces(i16),
+            GiMip(_) => GiMip(i16),
             BloomBlur { vertical, .. } => BloomBlur { vertical, level: i.min(255) as u8 },
             other => other,
         }
@@ -175,6 +181,8 @@ const NAMED: &[PassId] = &[
     PassId::TerrainShift,
     PassId::TerrainUpload,
     PassId::HistoryClear,
+    PassId::GiInject,
+    PassId::GiMip(0),
 ];
 
 /// A known base name maps to its variant (index 0); anything else is `Other`.

@@ -58,6 +58,8 @@ pub struct Passes {
     pub point_splat: PointSplatPass,
     pub point_shadow: PointShadowPass,
     pub voxel_convert: VoxelConvertPass,
+    /// GI injection and mips (with the voxelizer only).
+    pub gi: Option<super::passes::gi_inject::GiPasses>,
 }
 
 /// The persistent shadow map this frame (a graph `persistent` image of this size), and whether
@@ -92,6 +94,9 @@ pub struct FrameInputs<'a> {
     /// The streamed terrain and this frame's plan for its volume: its passes (uploads, shift,
     /// region rebuilds) import the volume instead of `VolumeGpu::import`.
     pub terrain: Option<(&'a TerrainStream, FramePlan)>,
+    /// Voxel cone-traced GI this frame (settings.gi on and a GI volume): its volume and whether
+    /// this frame voxelizes / injects.
+    pub gi: Option<super::gi::GiFrameInput<'a>>,
 }
 
 /// Which of `all` (the scene's volumes, then the GPU-voxelized scene at `gpu`, a colour volume)
@@ -222,6 +227,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));
+    let gi = i.gi.and_then(|gi| super::gi::add_passes(g, p, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
     let mut lit = p.lighting.add(
         g,
@@ -233,9 +239,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             shadow_atlas: i.data.shadow.as_ref().map(|sh| sh.cells.len() > 1 || sh.constants.spot[0] > 0.0).unwrap_or(false),
             ao: ssao.as_ref().map(|a| &a.ao),
             tiles: tiles.as_ref(),
+            gi: gi.as_ref().map(|(h, push)| (h, *push)),
         },
     );
-    if s.sky.enabled {
+    // The GI xray shows the indirect light only (no sky).
+    if s.sky.enabled && s.view != View::Xray(DebugChannel::Gi) {
         let texture = i.post.sky.as_ref().map(|(img, kind)| (g.import("post.sky", sampled_import(img)), *kind));
         // camera_offset.w: the shadow-casting directional light's index, -1 when only spots cast.
         let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);

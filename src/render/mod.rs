@@ -21,6 +21,7 @@ pub mod accessors;
 pub mod brdf;
 pub mod cascade_setup;
 pub mod gpu_voxels;
+pub mod gi;
 
 use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage, PassId};
 use crate::scene::Scene;
@@ -84,6 +85,13 @@ pub struct Renderer {
     gpu_voxel_error: Option<(u32, String)>,
     /// The scene's terrain streamed into `volumes` (its last volume), when it has one.
     terrain: Option<terrain_stream::TerrainStream>,
+    /// Voxel cone-traced GI (settings.gi): the scene voxelization, how many frames voxelized /
+    /// injected it, and the last creation error (with its resolution: not retried until the
+    /// resolution or the scene changes).
+    gi: Option<gi::GiVolume>,
+    gi_voxelize_count: u64,
+    gi_inject_count: u64,
+    gi_error: Option<(u32, String)>,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxResult<Passes> {
@@ -114,6 +122,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format) -> GfxRe
         point_splat: passes::point_splat::PointSplatPass::new(gpu, shaders)?,
         point_shadow: passes::point_shadow::PointShadowPass::new(gpu, shaders)?,
         voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,
+        gi: voxelizer.then(|| passes::gi_inject::GiPasses::new(gpu, shaders)).transpose()?,
     })
 }
 
@@ -146,6 +155,10 @@ impl Renderer {
             gpu_voxelize_count: 0,
             gpu_voxel_error: None,
             terrain: None,
+            gi: None,
+            gi_voxelize_count: 0,
+            gi_inject_count: 0,
+            gi_error: None,
         })
     }
 
@@ -172,6 +185,8 @@ impl Renderer {
         // frames in flight keep the old one alive through the deletion queue).
         self.gpu_voxels = None;
         self.gpu_voxel_error = None;
+        self.gi = None;
+        self.gi_error = None;
         Ok(())
     }
 
@@ -246,6 +261,50 @@ impl Renderer {
         Ok(run)
     }
 
+    /// Before a frame: creates the GI volume as the settings and the scene ask (re-created when
+    /// the resolution changes, its geometry re-uploaded and re-voxelized when the meshes move)
+    /// and says whether this frame voxelizes and injects. None: no GI this frame.
+    fn prepare_gi(&mut self, scene: &Scene, settings: &RenderSettings) -> Option<(bool, bool)> {
+        let s = &settings.gi;
+        let voxelizer = self.passes.voxelize_gpu.as_ref().filter(|_| s.enabled() && self.passes.gi.is_some())?;
+        let failed = self.gi_error.as_ref().is_some_and(|(r, _)| *r == s.resolution);
+        if !failed && self.gi.as_ref().is_none_or(|v| v.resolution != s.resolution) {
+            match gi::GiVolume::new(&self.gpu, voxelizer, scene, s.resolution) {
+                Ok(v) => {
+                    self.gi = Some(v);
+                    self.gi_error = None;
+                }
+                Err(e) => {
+                    log::error!("GI volume: {e}");
+                    self.gi_error = Some((s.resolution, e.to_string()));
+                }
+            }
+        }
+        let v = self.gi.as_mut()?;
+        if gpu_voxels::scene_key(scene) != v.scene_key {
+            let inputs = crate::voxel::input::from_scene(scene);
+            let moved = v.geometry.update_vertices(&self.gpu, &inputs).and_then(|same| if same { Ok(()) } else { voxelizer.upload(&self.gpu, &inputs).map(|g| v.geometry = g) });
+            if let Err(e) = moved {
+                log::error!("GI geometry: {e}");
+            }
+            v.scene_key = gpu_voxels::scene_key(scene);
+            v.voxelized = false;
+        }
+        let voxelize = !v.voxelized;
+        let key = gi::light_key(scene, extract::camera_of(scene).position);
+        let inject = voxelize || v.light_key != Some(key);
+        v.voxelized = true;
+        v.light_key = Some(key);
+        self.gi_voxelize_count += voxelize as u64;
+        self.gi_inject_count += inject as u64;
+        Some((voxelize, inject))
+    }
+
+    /// How many frames voxelized the GI volume and injected light into it.
+    pub fn gi_counts(&self) -> (u64, u64) {
+        (self.gi_voxelize_count, self.gi_inject_count)
+    }
+
     /// The transfer function of scalar volumes (e.g. from `scene::transfer::load_transfer_function`),
     /// used instead of the settings' colour map / preset; `None` returns to those. Takes effect
     /// in the next frame.
@@ -303,6 +362,7 @@ impl Renderer {
                     // The GPU voxel source's sets came from the old pipelines: rebuilt on demand
                     // (the old one is destroyed after the frames in flight).
                     self.gpu_voxels = None;
+                    self.gi = None;
                     self.passes = p;
                     self.pipeline_error = None;
                     self.rebind_materials = true;
@@ -366,6 +426,7 @@ impl Renderer {
         }
         let extent = target.extent;
         let voxelize_now = self.prepare_gpu_voxels(scene, settings)?;
+        let gi_now = self.prepare_gi(scene, settings);
         if voxelize_now {
             self.invalidate_shadow_map();
         }
@@ -402,13 +463,14 @@ impl Renderer {
         };
         // The queued volume builds are recorded in the first frame that draws voxels.
         let builds = if settings.voxel.mode != crate::settings::VoxelRenderMode::Off { std::mem::take(&mut self.volumes.pending_builds) } else { Vec::new() };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, .. } = self;
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, gi: gi_volume, .. } = self;
+        let gi_in = gi_volume.as_ref().zip(gi_now).map(|(volume, (voxelize, inject))| gi::GiFrameInput { volume, voxelize, inject });
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = executor.graph(extent);
         let mut out = g.import("output", target);
         // The terrain's uploads and rebuilds replace its volume's import (before every reader).
         let terrain = terrain.as_ref().zip(terrain_plan);
-        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain };
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, gi: gi_in };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
@@ -466,6 +528,8 @@ impl Renderer {
             eye,
             gpu_voxels: gpu_voxels_in.filter(|(src, now)| src.voxelized || *now),
             terrain: None,
+            // The GI volume as it is (voxelized and injected when it holds nothing yet).
+            gi: self.gi.as_ref().filter(|_| settings.gi.enabled()).map(|volume| gi::GiFrameInput { volume, voxelize: !volume.voxelized, inject: volume.light_key.is_none() }),
         };
         build_frame(&mut g, inputs, &mut out);
         g.export(&out, final_access);

@@ -17,10 +17,10 @@ pub struct VariantSpec {
 }
 
 /// The lighting pass: shadow map, shadow atlas (cascades, spot cells; needs the map), SSAO,
-/// tiled light lists.
+/// tiled light lists, voxel cone-traced GI.
 pub const LIGHTING: VariantSpec = VariantSpec {
     file: "lighting.comp",
-    defines: &["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES"],
+    defines: &["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_GI"],
     requires: &[(0b0010, 0b0001)],
 };
 

@@ -25,6 +25,8 @@ bitflags::bitflags! {
         const AO = 1 << 2;
         /// Per-tile light lists (`WITH_TILES`).
         const TILES = 1 << 3;
+        /// Voxel cone-traced GI (`WITH_GI`): the radiance volume and its push constants.
+        const GI = 1 << 4;
     }
 }
 
@@ -41,6 +43,7 @@ impl LightingFeatures {
         f.set(Self::ATLAS, i.shadow_map.is_some() && i.shadow_atlas);
         f.set(Self::AO, i.ao.is_some());
         f.set(Self::TILES, i.tiles.is_some());
+        f.set(Self::GI, i.gi.is_some());
         f
     }
 }
@@ -59,6 +62,8 @@ pub struct LightingInputs<'h, 'a> {
     pub ao: Option<&'h Handle<Image>>,
     /// Per-tile light lists (`light_cull`); None: every light for every pixel.
     pub tiles: Option<&'h Handle<Image>>,
+    /// Voxel cone tracing: the radiance volume (all mips) and where it lies (`render::gi`).
+    pub gi: Option<(&'h Handle<Image>, crate::render::gi::GiTracePush)>,
 }
 
 pub struct LightingOutputs {
@@ -98,10 +103,18 @@ impl LightingPass {
         if let Some(tiles) = i.tiles {
             pass = pass.sampled_with(sh::LIGHT_TILES, tiles, n);
         }
+        let gi_push = i.gi.as_ref().map(|(_, push)| *push);
+        if let Some((volume, _)) = i.gi {
+            pass = pass.sampled_with(sh::GI_VOLUME, volume, SamplerInfo::LINEAR_CLAMP);
+        }
         let key = LightingFeatures::of(&i).bits();
         let pipelines = &self.pipelines;
         pass.record(move |ctx| {
-            ctx.bind(pipelines.get(key)?)?;
+            let pipeline = pipelines.get(key)?;
+            ctx.bind(pipeline)?;
+            if let Some(push) = gi_push {
+                ctx.rec.push_constants(pipeline, bytemuck::bytes_of(&push))?;
+            }
             ctx.rec.dispatch(extent.width.div_ceil(8), extent.height.div_ceil(8), 1);
             Ok(())
         });
@@ -121,14 +134,15 @@ mod tests {
         assert_eq!(F::SHADOW.defines(), ["WITH_SHADOWS"]);
         assert_eq!((F::SHADOW | F::ATLAS).defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS"]);
         assert_eq!((F::AO | F::TILES).defines(), ["WITH_AO", "WITH_TILES"]);
-        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES"]);
+        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_GI"]);
+        assert_eq!(F::GI.defines(), ["WITH_GI"]);
         // One define per flag, and every flag is a key bit of the table.
         assert_eq!(F::all().bits(), (1 << LIGHTING.defines.len()) - 1);
         // The atlas needs the map; every other combination is a variant.
         assert!(!LIGHTING.is_valid(F::ATLAS.bits()) && !LIGHTING.is_valid((F::ATLAS | F::AO).bits()));
         assert!(LIGHTING.is_valid((F::SHADOW | F::ATLAS | F::AO | F::TILES).bits()));
-        assert!(!LIGHTING.is_valid(1 << 4), "an unknown bit is not a variant");
-        assert_eq!(LIGHTING.keys().len(), 12);
+        assert!(!LIGHTING.is_valid(1 << 5), "an unknown bit is not a variant");
+        assert_eq!(LIGHTING.keys().len(), 24);
     }
 
     #[test]

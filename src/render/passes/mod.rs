@@ -5,6 +5,7 @@ pub mod debug_view;
 pub mod exposure;
 pub mod fxaa;
 pub mod gbuffer;
+pub mod gi_inject;
 pub mod lighting;
 pub mod point_shadow;
 pub mod point_splat;

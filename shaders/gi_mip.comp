@@ -1,0 +1,19 @@
+#version 460
+// One isotropic mip of the GI radiance volume: the mean of the (up to) 2x2x2 texels of the mip
+// above (premultiplied rgb and opacity averaged alike), read through a view of that mip.
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(set = 0, binding = 0) uniform sampler3D src_mip;
+layout(set = 0, binding = 1, rgba16f) uniform writeonly image3D dst_mip;
+
+void main() {
+    ivec3 p = ivec3(gl_GlobalInvocationID);
+    ivec3 size = imageSize(dst_mip);
+    if (any(greaterThanEqual(p, size))) return;
+    ivec3 src = textureSize(src_mip, 0);
+    vec4 sum = vec4(0.0);
+    for (int k = 0; k < 8; ++k) {
+        ivec3 q = min(2 * p + ivec3(k & 1, (k >> 1) & 1, k >> 2), src - 1);
+        sum += texelFetch(src_mip, q, 0);
+    }
+    imageStore(dst_mip, p, sum * 0.125);
+}

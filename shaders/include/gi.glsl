@@ -1,0 +1,103 @@
+// Voxel cone tracing (Crassin, Neyret, Sainz, Green and Eisemann, "Interactive Indirect
+// Illumination Using Voxel Cone Tracing", 2011) over one radiance volume fitted to the scene
+// (render::gi): RGBA16F, rgb = outgoing direct radiance x opacity (premultiplied), a = opacity,
+// isotropic mips (gi_mip.comp). Included by lighting.comp only with WITH_GI.
+#ifndef GI_GLSL
+#define GI_GLSL
+
+// Mirrors render::gi::GiTracePush (std430 push block, 96 bytes).
+struct GiTrace {
+    vec4 origin;  // xyz: volume corner relative to the camera; w: voxel size (world units)
+    vec4 dims;    // xyz: voxels per axis; w: mip levels
+    vec4 cone;    // x: diffuse cone count, y: tan(diffuse half-angle), z: step (x cone diameter), w: max distance (voxels)
+    vec4 bias;    // x: cone offset (voxels), y: normal offset (voxels), z: strength, w: flags (1 AO, 2 specular)
+    vec4 extra;   // x: AO distance (voxels)
+    vec4 pad;
+};
+
+// Cone directions: rings around the normal, the same table as settings::gi::cone_rings.
+// Returns the tangent-space direction (z = normal) and the unnormalised weight (cos polar).
+vec4 gi_cone_dir(uint i, uint count) {
+    // (ring size, polar degrees) x 3 rings per count.
+    uint n0 = 1u, n1 = 0u, n2 = 0u;
+    float a1 = 0.0, a2 = 0.0;
+    if (count == 5u) { n1 = 4u; a1 = 50.0; }
+    else if (count == 6u) { n1 = 5u; a1 = 55.0; }
+    else if (count == 9u) { n1 = 8u; a1 = 50.0; }
+    else if (count >= 16u) { n1 = 5u; a1 = 30.0; n2 = 10u; a2 = 62.0; }
+    uint ring = 0u, k = i, n = n0;
+    float polar = 0.0;
+    if (i >= n0 && i < n0 + n1) { ring = 1u; k = i - n0; n = n1; polar = a1; }
+    else if (i >= n0 + n1) { ring = 2u; k = i - n0 - n1; n = n2; polar = a2; }
+    float t = radians(polar);
+    float phi = (float(k) + 0.5 * float(ring % 2u)) * 6.2831853 / float(max(n, 1u));
+    return vec4(sin(t) * cos(phi), sin(t) * sin(phi), cos(t), cos(t));
+}
+
+// One cone from `p` (voxel units) along `dir`: front-to-back compositing of the premultiplied
+// samples, the mip from the cone diameter, opacity corrected for the step length. Returns the
+// gathered radiance (rgb) and opacity (a); `occ` gets the opacity within `ao_dist` voxels.
+vec4 gi_cone(sampler3D vol, GiTrace t, vec3 p, vec3 dir, float tan_half, float max_dist, float ao_dist, out float occ) {
+    vec3 inv_dims = 1.0 / t.dims.xyz;
+    float max_lod = t.dims.w - 1.0;
+    vec3 c = vec3(0.0);
+    float a = 0.0;
+    occ = 0.0;
+    float d = t.bias.x;
+    for (int it = 0; it < 256 && d < max_dist && a < 0.97; ++it) {
+        float diam = max(1.0, 2.0 * tan_half * d);
+        vec3 q = p + dir * d;
+        if (any(lessThan(q, vec3(-0.5 * diam))) || any(greaterThan(q, t.dims.xyz + 0.5 * diam))) break;
+        float lod = min(log2(diam), max_lod);
+        vec4 s = textureLod(vol, q * inv_dims, lod);
+        float step_len = max(diam * t.cone.z, 0.5);
+        // The sample covers `diam`; a step of step_len sees (step_len / diam) of it.
+        float k = step_len / diam;
+        float sa = 1.0 - pow(clamp(1.0 - s.a, 0.0, 1.0), k);
+        vec3 srgb = s.a > 1e-4 ? s.rgb * (sa / s.a) : vec3(0.0);
+        c += (1.0 - a) * srgb;
+        a += (1.0 - a) * sa;
+        if (d < ao_dist) occ += (1.0 - occ) * sa / (1.0 + 0.1 * d);
+        d += step_len;
+    }
+    return vec4(c, a);
+}
+
+// Orthonormal basis around n (Frisvad / Duff et al. 2017).
+mat3 gi_basis(vec3 n) {
+    float s = n.z >= 0.0 ? 1.0 : -1.0;
+    float a = -1.0 / (s + n.z);
+    float b = n.x * n.y * a;
+    vec3 t = vec3(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
+    vec3 bt = vec3(b, s + n.y * n.y * a, -n.y);
+    return mat3(t, bt, n);
+}
+
+// Indirect diffuse irradiance term (rgb: the cosine-weighted mean of the cones' radiance, so a
+// Lambertian surface reflects albedo x rgb) and the cone-traced visibility (a: 1 = open).
+vec4 gi_diffuse(sampler3D vol, GiTrace t, vec3 pos, vec3 n) {
+    vec3 p = (pos - t.origin.xyz) / t.origin.w + n * t.bias.y;
+    uint count = uint(t.cone.x);
+    mat3 tbn = gi_basis(n);
+    vec3 sum = vec3(0.0);
+    float wsum = 0.0, vis = 0.0;
+    for (uint i = 0u; i < count; ++i) {
+        vec4 cd = gi_cone_dir(i, count);
+        float occ;
+        vec4 r = gi_cone(vol, t, p, normalize(tbn * cd.xyz), t.cone.y, t.cone.w, t.extra.x, occ);
+        sum += cd.w * r.rgb;
+        vis += cd.w * (1.0 - occ);
+        wsum += cd.w;
+    }
+    return vec4(sum, vis) / max(wsum, 1e-6);
+}
+
+// One specular cone along the reflection of the view vector; `tan_half` from the shininess or
+// roughness.
+vec3 gi_specular(sampler3D vol, GiTrace t, vec3 pos, vec3 n, vec3 v, float tan_half) {
+    vec3 p = (pos - t.origin.xyz) / t.origin.w + n * t.bias.y;
+    float occ;
+    return gi_cone(vol, t, p, reflect(-v, n), tan_half, t.cone.w, 0.0, occ).rgb;
+}
+
+#endif

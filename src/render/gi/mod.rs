@@ -1,0 +1,177 @@
+//! Global illumination by voxel cone tracing (issue #12; Crassin et al., "Interactive Indirect
+//! Illumination Using Voxel Cone Tracing", 2011), bounded-scene layout:
+//!
+//! 1. The scene's static meshes are voxelized once by the GPU voxelizer (`voxelize_gpu`: packed
+//!    R32_UINT colour + normal, owned by `GiVolume`) into a grid fitted to their bounds.
+//! 2. `gi.inject` writes direct diffuse light (every light, shadowed by a ray march through the
+//!    voxel occupancy) x albedo into mip 0 of the graph-persistent RGBA16F radiance volume
+//!    ("gi.radiance"; rgb premultiplied by opacity, a = opacity), and `gi.mip` passes build its
+//!    isotropic mips. Both run only when the lights change (or the volume is fresh / re-voxelized).
+//! 3. The lighting pass (`LightingFeatures::GI`, `WITH_GI`, shaders/include/gi.glsl) traces
+//!    diffuse cones around the normal, an optional specular cone and cone-traced AO.
+//!
+//! Not here yet (issue #12): clipmaps, anisotropic mips, half-resolution tracing, temporal
+//! accumulation, a second bounce, emissive injection, dynamic objects.
+#![deny(unsafe_code)]
+use super::frame::Passes;
+use super::frame_buffers::FrameBuffers;
+use super::passes::gi_inject::{GiInjectInputs, GiInjectPush};
+use super::passes::voxelize_gpu::{VoxelizeGpuInputs, VoxelizeGpuPass, VoxelizeGpuSettings};
+use super::voxel_volume::{VoxelVolume, VoxelizeGeometry};
+use crate::graph::resource::full_mip_count;
+use crate::graph::{Graph, Handle, Image, ImageDesc};
+use crate::scene::Scene;
+use crate::settings::GiSettings;
+use crate::voxel::voxelize::{GridMapping, Resolution};
+use crate::vk::{raw as vk, Access, GfxError, GfxResult, Gpu};
+
+pub const RADIANCE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+
+/// Push constants of the lighting pass's GI variant (mirrors `GiTrace` in include/gi.glsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GiTracePush {
+    /// xyz: volume corner relative to the camera; w: voxel size.
+    pub origin: [f32; 4],
+    /// xyz: voxels per axis; w: mip levels.
+    pub dims: [f32; 4],
+    /// x: diffuse cones, y: tan(half-angle), z: step (x diameter), w: max distance (voxels).
+    pub cone: [f32; 4],
+    /// x: cone offset (voxels), y: normal offset (voxels), z: strength, w: flags (1 AO, 2 specular).
+    pub bias: [f32; 4],
+    /// x: AO distance (voxels).
+    pub extra: [f32; 4],
+    pub pad: [f32; 4],
+}
+
+/// The scene voxelization GI traces through, and what it holds.
+pub struct GiVolume {
+    pub geometry: VoxelizeGeometry,
+    pub mapping: GridMapping,
+    pub resolution: u32,
+    pub volume: VoxelVolume,
+    /// The packed volume holds a voxelization (false until the first GI frame).
+    pub voxelized: bool,
+    /// `gpu_voxels::scene_key` of the geometry.
+    pub scene_key: u64,
+    /// Key of the lights last injected (None: inject next frame).
+    pub light_key: Option<u64>,
+}
+
+/// What one frame does with the GI volume.
+#[derive(Clone, Copy)]
+pub struct GiFrameInput<'a> {
+    pub volume: &'a GiVolume,
+    pub voxelize: bool,
+    pub inject: bool,
+}
+
+/// Hash of the enabled lights in world space (what the injection depends on).
+pub fn light_key(scene: &Scene, eye: glam::DVec3) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for l in scene.lights.iter().filter(|l| l.enabled) {
+        let p = l.world_position(eye).unwrap_or_default();
+        let dir = match l.kind {
+            crate::scene::light::LightKind::Directional { direction } => direction,
+            crate::scene::light::LightKind::Point { .. } => glam::Vec3::ZERO,
+            crate::scene::light::LightKind::Spot { direction, .. } => direction,
+        };
+        let mut f = vec![p.x as f32, p.y as f32, p.z as f32, l.intensity, l.linear, l.quadratic];
+        f.extend(dir.to_array());
+        f.extend(l.diffuse.to_array());
+        for v in f {
+            v.to_bits().hash(&mut h);
+        }
+        format!("{:?}", l.kind).hash(&mut h);
+    }
+    h.finish()
+}
+
+impl GiVolume {
+    /// Uploads `scene`'s meshes and sizes the grid: `resolution` voxels along the longest side
+    /// of their bounds padded by two voxels on every side.
+    pub fn new(gpu: &Gpu, pass: &VoxelizeGpuPass, scene: &Scene, resolution: u32) -> GfxResult<Self> {
+        let inputs = crate::voxel::input::from_scene(scene);
+        let geometry = pass.upload(gpu, &inputs)?;
+        let (lo, hi) = geometry.bounds.ok_or_else(|| GfxError::Invalid("gi: the scene has no finite mesh positions".into()))?;
+        let longest = (0..3).map(|k| hi[k] - lo[k]).fold(0f32, f32::max).max(1e-3);
+        let res = resolution.clamp(8, 512);
+        let pad = 2.0 * longest / (res as f32 - 4.0).max(1.0);
+        let bounds = (lo.map(|v| v - pad), hi.map(|v| v + pad));
+        let mapping = GridMapping::fit(bounds, Resolution::Cube(res)).map_err(|e| GfxError::Invalid(format!("gi grid: {e}")))?;
+        let volume = VoxelVolume::new(gpu, "gi.voxels", mapping.dims)?;
+        Ok(Self { geometry, mapping, resolution, volume, voxelized: false, scene_key: super::gpu_voxels::scene_key(scene), light_key: None })
+    }
+
+    pub fn levels(&self) -> u32 {
+        let d = self.mapping.dims;
+        full_mip_count(vk::Extent3D { width: d[0], height: d[1], depth: d[2] })
+    }
+
+    /// The lighting pass's push constants for a camera at `eye`.
+    pub fn trace_push(&self, eye: glam::DVec3, s: &GiSettings) -> GiTracePush {
+        let m = &self.mapping;
+        let o = glam::DVec3::from(m.origin.map(f64::from)) - eye;
+        let d = m.dims;
+        let longest = d.iter().copied().max().unwrap_or(1) as f32;
+        let max_dist = (s.max_distance.max(0.01) * longest).min(2.0 * longest);
+        let flags = (s.ao as u32) | ((s.specular as u32) << 1);
+        GiTracePush {
+            origin: [o.x as f32, o.y as f32, o.z as f32, m.voxel_size[0]],
+            dims: [d[0] as f32, d[1] as f32, d[2] as f32, self.levels() as f32],
+            cone: [s.cone_count() as f32, s.aperture().tan(), s.step.clamp(0.1, 4.0), max_dist],
+            bias: [s.cone_offset.max(0.0), s.bias.max(0.0), s.strength.max(0.0), flags as f32],
+            extra: [0.5 * max_dist, 0.0, 0.0, 0.0],
+            pad: [0.0; 4],
+        }
+    }
+
+    fn inject_push(&self, eye: glam::DVec3, lights: usize) -> GiInjectPush {
+        let m = &self.mapping;
+        let o = glam::DVec3::from(m.origin.map(f64::from)) - eye;
+        let d = m.dims;
+        let steps = 2 * (d[0] + d[1] + d[2]);
+        GiInjectPush {
+            origin: [o.x as f32, o.y as f32, o.z as f32, m.voxel_size[0]],
+            dims: [d[0], d[1], d[2], lights as u32],
+            // Normal offset 1 voxel, the ray leaves the voxel's own neighbourhood first.
+            params: [1.0, 1.0, steps as f32, 0.0],
+            pad: [0.0; 4],
+        }
+    }
+}
+
+/// Adds the frame's GI passes (voxelization when asked, injection + mips when asked or when the
+/// persistent radiance volume is fresh) and returns the radiance volume and the lighting pass's
+/// push constants.
+#[allow(clippy::too_many_arguments)]
+pub fn add_passes<'a>(
+    g: &mut Graph<'a>,
+    p: &'a Passes,
+    gi: GiFrameInput<'a>,
+    frame: &'a FrameBuffers,
+    lights: usize,
+    eye: glam::DVec3,
+    s: &GiSettings,
+) -> Option<(Handle<Image>, GiTracePush)> {
+    let (voxelizer, passes) = (p.voxelize_gpu.as_ref()?, p.gi.as_ref()?);
+    let v = gi.volume;
+    let desc = ImageDesc::d3(RADIANCE_FORMAT, v.mapping.dims).mips(v.levels());
+    let (mut radiance, fresh) = g.persistent("gi.radiance", desc);
+    if gi.voxelize || gi.inject || fresh {
+        let (color, normal) = if gi.voxelize {
+            let (c, n) = v.volume.import_discard(g, "gi.voxels");
+            let out = voxelizer.add(g, VoxelizeGpuInputs { geometry: &v.geometry, mapping: v.mapping, color: c, normal: n }, &VoxelizeGpuSettings::default());
+            g.export(&out.color, Access::StorageRead);
+            g.export(&out.normal, Access::StorageRead);
+            (out.color, out.normal)
+        } else {
+            v.volume.import_written(g, "gi.voxels")
+        };
+        let inputs = GiInjectInputs { frame, color: &color, normal: &normal, push: v.inject_push(eye, lights) };
+        passes.add_inject(g, inputs, &mut radiance);
+        passes.add_mips(g, &mut radiance);
+    }
+    Some((radiance, v.trace_push(eye, s)))
+}

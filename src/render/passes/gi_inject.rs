@@ -1,0 +1,82 @@
+//! GI passes over the radiance volume (`render::gi`): `gi_inject` (direct light x albedo per
+//! voxel of the scene voxelization into mip 0, shadows by a ray march through the voxel
+//! occupancy) and one `gi_mip` pass per further mip level (isotropic 2x2x2 mean, sampling mip
+//! N-1 through a view while writing mip N).
+#![deny(unsafe_code)]
+use crate::graph::{Graph, Handle, Image, ImageRange, PassId};
+use crate::render::frame_buffers::FrameBuffers;
+use crate::shaders::gen::{gi_inject_comp as inj, gi_mip_comp as mip};
+use crate::shaders::ShaderLibrary;
+use crate::vk::{GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
+
+/// Push constants of `gi_inject.comp` (64 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GiInjectPush {
+    /// xyz: volume corner relative to the camera; w: voxel size.
+    pub origin: [f32; 4],
+    /// xyz: voxels per axis; w: light count.
+    pub dims: [u32; 4],
+    /// x: shadow-ray normal offset (voxels), y: shadow-ray start (voxels), z: max steps.
+    pub params: [f32; 4],
+    pub pad: [f32; 4],
+}
+
+pub struct GiPasses {
+    inject: Pipeline,
+    mip: Pipeline,
+}
+
+pub struct GiInjectInputs<'h, 'a> {
+    pub frame: &'a FrameBuffers,
+    /// The voxelizer's packed colour and normal volumes (R32_UINT, GENERAL).
+    pub color: &'h Handle<Image>,
+    pub normal: &'h Handle<Image>,
+    pub push: GiInjectPush,
+}
+
+impl GiPasses {
+    pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
+        Ok(Self {
+            inject: Pipeline::compute(gpu, "gi_inject", &shaders.get(inj::FILE)?)?,
+            mip: Pipeline::compute(gpu, "gi_mip", &shaders.get(mip::FILE)?)?,
+        })
+    }
+
+    /// Injection into mip 0 of `radiance`.
+    pub fn add_inject<'a>(&'a self, g: &mut Graph<'a>, i: GiInjectInputs<'_, 'a>, radiance: &mut Handle<Image>) {
+        let d = i.push.dims;
+        let push = i.push;
+        let p = &self.inject;
+        g.pass(PassId::GiInject, PassKind::Compute)
+            .uniform(inj::FRAME, &i.frame.constants)
+            .storage_buffer(inj::LIGHTS, &i.frame.lights)
+            .storage_read(inj::COLOR_VOLUME, i.color)
+            .storage_read(inj::NORMAL_VOLUME, i.normal)
+            .storage_write_range(inj::RADIANCE_OUT, radiance, ImageRange::mip(0))
+            .record(move |ctx| {
+                ctx.bind(p)?;
+                ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
+                ctx.rec.dispatch(d[0].div_ceil(4), d[1].div_ceil(4), d[2].div_ceil(4));
+                Ok(())
+            });
+    }
+
+    /// Mips 1..levels of `radiance` from mip 0, one pass per level.
+    pub fn add_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &mut Handle<Image>) {
+        let shape = g.shape(radiance);
+        for m in 1..shape.mip_levels {
+            let e = shape.mip_extent(m);
+            let p = &self.mip;
+            let src = radiance.clone();
+            g.pass(PassId::GiMip(m as u16), PassKind::Compute)
+                .sampled_range(mip::SRC_MIP, &src, ImageRange::mip(m - 1), SamplerInfo::NEAREST_CLAMP)
+                .storage_write_range(mip::DST_MIP, radiance, ImageRange::mip(m))
+                .record(move |ctx| {
+                    ctx.bind(p)?;
+                    ctx.rec.dispatch(e.width.div_ceil(4), e.height.div_ceil(4), e.depth.div_ceil(4));
+                    Ok(())
+                });
+        }
+    }
+}

@@ -1,0 +1,158 @@
+//! Global illumination settings (issue #12): voxel cone tracing over a radiance volume fitted to
+//! the scene's static meshes (`render::gi`). Off by default: with `GiMode::Off` no GI pass is
+//! added and the lighting pass compiles without `WITH_GI`.
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum GiMode {
+    #[default]
+    Off,
+    /// Voxel cone tracing (Crassin et al. 2011): one bounded volume, isotropic mips.
+    Vct,
+}
+
+impl GiMode {
+    pub const ALL: [GiMode; 2] = [GiMode::Off, GiMode::Vct];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            GiMode::Off => "off",
+            GiMode::Vct => "vct",
+        }
+    }
+
+    /// Parses `off` / `vct` (the `--gi` flag), naming the accepted values on error.
+    pub fn parse(s: &str) -> Result<GiMode, String> {
+        Self::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| format!("unknown GI mode '{s}'; one of: off, vct"))
+    }
+}
+
+/// The diffuse cone counts with a fixed direction set (`cone_set`).
+pub const CONE_COUNTS: [u32; 5] = [1, 5, 6, 9, 16];
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct GiSettings {
+    pub mode: GiMode,
+    /// Voxels along the longest side of the scene's mesh bounds (cubic voxels).
+    pub resolution: u32,
+    /// Diffuse cones around the normal: one of `CONE_COUNTS`.
+    pub cones: u32,
+    /// Half-angle of the diffuse cones in degrees; 0 = from the cone count (the cones split the
+    /// hemisphere's solid angle evenly, at most 60 degrees).
+    pub aperture_deg: f32,
+    /// Cone step as a fraction of the cone diameter at the sample.
+    pub step: f32,
+    /// Maximum cone length as a fraction of the volume's longest side.
+    pub max_distance: f32,
+    /// Distance (voxels) along the cone where sampling starts.
+    pub cone_offset: f32,
+    /// Offset (voxels) of the cone apex along the surface normal (self-intersection bias).
+    pub bias: f32,
+    /// Multiplier of the indirect light added to the lit image.
+    pub strength: f32,
+    /// Cone-traced ambient occlusion of the ambient term.
+    pub ao: bool,
+    /// One specular cone along the reflection vector (aperture from shininess / roughness).
+    pub specular: bool,
+}
+
+impl Default for GiSettings {
+    fn default() -> Self {
+        Self {
+            mode: GiMode::Off,
+            resolution: 64,
+            cones: 6,
+            aperture_deg: 0.0,
+            step: 0.5,
+            max_distance: 0.5,
+            cone_offset: 1.0,
+            bias: 1.5,
+            strength: 1.0,
+            ao: true,
+            specular: false,
+        }
+    }
+}
+
+impl GiSettings {
+    pub fn enabled(&self) -> bool {
+        self.mode != GiMode::Off
+    }
+
+    /// The diffuse cone count actually traced (the nearest supported count at or below
+    /// `cones`, at least 1).
+    pub fn cone_count(&self) -> u32 {
+        CONE_COUNTS.iter().rev().copied().find(|&c| c <= self.cones).unwrap_or(1)
+    }
+
+    /// Half-angle of the diffuse cones (radians).
+    pub fn aperture(&self) -> f32 {
+        if self.aperture_deg > 0.0 {
+            return self.aperture_deg.clamp(1.0, 80.0).to_radians();
+        }
+        // Solid angle 2 pi / n per cone: 2 pi (1 - cos a) = 2 pi / n.
+        let n = self.cone_count() as f32;
+        (1.0 - 1.0 / n).acos().min(60f32.to_radians())
+    }
+}
+
+/// One diffuse cone set: rings of cones around the normal (`(count, polar angle in degrees)`,
+/// the first ring with count 1 is the normal itself). The shader (`include/gi.glsl`,
+/// `gi_cone_dir`) builds the same directions from the same table.
+pub fn cone_rings(count: u32) -> &'static [(u32, f32)] {
+    match count {
+        1 => &[(1, 0.0)],
+        5 => &[(1, 0.0), (4, 50.0)],
+        6 => &[(1, 0.0), (5, 55.0)],
+        9 => &[(1, 0.0), (8, 50.0)],
+        _ => &[(1, 0.0), (5, 30.0), (10, 62.0)],
+    }
+}
+
+/// The cone directions (tangent space, z = normal) and weights (cosine-weighted, sum 1) of a
+/// supported count.
+pub fn cone_set(count: u32) -> Vec<([f32; 3], f32)> {
+    let mut out = Vec::new();
+    for (r, &(n, polar)) in cone_rings(count).iter().enumerate() {
+        let t = polar.to_radians();
+        for k in 0..n {
+            // Rings alternate their phase so that two rings do not line up.
+            let phi = (k as f32 + 0.5 * (r % 2) as f32) * std::f32::consts::TAU / n as f32;
+            out.push(([t.sin() * phi.cos(), t.sin() * phi.sin(), t.cos()], t.cos()));
+        }
+    }
+    let sum: f32 = out.iter().map(|c| c.1).sum();
+    out.iter_mut().for_each(|c| c.1 /= sum);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cone_sets_have_their_count_unit_directions_and_weights_summing_to_one() {
+        for n in CONE_COUNTS {
+            let set = cone_set(n);
+            assert_eq!(set.len() as u32, n);
+            let sum: f32 = set.iter().map(|c| c.1).sum();
+            assert!((sum - 1.0).abs() < 1e-5, "{n}: weights sum {sum}");
+            for (d, w) in &set {
+                let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                assert!((len - 1.0).abs() < 1e-5 && d[2] > 0.0 && *w > 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn cone_count_snaps_and_mode_parses() {
+        let s = |cones| GiSettings { cones, ..Default::default() }.cone_count();
+        assert_eq!((s(0), s(1), s(5), s(7), s(16), s(40)), (1, 1, 5, 6, 16, 16));
+        assert_eq!(GiMode::parse("vct"), Ok(GiMode::Vct));
+        assert!(GiMode::parse("on").unwrap_err().contains("off, vct"));
+        assert!(!GiSettings::default().enabled());
+        let a = GiSettings { cones: 16, ..Default::default() }.aperture().to_degrees();
+        assert!((a - 20.36).abs() < 0.1, "{a}");
+    }
+}
