@@ -74,6 +74,10 @@ pub struct BenchArgs {
     /// Stream mode: also write the figures as JSON to FILE ("-": JSON on stdout instead of the table).
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
+    /// Frame mode: GI mode (off, vct); with vct the one-off voxelization / injection passes of
+    /// the first frame are printed apart from the per-frame passes.
+    #[arg(long, value_parser = super::post_args::parse_gi)]
+    pub gi: Option<crate::settings::GiMode>,
     #[command(flatten)]
     pub quality_args: super::bench_quality::QualityArgs,
 }
@@ -141,6 +145,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             for &(quality, variant, &(vmode, smode)) in &runs {
                 let mut settings = quality.map(RenderSettings::preset).unwrap_or_default();
                 (settings.voxel.mode, settings.voxel.scalar) = (vmode, smode);
+                if let Some(gi) = args.gi {
+                    settings.gi.mode = gi;
+                }
                 let mut scene = loaded.clone();
                 let mut label = match quality {
                     Some(q) => format!("{name}@{}", q.name()),
@@ -173,8 +180,20 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
 fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettings, label: &str, (w, h): (u32, u32), frames: u32) -> anyhow::Result<()> {
     let mut hl = Headless::new(gpu, w, h)?;
     hl.renderer.set_scene(scene, settings)?;
-    for _ in 0..3 {
+    for k in 0..3 {
         hl.render(scene, settings, 1)?;
+        if k == 0 && settings.gi.enabled() {
+            // GI's one-off passes (static scene: voxelized once, injected when the lights change).
+            let once: Vec<String> = hl
+                .renderer
+                .gpu_timings()
+                .iter()
+                .filter(|(p, _)| matches!(p, PassId::VoxelizeClear | PassId::Voxelize | PassId::GiInject | PassId::GiMip(_)))
+                .map(|(p, ms)| format!("{p} {ms:.3} ms"))
+                .collect();
+            let total: f64 = hl.renderer.gpu_timings().iter().filter(|(p, _)| matches!(p, PassId::VoxelizeClear | PassId::Voxelize | PassId::GiInject | PassId::GiMip(_))).map(|(_, ms)| ms).sum();
+            println!("{label}: GI first frame (voxelize + inject + mips, not in the frame below): {} = {total:.3} ms", once.join(", "));
+        }
     }
     // The volumes were built inside the first frame that drew them.
     for v in hl.renderer.volumes() {

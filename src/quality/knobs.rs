@@ -2,7 +2,7 @@
 //! to `RenderSettings`, the passes whose GPU time it affects, the effect-specific error metric,
 //! and the value each quality preset uses.
 #![deny(unsafe_code)]
-use crate::settings::{LightCulling, Quality, RenderSettings};
+use crate::settings::{GiMode, LightCulling, Quality, RenderSettings};
 
 /// The effect's own error metric, next to FLIP.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -12,6 +12,10 @@ pub enum EffectMetric {
     AoRmse,
     /// Fraction of (shadow-light facing) pixels whose shadow state differs from ray-traced visibility.
     ShadowMismatch,
+    /// Mean absolute error of the indirect light (the `gi` xray, linear luminance) against the
+    /// reference's one-bounce diffuse image, over the reference's mean; FLIP of such rows is
+    /// against the reference's final image plus its indirect light.
+    IndirectError,
 }
 
 impl EffectMetric {
@@ -20,6 +24,7 @@ impl EffectMetric {
             EffectMetric::None => "",
             EffectMetric::AoRmse => "ao_rmse",
             EffectMetric::ShadowMismatch => "shadow_mismatch",
+            EffectMetric::IndirectError => "indirect_err",
         }
     }
 }
@@ -139,7 +144,57 @@ pub const KNOBS: &[Knob] = &[
         preset: |_| None,
         doc: "every light per pixel or tiled light lists (exact: the error must not change)",
     },
+    Knob {
+        name: "gi.mode",
+        values: &["off", "vct"],
+        apply: |s, i| s.gi.mode = [GiMode::Off, GiMode::Vct][i],
+        passes: &GI_PASSES,
+        metric: EffectMetric::IndirectError,
+        preset: |_| Some(0),
+        doc: "voxel cone-traced GI (64^3, 6 cones) or none (the error of 'off' is the whole one-bounce image)",
+    },
+    Knob {
+        name: "gi.cones",
+        values: &["1", "5", "6", "9", "16"],
+        apply: |s, i| {
+            s.gi.mode = GiMode::Vct;
+            s.gi.cones = [1, 5, 6, 9, 16][i];
+        },
+        passes: &GI_PASSES,
+        metric: EffectMetric::IndirectError,
+        preset: |_| None,
+        doc: "diffuse cones per pixel (aperture from the count; 64^3)",
+    },
+    Knob {
+        name: "gi.resolution",
+        values: &["32", "64", "128"],
+        apply: |s, i| {
+            s.gi.mode = GiMode::Vct;
+            s.gi.resolution = [32, 64, 128][i];
+        },
+        passes: &GI_PASSES,
+        metric: EffectMetric::IndirectError,
+        preset: |_| None,
+        doc: "radiance volume voxels along the scene's longest side (6 cones)",
+    },
+    Knob {
+        name: "gi.step",
+        values: &["1.0", "0.5", "0.25"],
+        apply: |s, i| {
+            s.gi.mode = GiMode::Vct;
+            s.gi.step = [1.0, 0.5, 0.25][i];
+        },
+        passes: &GI_PASSES,
+        metric: EffectMetric::IndirectError,
+        preset: |_| None,
+        doc: "cone step as a fraction of the cone diameter (64^3, 6 cones)",
+    },
 ];
+
+/// The passes GI adds or changes. Voxelization and injection run only in the first frame of a
+/// static scene (before the sweep's warm-up frames end), so a sweep's medians are the per-frame
+/// tracing cost in the lighting pass; `voxen bench frame --gi vct` prints the one-off costs.
+const GI_PASSES: [&str; 3] = ["voxelize_gpu", "gi", "lighting"];
 
 /// Knobs named on the command line (`all` = every knob); an unknown name is an error listing them.
 pub fn select(names: &[String]) -> Result<Vec<&'static Knob>, String> {

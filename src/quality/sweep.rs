@@ -102,6 +102,32 @@ fn engine_ao(hl: &mut Headless, scene: &Scene, s: &RenderSettings) -> anyhow::Re
     Ok(decode_grey(&hl.render(scene, &v, 1)?))
 }
 
+/// The frame's indirect light: the `gi` xray decoded to linear luminance (tone operator none,
+/// exposure 1: the sRGB decode is the HDR value, clipped at 1); zeros with GI off.
+fn engine_indirect(hl: &mut Headless, scene: &Scene, s: &RenderSettings) -> anyhow::Result<Vec<f32>> {
+    let mut v = RenderSettings { view: View::Xray(DebugChannel::Gi), fxaa: crate::settings::FxaaSettings { enabled: false, ..s.fxaa }, ..*s };
+    v.tonemap.operator = crate::settings::ToneOperator::None;
+    v.tonemap.exposure = 1.0;
+    v.tonemap.gamma = 2.2;
+    v.tonemap.lut = false;
+    v.bloom.enabled = false;
+    let img = hl.render(scene, &v, 1)?;
+    let lin = |c: u8| {
+        let c = c as f32 / 255.0;
+        if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    };
+    Ok(img.pixels().map(|p| 0.2126 * lin(p[0]) + 0.7152 * lin(p[1]) + 0.0722 * lin(p[2])).collect())
+}
+
+/// Mean absolute luminance error of `engine` against the reference's indirect light, over the
+/// reference's mean (the reference clipped at 1 like the engine's readback).
+pub fn indirect_error(engine: &[f32], reference: &[glam::Vec3]) -> f32 {
+    let r: Vec<f32> = reference.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).clamp(0.0, 1.0)).collect();
+    let err: f64 = engine.iter().zip(&r).map(|(a, b)| (a - b).abs() as f64).sum();
+    let mean: f64 = r.iter().map(|&x| x as f64).sum();
+    (err / mean.max(1e-9)) as f32
+}
+
 /// Sweeps `knobs` (and the presets) on `scene` against a reference rendered here.
 pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &SweepOptions) -> anyhow::Result<(Vec<Row>, ReferenceImages)> {
     let (w, h) = o.size;
@@ -109,6 +135,9 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
     let base = sweep_base(&o.base);
     let reference = crate::reference::render_simple(scene, &base, o.size, o.spp, 0);
     let ref_img = reference.final_srgb8();
+    // What GI rows are compared with: the reference's final image plus its one-bounce light.
+    let with_bounce: Vec<glam::Vec3> = reference.final_hdr.iter().zip(&reference.indirect).map(|(a, b)| *a + *b).collect();
+    let ref_gi_img = reference.tonemapped(&with_bounce);
     println!("{name}: reference {w}x{h} at {} spp in {:.1} s", reference.spp, t.elapsed().as_secs_f64());
     if let Some(dir) = &o.images {
         reference.write(&dir.join(format!("{name}.reference.png")))?;
@@ -120,11 +149,13 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
     let mut rows = Vec::new();
     let mut eval = |hl: &mut Headless, knob: &str, value: &str, presets: Vec<Quality>, s: &RenderSettings, passes: &[&str], metric: EffectMetric| -> anyhow::Result<()> {
         let (img, timings) = measure(hl, scene, s, o.frames)?;
-        let (stats, map) = flip(&ref_img, &to_rgb(&img));
+        let against = if metric == EffectMetric::IndirectError { &ref_gi_img } else { &ref_img };
+        let (stats, map) = flip(against, &to_rgb(&img));
         let effect = match metric {
             EffectMetric::None => None,
             EffectMetric::AoRmse => Some(rmse(&engine_ao(hl, scene, s)?, &reference.ao)),
             EffectMetric::ShadowMismatch => Some(shadow_mismatch(&img, &unshadowed, &reference.sun_visibility, 3.0).0),
+            EffectMetric::IndirectError => Some(indirect_error(&engine_indirect(hl, scene, s)?, &reference.indirect)),
         };
         if let Some(dir) = &o.images {
             let stem = format!("{name}.{knob}.{value}").replace(['/', ' '], "_");

@@ -55,6 +55,9 @@ pub struct GiSettings {
     pub ao: bool,
     /// One specular cone along the reflection vector (aperture from shininess / roughness).
     pub specular: bool,
+    /// Opacity of a coarse mip texel: 0 = the mean of its children, 1 = their maximum (leak
+    /// mitigation: walls stay opaque at coarse mips, at the cost of some bounce light).
+    pub opacity_max: f32,
 }
 
 impl Default for GiSettings {
@@ -71,6 +74,7 @@ impl Default for GiSettings {
             strength: 1.0,
             ao: true,
             specular: false,
+            opacity_max: 1.0,
         }
     }
 }

@@ -171,7 +171,7 @@ pub fn add_passes<'a>(
         };
         let inputs = GiInjectInputs { frame, color: &color, normal: &normal, push: v.inject_push(eye, lights) };
         passes.add_inject(g, inputs, &mut radiance);
-        passes.add_mips(g, &mut radiance);
+        passes.add_mips(g, &mut radiance, s.opacity_max);
     }
     Some((radiance, v.trace_push(eye, s)))
 }

@@ -62,8 +62,10 @@ impl GiPasses {
             });
     }
 
-    /// Mips 1..levels of `radiance` from mip 0, one pass per level.
-    pub fn add_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &mut Handle<Image>) {
+    /// Mips 1..levels of `radiance` from mip 0, one pass per level (`opacity_max`: see
+    /// `GiSettings::opacity_max`).
+    pub fn add_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &mut Handle<Image>, opacity_max: f32) {
+        let push = [opacity_max, 0.0, 0.0, 0.0];
         let shape = g.shape(radiance);
         for m in 1..shape.mip_levels {
             let e = shape.mip_extent(m);
@@ -74,6 +76,7 @@ impl GiPasses {
                 .storage_write_range(mip::DST_MIP, radiance, ImageRange::mip(m))
                 .record(move |ctx| {
                     ctx.bind(p)?;
+                    ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
                     ctx.rec.dispatch(e.width.div_ceil(4), e.height.div_ceil(4), e.depth.div_ceil(4));
                     Ok(())
                 });

@@ -1,0 +1,282 @@
+//! Voxel cone-traced GI (issue #12): the indirect light brightens a shadowed region and shows
+//! in the `gi` xray only with GI on; a closed box lit from outside stays dark inside (light
+//! leak, measured against the same box opened); sub-voxel camera moves do not flicker; the
+//! scene is voxelized once and light is injected only when the lights change.
+mod common;
+use glam::{DAffine3, DQuat, DVec3, Vec3};
+use image::RgbaImage;
+use voxen::graph::PassId;
+use voxen::render::headless::Headless;
+use voxen::scene::light::Light;
+use voxen::scene::material::Material;
+use voxen::scene::model::{Model, Node};
+use voxen::scene::{primitives, Camera, Scene};
+use voxen::settings::{DebugChannel, GiMode, RenderSettings, ToneOperator, View};
+
+const SIZE: (u32, u32) = (160, 90);
+
+/// Stated bounds, measured on lavapipe (llvmpipe, LLVM 15; the eprintln of each test prints them).
+/// (a) The shadowed region under the slab (4.5% of the image): mean linear luminance with GI on
+/// at least this much above GI off (measured 0.0137 -> 0.0340), and the `gi` channel's mean
+/// there above GI_CHANNEL_ON (measured 0.0297) and below GI_CHANNEL_OFF with GI off (0).
+const SHADOW_BRIGHTEN: f32 = 0.01;
+const GI_CHANNEL_ON: f32 = 0.01;
+const GI_CHANNEL_OFF: f32 = 1e-4;
+/// (b) Irradiance (gi channel) inside the closed box over the same box without its roof, walls
+/// 3 voxels thick. Measured 0.161 with `opacity_max` 1 (mips keep a wall's texels opaque);
+/// 0.325 with mean opacity. Walls under a voxel thick leak 0.50 (printed, not asserted):
+/// isotropic mips cannot tell the lit side of a wall from the dark one.
+const LEAK_EPS: f32 = 0.2;
+/// (c) Consecutive frames of camera steps of 1/10 voxel: the change of the gi channel's image
+/// mean (relative; measured 0.0006) and the mean per-pixel change (relative to the mean;
+/// measured 0.0036, which includes the geometry's own parallax).
+const FLICKER_MEAN: f32 = 0.005;
+const FLICKER_PIXEL: f32 = 0.02;
+
+fn srgb_to_linear(v: u8) -> f32 {
+    let c = v as f32 / 255.0;
+    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+/// Linear luminance of every pixel (the tone operator is `None`: linear = the sRGB decode).
+fn lum(img: &RgbaImage) -> Vec<f32> {
+    img.pixels().map(|p| 0.2126 * srgb_to_linear(p[0]) + 0.7152 * srgb_to_linear(p[1]) + 0.0722 * srgb_to_linear(p[2])).collect()
+}
+
+fn mean_where(v: &[f32], mask: &[bool]) -> f32 {
+    let (s, n) = v.iter().zip(mask).filter(|(_, &m)| m).fold((0f64, 0usize), |(s, n), (x, _)| (s + *x as f64, n + 1));
+    (s / n.max(1) as f64) as f32
+}
+
+fn mean(v: &[f32]) -> f32 {
+    (v.iter().map(|&x| x as f64).sum::<f64>() / v.len().max(1) as f64) as f32
+}
+
+/// Linear output, no screen-space effects that would blur what is measured.
+fn settings(gi: GiMode) -> RenderSettings {
+    let mut s = RenderSettings::default();
+    s.tonemap.operator = ToneOperator::None;
+    s.fxaa.enabled = false;
+    s.ssao.enabled = false;
+    s.gi.mode = gi;
+    s.gi.resolution = 64;
+    s
+}
+
+fn gi_view(s: RenderSettings) -> RenderSettings {
+    RenderSettings { view: View::Xray(DebugChannel::Gi), ..s }
+}
+
+/// A scene of boxes `(centre, size, albedo)`, one material each, lit by a sun.
+fn boxes(name: &str, parts: &[(DVec3, DVec3, [f32; 3])], sun: Vec3, ambient: f32, camera: Camera) -> Scene {
+    let mut s = Scene::new(name);
+    for (k, &(centre, size, albedo)) in parts.iter().enumerate() {
+        let mut m = Material { name: format!("m{k}"), base_color: [albedo[0], albedo[1], albedo[2], 1.0], ..Default::default() };
+        m.derive_blinn_phong();
+        m.specular = [0.0; 3];
+        s.materials.push(m);
+        let mut mesh = primitives::cube(1.0);
+        mesh.material = k;
+        s.meshes.push(mesh);
+        s.nodes.push(Node::new(format!("box{k}"), DAffine3::from_scale_rotation_translation(size, DQuat::IDENTITY, centre)).with_meshes(vec![k]));
+    }
+    s.models = vec![Model::new(name, (0..parts.len()).collect())];
+    let mut l = Light::directional("sun", sun, Vec3::ONE, 1.0);
+    l.ambient = Vec3::ZERO;
+    s.lights = vec![l];
+    s.ambient = Vec3::splat(ambient);
+    s.cameras = vec![camera];
+    s
+}
+
+/// An orange floor in the sun and a grey slab over part of it: the floor under the slab is in
+/// shadow and sees the sunlit floor around it.
+fn overhang(eye: DVec3) -> Scene {
+    let parts = [
+        (DVec3::new(0.0, -0.1, 0.0), DVec3::new(8.0, 0.2, 8.0), [0.9, 0.5, 0.2]),
+        (DVec3::new(0.0, 1.0, 0.0), DVec3::new(3.0, 0.2, 3.0), [0.7, 0.7, 0.7]),
+    ];
+    boxes("overhang", &parts, Vec3::new(0.25, -1.0, 0.15), 0.02, Camera::look_at("main", eye, DVec3::new(0.0, 0.3, 0.0), 60f32.to_radians()))
+}
+
+const OVERHANG_EYE: DVec3 = DVec3::new(0.3, 0.6, 4.5);
+
+#[test]
+fn gi_brightens_the_shadowed_region_and_the_gi_channel_shows_it_only_when_on() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = overhang(OVERHANG_EYE);
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    h.renderer.set_scene(&scene, &settings(GiMode::Off)).expect("upload");
+    let off = lum(&h.render(&scene, &settings(GiMode::Off), 1).expect("render"));
+    let on = lum(&h.render(&scene, &settings(GiMode::Vct), 1).expect("render"));
+    let gi_on = lum(&h.render(&scene, &gi_view(settings(GiMode::Vct)), 1).expect("render"));
+    let gi_off = lum(&h.render(&scene, &gi_view(settings(GiMode::Off)), 1).expect("render"));
+    // The shadowed region: surfaces (not sky) that GI off leaves almost black.
+    let albedo = lum(&h.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Albedo), ..settings(GiMode::Off) }, 1).expect("render"));
+    h.finish().expect("finish");
+    let mask: Vec<bool> = off.iter().zip(&albedo).map(|(&o, &a)| a > 0.01 && o < 0.04).collect();
+    let lit: Vec<bool> = off.iter().map(|&o| o > 0.2).collect();
+    let n = mask.iter().filter(|&&m| m).count();
+    let (m_off, m_on, g_on, g_off) = (mean_where(&off, &mask), mean_where(&on, &mask), mean_where(&gi_on, &mask), mean_where(&gi_off, &mask));
+    eprintln!(
+        "overhang: shadowed pixels {n} ({:.1}%), mean linear luminance off {m_off:.4} on {m_on:.4}; gi channel on {g_on:.4} off {g_off:.6}; lit floor off {:.4} on {:.4}",
+        100.0 * n as f32 / mask.len() as f32,
+        mean_where(&off, &lit),
+        mean_where(&on, &lit)
+    );
+    assert!(n as f32 > 0.03 * mask.len() as f32, "the shadowed region covers too few pixels ({n})");
+    assert!(m_on - m_off >= SHADOW_BRIGHTEN, "GI did not brighten the shadowed region: {m_off} -> {m_on}");
+    assert!(g_on >= GI_CHANNEL_ON, "gi channel in the shadow with GI on: {g_on}");
+    assert!(g_off <= GI_CHANNEL_OFF, "gi channel with GI off: {g_off}");
+    common::assert_clean(&gpu);
+}
+
+/// A box (outer 4 x 3 x 4) with walls `wall` thick on a floor in the sun, the camera inside;
+/// `roof` false leaves it open at the top.
+fn closed_box(wall: f64, roof: bool) -> Scene {
+    let (w, hgt, t) = (4.0, 3.0, wall);
+    let grey = [0.8, 0.8, 0.8];
+    let mut parts = vec![
+        (DVec3::new(0.0, -0.1, 0.0), DVec3::new(8.0, 0.2, 8.0), [0.9, 0.9, 0.9]),
+        (DVec3::new(w / 2.0 - t / 2.0, hgt / 2.0, 0.0), DVec3::new(t, hgt, w), grey),
+        (DVec3::new(-w / 2.0 + t / 2.0, hgt / 2.0, 0.0), DVec3::new(t, hgt, w), grey),
+        (DVec3::new(0.0, hgt / 2.0, w / 2.0 - t / 2.0), DVec3::new(w - 2.0 * t, hgt, t), grey),
+        (DVec3::new(0.0, hgt / 2.0, -w / 2.0 + t / 2.0), DVec3::new(w - 2.0 * t, hgt, t), grey),
+    ];
+    if roof {
+        parts.push((DVec3::new(0.0, hgt - t / 2.0, 0.0), DVec3::new(w, t, w), grey));
+    }
+    let cam = Camera::look_at("inside", DVec3::new(0.0, 1.5, 1.2), DVec3::new(0.0, 0.4, -1.0), 75f32.to_radians());
+    boxes("box", &parts, Vec3::new(0.4, -1.0, 0.3), 0.0, cam)
+}
+
+#[test]
+fn closed_box_lit_from_outside_stays_dark_inside() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    let s = gi_view(settings(GiMode::Vct));
+    let mut measure = |scene: &Scene| {
+        h.renderer.set_scene(scene, &s).expect("upload");
+        mean(&lum(&h.render(scene, &s, 1).expect("render")))
+    };
+    // 64 voxels over the 8.4-unit floor: a voxel is ~0.13 units; 0.4 = 3 voxels.
+    let thick = (measure(&closed_box(0.4, true)), measure(&closed_box(0.4, false)));
+    let thin = (measure(&closed_box(0.1, true)), measure(&closed_box(0.1, false)));
+    h.finish().expect("finish");
+    let leak = |(closed, open): (f32, f32)| closed / open.max(1e-6);
+    eprintln!(
+        "light leak (gi channel mean, closed / open): walls 3 voxels {:.5} / {:.5} = {:.4}; walls 0.75 voxel {:.5} / {:.5} = {:.4}",
+        thick.0,
+        thick.1,
+        leak(thick),
+        thin.0,
+        thin.1,
+        leak(thin)
+    );
+    assert!(thick.1 > 0.01, "the open box receives no indirect light: {}", thick.1);
+    assert!(leak(thick) < LEAK_EPS, "light leaks into the closed box: {} of the open box's", leak(thick));
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn sub_voxel_camera_steps_do_not_flicker() {
+    let Some(gpu) = common::gpu() else { return };
+    let s = gi_view(settings(GiMode::Vct));
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    let base = overhang(OVERHANG_EYE);
+    h.renderer.set_scene(&base, &s).expect("upload");
+    // The voxel is 8.4 / 64 units; steps of a tenth of it along x and y.
+    let voxel = 8.4 / 64.0;
+    let mut frames = Vec::new();
+    for k in 0..6 {
+        let eye = OVERHANG_EYE + DVec3::new(0.1 * voxel, 0.05 * voxel, 0.0) * k as f64;
+        let mut scene = base.clone();
+        scene.cameras = vec![Camera::look_at("main", eye, DVec3::new(0.0, 0.3, 0.0), 60f32.to_radians())];
+        frames.push(lum(&h.render(&scene, &s, 1).expect("render")));
+    }
+    h.finish().expect("finish");
+    let (mut worst_mean, mut worst_pixel) = (0f32, 0f32);
+    for w in frames.windows(2) {
+        let (a, b) = (mean(&w[0]), mean(&w[1]));
+        let pixel = w[0].iter().zip(&w[1]).map(|(x, y)| (x - y).abs()).sum::<f32>() / w[0].len() as f32;
+        worst_mean = worst_mean.max((a - b).abs() / a.max(1e-6));
+        worst_pixel = worst_pixel.max(pixel / a.max(1e-6));
+    }
+    eprintln!("flicker: gi channel mean {:.4}; worst frame-to-frame change of the mean {worst_mean:.5}, mean per-pixel change / mean {worst_pixel:.4}", mean(&frames[0]));
+    assert!(mean(&frames[0]) > 0.005, "no indirect light to measure");
+    assert!(worst_mean < FLICKER_MEAN, "the gi image mean changes by {worst_mean} between frames");
+    assert!(worst_pixel < FLICKER_PIXEL, "the gi image changes by {worst_pixel} per pixel between frames");
+    common::assert_clean(&gpu);
+}
+
+fn live_passes(h: &Headless) -> Vec<PassId> {
+    h.renderer.last_graph().expect("graph report").passes.iter().filter(|p| p.live).map(|p| p.id).collect()
+}
+
+#[test]
+fn voxelization_runs_once_and_injection_only_when_the_lights_change() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut scene = overhang(OVERHANG_EYE);
+    let s = settings(GiMode::Vct);
+    let mut h = Headless::new(&gpu, 64, 36).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    h.renderer.capture_graph(true);
+    let gi_pass = |p: &PassId| matches!(p, PassId::Voxelize | PassId::GiInject | PassId::GiMip(_));
+    h.render(&scene, &settings(GiMode::Off), 1).expect("render");
+    assert!(!live_passes(&h).iter().any(gi_pass), "GI off: no GI pass");
+    h.render(&scene, &s, 1).expect("render");
+    let first = live_passes(&h);
+    assert!(first.contains(&PassId::Voxelize) && first.contains(&PassId::GiInject) && first.contains(&PassId::GiMip(1)), "first GI frame: {first:?}");
+    h.render(&scene, &s, 1).expect("render");
+    let second = live_passes(&h);
+    assert!(!second.iter().any(gi_pass) && second.contains(&PassId::Lighting), "a static second frame voxelizes or injects: {second:?}");
+    // The camera moves: nothing to redo.
+    scene.cameras[0] = Camera::look_at("main", OVERHANG_EYE + DVec3::new(0.5, 0.0, 0.0), DVec3::ZERO, 1.0);
+    h.render(&scene, &s, 1).expect("render");
+    assert!(!live_passes(&h).iter().any(gi_pass), "a camera move re-injects");
+    // The sun turns: injection and mips again, no voxelization.
+    if let voxen::scene::light::LightKind::Directional { direction } = &mut scene.lights[0].kind {
+        *direction = Vec3::new(-0.3, -1.0, 0.1);
+    }
+    h.render(&scene, &s, 1).expect("render");
+    let lit = live_passes(&h);
+    assert!(lit.contains(&PassId::GiInject) && lit.contains(&PassId::GiMip(1)) && !lit.contains(&PassId::Voxelize), "a light change: {lit:?}");
+    assert_eq!(h.renderer.gi_counts(), (1, 2));
+    h.finish().expect("finish");
+    common::assert_clean(&gpu);
+}
+
+/// Exploration (not a check): leak and bounce for a few knob settings, with the shaders
+/// recompiled from the source tree. `cargo test --test gi explore -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn explore_knobs() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    let combos: Vec<(&str, Box<dyn Fn(&mut RenderSettings)>)> = vec![
+        ("default", Box::new(|_s: &mut RenderSettings| {})),
+        ("cones16", Box::new(|s: &mut RenderSettings| s.gi.cones = 16)),
+        ("cones1", Box::new(|s: &mut RenderSettings| s.gi.cones = 1)),
+        ("maxd0.25", Box::new(|s: &mut RenderSettings| s.gi.max_distance = 0.25)),
+        ("ap20", Box::new(|s: &mut RenderSettings| s.gi.aperture_deg = 20.0)),
+        ("step0.25", Box::new(|s: &mut RenderSettings| s.gi.step = 0.25)),
+        ("bias3", Box::new(|s: &mut RenderSettings| s.gi.bias = 3.0)),
+    ];
+    let scenes = [("closed", closed_box(0.4, true)), ("open", closed_box(0.4, false)), ("overhang", overhang(OVERHANG_EYE))];
+    for (name, f) in &combos {
+        let mut s = gi_view(settings(GiMode::Vct));
+        f(&mut s);
+        let mut r = Vec::new();
+        for (_, scene) in &scenes {
+            h.renderer.set_scene(scene, &s).expect("upload");
+            h.renderer.recompile_all_shaders();
+            let img = h.render(scene, &s, 1).expect("render");
+            if *name == "default" {
+                img.save(format!("/tmp/gi/explore_{}.png", r.len())).ok();
+            }
+            r.push(mean(&lum(&img)));
+        }
+        eprintln!("{name:10} closed {:.5} open {:.5} leak {:.4} overhang gi mean {:.5}", r[0], r[1], r[0] / r[1].max(1e-6), r[2]);
+    }
+    h.finish().expect("finish");
+}
