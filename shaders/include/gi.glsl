@@ -37,7 +37,10 @@ vec4 gi_cone_dir(uint i, uint count) {
 // One cone from `p` (voxel units) along `dir`: front-to-back compositing of the premultiplied
 // samples, the mip from the cone diameter, opacity corrected for the step length. Returns the
 // gathered radiance (rgb) and opacity (a); `occ` gets the opacity within `ao_dist` voxels.
-vec4 gi_cone(sampler3D vol, GiTrace t, vec3 p, vec3 dir, float tan_half, float max_dist, float ao_dist, out float occ) {
+// Self-illumination: a sample `h` voxels above the surface's plane (`cos_n` = dot(dir, n), the
+// apex `t.bias.y` above it) reads at most a texel of size h (trilinear support +-h), so a coarse
+// texel never holds the lit surface the cone starts from.
+vec4 gi_cone(sampler3D vol, GiTrace t, vec3 p, vec3 dir, float cos_n, float tan_half, float max_dist, float ao_dist, out float occ) {
     vec3 inv_dims = 1.0 / t.dims.xyz;
     float max_lod = t.dims.w - 1.0;
     vec3 c = vec3(0.0);
@@ -45,9 +48,12 @@ vec4 gi_cone(sampler3D vol, GiTrace t, vec3 p, vec3 dir, float tan_half, float m
     occ = 0.0;
     float d = t.bias.x;
     for (int it = 0; it < 256 && d < max_dist && a < 0.97; ++it) {
-        float diam = max(1.0, 2.0 * tan_half * d);
+        float h = t.bias.y + d * max(cos_n, 0.0);
+        float diam = max(1.0, min(2.0 * tan_half * d, 0.5 * h));
         vec3 q = p + dir * d;
-        if (any(lessThan(q, vec3(-0.5 * diam))) || any(greaterThan(q, t.dims.xyz + 0.5 * diam))) break;
+        // Outside the volume there is nothing (the sampler's border is transparent black; a
+        // clamped edge would smear the boundary's lit surfaces outwards).
+        if (any(lessThan(q, vec3(0.0))) || any(greaterThan(q, t.dims.xyz))) break;
         float lod = min(log2(diam), max_lod);
         vec4 s = textureLod(vol, q * inv_dims, lod);
         float step_len = max(diam * t.cone.z, 0.5);
@@ -84,7 +90,7 @@ vec4 gi_diffuse(sampler3D vol, GiTrace t, vec3 pos, vec3 n) {
     for (uint i = 0u; i < count; ++i) {
         vec4 cd = gi_cone_dir(i, count);
         float occ;
-        vec4 r = gi_cone(vol, t, p, normalize(tbn * cd.xyz), t.cone.y, t.cone.w, t.extra.x, occ);
+        vec4 r = gi_cone(vol, t, p, normalize(tbn * cd.xyz), cd.z, t.cone.y, t.cone.w, t.extra.x, occ);
         sum += cd.w * r.rgb;
         vis += cd.w * (1.0 - occ);
         wsum += cd.w;
@@ -97,7 +103,8 @@ vec4 gi_diffuse(sampler3D vol, GiTrace t, vec3 pos, vec3 n) {
 vec3 gi_specular(sampler3D vol, GiTrace t, vec3 pos, vec3 n, vec3 v, float tan_half) {
     vec3 p = (pos - t.origin.xyz) / t.origin.w + n * t.bias.y;
     float occ;
-    return gi_cone(vol, t, p, reflect(-v, n), tan_half, t.cone.w, 0.0, occ).rgb;
+    vec3 r = reflect(-v, n);
+    return gi_cone(vol, t, p, r, dot(r, n), tan_half, t.cone.w, 0.0, occ).rgb;
 }
 
 #endif

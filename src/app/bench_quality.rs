@@ -14,7 +14,8 @@ use std::path::PathBuf;
 #[derive(clap::Args, Debug, Clone)]
 pub struct QualityArgs {
     /// Quality: knobs to sweep ("all" or names: ssao.samples ssao.blur ssao.resolution
-    /// shadow.resolution shadow.pcf shadow.cascades fxaa bloom.passes light_culling).
+    /// shadow.resolution shadow.pcf shadow.cascades fxaa bloom.passes light_culling gi.mode gi.cones
+    /// gi.resolution gi.step).
     #[arg(long, num_args = 1.., default_values = ["all"], value_parser = parse_knob)]
     pub knobs: Vec<String>,
     /// Quality and stream: image size WIDTHxHEIGHT.

@@ -105,7 +105,10 @@ impl LightingPass {
         }
         let gi_push = i.gi.as_ref().map(|(_, push)| *push);
         if let Some((volume, _)) = i.gi {
-            pass = pass.sampled_with(sh::GI_VOLUME, volume, SamplerInfo::LINEAR_CLAMP);
+            // Transparent black beyond the volume (the default border colour): no clamped edge
+            // smearing the boundary's lit surfaces outwards.
+            let border = crate::vk::raw::SamplerAddressMode::CLAMP_TO_BORDER;
+            pass = pass.sampled_with(sh::GI_VOLUME, volume, SamplerInfo { wrap_u: border, wrap_v: border, ..SamplerInfo::LINEAR_CLAMP });
         }
         let key = LightingFeatures::of(&i).bits();
         let pipelines = &self.pipelines;
