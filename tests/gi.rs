@@ -308,3 +308,61 @@ fn explore_self_illumination() {
     eprintln!("lone wall: final mean {fin:.4}, gi mean {gi:.5} ({:.3} of final); box closed {c:.5} open {o:.5} leak {:.4}; overhang gi {ov:.5}", gi / fin, c / o);
     h.finish().expect("finish");
 }
+
+/// Measurement (not a check; needs ../shared/assets): Sponza from inside the courtyard at
+/// 160x90, GI on and off against the reference renderer: FLIP against the reference's final
+/// image plus its one-bounce light, and the indirect light's mean absolute luminance error over
+/// the reference's mean. `cargo test --test gi sponza -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn sponza_against_the_reference() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let mut scene = voxen::scene::load::load_scene_blocking(&assets.join("sponza_dabrovic_obj/sponza.obj")).expect("sponza");
+    scene.add_default_lighting_and_camera();
+    let b = scene.bounds();
+    let (lo, hi) = (b.min, b.max);
+    let c = (lo + hi) * 0.5;
+    let eye = DVec3::new(lo.x + 0.2 * (hi.x - lo.x), lo.y + 0.2 * (hi.y - lo.y), c.z);
+    let at = DVec3::new(hi.x - 0.2 * (hi.x - lo.x), lo.y + 0.25 * (hi.y - lo.y), c.z);
+    scene.cameras = vec![Camera::look_at("inside", eye, at, 70f32.to_radians())];
+    eprintln!("sponza bounds {lo:?} .. {hi:?}; eye {eye:?}; lights {}", scene.lights.len());
+    let base = voxen::quality::knobs::sweep_base(&RenderSettings::default());
+    let reference = voxen::reference::render_simple(&scene, &base, SIZE, 64, 0);
+    let with_bounce: Vec<glam::Vec3> = reference.final_hdr.iter().zip(&reference.indirect).map(|(a, b)| *a + *b).collect();
+    let ref_gi = reference.tonemapped(&with_bounce);
+    let ref_plain = reference.final_srgb8();
+    let out = common::out_dir();
+    reference.write(&out.join("gi_sponza.reference.png")).ok();
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    h.renderer.set_scene(&scene, &base).expect("upload");
+    let variants = [
+        ("off", voxen::settings::GiSettings::default()),
+        ("vct", voxen::settings::GiSettings { mode: GiMode::Vct, ..Default::default() }),
+        ("vct opacity_max 0", voxen::settings::GiSettings { mode: GiMode::Vct, opacity_max: 0.0, ..Default::default() }),
+        ("vct max_distance 1", voxen::settings::GiSettings { mode: GiMode::Vct, max_distance: 1.0, ..Default::default() }),
+        ("vct res 128", voxen::settings::GiSettings { mode: GiMode::Vct, resolution: 128, ..Default::default() }),
+    ];
+    for (name, gi) in variants {
+        let s = RenderSettings { gi, ..base };
+        let img = h.render(&scene, &s, 2).expect("render");
+        img.save(out.join(format!("gi_sponza.{name}.png").replace(' ', "_"))).ok();
+        let mut v = RenderSettings { view: View::Xray(DebugChannel::Gi), ..s };
+        v.tonemap.operator = ToneOperator::None;
+        v.fxaa.enabled = false;
+        let gi_img = h.render(&scene, &v, 1).expect("render");
+        gi_img.save(out.join(format!("gi_sponza.{name}.gi.png").replace(' ', "_"))).ok();
+        let rgb = voxen::quality::metrics::to_rgb(&img);
+        let (f_gi, _) = voxen::quality::metrics::flip(&ref_gi, &rgb);
+        let (f_plain, _) = voxen::quality::metrics::flip(&ref_plain, &rgb);
+        let err = voxen::quality::sweep::indirect_error(&lum(&gi_img), &reference.indirect);
+        let ref_mean = mean(&reference.indirect.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).min(1.0)).collect::<Vec<_>>());
+        eprintln!(
+            "sponza gi {name}: FLIP vs reference+bounce mean {:.4} (vs reference without bounce {:.4}); indirect: engine mean {:.4}, reference mean {ref_mean:.4}, mean abs error / reference mean {err:.3}",
+            f_gi.mean,
+            f_plain.mean,
+            mean(&lum(&gi_img))
+        );
+    }
+    h.finish().expect("finish");
+}

@@ -227,7 +227,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));
-    let gi = i.gi.and_then(|gi| super::gi::add_passes(g, p, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi));
+    let gi = i.gi.and_then(|gi| super::gi::add_passes(g, p, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
     let mut lit = p.lighting.add(
         g,

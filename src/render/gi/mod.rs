@@ -109,8 +109,9 @@ impl GiVolume {
         full_mip_count(vk::Extent3D { width: d[0], height: d[1], depth: d[2] })
     }
 
-    /// The lighting pass's push constants for a camera at `eye`.
-    pub fn trace_push(&self, eye: glam::DVec3, s: &GiSettings) -> GiTracePush {
+    /// The lighting pass's push constants for a camera at `eye`; cone-traced AO gathers within
+    /// `ao_radius` world units (the SSAO radius, as the reference's AO term).
+    pub fn trace_push(&self, eye: glam::DVec3, s: &GiSettings, ao_radius: f32) -> GiTracePush {
         let m = &self.mapping;
         let o = glam::DVec3::from(m.origin.map(f64::from)) - eye;
         let d = m.dims;
@@ -122,7 +123,7 @@ impl GiVolume {
             dims: [d[0] as f32, d[1] as f32, d[2] as f32, self.levels() as f32],
             cone: [s.cone_count() as f32, s.aperture().tan(), s.step.clamp(0.1, 4.0), max_dist],
             bias: [s.cone_offset.max(0.0), s.bias.max(0.0), s.strength.max(0.0), flags as f32],
-            extra: [0.5 * max_dist, 0.0, 0.0, 0.0],
+            extra: [(ao_radius / m.voxel_size[0].max(1e-9)).clamp(1.0, max_dist), 0.0, 0.0, 0.0],
             pad: [0.0; 4],
         }
     }
@@ -154,6 +155,7 @@ pub fn add_passes<'a>(
     lights: usize,
     eye: glam::DVec3,
     s: &GiSettings,
+    ao_radius: f32,
 ) -> Option<(Handle<Image>, GiTracePush)> {
     let (voxelizer, passes) = (p.voxelize_gpu.as_ref()?, p.gi.as_ref()?);
     let v = gi.volume;
@@ -173,5 +175,5 @@ pub fn add_passes<'a>(
         passes.add_inject(g, inputs, &mut radiance);
         passes.add_mips(g, &mut radiance, s.opacity_max);
     }
-    Some((radiance, v.trace_push(eye, s)))
+    Some((radiance, v.trace_push(eye, s, ao_radius)))
 }
