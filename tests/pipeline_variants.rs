@@ -69,11 +69,15 @@ fn each_feature_creates_its_variant_once_and_changes_the_image_where_it_matters(
     let ao = render(&mut h, &ao_s, F::AO);
     let tiles_s = RenderSettings { light_culling: voxen::settings::LightCullingSettings { mode: LightCulling::Tiled, ..base().light_culling }, ..base() };
     let tiles = render(&mut h, &tiles_s, F::TILES);
-    let all_s = RenderSettings { ssao: ao_s.ssao, light_culling: tiles_s.light_culling, ..atlas_s };
+    let gi_s = RenderSettings { gi: voxen::settings::GiSettings { mode: voxen::settings::GiMode::Vct, ..base().gi }, ..base() };
+    let gi = render(&mut h, &gi_s, F::GI);
+    let gi_changed = gi.pixels().zip(plain.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)).count();
+    assert!(gi_changed > 0, "the GI variant changed nothing");
+    let all_s = RenderSettings { ssao: ao_s.ssao, light_culling: tiles_s.light_culling, gi: gi_s.gi, ..atlas_s };
     render(&mut h, &all_s, F::all());
     // The same key again creates nothing new.
     render(&mut h, &shadow_s, F::SHADOW);
-    assert_eq!(h.renderer.lighting_variants().len(), 6);
+    assert_eq!(h.renderer.lighting_variants().len(), 7);
 
     let (n_shadow, n_ao, ao_brighter) = (darker(&shadow, &plain, 8.0), darker(&ao, &plain, 2.0), darker(&plain, &ao, 2.0));
     let atlas_changed = atlas.pixels().zip(shadow.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)).count();
