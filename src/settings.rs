@@ -1,6 +1,8 @@
 //! Plain data for every tweakable value of the renderer (serde, so the viewer can save/load it).
 #![deny(unsafe_code)]
 use serde::{Deserialize, Serialize};
+mod gi;
+pub use gi::{cone_rings, cone_set, GiMode, GiSettings, CONE_COUNTS};
 
 pub mod ibl;
 pub use ibl::IblSettings;
@@ -46,6 +48,8 @@ pub enum DebugChannel {
     LightTiles = 30,
     /// The lit image tinted by shadow cascade (red, green, blue, yellow; untinted: static map).
     Cascades = 31,
+    /// Indirect light only (voxel cone tracing; black when GI is off).
+    Gi = 32,
 }
 
 impl View {
@@ -73,7 +77,7 @@ impl TryFrom<String> for View {
 }
 
 impl DebugChannel {
-    pub const ALL: [DebugChannel; 17] = [
+    pub const ALL: [DebugChannel; 18] = [
         DebugChannel::Depth,
         DebugChannel::Normal,
         DebugChannel::Albedo,
@@ -91,6 +95,7 @@ impl DebugChannel {
         DebugChannel::Bloom,
         DebugChannel::LightTiles,
         DebugChannel::Cascades,
+        DebugChannel::Gi,
     ];
 
     pub fn name(self) -> &'static str {
@@ -112,6 +117,7 @@ impl DebugChannel {
             DebugChannel::Bloom => "bloom",
             DebugChannel::LightTiles => "light_tiles",
             DebugChannel::Cascades => "cascades",
+            DebugChannel::Gi => "gi",
         }
     }
 
@@ -448,6 +454,9 @@ pub struct RenderSettings {
     /// Temporal anti-aliasing (off by default; replaces FXAA when on).
     #[serde(default)]
     pub taa: TaaSettings,
+    /// Global illumination (voxel cone tracing; off by default), see `settings::gi`.
+    #[serde(default)]
+    pub gi: GiSettings,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

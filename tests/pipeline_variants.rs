@@ -71,7 +71,11 @@ fn each_feature_creates_its_variant_once_and_changes_the_image_where_it_matters(
     let tiles = render(&mut h, &tiles_s, F::TILES);
     let ibl_s = RenderSettings { ibl: voxen::settings::IblSettings { enabled: true, ..base().ibl }, ..base() };
     let ibl = render(&mut h, &ibl_s, F::IBL);
-    let all_s = RenderSettings { ssao: ao_s.ssao, light_culling: tiles_s.light_culling, ibl: ibl_s.ibl, ..atlas_s };
+    let gi_s = RenderSettings { gi: voxen::settings::GiSettings { mode: voxen::settings::GiMode::Vct, ..base().gi }, ..base() };
+    let gi = render(&mut h, &gi_s, F::GI);
+    let gi_changed = gi.pixels().zip(plain.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)).count();
+    assert!(gi_changed > 0, "the GI variant changed nothing");
+    let all_s = RenderSettings { ssao: ao_s.ssao, light_culling: tiles_s.light_culling, ibl: ibl_s.ibl, gi: gi_s.gi, ..atlas_s };
     render(&mut h, &all_s, F::all());
     // The same key again creates nothing new.
     render(&mut h, &shadow_s, F::SHADOW);

@@ -27,6 +27,13 @@ pub struct PostArgs {
     /// Anti-aliasing: off, fxaa (the default settings' choice) or taa.
     #[arg(long, value_parser = AaMode::parse)]
     pub aa: Option<AaMode>,
+    /// Global illumination: off, vct (voxel cone tracing over the scene's static meshes).
+    #[arg(long, value_parser = parse_gi)]
+    pub gi: Option<crate::settings::GiMode>,
+}
+
+pub fn parse_gi(s: &str) -> Result<crate::settings::GiMode, String> {
+    crate::settings::GiMode::parse(s)
 }
 
 pub fn parse_quality(s: &str) -> Result<Quality, String> {
@@ -45,6 +52,9 @@ impl PostArgs {
         s.ibl.enabled |= self.ibl;
         if let Some(m) = self.aa {
             s.set_aa_mode(m);
+        }
+        if let Some(m) = self.gi {
+            s.gi.mode = m;
         }
         Ok(s)
     }

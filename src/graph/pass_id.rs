@@ -57,6 +57,9 @@ pub enum PassId {
     IblBrdfLut,
     /// The TAA resolve (`passes::taa`).
     Taa,
+    /// GI: direct light injected into the radiance volume (mip 0), and its mip `n` (1..).
+    GiInject,
+    GiMip(u16),
     Other(&'static str),
 }
 
@@ -106,6 +109,8 @@ impl PassId {
             IblSh => "ibl.sh",
             IblBrdfLut => "ibl.brdf_lut",
             Taa => "taa",
+            GiInject => "gi.inject",
+            GiMip(_) => "gi.mip",
             Other(s) => s,
         }
     }
@@ -114,7 +119,7 @@ impl PassId {
     pub fn index(&self) -> u32 {
         use PassId::*;
         match *self {
-            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) => i as u32,
+            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) | GiMip(i) => i as u32,
             BloomBlur { level, .. } => level as u32,
             IblDownsample(l) | IblSpecular(l) => l as u32,
             _ => 0,
@@ -134,6 +139,7 @@ impl PassId {
             VolumeOccupancy(_) => VolumeOccupancy(i16),
             VolumeOccupancyCoarse(_) => VolumeOccupancyCoarse(i16),
             VoxelFaces(_) => VoxelFaces(i16),
+            GiMip(_) => GiMip(i16),
             BloomBlur { vertical, .. } => BloomBlur { vertical, level: i.min(255) as u8 },
             IblDownsample(_) => IblDownsample(i.min(255) as u8),
             IblSpecular(_) => IblSpecular(i.min(255) as u8),
@@ -199,6 +205,8 @@ const NAMED: &[PassId] = &[
     PassId::IblSh,
     PassId::IblBrdfLut,
     PassId::Taa,
+    PassId::GiInject,
+    PassId::GiMip(0),
 ];
 
 /// A known base name maps to its variant (index 0); anything else is `Other`.

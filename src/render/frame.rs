@@ -69,6 +69,8 @@ pub struct VoxelPasses {
     pub voxel_shadow: Option<VoxelShadowPass>,
     pub voxelize_gpu: Option<VoxelizeGpuPass>,
     pub voxel_convert: VoxelConvertPass,
+    /// GI injection and mips (with the voxelizer only).
+    pub gi: Option<super::passes::gi_inject::GiPasses>,
 }
 
 /// The passes that splat point clouds into the G-buffer and the shadow map.
@@ -131,6 +133,9 @@ pub struct FrameInputs<'a> {
     pub ibl_recompute: bool,
     /// TAA on: this frame's camera and the previous frame's (None: no usable history).
     pub taa: Option<(TaaFrame, Option<TaaFrame>)>,
+    /// Voxel cone-traced GI this frame (settings.gi on and a GI volume): its volume and whether
+    /// this frame voxelizes / injects.
+    pub gi: Option<super::gi::GiFrameInput<'a>>,
 }
 
 /// Which of `all` (the scene's volumes, then the GPU-voxelized scene at `gpu`, a colour volume)
@@ -278,6 +283,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         let inputs = IblInputs { frame: i.buffers, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)), recompute: i.ibl_recompute };
         p.ibl.add(g, inputs, &s.sky)
     });
+    let gi = i.gi.and_then(|gi| vp.and_then(|vp| super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius)));
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
     let mut lit = p.lighting.add(
         g,
@@ -290,9 +296,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             ao: ssao.as_ref().map(|a| &a.ao),
             tiles: tiles.as_ref(),
             ibl: ibl.as_ref().map(|o| (o, lighting_push(&s.ibl))),
+            gi: gi.as_ref().map(|(h, push)| (h, *push)),
         },
     );
-    if s.sky.enabled {
+    // The GI xray shows the indirect light only (no sky).
+    if s.sky.enabled && s.view != View::Xray(DebugChannel::Gi) {
         // camera_offset.w: the shadow-casting directional light's index, -1 when only spots cast.
         let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
         let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)) };

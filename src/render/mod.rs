@@ -22,6 +22,7 @@ pub mod brdf;
 pub mod ibl;
 pub mod cascade_setup;
 pub mod gpu_voxels;
+pub mod gi;
 
 use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage, PassId};
 use crate::scene::Scene;
@@ -90,6 +91,13 @@ pub struct Renderer {
     gpu_voxel_error: Option<(u32, String)>,
     /// The scene's terrain streamed into `volumes` (its last volume), when it has one.
     terrain: Option<terrain_stream::TerrainStream>,
+    /// Voxel cone-traced GI (settings.gi): the scene voxelization, how many frames voxelized /
+    /// injected it, and the last creation error (with its resolution: not retried until the
+    /// resolution or the scene changes).
+    gi: Option<gi::GiVolume>,
+    gi_voxelize_count: u64,
+    gi_inject_count: u64,
+    gi_error: Option<(u32, String)>,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format, needs: PassNeeds) -> GfxResult<Passes> {
@@ -127,6 +135,7 @@ fn build_voxel_passes(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<VoxelPass
         voxel_shadow: raster.then(|| passes::voxel_shadow::VoxelShadowPass::new(gpu, shaders)).transpose()?,
         voxelize_gpu: voxelizer.then(|| passes::voxelize_gpu::VoxelizeGpuPass::new(gpu, shaders)).transpose()?,
         voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,
+        gi: voxelizer.then(|| passes::gi_inject::GiPasses::new(gpu, shaders)).transpose()?,
     })
 }
 
@@ -186,6 +195,10 @@ impl Renderer {
             gpu_voxelize_count: 0,
             gpu_voxel_error: None,
             terrain: None,
+            gi: None,
+            gi_voxelize_count: 0,
+            gi_inject_count: 0,
+            gi_error: None,
         })
     }
 
@@ -232,6 +245,8 @@ impl Renderer {
         // frames in flight keep the old one alive through the deletion queue).
         self.gpu_voxels = None;
         self.gpu_voxel_error = None;
+        self.gi = None;
+        self.gi_error = None;
         Ok(())
     }
 
@@ -296,6 +311,60 @@ impl Renderer {
             self.gpu_voxelize_count += 1;
         }
         Ok(run)
+    }
+
+    /// Before a frame: creates the GI volume as the settings and the scene ask (re-created when
+    /// the resolution changes, its geometry re-uploaded and re-voxelized when the meshes move)
+    /// and says whether this frame voxelizes and injects. None: no GI this frame.
+    fn prepare_gi(&mut self, scene: &Scene, settings: &RenderSettings) -> Option<(bool, bool)> {
+        let s = &settings.gi;
+        if !s.enabled() {
+            return None;
+        }
+        // GI voxelizes the meshes: it needs the voxel pass group.
+        if let Err(e) = self.ensure_passes(PassNeeds { voxel: true, points: false }) {
+            log::error!("GI: {e}");
+            return None;
+        }
+        let vp = self.passes.voxel.as_ref()?;
+        let voxelizer = vp.voxelize_gpu.as_ref().filter(|_| vp.gi.is_some())?;
+        let failed = self.gi_error.as_ref().is_some_and(|(r, _)| *r == s.resolution);
+        if !failed && self.gi.as_ref().is_none_or(|v| v.resolution != s.resolution) {
+            match gi::GiVolume::new(&self.gpu, voxelizer, scene, s.resolution) {
+                Ok(v) => {
+                    self.gi = Some(v);
+                    self.gi_error = None;
+                }
+                Err(e) => {
+                    log::error!("GI volume: {e}");
+                    self.gi_error = Some((s.resolution, e.to_string()));
+                }
+            }
+        }
+        let v = self.gi.as_mut()?;
+        if gpu_voxels::scene_key(scene) != v.scene_key {
+            let inputs = crate::voxel::input::from_scene(scene);
+            let moved = v.geometry.update_vertices(&self.gpu, &inputs).and_then(|same| if same { Ok(()) } else { voxelizer.upload(&self.gpu, &inputs).map(|g| v.geometry = g) });
+            if let Err(e) = moved {
+                log::error!("GI geometry: {e}");
+            }
+            v.scene_key = gpu_voxels::scene_key(scene);
+            v.voxelized = false;
+        }
+        let voxelize = !v.voxelized;
+        // The mips depend on the opacity rule too.
+        let key = gi::light_key(scene, extract::camera_of(scene).position) ^ (s.opacity_max.to_bits() as u64).rotate_left(29);
+        let inject = voxelize || v.light_key != Some(key);
+        v.voxelized = true;
+        v.light_key = Some(key);
+        self.gi_voxelize_count += voxelize as u64;
+        self.gi_inject_count += inject as u64;
+        Some((voxelize, inject))
+    }
+
+    /// How many frames voxelized the GI volume and injected light into it.
+    pub fn gi_counts(&self) -> (u64, u64) {
+        (self.gi_voxelize_count, self.gi_inject_count)
     }
 
     /// The transfer function of scalar volumes (e.g. from `scene::transfer::load_transfer_function`),
@@ -364,6 +433,7 @@ impl Renderer {
                     // The GPU voxel source's sets came from the old pipelines: rebuilt on demand
                     // (the old one is destroyed after the frames in flight).
                     self.gpu_voxels = None;
+                    self.gi = None;
                     self.passes = p;
                     self.pipeline_error = None;
                     self.rebind_materials = true;
@@ -427,6 +497,7 @@ impl Renderer {
         }
         let extent = target.extent;
         let voxelize_now = self.prepare_gpu_voxels(scene, settings)?;
+        let gi_now = self.prepare_gi(scene, settings);
         if voxelize_now {
             self.invalidate_shadow_map();
         }
@@ -480,13 +551,14 @@ impl Renderer {
             Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key) || settings.ibl.auto_refresh,
             None => false,
         };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, .. } = self;
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, gi: gi_volume, .. } = self;
+        let gi_in = gi_volume.as_ref().zip(gi_now).map(|(volume, (voxelize, inject))| gi::GiFrameInput { volume, voxelize, inject });
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = executor.graph(extent);
         let mut out = g.import("output", target);
         // The terrain's uploads and rebuilds replace its volume's import (before every reader).
         let terrain = terrain.as_ref().zip(terrain_plan);
-        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, ibl_recompute, taa };
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, ibl_recompute, taa, gi: gi_in };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
@@ -546,6 +618,8 @@ impl Renderer {
             terrain: None,
             ibl_recompute: settings.ibl.enabled && self.ibl_key.is_none(),
             taa: settings.taa.enabled.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.taa_previous)),
+            // The GI volume as it is (voxelized and injected when it holds nothing yet).
+            gi: self.gi.as_ref().filter(|_| settings.gi.enabled()).map(|volume| gi::GiFrameInput { volume, voxelize: !volume.voxelized, inject: volume.light_key.is_none() }),
         };
         build_frame(&mut g, inputs, &mut out);
         g.export(&out, final_access);

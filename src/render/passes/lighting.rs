@@ -27,6 +27,8 @@ bitflags::bitflags! {
         const TILES = 1 << 3;
         /// Image-based lighting from the sky (`WITH_IBL`, `passes::ibl`).
         const IBL = 1 << 4;
+        /// Voxel cone-traced GI (`WITH_GI`): the radiance volume (`render::gi`).
+        const GI = 1 << 5;
     }
 }
 
@@ -44,8 +46,18 @@ impl LightingFeatures {
         f.set(Self::AO, i.ao.is_some());
         f.set(Self::TILES, i.tiles.is_some());
         f.set(Self::IBL, i.ibl.is_some());
+        f.set(Self::GI, i.gi.is_some());
         f
     }
+}
+
+/// The lighting pass's push block (`LightingPushBlock` in lighting.comp) when GI or IBL is on:
+/// the fields of an input that is off are zero and unread.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct LightingPush {
+    pub gi: crate::render::gi::GiTracePush,
+    pub ibl: crate::gpu_types::IblPush,
 }
 
 pub struct LightingPass {
@@ -64,6 +76,8 @@ pub struct LightingInputs<'h, 'a> {
     pub tiles: Option<&'h Handle<Image>>,
     /// Image-based lighting (`passes::ibl`) and its push constants.
     pub ibl: Option<(&'h super::ibl::IblOutputs, crate::gpu_types::IblPush)>,
+    /// Voxel cone tracing: the radiance volume (all mips) and where it lies (`render::gi`).
+    pub gi: Option<(&'h Handle<Image>, crate::render::gi::GiTracePush)>,
 }
 
 pub struct LightingOutputs {
@@ -103,19 +117,27 @@ impl LightingPass {
         if let Some(tiles) = i.tiles {
             pass = pass.sampled_with(sh::LIGHT_TILES, tiles, n);
         }
-        let mut push = None;
-        if let Some((ibl, p)) = i.ibl {
+        let ibl_push = i.ibl.as_ref().map(|(_, p)| *p);
+        if let Some((ibl, _)) = i.ibl {
             let l = SamplerInfo::LINEAR_CLAMP;
             pass = pass.sampled_with(sh::IBL_SPEC, &ibl.specular, l).sampled_with(sh::IBL_SH, &ibl.sh, n).sampled_with(sh::IBL_LUT, &ibl.lut, l);
-            push = Some(p);
+        }
+        let gi_push = i.gi.as_ref().map(|(_, push)| *push);
+        if let Some((volume, _)) = i.gi {
+            // Transparent black beyond the volume (the default border colour): no clamped edge
+            // smearing the boundary's lit surfaces outwards.
+            let border = crate::vk::raw::SamplerAddressMode::CLAMP_TO_BORDER;
+            pass = pass.sampled_with(sh::GI_VOLUME, volume, SamplerInfo { wrap_u: border, wrap_v: border, ..SamplerInfo::LINEAR_CLAMP });
         }
         let key = LightingFeatures::of(&i).bits();
         let pipelines = &self.pipelines;
         pass.record(move |ctx| {
             let pipeline = pipelines.get(key)?;
             ctx.bind(pipeline)?;
-            if let Some(p) = push {
-                ctx.rec.push_constants(pipeline, bytemuck::bytes_of(&p))?;
+            // One push block for both optional inputs (a shader has one): GI's, then IBL's.
+            if ibl_push.is_some() || gi_push.is_some() {
+                let push = LightingPush { gi: gi_push.unwrap_or_default(), ibl: ibl_push.unwrap_or_default() };
+                ctx.rec.push_constants(pipeline, bytemuck::bytes_of(&push))?;
             }
             ctx.rec.dispatch(extent.width.div_ceil(8), extent.height.div_ceil(8), 1);
             Ok(())
@@ -136,8 +158,9 @@ mod tests {
         assert_eq!(F::SHADOW.defines(), ["WITH_SHADOWS"]);
         assert_eq!((F::SHADOW | F::ATLAS).defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS"]);
         assert_eq!((F::AO | F::TILES).defines(), ["WITH_AO", "WITH_TILES"]);
-        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL"]);
+        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL", "WITH_GI"]);
         assert_eq!(F::IBL.defines(), ["WITH_IBL"]);
+        assert_eq!(F::GI.defines(), ["WITH_GI"]);
         // One define per flag, and every flag is a key bit of the table.
         assert_eq!(F::all().bits(), (1 << LIGHTING.defines.len()) - 1);
         // The atlas needs the map; every other combination is a variant.

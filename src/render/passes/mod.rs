@@ -6,6 +6,7 @@ pub mod exposure;
 pub mod fxaa;
 pub mod gbuffer;
 pub mod ibl;
+pub mod gi_inject;
 pub mod lighting;
 pub mod point_shadow;
 pub mod point_splat;
