@@ -31,7 +31,7 @@ impl GiMode {
 pub const CONE_COUNTS: [u32; 5] = [1, 5, 6, 9, 16];
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct GiSettings {
     pub mode: GiMode,
     /// Voxels along the longest side of the scene's mesh bounds (cubic voxels).

@@ -92,6 +92,20 @@ pub const KNOBS: &[Knob] = &[
     k("voxel.clip.box_max", 0.0, 1.0, "clip box max"),
     k("voxel.clip.plane", -1.0e6, 1.0e6, "clip plane"),
     log("gpu_voxels.resolution", 8.0, 2048.0, "resolution (longest side)"),
+    k("gi.resolution", 8.0, 512.0, "GI volume resolution"),
+    k("gi.cones", 1.0, 16.0, "GI diffuse cones"),
+    k("gi.aperture_deg", 0.0, 60.0, "GI cone half-angle (0 = from count)"),
+    k("gi.step", 0.1, 4.0, "GI cone step (x diameter)"),
+    k("gi.max_distance", 0.01, 1.0, "GI max distance (x volume side)"),
+    k("gi.cone_offset", 0.0, 8.0, "GI cone offset (voxels)"),
+    k("gi.bias", 0.0, 8.0, "GI normal bias (voxels)"),
+    k("gi.strength", 0.0, 8.0, "GI strength"),
+    k("gi.opacity_max", 0.0, 1.0, "GI mip opacity (0 mean .. 1 max)"),
+    k("ibl.intensity", 0.0, 16.0, "IBL intensity"),
+    k("taa.blend", 0.01, 1.0, "TAA current-frame weight"),
+    k("taa.sharpen", 0.0, 1.0, "TAA sharpen"),
+    k("taa.depth_tolerance", 0.001, 1.0, "TAA disocclusion tolerance"),
+    k("taa.jitter_samples", 1.0, 64.0, "TAA jitter samples"),
 ];
 
 /// The knob of a key (`None` for keys that are not numeric settings).

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct TaaSettings {
     pub enabled: bool,
     /// Weight of the current frame in the exponential history blend (Karis 2014 uses ~0.1).

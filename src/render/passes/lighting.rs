@@ -166,8 +166,8 @@ mod tests {
         // The atlas needs the map; every other combination is a variant.
         assert!(!LIGHTING.is_valid(F::ATLAS.bits()) && !LIGHTING.is_valid((F::ATLAS | F::AO).bits()));
         assert!(LIGHTING.is_valid((F::SHADOW | F::ATLAS | F::AO | F::TILES).bits()));
-        assert!(!LIGHTING.is_valid(1 << 5), "an unknown bit is not a variant");
-        assert_eq!(LIGHTING.keys().len(), 24);
+        assert!(!LIGHTING.is_valid(1 << 6), "an unknown bit is not a variant");
+        assert_eq!(LIGHTING.keys().len(), 48);
     }
 
     #[test]
