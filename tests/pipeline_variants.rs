@@ -79,7 +79,7 @@ fn each_feature_creates_its_variant_once_and_changes_the_image_where_it_matters(
     render(&mut h, &all_s, F::all());
     // The same key again creates nothing new.
     render(&mut h, &shadow_s, F::SHADOW);
-    assert_eq!(h.renderer.lighting_variants().len(), 7);
+    assert_eq!(h.renderer.lighting_variants().len(), 8);
 
     let (n_shadow, n_ao, ao_brighter) = (darker(&shadow, &plain, 8.0), darker(&ao, &plain, 2.0), darker(&plain, &ao, 2.0));
     let atlas_changed = atlas.pixels().zip(shadow.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)).count();

@@ -113,6 +113,13 @@ fn effects_edit_the_settings() {
     // The fog parameters appear once fog is on, with the range from settings::ranges.
     slider_up(&mut h, "fog exponent");
     assert!(h.state().settings.atmosphere.fog_exponent > 2.0);
+    // Image-based lighting and its intensity (added with IBL).
+    h.get_by_role_and_label(Role::CheckBox, "image-based lighting").click_accesskit();
+    h.run();
+    assert!(h.state().settings.ibl.enabled);
+    let before = h.state().settings.ibl.intensity;
+    slider_up(&mut h, "IBL intensity");
+    assert!(h.state().settings.ibl.intensity > before);
 }
 
 #[test]

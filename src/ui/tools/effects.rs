@@ -1,7 +1,9 @@
-//! Effects: SSAO, fog, rim light, bloom (with its colour weight), FXAA (with show edges) and
-//! parallax mapping, each with its parameters.
+//! Effects: SSAO, fog, rim light, bloom (with its colour weight), FXAA (with show edges),
+//! parallax mapping, the anti-aliasing mode (TAA and its knobs), image-based lighting and
+//! voxel cone-traced GI, each with its parameters.
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel};
+use crate::settings::{AaMode, GiMode};
 use crate::ui::widgets::{color, knob};
 
 pub struct Effects;
@@ -66,6 +68,57 @@ impl Tool for Effects {
             knob(ui, &mut p.min_steps, "parallax.min_steps");
             knob(ui, &mut p.max_steps, "parallax.max_steps");
             knob(ui, &mut p.refinement_steps, "parallax.refinement_steps");
+        }
+        ui.separator();
+        // Anti-aliasing: one of off / FXAA / TAA (the FXAA knobs are above).
+        let mut aa = s.aa_mode();
+        egui::ComboBox::from_label("anti-aliasing").selected_text(aa.name()).show_ui(ui, |ui| {
+            for m in [AaMode::Off, AaMode::Fxaa, AaMode::Taa] {
+                ui.selectable_value(&mut aa, m, m.name());
+            }
+        });
+        if aa != s.aa_mode() {
+            s.set_aa_mode(aa);
+        }
+        if s.taa.enabled {
+            let t = &mut s.taa;
+            knob(ui, &mut t.blend, "taa.blend");
+            knob(ui, &mut t.sharpen, "taa.sharpen");
+            knob(ui, &mut t.depth_tolerance, "taa.depth_tolerance");
+            knob(ui, &mut t.jitter_samples, "taa.jitter_samples");
+            ui.checkbox(&mut t.clamp, "TAA neighbourhood clamp");
+        }
+        ui.separator();
+        let l = &mut s.ibl;
+        ui.checkbox(&mut l.enabled, "image-based lighting");
+        if l.enabled {
+            knob(ui, &mut l.intensity, "ibl.intensity");
+            ui.checkbox(&mut l.specular, "IBL specular");
+            ui.checkbox(&mut l.diffuse, "IBL diffuse");
+        }
+        ui.separator();
+        let g = &mut s.gi;
+        egui::ComboBox::from_label("global illumination").selected_text(g.mode.name()).show_ui(ui, |ui| {
+            for m in GiMode::ALL {
+                ui.selectable_value(&mut g.mode, m, m.name());
+            }
+        });
+        if g.mode != GiMode::Off {
+            knob(ui, &mut g.resolution, "gi.resolution");
+            egui::ComboBox::from_label("GI diffuse cones").selected_text(g.cones.to_string()).show_ui(ui, |ui| {
+                for c in crate::settings::CONE_COUNTS {
+                    ui.selectable_value(&mut g.cones, c, c.to_string());
+                }
+            });
+            knob(ui, &mut g.aperture_deg, "gi.aperture_deg");
+            knob(ui, &mut g.step, "gi.step");
+            knob(ui, &mut g.max_distance, "gi.max_distance");
+            knob(ui, &mut g.cone_offset, "gi.cone_offset");
+            knob(ui, &mut g.bias, "gi.bias");
+            knob(ui, &mut g.strength, "gi.strength");
+            knob(ui, &mut g.opacity_max, "gi.opacity_max");
+            ui.checkbox(&mut g.ao, "GI cone-traced AO");
+            ui.checkbox(&mut g.specular, "GI specular cone");
         }
     }
 }
