@@ -23,23 +23,7 @@ vec3 cube_dir(uint face, vec2 uv) {
     return normalize(d);
 }
 
-// (u, v, layer) of direction `r` in the cube (the inverse of cube_dir).
-vec3 cube_coord(vec3 r) {
-    vec3 m = abs(r);
-    float layer;
-    vec2 sc;
-    if (m.x >= m.y && m.x >= m.z) {
-        layer = r.x > 0.0 ? 0.0 : 1.0;
-        sc = vec2(r.x > 0.0 ? -r.z : r.z, -r.y) / m.x;
-    } else if (m.y >= m.z) {
-        layer = r.y > 0.0 ? 2.0 : 3.0;
-        sc = vec2(r.x, r.y > 0.0 ? r.z : -r.z) / m.y;
-    } else {
-        layer = r.z > 0.0 ? 4.0 : 5.0;
-        sc = vec2(r.z > 0.0 ? r.x : -r.x, -r.y) / m.z;
-    }
-    return vec3(sc * 0.5 + 0.5, layer);
-}
+#include "cube_coord.glsl"
 
 // Real SH basis up to band 2 (9 functions) at unit direction d.
 void sh9_basis(vec3 d, out float b[9]) {

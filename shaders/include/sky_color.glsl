@@ -4,6 +4,7 @@
 // (FrameConstants), `push` (SkyPush) and, for a loaded sky, `sky_tex`.
 #ifndef SKY_COLOR_GLSL
 #define SKY_COLOR_GLSL
+#include "cube_coord.glsl"
 
 // The same gradient as lighting's background: the background colour towards the zenith,
 // paler at the horizon, darker below it.
@@ -18,20 +19,7 @@ vec3 sky_color(vec3 dir) {
     float a = push.p.params.y;
     vec3 r = vec3(cos(a) * dir.x + sin(a) * dir.z, dir.y, -sin(a) * dir.x + cos(a) * dir.z);
 #if defined(WITH_CUBEMAP)
-    vec3 m = abs(r);
-    float layer;
-    vec2 sc;
-    if (m.x >= m.y && m.x >= m.z) {
-        layer = r.x > 0.0 ? 0.0 : 1.0;
-        sc = vec2(r.x > 0.0 ? -r.z : r.z, -r.y) / m.x;
-    } else if (m.y >= m.z) {
-        layer = r.y > 0.0 ? 2.0 : 3.0;
-        sc = vec2(r.x, r.y > 0.0 ? r.z : -r.z) / m.y;
-    } else {
-        layer = r.z > 0.0 ? 4.0 : 5.0;
-        sc = vec2(r.z > 0.0 ? r.x : -r.x, -r.y) / m.z;
-    }
-    return textureLod(sky_tex, vec3(sc * 0.5 + 0.5, layer), 0.0).rgb * push.p.params.x;
+    return textureLod(sky_tex, cube_coord(r), 0.0).rgb * push.p.params.x;
 #elif defined(WITH_EQUIRECT)
     vec2 uv = vec2(atan(r.x, -r.z) / (2.0 * PI) + 0.5, acos(clamp(r.y, -1.0, 1.0)) / PI);
     return textureLod(sky_tex, uv, 0.0).rgb * push.p.params.x;
