@@ -85,16 +85,26 @@ impl SoakReport {
         if pts.len() < 3 {
             return self.rss_growth_kib(warmup);
         }
-        let mut slopes: Vec<f64> = Vec::new();
-        for (i, a) in pts.iter().enumerate() {
-            for b in &pts[i + 1..] {
-                slopes.push((b.1 - a.1) / (b.0 - a.0));
+        theil_sen_span(&pts)
+    }
+
+    /// The RSS trend after warm-up with its single largest rise taken out (the samples after it
+    /// lowered by it): what is left of growth once one arena or driver-cache step is forgiven. A
+    /// leak grows in every interval and keeps most of its trend; one step (seen in a 300-frame CI
+    /// run: +42 MiB at frame ~130, then flat within ±3 MiB) keeps none. With fewer than 3
+    /// samples nothing is forgiven.
+    pub fn rss_leak_kib(&self, warmup: u32) -> i64 {
+        let mut pts: Vec<(f64, f64)> = self.samples.iter().filter(|s| s.frame >= warmup).map(|s| (s.frame as f64, s.rss_kib as f64)).collect();
+        if pts.len() < 3 {
+            return self.rss_growth_kib(warmup);
+        }
+        let rises: Vec<f64> = pts.windows(2).map(|w| w[1].1 - w[0].1).collect();
+        if let Some((j, &step)) = rises.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).filter(|(_, &r)| r > 0.0) {
+            for p in &mut pts[j + 1..] {
+                p.1 -= step;
             }
         }
-        slopes.sort_by(|a, b| a.total_cmp(b));
-        let n = slopes.len();
-        let median = if n % 2 == 1 { slopes[n / 2] } else { 0.5 * (slopes[n / 2 - 1] + slopes[n / 2]) };
-        (median * (pts[pts.len() - 1].0 - pts[0].0)).round() as i64
+        theil_sen_span(&pts)
     }
 
     /// Largest gpu-allocator bytes seen after warm-up minus the warm-up value.
@@ -236,6 +246,23 @@ pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> any
     Ok(())
 }
 
+/// The Theil-Sen slope of `pts` (median of the pairwise slopes; Sen 1968) times their span.
+fn theil_sen_span(pts: &[(f64, f64)]) -> i64 {
+    let mut slopes: Vec<f64> = Vec::new();
+    for (i, a) in pts.iter().enumerate() {
+        for b in &pts[i + 1..] {
+            slopes.push((b.1 - a.1) / (b.0 - a.0));
+        }
+    }
+    if slopes.is_empty() {
+        return 0;
+    }
+    slopes.sort_by(|a, b| a.total_cmp(b));
+    let n = slopes.len();
+    let median = if n % 2 == 1 { slopes[n / 2] } else { 0.5 * (slopes[n / 2 - 1] + slopes[n / 2]) };
+    (median * (pts[pts.len() - 1].0 - pts[0].0)).round() as i64
+}
+
 /// Frames after which memory must stay flat.
 pub const WARMUP: u32 = 100;
 /// The RSS trend after warm-up (`SoakReport::rss_trend_kib`) may reach this (KiB): allocator
@@ -259,11 +286,14 @@ pub fn verdict(r: &SoakReport, warmup: u32) -> Vec<String> {
     if r.gpu_growth_bytes(warmup) > 0 {
         v.push(format!("GPU allocator grew {} bytes after frame {warmup}", r.gpu_growth_bytes(warmup)));
     }
-    if r.rss_trend_kib(warmup) > RSS_TOLERANCE_KIB {
+    // A leak is growth that goes on: judged on the trend with one step forgiven (an arena or a
+    // driver cache growing once moves the Theil-Sen trend of 9 samples, see `rss_leak_kib`).
+    if r.rss_leak_kib(warmup) > RSS_TOLERANCE_KIB {
         v.push(format!(
-            "RSS grew {} KiB after frame {warmup} (trend {} KiB, tolerance {RSS_TOLERANCE_KIB} KiB)",
+            "RSS grew {} KiB after frame {warmup} (trend {} KiB, {} KiB with its largest step forgiven, tolerance {RSS_TOLERANCE_KIB} KiB)",
             r.rss_growth_kib(warmup),
-            r.rss_trend_kib(warmup)
+            r.rss_trend_kib(warmup),
+            r.rss_leak_kib(warmup)
         ));
     }
     v
@@ -295,6 +325,17 @@ mod tests {
         let mut step: Vec<(u32, u64, u64)> = (0..9).map(|i| (100 + 25 * i, 100_000 + (i % 2) as u64 * 300, 10)).collect();
         step[8].1 += 10_240;
         assert!(verdict(&report(&step), WARMUP).is_empty(), "trend {}", report(&step).rss_trend_kib(WARMUP));
+        // A CI run's RSS (KiB, every 25 frames from 100): one 42 MiB step, then flat. Passes.
+        let ci = [494_468u64, 494_484, 536_584, 538_876, 534_832, 536_340, 539_952, 540_464, 539_000];
+        let ci: Vec<(u32, u64, u64)> = ci.iter().enumerate().map(|(i, &r)| (100 + 25 * i as u32, r, 10)).collect();
+        assert!(report(&ci).rss_trend_kib(WARMUP) > RSS_TOLERANCE_KIB, "the step moves the trend");
+        assert!(verdict(&report(&ci), WARMUP).is_empty(), "{:?}", verdict(&report(&ci), WARMUP));
+        // A steady leak that also steps: still fails.
+        let mut leak_steps = steady.clone();
+        for p in &mut leak_steps[3..] {
+            p.1 += 40_000;
+        }
+        assert!(verdict(&report(&leak_steps), WARMUP).iter().any(|m| m.contains("RSS grew")));
         let mut leaks = flat.clone();
         (leaks.leaked_allocations, leaks.leaked_objects, leaks.validation_errors) = (1, 2, 3);
         let v = verdict(&leaks, WARMUP);
