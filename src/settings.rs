@@ -743,6 +743,14 @@ impl Default for ClipSettings {
     }
 }
 
+impl ClipSettings {
+    /// The kept box clamped to the volume (0..1 per axis); a non-finite corner component is
+    /// the volume's own bound.
+    pub fn box_bounds(&self) -> ([f32; 3], [f32; 3]) {
+        (self.box_min.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 }), self.box_max.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 }))
+    }
+}
+
 /// Colour and opacity ramps of the accumulate mode (and the colour of iso surfaces).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum TransferFunction {

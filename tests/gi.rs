@@ -35,8 +35,7 @@ const FLICKER_MEAN: f32 = 0.015;
 const FLICKER_PIXEL: f32 = 0.04;
 
 fn srgb_to_linear(v: u8) -> f32 {
-    let c = v as f32 / 255.0;
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    voxen::reference::tonemap::srgb_to_linear(v as f32 / 255.0)
 }
 
 /// Linear luminance of every pixel (the tone operator is `None`: linear = the sRGB decode).

@@ -66,12 +66,10 @@ fn settings(aa: AaMode) -> RenderSettings {
 }
 
 fn srgb_to_linear(v: u8) -> f32 {
-    let c = v as f32 / 255.0;
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    voxen::reference::tonemap::srgb_to_linear(v as f32 / 255.0)
 }
 fn linear_to_srgb(c: f32) -> u8 {
-    let s = if c <= 0.0031308 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
-    (s.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+    (voxen::reference::tonemap::linear_to_srgb(c).clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
 /// Box-filters `img` by `k` in linear light.

@@ -76,12 +76,17 @@ impl SoakReport {
         }
     }
 
+    /// (frame, RSS KiB) of the samples from the warm-up on.
+    fn rss_points(&self, warmup: u32) -> Vec<(f64, f64)> {
+        self.samples.iter().filter(|s| s.frame >= warmup).map(|s| (s.frame as f64, s.rss_kib as f64)).collect()
+    }
+
     /// RSS growth after warm-up as a trend (KiB over the frames after warm-up): the Theil-Sen
     /// slope (median of the pairwise slopes; Sen 1968) of the samples from the warm-up on, times
     /// their frame span. A leak grows every frame and moves every pairwise slope; malloc arenas
     /// and the layers' pools grow in occasional steps, which move few of them. Needs 3 samples.
     pub fn rss_trend_kib(&self, warmup: u32) -> i64 {
-        let pts: Vec<(f64, f64)> = self.samples.iter().filter(|s| s.frame >= warmup).map(|s| (s.frame as f64, s.rss_kib as f64)).collect();
+        let pts = self.rss_points(warmup);
         if pts.len() < 3 {
             return self.rss_growth_kib(warmup);
         }
@@ -94,7 +99,7 @@ impl SoakReport {
     /// run: +42 MiB at frame ~130, then flat within ±3 MiB) keeps none. With fewer than 3
     /// samples nothing is forgiven.
     pub fn rss_leak_kib(&self, warmup: u32) -> i64 {
-        let mut pts: Vec<(f64, f64)> = self.samples.iter().filter(|s| s.frame >= warmup).map(|s| (s.frame as f64, s.rss_kib as f64)).collect();
+        let mut pts = self.rss_points(warmup);
         if pts.len() < 3 {
             return self.rss_growth_kib(warmup);
         }
@@ -159,9 +164,9 @@ pub fn rss_kib() -> u64 {
 }
 
 fn sample(gpu: &Gpu, frame: u32) -> anyhow::Result<MemorySample> {
-    let r = gpu.shared.allocator()?.generate_report();
+    let r = gpu.memory_report()?;
     let validation_errors = gpu.validation().error_count();
-    Ok(MemorySample { frame, rss_kib: rss_kib(), gpu_allocated: r.total_allocated_bytes, gpu_capacity: r.total_capacity_bytes, gpu_allocations: r.allocations.len(), validation_errors })
+    Ok(MemorySample { frame, rss_kib: rss_kib(), gpu_allocated: r.allocated_bytes, gpu_capacity: r.reserved_bytes, gpu_allocations: r.allocations.len(), validation_errors })
 }
 
 /// Runs the soak on a GPU of its own (validation and synchronization validation on), so that it
@@ -203,7 +208,7 @@ pub fn soak(frames: u32, (w, h): (u32, u32), sample_every: u32, mut progress: im
     report.validation_warnings = log.warning_count();
     report.first_errors = log.errors().iter().take(5).map(|m| format!("{} {}", m.id_name, m.text)).collect();
     gpu.wait_idle()?;
-    report.leaked_allocations = gpu.shared.allocator()?.generate_report().allocations.len();
+    report.leaked_allocations = gpu.memory_report()?.allocations.len();
     let before = log.error_count();
     drop(gpu);
     report.leaked_objects = log.error_count() - before;

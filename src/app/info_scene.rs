@@ -93,7 +93,6 @@ pub fn build(r: &RenderArgs) -> anyhow::Result<SceneReport> {
     let groups = p.headless.renderer.pass_groups();
     let scene = &p.scene;
     let cpu = scene.cpu_bytes();
-    let live: std::collections::HashSet<usize> = graph.passes.iter().filter(|x| x.live).map(|x| x.index).collect();
     Ok(SceneReport {
         scene: scene.name.clone(),
         size: graph.output,
@@ -106,7 +105,7 @@ pub fn build(r: &RenderArgs) -> anyhow::Result<SceneReport> {
         points: scene.point_clouds.iter().map(|c| c.len() as u64).sum(),
         pass_groups: [("voxel", groups.voxel), ("points", groups.points)].into_iter().filter(|g| g.1).map(|g| g.0).collect(),
         pipelines: p.gpu.pipelines_created(),
-        passes_run: graph.passes.iter().filter(|x| live.contains(&x.index)).map(|x| x.id.to_string()).collect(),
+        passes_run: graph.passes.iter().filter(|x| x.live).map(|x| x.id.to_string()).collect(),
         passes_culled: graph.culled.iter().map(|id| id.to_string()).collect(),
         draws: stats.draws,
         instances: stats.total_instances,

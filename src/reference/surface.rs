@@ -5,6 +5,7 @@
 //! a mip chain). Parallax (height maps) is not modelled: the reference is the flat surface.
 #![deny(unsafe_code)]
 use super::geometry::{Hit, SceneGeometry};
+use super::tonemap::srgb_to_linear;
 use crate::scene::{Scene, TextureData, TextureRef, Wrap};
 use glam::{Vec2, Vec3, Vec4};
 
@@ -25,13 +26,6 @@ pub struct Surface {
     pub ng: Vec3,
 }
 
-fn srgb_to_linear(c: f32) -> f32 {
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
 
 /// Linear float copies of the scene's textures (sRGB decoded where a material reads them so).
 pub struct Textures {

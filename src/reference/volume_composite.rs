@@ -13,9 +13,10 @@
 //! (same light, terms and gradient blend); pre-integration is not a separate case: it is an
 //! approximation of this same integral. The clip box is honoured, the clip plane is not.
 #![deny(unsafe_code)]
-use crate::gpu_types::{GpuLight, LIGHT_DIRECTIONAL};
+use crate::gpu_types::GpuLight;
+use crate::render::passes::volume_accum::shading_light;
 use crate::render::volume_tf::{effective_tf, effective_window};
-use crate::scene::transfer::TfTable;
+use crate::scene::transfer::{TfTable, Window};
 use crate::scene::volume::{SceneVolume, VolumeData};
 use crate::scene::Scene;
 use crate::settings::{RenderSettings, ScalarMode, VoxelRenderMode};
@@ -35,9 +36,7 @@ struct Projected<'s> {
 
 impl Projected<'_> {
     fn texel(&self, p: [i64; 3]) -> f32 {
-        let c = |k: usize| p[k].clamp(0, self.dims[k] as i64 - 1) as usize;
-        let (x, y, z) = (c(0), c(1), c(2));
-        self.data[(z * self.dims[1] as usize + y) * self.dims[0] as usize + x] as f32 / 65535.0
+        super::volumes::clamped_scalar(self.dims, self.data, p)
     }
 
     /// The trilinear filter at volume-space point `p` (voxel v covers [v, v+1]).
@@ -75,7 +74,7 @@ pub struct RefProjections<'s> {
     list: Vec<Projected<'s>>,
     mode: ScalarMode,
     table: TfTable,
-    window: (f32, f32),
+    window: Window,
     max_opacity: f32,
     /// Gradient shading by this light (the main directional light, else the first one).
     light: Option<GpuLight>,
@@ -96,15 +95,14 @@ impl<'s> RefProjections<'s> {
                     origin: (v.origin - eye).as_vec3(),
                     voxel_size: v.voxel_size.as_vec3(),
                     rot: v.rotation.as_mat3(),
-                    clip: (s.clip.box_min.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 }), s.clip.box_max.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 })),
+                    clip: s.clip.box_bounds(),
                 }),
                 VolumeData::Color(_) => None,
             })
             .collect();
         let tf = effective_tf(s, None);
-        let is_dir = |l: &GpuLight| l.position[3] as u32 == LIGHT_DIRECTIONAL;
-        let light = main_light.filter(|&k| lights.get(k).is_some_and(is_dir)).or_else(|| lights.iter().position(is_dir)).filter(|_| s.shading).map(|k| lights[k]);
-        Self { list, mode: s.scalar, table: TfTable::from_tf(&tf), window: effective_window(s, &tf).bounds(), max_opacity: s.max_opacity, light }
+        let light = shading_light(lights, main_light).filter(|_| s.shading).map(|k| lights[k]);
+        Self { list, mode: s.scalar, table: TfTable::from_tf(&tf), window: effective_window(s, &tf), max_opacity: s.max_opacity, light }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -112,8 +110,7 @@ impl<'s> RefProjections<'s> {
     }
 
     fn transfer(&self, x: f32) -> [f32; 4] {
-        let (lo, hi) = self.window;
-        self.table.sample(((x - lo) / (hi - lo).max(1e-6)).clamp(0.0, 1.0))
+        self.table.sample(self.window.to_tf(x))
     }
 
     /// `volume_accum`'s `shade` of colour `c` at `p` seen along `view_dir`.

@@ -8,6 +8,7 @@
 //! reference does not model yet. The ray march's own limit (`max_steps`) is not applied: this is
 //! the ground truth it approximates. Volume clipping is not modelled.
 #![deny(unsafe_code)]
+use super::tonemap::srgb_to_linear;
 use crate::render::volume_tf::{effective_tf, effective_window};
 use crate::scene::transfer::TfTable;
 use crate::scene::volume::{SceneVolume, VolumeData};
@@ -76,13 +77,11 @@ impl VoxelRead for RefVolume<'_> {
     }
 }
 
-fn srgb_to_linear(c: u8) -> f32 {
-    let c = c as f32 / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
+/// The normalised scalar of `data` (a `dims` grid) at `p`, clamped into the grid as the GPU
+/// sampler's clamp-to-edge does.
+pub(super) fn clamped_scalar(dims: [u32; 3], data: &[u16], p: [i64; 3]) -> f32 {
+    let c = |k: usize| p[k].clamp(0, dims[k] as i64 - 1) as usize;
+    data.get((c(2) * dims[1] as usize + c(1)) * dims[0] as usize + c(0)).map_or(0.0, |&x| x as f32 / 65535.0)
 }
 
 impl RefVolume<'_> {
@@ -92,11 +91,9 @@ impl RefVolume<'_> {
     }
 
     fn scalar(&self, p: [i64; 3]) -> f32 {
-        let d = self.v.dims;
-        let c = |k: usize| p[k].clamp(0, d[k] as i64 - 1) as u32;
-        match (&self.v.data, self.index([c(0), c(1), c(2)])) {
-            (VolumeData::Scalar(s), Some(i)) => s.get(i).map_or(0.0, |&x| x as f32 / 65535.0),
-            _ => 0.0,
+        match &self.v.data {
+            VolumeData::Scalar(s) => clamped_scalar(self.v.dims, s, p),
+            VolumeData::Color(_) => 0.0,
         }
     }
 
@@ -117,7 +114,8 @@ impl RefVolume<'_> {
         let (n, albedo) = match &self.v.data {
             VolumeData::Color(_) => {
                 let c = self.get(h.voxel).map_or([255; 4], |v| v.rgba);
-                (ng, Vec3::new(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2])))
+                let lin = |k: usize| srgb_to_linear(c[k] as f32 / 255.0);
+                (ng, Vec3::new(lin(0), lin(1), lin(2)))
             }
             VolumeData::Scalar(_) => {
                 let diff = |k: usize| {

@@ -91,10 +91,6 @@ impl PassNeeds {
     pub fn of(scene: &crate::scene::Scene) -> Self {
         Self { voxel: !scene.volumes.is_empty() || scene.terrain.is_some(), points: !scene.point_clouds.is_empty() }
     }
-
-    pub fn union(self, o: Self) -> Self {
-        Self { voxel: self.voxel || o.voxel, points: self.points || o.points }
-    }
 }
 
 /// The persistent shadow map this frame (a graph `persistent` image of this size), and whether
@@ -299,19 +295,16 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             gi: gi.as_ref().map(|(h, push)| (h, *push)),
         },
     );
+    // camera_offset.w: the shadow-casting directional light's index, -1 when only spots cast.
+    let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
     // The GI xray shows the indirect light only (no sky).
     if s.sky.enabled && s.view != View::Xray(DebugChannel::Gi) {
-        // camera_offset.w: the shadow-casting directional light's index, -1 when only spots cast.
-        let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
         let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)) };
         p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
     }
     // Accumulated (transfer-function) volumes over the lit image and the sky, before bloom.
     if let (false, Some(vtf), Some(vp)) = (accum.is_empty(), i.volumes.tf.as_ref(), vp) {
-        // Shading uses the main (shadow-casting) directional light, else the first one.
-        let is_dir = |l: &&crate::gpu_types::GpuLight| l.position[3] as u32 == crate::gpu_types::LIGHT_DIRECTIONAL;
-        let main = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
-        let light = main.filter(|&k| i.data.lights.get(k).filter(is_dir).is_some()).or_else(|| i.data.lights.iter().position(|l| is_dir(&l)));
+        let light = super::passes::volume_accum::shading_light(&i.data.lights, main_light);
         let volumes = accum.iter().map(|&k| (all[k], &handles[k], all[k].push(i.eye, &s.voxel, &tf, light))).collect();
         let table = g.import("volume.tf", sampled_import(&vtf.table_image));
         let preint = match (&vtf.preint_image, s.voxel.preintegrated && s.voxel.scalar == ScalarMode::Accumulate) {

@@ -315,8 +315,7 @@ impl VolumeGpu {
                 flags |= VOLUME_PREINTEGRATED;
             }
             let c = &s.clip;
-            clip_lo = c.box_min.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 });
-            clip_hi = c.box_max.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
+            (clip_lo, clip_hi) = c.box_bounds();
             if let Some(p) = c.plane.filter(|p| p.iter().all(|x| x.is_finite()) && p[..3].iter().any(|&x| x != 0.0)) {
                 flags |= VOLUME_CLIP_PLANE;
                 plane = p;

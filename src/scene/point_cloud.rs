@@ -150,7 +150,7 @@ pub fn points_to_volume(name: &str, pc: &PointCloud, res: u32) -> Result<SceneVo
         let c = pc.colors.as_ref().map(|c| c[i]).unwrap_or([255; 4]);
         let s = &mut sum[idx];
         for k in 0..3 {
-            s[k] += srgb_to_linear(c[k]);
+            s[k] += super::transfer::srgb_to_linear(c[k] as f32 / 255.0);
         }
         s[3] += 1.0;
     }
@@ -169,10 +169,6 @@ pub fn points_to_volume(name: &str, pc: &PointCloud, res: u32) -> Result<SceneVo
     })
 }
 
-fn srgb_to_linear(c: u8) -> f32 {
-    let c = c as f32 / 255.0;
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
-}
 
 fn linear_to_srgb(l: f32) -> u8 {
     let c = if l <= 0.003_130_8 { l * 12.92 } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 };

@@ -17,6 +17,13 @@ use crate::vk::{raw as vk, Access, GfxResult, Gpu, PassKind, SamplerInfo};
 /// Variant key bit of the pre-integrated shader (`shaders::variants::VOLUME_ACCUM`).
 const PREINTEGRATED: u32 = 1;
 
+/// The light that shades accumulated volumes: the main (shadow-casting) light `main` when it
+/// is directional, else the first directional light.
+pub fn shading_light(lights: &[crate::gpu_types::GpuLight], main: Option<usize>) -> Option<usize> {
+    let is_dir = |l: &crate::gpu_types::GpuLight| l.position[3] as u32 == crate::gpu_types::LIGHT_DIRECTIONAL;
+    main.filter(|&k| lights.get(k).is_some_and(is_dir)).or_else(|| lights.iter().position(is_dir))
+}
+
 pub struct VolumeAccumPass {
     pipelines: ComputeVariants,
 }
