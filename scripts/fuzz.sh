@@ -9,19 +9,19 @@
 # Without cargo-fuzz, examples/fuzz_mutate.rs (random mutation, no coverage feedback) runs
 # instead and writes findings to fuzz/regressions/<target>/ itself.
 #
-# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   targets: gltf obj vox dat nrrd nrrd_gzip ply slice image
+# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   targets: gltf obj vox dat nrrd nrrd_gzip ply slice image settings tf
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-600}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(gltf obj vox dat nrrd nrrd_gzip ply slice image)
+[ ${#targets[@]} -gt 0 ] || targets=(gltf obj vox dat nrrd nrrd_gzip ply slice image settings tf)
 assets=${VOXEN_ASSETS:-../shared/assets}
 exts() {
     case "$1" in
         gltf) echo "gltf glb" ;; obj) echo "obj" ;; vox) echo "vox" ;; dat) echo "dat" ;;
         nrrd) echo "nrrd nhdr" ;; nrrd_gzip) echo "gz" ;; ply) echo "ply" ;; slice) echo "tif tiff png" ;;
-        image) echo "png jpg jpeg tga" ;;
+        image) echo "png jpg jpeg tga" ;; settings) echo "toml" ;; tf) echo "json" ;;
         *) echo "unknown target $1" >&2; exit 2 ;;
     esac
 }
@@ -29,7 +29,7 @@ seeds() {
     local t=$1 e max=4M
     case "$t" in image|ply|slice|nrrd_gzip) max=64k ;; vox) max=256k ;; esac
     for e in $(exts "$t"); do
-        find fuzz/seeds/"$t" "$assets" -type f -iname "*.$e" -size -"$max" 2>/dev/null | sort | head -n 40 || true
+        find fuzz/seeds/"$t" "$assets" assets -type f -iname "*.$e" -size -"$max" 2>/dev/null | sort | head -n 40 || true
     done
     [ -d "fuzz/regressions/$t" ] && find "fuzz/regressions/$t" -type f | sort
     return 0

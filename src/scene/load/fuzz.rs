@@ -32,11 +32,26 @@ pub enum Target {
     Slice,
     /// Texture / LUT decoding (PNG, JPEG, TGA within the decoder limits).
     Image,
+    /// A render-settings TOML file (`--settings FILE`, the viewer's Load, the presets).
+    Settings,
+    /// A transfer-function JSON file (`--tf FILE`).
+    Tf,
 }
 
 impl Target {
-    pub const ALL: [Target; 9] =
-        [Target::Gltf, Target::Obj, Target::Vox, Target::Dat, Target::Nrrd, Target::NrrdGzip, Target::Ply, Target::Slice, Target::Image];
+    pub const ALL: [Target; 11] = [
+        Target::Gltf,
+        Target::Obj,
+        Target::Vox,
+        Target::Dat,
+        Target::Nrrd,
+        Target::NrrdGzip,
+        Target::Ply,
+        Target::Slice,
+        Target::Image,
+        Target::Settings,
+        Target::Tf,
+    ];
 
     /// The header [`Target::NrrdGzip`] puts before its input.
     pub const GZIP_HEADER: &'static [u8] = b"NRRD0004\ntype: uint16\ndimension: 3\nsizes: 8 8 8\nendian: big\nencoding: gzip\n\n";
@@ -53,6 +68,8 @@ impl Target {
             Target::Ply => "ply",
             Target::Slice => "slice",
             Target::Image => "image",
+            Target::Settings => "settings",
+            Target::Tf => "tf",
         }
     }
 
@@ -72,6 +89,8 @@ impl Target {
             Target::Ply => &["ply"],
             Target::Slice => &["tif", "tiff", "png"],
             Target::Image => &["png", "jpg", "jpeg", "tga"],
+            Target::Settings => &["toml"],
+            Target::Tf => &["json"],
         }
     }
 
@@ -173,7 +192,43 @@ impl Target {
                     }
                 }
             }
+            Target::Settings => settings(&path, data),
+            Target::Tf => transfer_function(data),
         }
+    }
+}
+
+/// A settings file that parses is valid and survives a print/parse round trip unchanged; one
+/// that does not names the file.
+fn settings(path: &Path, data: &[u8]) {
+    use crate::settings::file;
+    let Ok(text) = std::str::from_utf8(data) else { return };
+    match file::parse(text, path) {
+        Ok(s) => {
+            let printed = file::to_toml(&s, None);
+            match file::parse(&printed, path) {
+                Ok(again) => assert_eq!(file::to_toml(&again, None), printed, "settings do not round-trip"),
+                Err(e) => panic!("printed settings do not parse back: {e}\n{printed}"),
+            }
+        }
+        Err(e) => assert!(e.to_string().starts_with(path.to_str().unwrap_or("")), "error does not name the file: {e}"),
+    }
+}
+
+/// A transfer function that parses gives a finite table in range and survives a JSON round trip.
+fn transfer_function(data: &[u8]) {
+    use crate::scene::transfer::{file, table::TfTable};
+    let Ok(text) = std::str::from_utf8(data) else { return };
+    let Ok(tf) = file::parse_transfer_function(text) else { return };
+    let table = TfTable::from_tf(&tf);
+    for u in [0.0f32, 0.25, 0.5, 0.75, 1.0] {
+        let v = table.sample(u);
+        assert!(v.iter().all(|c| c.is_finite()), "non-finite table entry {v:?} at {u}");
+        assert!((0.0..=1.0).contains(&v[3]), "opacity {} outside 0..1 at {u}", v[3]);
+    }
+    let json = file::to_json(&tf);
+    if let Err(e) = file::parse_transfer_function(&json) {
+        panic!("a printed transfer function does not parse back: {e}\n{json}");
     }
 }
 

@@ -1,0 +1,5 @@
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+use voxen::scene::load::fuzz::Target;
+
+fuzz_target!(|data: &[u8]| Target::Tf.run(data));
