@@ -4,7 +4,9 @@
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
+use voxen::graph::{compile, Graph, GraphReport, ImageDesc, PassId, SizeClass};
 use voxen::scene::{demo::demo_scene, LightKind, Scene};
+use voxen::vk::{raw as vk, Access, PassKind};
 use voxen::settings::RenderSettings;
 use voxen::ui::model::{ToolModel, UiAction};
 use voxen::ui::tools::ToolBox;
@@ -16,18 +18,30 @@ struct State {
     path: String,
     status: Vec<String>,
     actions: Vec<UiAction>,
+    /// What the Profiler shows: per-pass GPU ms and the captured graph.
+    timings: Vec<(PassId, f64)>,
+    graph: Option<GraphReport>,
 }
 
 fn harness() -> Harness<'static, State> {
-    let state = State { tools: ToolBox::default(), settings: RenderSettings::default(), scene: demo_scene(), path: "demo".into(), status: Vec::new(), actions: Vec::new() };
+    let state = State {
+        tools: ToolBox::default(),
+        settings: RenderSettings::default(),
+        scene: demo_scene(),
+        path: "demo".into(),
+        status: Vec::new(),
+        actions: Vec::new(),
+        timings: Vec::new(),
+        graph: None,
+    };
     let mut h = Harness::builder().with_size(egui::vec2(1600.0, 1400.0)).build_ui_state(
         |ui, s: &mut State| {
-            let State { tools, settings, scene, path, status, actions } = s;
+            let State { tools, settings, scene, path, status, actions, timings, graph } = s;
             let mut m = ToolModel {
                 fps: 60.0,
                 frame_ms: 16.7,
                 device: "test",
-                gpu_timings: &[],
+                gpu_timings: timings,
                 cpu_timings: &[],
                 culled: &[],
                 draws: 0,
@@ -40,8 +54,8 @@ fn harness() -> Harness<'static, State> {
                 shader_errors: Vec::new(),
                 validation_errors: 0,
                 actions,
-                graph: None,
-                graph_capture: false,
+                graph: graph.as_ref(),
+                graph_capture: graph.is_some(),
             };
             tools.show(ui, &mut m);
         },
@@ -298,4 +312,25 @@ fn shadow_map_voxelizer_and_volume_edit_the_settings() {
     h.get_by_role_and_label(Role::RadioButton, "cubes").click_accesskit();
     h.run();
     assert_eq!(h.state().settings.voxel.mode, voxen::settings::VoxelRenderMode::Cubes);
+}
+
+/// The Profiler lists each pass's GPU memory from the captured graph (here a 64x32 RGBA16F
+/// image, 16 KiB, made by the one live pass), and says how to get it when nothing is captured.
+#[test]
+fn profiler_shows_gpu_memory_per_pass() {
+    let mut h = harness();
+    open(&mut h, "Profiler");
+    assert!(h.query_by_label_contains("turn on capture").is_some(), "no hint without a captured graph");
+    let mut g = Graph::new(vk::Extent2D { width: 64, height: 32 });
+    let mut a = g.create("a", ImageDesc::rgba16f(SizeClass::FULL));
+    g.pass(PassId::Other("make_a"), PassKind::Graphics).color(&mut a, Some([0.0; 4])).finish();
+    g.export(&a, Access::Sampled);
+    let c = compile(g.resources(), g.passes(), g.exports(), g.output).expect("compile");
+    let report = GraphReport::new(&g, &c);
+    h.state_mut().graph = Some(report);
+    h.state_mut().timings = vec![(PassId::Other("make_a"), 0.25)];
+    h.run();
+    assert!(h.query_by_label("make_a").is_some(), "the pass row is missing");
+    assert!(h.query_by_label("16.0 KiB").is_some(), "the pass's memory is not shown");
+    assert!(h.query_by_label_contains("graph-owned memory: 16.0 KiB").is_some(), "no total");
 }

@@ -135,6 +135,29 @@ impl GraphReport {
         }
     }
 
+    /// GPU bytes each live pass is answerable for: the graph-owned resources (transient images
+    /// and buffers, history and persistent images) that it is the first live pass to write, in
+    /// execution order. Imported resources belong to their owner and count nowhere. A transient
+    /// that aliases another's memory still counts its own size, so the sum can exceed
+    /// `transient_bytes` (the column the profiler shows says what the pass asks for).
+    pub fn pass_bytes(&self) -> Vec<(PassId, u64)> {
+        let mut owner: Vec<Option<usize>> = vec![None; self.resources.len()];
+        for (i, p) in self.passes.iter().enumerate().filter(|(_, p)| p.live) {
+            for a in p.accesses.iter().filter(|a| a.write) {
+                let r = a.resource as usize;
+                if r < owner.len() && owner[r].is_none() && !self.resources[r].kind.starts_with("imported") {
+                    owner[r] = Some(i);
+                }
+            }
+        }
+        self.passes
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.live)
+            .map(|(i, p)| (p.id, owner.iter().zip(&self.resources).filter(|(o, _)| **o == Some(i)).map(|(_, r)| r.bytes).sum()))
+            .collect()
+    }
+
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
     }
@@ -206,12 +229,39 @@ fn esc(s: &str) -> String {
     s.replace('\\', "\\\\").replace('"', "\\\"")
 }
 
-fn human_bytes(b: u64) -> String {
+/// Bytes as B / KiB / MiB (the DOT labels, the profiler's memory column).
+pub fn human_bytes(b: u64) -> String {
     if b >= 1 << 20 {
         format!("{:.1} MiB", b as f64 / (1u64 << 20) as f64)
     } else if b >= 1 << 10 {
         format!("{:.1} KiB", b as f64 / 1024.0)
     } else {
         format!("{b} B")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::{compile, Graph, ImageDesc, SizeClass};
+    use crate::vk::{raw as vk, Access, PassKind};
+
+    #[test]
+    fn pass_bytes_charge_each_owned_resource_to_its_first_live_writer() {
+        let mut g = Graph::new(vk::Extent2D { width: 64, height: 32 });
+        let mut a = g.create("a", ImageDesc::rgba16f(SizeClass::FULL));
+        g.pass(PassId::Other("make_a"), PassKind::Graphics).color(&mut a, Some([0.0; 4])).finish();
+        let mut b = g.create("b", ImageDesc::rgba16f(SizeClass::HALF));
+        g.pass(PassId::Other("a_to_b"), PassKind::Graphics).color(&mut b, Some([0.0; 4])).reads(&a, Access::Sampled).finish();
+        // Rewriting `a` later does not charge it again.
+        g.pass(PassId::Other("touch_a"), PassKind::Graphics).color(&mut a, None).reads(&b, Access::Sampled).finish();
+        let mut dead = g.create("dead", ImageDesc::rgba16f(SizeClass::FULL));
+        g.pass(PassId::Other("dead"), PassKind::Graphics).color(&mut dead, Some([0.0; 4])).finish();
+        g.export(&a, Access::Sampled);
+        let c = compile(&g.resources, &g.passes, &g.exports, g.output).expect("compile");
+        let r = GraphReport::new(&g, &c);
+        // 64x32 and 32x16 RGBA16F: 16 KiB and 4 KiB; the culled pass is not listed.
+        let got = r.pass_bytes();
+        assert_eq!(got, vec![(PassId::Other("make_a"), 16384), (PassId::Other("a_to_b"), 4096), (PassId::Other("touch_a"), 0)], "{got:?}");
     }
 }

@@ -2,6 +2,7 @@
 //! last N frames (drawn with the egui painter), with pause.
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel};
+use crate::graph::report::human_bytes;
 use crate::graph::PassId;
 use std::collections::VecDeque;
 
@@ -82,19 +83,28 @@ impl Tool for Profiler {
             ui.checkbox(&mut self.paused, "pause");
             ui.add(egui::Slider::new(&mut self.history.len, 16..=2000).logarithmic(true).text("frames"));
         });
+        // Per-pass memory comes from the captured frame graph (the Render graph tool's capture).
+        let bytes = m.graph.map(|g| g.pass_bytes());
         egui::Grid::new("voxen.timings").striped(true).show(ui, |ui| {
             ui.label("pass");
             ui.label("GPU ms");
             ui.label("CPU ms");
+            ui.label("GPU memory");
             ui.end_row();
             for (pass, gpu) in m.gpu_timings {
                 ui.label(pass.to_string());
                 ui.label(format!("{gpu:.3}"));
                 let cpu = m.cpu_timings.iter().find(|(n, _)| n == pass).map(|(_, c)| format!("{c:.3}")).unwrap_or_default();
                 ui.label(cpu);
+                let mem = bytes.as_ref().and_then(|b| b.iter().find(|(n, _)| n == pass)).map(|&(_, b)| human_bytes(b)).unwrap_or_default();
+                ui.label(mem);
                 ui.end_row();
             }
         });
+        match &bytes {
+            Some(b) => ui.small(format!("graph-owned memory: {} (transient after aliasing: {})", human_bytes(b.iter().map(|(_, b)| b).sum()), human_bytes(m.graph.map_or(0, |g| g.transient_bytes)))),
+            None => ui.small("GPU memory per pass: turn on capture in the Render graph tool"),
+        };
         if !m.culled.is_empty() {
             let names: Vec<String> = m.culled.iter().map(PassId::to_string).collect();
             ui.small(format!("culled: {}", names.join(", ")));
