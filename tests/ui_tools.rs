@@ -334,3 +334,45 @@ fn profiler_shows_gpu_memory_per_pass() {
     assert!(h.query_by_label("16.0 KiB").is_some(), "the pass's memory is not shown");
     assert!(h.query_by_label_contains("graph-owned memory: 16.0 KiB").is_some(), "no total");
 }
+
+/// A click on the 3D view (not on a window) selects the node under the cursor, as
+/// `scene::pick` finds it along the camera's ray, outlines its bounds, and opens it in the Scene
+/// tool; a click on empty space clears the selection.
+#[test]
+fn clicking_the_view_picks_a_node_and_outlines_it() {
+    let mut h = harness();
+    let screen = h.ctx.viewport_rect();
+    let cam = h.state().scene.active_camera().cloned().expect("the demo has a camera");
+    let grid = (2..20).flat_map(|j| (1..20).map(move |i| egui::pos2(screen.width() * i as f32 / 20.0, screen.height() * j as f32 / 20.0)));
+    let (mut hit, mut miss) = (None, None);
+    for p in grid {
+        match voxen::ui::viewport::pick_at(&cam, &h.state().scene, screen, p) {
+            Some(k) if hit.is_none() => hit = Some((p, k)),
+            None if miss.is_none() => miss = Some(p),
+            _ => {}
+        }
+    }
+    let ((p, expected), empty) = (hit.expect("the demo shows a mesh somewhere"), miss.expect("and sky somewhere"));
+    let click = |h: &mut Harness<'static, State>, p: egui::Pos2| {
+        h.hover_at(p);
+        h.run();
+        h.drag_at(p);
+        h.run();
+        h.drop_at(p);
+        h.run();
+    };
+    click(&mut h, p);
+    assert_eq!(h.state().tools.selected_node(), Some(expected.node), "clicked at {p:?}");
+    assert!(h.state().status.iter().any(|s| s.starts_with(&format!("picked node {}", expected.node))), "{:?}", h.state().status);
+    h.run();
+    let outline = egui::Color32::from_rgb(255, 190, 40);
+    let lines = h.output().shapes.iter().filter(|s| matches!(&s.shape, egui::Shape::LineSegment { stroke, .. } if stroke.color == outline)).count();
+    assert_eq!(lines, 12, "the selected node's box is outlined");
+    open(&mut h, "Scene");
+    let name = h.state().scene.nodes[expected.node].name.clone();
+    assert!(h.query_by_label(&format!("node {}: {name} (local transform)", expected.node)).is_some(), "the Scene tool shows the picked node");
+    // (Closed again so that its window does not cover the empty spot.)
+    toggle(&mut h, "Scene");
+    click(&mut h, empty);
+    assert_eq!(h.state().tools.selected_node(), None, "a click on the sky clears the selection at {empty:?}");
+}

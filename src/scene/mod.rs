@@ -12,6 +12,7 @@ pub mod load;
 pub mod material;
 pub mod mesh;
 pub mod model;
+pub mod pick;
 pub mod point_cloud;
 pub mod point_normals;
 pub mod primitives;

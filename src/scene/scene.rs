@@ -13,6 +13,8 @@ use super::texture::TextureData;
 /// One mesh placed in the world.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Instance {
+    /// The node that places the mesh.
+    pub node: usize,
     pub mesh: usize,
     pub world: DMat4,
     pub world_bounds: Aabb,
@@ -125,7 +127,7 @@ impl Scene {
                 |n, world| {
                     for &m in &self.nodes[n].meshes {
                         if let Some(mesh) = self.meshes.get(m) {
-                            out.push(Instance { mesh: m, world: *world, world_bounds: mesh.bounds.transformed(world) });
+                            out.push(Instance { node: n, mesh: m, world: *world, world_bounds: mesh.bounds.transformed(world) });
                         }
                     }
                 },

@@ -6,6 +6,7 @@ pub mod layout;
 pub mod model;
 pub mod settings_menu;
 pub mod tools;
+pub mod viewport;
 pub mod volume_panel;
 pub mod widgets;
 

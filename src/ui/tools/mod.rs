@@ -30,6 +30,12 @@ pub trait Tool {
     fn update(&mut self, _m: &ToolModel) {}
     /// The window's contents; edits go straight into the model (live).
     fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel);
+    /// The scene node this tool has selected (the Scene tool), shared with viewport picking.
+    fn selected_node(&self) -> Option<usize> {
+        None
+    }
+    /// Selects a node (picked in the viewport).
+    fn select_node(&mut self, _node: Option<usize>) {}
 }
 
 /// A tool and whether its window is open.
@@ -107,6 +113,18 @@ impl ToolBox {
             let tool = &mut w.tool;
             egui::Window::new(name).id(egui::Id::new(("voxen.tool", name))).open(&mut w.open).default_width(320.0).vscroll(true).show(&ctx, |ui| tool.ui(ui, m));
         }
+        // A click on the 3D view picks a node; the selection is the Scene tool's.
+        let mut selected = self.selected_node();
+        if super::viewport::interact(&ctx, m, &mut selected) {
+            for w in &mut self.windows {
+                w.tool.select_node(selected);
+            }
+        }
+    }
+
+    /// The selected scene node (picked in the view or chosen in the Scene tool).
+    pub fn selected_node(&self) -> Option<usize> {
+        self.windows.iter().find_map(|w| w.tool.selected_node())
     }
 
     fn menu_bar(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {

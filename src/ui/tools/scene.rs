@@ -54,6 +54,14 @@ impl Tool for SceneTool {
         "Scene"
     }
 
+    fn selected_node(&self) -> Option<usize> {
+        self.selected
+    }
+
+    fn select_node(&mut self, node: Option<usize>) {
+        self.selected = node;
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
         ui.horizontal(|ui| {
             ui.text_edit_singleline(m.scene_path);
