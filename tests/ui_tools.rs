@@ -339,7 +339,7 @@ fn profiler_shows_gpu_memory_per_pass() {
 /// `scene::pick` finds it along the camera's ray, outlines its bounds, and opens it in the Scene
 /// tool; a click on empty space clears the selection.
 #[test]
-fn clicking_the_view_picks_a_node_and_outlines_it() {
+fn clicking_the_view_picks_a_node_outlines_it_and_its_gizmo_moves_it() {
     let mut h = harness();
     let screen = h.ctx.viewport_rect();
     let cam = h.state().scene.active_camera().cloned().expect("the demo has a camera");
@@ -371,8 +371,39 @@ fn clicking_the_view_picks_a_node_and_outlines_it() {
     open(&mut h, "Scene");
     let name = h.state().scene.nodes[expected.node].name.clone();
     assert!(h.query_by_label(&format!("node {}: {name} (local transform)", expected.node)).is_some(), "the Scene tool shows the picked node");
-    // (Closed again so that its window does not cover the empty spot.)
+    // Dragging the gizmo's X arrow 60 points along itself moves the node along world X so that
+    // the arrow stays under the cursor; the press is not a pick (the selection stays).
+    let n = expected.node;
     toggle(&mut h, "Scene");
+    let handles = voxen::ui::gizmo::Gizmo::handles(&cam, &h.state().scene, screen, n);
+    let &(_, a, b) = handles.iter().find(|(k, _, _)| *k == 0).expect("an X arrow on screen");
+    let before = voxen::scene::pick::node_world(&h.state().scene, n).unwrap().w_axis.truncate();
+    let dir = (b - a).normalized();
+    let grab = a + (b - a) * 0.6;
+    h.hover_at(grab);
+    h.run();
+    h.drag_at(grab);
+    h.run();
+    for s in 1..=6 {
+        h.hover_at(grab + dir * (10.0 * s as f32));
+        h.run();
+    }
+    h.drop_at(grab + dir * 60.0);
+    h.run();
+    assert_eq!(h.state().tools.selected_node(), Some(n), "the drag re-picked");
+    let after = voxen::scene::pick::node_world(&h.state().scene, n).unwrap().w_axis.truncate();
+    let moved = after - before;
+    assert!(moved.x > 0.0 && moved.y.abs() < 1e-9 && moved.z.abs() < 1e-9, "moved {moved}");
+    // The grabbed point of the axis is under the cursor again: the ray through the drop point
+    // meets the X line through the start origin where the node has moved the grabbed point.
+    let aspect = screen.width() / screen.height();
+    let on_axis = |p: egui::Pos2| {
+        let (o, d) = voxen::scene::pick::camera_ray(&cam, aspect, voxen::ui::viewport::ndc(screen, p)).unwrap();
+        voxen::ui::gizmo::closest_on_axis(before, glam::DVec3::X, o, d).unwrap()
+    };
+    let followed = on_axis(grab + dir * 60.0) - on_axis(grab);
+    assert!((moved.x - followed).abs() < 1e-6 * followed.abs().max(1.0), "moved {} along x, the cursor {followed}", moved.x);
+    // (The Scene tool is closed so that its window does not cover the empty spot.)
     click(&mut h, empty);
     assert_eq!(h.state().tools.selected_node(), None, "a click on the sky clears the selection at {empty:?}");
 }

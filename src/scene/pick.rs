@@ -118,6 +118,26 @@ pub fn node_bounds(scene: &Scene, n: usize) -> Aabb {
     b
 }
 
+/// World transform of node `n` (the first place the models' node walk reaches it).
+pub fn node_world(scene: &Scene, n: usize) -> Option<glam::DMat4> {
+    let mut found = None;
+    let mut issues = Vec::new();
+    for model in &scene.models {
+        super::walk_nodes(
+            &scene.nodes,
+            &model.roots,
+            glam::DMat4::from(model.base),
+            |i, w| {
+                if i == n && found.is_none() {
+                    found = Some(*w);
+                }
+            },
+            &mut issues,
+        );
+    }
+    found
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,6 +1,7 @@
 //! egui integration: input from winit, the developer tools (`tools`, one window each, opened
 //! from a menu bar), and a graph pass that draws them.
 #![deny(unsafe_code)]
+pub mod gizmo;
 pub mod graph_view;
 pub mod layout;
 pub mod model;

@@ -1,9 +1,10 @@
 //! The 3D view under the tool windows: a click on the scene (not on a window, panel or menu)
-//! picks the node whose mesh is under the cursor (`scene::pick`), and the selected node's world
-//! bounds are outlined over the image (projected with the camera the frame uses, clipped at the
+//! picks the node whose mesh is under the cursor (`scene::pick`), the selected node gets a
+//! translate gizmo (`ui::gizmo`), and its world bounds are outlined over the image (projected with the camera the frame uses, clipped at the
 //! eye so a box around the camera draws no wrap-around lines). The image fills the whole window,
 //! so screen positions map to the camera's NDC through the window rectangle.
 #![deny(unsafe_code)]
+use super::gizmo::Gizmo;
 use super::model::ToolModel;
 use crate::scene::pick::{camera_ray, node_bounds, pick, Pick};
 use crate::scene::{Aabb, Camera};
@@ -63,12 +64,17 @@ pub fn box_outline(camera: &Camera, screen: Rect, b: &Aabb) -> Vec<[Pos2; 2]> {
 
 /// Picks on a click in the view and outlines `selected`. Returns whether a click changed the
 /// selection (a click on empty space clears it).
-pub fn interact(ctx: &egui::Context, m: &mut ToolModel, selected: &mut Option<usize>) -> bool {
+pub fn interact(ctx: &egui::Context, m: &mut ToolModel, selected: &mut Option<usize>, gizmo: &mut Gizmo) -> bool {
     let screen = ctx.viewport_rect();
     let Some(camera) = m.scene.active_camera().cloned() else { return false };
     let mut changed = false;
+    // The selected node's translate gizmo comes first: a press on an arrow is a drag, not a pick.
+    let on_gizmo = match selected.filter(|&n| n < m.scene.nodes.len()) {
+        Some(n) => gizmo.interact(ctx, &camera, m.scene, n),
+        None => false,
+    };
     let click = ctx.input(|i| i.pointer.primary_clicked().then(|| i.pointer.interact_pos()).flatten());
-    if let Some(p) = click.filter(|_| !ctx.is_pointer_over_egui()) {
+    if let Some(p) = click.filter(|_| !ctx.is_pointer_over_egui() && !on_gizmo) {
         let hit = pick_at(&camera, m.scene, screen, p);
         let node = hit.map(|h| h.node);
         changed = node != *selected;

@@ -48,6 +48,8 @@ pub struct ToolWindow {
 pub struct ToolBox {
     pub windows: Vec<ToolWindow>,
     pub settings_path: String,
+    /// The selected node's translate gizmo (its drag state).
+    pub gizmo: super::gizmo::Gizmo,
 }
 
 /// The tools open on a first run (no saved layout).
@@ -74,7 +76,7 @@ impl Default for ToolBox {
             Box::new(graph::RenderGraph),
         ];
         let windows = tools.into_iter().map(|tool| ToolWindow { open: DEFAULT_OPEN.contains(&tool.name()), tool }).collect();
-        Self { windows, settings_path: "voxen-settings.toml".into() }
+        Self { windows, settings_path: "voxen-settings.toml".into(), gizmo: Default::default() }
     }
 }
 
@@ -115,7 +117,7 @@ impl ToolBox {
         }
         // A click on the 3D view picks a node; the selection is the Scene tool's.
         let mut selected = self.selected_node();
-        if super::viewport::interact(&ctx, m, &mut selected) {
+        if super::viewport::interact(&ctx, m, &mut selected, &mut self.gizmo) {
             for w in &mut self.windows {
                 w.tool.select_node(selected);
             }
