@@ -407,3 +407,42 @@ fn clicking_the_view_picks_a_node_outlines_it_and_its_gizmo_moves_it() {
     click(&mut h, empty);
     assert_eq!(h.state().tools.selected_node(), None, "a click on the sky clears the selection at {empty:?}");
 }
+
+/// Sets the `index`-th spin button (DragValue) of the UI to `v` through accesskit.
+fn set_spin(h: &mut Harness<'static, State>, index: usize, v: f64) {
+    use egui::accesskit::{Action, ActionData, ActionRequest};
+    use egui_kittest::kittest::NodeT;
+    let (target_node, target_tree) = {
+        let spins: Vec<_> = h.query_all_by_role(Role::SpinButton).collect();
+        assert!(spins.len() > index, "only {} spin buttons", spins.len());
+        spins[index].accesskit_node().locate()
+    };
+    h.event(egui::Event::AccessKitActionRequest(ActionRequest { target_node, target_tree, action: Action::SetValue, data: Some(ActionData::NumericValue(v)) }));
+    h.run();
+}
+
+/// The Scene tool's reversible transformations (as the original): a step about the world
+/// origin moves the model's instances, Clear transformations puts them back exactly.
+#[test]
+fn scene_tool_reversible_transformations_and_clear() {
+    let mut h = harness();
+    assert_eq!(h.state().scene.models.len(), 1, "the test expects the demo's one model (its tree open)");
+    let before: Vec<_> = h.state().scene.instances().iter().map(|i| i.world).collect();
+    let base = h.state().scene.models[0].base;
+    open(&mut h, "Scene");
+    // Spin buttons in order: base translation, rotation, scale (9), then move x y z.
+    set_spin(&mut h, 9, 2.0);
+    set_spin(&mut h, 11, -1.0);
+    h.get_by_role_and_label(Role::Button, "Apply").click_accesskit();
+    h.run();
+    let moved: Vec<_> = h.state().scene.instances().iter().map(|i| i.world).collect();
+    for (a, b) in before.iter().zip(&moved) {
+        let d = b.w_axis.truncate() - a.w_axis.truncate();
+        assert!((d - glam::DVec3::new(2.0, 0.0, -1.0)).length() < 1e-9, "instance moved by {d}");
+    }
+    assert_eq!(h.state().scene.models[0].base, base, "the base is untouched");
+    h.get_by_role_and_label(Role::Button, "Clear transformations").click_accesskit();
+    h.run();
+    let back: Vec<_> = h.state().scene.instances().iter().map(|i| i.world).collect();
+    assert_eq!(back, before, "Clear restores every instance exactly");
+}

@@ -29,7 +29,7 @@ pub use frustum::Frustum;
 pub use light::{Light, LightKind};
 pub use material::{AlphaMode, Material, MaterialMaps};
 pub use mesh::{generate_flat_normals, generate_smooth_normals, generate_tangents, Aabb, Mesh, Vertex};
-pub use model::{walk_nodes, Model, Node, WalkIssue};
+pub use model::{walk_nodes, Model, Node, TransformOrigin, WalkIssue};
 pub use scene::{Instance, Scene, SceneBytes};
 pub use texture::{Filter, SamplerDesc, TextureData, TextureRef, Wrap};
 pub use load::{decode_texture, load_scene, load_scene_blocking, LoadError, PendingTexture, TextureSource};

@@ -1,5 +1,7 @@
 //! Node trees: nodes hold meshes and children; a model is a set of root nodes with a base
-//! transform (the original's per-model base position/rotation/scale).
+//! transform (the original's per-model base position/rotation/scale) and, on top of it, the
+//! original's reversible transformations: translate / rotate / scale steps about a local, world
+//! or custom origin, accumulated in `Model::transform` and undone together by `clear_transform`.
 #![deny(unsafe_code)]
 
 use glam::{DAffine3, DMat4};
@@ -31,11 +33,51 @@ pub struct Model {
     /// Indices into `Scene::nodes`.
     pub roots: Vec<usize>,
     pub base: DAffine3,
+    /// The reversible transformations applied so far, in world space (identity: none).
+    pub transform: DAffine3,
+}
+
+/// Where a reversible transformation's rotation and scale are centred.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TransformOrigin {
+    /// The model's own origin (where its base and transformations put it).
+    Local,
+    /// The world origin.
+    World,
+    /// Any world point.
+    Custom(glam::DVec3),
 }
 
 impl Model {
     pub fn new(name: impl Into<String>, roots: Vec<usize>) -> Self {
-        Self { name: name.into(), roots, base: DAffine3::IDENTITY }
+        Self { name: name.into(), roots, base: DAffine3::IDENTITY, transform: DAffine3::IDENTITY }
+    }
+
+    /// The transform its root nodes hang from: the reversible transformations after the base.
+    pub fn world(&self) -> DAffine3 {
+        self.transform * self.base
+    }
+
+    /// Applies one reversible step: scale, then rotate, about `origin`, then translate (world
+    /// units). Non-finite results are refused (the model keeps its transform).
+    pub fn apply_transform(&mut self, origin: TransformOrigin, translation: glam::DVec3, rotation: glam::DQuat, scale: glam::DVec3) -> bool {
+        let o = match origin {
+            TransformOrigin::Local => self.world().translation,
+            TransformOrigin::World => glam::DVec3::ZERO,
+            TransformOrigin::Custom(p) => p,
+        };
+        let step = DAffine3::from_translation(translation + o) * DAffine3::from_quat(rotation) * DAffine3::from_scale(scale) * DAffine3::from_translation(-o);
+        let next = step * self.transform;
+        let ok = next.is_finite() && next.matrix3.determinant().abs() > 1e-12;
+        if ok {
+            self.transform = next;
+        }
+        ok
+    }
+
+    /// Undoes every reversible transformation (the base stays).
+    pub fn clear_transform(&mut self) {
+        self.transform = DAffine3::IDENTITY;
     }
 }
 
@@ -170,5 +212,35 @@ mod tests {
         walk_nodes(&nodes, &[0], DMat4::IDENTITY, |_, _| count += 1, &mut issues);
         assert_eq!(count, n);
         assert_eq!(issues, vec![WalkIssue::Cycle { parent: Some(n - 1), node: 0 }]);
+    }
+}
+
+#[cfg(test)]
+mod transform_tests {
+    use super::*;
+    use glam::{DQuat, DVec3};
+
+    #[test]
+    fn reversible_transforms_about_each_origin_and_clear() {
+        let mut m = Model::new("m", vec![]);
+        m.base = DAffine3::from_translation(DVec3::new(5.0, 0.0, 0.0));
+        let quarter = DQuat::from_rotation_y(std::f64::consts::FRAC_PI_2);
+        // About its own origin: it turns in place.
+        assert!(m.apply_transform(TransformOrigin::Local, DVec3::ZERO, quarter, DVec3::ONE));
+        assert!((m.world().translation - DVec3::new(5.0, 0.0, 0.0)).length() < 1e-12);
+        assert!((m.world().transform_vector3(DVec3::X) - DVec3::new(0.0, 0.0, -1.0)).length() < 1e-12);
+        // About the world origin: it swings round it (x = 5 goes to z = -5).
+        m.clear_transform();
+        m.apply_transform(TransformOrigin::World, DVec3::ZERO, quarter, DVec3::ONE);
+        assert!((m.world().translation - DVec3::new(0.0, 0.0, -5.0)).length() < 1e-12, "{}", m.world().translation);
+        // Scale 2 about a custom point at x = 4: the origin at x = 5 goes to x = 6; then a move.
+        m.clear_transform();
+        m.apply_transform(TransformOrigin::Custom(DVec3::new(4.0, 0.0, 0.0)), DVec3::new(0.0, 1.0, 0.0), DQuat::IDENTITY, DVec3::splat(2.0));
+        assert!((m.world().translation - DVec3::new(6.0, 1.0, 0.0)).length() < 1e-12, "{}", m.world().translation);
+        // Clear returns to the base exactly; a zero scale is refused.
+        m.clear_transform();
+        assert_eq!(m.world(), m.base);
+        assert!(!m.apply_transform(TransformOrigin::Local, DVec3::ZERO, DQuat::IDENTITY, DVec3::ZERO));
+        assert_eq!(m.world(), m.base);
     }
 }

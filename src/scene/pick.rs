@@ -126,7 +126,7 @@ pub fn node_world(scene: &Scene, n: usize) -> Option<glam::DMat4> {
         super::walk_nodes(
             &scene.nodes,
             &model.roots,
-            glam::DMat4::from(model.base),
+            glam::DMat4::from(model.world()),
             |i, w| {
                 if i == n && found.is_none() {
                     found = Some(*w);

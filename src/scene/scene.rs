@@ -123,7 +123,7 @@ impl Scene {
             walk_nodes(
                 &self.nodes,
                 &model.roots,
-                DMat4::from(model.base),
+                DMat4::from(model.world()),
                 |n, world| {
                     for &m in &self.nodes[n].meshes {
                         if let Some(mesh) = self.meshes.get(m) {
@@ -144,7 +144,7 @@ impl Scene {
     pub fn node_issues(&self) -> Vec<WalkIssue> {
         let mut issues = Vec::new();
         for model in &self.models {
-            walk_nodes(&self.nodes, &model.roots, DMat4::from(model.base), |_, _| {}, &mut issues);
+            walk_nodes(&self.nodes, &model.roots, DMat4::from(model.world()), |_, _| {}, &mut issues);
         }
         issues
     }

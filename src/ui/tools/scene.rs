@@ -1,16 +1,65 @@
 //! Scene: path + LOAD (asynchronous loading, as the original), Clear, the loading status, and
 //! the model / node tree with each model's base transform and each node's local transform
-//! editable (translation, rotation as yaw / pitch / roll degrees, scale), live.
+//! editable (translation, rotation as yaw / pitch / roll degrees, scale), live; per model the
+//! original's reversible transformations (a translate / rotate / scale step about the model's
+//! local origin, the world origin or a custom point, Apply; Clear undoes them all).
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel, UiAction};
-use crate::scene::Scene;
+use crate::scene::{Scene, TransformOrigin};
 use crate::ui::widgets::vec3;
 use glam::{DAffine3, DQuat, DVec3, EulerRot};
 use std::path::PathBuf;
 
-#[derive(Default)]
 pub struct SceneTool {
     pub selected: Option<usize>,
+    /// The reversible step being entered: origin (0 local, 1 world, 2 custom), custom point,
+    /// translation, rotation Y X Z degrees, scale.
+    pub origin: usize,
+    pub custom: [f64; 3],
+    pub step_t: [f64; 3],
+    pub step_r: [f64; 3],
+    pub step_s: [f64; 3],
+}
+
+impl Default for SceneTool {
+    fn default() -> Self {
+        Self { selected: None, origin: 0, custom: [0.0; 3], step_t: [0.0; 3], step_r: [0.0; 3], step_s: [1.0; 3] }
+    }
+}
+
+impl SceneTool {
+    /// The reversible-transformation block of model `mi`.
+    fn reversible(&mut self, ui: &mut egui::Ui, model: &mut crate::scene::Model, mi: usize) {
+        ui.label("transformation (reversible)");
+        egui::ComboBox::from_id_salt(("voxen.origin", mi)).selected_text(["Local", "World", "Custom"][self.origin.min(2)]).show_ui(ui, |ui| {
+            for (k, name) in ["Local", "World", "Custom"].iter().enumerate() {
+                ui.selectable_value(&mut self.origin, k, *name);
+            }
+        });
+        if self.origin == 2 {
+            vec3(ui, "custom origin", &mut self.custom, 0.05);
+        }
+        vec3(ui, "move", &mut self.step_t, 0.05);
+        vec3(ui, "rotate Y X Z (deg)", &mut self.step_r, 0.5);
+        vec3(ui, "scale by", &mut self.step_s, 0.01);
+        ui.horizontal(|ui| {
+            if ui.button("Apply").clicked() {
+                let origin = match self.origin {
+                    0 => TransformOrigin::Local,
+                    1 => TransformOrigin::World,
+                    _ => TransformOrigin::Custom(DVec3::from_array(self.custom)),
+                };
+                let [y, x, z] = self.step_r.map(f64::to_radians);
+                let q = DQuat::from_euler(EulerRot::YXZ, y, x, z);
+                if !model.apply_transform(origin, DVec3::from_array(self.step_t), q, DVec3::from_array(self.step_s)) {
+                    ui.label("refused: the step is not invertible");
+                }
+            }
+            if ui.add_enabled(model.transform != DAffine3::IDENTITY, egui::Button::new("Clear transformations")).clicked() {
+                model.clear_transform();
+            }
+        });
+    }
 }
 
 /// Translation / rotation / scale editor of an affine transform; returns whether it changed.
@@ -83,6 +132,7 @@ impl Tool for SceneTool {
             egui::CollapsingHeader::new(title).id_salt(("voxen.model", mi)).default_open(s.models.len() == 1).show(ui, |ui| {
                 ui.label("base transform");
                 transform_ui(ui, &mut s.models[mi].base);
+                self.reversible(ui, &mut s.models[mi], mi);
                 for r in s.models[mi].roots.clone() {
                     node_tree(ui, s, r, 0, &mut self.selected);
                 }
