@@ -446,3 +446,39 @@ fn scene_tool_reversible_transformations_and_clear() {
     let back: Vec<_> = h.state().scene.instances().iter().map(|i| i.world).collect();
     assert_eq!(back, before, "Clear restores every instance exactly");
 }
+
+/// With the Lights tool open, each enabled light has an icon over the view, and the selected
+/// point light's gizmo moves it: dragging the Y arrow up raises its world position only in y.
+#[test]
+fn light_icons_and_the_light_gizmo() {
+    let mut h = harness();
+    open(&mut h, "Lights");
+    h.get_by_role_and_label(Role::Button, "New Point WS").click_accesskit();
+    h.run();
+    h.run();
+    let i = h.state().scene.lights.len() - 1;
+    let cam = h.state().scene.active_camera().cloned().unwrap();
+    let pos = |h: &Harness<'static, State>| voxen::ui::light_helpers::light_position(&h.state().scene.lights[i], &cam).unwrap();
+    let before = pos(&h);
+    let screen = h.ctx.viewport_rect();
+    let discs = |h: &Harness<'static, State>| h.output().shapes.iter().filter(|s| matches!(&s.shape, egui::Shape::Circle(c) if c.radius == voxen::ui::light_helpers::ICON)).count();
+    // (Every light of the demo, and the new one, is in front of its camera.)
+    let enabled = h.state().scene.lights.iter().filter(|l| l.enabled).count();
+    assert_eq!(discs(&h), enabled, "one icon per enabled light");
+    let handles = voxen::ui::gizmo::Gizmo::handles_at(&cam, screen, before);
+    let &(_, a, b) = handles.iter().find(|(k, _, _)| *k == 1).expect("a Y arrow on screen");
+    let (dir, grab) = ((b - a).normalized(), a + (b - a) * 0.7);
+    h.hover_at(grab);
+    h.run();
+    h.drag_at(grab);
+    h.run();
+    for s in 1..=4 {
+        h.hover_at(grab + dir * (10.0 * s as f32));
+        h.run();
+    }
+    h.drop_at(grab + dir * 40.0);
+    h.run();
+    let moved = pos(&h) - before;
+    assert!(moved.y > 0.0 && moved.x.abs() < 1e-9 && moved.z.abs() < 1e-9, "moved {moved}");
+    assert_eq!(h.state().tools.selected_node(), None, "dragging the light's gizmo is not a pick");
+}

@@ -19,15 +19,14 @@ const GRAB: f32 = 8.0;
 pub const AXES: [(DVec3, Color32); 3] =
     [(DVec3::X, Color32::from_rgb(230, 60, 60)), (DVec3::Y, Color32::from_rgb(60, 200, 60)), (DVec3::Z, Color32::from_rgb(70, 110, 240))];
 
-/// An arrow being dragged: its axis, where along it the drag started, and the node's local
-/// translation then.
+/// An arrow being dragged: its axis, where along it the drag started, the target's origin and
+/// the caller's value (a local translation, a light position) then.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Drag {
     axis: usize,
     start_t: f64,
-    start_local: DVec3,
-    /// The node's world origin when the drag started (the axis line stays there).
     start_origin: DVec3,
+    start_value: DVec3,
 }
 
 #[derive(Default, Debug)]
@@ -35,8 +34,17 @@ pub struct Gizmo {
     drag: Option<Drag>,
 }
 
+/// What a frame of the gizmo did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GizmoResult {
+    /// While dragging: the caller's value when the drag started and the world offset since.
+    pub moved: Option<(DVec3, DVec3)>,
+    /// The pointer is on an arrow or dragging one (the press is not a pick).
+    pub active: bool,
+}
+
 /// Screen position of world point `w` (None behind the eye).
-fn project(camera: &Camera, screen: Rect, w: DVec3) -> Option<Pos2> {
+pub fn project(camera: &Camera, screen: Rect, w: DVec3) -> Option<Pos2> {
     let c = camera.view_proj_relative(screen.width() / screen.height().max(1.0)) * camera.relative(w).extend(1.0);
     (c.w > 1e-4).then(|| {
         let n = Vec2::new(c.x, c.y) / c.w;
@@ -61,59 +69,77 @@ fn dist_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
 }
 
 impl Gizmo {
-    /// Whether an arrow is being dragged (the click that ends it is not a pick).
+    /// Whether an arrow is being dragged.
     pub fn dragging(&self) -> bool {
         self.drag.is_some()
     }
 
-    /// The arrows' screen segments for node `n`: (axis, start, end).
-    pub fn handles(camera: &Camera, scene: &Scene, screen: Rect, n: usize) -> Vec<(usize, Pos2, Pos2)> {
-        let Some(world) = node_world(scene, n) else { return Vec::new() };
-        let o = world.w_axis.truncate();
+    /// The arrows' screen segments at world point `o`: (axis, start, end).
+    pub fn handles_at(camera: &Camera, screen: Rect, o: DVec3) -> Vec<(usize, Pos2, Pos2)> {
         let len = SIZE * (o - camera.position).length().max(1e-6);
         AXES.iter().enumerate().filter_map(|(k, (axis, _))| Some((k, project(camera, screen, o)?, project(camera, screen, o + *axis * len)?))).collect()
     }
 
-    /// Draws the gizmo of node `n` and handles a drag on it. Returns whether the pointer is on
-    /// (or dragging) the gizmo, so the caller does not treat the press as a pick.
-    pub fn interact(&mut self, ctx: &egui::Context, camera: &Camera, scene: &mut Scene, n: usize) -> bool {
+    /// The arrows of node `n` (at its world origin).
+    pub fn handles(camera: &Camera, scene: &Scene, screen: Rect, n: usize) -> Vec<(usize, Pos2, Pos2)> {
+        node_world(scene, n).map(|w| Self::handles_at(camera, screen, w.w_axis.truncate())).unwrap_or_default()
+    }
+
+    /// Draws the arrows at world point `origin` and follows a drag on them; `value` is what the
+    /// caller moves (remembered when a drag starts and handed back with the offset).
+    pub fn drag(&mut self, ctx: &egui::Context, camera: &Camera, origin: DVec3, value: DVec3) -> GizmoResult {
         let screen = ctx.viewport_rect();
-        let handles = Self::handles(camera, scene, screen, n);
+        let handles = Self::handles_at(camera, screen, origin);
         let (pressed, down, pos, press) = ctx.input(|i| (i.pointer.primary_pressed(), i.pointer.primary_down(), i.pointer.latest_pos(), i.pointer.press_origin()));
         let over_ui = ctx.is_pointer_over_egui();
         let near = |p: Pos2| handles.iter().map(|&(k, a, b)| (k, dist_to_segment(p, a, b))).filter(|(_, d)| *d <= GRAB).min_by(|a, b| a.1.total_cmp(&b.1)).map(|(k, _)| k);
-        let world = node_world(scene, n);
         let ray = |p: Pos2| camera_ray(camera, screen.width() / screen.height().max(1.0), ndc(screen, p));
         if pressed && !over_ui && self.drag.is_none() {
-            if let (Some(k), Some(p), Some(w)) = (press.and_then(near), press, world) {
-                if let Some((ro, rd)) = ray(p) {
-                    if let Some(t) = closest_on_axis(w.w_axis.truncate(), AXES[k].0, ro, rd) {
-                        let start_local = scene.nodes[n].local.translation;
-                        self.drag = Some(Drag { axis: k, start_t: t, start_local, start_origin: w.w_axis.truncate() });
-                    }
+            if let (Some(k), Some(p)) = (press.and_then(near), press) {
+                if let Some(t) = ray(p).and_then(|(ro, rd)| closest_on_axis(origin, AXES[k].0, ro, rd)) {
+                    self.drag = Some(Drag { axis: k, start_t: t, start_origin: origin, start_value: value });
                 }
             }
         }
-        if let (Some(d), Some(p), Some(w)) = (self.drag, pos, world) {
+        let mut result = GizmoResult::default();
+        // Where the arrows are drawn: where this frame's drag puts the target.
+        let mut at = origin;
+        if let (Some(d), Some(p)) = (self.drag, pos) {
             if let Some(t) = ray(p).and_then(|(ro, rd)| closest_on_axis(d.start_origin, AXES[d.axis].0, ro, rd)) {
-                // World offset along the axis, into the parent's space (world = parent * local).
-                let parent = w * glam::DMat4::from(scene.nodes[n].local).inverse();
-                let delta = parent.inverse().transform_vector3(AXES[d.axis].0 * (t - d.start_t));
-                if delta.is_finite() {
-                    scene.nodes[n].local.translation = d.start_local + delta;
+                let offset = AXES[d.axis].0 * (t - d.start_t);
+                if offset.is_finite() {
+                    result.moved = Some((d.start_value, offset));
+                    at = d.start_origin + offset;
                 }
             }
         }
+        let active_axis = self.drag.map(|d| d.axis);
         if !down {
             self.drag = None;
         }
         let hover = pos.filter(|_| !over_ui).and_then(near);
         let painter = ctx.layer_painter(egui::LayerId::new(egui::Order::Background, egui::Id::new("voxen.gizmo")));
-        for (k, a, b) in Self::handles(camera, scene, screen, n) {
-            let active = self.drag.map(|d| d.axis) == Some(k) || hover == Some(k);
-            painter.arrow(a, b - a, egui::Stroke::new(if active { 4.0 } else { 2.5 }, AXES[k].1));
+        for (k, a, b) in Self::handles_at(camera, screen, at) {
+            let lit = active_axis == Some(k) || hover == Some(k);
+            painter.arrow(a, b - a, egui::Stroke::new(if lit { 4.0 } else { 2.5 }, AXES[k].1));
         }
-        self.drag.is_some() || hover.is_some()
+        result.active = self.drag.is_some() || hover.is_some() || active_axis.is_some();
+        result
+    }
+
+    /// The gizmo on node `n`: a drag moves its local translation (world offset taken into the
+    /// parent's space, world = parent * local).
+    pub fn interact(&mut self, ctx: &egui::Context, camera: &Camera, scene: &mut Scene, n: usize) -> bool {
+        let Some(world) = node_world(scene, n) else { return false };
+        let r = self.drag(ctx, camera, world.w_axis.truncate(), scene.nodes[n].local.translation);
+        if let Some((start, offset)) = r.moved {
+            let parent = world * glam::DMat4::from(scene.nodes[n].local).inverse();
+            let delta = parent.inverse().transform_vector3(offset);
+            if delta.is_finite() {
+                scene.nodes[n].local.translation = start + delta;
+            }
+        }
+        r.active
     }
 }
 

@@ -4,6 +4,7 @@
 pub mod gizmo;
 pub mod graph_view;
 pub mod layout;
+pub mod light_helpers;
 pub mod model;
 pub mod settings_menu;
 pub mod tools;

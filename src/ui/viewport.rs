@@ -64,15 +64,17 @@ pub fn box_outline(camera: &Camera, screen: Rect, b: &Aabb) -> Vec<[Pos2; 2]> {
 
 /// Picks on a click in the view and outlines `selected`. Returns whether a click changed the
 /// selection (a click on empty space clears it).
-pub fn interact(ctx: &egui::Context, m: &mut ToolModel, selected: &mut Option<usize>, gizmo: &mut Gizmo) -> bool {
+/// `busy`: another helper (a light's gizmo) has the pointer.
+pub fn interact(ctx: &egui::Context, m: &mut ToolModel, selected: &mut Option<usize>, gizmo: &mut Gizmo, busy: bool) -> bool {
     let screen = ctx.viewport_rect();
     let Some(camera) = m.scene.active_camera().cloned() else { return false };
     let mut changed = false;
     // The selected node's translate gizmo comes first: a press on an arrow is a drag, not a pick.
-    let on_gizmo = match selected.filter(|&n| n < m.scene.nodes.len()) {
-        Some(n) => gizmo.interact(ctx, &camera, m.scene, n),
-        None => false,
-    };
+    let on_gizmo = busy
+        || match selected.filter(|&n| n < m.scene.nodes.len()) {
+            Some(n) => gizmo.interact(ctx, &camera, m.scene, n),
+            None => false,
+        };
     let click = ctx.input(|i| i.pointer.primary_clicked().then(|| i.pointer.interact_pos()).flatten());
     if let Some(p) = click.filter(|_| !ctx.is_pointer_over_egui() && !on_gizmo) {
         let hit = pick_at(&camera, m.scene, screen, p);

@@ -1,7 +1,8 @@
 //! Lights: the list (select, enable), New Directional / Point (follows the camera) / Point WS /
 //! Spot, Delete, and every field of the selected light (colours, intensity, attenuation,
 //! direction / position, cone angles, casts shadows). The first enabled shadow-casting
-//! directional light drives the shadow map.
+//! directional light drives the shadow map. While the tool is open the view shows light icons
+//! and a translate gizmo on the selected point / spot light (`ui::light_helpers`).
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel};
 use crate::scene::{Light, LightKind};
@@ -26,6 +27,10 @@ fn rgb(ui: &mut egui::Ui, label: &str, c: &mut Vec3) {
 impl Tool for Lights {
     fn name(&self) -> &'static str {
         "Lights"
+    }
+
+    fn selected_light(&self) -> Option<usize> {
+        Some(self.selected)
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {

@@ -36,6 +36,10 @@ pub trait Tool {
     }
     /// Selects a node (picked in the viewport).
     fn select_node(&mut self, _node: Option<usize>) {}
+    /// The light this tool has selected (the Lights tool), for its viewport gizmo.
+    fn selected_light(&self) -> Option<usize> {
+        None
+    }
 }
 
 /// A tool and whether its window is open.
@@ -50,6 +54,8 @@ pub struct ToolBox {
     pub settings_path: String,
     /// The selected node's translate gizmo (its drag state).
     pub gizmo: super::gizmo::Gizmo,
+    /// The selected light's gizmo (while the Lights tool is open).
+    pub light_gizmo: super::gizmo::Gizmo,
 }
 
 /// The tools open on a first run (no saved layout).
@@ -76,7 +82,7 @@ impl Default for ToolBox {
             Box::new(graph::RenderGraph),
         ];
         let windows = tools.into_iter().map(|tool| ToolWindow { open: DEFAULT_OPEN.contains(&tool.name()), tool }).collect();
-        Self { windows, settings_path: "voxen-settings.toml".into(), gizmo: Default::default() }
+        Self { windows, settings_path: "voxen-settings.toml".into(), gizmo: Default::default(), light_gizmo: Default::default() }
     }
 }
 
@@ -115,9 +121,17 @@ impl ToolBox {
             let tool = &mut w.tool;
             egui::Window::new(name).id(egui::Id::new(("voxen.tool", name))).open(&mut w.open).default_width(320.0).vscroll(true).show(&ctx, |ui| tool.ui(ui, m));
         }
+        // With the Lights tool open: light icons, and the selected light's gizmo.
+        let mut busy = false;
+        if let Some(camera) = m.scene.active_camera().cloned() {
+            if let Some(l) = self.windows.iter().filter(|w| w.open).find_map(|w| w.tool.selected_light()) {
+                super::light_helpers::draw_icons(&ctx, &camera, m.scene);
+                busy = super::light_helpers::interact(&ctx, &camera, m.scene, l, &mut self.light_gizmo);
+            }
+        }
         // A click on the 3D view picks a node; the selection is the Scene tool's.
         let mut selected = self.selected_node();
-        if super::viewport::interact(&ctx, m, &mut selected, &mut self.gizmo) {
+        if super::viewport::interact(&ctx, m, &mut selected, &mut self.gizmo, busy) {
             for w in &mut self.windows {
                 w.tool.select_node(selected);
             }
