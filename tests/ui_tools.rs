@@ -21,6 +21,9 @@ struct State {
     /// What the Profiler shows: per-pass GPU ms and the captured graph.
     timings: Vec<(PassId, f64)>,
     graph: Option<GraphReport>,
+    /// What the Shaders tool lists.
+    shaders: Vec<(String, voxen::shaders::ShaderSource)>,
+    shader_dir: Option<std::path::PathBuf>,
 }
 
 fn harness() -> Harness<'static, State> {
@@ -33,10 +36,12 @@ fn harness() -> Harness<'static, State> {
         actions: Vec::new(),
         timings: Vec::new(),
         graph: None,
+        shaders: Vec::new(),
+        shader_dir: None,
     };
     let mut h = Harness::builder().with_size(egui::vec2(1600.0, 1400.0)).build_ui_state(
         |ui, s: &mut State| {
-            let State { tools, settings, scene, path, status, actions, timings, graph } = s;
+            let State { tools, settings, scene, path, status, actions, timings, graph, shaders, shader_dir } = s;
             let mut m = ToolModel {
                 fps: 60.0,
                 frame_ms: 16.7,
@@ -50,8 +55,9 @@ fn harness() -> Harness<'static, State> {
                 scene,
                 scene_path: path,
                 status,
-                shaders: Vec::new(),
+                shaders: shaders.clone(),
                 shader_errors: Vec::new(),
+                shader_dir: shader_dir.clone(),
                 validation_errors: 0,
                 actions,
                 graph: graph.as_ref(),
@@ -481,4 +487,26 @@ fn light_icons_and_the_light_gizmo() {
     let moved = pos(&h) - before;
     assert!(moved.y > 0.0 && moved.x.abs() < 1e-9 && moved.z.abs() < 1e-9, "moved {moved}");
     assert_eq!(h.state().tools.selected_node(), None, "dragging the light's gizmo is not a pick");
+}
+
+/// The Shaders tool: a Reload and an Open per file when there is a source folder (asking the
+/// viewer to recompile that file / open it in the editor), none without one.
+#[test]
+fn shaders_tool_reloads_and_opens_one_file() {
+    let mut h = harness();
+    h.state_mut().shaders = vec![("a.frag".into(), voxen::shaders::ShaderSource::BuiltIn), ("b.comp".into(), voxen::shaders::ShaderSource::BuiltIn)];
+    open(&mut h, "Shaders");
+    assert!(h.query_by_label_contains("built-in shaders only").is_some());
+    assert!(h.query_by_label("Open").is_none(), "nothing to open without sources");
+    h.state_mut().shader_dir = Some("/src/shaders".into());
+    h.run();
+    let reload: Vec<_> = h.query_all_by_role_and_label(Role::Button, "Reload").collect();
+    assert_eq!(reload.len(), 2);
+    reload[1].click_accesskit();
+    h.run();
+    h.query_all_by_role_and_label(Role::Button, "Open").next().expect("an Open button").click_accesskit();
+    h.run();
+    let a = &h.state().actions;
+    assert!(a.contains(&UiAction::ReloadShader("b.comp".into())), "{a:?}");
+    assert!(a.contains(&UiAction::OpenShader("/src/shaders/a.frag".into())), "{a:?}");
 }

@@ -327,6 +327,17 @@ impl App {
                         self.status.push(format!("recompiled {} shader(s)", changed.len()));
                     }
                 }
+                UiAction::ReloadShader(f) => {
+                    if let Some(r) = self.running.as_mut() {
+                        let msg = match r.renderer.recompile_shader(&f) {
+                            Ok(true) => format!("reloaded {f}"),
+                            Ok(false) => format!("{f} did not compile (previous version kept; see Shaders)"),
+                            Err(e) => format!("reload {f}: {e}"),
+                        };
+                        self.status.push(msg);
+                    }
+                }
+                UiAction::OpenShader(p) => self.status.push(open_in_editor(&p)),
                 UiAction::Screenshot => self.want_screenshot = true,
                 UiAction::Shutdown => el.exit(),
                 UiAction::CaptureGraph(on) => {
@@ -434,6 +445,7 @@ impl App {
         let cpu_t = r.renderer.cpu_timings().to_vec();
         let stats = r.renderer.stats().clone();
         let shaders = r.renderer.shaders().files();
+        let shader_dir = r.renderer.shaders().dir().map(std::path::Path::to_path_buf);
         let mut shader_errors = r.renderer.shaders().errors();
         if let Some(e) = r.renderer.pipeline_error() {
             shader_errors.push(("pipelines".into(), e.to_string()));
@@ -463,6 +475,7 @@ impl App {
                         status,
                         shaders: shaders.clone(),
                         shader_errors: shader_errors.clone(),
+                        shader_dir: shader_dir.clone(),
                         validation_errors,
                         actions,
                         graph,
@@ -502,6 +515,21 @@ impl App {
             el.exit();
         }
         Ok(())
+    }
+}
+
+/// Starts the user's editor on `path` ($VISUAL, then $EDITOR, else xdg-open); the status line.
+fn open_in_editor(path: &std::path::Path) -> String {
+    let editor = std::env::var("VISUAL").or_else(|_| std::env::var("EDITOR")).unwrap_or_else(|_| "xdg-open".into());
+    let mut words = editor.split_whitespace();
+    let Some(program) = words.next() else { return format!("open {}: no editor set ($VISUAL / $EDITOR)", path.display()) };
+    match std::process::Command::new(program).args(words).arg(path).spawn() {
+        Ok(mut child) => {
+            // Reaped when the editor exits (no zombie while the viewer runs).
+            std::thread::spawn(move || child.wait());
+            format!("opened {} in {program}", path.display())
+        }
+        Err(e) => format!("open {} with {program}: {e}", path.display()),
     }
 }
 

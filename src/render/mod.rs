@@ -447,6 +447,14 @@ impl Renderer {
         changed
     }
 
+    /// Recompiles one shader (the Shaders tool's Reload) and rebuilds the pipelines if it
+    /// compiled; on failure the previous pipelines stay and the error is in `shaders().errors()`.
+    pub fn recompile_shader(&mut self, file: &str) -> GfxResult<bool> {
+        let ok = self.shaders.recompile(file)?;
+        self.hot_reload();
+        Ok(ok)
+    }
+
     pub fn recompile_all_shaders(&mut self) -> Vec<String> {
         let changed = self.shaders.recompile_all();
         self.shader_generation = u64::MAX;

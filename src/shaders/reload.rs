@@ -141,6 +141,29 @@ impl ShaderLibrary {
         self.poll_changes()
     }
 
+    /// Recompiles `file` from source now (whether or not it changed). Returns whether it
+    /// compiled; a failure keeps the previous version and its message is in `errors`.
+    pub fn recompile(&mut self, file: &str) -> GfxResult<bool> {
+        if self.dir.is_none() {
+            return Err(GfxError::Shader { name: file.into(), reason: "no shader source folder (built-in shaders only; see --shader-dir)".into() });
+        }
+        let e = self.entries.get_mut(file).ok_or_else(|| GfxError::Shader { name: file.into(), reason: "no such shader".into() })?;
+        e.seen = None;
+        // Only this entry is unseen, so the poll compiles just it (and any file edited since).
+        let changed = self.poll_changes();
+        Ok(changed.iter().any(|f| f == file))
+    }
+
+    /// The folder hot reload watches (None: built-in shaders only).
+    pub fn dir(&self) -> Option<&Path> {
+        self.dir.as_deref()
+    }
+
+    /// The source file of `file` that hot reload watches (None: built-in shaders only).
+    pub fn path_of(&self, file: &str) -> Option<PathBuf> {
+        self.dir.as_ref().map(|d| d.join(file)).filter(|_| self.entries.contains_key(file))
+    }
+
     pub fn errors(&self) -> Vec<(String, String)> {
         let mut v: Vec<_> = self.entries.iter().filter_map(|(f, e)| e.error.clone().map(|m| (f.clone(), m))).collect();
         v.sort();
@@ -157,4 +180,44 @@ impl ShaderLibrary {
 /// The name of one variant (debug names, errors): the file, plus its defines.
 fn label(file: &str, key: u32) -> String {
     variants::spec_of(file).map(|s| s.label(key)).unwrap_or_else(|| file.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A copy of the shader sources where one file is edited: recompiling that file alone
+    /// reports its error (keeping the old SPIR-V), then picks up the fix; the others stay built in.
+    #[test]
+    fn one_shader_recompiles_alone() {
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+        let dir = std::env::temp_dir().join(format!("voxen_shader_recompile_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("include")).unwrap();
+        for d in [&src, &src.join("include")] {
+            for f in std::fs::read_dir(d).unwrap().flatten().filter(|f| f.path().is_file()) {
+                let to = if d == &src { dir.join(f.file_name()) } else { dir.join("include").join(f.file_name()) };
+                std::fs::copy(f.path(), to).unwrap();
+            }
+        }
+        let mut lib = ShaderLibrary::builtin().unwrap();
+        lib.set_dir(Some(dir.clone()));
+        let file = "fxaa.frag";
+        assert_eq!(lib.path_of(file), Some(dir.join(file)));
+        let good = std::fs::read_to_string(dir.join(file)).unwrap();
+        std::fs::write(dir.join(file), format!("{good}\nthis is not glsl;\n")).unwrap();
+        let before = lib.get(file).unwrap().spirv;
+        assert!(!lib.recompile(file).unwrap(), "a broken shader does not compile");
+        let errors = lib.errors();
+        assert!(errors.len() == 1 && errors[0].0 == file, "{errors:?}");
+        assert_eq!(lib.get(file).unwrap().spirv, before, "the previous SPIR-V is kept");
+        std::fs::write(dir.join(file), &good).unwrap();
+        let generation = lib.generation;
+        assert!(lib.recompile(file).unwrap());
+        assert!(lib.errors().is_empty() && lib.generation > generation);
+        let reloaded: Vec<_> = lib.files().into_iter().filter(|(_, s)| *s != ShaderSource::BuiltIn).map(|(f, _)| f).collect();
+        assert_eq!(reloaded, [file], "only the one shader was recompiled");
+        assert!(lib.recompile("nope.frag").is_err());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

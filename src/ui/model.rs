@@ -14,6 +14,10 @@ pub enum UiAction {
     /// Replace the scene with an empty one (no meshes, lights or volumes; one camera).
     ClearScene,
     RecompileShaders,
+    /// Recompile one shader file (the Shaders tool's per-file Reload).
+    ReloadShader(String),
+    /// Open a shader's source in the user's editor ($VISUAL, $EDITOR, else xdg-open).
+    OpenShader(PathBuf),
     Screenshot,
     Shutdown,
     /// Re-voxelize the scene's meshes (GPU voxel source, on-demand mode).
@@ -41,6 +45,8 @@ pub struct ToolModel<'a> {
     pub status: &'a mut Vec<String>,
     pub shaders: Vec<(String, ShaderSource)>,
     pub shader_errors: Vec<(String, String)>,
+    /// The folder hot reload watches (None: built-in shaders only).
+    pub shader_dir: Option<PathBuf>,
     pub validation_errors: usize,
     pub actions: &'a mut Vec<UiAction>,
     /// The last executed frame graph (while `graph_capture` is on).

@@ -1,5 +1,6 @@
-//! Shaders: every shader file with its source (built in or reloaded from `--shader-dir`), the
-//! compile errors, and Recompile All.
+//! Shaders: every shader file with its source (built in or reloaded from `--shader-dir`), its
+//! status, a Reload per file and an Open (the source in the user's editor, its path shown), the
+//! compile errors (file:line as the compiler reports them), and Recompile All.
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel, UiAction};
 use crate::shaders::ShaderSource;
@@ -15,6 +16,10 @@ impl Tool for Shaders {
         if ui.button("Recompile All").clicked() {
             m.actions.push(UiAction::RecompileShaders);
         }
+        match &m.shader_dir {
+            Some(d) => ui.small(format!("sources: {}", d.display())),
+            None => ui.small("built-in shaders only (no source folder; --shader-dir DIR enables reloading)"),
+        };
         for (f, e) in &m.shader_errors {
             ui.colored_label(egui::Color32::RED, format!("{f}: {e}"));
         }
@@ -27,6 +32,15 @@ impl Tool for Shaders {
                 };
                 let failed = m.shader_errors.iter().any(|(e, _)| e == f);
                 ui.label(if failed { "error" } else { "ok" });
+                let path = m.shader_dir.as_ref().map(|d| d.join(f));
+                if ui.add_enabled(path.is_some(), egui::Button::new("Reload")).on_hover_text(format!("recompile {f}")).clicked() {
+                    m.actions.push(UiAction::ReloadShader(f.clone()));
+                }
+                if let Some(p) = path {
+                    if ui.button("Open").on_hover_text(p.display().to_string()).clicked() {
+                        m.actions.push(UiAction::OpenShader(p));
+                    }
+                }
                 ui.end_row();
             }
         });
