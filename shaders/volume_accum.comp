@@ -21,10 +21,10 @@ layout(set = 0, binding = 4) uniform sampler2D tf_tex;
 layout(set = 0, binding = 5) uniform sampler2D preint_tex;
 #endif
 
-// TF coordinate (0..1) of a data value through the window (clip_lo.w .. clip_hi.w).
+// TF coordinate (0..1) of a data value through the window (window_axes.xy).
 float tf_coord(float x) {
-    float lo = push.v.clip_lo.w;
-    float hi = max(push.v.clip_hi.w, lo + 1e-6);
+    float lo = push.v.window_axes.x;
+    float hi = max(push.v.window_axes.y, lo + 1e-6);
     return clamp((x - lo) / (hi - lo), 0.0, 1.0);
 }
 
@@ -36,7 +36,7 @@ vec4 transfer(float x) {
     return texture(tf_tex, vec2(texel_coord(tf_coord(x), n), 0.5));
 }
 
-float sample_volume(vec3 p, vec3 dims) { return texture(volume_tex, p / dims).r; }
+float sample_volume(vec3 p, vec3 dims) { return volume_is_bricked() ? bricked_sample(p) : texture(volume_tex, p / dims).r; }
 
 // Gradient of the scalar field at p (central differences of the filtered texture, one voxel
 // apart), per voxel.
@@ -59,7 +59,7 @@ vec3 shade(vec3 c, vec3 p, vec3 dims, vec3 view_dir, int li) {
     float mag = length(g * vs);
     if (li < 0 || mag < 1e-4) return c;
     GpuLight L = lights.l[li];
-    vec3 n = -normalize(g);
+    vec3 n = -normalize(volume_to_world(g));
     vec3 v = -view_dir;
     if (dot(n, v) < 0.0) n = -n;
     vec3 l = -normalize(L.direction.xyz);
@@ -76,9 +76,8 @@ void main() {
     if (px.x >= int(frame.f.viewport.x) || px.y >= int(frame.f.viewport.y)) return;
     vec2 uv = (vec2(px) + 0.5) * frame.f.viewport.zw;
     vec3 dir = pixel_ray(frame.f.inv_view_proj, uv);
-    vec3 vs = push.v.voxel_size.xyz;
-    vec3 o = -push.v.origin.xyz / vs;
-    vec3 d = dir / vs;
+    vec3 o, d;
+    volume_ray(dir, o, d);
     ivec3 dims = ivec3(push.v.dims.xyz);
     vec3 fdims = vec3(dims);
     float t0, t1;

@@ -14,8 +14,8 @@ void main() {
     vec2 uv = gl_FragCoord.xy * frame.f.viewport.zw;
     vec3 dir = pixel_ray(frame.f.inv_view_proj, uv);
     vec3 vs = push.v.voxel_size.xyz;
-    vec3 o = -push.v.origin.xyz / vs;
-    vec3 d = dir / vs;
+    vec3 o, d;
+    volume_ray(dir, o, d);
     ivec3 dims = ivec3(push.v.dims.xyz);
     float t0, t1;
     int axis0;
@@ -31,7 +31,7 @@ void main() {
     if (axis >= 0) {
         n = entry_normal(d, axis, vec3(dims), vs);
         // Entered through a clip face (not the volume's own boundary): the cut stays flat.
-        cut = axis == 3 || (t > t0 - 1e-5 && t < t0 + 1e-5 && (push.v.clip_lo[axis] > 0.0 || push.v.clip_hi[axis] < 1.0));
+        cut = axis == 3 || (t > t0 - 1e-5 && t < t0 + 1e-5 && (volume_clip_lo(push.v)[axis] > 0.0 || volume_clip_hi(push.v)[axis] < 1.0));
     }
     vec3 albedo;
     if (volume_is_scalar()) {
@@ -39,10 +39,10 @@ void main() {
         ivec3 ex = ivec3(1, 0, 0), ey = ivec3(0, 1, 0), ez = ivec3(0, 0, 1);
         ivec3 hi = dims - 1;
         vec3 g = vec3(
-            texelFetch(volume_tex, clamp(cell + ex, ivec3(0), hi), 0).r - texelFetch(volume_tex, clamp(cell - ex, ivec3(0), hi), 0).r,
-            texelFetch(volume_tex, clamp(cell + ey, ivec3(0), hi), 0).r - texelFetch(volume_tex, clamp(cell - ey, ivec3(0), hi), 0).r,
-            texelFetch(volume_tex, clamp(cell + ez, ivec3(0), hi), 0).r - texelFetch(volume_tex, clamp(cell - ez, ivec3(0), hi), 0).r) / vs;
-        if (length(g) > 1e-6 && !cut) n = -normalize(g);
+            voxel_value(clamp(cell + ex, ivec3(0), hi)) - voxel_value(clamp(cell - ex, ivec3(0), hi)),
+            voxel_value(clamp(cell + ey, ivec3(0), hi)) - voxel_value(clamp(cell - ey, ivec3(0), hi)),
+            voxel_value(clamp(cell + ez, ivec3(0), hi)) - voxel_value(clamp(cell - ez, ivec3(0), hi))) / vs;
+        if (length(g) > 1e-6 && !cut) n = -normalize(volume_to_world(g));
         albedo = scalar_albedo();
     } else {
         albedo = texelFetch(volume_tex, cell, 0).rgb;

@@ -3,6 +3,7 @@
 // Cube faces of voxel_raster into the G-buffer.
 #include "common.glsl"
 #define VOLUME_GBUFFER_OUT
+#define VOLUME_NO_PAGES
 #include "volume.glsl"
 
 layout(location = 0) flat in vec3 g_normal;

@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // One point per voxel with a visible face (from voxel_faces.comp); the geometry shader expands it.
 #include "common.glsl"
+#define VOLUME_NO_PAGES
 #include "volume.glsl"
 
 layout(set = 0, binding = 1, std430) readonly buffer FaceBlock { uvec2 f[]; } faces;

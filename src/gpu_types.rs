@@ -289,7 +289,9 @@ pub struct TaaPush {
 const _: () = assert!(std::mem::size_of::<TaaPush>() == 112);
 /// Push constants of the voxel passes (volume_march, volume_accum, voxel_raster, voxel_faces,
 /// volume_occupancy). Volume space: voxel `v` covers `[v, v+1]`; world (camera-relative) =
-/// `origin + v * voxel_size` (the origin is subtracted from the camera in f64 on the CPU).
+/// `origin + R * (v * voxel_size)` with `R` the world-from-volume axes (`set_axes`; the origin
+/// is subtracted from the camera in f64 on the CPU). 128 bytes: the most push constants every
+/// device has (lavapipe's limit), hence the packed clip box and rotation.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct VolumePush {
@@ -307,13 +309,70 @@ pub struct VolumePush {
     /// iso value), a: data value below which the transfer function is transparent (empty-space
     /// skipping; -1: nothing is).
     pub iso_color: [f32; 4],
-    /// xyz: clip box min corner (volume-normalised 0..1), w: data value at the window's low end.
-    pub clip_lo: [f32; 4],
-    /// xyz: clip box max corner, w: data value at the window's high end.
-    pub clip_hi: [f32; 4],
+    /// xyz: the clip box along the volume's x, y, z (volume-normalised 0..1) as two unorm16
+    /// each (low half: min, high half: max; `set_clip_box`), w: f32 bits of the third stored
+    /// component of the rotation quaternion (`set_axes`).
+    pub clip_box: [u32; 4],
+    /// x, y: data values at the window's low and high ends; z, w: the first two stored
+    /// components of the rotation quaternion (`set_axes`).
+    pub window_axes: [f32; 4],
     /// Clip plane (with VOLUME_CLIP_PLANE): normal xyz and offset w in volume-normalised
     /// coordinates; points with dot(n, p) >= w are kept.
     pub clip_plane: [f32; 4],
+}
+
+impl VolumePush {
+    /// Packs the clip box (volume-normalised, clamped to 0..1) into `clip_box.xyz`.
+    pub fn set_clip_box(&mut self, lo: [f32; 3], hi: [f32; 3]) {
+        let u = |x: f32| (x.clamp(0.0, 1.0) * 65535.0).round() as u32;
+        for k in 0..3 {
+            self.clip_box[k] = u(lo[k]) | (u(hi[k]) << 16);
+        }
+    }
+
+    /// The world-from-volume axes `r` (orthonormal columns, as `SceneVolume::rotation`; a
+    /// mirror, determinant -1, too): as a unit quaternion of `r` (with its z column negated when
+    /// mirrored: VOLUME_MIRRORED) stored as its three smallest components, the largest (made
+    /// positive) rebuilt from the unit length, its index in `dims.w >> VOLUME_QUAT_SHIFT`.
+    /// Call after the flags are set (it adds to them). volume_axes.glsl decodes it.
+    pub fn set_axes(&mut self, r: glam::Mat3) {
+        let mirrored = r.determinant() < 0.0;
+        let m = if mirrored { glam::Mat3::from_cols(r.x_axis, r.y_axis, -r.z_axis) } else { r };
+        let q = glam::Quat::from_mat3(&m).normalize().to_array();
+        let k = (0..4).max_by(|&a, &b| q[a].abs().total_cmp(&q[b].abs())).unwrap_or(3);
+        let sign = if q[k] < 0.0 { -1.0 } else { 1.0 };
+        let rest: Vec<f32> = (0..4).filter(|&i| i != k).map(|i| q[i] * sign).collect();
+        self.window_axes[2] = rest[0];
+        self.window_axes[3] = rest[1];
+        self.clip_box[3] = rest[2].to_bits();
+        self.dims[3] = (self.dims[3] & !(3 << VOLUME_QUAT_SHIFT) & !VOLUME_MIRRORED) | ((k as u32) << VOLUME_QUAT_SHIFT) | if mirrored { VOLUME_MIRRORED } else { 0 };
+    }
+
+    /// The axes `set_axes` stored, in one vec4: the three stored quaternion components and
+    /// (index of the rebuilt one + 4 when mirrored) as a float (volume_axes.glsl quat_axes).
+    pub fn packed_axes(&self) -> [f32; 4] {
+        let k = (self.dims[3] >> VOLUME_QUAT_SHIFT) & 3;
+        let m = if self.dims[3] & VOLUME_MIRRORED != 0 { 4 } else { 0 };
+        [self.window_axes[2], self.window_axes[3], f32::from_bits(self.clip_box[3]), (k + m) as f32]
+    }
+
+    /// The axes `set_axes` stored (as the shaders decode them).
+    pub fn axes(&self) -> glam::Mat3 {
+        let s = [self.window_axes[2], self.window_axes[3], f32::from_bits(self.clip_box[3])];
+        let big = (1.0 - s.iter().map(|x| x * x).sum::<f32>()).max(0.0).sqrt();
+        let k = ((self.dims[3] >> VOLUME_QUAT_SHIFT) & 3) as usize;
+        let mut q = [0.0f32; 4];
+        let mut it = s.iter();
+        for (i, c) in q.iter_mut().enumerate() {
+            *c = if i == k { big } else { *it.next().unwrap_or(&0.0) };
+        }
+        let m = glam::Mat3::from_quat(glam::Quat::from_array(q));
+        if self.dims[3] & VOLUME_MIRRORED != 0 {
+            glam::Mat3::from_cols(m.x_axis, m.y_axis, -m.z_axis)
+        } else {
+            m
+        }
+    }
 }
 
 /// Push block of `voxel_shadow.{vert,geom}`: one shadow-atlas cell's matrix and the volume's
@@ -325,6 +384,8 @@ pub struct VoxelShadowPush {
     pub origin: [f32; 4],
     pub voxel_size: [f32; 4],
     pub params: [f32; 4],
+    /// The volume's axes as `VolumePush::packed_axes`.
+    pub axes: [f32; 4],
 }
 const _: () = assert!(std::mem::size_of::<VolumePush>() == 128);
 
@@ -391,6 +452,12 @@ pub const VOLUME_SHOW_NORMALS: u32 = 2;
 pub const VOLUME_SHADING: u32 = 4;
 pub const VOLUME_PREINTEGRATED: u32 = 8;
 pub const VOLUME_CLIP_PLANE: u32 = 16;
+/// The volume is a brick atlas read through a page table (set 1 binding 3).
+pub const VOLUME_BRICKED: u32 = 32;
+/// The volume's z axis is negated after its rotation (`VolumePush::set_axes`).
+pub const VOLUME_MIRRORED: u32 = 64;
+/// `dims.w >> VOLUME_QUAT_SHIFT & 3`: which rotation quaternion component is rebuilt.
+pub const VOLUME_QUAT_SHIFT: u32 = 12;
 /// `VolumePush::dims.w >> VOLUME_MODE_SHIFT & 15`: the projection of volume_accum.
 pub const VOLUME_MODE_SHIFT: u32 = 8;
 pub const VOLUME_MODE_COMPOSITE: u32 = 0;

@@ -161,8 +161,8 @@ fn volume_push_matches() {
         ("dims", offset_of!(VolumePush, dims)),
         ("params", offset_of!(VolumePush, params)),
         ("iso_color", offset_of!(VolumePush, iso_color)),
-        ("clip_lo", offset_of!(VolumePush, clip_lo)),
-        ("clip_hi", offset_of!(VolumePush, clip_hi)),
+        ("clip_box", offset_of!(VolumePush, clip_box)),
+        ("window_axes", offset_of!(VolumePush, window_axes)),
         ("clip_plane", offset_of!(VolumePush, clip_plane)),
     ];
     for (spv, file) in [
@@ -206,6 +206,7 @@ fn voxel_shadow_push_matches() {
         ("origin", offset_of!(VoxelShadowPush, origin)),
         ("voxel_size", offset_of!(VoxelShadowPush, voxel_size)),
         ("params", offset_of!(VoxelShadowPush, params)),
+        ("axes", offset_of!(VoxelShadowPush, axes)),
     ];
     check(gen::voxel_shadow_geom::SPIRV, "voxel_shadow.geom", "VoxelShadowPush", &fields);
     let r = rspirv_reflect::Reflection::new_from_spirv(gen::voxel_shadow_geom::SPIRV).expect("reflect");
@@ -284,8 +285,8 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
         layout!(SkyPush { sun_dir, sun_color, params }),
         layout!(IblPush { params }),
         layout!(TaaPush { reproject, reproject_eye, jitter, params }),
-        layout!(VolumePush { origin, voxel_size, dims, params, iso_color, clip_lo, clip_hi, clip_plane }),
-        layout!(VoxelShadowPush { light_view_proj, origin, voxel_size, params }),
+        layout!(VolumePush { origin, voxel_size, dims, params, iso_color, clip_box, window_axes, clip_plane }),
+        layout!(VoxelShadowPush { light_view_proj, origin, voxel_size, params, axes }),
         layout!(VolumeBuildPush { dims, params, lo, hi, lists, local }),
         layout!(GpuPoint { position, color, normal }),
         layout!(PointPush { origin, proj, params }),

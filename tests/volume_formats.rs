@@ -215,7 +215,15 @@ fn spacing_fields_make_the_world_bounds_anisotropic_by_the_headers_ratio() {
             assert!((size[k] - want).abs() < 1e-9, "{name}: world size {size:?}, want {want} on axis {k}");
         }
         assert!((v.voxel_size.z / v.voxel_size.x - (physical[2] / 4.0) / (physical[0] / 8.0)).abs() < 1e-9, "{name}: {:?}", v.voxel_size);
-        assert!(v.bounds().center().length() < 1e-9, "{name}: centred, {:?}", v.bounds().center());
+        if extra.contains("space origin") {
+            // The centre of sample (0,0,0) is at the header's (10,20,30), in the world scaled
+            // as the spacing: 4 world units over the longest physical side (12).
+            let s = 4.0 / longest;
+            let first = v.origin + v.voxel_size * 0.5;
+            assert!((first - DVec3::new(10.0, 20.0, 30.0) * s).length() < 1e-9, "{name}: space origin ignored, first sample at {first:?}");
+        } else {
+            assert!(v.bounds().center().length() < 1e-9, "{name}: centred, {:?}", v.bounds().center());
+        }
         assert_eq!(v.rotation, glam::DMat3::IDENTITY);
     }
     // the header geometry itself

@@ -147,8 +147,8 @@ struct VolumePush {
     uvec4 dims;
     vec4 params;
     vec4 iso_color;
-    vec4 clip_lo;
-    vec4 clip_hi;
+    uvec4 clip_box;
+    vec4 window_axes;
     vec4 clip_plane;
 };
 // The volume build shaders' push block: the part of the volume one dispatch rebuilds (see
@@ -168,12 +168,16 @@ struct VoxelShadowPush {
     vec4 origin;
     vec4 voxel_size;
     vec4 params;
+    vec4 axes;
 };
 #define VOLUME_SCALAR 1u
 #define VOLUME_SHOW_NORMALS 2u
 #define VOLUME_SHADING 4u
 #define VOLUME_PREINTEGRATED 8u
 #define VOLUME_CLIP_PLANE 16u
+#define VOLUME_BRICKED 32u
+#define VOLUME_MIRRORED 64u
+#define VOLUME_QUAT_SHIFT 12u
 #define VOLUME_MODE_SHIFT 8u
 #define VOLUME_MODE_COMPOSITE 0u
 #define VOLUME_MODE_MIP 1u

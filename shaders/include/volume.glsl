@@ -1,11 +1,13 @@
 // Voxel volume helpers shared by volume_march, volume_accum and voxel_raster: set 1 (the volume
 // and its occupancy), the push constants, volume-space rays and the cell-skipping DDA.
-// Volume space: voxel v covers [v, v+1]; camera-relative world = origin + v * voxel_size. A ray
-// is o + d t in volume space and dir * t camera-relative (the same t), t = 1 at the near plane.
+// Volume space: voxel v covers [v, v+1]; camera-relative world = origin + R (v * voxel_size),
+// R the world-from-volume axes (volume_axes.glsl). A ray is o + d t in volume space and
+// dir * t camera-relative (the same t), t = 1 at the near plane.
 #ifndef VOLUME_GLSL
 #define VOLUME_GLSL
 #extension GL_GOOGLE_include_directive : require
 #include "gbuffer.glsl"
+#include "volume_axes.glsl"
 
 // The volume (RGBA8 sRGB colour, alpha 0 = empty; or R16 scalar 0..1), and the maximum of the
 // occupancy value over each 8^3 brick (dilated by one voxel, so trilinear samples are covered)
@@ -13,6 +15,12 @@
 layout(set = 1, binding = 0) uniform sampler3D volume_tex;
 layout(set = 1, binding = 1) uniform sampler3D brick_tex;
 layout(set = 1, binding = 2) uniform sampler3D coarse_tex;
+#ifndef VOLUME_NO_PAGES
+// A bricked volume (VOLUME_BRICKED): volume_tex is the brick atlas and this the page table,
+// one texel per PAGE^3 brick: its atlas slot (slots of PAGE_SLOT^3 texels, x fastest), or < 0
+// when the brick is not resident (nothing visible in it, or not uploaded: reads as 0).
+layout(set = 1, binding = 3) uniform sampler3D page_tex;
+#endif
 layout(push_constant) uniform VolumePushBlock { VolumePush v; } push;
 
 const int BRICK = 8;
@@ -21,8 +29,63 @@ const float BIG = 1e30;
 
 bool volume_is_scalar() { return (push.v.dims.w & VOLUME_SCALAR) != 0u; }
 
+// World-from-volume axes (orthonormal columns).
+mat3 volume_axes() { return volume_axes_of(push.v); }
+
+// A direction from the volume's axes to the world's, and back (R is orthonormal).
+vec3 volume_to_world(vec3 v) { return volume_axes() * v; }
+vec3 world_to_volume(vec3 v) { return transpose(volume_axes()) * v; }
+
+// The camera-relative ray dir * t in volume space (voxel units): origin o, direction d.
+void volume_ray(vec3 dir, out vec3 o, out vec3 d) {
+    vec3 vs = push.v.voxel_size.xyz;
+    o = world_to_volume(-push.v.origin.xyz) / vs;
+    d = world_to_volume(dir) / vs;
+}
+
+#ifndef VOLUME_NO_PAGES
+const int PAGE = 32;
+const int PAGE_SLOT = PAGE + 2;
+
+bool volume_is_bricked() { return (push.v.dims.w & VOLUME_BRICKED) != 0u; }
+
+// Atlas texel offset of the slot of brick b (volume-space brick coordinates), or false when
+// the brick is not resident.
+bool page_slot(ivec3 b, out ivec3 base) {
+    float s = texelFetch(page_tex, b, 0).r;
+    if (s < 0.0) return false;
+    int i = int(s);
+    ivec3 n = textureSize(volume_tex, 0) / PAGE_SLOT;
+    base = ivec3(i % n.x, (i / n.x) % n.y, i / (n.x * n.y)) * PAGE_SLOT;
+    return true;
+}
+
+// The scalar of voxel v (inside the volume) through the page table.
+float bricked_fetch(ivec3 v) {
+    ivec3 b = v / PAGE;
+    ivec3 base;
+    if (!page_slot(b, base)) return 0.0;
+    return texelFetch(volume_tex, base + 1 + (v - b * PAGE), 0).r;
+}
+
+// The trilinear sample at volume-space point p (clamp to edge, as the unbricked texture):
+// from the slot of the brick holding p, whose one-texel apron covers the filter's footprint.
+float bricked_sample(vec3 p) {
+    ivec3 dims = ivec3(push.v.dims.xyz);
+    vec3 q = clamp(p, vec3(0.5), vec3(dims) - 0.5);
+    ivec3 b = clamp(ivec3(floor(q / float(PAGE))), ivec3(0), (dims - 1) / PAGE);
+    ivec3 base;
+    if (!page_slot(b, base)) return 0.0;
+    vec3 a = vec3(base) + 1.0 + (q - vec3(b * PAGE));
+    return texture(volume_tex, a / vec3(textureSize(volume_tex, 0))).r;
+}
+#endif
+
 // The value occupancy is decided on: alpha (colour) or the scalar.
 float voxel_value(ivec3 v) {
+#ifndef VOLUME_NO_PAGES
+    if (volume_is_bricked()) return bricked_fetch(v);
+#endif
     vec4 t = texelFetch(volume_tex, v, 0);
     return volume_is_scalar() ? t.r : t.a;
 }
@@ -57,12 +120,12 @@ bool volume_interval(vec3 o, vec3 d, vec3 dims, out float t0, out float t1, out 
     return box_interval(o, d, vec3(0.0), dims, t0, t1, axis);
 }
 
-// The part of the ray inside the volume's clip box (push clip_lo / clip_hi, volume-normalised)
+// The part of the ray inside the volume's clip box (push clip_box, volume-normalised)
 // and on the kept side of the clip plane (dot(n, p / dims) >= w): entry axis 3 means the ray
 // enters through the plane.
 bool clipped_interval(vec3 o, vec3 d, vec3 dims, out float t0, out float t1, out int axis) {
-    vec3 lo = clamp(push.v.clip_lo.xyz, 0.0, 1.0) * dims;
-    vec3 hi = clamp(push.v.clip_hi.xyz, 0.0, 1.0) * dims;
+    vec3 lo = volume_clip_lo(push.v) * dims;
+    vec3 hi = volume_clip_hi(push.v) * dims;
     if (!box_interval(o, d, lo, hi, t0, t1, axis)) return false;
     if ((push.v.dims.w & VOLUME_CLIP_PLANE) != 0u) {
         vec3 n = push.v.clip_plane.xyz / dims;
@@ -83,9 +146,9 @@ bool clipped_interval(vec3 o, vec3 d, vec3 dims, out float t0, out float t1, out
 // `axis` (0..2: a box face, 3: the clip plane).
 vec3 entry_normal(vec3 d, int axis, vec3 dims, vec3 vs) {
     vec3 n = vec3(0.0);
-    if (axis == 3) return -normalize(push.v.clip_plane.xyz / (dims * vs));
+    if (axis == 3) return volume_to_world(-normalize(push.v.clip_plane.xyz / (dims * vs)));
     n[axis] = d[axis] > 0.0 ? -1.0 : 1.0;
-    return n;
+    return volume_to_world(n);
 }
 
 // Voxel containing the point at t on a ray, with the boundary rule of src/voxel/dda.rs: a point

@@ -82,6 +82,13 @@ pub struct BenchArgs {
     /// the first frame are printed apart from the per-frame passes.
     #[arg(long, value_parser = super::post_args::parse_gi)]
     pub gi: Option<crate::settings::GiMode>,
+    /// Volume mode: a generated SIDE³ uint16 volume (spherical shells and a core; `--large
+    /// 1024` is 2 GiB) instead of a file, streamed in bricks (`app::bench_volume::large_volume`).
+    #[arg(long, value_name = "SIDE")]
+    pub large: Option<u32>,
+    /// Volume mode: the brick atlas budget in MiB (bricked volumes).
+    #[arg(long = "brick-budget", value_name = "MIB", default_value_t = 256)]
+    pub brick_budget: u64,
     #[command(flatten)]
     pub quality_args: super::bench_quality::QualityArgs,
 }

@@ -125,6 +125,9 @@ pub struct FrameInputs<'a> {
     /// The streamed terrain and this frame's plan for its volume: its passes (uploads, shift,
     /// region rebuilds) import the volume instead of `VolumeGpu::import`.
     pub terrain: Option<(&'a TerrainStream, FramePlan)>,
+    /// This frame's brick copies of bricked volumes (volume index, plan): the `volume_stream`
+    /// pass replaces the volume's import, before every reader.
+    pub streams: Vec<(usize, super::volume_stream::StreamPlan)>,
     /// Image-based lighting: the sky changed since its persistent maps were made.
     pub ibl_recompute: bool,
     /// TAA on: this frame's camera and the previous frame's (None: no usable history).
@@ -140,7 +143,8 @@ pub fn voxel_pass_lists(all: &[&VolumeGpu], gpu: Option<usize>, s: &VoxelRenderS
     let n = all.len();
     match s.mode {
         VoxelRenderMode::Off => (vec![], vec![], vec![]),
-        VoxelRenderMode::Cubes => (vec![], vec![], (0..n).collect()),
+        // Bricked volumes have no face lists: marched (first hit) instead of drawn as cubes.
+        VoxelRenderMode::Cubes => ((0..n).filter(|&k| all[k].stream.is_some()).collect(), vec![], (0..n).filter(|&k| all[k].stream.is_none()).collect()),
         VoxelRenderMode::RayMarch => {
             let accum = |k: &usize| Some(*k) != gpu && all[*k].scalar && s.scalar.is_projection();
             ((0..n).filter(|k| !accum(k)).collect(), (0..n).filter(accum).collect(), vec![])
@@ -182,12 +186,17 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     if let Some(vp) = vp {
         all = i.volumes.volumes.iter().collect();
         let mut terrain = i.terrain;
+        let mut streams = i.streams;
         handles = all
             .iter()
             .enumerate()
-            .map(|(k, v)| match terrain.take_if(|(t, _)| t.volume_index == k) {
-                Some((t, plan)) => t.add_passes(g, plan, &vp.volume_build, v),
-                None => v.import(g),
+            .map(|(k, v)| match (terrain.take_if(|(t, _)| t.volume_index == k), streams.iter().position(|(i, _)| *i == k), v.stream.as_ref()) {
+                (Some((t, plan)), _, _) => t.add_passes(g, plan, &vp.volume_build, v),
+                (None, Some(at), Some(stream)) => {
+                    let plan = streams.swap_remove(at).1;
+                    super::passes::volume_stream::add(g, super::passes::volume_stream::VolumeStreamInputs { volume: v, stream, plan }).handles
+                }
+                _ => v.import(g),
             })
             .collect();
         for &(k, push) in &i.builds {
@@ -221,7 +230,8 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                 // Solid voxels (first hit or cubes; not accumulated ones) cast shadows too.
                 let o = frame.constants.camera_offset;
                 let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
-                for (k, &vi) in march.iter().chain(&cubes).enumerate() {
+                // (Bricked volumes have no face lists to draw.)
+                for (k, &vi) in march.iter().chain(&cubes).filter(|&&vi| all[vi].stream.is_none()).enumerate() {
                     let mut push = all[vi].raster_push(shadow_origin, &s.voxel, &tf);
                     push.voxel_size[3] = 1.0;
                     let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: None, push };

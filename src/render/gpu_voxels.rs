@@ -68,14 +68,16 @@ impl GpuVoxelSource {
         )?;
         let linear = Sampler::new(gpu, "gpu_voxels.sampler", SamplerInfo { wrap_u: vk::SamplerAddressMode::CLAMP_TO_EDGE, ..SamplerInfo::LINEAR_CLAMP })?;
         let nearest = Sampler::new(gpu, "gpu_voxels.occupancy.sampler", SamplerInfo::NEAREST_CLAMP)?;
-        let pool = DescriptorPool::new(gpu, "gpu_voxels.pool", 3, 3)?;
-        let [march_set, accum_set, raster_set] = layouts.allocate(&pool, &image, &bricks, &coarse, &linear, &nearest)?;
+        let pool = DescriptorPool::new(gpu, "gpu_voxels.pool", 3, 4)?;
+        let [march_set, accum_set, raster_set] = layouts.allocate(&pool, &image, &bricks, &coarse, None, &linear, &nearest)?;
         let f = |v: [f32; 3]| DVec3::from(v.map(f64::from));
         let render = VolumeGpu {
             name: "gpu_voxels".into(),
             dims,
             origin: f(mapping.origin),
             voxel_size: f(mapping.voxel_size),
+            rotation: glam::DMat3::IDENTITY,
+            stream: None,
             scalar: false,
             march_set,
             accum_set,

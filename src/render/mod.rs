@@ -14,7 +14,9 @@ pub mod scene_gpu;
 pub mod voxel_volume;
 pub mod terrain_plan;
 pub mod terrain_stream;
+pub mod volume_bricks;
 pub mod volume_gpu;
+pub mod volume_stream;
 pub mod volume_tf;
 pub mod shadow_setup;
 pub mod accessors;
@@ -91,6 +93,8 @@ pub struct Renderer {
     gpu_voxel_error: Option<(u32, String)>,
     /// The scene's terrain streamed into `volumes` (its last volume), when it has one.
     terrain: Option<terrain_stream::TerrainStream>,
+    /// How large scalar volumes are bricked and streamed (taken by the next `set_scene`).
+    brick_options: volume_stream::BrickOptions,
     /// Voxel cone-traced GI (settings.gi): the scene voxelization, how many frames voxelized /
     /// injected it, and the last creation error (with its resolution: not retried until the
     /// resolution or the scene changes).
@@ -195,6 +199,7 @@ impl Renderer {
             gpu_voxelize_count: 0,
             gpu_voxel_error: None,
             terrain: None,
+            brick_options: Default::default(),
             gi: None,
             gi_voxelize_count: 0,
             gi_inject_count: 0,
@@ -228,7 +233,7 @@ impl Renderer {
         match self.passes.voxel.as_ref().filter(|_| needs.voxel) {
             Some(vp) => {
                 let layouts = volume_layouts(vp);
-                self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, layouts, &settings.voxel, self.transfer_file.as_ref(), self.transfer_generation)?;
+                self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, layouts, &settings.voxel, self.transfer_file.as_ref(), self.transfer_generation, &self.brick_options)?;
                 if let Some(src) = &scene.terrain {
                     let eye = extract::camera_of(scene).position;
                     let (mut t, v) = terrain_stream::TerrainStream::new(&self.gpu, src, eye, layouts)?;
@@ -375,6 +380,17 @@ impl Renderer {
         self.transfer_generation += 1;
     }
 
+    /// How the next `set_scene` bricks large scalar volumes (budget, uploads per frame, force).
+    pub fn set_brick_options(&mut self, o: volume_stream::BrickOptions) {
+        self.brick_options = o;
+    }
+
+    /// (name, counters) of the bricked volumes: bricks visible / resident / over budget,
+    /// resident vs total bytes.
+    pub fn brick_stats(&self) -> Vec<(String, volume_stream::BrickStats)> {
+        self.volumes.brick_stats()
+    }
+
     /// Loads the post chain's files (LUT, sky images); on error nothing changes and the error
     /// names the file (a `LoadError`).
     pub fn set_post_assets(&mut self, assets: &crate::settings::PostAssets) -> anyhow::Result<()> {
@@ -494,7 +510,11 @@ impl Renderer {
         if settings.voxel.mode != crate::settings::VoxelRenderMode::Off {
             self.volumes.refresh_faces(&self.gpu, scene, &settings.voxel)?;
             self.volumes.update_transfer(&self.gpu, &settings.voxel, self.transfer_file.as_ref(), self.transfer_generation)?;
+            // Bricked volumes: residency for this camera and TF, uploads into this slot's
+            // staging buffer (free: its fence signalled).
+            self.volumes.update_streams(scene, extract::camera_of(scene).position, &settings.voxel, slot)?;
         }
+        let streams = self.volumes.take_stream_plans();
         let extent = target.extent;
         let voxelize_now = self.prepare_gpu_voxels(scene, settings)?;
         let gi_now = self.prepare_gi(scene, settings);
@@ -558,7 +578,7 @@ impl Renderer {
         let mut out = g.import("output", target);
         // The terrain's uploads and rebuilds replace its volume's import (before every reader).
         let terrain = terrain.as_ref().zip(terrain_plan);
-        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, ibl_recompute, taa, gi: gi_in };
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, streams, ibl_recompute, taa, gi: gi_in };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
@@ -616,6 +636,7 @@ impl Renderer {
             eye,
             gpu_voxels: gpu_voxels_in.filter(|(src, now)| src.voxelized || *now),
             terrain: None,
+            streams: Vec::new(),
             ibl_recompute: settings.ibl.enabled && self.ibl_key.is_none(),
             taa: settings.taa.enabled.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.taa_previous)),
             // The GI volume as it is (voxelized and injected when it holds nothing yet).

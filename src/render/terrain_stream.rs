@@ -153,7 +153,7 @@ fn window_images(gpu: &Gpu, name: &str, dims: [u32; 3], layouts: VolumeLayouts, 
     let occ = U::STORAGE | U::SAMPLED | U::TRANSFER_DST | U::TRANSFER_SRC;
     let bricks = Image::new(gpu, &format!("{name}.bricks"), ImageInfo::d3(OCCUPANCY_FORMAT, dims.map(|d| d / 8), occ))?;
     let coarse = Image::new(gpu, &format!("{name}.coarse"), ImageInfo::d3(OCCUPANCY_FORMAT, dims.map(|d| d.div_ceil(32)), occ))?;
-    let sets = layouts.allocate(pool, &image, &bricks, &coarse, &samplers[0], &samplers[1])?;
+    let sets = layouts.allocate(pool, &image, &bricks, &coarse, None, &samplers[0], &samplers[1])?;
     Ok(WindowImages { image, bricks, coarse, sets })
 }
 
@@ -206,6 +206,8 @@ impl TerrainStream {
             dims,
             origin: source.volume_origin(window),
             voxel_size: DVec3::splat(source.voxel_size),
+            rotation: glam::DMat3::IDENTITY,
+            stream: None,
             scalar: false,
             march_set,
             accum_set,
@@ -552,7 +554,7 @@ impl TerrainStream {
         }
         g.export(&faces, Access::AnyRead);
         g.export(&indirect, Access::AnyRead);
-        VolumeHandles { image, bricks, coarse, faces, indirect }
+        VolumeHandles { image, bricks, coarse, faces, indirect, pages: None }
     }
 
     /// Reads the GPU volume back (RGBA8, volume layout) after waiting for the device (tests).

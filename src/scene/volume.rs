@@ -14,6 +14,11 @@ use std::path::Path;
 pub const MAX_VOLUME_SIDE: u32 = 1024;
 /// Largest accepted voxel count (512 MiB as RGBA8).
 pub const MAX_VOLUME_VOXELS: u64 = 1 << 27;
+/// Largest side and voxel count of a scalar volume: above `MAX_VOLUME_SIDE` /
+/// `MAX_VOLUME_VOXELS` (or the device's 3D image limit) the GPU streams it in bricks
+/// (`render::volume_stream`); 2^31 voxels are 4 GiB of 16-bit samples.
+pub const MAX_SCALAR_SIDE: u32 = 16384;
+pub const MAX_SCALAR_VOXELS: u64 = 1 << 31;
 
 /// Voxel payload, x fastest, then y, then z.
 #[derive(Clone, Debug, PartialEq)]
@@ -40,18 +45,20 @@ pub struct SceneVolume {
     /// World-from-volume axes (columns: where the volume's x, y, z axes point; orthonormal),
     /// applied about `origin`: a volume point `p` (in voxels) is at
     /// `origin + rotation * (p * voxel_size)`. Identity unless a header's `space directions`
-    /// are not axis-aligned. NOTE: the GPU renderers (ray march, cubes raster) do not read it
-    /// yet and draw every volume axis-aligned; [`SceneVolume::bounds`] does honour it.
+    /// are not axis-aligned. The ray march, the projections, the cubes raster and
+    /// [`SceneVolume::bounds`] honour it; voxel shadows (the cube faces in the shadow atlas)
+    /// are still cast axis-aligned.
     pub rotation: DMat3,
 }
 
-fn check_dims(name: &str, dims: [u32; 3], len: usize) -> Result<(), String> {
-    if dims.iter().any(|&d| d == 0 || d > MAX_VOLUME_SIDE) {
-        return Err(format!("volume '{name}': size {}x{}x{} outside 1..={MAX_VOLUME_SIDE} per side", dims[0], dims[1], dims[2]));
+fn check_dims(name: &str, dims: [u32; 3], len: usize, scalar: bool) -> Result<(), String> {
+    let (max_side, max_voxels) = if scalar { (MAX_SCALAR_SIDE, MAX_SCALAR_VOXELS) } else { (MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS) };
+    if dims.iter().any(|&d| d == 0 || d > max_side) {
+        return Err(format!("volume '{name}': size {}x{}x{} outside 1..={max_side} per side", dims[0], dims[1], dims[2]));
     }
     let total = dims.iter().map(|&d| d as u64).product::<u64>();
-    if total > MAX_VOLUME_VOXELS {
-        return Err(format!("volume '{name}': {}x{}x{} = {total} voxels exceeds the limit of {MAX_VOLUME_VOXELS}", dims[0], dims[1], dims[2]));
+    if total > max_voxels {
+        return Err(format!("volume '{name}': {}x{}x{} = {total} voxels exceeds the limit of {max_voxels}", dims[0], dims[1], dims[2]));
     }
     let n = dims.iter().map(|&d| d as usize).product::<usize>();
     if n != len {
@@ -64,7 +71,7 @@ impl SceneVolume {
     /// A colour volume from any voxel storage (e.g. the CPU voxelizer's brick map).
     pub fn from_voxels(name: &str, src: &dyn VoxelRead, origin: DVec3, voxel_size: DVec3) -> Result<Self, String> {
         let dims = src.dims();
-        check_dims(name, dims, dims.iter().map(|&d| d as usize).product())?;
+        check_dims(name, dims, dims.iter().map(|&d| d as usize).product(), false)?;
         let mut data = vec![[0u8; 4]; dims.iter().map(|&d| d as usize).product()];
         src.for_each_occupied(&mut |p, v: Voxel| {
             let i = p[0] as usize + dims[0] as usize * (p[1] as usize + dims[1] as usize * p[2] as usize);
@@ -75,7 +82,7 @@ impl SceneVolume {
 
     /// A scalar volume, normalised by the grid's finite range (non-finite values become 0).
     pub fn from_density(name: &str, g: &DensityGrid, origin: DVec3, voxel_size: DVec3) -> Result<Self, String> {
-        check_dims(name, g.dims, g.data.len())?;
+        check_dims(name, g.dims, g.data.len(), true)?;
         let (lo, hi) = g.range().unwrap_or((0.0, 1.0));
         // in f64: for wide integer data (u32, i64) an f32 (v - lo) / span loses the low steps
         let (lo, hi) = (lo as f64, hi as f64);
@@ -86,6 +93,13 @@ impl SceneVolume {
             .map(|&v| if v.is_finite() { (((v as f64 - lo) / span).clamp(0.0, 1.0) * 65535.0).round() as u16 } else { 0 })
             .collect();
         Ok(Self { name: name.into(), dims: g.dims, origin, voxel_size, data: VolumeData::Scalar(data), value_range: (lo, hi), rotation: DMat3::IDENTITY })
+    }
+
+    /// A scalar volume from samples already normalised to 16-bit (`data`, x fastest) standing
+    /// for values `value_range` (for generated data too large for a `DensityGrid`).
+    pub fn from_samples(name: &str, dims: [u32; 3], data: Vec<u16>, value_range: (f64, f64), origin: DVec3, voxel_size: DVec3) -> Result<Self, String> {
+        check_dims(name, dims, data.len(), true)?;
+        Ok(Self { name: name.into(), dims, origin, voxel_size, data: VolumeData::Scalar(data), value_range, rotation: DMat3::IDENTITY })
     }
 
     /// The same volume with world-from-volume axes `rotation` (see the field).
@@ -161,7 +175,7 @@ impl SceneVolume {
             s += &format!(", values {} .. {}", self.value_range.0, self.value_range.1);
         }
         if self.rotation != DMat3::IDENTITY {
-            s += " (rotated; drawn axis-aligned)";
+            s += " (rotated)";
         }
         s
     }
@@ -207,11 +221,21 @@ pub fn place_volume(dims: [u32; 3], spacing: [f64; 3], axes: DMat3, extent: f64,
     (centre - axes * (size * 0.5), voxel)
 }
 
+/// The corner of voxel (0,0,0) of a volume whose header puts the centre of sample (0,0,0) at
+/// `space_origin` (NRRD `space origin`, header units), once `place_volume` has scaled the
+/// header's `spacing` to world voxels of `voxel` size: the header's space scaled by the same
+/// factor, so the origin moves the volume while its size stays `place_volume`'s.
+pub fn space_origin_corner(space_origin: DVec3, spacing: [f64; 3], axes: DMat3, voxel: DVec3) -> DVec3 {
+    let scale = if spacing[0] > 0.0 { voxel.x / spacing[0] } else { 1.0 };
+    space_origin * scale - axes * (voxel * 0.5)
+}
+
 /// Loads a `.vox` (MagicaVoxel, z-up: turned to y-up), a scalar volume (`.dat`, `.nrrd`,
 /// `.nhdr`) or a folder of PNG/TIFF slices as a scene holding one volume centred on the origin,
 /// about `extent` world units along its longest side. Scalar volumes keep the header's per-axis
 /// spacing (`.dat` `SliceThickness`, NRRD `spacings` / `space directions`), so an anisotropic
-/// scan keeps its proportions; non-axis-aligned `space directions` set `SceneVolume::rotation`.
+/// scan keeps its proportions; non-axis-aligned `space directions` set `SceneVolume::rotation`;
+/// an NRRD `space origin` places the volume (see [`space_origin_corner`]) instead of centring it.
 pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("volume").to_string();
@@ -236,7 +260,8 @@ pub fn load_volume_scene(path: &Path, extent: f64) -> Result<super::Scene, LoadE
             }
             "dat" | "nrrd" | "nhdr" => {
                 let (g, geo) = crate::voxel::io::raw::load_volume_with_geometry(path, MAX_VOLUME_SIDE, MAX_VOLUME_VOXELS).map_err(map_err)?;
-                let (origin, size) = place_volume(g.dims, geo.spacing, geo.axes, extent, true);
+                let (centred, size) = place_volume(g.dims, geo.spacing, geo.axes, extent, true);
+                let origin = geo.origin.map_or(centred, |o| space_origin_corner(o, geo.spacing, geo.axes, size));
                 SceneVolume::from_density(&name, &g, origin, size).map_err(|e| LoadError::unsupported(path, e))?.with_rotation(geo.axes)
             }
             _ => {
@@ -293,7 +318,7 @@ mod tests {
         assert_eq!(v.bounds().max, DVec3::new(4.0, 2.0, 2.0));
         let bad = DensityGrid { dims: [2, 2, 2], data: vec![0.0; 3] };
         assert!(SceneVolume::from_density("bad", &bad, DVec3::ZERO, DVec3::ONE).is_err());
-        let huge = DensityGrid { dims: [1024, 1024, 1024], data: Vec::new() };
+        let huge = DensityGrid { dims: [2048, 2048, 1024], data: Vec::new() };
         let e = SceneVolume::from_density("huge", &huge, DVec3::ZERO, DVec3::ONE).expect_err("too big");
         assert!(e.contains("huge") && e.contains("exceeds"), "{e}");
     }

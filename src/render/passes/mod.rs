@@ -21,6 +21,7 @@ pub mod voxelize_gpu;
 pub mod volume_accum;
 pub mod volume_build;
 pub mod volume_march;
+pub mod volume_stream;
 pub mod voxel_raster;
 pub mod voxel_shadow;
 pub mod voxel_convert;

@@ -59,6 +59,9 @@ impl VolumeAccumPass {
         }
         for (_, h, _) in &i.volumes {
             b = b.reads(&h.image, Access::Sampled).reads(&h.bricks, Access::Sampled).reads(&h.coarse, Access::Sampled);
+            if let Some(pages) = &h.pages {
+                b = b.reads(pages, Access::Sampled);
+            }
         }
         let volumes: Vec<(&'a VolumeGpu, VolumePush)> = i.volumes.iter().map(|(v, _, p)| (*v, *p)).collect();
         let pipelines = &self.pipelines;

@@ -21,12 +21,15 @@ pub struct VolumeMarchPass {
 }
 
 /// Whether the camera (at the origin of camera-relative space) is outside `v`'s box by more
-/// than `margin`: then the box's back faces cannot be clipped by the near plane.
+/// than `margin`: then the box's back faces cannot be clipped by the near plane. Decided in
+/// the volume's own (turned) axes.
 pub fn camera_outside(push: &VolumePush, margin: f32) -> bool {
+    let axes = push.axes();
+    // The eye relative to the corner, along the volume's axes.
+    let eye = axes.transpose() * -glam::Vec3::from_slice(&push.origin[..3]);
     (0..3).any(|k| {
-        let lo = push.origin[k];
-        let hi = lo + push.dims[k] as f32 * push.voxel_size[k];
-        lo > margin || hi < -margin
+        let size = push.dims[k] as f32 * push.voxel_size[k];
+        eye[k] < -margin || eye[k] > size + margin
     })
 }
 
@@ -75,6 +78,9 @@ impl VolumeMarchPass {
         // Set 1 (pooled) of each volume: the volume and its occupancy.
         for (_, h, _) in &i.volumes {
             b = b.reads(&h.image, Access::Sampled).reads(&h.bricks, Access::Sampled).reads(&h.coarse, Access::Sampled);
+            if let Some(pages) = &h.pages {
+                b = b.reads(pages, Access::Sampled);
+            }
         }
         let volumes: Vec<(&'a VolumeGpu, VolumePush)> = i.volumes.iter().map(|(v, _, p)| (*v, *p)).collect();
         b.record(move |ctx| {

@@ -55,7 +55,7 @@ impl VoxelShadowPass {
                 let args = ctx.buffer(&indirect)?;
                 for (c, view_proj) in cells.iter().enumerate() {
                     ctx.rec.set_viewport_rect(c as u32 * side, 0, side, side);
-                    let cell = VoxelShadowPush { light_view_proj: view_proj.to_cols_array_2d(), origin: push.origin, voxel_size: push.voxel_size, params: push.params };
+                    let cell = VoxelShadowPush { light_view_proj: view_proj.to_cols_array_2d(), origin: push.origin, voxel_size: push.voxel_size, params: push.params, axes: push.packed_axes() };
                     ctx.rec.push_constants(p, bytemuck::bytes_of(&cell))?;
                     match &blocks {
                         Some(b) => v.draw_face_blocks(ctx.rec, args, b),
