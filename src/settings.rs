@@ -751,9 +751,11 @@ impl ClipSettings {
     }
 }
 
-/// Colour and opacity ramps of the accumulate mode (and the colour of iso surfaces).
+/// The legacy two-colour presets of the accumulate mode's colour ramp (and iso surfaces'
+/// colour) when no colour map or transfer-function file is set; the transfer function itself
+/// is `scene::transfer::TransferFunction`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum TransferFunction {
+pub enum TfPreset {
     /// Black-body: dark red to yellow-white.
     #[default]
     Hot,
@@ -763,15 +765,15 @@ pub enum TransferFunction {
     Cool,
 }
 
-impl TransferFunction {
-    pub const ALL: [TransferFunction; 3] = [TransferFunction::Hot, TransferFunction::Grayscale, TransferFunction::Cool];
+impl TfPreset {
+    pub const ALL: [TfPreset; 3] = [TfPreset::Hot, TfPreset::Grayscale, TfPreset::Cool];
 
     /// (colour at the ramp start, colour at the ramp end), linear RGB (HDR).
     pub fn colors(self) -> ([f32; 3], [f32; 3]) {
         match self {
-            TransferFunction::Hot => ([1.2, 0.15, 0.02], [3.0, 2.6, 1.4]),
-            TransferFunction::Grayscale => ([0.2, 0.2, 0.2], [2.0, 2.0, 2.0]),
-            TransferFunction::Cool => ([0.05, 0.2, 1.2], [1.6, 2.6, 3.0]),
+            TfPreset::Hot => ([1.2, 0.15, 0.02], [3.0, 2.6, 1.4]),
+            TfPreset::Grayscale => ([0.2, 0.2, 0.2], [2.0, 2.0, 2.0]),
+            TfPreset::Cool => ([0.05, 0.2, 1.2], [1.6, 2.6, 3.0]),
         }
     }
 }
@@ -788,7 +790,7 @@ pub struct VoxelRenderSettings {
     pub step_size: f32,
     /// Scalar volumes: normalised value (0..1) of the iso surface / of a cube's occupancy.
     pub iso: f32,
-    pub transfer: TransferFunction,
+    pub transfer: TfPreset,
     /// Transfer function opacity ramp: normalised values where opacity starts and ends.
     pub ramp_start: f32,
     pub ramp_end: f32,
@@ -826,7 +828,7 @@ impl Default for VoxelRenderSettings {
             max_steps: 512,
             step_size: 0.5,
             iso: 0.25,
-            transfer: TransferFunction::Hot,
+            transfer: TfPreset::Hot,
             ramp_start: 0.05,
             ramp_end: 0.8,
             max_opacity: 0.25,

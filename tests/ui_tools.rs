@@ -299,3 +299,47 @@ fn shadow_map_voxelizer_and_volume_edit_the_settings() {
     h.run();
     assert_eq!(h.state().settings.voxel.mode, voxen::settings::VoxelRenderMode::Cubes);
 }
+
+#[test]
+fn volume_editor_drags_opacity_points_over_the_value_histogram() {
+    let mut h = harness();
+    // A scalar volume: one voxel 0, the lower half 0.25, the upper half 1 (normalised as is).
+    let g = voxen::voxel::grid::DensityGrid::from_fn([8, 8, 8], |p| if p == [0, 0, 0] { 0.0 } else if p[1] < 4 { 0.25 } else { 1.0 });
+    let v = voxen::scene::SceneVolume::from_density("ramp", &g, glam::DVec3::ZERO, glam::DVec3::ONE).expect("volume");
+    let bins = voxen::ui::tf_editor::histogram(&v).expect("scalar");
+    assert_eq!(bins.len(), voxen::ui::tf_editor::HISTOGRAM_BINS);
+    assert_eq!((bins[0], bins[32], bins[127], bins.iter().sum::<u32>()), (1, 255, 256, 512), "value histogram");
+    h.state_mut().scene.volumes.push(v);
+    open(&mut h, "Volume");
+    h.get_by_label("transfer function editor").click_accesskit();
+    h.run();
+    // The default ramp: opacity 0 at 0.05 and 1 at 0.8. Drag the first point right and up.
+    let start = h.get_by_label("opacity point 1").rect().center();
+    h.hover_at(start);
+    h.run();
+    h.drag_at(start);
+    h.run();
+    for k in 1..=4 {
+        h.hover_at(start + egui::vec2(10.0 * k as f32, -8.0 * k as f32));
+        h.run();
+    }
+    h.drop_at(start + egui::vec2(40.0, -32.0));
+    h.run();
+    let edited = |h: &Harness<'static, State>| {
+        h.state().actions.iter().rev().find_map(|a| match a {
+            UiAction::SetTransferFunction(tf) => Some(tf.clone()),
+            _ => None,
+        })
+    };
+    let tf = edited(&h).expect("the drag sent a transfer function");
+    let p = tf.opacity[0];
+    assert!(p.value > 0.07 && p.value < tf.opacity[1].value, "value not dragged right: {p:?}");
+    assert!(p.opacity > 0.15 && p.opacity < 0.4, "opacity not dragged up: {p:?}");
+    // Add a point, then remove it with a secondary click.
+    h.get_by_role_and_label(Role::Button, "add opacity point").click_accesskit();
+    h.run();
+    assert_eq!(edited(&h).expect("added").opacity.len(), 3);
+    h.get_by_label("opacity point 3").click_secondary();
+    h.run();
+    assert_eq!(edited(&h).expect("removed").opacity.len(), 2);
+}

@@ -271,7 +271,7 @@ fn hydrogen_atom_accumulates_through_the_transfer_function() {
     let glow_faint = faint.pixels().zip(off.pixels()).filter(|(p, q)| redder(p, q)).count();
     assert!(glow_faint < glow, "lower opacity, less glow: {glow_faint} vs {glow}");
     // Presets change the colour ramp: Cool is bluer than Hot.
-    let cool = RenderSettings { voxel: VoxelRenderSettings { transfer: voxen::settings::TransferFunction::Cool, ..acc }, ..Default::default() };
+    let cool = RenderSettings { voxel: VoxelRenderSettings { transfer: voxen::settings::TfPreset::Cool, ..acc }, ..Default::default() };
     let (blue, _) = render(&gpu, &scene, &cool);
     let bias = |img: &image::RgbaImage| img.pixels().map(|p| p[2] as i64 - p[0] as i64).sum::<i64>();
     assert!(bias(&blue) > bias(&img) + 1000, "Cool preset is bluer: {} vs {}", bias(&blue), bias(&img));

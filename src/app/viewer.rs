@@ -321,6 +321,12 @@ impl App {
                     }
                 }
                 UiAction::MaterialsChanged => self.materials_dirty = true,
+                UiAction::SetTransferFunction(tf) => {
+                    self.transfer = Some(tf.clone());
+                    if let Some(r) = self.running.as_mut() {
+                        r.renderer.set_transfer_function(self.transfer.clone());
+                    }
+                }
                 UiAction::RecompileShaders => {
                     if let Some(r) = self.running.as_mut() {
                         let changed = r.renderer.recompile_all_shaders();

@@ -5,6 +5,7 @@ pub mod graph_view;
 pub mod layout;
 pub mod model;
 pub mod settings_menu;
+pub mod tf_editor;
 pub mod tools;
 pub mod volume_panel;
 pub mod widgets;

@@ -22,6 +22,9 @@ pub enum UiAction {
     CaptureGraph(bool),
     /// A material's parameters changed: re-upload the material table (no scene reload).
     MaterialsChanged,
+    /// The Volume tool's transfer-function editor changed the transfer function (it replaces
+    /// a `--tf` file's or the colour map's).
+    SetTransferFunction(crate::scene::transfer::TransferFunction),
 }
 
 /// One frame's view of the engine for the tools.

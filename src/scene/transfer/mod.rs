@@ -78,7 +78,7 @@ pub fn srgb_to_linear(c: f32) -> f32 {
 }
 
 impl TransferFunction {
-    /// The two-colour ramp of the legacy presets (`settings::TransferFunction` Hot / Grayscale /
+    /// The two-colour ramp of the legacy presets (`settings::TfPreset` Hot / Grayscale /
     /// Cool): colour `lo` .. `hi` and opacity 0 .. 1 between the values `start` and `end`.
     pub fn ramp(lo: [f32; 3], hi: [f32; 3], start: f32, end: f32) -> Self {
         let end = end.max(start + 1e-4);

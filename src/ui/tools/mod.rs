@@ -64,7 +64,7 @@ impl Default for ToolBox {
             Box::new(scene::SceneTool::default()),
             Box::new(shaders::Shaders),
             Box::new(voxelizer::Voxelizer),
-            Box::new(volume::Volume),
+            Box::new(volume::Volume::default()),
             Box::new(graph::RenderGraph),
         ];
         let windows = tools.into_iter().map(|tool| ToolWindow { open: DEFAULT_OPEN.contains(&tool.name()), tool }).collect();
