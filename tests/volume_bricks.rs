@@ -196,7 +196,7 @@ fn ranges_cover_the_apron_and_pack_clamps_at_the_edges() {
     // brick z = 1 holds z 32..64 and, through the apron, 31 and 64
     let r = g.ranges[g.index([0, 0, 1])];
     let at = |z: u32| data[(z * 8 * 40) as usize];
-    assert!(r.0 <= at(31) && r.1 >= at(64), "{r:?}");
+    assert_eq!(r, (at(31), at(64)), "the range is exactly the core and its apron");
     let mut out = Vec::new();
     g.pack(&data, g.index([1, 0, 2]), &mut out);
     assert_eq!(out.len(), (SLOT * SLOT * SLOT) as usize);
@@ -236,6 +236,8 @@ fn residency_keeps_the_nearest_and_uploads_within_the_budget() {
     let p = r.plan(&g, &vis, Vec3::new(128.0, 16.0, 16.0), 8);
     assert_eq!(p.uploads.iter().map(|u| u.0).collect::<Vec<_>>(), vec![3]);
     assert_eq!(r.page[0], PAGE_MISSING, "visible but over budget");
-    assert!(atlas_slots(3375, 4096).iter().product::<u32>() >= 3375);
-    assert!(atlas_slots(10, 4096).iter().product::<u32>() >= 10);
+    // The atlas never exceeds the budget's slots and holds every brick when the budget allows.
+    assert!(atlas_slots(3413, 3413, 4096).iter().product::<u32>() <= 3413);
+    assert!(atlas_slots(130, 3413, 4096).iter().product::<u32>() >= 130);
+    assert!(atlas_slots(10, 4096, 4096).iter().product::<u32>() >= 10);
 }

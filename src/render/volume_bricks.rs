@@ -34,42 +34,31 @@ pub struct BrickGrid {
 }
 
 impl BrickGrid {
-    /// Ranges of the bricks of `data` (x fastest): the cores' min / max in one pass over the
-    /// data, then each brick's range widened by its 26 neighbours' cores (which hold its apron;
-    /// conservative: a range never misses a value a sample in the brick can reach).
+    /// Ranges of the bricks of `data` (x fastest): min / max over each brick's core and its
+    /// one-voxel apron (clamped into the volume), exactly the texels its slot holds; bricks in
+    /// parallel, reading rows.
     pub fn new(dims: [u32; 3], data: &[u16]) -> Self {
+        use rayon::prelude::*;
         let grid = dims.map(|d| d.div_ceil(PAGE));
         let n = grid.iter().map(|&g| g as usize).product::<usize>();
-        let mut core = vec![(u16::MAX, 0u16); n];
+        let mut me = Self { dims, grid, ranges: Vec::new() };
         let (dx, dy) = (dims[0] as usize, dims[1] as usize);
-        for z in 0..dims[2] as usize {
-            for y in 0..dy {
-                let row = &data[(z * dy + y) * dx..][..dx];
-                let base = ((z / PAGE as usize) * grid[1] as usize + y / PAGE as usize) * grid[0] as usize;
-                for (bx, chunk) in row.chunks(PAGE as usize).enumerate() {
-                    let (lo, hi) = chunk.iter().fold((u16::MAX, 0u16), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-                    let r = &mut core[base + bx];
-                    *r = (r.0.min(lo), r.1.max(hi));
-                }
-            }
-        }
-        let mut me = Self { dims, grid, ranges: core.clone() };
-        for i in 0..n {
-            let b = me.coords(i);
-            let mut r = core[i];
-            for dz in -1i32..=1 {
-                for dy in -1i32..=1 {
-                    for dx in -1i32..=1 {
-                        let q = [b[0] as i32 + dx, b[1] as i32 + dy, b[2] as i32 + dz];
-                        if (0..3).all(|k| q[k] >= 0 && q[k] < grid[k] as i32) {
-                            let c = core[me.index([q[0] as u32, q[1] as u32, q[2] as u32])];
-                            r = (r.0.min(c.0), r.1.max(c.1));
-                        }
+        me.ranges = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let b = me.coords(i);
+                let span = |k: usize| ((b[k] * PAGE).saturating_sub(1) as usize, ((b[k] + 1) * PAGE + 1).min(dims[k]) as usize);
+                let ((x0, x1), (y0, y1), (z0, z1)) = (span(0), span(1), span(2));
+                let mut r = (u16::MAX, 0u16);
+                for z in z0..z1 {
+                    for y in y0..y1 {
+                        let row = &data[(z * dy + y) * dx..][x0..x1];
+                        r = row.iter().fold(r, |(lo, hi), &v| (lo.min(v), hi.max(v)));
                     }
                 }
-            }
-            me.ranges[i] = r;
-        }
+                r
+            })
+            .collect();
         me
     }
 
@@ -240,13 +229,16 @@ impl Residency {
     }
 }
 
-/// Slots per axis of an atlas of about `want` slots (as cubic as possible), each side at most
-/// `max_side` texels (fewer slots when that limit binds).
-pub fn atlas_slots(want: u32, max_side: u32) -> [u32; 3] {
+/// Slots per axis of an atlas of at least `want` slots where `max_slots` allow (as cubic as
+/// possible, never more than `max_slots`), each side at most `max_side` texels.
+pub fn atlas_slots(want: u32, max_slots: u32, max_side: u32) -> [u32; 3] {
     let per_axis = (max_side / SLOT).max(1);
     let want = want.max(1);
     let x = ((want as f64).cbrt().ceil() as u32).clamp(1, per_axis);
     let y = want.div_ceil(x).min(x).max(1);
-    let z = want.div_ceil(x * y).clamp(1, per_axis);
+    let mut z = want.div_ceil(x * y).clamp(1, per_axis);
+    while z > 1 && x * y * z > max_slots.max(1) {
+        z -= 1;
+    }
     [x, y, z]
 }

@@ -4,6 +4,8 @@
 //! in the frame after an iso-value change), and one descriptor set (set 1) per voxel pipeline.
 //! Every frame imports each volume's images and buffers into its graph (`VolumeGpu::import`):
 //! images enter SHADER_READ_ONLY (builds publish them so), buffers are tracked by the executor.
+//! Large scalar volumes are streamed in bricks instead (`volume_stream`): their image is the
+//! brick atlas, their occupancy comes from the CPU and they have no face lists.
 #![deny(unsafe_code)]
 use super::passes::volume_build::VolumeBuildOutputs;
 use crate::graph::{Buffer as GraphBuffer, Graph, Handle, Image as GraphImage, ImportedBuffer, ImportedImage};

@@ -123,8 +123,8 @@ impl BrickStream {
         if grid.grid.iter().any(|&g| g > max_side) {
             return Err(GfxError::Invalid(format!("volume '{}': {:?} bricks exceed the device's maxImageDimension3D {max_side} for the page table", v.name, grid.grid)));
         }
-        let want = ((o.budget_bytes / SLOT_BYTES) as u32).clamp(1, grid.count() as u32);
-        let slot_grid = atlas_slots(want, max_side);
+        let budget = ((o.budget_bytes / SLOT_BYTES) as u32).max(1);
+        let slot_grid = atlas_slots(budget.min(grid.count() as u32), budget, max_side);
         let slots = slot_grid.iter().product::<u32>().min(grid.count() as u32);
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
         let atlas = Image::new(gpu, &format!("volume.{}.atlas", v.name), ImageInfo::d3(super::volume_gpu::SCALAR_VOLUME_FORMAT, slot_grid.map(|n| n * SLOT), usage))?;

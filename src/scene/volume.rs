@@ -45,9 +45,8 @@ pub struct SceneVolume {
     /// World-from-volume axes (columns: where the volume's x, y, z axes point; orthonormal),
     /// applied about `origin`: a volume point `p` (in voxels) is at
     /// `origin + rotation * (p * voxel_size)`. Identity unless a header's `space directions`
-    /// are not axis-aligned. The ray march, the projections, the cubes raster and
-    /// [`SceneVolume::bounds`] honour it; voxel shadows (the cube faces in the shadow atlas)
-    /// are still cast axis-aligned.
+    /// are not axis-aligned. The ray march, the projections, the cubes raster, voxel shadows
+    /// and [`SceneVolume::bounds`] honour it (a mirror, determinant -1, too).
     pub rotation: DMat3,
 }
 
