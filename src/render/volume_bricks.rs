@@ -219,14 +219,6 @@ impl Residency {
         plan.page_changed = old != self.page;
         plan
     }
-
-    pub fn resident(&self) -> usize {
-        self.slot_of.iter().filter(|s| s.is_some()).count()
-    }
-
-    pub fn slot_of(&self, brick: usize) -> Option<u32> {
-        self.slot_of[brick]
-    }
 }
 
 /// Slots per axis of an atlas of at least `want` slots where `max_slots` allow (as cubic as

@@ -194,13 +194,4 @@ impl BrickStream {
     pub fn staging(&self, slot: usize) -> &Buffer {
         &self.staging[slot]
     }
-
-    /// Whether every visible brick is resident (nothing waits for an upload or the budget).
-    pub fn complete(&self) -> bool {
-        self.stats.resident == self.stats.visible
-    }
-
-    pub fn slot_of(&self, brick: usize) -> Option<u32> {
-        self.residency.slot_of(brick)
-    }
 }
