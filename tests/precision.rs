@@ -5,7 +5,7 @@ mod common;
 use glam::{DAffine3, DVec3};
 use std::time::Instant;
 use voxen::render::headless::Headless;
-use voxen::scene::{primitives, Camera, LightKind, Material, Model, Node, Projection, Scene};
+use voxen::scene::{primitives, Camera, Material, Model, Node, Projection, Scene};
 use voxen::settings::RenderSettings;
 
 /// Two camera-facing 20000×20000 emissive (they fill the view) quads straight ahead of a camera at the origin: red at distance
@@ -113,21 +113,6 @@ fn reverse_z_resolves_1mm_at_10km() {
     assert!(pass_at.contains(&0.1), "reverse-Z does not resolve 1e4 vs 1e4+1e-3 at the default near plane 0.1 (passes at near {pass_at:?}):\n{}", report.join("\n"));
 }
 
-/// Moves everything in `s` by `off` (model base transforms, world-space lights, cameras).
-fn translate_scene(s: &mut Scene, off: DVec3) {
-    for m in &mut s.models {
-        m.base = DAffine3::from_translation(off) * m.base;
-    }
-    for l in &mut s.lights {
-        match &mut l.kind {
-            LightKind::Point { position, camera_relative: false } | LightKind::Spot { position, .. } => *position += off,
-            LightKind::Point { camera_relative: true, .. } | LightKind::Directional { .. } => {}
-        }
-    }
-    for c in &mut s.cameras {
-        c.position += off;
-    }
-}
 
 /// The demo scene moved by +1e7 on x and z renders like the one at the origin.
 #[test]
@@ -137,7 +122,7 @@ fn camera_relative_far_from_origin() {
     let s = RenderSettings::default();
     let base = voxen::scene::demo::demo_scene();
     let mut far = base.clone();
-    translate_scene(&mut far, DVec3::new(1e7, 0.0, 1e7));
+    voxen::quality::extremes::precision::translate_scene(&mut far, DVec3::new(1e7, 0.0, 1e7));
     assert!(far.bounds().min.x > 9e6, "translation did not move the geometry: {:?}", far.bounds());
     let mut h = Headless::new(&gpu, 160, 90).expect("headless");
     h.renderer.set_scene(&base, &s).expect("upload");

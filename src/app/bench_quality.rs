@@ -34,6 +34,58 @@ pub struct QualityArgs {
     /// independent renders at N and 2N spp for N = 1, 2, 4 ... up to --ref-spp (CPU only).
     #[arg(long)]
     pub convergence: bool,
+    /// Quality: instead of the sweep, run the extremes suite (issue 10 item 4; the cases of
+    /// `tests/extremes.rs`, with the real 1024³ GPU voxelization) under validation and print
+    /// each figure against its tolerance; exit 1 if any case fails. An optional NAME runs
+    /// only the cases whose name starts with it (e.g. `--extremes precision`).
+    #[arg(long, num_args = 0..=1, default_missing_value = "", value_name = "NAME", value_parser = parse_extremes)]
+    pub extremes: Option<String>,
+}
+
+fn parse_extremes(s: &str) -> Result<String, String> {
+    if crate::quality::extremes::select(s).is_empty() {
+        let names: Vec<&str> = crate::quality::extremes::CASES.iter().map(|c| c.name).collect();
+        return Err(format!("no extremes case starts with '{s}'; the cases: {}", names.join(" ")));
+    }
+    Ok(s.to_string())
+}
+
+/// `--extremes`: every selected case, its figures against their tolerances; Err if any fails.
+fn extremes(prefix: &str, q: &QualityArgs) -> anyhow::Result<()> {
+    use crate::quality::extremes as x;
+    let images = q.save_images.then(|| q.out.join("extremes"));
+    if let Some(d) = &images {
+        std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
+    }
+    let opts = x::Options { full_1024: true, images };
+    let gpu = Gpu::headless(true)?;
+    println!("extremes suite on {} (validation + synchronization validation on)", gpu.device().name());
+    let mut failed = Vec::new();
+    for case in x::select(prefix) {
+        let t = std::time::Instant::now();
+        println!("== {} ==", case.name);
+        match x::run_case(&gpu, case, &opts) {
+            Ok(outcomes) => {
+                for o in &outcomes {
+                    println!("  {}", o.line());
+                    if !o.passed() {
+                        failed.push(format!("{}: {} {}", case.name, o.case, o.metric));
+                    }
+                }
+            }
+            Err(e) => {
+                println!("  error: {e:#}");
+                failed.push(format!("{}: {e:#}", case.name));
+            }
+        }
+        println!("  ({:.1} s)", t.elapsed().as_secs_f64());
+    }
+    if failed.is_empty() {
+        println!("all extremes cases within tolerance");
+        Ok(())
+    } else {
+        anyhow::bail!("{} extremes figure(s) out of tolerance:\n{}", failed.len(), failed.join("\n"))
+    }
 }
 
 fn parse_knob(s: &str) -> Result<String, String> {
@@ -55,6 +107,9 @@ pub fn convergence(scene: &crate::scene::Scene, settings: &RenderSettings, size:
 }
 
 pub fn run(args: &BenchArgs, q: &QualityArgs) -> anyhow::Result<()> {
+    if let Some(prefix) = &q.extremes {
+        return extremes(prefix, q);
+    }
     if q.convergence {
         let base = args.quality.first().map(|&p| RenderSettings::preset(p)).unwrap_or_default();
         println!("reference convergence at {}x{} on {} CPU threads: FLIP between independent N and 2N spp renders", q.size.0, q.size.1, rayon::current_num_threads());

@@ -7,4 +7,5 @@ pub mod metrics;
 pub mod plot;
 pub mod report;
 pub mod sweep;
+pub mod extremes;
 pub mod voxel_set;

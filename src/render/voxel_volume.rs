@@ -11,6 +11,10 @@ use crate::voxel::voxelize::GridMapping;
 use crate::vk::{raw as vk, Buffer, DescriptorPool, GfxError, GfxResult, Gpu, Image, ImageInfo, MemoryLocation, Sampler, SamplerInfo};
 
 pub const VOLUME_FORMAT: vk::Format = vk::Format::R32_UINT;
+/// Usage of both volume images.
+const VOLUME_USAGE: vk::ImageUsageFlags = vk::ImageUsageFlags::from_raw(
+    vk::ImageUsageFlags::STORAGE.as_raw() | vk::ImageUsageFlags::TRANSFER_DST.as_raw() | vk::ImageUsageFlags::TRANSFER_SRC.as_raw(),
+);
 
 /// The GPU volume. Each texel of `color` / `normal` is a packed running average: rgb (or the
 /// normal mapped to 0..1) in bits 0..23, the number of triangles averaged (saturating at 255) in
@@ -31,14 +35,24 @@ impl VoxelVolume {
                 dims[0], dims[1], dims[2]
             )));
         }
+        // The per-image byte limit (lavapipe: 4 GiB - 1, so a 1024³ R32 volume, exactly 4 GiB,
+        // does not fit although each side does).
+        let bytes = dims.iter().map(|&d| d as u64).product::<u64>() * 4;
+        if let Some(limit) = gpu.max_image_resource_size(VOLUME_FORMAT, vk::ImageType::TYPE_3D, VOLUME_USAGE) {
+            if bytes > limit {
+                return Err(GfxError::Invalid(format!(
+                    "voxel resolution {}x{}x{} is not supported: its {bytes}-byte volume image exceeds the device's maxResourceSize of {limit} bytes for {VOLUME_FORMAT:?} 3D images",
+                    dims[0], dims[1], dims[2]
+                )));
+            }
+        }
         Ok(())
     }
 
     pub fn new(gpu: &Gpu, name: &str, dims: [u32; 3]) -> GfxResult<Self> {
         Self::check_dims(gpu, dims)?;
-        let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC;
-        let color = Image::new(gpu, &format!("{name}.color"), ImageInfo::d3(VOLUME_FORMAT, dims, usage))?;
-        let normal = Image::new(gpu, &format!("{name}.normal"), ImageInfo::d3(VOLUME_FORMAT, dims, usage))?;
+        let color = Image::new(gpu, &format!("{name}.color"), ImageInfo::d3(VOLUME_FORMAT, dims, VOLUME_USAGE))?;
+        let normal = Image::new(gpu, &format!("{name}.normal"), ImageInfo::d3(VOLUME_FORMAT, dims, VOLUME_USAGE))?;
         Ok(Self { dims, color, normal })
     }
 

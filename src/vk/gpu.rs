@@ -169,6 +169,17 @@ impl Gpu {
         unsafe { self.shared.instance.raw.get_physical_device_format_properties(self.shared.device.physical, format) }.optimal_tiling_features
     }
 
+    /// The largest image of `format`, `ty` and `usage` (optimal tiling) the device accepts, in
+    /// bytes (`VkImageFormatProperties::maxResourceSize`); `None` if the combination is not
+    /// supported at all.
+    pub fn max_image_resource_size(&self, format: vk::Format, ty: vk::ImageType, usage: vk::ImageUsageFlags) -> Option<u64> {
+        // SAFETY: valid physical device of this instance; plain query.
+        let props = unsafe {
+            self.shared.instance.raw.get_physical_device_image_format_properties(self.shared.device.physical, format, ty, vk::ImageTiling::OPTIMAL, usage, vk::ImageCreateFlags::empty())
+        };
+        props.ok().map(|p| p.max_resource_size)
+    }
+
     /// Every image usage `format` supports (images whose later uses are not known yet).
     pub fn supported_usage(&self, format: vk::Format) -> vk::ImageUsageFlags {
         use vk::FormatFeatureFlags as F;
