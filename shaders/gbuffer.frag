@@ -114,9 +114,13 @@ void main() {
         // frame, Schuler 2013), so any uv layout and handedness shifts the right way.
         vec3 nn = normalize(v_normal);
         if (!gl_FrontFacing) nn = -nn;
+        // Schuler's frame assumes window y up (GL); voxen's projection flips y, so gl_FragCoord
+        // y (and dFdy) runs down and the unflipped frame is -grad(u), -grad(v): without the
+        // minus the march shifted toward the viewer and showed the height field inverted
+        // (found by the reference's exact height-field hit, `reference::parallax`).
         vec3 p2 = cross(py, nn), p1 = cross(nn, px);
-        vec3 tu = p2 * gx.x + p1 * gy.x;
-        vec3 tv = p2 * gx.y + p1 * gy.y;
+        vec3 tu = -(p2 * gx.x + p1 * gy.x);
+        vec3 tv = -(p2 * gx.y + p1 * gy.y);
         float lu = length(tu), lv = length(tv);
         if (lu > 1e-20 && lv > 1e-20) {
             vec3 view = normalize(-v_position);

@@ -116,3 +116,21 @@ fn voxel_set_metric_compares_the_gpu_voxelizer_with_the_exact_one() {
     assert!(b.cpu > 2 * a.cpu, "{a:?} {b:?}");
     common::assert_clean(&gpu);
 }
+
+/// `bench quality --extremes NAME` prints each figure against its tolerance and exits 0 when
+/// all are within it; an unknown case name is bad input (exit 2) listing the cases.
+#[test]
+fn bench_quality_extremes_prints_figures_and_tolerances() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let out = voxen().args(["bench", "quality", "--extremes", "precision.near_plane"]).output().expect("run");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "stdout {stdout}\nstderr {}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("nearer quad share") && stdout.contains(">= 0.9900") && stdout.contains("all extremes cases within tolerance"), "{stdout}");
+    assert!(!stdout.contains("FAIL"), "{stdout}");
+    let bad = voxen().args(["bench", "quality", "--extremes", "nope"]).output().expect("run");
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("nope") && err.contains("precision.far_from_origin"), "{err}");
+}

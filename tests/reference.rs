@@ -197,3 +197,103 @@ fn reference_composites_accumulated_volumes_as_the_converged_integral() {
     assert!(same.mean < 0.03 && same.max < 0.15, "{same:?}");
     assert!(empty.max > 2.0 * same.max, "the volume does not matter to the comparison: {empty:?} vs {same:?}");
 }
+
+/// A 2×2 wall (quad facing +Z) with a 64×64 uv-coloured base map (red = u, green = v, so a
+/// uv shift shows as a colour change) and a tiled height map (8×8 raised tiles, 2-texel grout
+/// at depth 1), seen from 50° off its normal, lit from the front.
+fn parallax_wall() -> Scene {
+    use voxen::scene::{TextureData, TextureRef};
+    let mut s = Scene::new("parallax_wall");
+    s.textures.push(Some(TextureData::from_fn("uv", 64, 64, |x, y| [(x * 4) as u8, (y * 4) as u8, 60, 255])));
+    s.textures.push(Some(TextureData::from_fn("tiles", 64, 64, |x, y| if x % 8 < 2 || y % 8 < 2 { [0, 0, 0, 255] } else { [255, 255, 255, 255] })));
+    let mut m = Material { name: "wall".into(), base_color: [1.0; 4], roughness: 0.8, ..Default::default() };
+    m.derive_blinn_phong();
+    m.maps.base_color = Some(TextureRef::new(0, true));
+    m.maps.height = Some(TextureRef::new(1, false));
+    m.height_scale = 0.05;
+    s.materials = vec![m];
+    s.meshes = vec![primitives::quad(2.0, 2.0)];
+    s.nodes = vec![Node::new("wall", DAffine3::IDENTITY).with_meshes(vec![0])];
+    s.models = vec![Model::new("wall", vec![0])];
+    let mut sun = Light::directional("sun", Vec3::new(0.3, -0.4, -1.0), Vec3::ONE, 1.5);
+    sun.ambient = Vec3::splat(0.2);
+    s.lights = vec![sun];
+    let angle = 50f64.to_radians();
+    s.cameras = vec![Camera::look_at("main", DVec3::new(1.6 * angle.sin(), 0.0, 1.6 * angle.cos()), DVec3::ZERO, 40f32.to_radians())];
+    s
+}
+
+/// Parallax ground truth: with parallax on, the reference sees the wall's height field (it
+/// differs from the flat surface), and the engine's parallax occlusion mapping is closer to it
+/// than the flat wall, and closer with more layers (without the binary-search refinement):
+/// FLIP mean and p95. Before the
+/// cotangent-frame sign fix in `gbuffer.frag` the engine's parallax was further from this
+/// reference than the flat wall (it showed the height field inverted).
+#[test]
+fn reference_parallax_is_the_height_field_hit_and_the_error_falls_with_steps() {
+    let Some(gpu) = common::gpu() else { return };
+    let (w, h) = (160u32, 160u32);
+    let scene = parallax_wall();
+    let mut base = voxen::quality::knobs::sweep_base(&RenderSettings::default());
+    (base.ssao.enabled, base.ssao.strength, base.shadow.enabled, base.fxaa.enabled) = (false, 0.0, false, false);
+    let mut on = base;
+    on.parallax.enabled = true;
+    let flat_ref = render_simple(&scene, &base, (w, h), 16, 0).final_srgb8();
+    let par_ref = render_simple(&scene, &on, (w, h), 16, 0).final_srgb8();
+    let _ = par_ref.save(common::out_dir().join("reference_parallax_wall.png"));
+    let refs_differ = flip(&flat_ref, &par_ref).0;
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    hl.renderer.set_scene(&scene, &base).expect("scene");
+    let mut render = |name: &str, enabled: bool, layers: u32, refinement: u32| {
+        let mut s = base;
+        s.parallax = voxen::settings::ParallaxSettings { enabled, min_steps: (layers / 4).max(1), max_steps: layers, refinement_steps: refinement, ..s.parallax };
+        let img = to_rgb(&hl.render(&scene, &s, 2).expect("render"));
+        let _ = img.save(common::out_dir().join(format!("reference_parallax_wall_engine_{name}.png")));
+        flip(&par_ref, &img).0
+    };
+    let (off, four, sixty_four, refined) = (render("off", false, 32, 4), render("4", true, 4, 0), render("64", true, 64, 0), render("32r4", true, 32, 4));
+    drop(hl);
+    common::assert_clean(&gpu);
+    let f = |x: &voxen::quality::metrics::FlipStats| format!("mean {:.4} p95 {:.4}", x.mean, x.p95);
+    println!("parallax wall {w}x{h}: flat vs height-mapped reference {}; engine vs the height-mapped reference: flat {}, 4 layers {}, 64 layers {}, 32 layers + 4 refinement {}", f(&refs_differ), f(&off), f(&four), f(&sixty_four), f(&refined));
+    assert!(refs_differ.mean > 0.05, "parallax does not show in the reference: {refs_differ:?}");
+    assert!(off.mean > 2.0 * refined.mean && off.p95 > refined.p95, "the flat wall is about as close to the parallax reference as parallax mapping: {off:?} vs {refined:?}");
+    // Measured on lavapipe: 4 layers mean 0.0333 p95 0.111, 64 layers 0.0312 / 0.0997 (the
+    // secant step between the last two layers already places most hits; renders are
+    // deterministic, so the ordering is a stable check).
+    assert!(four.mean > sixty_four.mean && four.p95 > sixty_four.p95, "the error does not fall with the layer count: 4 layers {four:?}, 64 layers {sixty_four:?}");
+}
+
+/// The clip plane (and box) in the reference's accumulated-volume integral: the clipped march
+/// matches the clipped reference (FLIP mean and max), and the clipped images differ from the
+/// unclipped ones (the clip is visible and the comparison sees it).
+#[test]
+fn reference_honours_the_volume_clip_plane_and_box() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let scene = voxen::scene::load::load_scene_blocking(&assets.join("volumes/hydrogen_atom/hydrogenatom.dat")).expect("hydrogen atom");
+    let (w, h) = (96u32, 54u32);
+    let mut s = voxen::quality::knobs::sweep_base(&RenderSettings::default());
+    s.voxel.scalar = voxen::settings::ScalarMode::Accumulate;
+    let mut clipped = s;
+    // Keep the half x >= 0.5 (volume-normalised) and cut a little off the top with the box.
+    clipped.voxel.clip.plane = Some([1.0, 0.0, 0.0, 0.5]);
+    clipped.voxel.clip.box_max = [1.0, 0.85, 1.0];
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    hl.renderer.set_scene(&scene, &s).expect("scene");
+    let engine_full = to_rgb(&hl.render(&scene, &s, 2).expect("render"));
+    let engine_clip = to_rgb(&hl.render(&scene, &clipped, 2).expect("render"));
+    drop(hl);
+    common::assert_clean(&gpu);
+    let ref_full = render_simple(&scene, &s, (w, h), 2, 0).final_srgb8();
+    let ref_clip = render_simple(&scene, &clipped, (w, h), 2, 0).final_srgb8();
+    let _ = ref_clip.save(common::out_dir().join("reference_clip_plane.png"));
+    let _ = engine_clip.save(common::out_dir().join("reference_clip_plane_engine.png"));
+    let same = flip(&ref_clip, &engine_clip).0;
+    let unclipped_ref = flip(&ref_full, &engine_clip).0;
+    let effect = flip(&engine_full, &engine_clip).0;
+    println!("hydrogen clipped {w}x{h}: FLIP(clipped reference, clipped march) mean {:.4} p95 {:.4} max {:.4}; against the unclipped reference mean {:.4} max {:.4}; clipped vs unclipped march mean {:.4} max {:.4}", same.mean, same.p95, same.max, unclipped_ref.mean, unclipped_ref.max, effect.mean, effect.max);
+    assert!(effect.max > 0.3, "the clip does not show: {effect:?}");
+    assert!(same.mean < 0.03 && same.max < 0.15, "clipped reference and march disagree: {same:?}");
+    assert!(unclipped_ref.max > 2.0 * same.max && unclipped_ref.mean > 2.0 * same.mean, "the reference's clip does not matter to the comparison: {unclipped_ref:?} vs {same:?}");
+}

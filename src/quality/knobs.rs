@@ -174,6 +174,19 @@ pub const KNOBS: &[Knob] = &[
         doc: "every light per pixel or tiled light lists (exact: the error must not change)",
     },
     Knob {
+        name: "parallax.steps",
+        values: &["off", "4", "8", "16", "32", "64"],
+        apply: |s, i| {
+            s.parallax.enabled = i > 0;
+            let n = [32, 4, 8, 16, 32, 64][i];
+            (s.parallax.max_steps, s.parallax.min_steps) = (n, (n / 4).max(1));
+        },
+        passes: &["gbuffer"],
+        metric: EffectMetric::None,
+        preset: |p| q(p, [0, 2, 4, 4]),
+        doc: "parallax occlusion mapping layers at grazing view (a quarter of them at normal incidence; 4 refinement steps) against the reference's exact height-field hit (materials with a height map: the demo floor)",
+    },
+    Knob {
         name: "voxel.steps",
         values: &["8", "16", "32", "64", "512"],
         apply: |s, i| s.voxel.max_steps = [8, 16, 32, 64, 512][i],
@@ -255,6 +268,18 @@ pub const KNOBS: &[Knob] = &[
 /// static scene (before the sweep's warm-up frames end), so a sweep's medians are the per-frame
 /// tracing cost in the lighting pass; `voxen bench frame --gi vct` prints the one-off costs.
 const GI_PASSES: [&str; 3] = ["voxelize_gpu", "gi", "lighting"];
+
+/// The settings a knob's reference is rendered with, where it differs from the sweep's base:
+/// the reference models parallax only when it is on, and the `parallax.steps` values are
+/// measured against the height-mapped surface (its "off" value then shows the flat surface's
+/// error).
+pub fn reference_settings(k: &Knob, base: &RenderSettings) -> Option<RenderSettings> {
+    (k.name == "parallax.steps").then(|| {
+        let mut s = *base;
+        s.parallax.enabled = true;
+        s
+    })
+}
 
 /// Knobs named on the command line (`all` = every knob); an unknown name is an error listing them.
 pub fn select(names: &[String]) -> Result<Vec<&'static Knob>, String> {

@@ -146,10 +146,30 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
     hl.renderer.set_scene(scene, &base)?;
     let no_shadow = RenderSettings { shadow: crate::settings::ShadowSettings { enabled: false, ..base.shadow }, ..base };
     let unshadowed = hl.render(scene, &no_shadow, 2)?;
+    // The height-mapped reference (parallax on), for the parallax knob and the presets that
+    // turn parallax on; rendered only where the scene has a height-mapped material.
+    let has_height = scene.materials.iter().any(|m| m.maps.height.is_some() && m.height_scale > 0.0);
+    let mut parallax_base = base;
+    parallax_base.parallax.enabled = true;
+    let ref_parallax = if has_height {
+        let t = Instant::now();
+        let r = crate::reference::render_simple(scene, &parallax_base, o.size, o.spp, 0).final_srgb8();
+        println!("{name}: parallax reference in {:.1} s", t.elapsed().as_secs_f64());
+        if let Some(dir) = &o.images {
+            r.save(dir.join(format!("{name}.reference.parallax.png")))?;
+        }
+        Some(r)
+    } else {
+        None
+    };
     let mut rows = Vec::new();
-    let mut eval = |hl: &mut Headless, knob: &str, value: &str, presets: Vec<Quality>, s: &RenderSettings, passes: &[&str], metric: EffectMetric| -> anyhow::Result<()> {
+    let mut eval = |hl: &mut Headless, knob: &str, value: &str, presets: Vec<Quality>, s: &RenderSettings, passes: &[&str], metric: EffectMetric, parallax_ref: bool| -> anyhow::Result<()> {
         let (img, timings) = measure(hl, scene, s, o.frames)?;
-        let against = if metric == EffectMetric::IndirectError { &ref_gi_img } else { &ref_img };
+        let against = match (&ref_parallax, parallax_ref) {
+            (Some(r), true) => r,
+            _ if metric == EffectMetric::IndirectError => &ref_gi_img,
+            _ => &ref_img,
+        };
         let (stats, map) = flip(against, &to_rgb(&img));
         let effect = match metric {
             EffectMetric::None => None,
@@ -184,20 +204,22 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
             let mut s = base;
             (k.apply)(&mut s, i);
             let presets = Quality::ALL.iter().copied().filter(|&p| (k.preset)(p) == Some(i)).collect();
-            eval(&mut hl, k.name, v, presets, &s, k.passes, k.metric)?;
+            let parallax_ref = super::knobs::reference_settings(k, &base).is_some_and(|r| r.parallax.enabled);
+            eval(&mut hl, k.name, v, presets, &s, k.passes, k.metric, parallax_ref)?;
         }
     }
     for p in Quality::ALL {
         let s = sweep_base(&RenderSettings::preset(p));
-        eval(&mut hl, "preset", p.name(), vec![p], &s, &[], EffectMetric::None)?;
+        // Presets with parallax on (high, ultra) against the height-mapped reference.
+        eval(&mut hl, "preset", p.name(), vec![p], &s, &[], EffectMetric::None, s.parallax.enabled)?;
     }
-    // The presets without the two effects the reference does not model (bloom, parallax):
-    // how they compare on what it does model.
+    // The presets without bloom (the reference has none) and parallax: how they compare on
+    // the flat-surface reference.
     for p in Quality::ALL {
         let mut s = sweep_base(&RenderSettings::preset(p));
         s.bloom.enabled = false;
         s.parallax.enabled = false;
-        eval(&mut hl, "preset.modelled", p.name(), vec![p], &s, &[], EffectMetric::None)?;
+        eval(&mut hl, "preset.modelled", p.name(), vec![p], &s, &[], EffectMetric::None, false)?;
     }
     drop(hl);
     Ok((rows, reference))

@@ -124,13 +124,16 @@ impl<'s> Reference<'s> {
 
     /// The nearest surface along `o + d t` — a triangle (BVH) or a solid voxel (DDA) — and
     /// what the G-buffer would hold there.
-    fn trace(&self, o: Vec3, d: Vec3, faces: Faces, cov: &dyn Fn(usize, Vec2) -> bool) -> Option<(f32, Surface)> {
+    /// `primary`: a camera ray (the only rays the engine's parallax mapping shifts).
+    fn trace(&self, o: Vec3, d: Vec3, faces: Faces, cov: &dyn Fn(usize, Vec2) -> bool, primary: bool) -> Option<(f32, Surface)> {
         let tri = self.geo.closest(o, d, 0.0, f32::INFINITY, faces, cov);
         let limit = tri.map_or(f32::INFINITY, |h| h.t);
         if let Some(v) = self.volumes.closest(o, d, 0.0, limit) {
             return Some((v.t, voxel_surface(&v)));
         }
-        tri.map(|h| (h.t, surface(self.scene, &self.tex, &self.geo, &h, d, self.settings.gbuffer.use_materials)))
+        let p = &self.settings.parallax;
+        let parallax = if primary && p.enabled && p.scale.is_finite() { p.scale.max(0.0) } else { 0.0 };
+        tri.map(|h| (h.t, surface(self.scene, &self.tex, &self.geo, &h, d, self.settings.gbuffer.use_materials, parallax)))
     }
 
     /// No triangle and no solid voxel in `[tmin, tmax]`.
@@ -184,7 +187,7 @@ impl<'s> Reference<'s> {
         let (o, d) = self.camera_ray(Vec2::new(x as f32 + jx, y as f32 + jy));
         let cover_u = r(0);
         let cov = |tri: usize, b: Vec2| covered(self.scene, &self.tex, &self.geo, tri, b, cover_u);
-        let Some((t, surf)) = self.trace(o, d, Faces::CullBack, &cov) else {
+        let Some((t, surf)) = self.trace(o, d, Faces::CullBack, &cov, true) else {
             let (trans, added) = self.projections.composite(o, d, f32::INFINITY);
             acc.rest += trans * self.sky(d) + added;
             return;
@@ -229,7 +232,7 @@ impl<'s> Reference<'s> {
         // 1/pi cancels the pdf's), L_o = direct light (same visibility rule) + emission.
         let bd = cosine_dir(surf.n, Vec2::new(r(3), r(4)));
         if bd.dot(surf.ng) > 0.0 {
-            if let Some((t2, s2)) = self.trace(origin, bd, Faces::Both, &cov) {
+            if let Some((t2, s2)) = self.trace(origin, bd, Faces::Both, &cov, false) {
                 let p2 = origin + bd * t2;
                 let e2 = self.ray_eps(p2);
                 let o2 = p2 + s2.ng * e2;

@@ -7,6 +7,7 @@
 //! diffuse indirect light (ground truth for GI). See DESIGN-NOTES ("Reference renderer").
 //!
 //! - `geometry`: triangles + BVH (obvhs CWBVH); `surface`: the G-buffer values of a hit;
+//!   `parallax`: the exact view-ray hit of a height-mapped material (parallax ground truth);
 //! - `shade`: CPU mirror of the lighting pass and the sky; `tonemap`: of the tonemap pass;
 //! - `volumes`: the exact CPU DDA first hit on the scene's solid voxel volumes;
 //!   `volume_composite`: the converged integral of projection-mode (accumulated) volumes;
@@ -15,6 +16,7 @@
 pub mod geometry;
 pub mod integrate;
 pub mod output;
+pub mod parallax;
 pub mod shade;
 pub mod surface;
 pub mod tonemap;

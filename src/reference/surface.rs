@@ -2,7 +2,9 @@
 //! map, alpha mask/blend, normal mapping with the interpolated tangent frame, metallic-roughness
 //! → Blinn-Phong terms per pixel, specular and occlusion maps, emissive) with textures sampled
 //! bilinearly from the top mip level (the reference supersamples the pixel instead of filtering
-//! a mip chain). Parallax (height maps) is not modelled: the reference is the flat surface.
+//! a mip chain). Parallax (height maps): with `parallax > 0` the uv is shifted to where the view
+//! ray meets the height field (`super::parallax`, for primary rays; other rays see the flat
+//! surface, as the engine's shadow, AO and GI do).
 #![deny(unsafe_code)]
 use super::geometry::{Hit, SceneGeometry};
 use super::tonemap::srgb_to_linear;
@@ -60,6 +62,11 @@ impl Textures {
             size.push(ok.map(|t| (t.width, t.height)).unwrap_or((0, 0)));
         }
         Self { linear, srgb, size }
+    }
+
+    /// Width and height of texture `r` ((0, 0) when it is not loaded).
+    pub fn size(&self, r: &TextureRef) -> (u32, u32) {
+        self.size.get(r.texture).copied().unwrap_or((0, 0))
     }
 
     /// Bilinear sample at `uv` (texel centres at (i + 0.5) / size) with the sampler's wrap modes;
@@ -121,27 +128,32 @@ pub fn covered(scene: &Scene, tex: &Textures, geo: &SceneGeometry, tri: usize, b
     }
 }
 
-/// The G-buffer values at `hit` of a ray travelling along `dir`.
-pub fn surface(scene: &Scene, tex: &Textures, geo: &SceneGeometry, hit: &Hit, dir: Vec3, use_maps: bool) -> Surface {
+/// The G-buffer values at `hit` of a ray travelling along `dir`; `parallax` is the settings'
+/// parallax scale (0: off, the flat surface).
+pub fn surface(scene: &Scene, tex: &Textures, geo: &SceneGeometry, hit: &Hit, dir: Vec3, use_maps: bool, parallax: f32) -> Surface {
     let a = &geo.attrs[hit.tri];
     let (b1, b2) = (hit.bary.x, hit.bary.y);
     let b0 = 1.0 - b1 - b2;
     let default = crate::scene::Material::default();
     let m = scene.materials.get(a.material as usize).unwrap_or(&default);
-    let uv = a.uv[0] * b0 + a.uv[1] * b1 + a.uv[2] * b2;
-    let sample = |r: &Option<TextureRef>| if use_maps { r.as_ref().and_then(|r| tex.sample(r, uv)) } else { None };
     let mut ng = geo.face_normal(hit.tri).normalize_or(Vec3::Y);
     if ng.dot(dir) > 0.0 {
         ng = -ng;
-    }
-    let mut base = Vec4::from(m.base_color);
-    if let Some(t) = sample(&m.maps.base_color) {
-        base *= t;
     }
     // gl_FrontFacing: the rasterizer's facing is the geometric one; back faces flip the normal.
     let mut n = (a.normal[0] * b0 + a.normal[1] * b1 + a.normal[2] * b2).normalize_or(ng);
     if hit.back {
         n = -n;
+    }
+    let mut uv = a.uv[0] * b0 + a.uv[1] * b1 + a.uv[2] * b2;
+    let pscale = parallax * m.height_scale;
+    if let (Some(h), true) = (&m.maps.height, use_maps && pscale > 0.0) {
+        uv = super::parallax::parallax_uv(tex, h, geo, hit.tri, uv, n, -dir, pscale);
+    }
+    let sample = |r: &Option<TextureRef>| if use_maps { r.as_ref().and_then(|r| tex.sample(r, uv)) } else { None };
+    let mut base = Vec4::from(m.base_color);
+    if let Some(t) = sample(&m.maps.base_color) {
+        base *= t;
     }
     if let Some(tn) = sample(&m.maps.normal) {
         let tg = a.tangent[0] * b0 + a.tangent[1] * b1 + a.tangent[2] * b2;

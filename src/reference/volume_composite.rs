@@ -11,7 +11,7 @@
 //! field along the ray, through the transfer function. The ray ends where the pixel's primary
 //! hit is (meshes, solid voxels), as the engine's depth test. Gradient shading is the engine's
 //! (same light, terms and gradient blend); pre-integration is not a separate case: it is an
-//! approximation of this same integral. The clip box is honoured, the clip plane is not.
+//! approximation of this same integral. The clip box and the clip plane are honoured (as the march's `clipped_interval`).
 #![deny(unsafe_code)]
 use crate::gpu_types::GpuLight;
 use crate::render::passes::volume_accum::shading_light;
@@ -32,6 +32,9 @@ struct Projected<'s> {
     voxel_size: Vec3,
     rot: Mat3,
     clip: ([f32; 3], [f32; 3]),
+    /// The clip plane (n, w): kept where dot(n, p / dims) >= w (p in voxels), as the march's
+    /// `clipped_interval`.
+    plane: Option<[f32; 4]>,
 }
 
 impl Projected<'_> {
@@ -96,6 +99,7 @@ impl<'s> RefProjections<'s> {
                     voxel_size: v.voxel_size.as_vec3(),
                     rot: v.rotation.as_mat3(),
                     clip: s.clip.box_bounds(),
+                    plane: s.clip.plane.filter(|p| p.iter().all(|x| x.is_finite()) && p[..3].iter().any(|&x| x != 0.0)),
                 }),
                 VolumeData::Color(_) => None,
             })
@@ -164,6 +168,19 @@ impl<'s> RefProjections<'s> {
             let (a, b) = ((box_lo[k] - lo[k]) / ld[k], (box_hi[k] - lo[k]) / ld[k]);
             t0 = t0.max(a.min(b));
             t1 = t1.min(a.max(b));
+        }
+        if let Some(pl) = v.plane {
+            let n = Vec3::new(pl[0], pl[1], pl[2]) / dims;
+            let (f0, f1) = (n.dot(lo) - pl[3], n.dot(ld));
+            if f1 == 0.0 {
+                if f0 < 0.0 {
+                    return (0.0, Vec3::ZERO);
+                }
+            } else if f1 > 0.0 {
+                t0 = t0.max(-f0 / f1);
+            } else {
+                t1 = t1.min(-f0 / f1);
+            }
         }
         let t1 = t1.min(t_end);
         let per_t = ld.length();
