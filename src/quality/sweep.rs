@@ -210,16 +210,16 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
     }
     for p in Quality::ALL {
         let s = sweep_base(&RenderSettings::preset(p));
-        // Presets with parallax on (high, ultra) against the height-mapped reference.
-        eval(&mut hl, "preset", p.name(), vec![p], &s, &[], EffectMetric::None, s.parallax.enabled)?;
+        // Against the height-mapped reference where the scene has height maps: that is the
+        // scene's true surface, so a preset without parallax carries the flat floor's error.
+        eval(&mut hl, "preset", p.name(), vec![p], &s, &[], EffectMetric::None, true)?;
     }
-    // The presets without bloom (the reference has none) and parallax: how they compare on
-    // the flat-surface reference.
+    // The presets without bloom (the one effect the reference does not model): how they
+    // compare on what it does model.
     for p in Quality::ALL {
         let mut s = sweep_base(&RenderSettings::preset(p));
         s.bloom.enabled = false;
-        s.parallax.enabled = false;
-        eval(&mut hl, "preset.modelled", p.name(), vec![p], &s, &[], EffectMetric::None, false)?;
+        eval(&mut hl, "preset.modelled", p.name(), vec![p], &s, &[], EffectMetric::None, true)?;
     }
     drop(hl);
     Ok((rows, reference))
