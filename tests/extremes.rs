@@ -1,8 +1,9 @@
 //! The extremes suite (issue 10 item 4). The cases live in the library
 //! (`voxen::quality::extremes`), shared with `voxen bench quality --extremes`, which prints the
 //! same figures; here each case runs under validation + synchronization validation and every
-//! figure must lie within its stated tolerance, with no validation message. The 1024³ GPU
-//! voxelization runs only in the bench (8 GiB of volume images); here its device-limit path.
+//! figure must lie within its stated tolerance, with no validation message. Both voxelize the
+//! demo at 1024 along its longest side and check the limit errors; a true 1024×1024×1024 (8 GiB
+//! of volume images) is timed only by the bench, where the device's per-image limit allows it.
 //! Also: planes 1 mm apart at 10 km at several near planes in `tests/precision.rs`, the CPU
 //! DDA's axis-parallel and grazing rays in `tests/voxel_dda.rs`, NaN / fp16 overflow into
 //! bloom on a synthetic input in `tests/post_effects.rs`.

@@ -79,9 +79,9 @@ fn fmt(v: f64) -> String {
     }
 }
 
-/// Options of a run. `full_1024` runs the real 1024³ GPU voxelization (the bench); without it
-/// the case checks the device-limit error path only (the test: 8 GiB of volume images and
-/// minutes on lavapipe).
+/// Options of a run. `full_1024` (the bench) also times a true 1024×1024×1024 GPU voxelization
+/// where the device's per-image size limit allows it (8 GiB of volume images); the test checks
+/// the limit errors and the demo at 1024 along its longest side only.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
     pub full_1024: bool,
