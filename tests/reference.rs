@@ -296,4 +296,28 @@ fn reference_honours_the_volume_clip_plane_and_box() {
     assert!(effect.max > 0.3, "the clip does not show: {effect:?}");
     assert!(same.mean < 0.03 && same.max < 0.15, "clipped reference and march disagree: {same:?}");
     assert!(unclipped_ref.max > 2.0 * same.max && unclipped_ref.mean > 2.0 * same.mean, "the reference's clip does not matter to the comparison: {unclipped_ref:?} vs {same:?}");
+
+    // The same clip on the iso surface (the solid first-hit path, `reference::volumes`): the
+    // cut is flat where the ray enters through the plane or a clipped box face.
+    let (mut iso, mut iso_clip) = (s, clipped);
+    iso.voxel.scalar = voxen::settings::ScalarMode::Iso;
+    iso_clip.voxel.scalar = voxen::settings::ScalarMode::Iso;
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    hl.renderer.set_scene(&scene, &iso).expect("scene");
+    let e_full = to_rgb(&hl.render(&scene, &iso, 2).expect("render"));
+    let e_clip = to_rgb(&hl.render(&scene, &iso_clip, 2).expect("render"));
+    drop(hl);
+    common::assert_clean(&gpu);
+    let r_full = render_simple(&scene, &iso, (w, h), 4, 0).final_srgb8();
+    let r_clip = render_simple(&scene, &iso_clip, (w, h), 4, 0).final_srgb8();
+    let _ = r_clip.save(common::out_dir().join("reference_clip_iso.png"));
+    let _ = e_clip.save(common::out_dir().join("reference_clip_iso_engine.png"));
+    let (same, unclipped_ref, effect, full) = (flip(&r_clip, &e_clip).0, flip(&r_full, &e_clip).0, flip(&e_full, &e_clip).0, flip(&r_full, &e_full).0);
+    println!("hydrogen iso clipped {w}x{h}: FLIP(clipped reference, clipped march) mean {:.4} p95 {:.4} max {:.4}; against the unclipped reference mean {:.4} max {:.4}; clipped vs unclipped march mean {:.4} max {:.4}; unclipped reference vs march mean {:.4} max {:.4}", same.mean, same.p95, same.max, unclipped_ref.mean, unclipped_ref.max, effect.mean, effect.max, full.mean, full.max);
+    assert!(effect.max > 0.3, "the iso clip does not show: {effect:?}");
+    // Measured on lavapipe: clipped pair mean 0.012 / max 0.19 (the unclipped pair: 0.013 /
+    // 0.20, iso-surface edges); the unclipped reference against the clipped march max 0.93.
+    // The surface covers few pixels, so the means differ little: max is the figure.
+    assert!(same.mean < 0.03 && same.max < 0.3, "clipped iso reference and march disagree: {same:?}");
+    assert!(unclipped_ref.max > 2.0 * same.max, "the reference's iso clip does not matter to the comparison: {unclipped_ref:?} vs {same:?}");
 }

@@ -1,12 +1,13 @@
 //! The scene's voxel volumes for the reference renderer: the exact first hit of the CPU DDA
 //! (`voxel::dda::raycast`, Amanatides & Woo 1987) with the solid rule, normals and albedo of
 //! `volume_march.frag` — colour volumes: any alpha, the entry face's normal, the voxel's colour;
-//! scalar (iso) volumes: value ≥ iso, the central-difference gradient (as the shader, without
-//! its clip-face case) and the transfer function's colour at the iso value. Which volumes are
+//! scalar (iso) volumes: value ≥ iso, the central-difference gradient (the flat cut's normal
+//! where the ray enters through a clipped face, as the shader) and the transfer function's
+//! colour at the iso value; scalar volumes are clipped by the box and plane like the march. Which volumes are
 //! solid follows `frame::voxel_pass_lists`: all of them, except scalar volumes in a projection
 //! mode (accumulate, MIP, MinIP, average), which the engine composites over the lit image and the
 //! reference does not model yet. The ray march's own limit (`max_steps`) is not applied: this is
-//! the ground truth it approximates. Volume clipping is not modelled.
+//! the ground truth it approximates.
 #![deny(unsafe_code)]
 use super::tonemap::srgb_to_linear;
 use crate::render::volume_tf::{effective_tf, effective_window};
@@ -38,6 +39,18 @@ struct RefVolume<'s> {
     /// Scalar solid threshold in 16-bit units (value ≥ it), colour: alpha > 0.
     iso16: u32,
     iso_albedo: Vec3,
+    /// Scalar volumes (the ones the march clips): the kept box in voxels and the clip plane
+    /// (n, w: kept where dot(n, p / dims) >= w), as `clipped_interval` in `volume.glsl`.
+    clip: Option<Clip>,
+}
+
+#[derive(Clone, Copy)]
+struct Clip {
+    lo: Vec3,
+    hi: Vec3,
+    /// Whether the box is clipped on each axis (the march's flat-cut rule).
+    clipped: [bool; 3],
+    plane: Option<[f32; 4]>,
 }
 
 impl VoxelRead for RefVolume<'_> {
@@ -105,8 +118,61 @@ impl RefVolume<'_> {
         Ray { origin: lo.to_array(), dir: ld.to_array() }
     }
 
+    /// `[t0, t1]` of the local ray inside the clip box and on the kept side of the plane, and
+    /// the local outward normal of the cut where the ray enters through a clipped face (the
+    /// march keeps such a cut flat); `None` when the clip leaves nothing.
+    fn clipped(&self, c: &Clip, ray: &Ray, tmin: f32, tmax: f32) -> Option<(f32, f32, Option<Vec3>)> {
+        let (o, d) = (Vec3::from(ray.origin), Vec3::from(ray.dir));
+        let (mut t0, mut t1, mut cut) = (tmin, tmax, None);
+        for k in 0..3 {
+            if d[k] == 0.0 {
+                if o[k] < c.lo[k] || o[k] > c.hi[k] {
+                    return None;
+                }
+                continue;
+            }
+            let (a, b) = ((c.lo[k] - o[k]) / d[k], (c.hi[k] - o[k]) / d[k]);
+            if a.min(b) > t0 {
+                t0 = a.min(b);
+                let mut n = Vec3::ZERO;
+                n[k] = if d[k] > 0.0 { -1.0 } else { 1.0 };
+                cut = c.clipped[k].then_some(n);
+            }
+            t1 = t1.min(a.max(b));
+        }
+        if let Some(pl) = c.plane {
+            let dims = Vec3::from(self.v.dims.map(|x| x as f32));
+            let n = Vec3::new(pl[0], pl[1], pl[2]) / dims;
+            let (f0, f1) = (n.dot(o) - pl[3], n.dot(d));
+            if f1 == 0.0 {
+                if f0 < 0.0 {
+                    return None;
+                }
+            } else if f1 > 0.0 {
+                if -f0 / f1 > t0 {
+                    t0 = -f0 / f1;
+                    cut = Some(-(n / self.voxel_size).normalize_or(Vec3::Y));
+                }
+            } else {
+                t1 = t1.min(-f0 / f1);
+            }
+        }
+        (t0 <= t1).then_some((t0, t1, cut))
+    }
+
     fn hit(&self, o: Vec3, d: Vec3, tmin: f32, tmax: f32) -> Option<VoxelHit> {
-        let h = raycast(self, &self.local_ray(o, d), tmin, tmax)?;
+        let ray = self.local_ray(o, d);
+        let (t0, t1, cut) = match &self.clip {
+            Some(c) => self.clipped(c, &ray, tmin, tmax)?,
+            None => (tmin, tmax, None),
+        };
+        let h = raycast(self, &ray, t0, t1)?;
+        // Entered through a clipped face and solid right there: the flat cut, as the march.
+        if let Some(cn) = cut.filter(|_| (h.t - t0).abs() <= 1e-5 * t0.abs().max(1.0)) {
+            let n = (self.rot * cn).normalize_or(Vec3::Y);
+            let albedo = if matches!(self.v.data, VolumeData::Scalar(_)) { self.iso_albedo } else { Vec3::ONE };
+            return Some(VoxelHit { t: h.t, n, ng: n, albedo });
+        }
         let face = Vec3::new(h.normal[0] as f32, h.normal[1] as f32, h.normal[2] as f32);
         // A ray starting inside a solid voxel: facing the ray, as the shader.
         let ng = if face == Vec3::ZERO { -d.normalize_or(Vec3::Z) } else { (self.rot * face).normalize_or(Vec3::Y) };
@@ -158,6 +224,16 @@ impl<'s> RefVolumes<'s> {
                 rot: v.rotation.as_mat3(),
                 iso16: (s.iso.clamp(0.0, 1.0) * 65535.0).ceil() as u32,
                 iso_albedo,
+                clip: matches!(v.data, VolumeData::Scalar(_)).then(|| {
+                    let (lo, hi) = s.clip.box_bounds();
+                    let dims = Vec3::from(v.dims.map(|x| x as f32));
+                    Clip {
+                        lo: Vec3::from(lo) * dims,
+                        hi: Vec3::from(hi) * dims,
+                        clipped: [0, 1, 2].map(|k| lo[k] > 0.0 || hi[k] < 1.0),
+                        plane: s.clip.plane.filter(|p| p.iter().all(|x| x.is_finite()) && p[..3].iter().any(|&x| x != 0.0)),
+                    }
+                }),
             })
             .collect();
         Self { list }
@@ -180,7 +256,8 @@ impl<'s> RefVolumes<'s> {
     }
 
     pub fn unoccluded(&self, o: Vec3, d: Vec3, tmin: f32, tmax: f32) -> bool {
-        self.list.iter().all(|v| raycast(v, &v.local_ray(o, d), tmin, tmax).is_none())
+        // The clipped-away part casts nothing, as it draws nothing.
+        self.list.iter().all(|v| v.hit(o, d, tmin, tmax).is_none())
     }
 }
 
