@@ -438,3 +438,42 @@ pub struct PointShadowPush {
     pub params: [u32; 4],
 }
 const _: () = assert!(std::mem::size_of::<PointShadowPush>() == 96);
+
+/// One chunk of the meshed terrain (`terrain_mesh`): an entry of the chunk table read by the
+/// GPU cull (`terrain_cull.comp`) and the quad vertex pulling (`terrain_draw.vert`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct TerrainChunkGpu {
+    /// xyz: the chunk's first voxel (terrain voxels, z up), w: 1 = holds quads, 0 = empty slot.
+    pub min: [i32; 4],
+    /// [0]: the chunk's first quad in the quad buffer; [1..7]: quads per face (-x, +x, -y, +y,
+    /// -z, +z, stored in that order from [0]); [7] unused.
+    pub counts: [u32; 8],
+}
+const _: () = assert!(std::mem::size_of::<TerrainChunkGpu>() == 48);
+
+/// Push constants of `terrain_cull.comp`: the view frustum in eye-relative terrain voxels.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct TerrainCullPush {
+    /// Planes `n.p + d >= 0` inside (left, right, bottom, top, near), p relative to the eye.
+    pub planes: [[f32; 4]; 5],
+    /// xyz: the eye's voxel (floor), w unused.
+    pub eye: [i32; 4],
+    /// xyz: the eye's position within that voxel, w: the chunk side.
+    pub frac: [f32; 4],
+    /// x: chunk slots, y: 1 = skip face directions turned away from the eye per chunk.
+    pub params: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<TerrainCullPush>() == 128);
+
+/// Push constants of `terrain_draw.vert`: where the eye is in terrain voxels.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct TerrainDrawPush {
+    /// xyz: the eye's voxel (floor), w unused.
+    pub eye: [i32; 4],
+    /// xyz: the eye's position within that voxel, w: the voxel size (world units).
+    pub frac: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<TerrainDrawPush>() == 32);

@@ -200,4 +200,21 @@ struct PointShadowPush {
     uvec4 params;
 };
 
+// Meshed terrain (src/gpu_types.rs TerrainChunkGpu, TerrainCullPush, TerrainDrawPush).
+struct TerrainChunkGpu {
+    ivec4 min;
+    uvec4 counts_lo;
+    uvec4 counts_hi;
+};
+struct TerrainCullPush {
+    vec4 planes[5];
+    ivec4 eye;
+    vec4 frac;
+    uvec4 params;
+};
+struct TerrainDrawPush {
+    ivec4 eye;
+    vec4 frac;
+};
+
 #endif

@@ -49,6 +49,16 @@ impl Renderer {
         self.terrain.as_ref()
     }
 
+    /// The meshed terrain (`TerrainSource::meshed`), when the scene has one.
+    pub fn terrain_mesh(&self) -> Option<&super::terrain_mesh::TerrainMesh> {
+        self.terrain_mesh.as_ref()
+    }
+
+    /// Mutable access to the meshed terrain (voxel edits).
+    pub fn terrain_mesh_mut(&mut self) -> Option<&mut super::terrain_mesh::TerrainMesh> {
+        self.terrain_mesh.as_mut()
+    }
+
     /// The terrain's volume (the one it streams into).
     pub fn terrain_volume(&self) -> Option<&volume_gpu::VolumeGpu> {
         self.terrain.as_ref().and_then(|t| self.volumes.volumes.get(t.volume_index))

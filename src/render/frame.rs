@@ -69,6 +69,9 @@ pub struct VoxelPasses {
     pub voxel_shadow: Option<VoxelShadowPass>,
     pub voxelize_gpu: Option<VoxelizeGpuPass>,
     pub voxel_convert: VoxelConvertPass,
+    /// The meshed terrain's GPU cull and quad draw.
+    pub terrain_cull: super::passes::terrain_cull::TerrainCullPass,
+    pub terrain_draw: super::passes::terrain_draw::TerrainDrawPass,
     /// GI injection and mips (with the voxelizer only).
     pub gi: Option<super::passes::gi_inject::GiPasses>,
 }
@@ -125,6 +128,8 @@ pub struct FrameInputs<'a> {
     /// The streamed terrain and this frame's plan for its volume: its passes (uploads, shift,
     /// region rebuilds) import the volume instead of `VolumeGpu::import`.
     pub terrain: Option<(&'a TerrainStream, FramePlan)>,
+    /// The meshed terrain and this frame's uploads (drawn into the G-buffer after the volumes).
+    pub terrain_mesh: Option<(&'a super::terrain_mesh::TerrainMesh, Option<super::terrain_mesh::MeshPlan>)>,
     /// Image-based lighting: the sky changed since its persistent maps were made.
     pub ibl_recompute: bool,
     /// TAA on: this frame's camera and the previous frame's (None: no usable history).
@@ -166,6 +171,32 @@ fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a VoxelPasses, src: &'a GpuVoxel
     g.export(&h.image, Access::AnyRead);
     g.export(&vox.color, Access::StorageRead);
     g.export(&vox.normal, Access::StorageRead);
+}
+
+/// The meshed terrain's passes: `terrain_mesh.upload` (when chunks arrived), `terrain_cull`
+/// (the indirect arguments, for this frame's camera) and `terrain_draw` into the G-buffer.
+#[allow(clippy::too_many_arguments)]
+fn add_terrain_mesh<'a>(
+    g: &mut Graph<'a>,
+    vp: &'a VoxelPasses,
+    tm: &'a super::terrain_mesh::TerrainMesh,
+    plan: Option<super::terrain_mesh::MeshPlan>,
+    gbuffer: &mut super::passes::gbuffer::GbufferOutputs,
+    frame: &'a FrameBuffers,
+    data: &FrameData,
+    eye: glam::DVec3,
+) {
+    use super::passes::terrain_cull::{cull_push, draw_push, TerrainCullInputs};
+    use super::passes::terrain_draw::TerrainDrawInputs;
+    let mut h = tm.add_passes(g, plan);
+    let (vs, slots) = (tm.source.voxel_size, tm.slots());
+    let eye_t = tm.source.terrain_point(eye);
+    let view_proj = glam::Mat4::from_cols_array_2d(&data.constants.view_proj);
+    let push = cull_push(&view_proj, eye_t, vs, tm.source.chunk_size(), slots, true);
+    vp.terrain_cull.add(g, TerrainCullInputs { table: &h.table, indirect: &mut h.indirect, slots, push });
+    g.export(&h.indirect, Access::AnyRead);
+    let inputs = TerrainDrawInputs { gbuffer, frame, quads: &h.quads, table: &h.table, palette: &h.palette, indirect: &h.indirect, slots, push: draw_push(eye_t, vs) };
+    vp.terrain_draw.add(g, inputs);
 }
 
 /// Records the frame's passes; the result is written into `target`.
@@ -264,6 +295,10 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             let v = all[vi];
             raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel, &tf) });
         }
+    }
+    // The meshed terrain: uploads, GPU cull (indirect arguments), one multi-draw-indirect.
+    if let (Some((tm, plan)), Some(vp)) = (i.terrain_mesh, vp) {
+        add_terrain_mesh(g, vp, tm, plan, &mut gbuffer, i.buffers, i.data, i.eye);
     }
     // Point clouds into the same G-buffer (drawn with the meshes: off when the mesh pass is).
     if let (Some(scene), Some(pp)) = (i.scene.filter(|_| s.gbuffer.enabled), p.points.as_ref()) {

@@ -12,6 +12,7 @@ pub mod pipeline_cache;
 pub mod post_assets;
 pub mod scene_gpu;
 pub mod voxel_volume;
+pub mod terrain_mesh;
 pub mod terrain_plan;
 pub mod terrain_stream;
 pub mod volume_gpu;
@@ -91,6 +92,8 @@ pub struct Renderer {
     gpu_voxel_error: Option<(u32, String)>,
     /// The scene's terrain streamed into `volumes` (its last volume), when it has one.
     terrain: Option<terrain_stream::TerrainStream>,
+    /// The scene's terrain as meshed chunks (`TerrainSource::meshed`) instead.
+    terrain_mesh: Option<terrain_mesh::TerrainMesh>,
     /// Voxel cone-traced GI (settings.gi): the scene voxelization, how many frames voxelized /
     /// injected it, and the last creation error (with its resolution: not retried until the
     /// resolution or the scene changes).
@@ -136,6 +139,8 @@ fn build_voxel_passes(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<VoxelPass
         voxelize_gpu: voxelizer.then(|| passes::voxelize_gpu::VoxelizeGpuPass::new(gpu, shaders)).transpose()?,
         voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,
         gi: voxelizer.then(|| passes::gi_inject::GiPasses::new(gpu, shaders)).transpose()?,
+        terrain_cull: passes::terrain_cull::TerrainCullPass::new(gpu, shaders)?,
+        terrain_draw: passes::terrain_draw::TerrainDrawPass::new(gpu, shaders)?,
     })
 }
 
@@ -195,6 +200,7 @@ impl Renderer {
             gpu_voxelize_count: 0,
             gpu_voxel_error: None,
             terrain: None,
+            terrain_mesh: None,
             gi: None,
             gi_voxelize_count: 0,
             gi_inject_count: 0,
@@ -225,11 +231,15 @@ impl Renderer {
         self.ensure_passes(needs)?;
         let gpu_scene = SceneGpu::new(&self.gpu, scene, settings.gbuffer.use_materials, self.passes.gbuffer.material_layout())?;
         self.terrain = None;
+        self.terrain_mesh = None;
         match self.passes.voxel.as_ref().filter(|_| needs.voxel) {
             Some(vp) => {
                 let layouts = volume_layouts(vp);
                 self.volumes = volume_gpu::VolumesGpu::new(&self.gpu, scene, layouts, &settings.voxel, self.transfer_file.as_ref(), self.transfer_generation)?;
-                if let Some(src) = &scene.terrain {
+                if let Some(src) = scene.terrain.as_ref().filter(|s| s.meshed) {
+                    let eye = extract::camera_of(scene).position;
+                    self.terrain_mesh = Some(terrain_mesh::TerrainMesh::new(&self.gpu, src, eye)?);
+                } else if let Some(src) = &scene.terrain {
                     let eye = extract::camera_of(scene).position;
                     let (mut t, v) = terrain_stream::TerrainStream::new(&self.gpu, src, eye, layouts)?;
                     t.volume_index = self.volumes.volumes.len();
@@ -490,6 +500,14 @@ impl Renderer {
             }
         }
         let terrain_plan = self.terrain.as_mut().and_then(|t| t.take_plan());
+        // Meshed terrain: follow the camera, take meshed chunks within the budget.
+        let mesh_plan = match self.terrain_mesh.as_mut() {
+            Some(t) => {
+                t.update(extract::camera_of(scene).position, slot)?;
+                t.take_plan()
+            }
+            None => None,
+        };
         // Cubes and voxel shadows draw the face lists, built for one iso value.
         if settings.voxel.mode != crate::settings::VoxelRenderMode::Off {
             self.volumes.refresh_faces(&self.gpu, scene, &settings.voxel)?;
@@ -551,14 +569,14 @@ impl Renderer {
             Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key) || settings.ibl.auto_refresh,
             None => false,
         };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, gi: gi_volume, .. } = self;
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, terrain_mesh, gi: gi_volume, .. } = self;
         let gi_in = gi_volume.as_ref().zip(gi_now).map(|(volume, (voxelize, inject))| gi::GiFrameInput { volume, voxelize, inject });
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = executor.graph(extent);
         let mut out = g.import("output", target);
         // The terrain's uploads and rebuilds replace its volume's import (before every reader).
         let terrain = terrain.as_ref().zip(terrain_plan);
-        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, ibl_recompute, taa, gi: gi_in };
+        let inputs = FrameInputs { passes, buffers: &buffers[slot], data, scene: scene_gpu.as_ref(), settings, shadow_map, post, exposure, volumes, builds, eye, gpu_voxels: gpu_voxels_in, terrain, terrain_mesh: terrain_mesh.as_ref().map(|t| (t, mesh_plan)), ibl_recompute, taa, gi: gi_in };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
@@ -616,6 +634,7 @@ impl Renderer {
             eye,
             gpu_voxels: gpu_voxels_in.filter(|(src, now)| src.voxelized || *now),
             terrain: None,
+            terrain_mesh: self.terrain_mesh.as_ref().map(|t| (t, None)),
             ibl_recompute: settings.ibl.enabled && self.ibl_key.is_none(),
             taa: settings.taa.enabled.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.taa_previous)),
             // The GI volume as it is (voxelized and injected when it holds nothing yet).

@@ -31,11 +31,14 @@ pub struct TerrainSource {
     /// The window moves only when the camera's chunk is more than this many chunks (along x or
     /// z) from the window's centre; then it is re-centred.
     pub hysteresis: u32,
+    /// Drawn as meshed chunks (`render::terrain_mesh`: packed quads, GPU culling, one
+    /// multi-draw-indirect) instead of the streamed window volume (ray march or cubes).
+    pub meshed: bool,
 }
 
 impl Default for TerrainSource {
     fn default() -> Self {
-        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: 2, hysteresis: 1 }
+        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: 2, hysteresis: 1, meshed: false }
     }
 }
 

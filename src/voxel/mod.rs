@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord, clippy::type_complexity)]
 
 pub mod bricks;
+pub mod chunk_store;
 pub mod chunks;
 pub mod cli;
 pub mod dda;

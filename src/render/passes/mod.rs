@@ -16,6 +16,8 @@ pub mod shadow;
 pub mod sky;
 pub mod ssao;
 pub mod taa;
+pub mod terrain_cull;
+pub mod terrain_draw;
 pub mod tonemap;
 pub mod voxelize_gpu;
 pub mod volume_accum;

@@ -9,6 +9,7 @@ pub mod cubes;
 pub mod export;
 pub mod greedy;
 pub mod marching_cubes;
+pub mod packed;
 pub mod surface_nets;
 
 use bytemuck::{Pod, Zeroable};

@@ -1,0 +1,108 @@
+//! Meshed terrain, GPU culling (compute): one invocation per chunk slot tests the chunk's AABB
+//! against the view frustum and writes its six indirect draw commands (one per face direction,
+//! instanceCount 0 when culled or when the face direction points away from the eye for the
+//! whole chunk). `cull_chunk` is the same test on the CPU (the reference the tests compare the
+//! read-back arguments with).
+#![deny(unsafe_code)]
+use crate::gpu_types::{TerrainChunkGpu, TerrainCullPush, TerrainDrawPush};
+use crate::graph::{Buffer, Graph, Handle, PassId};
+use crate::scene::frustum::Frustum;
+use crate::shaders::gen::terrain_cull_comp as sh;
+use crate::shaders::ShaderLibrary;
+use crate::vk::{GfxResult, Gpu, PassKind, Pipeline};
+use glam::{DVec3, Mat4};
+
+pub struct TerrainCullPass {
+    pipeline: Pipeline,
+}
+
+pub struct TerrainCullInputs<'h> {
+    /// The chunk table (one `TerrainChunkGpu` per slot).
+    pub table: &'h Handle<Buffer>,
+    /// The indirect arguments (6 commands of 16 bytes per slot), overwritten.
+    pub indirect: &'h mut Handle<Buffer>,
+    pub slots: u32,
+    pub push: TerrainCullPush,
+}
+
+/// The arguments are written into `TerrainCullInputs::indirect` (its new version).
+pub struct TerrainCullOutputs;
+
+/// The eye in terrain voxels: its voxel and the position within it.
+pub fn eye_split(t: DVec3) -> ([i32; 4], [f32; 3]) {
+    let f = t.floor();
+    let i = [f.x, f.y, f.z].map(|v| v.clamp(-1e9, 1e9) as i32);
+    (
+        [i[0], i[1], i[2], 0],
+        [(t.x - f.x) as f32, (t.y - f.y) as f32, (t.z - f.z) as f32],
+    )
+}
+
+/// Push constants of the cull for a camera-relative `view_proj` and the eye at terrain point
+/// `eye_t` (terrain voxels): the frustum's planes (left, right, bottom, top, near; the far plane
+/// is infinite) taken from world (x, y, z) = (tx, tz, -ty) x `voxel_size` into eye-relative
+/// terrain voxels: n_t = voxel_size (n.x, -n.z, n.y), d unchanged.
+pub fn cull_push(view_proj: &Mat4, eye_t: DVec3, voxel_size: f64, chunk: u32, slots: u32, face_cull: bool) -> TerrainCullPush {
+    let f = Frustum::from_relative_view_proj(view_proj, DVec3::ZERO, true);
+    let mut planes = [[0.0f32; 4]; 5];
+    for (p, w) in planes.iter_mut().zip(f.planes().iter()) {
+        *p = [(w.x * voxel_size) as f32, (-w.z * voxel_size) as f32, (w.y * voxel_size) as f32, w.w as f32];
+    }
+    let (eye, frac) = eye_split(eye_t);
+    TerrainCullPush { planes, eye, frac: [frac[0], frac[1], frac[2], chunk as f32], params: [slots, face_cull as u32, 0, 0] }
+}
+
+/// The draw's push constants for the same eye.
+pub fn draw_push(eye_t: DVec3, voxel_size: f64) -> TerrainDrawPush {
+    let (eye, frac) = eye_split(eye_t);
+    TerrainDrawPush { eye, frac: [frac[0], frac[1], frac[2], voxel_size as f32] }
+}
+
+/// CPU reference of `terrain_cull.comp` for one slot: its six commands (vertexCount,
+/// instanceCount, firstVertex, firstInstance), and the smallest |plane distance| of the test
+/// (a chunk touching a plane within rounding may go either way on another processor).
+pub fn cull_chunk(p: &TerrainCullPush, slot: u32, c: &TerrainChunkGpu) -> ([[u32; 4]; 6], f32) {
+    let lo: [f32; 3] = std::array::from_fn(|a| (c.min[a] - p.eye[a]) as f32 - p.frac[a]);
+    let hi: [f32; 3] = std::array::from_fn(|a| lo[a] + p.frac[3]);
+    let mut visible = c.min[3] != 0;
+    let mut closest = f32::INFINITY;
+    for pl in &p.planes {
+        let pv: [f32; 3] = std::array::from_fn(|a| if pl[a] >= 0.0 { hi[a] } else { lo[a] });
+        let dist = pl[0] * pv[0] + pl[1] * pv[1] + pl[2] * pv[2] + pl[3];
+        closest = closest.min(dist.abs());
+        if dist < 0.0 {
+            visible = false;
+        }
+    }
+    let mut first = c.counts[0];
+    let mut out = [[0u32; 4]; 6];
+    for (f, cmd) in out.iter_mut().enumerate() {
+        let n = c.counts[1 + f];
+        let a = f / 2;
+        let toward = if f % 2 == 1 { lo[a] < 0.0 } else { hi[a] > 0.0 };
+        let draw = visible && n > 0 && (p.params[1] == 0 || toward);
+        *cmd = [n * 6, draw as u32, first * 6, slot];
+        first += n;
+    }
+    (out, closest)
+}
+
+impl TerrainCullPass {
+    pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
+        Ok(Self { pipeline: Pipeline::compute(gpu, "terrain_cull", &shaders.get(sh::FILE)?)? })
+    }
+
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: TerrainCullInputs<'_>) -> TerrainCullOutputs {
+        let (push, groups) = (i.push, i.slots.div_ceil(64));
+        g.pass(PassId::Other("terrain_cull"), PassKind::Compute)
+            .storage_read(sh::CHUNKS, i.table)
+            .storage_write(sh::DRAWS, i.indirect)
+            .record(move |ctx| {
+                ctx.bind(&self.pipeline)?;
+                ctx.rec.push_constants(&self.pipeline, bytemuck::bytes_of(&push))?;
+                ctx.rec.dispatch(groups, 1, 1);
+                Ok(())
+            });
+        TerrainCullOutputs
+    }
+}

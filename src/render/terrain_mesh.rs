@@ -1,0 +1,405 @@
+//! The streamed terrain drawn as meshes (`TerrainSource::meshed`): chunks are generated and
+//! meshed on worker threads (binary greedy quads of `MaskedChunk`s, kept in a `ChunkStore` for
+//! edits), packed at 8 bytes per quad (`voxel::mesh::packed`) and uploaded, nearest first and
+//! within the per-frame budget, into ONE quad buffer (first-fit allocations per chunk). A chunk
+//! table (one 48-byte entry per window slot, toroidal like the volume stream's face lists)
+//! says where each chunk's quads lie; `terrain_cull` (compute) turns it into the indirect
+//! arguments (6 per slot) and `terrain_draw` draws them all with one multi-draw-indirect into
+//! the G-buffer. The quad buffer, the table, the palette and the indirect arguments are graph
+//! resources (imported, tracked): the graph orders the uploads, the cull and the draw, and this
+//! frame's uploads after the previous frames' draws. Nothing here waits for the device or
+//! submits (`read_back_*` for tests do, outside the frame).
+#![deny(unsafe_code)]
+use super::terrain_plan::{Key, Layout};
+use crate::gpu_types::TerrainChunkGpu;
+use crate::graph::{Graph, Handle, ImportedBuffer, PassId};
+use crate::scene::TerrainSource;
+use crate::voxel::chunk_store::{generate_masked, ChunkStore};
+use crate::voxel::mesh::binary::{binary_quads, MaskedChunk, QuadOptions};
+use crate::voxel::mesh::greedy::Quad;
+use crate::voxel::mesh::packed::{pack_chunk, Palette};
+use crate::voxel::terrain::TerrainGenerator;
+use crate::vk::{raw as vk, Access, Buffer, GfxError, GfxResult, Gpu, MemoryLocation, PassKind, FRAMES_IN_FLIGHT};
+use crossbeam_channel::{unbounded, Receiver, Sender};
+use glam::DVec3;
+use std::collections::{HashMap, HashSet};
+
+/// Quads the buffer holds per window slot on average (8 MiB for the default 8x2x8 window).
+pub const QUADS_PER_SLOT: u64 = 8192;
+const ENTRY: u64 = std::mem::size_of::<TerrainChunkGpu>() as u64;
+
+/// Counters of the meshed stream (cumulative).
+#[derive(Clone, Debug, Default)]
+pub struct MeshStats {
+    pub chunks_meshed: u64,
+    pub chunks_uploaded: u64,
+    pub quads_uploaded: u64,
+    pub bytes_uploaded: u64,
+    pub shifts: u64,
+    /// Chunks that did not fit the quad buffer (not drawn) and colours beyond the palette.
+    pub chunks_dropped: u64,
+    pub colours_dropped: u64,
+}
+
+/// A chunk meshed on a worker.
+struct Meshed {
+    key: Key,
+    chunk: MaskedChunk,
+    quads: Vec<Quad>,
+}
+
+/// One resident chunk: its slot's quad range (`len` 0: all air / no visible face).
+#[derive(Clone, Copy, Debug)]
+struct Resident {
+    first: u64,
+    len: u64,
+}
+
+/// What `terrain_mesh.upload` copies this frame (from the frame slot's staging buffer).
+#[derive(Default)]
+pub struct MeshPlan {
+    slot: usize,
+    /// (staging offset, target 0 = quads / 1 = table / 2 = palette, target offset, bytes).
+    copies: Vec<(u64, u8, u64, u64)>,
+}
+
+/// The meshed terrain's buffers in this frame's graph.
+pub struct TerrainMeshHandles {
+    pub quads: Handle<crate::graph::Buffer>,
+    pub table: Handle<crate::graph::Buffer>,
+    pub palette: Handle<crate::graph::Buffer>,
+    pub indirect: Handle<crate::graph::Buffer>,
+}
+
+pub struct TerrainMesh {
+    pub source: TerrainSource,
+    layout: Layout,
+    pub ao: bool,
+    jobs: Option<Sender<(Key, Option<MaskedChunk>)>>,
+    results: Receiver<Meshed>,
+    workers: Vec<std::thread::JoinHandle<()>>,
+    /// Lowest chunk of the resident window.
+    window: Key,
+    /// Chunks asked of the workers, meshed ones waiting for upload, uploaded ones.
+    pending: HashSet<Key>,
+    ready: HashMap<Key, Meshed>,
+    resident: HashMap<Key, Resident>,
+    pub store: ChunkStore,
+    palette: Palette,
+    palette_uploaded: usize,
+    /// Free ranges of the quad buffer (first, len), sorted by first.
+    free: Vec<(u64, u64)>,
+    pub quads: Buffer,
+    pub table: Buffer,
+    pub palette_buffer: Buffer,
+    pub indirect: Buffer,
+    staging: Vec<Buffer>,
+    staging_bytes: u64,
+    plan: Option<MeshPlan>,
+    pub stats: MeshStats,
+}
+
+impl TerrainMesh {
+    /// Creates the buffers (nothing submitted: the host-visible table and palette start as
+    /// zeros, the quad buffer is only read where the table points) and starts the workers.
+    pub fn new(gpu: &Gpu, source: &TerrainSource, eye: DVec3) -> GfxResult<Self> {
+        source.validate(gpu.limits().max_image_dimension3_d).map_err(GfxError::Invalid)?;
+        let cs = source.chunk_size();
+        let store = ChunkStore::new(cs).ok_or_else(|| GfxError::Invalid(format!("terrain chunk size {cs}: the meshed terrain needs chunks of at most 62 voxels")))?;
+        let layout = Layout::new(source);
+        let slots = layout.slots() as u64;
+        let capacity = slots * QUADS_PER_SLOT;
+        let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST | vk::BufferUsageFlags::TRANSFER_SRC;
+        let quads = Buffer::new(gpu, "terrain_mesh.quads", capacity * 8, usage, MemoryLocation::GpuOnly)?;
+        let table = Buffer::with_data(gpu, "terrain_mesh.table", &vec![0u8; (slots * ENTRY) as usize], usage)?;
+        let palette_buffer = Buffer::with_data(gpu, "terrain_mesh.palette", &vec![0u8; Palette::MAX * 4], usage)?;
+        let indirect = Buffer::new(gpu, "terrain_mesh.indirect", slots * 6 * 16, usage | vk::BufferUsageFlags::INDIRECT_BUFFER, MemoryLocation::GpuOnly)?;
+        // Worst chunk: a checkerboard, 3 faces per voxel.
+        let worst = 3 * (cs as u64).pow(3) * 8;
+        let staging_bytes = source.budget_bytes.max(1) + worst + slots * ENTRY + Palette::MAX as u64 * 4;
+        let staging = (0..FRAMES_IN_FLIGHT)
+            .map(|i| Buffer::new(gpu, &format!("terrain_mesh.staging{i}"), staging_bytes, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu))
+            .collect::<GfxResult<Vec<_>>>()?;
+        let (jtx, jrx) = unbounded::<(Key, Option<MaskedChunk>)>();
+        let (rtx, rrx) = unbounded::<Meshed>();
+        let gen = std::sync::Arc::new(TerrainGenerator::new(source.params.clone()));
+        let ao = false;
+        let mut workers = Vec::new();
+        for i in 0..source.threads.max(1) {
+            let (jrx, rtx, gen) = (jrx.clone(), rtx.clone(), gen.clone());
+            let w = std::thread::Builder::new().name(format!("voxen-mesh-{i}")).spawn(move || {
+                while let Ok((key, given)) = jrx.recv() {
+                    let Some(chunk) = given.or_else(|| generate_masked(&gen, key)) else { continue };
+                    let mut quads = Vec::new();
+                    binary_quads(&chunk, QuadOptions { ao, merge: true }, &mut quads);
+                    if rtx.send(Meshed { key, chunk, quads }).is_err() {
+                        break;
+                    }
+                }
+            });
+            workers.push(w.map_err(|e| GfxError::Invalid(format!("terrain: cannot start the mesh workers: {e}")))?);
+        }
+        let mut me = Self {
+            source: source.clone(),
+            layout,
+            ao,
+            jobs: Some(jtx),
+            results: rrx,
+            workers,
+            window: source.window_min(eye),
+            pending: HashSet::new(),
+            ready: HashMap::new(),
+            resident: HashMap::new(),
+            store,
+            palette: Palette::default(),
+            palette_uploaded: 0,
+            free: vec![(0, capacity)],
+            quads,
+            table,
+            palette_buffer,
+            indirect,
+            staging,
+            staging_bytes,
+            plan: None,
+            stats: MeshStats::default(),
+        };
+        me.request(eye);
+        Ok(me)
+    }
+
+    pub fn slots(&self) -> u32 {
+        self.layout.slots()
+    }
+    pub fn window(&self) -> Key {
+        self.window
+    }
+    /// Every chunk of the window is uploaded (after the next frame's passes).
+    pub fn complete(&self) -> bool {
+        self.pending.is_empty() && self.ready.is_empty() && self.source.window_chunks(self.window).iter().all(|k| self.resident.contains_key(k))
+    }
+
+    fn request(&mut self, eye: DVec3) {
+        let t = self.source.terrain_point(eye) / self.source.chunk_size() as f64;
+        let mut want: Vec<Key> = self.source.window_chunks(self.window).into_iter().filter(|k| !self.resident.contains_key(k) && !self.pending.contains(k) && !self.ready.contains_key(k)).collect();
+        want.sort_by(|a, b| dist2(t, *a).total_cmp(&dist2(t, *b)));
+        if let Some(tx) = &self.jobs {
+            for k in want {
+                if tx.send((k, None)).is_ok() {
+                    self.pending.insert(k);
+                }
+            }
+        }
+    }
+
+    /// Edits world voxel `p` (terrain voxels; `key` 0 removes): the chunks whose faces change
+    /// are re-meshed on the workers from their stored masks and replace their quads when done.
+    /// Returns the touched chunks.
+    pub fn edit(&mut self, p: [i64; 3], key: u32) -> Vec<Key> {
+        let touched = self.store.set_voxel(p, key);
+        for &k in &touched {
+            if let (Some(tx), Some(c)) = (&self.jobs, self.store.get(k)) {
+                if tx.send((k, Some(c.clone()))).is_ok() {
+                    self.pending.insert(k);
+                }
+            }
+        }
+        touched
+    }
+
+    fn alloc(&mut self, n: u64) -> Option<u64> {
+        let i = self.free.iter().position(|&(_, len)| len >= n)?;
+        let (first, len) = self.free[i];
+        if len == n {
+            self.free.remove(i);
+        } else {
+            self.free[i] = (first + n, len - n);
+        }
+        Some(first)
+    }
+
+    fn release(&mut self, r: Resident) {
+        if r.len == 0 {
+            return;
+        }
+        let i = self.free.partition_point(|&(f, _)| f < r.first);
+        self.free.insert(i, (r.first, r.len));
+        // merge with the next, then the previous range
+        if i + 1 < self.free.len() && self.free[i].0 + self.free[i].1 == self.free[i + 1].0 {
+            self.free[i].1 += self.free[i + 1].1;
+            self.free.remove(i + 1);
+        }
+        if i > 0 && self.free[i - 1].0 + self.free[i - 1].1 == self.free[i].0 {
+            self.free[i - 1].1 += self.free[i].1;
+            self.free.remove(i);
+        }
+    }
+
+    /// CPU part of a frame (before it is recorded; this frame slot's staging buffer is free):
+    /// follows the camera, takes meshed chunks (nearest first, within the budget) and writes
+    /// what the upload pass copies. Returns whether the terrain changed.
+    pub fn update(&mut self, eye: DVec3, slot: usize) -> GfxResult<bool> {
+        let mut staged: Vec<u8> = Vec::new();
+        let mut plan = MeshPlan { slot, copies: Vec::new() };
+        let mut table_writes: Vec<(u32, TerrainChunkGpu)> = Vec::new();
+        // 1. The window follows the camera (with hysteresis, like the volume stream).
+        let want = self.source.window_min(eye);
+        let slack = self.source.hysteresis as i32;
+        if want[2] != self.window[2] || (0..2).any(|i| (want[i] - self.window[i]).abs() > slack) {
+            self.window = want;
+            let src = self.source.clone();
+            let gone: Vec<Key> = self.resident.keys().filter(|k| !src.in_window(want, **k)).copied().collect();
+            for k in gone {
+                if let Some(r) = self.resident.remove(&k) {
+                    self.release(r);
+                }
+                self.store.remove(k);
+                table_writes.push((self.layout.slot(k), TerrainChunkGpu::default()));
+            }
+            self.ready.retain(|k, _| src.in_window(want, *k));
+            self.pending.retain(|k| src.in_window(want, *k));
+            self.stats.shifts += 1;
+            self.request(eye);
+        }
+        // 2. Meshed chunks arrive (stale ones are dropped).
+        while let Ok(m) = self.results.try_recv() {
+            if self.pending.remove(&m.key) && self.source.in_window(self.window, m.key) {
+                self.stats.chunks_meshed += 1;
+                self.ready.insert(m.key, m);
+            }
+        }
+        // 3. Uploads, nearest first, within the budget (at least one chunk per frame).
+        let t = self.source.terrain_point(eye) / self.source.chunk_size() as f64;
+        let mut order: Vec<Key> = self.ready.keys().copied().collect();
+        order.sort_by(|a, b| dist2(t, *a).total_cmp(&dist2(t, *b)));
+        let mut bytes = 0u64;
+        for k in order {
+            let n = self.ready[&k].quads.len() as u64;
+            if bytes > 0 && bytes + n * 8 > self.source.budget_bytes {
+                break;
+            }
+            let Some(m) = self.ready.remove(&k) else { continue };
+            let (packed, missing) = pack_chunk(&m.quads, &mut self.palette);
+            self.stats.colours_dropped += missing as u64;
+            if let Some(old) = self.resident.remove(&k) {
+                self.release(old);
+            }
+            let first = if n == 0 { Some(0) } else { self.alloc(n) };
+            let Some(first) = first else {
+                self.stats.chunks_dropped += 1;
+                self.resident.insert(k, Resident { first: 0, len: 0 });
+                table_writes.push((self.layout.slot(k), TerrainChunkGpu::default()));
+                continue;
+            };
+            let cs = self.source.chunk_size() as i32;
+            let mut e = TerrainChunkGpu { min: [k[0] * cs, k[1] * cs, k[2] * cs, (n > 0) as i32], counts: [first as u32, 0, 0, 0, 0, 0, 0, 0] };
+            e.counts[1..7].copy_from_slice(&packed.face_counts);
+            if n > 0 {
+                plan.copies.push((staged.len() as u64, 0, first * 8, n * 8));
+                staged.extend_from_slice(bytemuck::cast_slice(&packed.quads));
+            }
+            table_writes.push((self.layout.slot(k), e));
+            self.resident.insert(k, Resident { first, len: n });
+            self.store.insert(k, m.chunk);
+            bytes += n * 8;
+            self.stats.chunks_uploaded += 1;
+            self.stats.quads_uploaded += n;
+        }
+        // 4. Table entries (the last write of a slot wins: copies run in order) and new colours.
+        for (s, e) in &table_writes {
+            plan.copies.push((staged.len() as u64, 1, *s as u64 * ENTRY, ENTRY));
+            staged.extend_from_slice(bytemuck::bytes_of(e));
+        }
+        if self.palette.keys.len() > self.palette_uploaded {
+            let new = &self.palette.keys[self.palette_uploaded..];
+            plan.copies.push((staged.len() as u64, 2, self.palette_uploaded as u64 * 4, new.len() as u64 * 4));
+            staged.extend_from_slice(bytemuck::cast_slice(new));
+            self.palette_uploaded = self.palette.keys.len();
+        }
+        if staged.len() as u64 > self.staging_bytes {
+            return Err(GfxError::Invalid(format!("terrain_mesh: {} staged bytes exceed the staging buffer ({})", staged.len(), self.staging_bytes)));
+        }
+        let changed = !plan.copies.is_empty();
+        if changed {
+            self.staging[slot].write(0, &staged)?;
+            self.stats.bytes_uploaded += staged.len() as u64;
+            self.plan = Some(plan);
+        }
+        Ok(changed)
+    }
+
+    /// This frame's uploads (from `update` until the frame is recorded).
+    pub fn take_plan(&mut self) -> Option<MeshPlan> {
+        self.plan.take()
+    }
+
+    /// Imports the buffers into `g` and declares this frame's uploads (`terrain_mesh.upload`);
+    /// the buffers are exported readable (the next frames draw what this one uploaded).
+    pub fn add_passes<'a>(&'a self, g: &mut Graph<'a>, plan: Option<MeshPlan>) -> TerrainMeshHandles {
+        let mut h = TerrainMeshHandles {
+            quads: g.import_buffer("terrain_mesh.quads", ImportedBuffer::owned(&self.quads)),
+            table: g.import_buffer("terrain_mesh.table", ImportedBuffer::owned(&self.table)),
+            palette: g.import_buffer("terrain_mesh.palette", ImportedBuffer::owned(&self.palette_buffer)),
+            indirect: g.import_buffer("terrain_mesh.indirect", ImportedBuffer::owned(&self.indirect)),
+        };
+        if let Some(plan) = plan.filter(|p| !p.copies.is_empty()) {
+            let staging = &self.staging[plan.slot];
+            let src = g.import_buffer("terrain_mesh.staging", ImportedBuffer::with_state(staging, vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_WRITE));
+            let (q, t, p) = (h.quads.clone(), h.table.clone(), h.palette.clone());
+            let copies = plan.copies;
+            g.pass(PassId::Other("terrain_mesh.upload"), PassKind::Transfer)
+                .transfer_src(&src)
+                .transfer_dst_keep(&mut h.quads)
+                .transfer_dst_keep(&mut h.table)
+                .transfer_dst_keep(&mut h.palette)
+                .record(move |ctx| {
+                    let s = ctx.buffer(&src)?;
+                    let dst = [ctx.buffer(&q)?, ctx.buffer(&t)?, ctx.buffer(&p)?];
+                    for (so, which, dof, size) in &copies {
+                        ctx.rec.copy_buffer(s, dst[*which as usize], *so, *dof, *size);
+                    }
+                    Ok(())
+                });
+            for b in [&h.quads, &h.table, &h.palette] {
+                g.export(b, Access::AnyRead);
+            }
+        }
+        h
+    }
+
+    /// The chunk table as the GPU holds it, slot by slot (tests).
+    pub fn read_back_table(&self, gpu: &Gpu) -> GfxResult<Vec<TerrainChunkGpu>> {
+        Ok(bytemuck::cast_slice(&gpu.read_back_buffer(&self.table)?).to_vec())
+    }
+    /// The indirect arguments of the last frame's cull, (vertexCount, instanceCount,
+    /// firstVertex, firstInstance) per slot and face (tests).
+    pub fn read_back_indirect(&self, gpu: &Gpu) -> GfxResult<Vec<[u32; 4]>> {
+        Ok(bytemuck::cast_slice(&gpu.read_back_buffer(&self.indirect)?).to_vec())
+    }
+    /// The packed quads of resident chunk `k` read back, with the chunk's table entry (tests).
+    pub fn read_back_chunk(&self, gpu: &Gpu, k: Key) -> GfxResult<Option<(TerrainChunkGpu, Vec<[u32; 2]>)>> {
+        let Some(r) = self.resident.get(&k) else { return Ok(None) };
+        let table = self.read_back_table(gpu)?;
+        let e = table[self.layout.slot(k) as usize];
+        let all: Vec<[u32; 2]> = bytemuck::cast_slice(&gpu.read_back_buffer(&self.quads)?).to_vec();
+        Ok(Some((e, all[r.first as usize..(r.first + r.len) as usize].to_vec())))
+    }
+    /// The palette's colour keys (index -> RGBA8 key).
+    pub fn palette(&self) -> &[u32] {
+        &self.palette.keys
+    }
+}
+
+impl Drop for TerrainMesh {
+    fn drop(&mut self) {
+        self.jobs = None;
+        while self.results.try_recv().is_ok() {}
+        for w in self.workers.drain(..) {
+            let _ = w.join();
+        }
+    }
+}
+
+fn dist2(t: DVec3, k: Key) -> f64 {
+    let c = DVec3::new(k[0] as f64 + 0.5, k[1] as f64 + 0.5, k[2] as f64 + 0.5);
+    (c - t).length_squared()
+}

@@ -1,0 +1,185 @@
+//! The meshed terrain (`TerrainSource::meshed`, `render::terrain_mesh`): the GPU-culled
+//! indirect arguments equal the CPU cull (`terrain_cull::cull_chunk`) for several cameras; the
+//! packed quads read back from the GPU cover every exposed face of the voxel set exactly once
+//! (and nothing else); the lit meshed render equals the ray-marched render of the same voxels
+//! (FLIP p99 / max) and is a golden that differs from the empty background. Everything under
+//! validation + synchronization validation.
+mod common;
+use glam::DVec3;
+use voxen::render::headless::Headless;
+use voxen::render::passes::terrain_cull::{cull_chunk, cull_push};
+use voxen::scene::{Camera, Scene, TerrainSource};
+use voxen::settings::RenderSettings;
+use voxen::voxel::mesh::packed::unpack_quad;
+use voxen::voxel::terrain::TerrainParams;
+
+const W: u32 = 160;
+const H: u32 = 90;
+
+/// A small terrain: 4x2x4 chunks of 16 voxels (64x32x64), meshed or not.
+fn small(meshed: bool) -> TerrainSource {
+    let params = TerrainParams { chunk_size: 16, base_height: 12.0, amplitude: 8.0, frequency: 0.03, ..Default::default() };
+    TerrainSource { params, window: [4, 2, 4], voxel_size: 0.25, threads: 2, meshed, budget_bytes: 64 << 10, ..Default::default() }
+}
+
+fn scene_with(t: TerrainSource, eye: DVec3, look: DVec3) -> Scene {
+    let mut s = Scene::new("terrain-mesh-test");
+    s.cameras.push(Camera::look_at("cam", eye, eye + look, 60f32.to_radians()));
+    s.terrain = Some(t);
+    s.add_default_lighting_and_camera();
+    s
+}
+
+/// Renders until every chunk of the window is drawn (bounded by 2000 frames).
+fn until_complete(h: &mut Headless, scene: &Scene, s: &RenderSettings) -> u32 {
+    let mut n = 0;
+    loop {
+        h.render(scene, s, 1).expect("render");
+        n += 1;
+        let done = match (h.renderer.terrain_mesh(), h.renderer.terrain()) {
+            (Some(t), _) => t.complete(),
+            (None, Some(t)) => t.complete(),
+            _ => panic!("no terrain"),
+        };
+        if done {
+            // the last upload is recorded by this frame; one more draws it everywhere
+            h.render(scene, s, 1).expect("render");
+            return n;
+        }
+        assert!(n < 2000, "terrain did not finish streaming");
+    }
+}
+
+#[test]
+fn gpu_culled_arguments_equal_the_cpu_cull_and_quads_cover_every_face_once() {
+    let Some(gpu) = common::gpu() else { return };
+    let src = small(true);
+    let eye0 = DVec3::new(8.0, 6.0, -8.0);
+    let s = RenderSettings::default();
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    let scene = scene_with(src.clone(), eye0, DVec3::new(0.0, -3.0, -8.0));
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    let frames = until_complete(&mut h, &scene, &s);
+    assert!(frames > 1, "the upload budget spreads the chunks over frames");
+    // Cameras inside the window (the window does not move: hysteresis 1 chunk = 4 m).
+    let cams = [
+        (eye0, DVec3::new(0.0, -3.0, -8.0)),
+        (DVec3::new(6.0, 2.0, -6.0), DVec3::new(1.0, 0.0, 0.2)),
+        (DVec3::new(9.0, 12.0, -9.0), DVec3::new(0.05, -1.0, 0.02)),
+        (DVec3::new(7.0, 4.0, -10.0), DVec3::new(-1.0, -0.2, 1.0)),
+    ];
+    let mut drawn_total = 0;
+    let mut culled_total = 0;
+    for (k, (eye, look)) in cams.into_iter().enumerate() {
+        let scene = scene_with(src.clone(), eye, look);
+        h.render(&scene, &s, 1).expect("render");
+        let t = h.renderer.terrain_mesh().expect("meshed terrain");
+        let table = t.read_back_table(h.renderer.gpu()).expect("table");
+        let args = t.read_back_indirect(h.renderer.gpu()).expect("indirect");
+        let data = voxen::render::extract::extract(&scene, W, H, &s, 0, 0.0);
+        let vp = glam::Mat4::from_cols_array_2d(&data.constants.view_proj);
+        let push = cull_push(&vp, t.source.terrain_point(eye), t.source.voxel_size, t.source.chunk_size(), t.slots(), true);
+        let (mut drawn, mut culled, mut unsure) = (0, 0, 0);
+        for (slot, e) in table.iter().enumerate() {
+            let (cpu, closest) = cull_chunk(&push, slot as u32, e);
+            let gpu_cmds = &args[slot * 6..slot * 6 + 6];
+            if closest < 1e-3 {
+                unsure += 1; // touches a plane within rounding: either answer is right
+                continue;
+            }
+            assert_eq!(gpu_cmds, &cpu[..], "camera {k}, slot {slot} ({e:?})");
+            for c in cpu {
+                if c[0] > 0 {
+                    if c[1] == 1 { drawn += 1 } else { culled += 1 }
+                }
+            }
+        }
+        eprintln!("camera {k}: {drawn} face ranges drawn, {culled} culled, {unsure} slots on a plane");
+        assert!(drawn > 0, "camera {k} sees terrain");
+        drawn_total += drawn;
+        culled_total += culled;
+    }
+    assert!(culled_total > 0 && drawn_total > 0, "the cameras exercise both outcomes");
+    // Every exposed face of every chunk is covered by exactly one packed quad.
+    let t = h.renderer.terrain_mesh().expect("meshed terrain");
+    let cs = t.source.chunk_size();
+    let mut chunks_checked = 0;
+    for k in t.source.window_chunks(t.window()) {
+        let Some(chunk) = t.store.get(k) else { continue };
+        let (entry, quads) = t.read_back_chunk(h.renderer.gpu(), k).expect("readback").expect("resident");
+        assert_eq!(entry.min[..3], [k[0] * cs as i32, k[1] * cs as i32, k[2] * cs as i32]);
+        let n = cs as usize;
+        let mut cover = vec![0u8; n * n * n * 6];
+        let mut counts = [0u32; 6];
+        for p in &quads {
+            let q = unpack_quad(*p);
+            counts[q.face as usize] += 1;
+            let a = (q.face / 2) as usize;
+            let (u, v) = ((a + 1) % 3, (a + 2) % 3);
+            for dv in 0..q.h {
+                for du in 0..q.w {
+                    let mut c = q.min;
+                    c[u] += du;
+                    c[v] += dv;
+                    let key = chunk.get([c[0] + 1, c[1] + 1, c[2] + 1]);
+                    assert_eq!(t.palette()[q.key as usize], key, "chunk {k:?}: quad colour at {c:?}");
+                    cover[((c[0] as usize + n * (c[1] as usize + n * c[2] as usize)) * 6) + q.face as usize] += 1;
+                }
+            }
+        }
+        assert_eq!(&counts[..], &entry.counts[1..7], "chunk {k:?}: face counts in the table");
+        for z in 0..cs {
+            for y in 0..cs {
+                for x in 0..cs {
+                    let solid = chunk.get([x + 1, y + 1, z + 1]) != 0;
+                    for f in 0..6u32 {
+                        let a = (f / 2) as usize;
+                        let mut nb = [x + 1, y + 1, z + 1];
+                        if f % 2 == 1 { nb[a] += 1 } else { nb[a] -= 1 }
+                        let exposed = solid && chunk.get(nb) == 0;
+                        let c = cover[(x as usize + n * (y as usize + n * z as usize)) * 6 + f as usize];
+                        assert_eq!(c, exposed as u8, "chunk {k:?}, voxel {:?}, face {f}: covered {c} times, exposed {exposed}", [x, y, z]);
+                    }
+                }
+            }
+        }
+        chunks_checked += 1;
+    }
+    assert_eq!(chunks_checked, 32);
+    h.finish().expect("finish");
+    common::assert_clean(&gpu);
+}
+
+#[test]
+fn meshed_render_equals_the_ray_march_and_is_a_golden() {
+    let Some(gpu) = common::gpu() else { return };
+    // The meshed terrain does not cast shadows into the shadow map yet: compare without them.
+    let mut s = RenderSettings::default();
+    s.shadow.enabled = false;
+    let eye = DVec3::new(8.0, 7.0, -4.0);
+    let look = DVec3::new(0.2, -4.0, -8.0);
+    let render = |meshed: bool| {
+        let scene = scene_with(small(meshed), eye, look);
+        let mut h = Headless::new(&gpu, W, H).expect("headless");
+        h.renderer.set_scene(&scene, &s).expect("upload");
+        until_complete(&mut h, &scene, &s);
+        let img = h.render(&scene, &s, 1).expect("render");
+        h.finish().expect("finish");
+        img
+    };
+    let meshed = render(true);
+    let marched = render(false);
+    let mut empty_scene = scene_with(small(true), eye, look);
+    empty_scene.terrain = None;
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    h.renderer.set_scene(&empty_scene, &s).expect("upload");
+    let background = h.render(&empty_scene, &s, 1).expect("render");
+    h.finish().expect("finish");
+    let st = common::golden::flip_pair("terrain_mesh_vs_march", &marched, &meshed);
+    eprintln!("meshed vs ray march: {st}");
+    // Same voxels, same G-buffer material: only rasterization vs ray-hit edges differ (a few
+    // silhouette pixels), so p99 stays low; no pixel may be grossly different.
+    assert!(st.p99 <= 0.05 && st.max <= 0.35, "meshed vs ray-marched terrain: {st}");
+    common::golden::check_effect("terrain_meshed", &meshed, &background, 0.3, 0.02).unwrap_or_else(|e| panic!("{e}"));
+    common::assert_clean(&gpu);
+}
