@@ -477,3 +477,14 @@ pub struct TerrainDrawPush {
     pub frac: [f32; 4],
 }
 const _: () = assert!(std::mem::size_of::<TerrainDrawPush>() == 32);
+
+/// Push constants of `terrain_shadow.vert`: one atlas cell's light matrix and the shadow map's
+/// origin in terrain voxels (as `TerrainDrawPush`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct TerrainShadowPush {
+    pub light_view_proj: [[f32; 4]; 4],
+    pub eye: [i32; 4],
+    pub frac: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<TerrainShadowPush>() == 96);

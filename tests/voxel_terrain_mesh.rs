@@ -153,9 +153,8 @@ fn gpu_culled_arguments_equal_the_cpu_cull_and_quads_cover_every_face_once() {
 #[test]
 fn meshed_render_equals_the_ray_march_and_is_a_golden() {
     let Some(gpu) = common::gpu() else { return };
-    // The meshed terrain does not cast shadows into the shadow map yet: compare without them.
-    let mut s = RenderSettings::default();
-    s.shadow.enabled = false;
+    // Default settings: shadows (the meshed terrain draws into the shadow map), SSAO, lighting.
+    let s = RenderSettings::default();
     let eye = DVec3::new(8.0, 7.0, -4.0);
     let look = DVec3::new(0.2, -4.0, -8.0);
     let render = |meshed: bool| {

@@ -216,5 +216,10 @@ struct TerrainDrawPush {
     ivec4 eye;
     vec4 frac;
 };
+struct TerrainShadowPush {
+    mat4 light_view_proj;
+    ivec4 eye;
+    vec4 frac;
+};
 
 #endif

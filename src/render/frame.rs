@@ -26,6 +26,7 @@ use super::passes::voxel_raster::{VoxelRasterInputs, VoxelRasterPass};
 use super::passes::point_shadow::{PointShadowInputs, PointShadowPass};
 use super::passes::point_splat::{PointSplatInputs, PointSplatPass};
 use super::passes::voxel_shadow::{VoxelShadowInputs, VoxelShadowPass};
+use super::passes::terrain_draw::TerrainDrawInputs;
 use super::terrain_stream::{FramePlan, TerrainStream};
 use super::volume_gpu::{VolumeGpu, VolumeHandles, VolumesGpu};
 use crate::settings::{ScalarMode, VoxelRenderMode, VoxelRenderSettings};
@@ -72,6 +73,7 @@ pub struct VoxelPasses {
     /// The meshed terrain's GPU cull and quad draw.
     pub terrain_cull: super::passes::terrain_cull::TerrainCullPass,
     pub terrain_draw: super::passes::terrain_draw::TerrainDrawPass,
+    pub terrain_shadow: super::passes::terrain_shadow::TerrainShadowPass,
     /// GI injection and mips (with the voxelizer only).
     pub gi: Option<super::passes::gi_inject::GiPasses>,
 }
@@ -173,30 +175,48 @@ fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a VoxelPasses, src: &'a GpuVoxel
     g.export(&vox.normal, Access::StorageRead);
 }
 
-/// The meshed terrain's passes: `terrain_mesh.upload` (when chunks arrived), `terrain_cull`
-/// (the indirect arguments, for this frame's camera) and `terrain_draw` into the G-buffer.
-#[allow(clippy::too_many_arguments)]
-fn add_terrain_mesh<'a>(
+/// The meshed terrain's uploads (`terrain_mesh.upload`, when chunks arrived) and its GPU cull
+/// for this frame's camera (`terrain_cull`: the indirect arguments `terrain_draw` reads).
+fn prepare_terrain_mesh<'a>(
     g: &mut Graph<'a>,
     vp: &'a VoxelPasses,
     tm: &'a super::terrain_mesh::TerrainMesh,
     plan: Option<super::terrain_mesh::MeshPlan>,
-    gbuffer: &mut super::passes::gbuffer::GbufferOutputs,
-    frame: &'a FrameBuffers,
     data: &FrameData,
     eye: glam::DVec3,
-) {
-    use super::passes::terrain_cull::{cull_push, draw_push, TerrainCullInputs};
-    use super::passes::terrain_draw::TerrainDrawInputs;
+) -> super::terrain_mesh::TerrainMeshHandles {
+    use super::passes::terrain_cull::{cull_push, TerrainCullInputs};
     let mut h = tm.add_passes(g, plan);
-    let (vs, slots) = (tm.source.voxel_size, tm.slots());
-    let eye_t = tm.source.terrain_point(eye);
+    let slots = tm.slots();
     let view_proj = glam::Mat4::from_cols_array_2d(&data.constants.view_proj);
-    let push = cull_push(&view_proj, eye_t, vs, tm.source.chunk_size(), slots, true);
+    let push = cull_push(&view_proj, tm.source.terrain_point(eye), tm.source.voxel_size, tm.source.chunk_size(), slots, true);
     vp.terrain_cull.add(g, TerrainCullInputs { table: &h.table, indirect: &mut h.indirect, slots, push });
     g.export(&h.indirect, Access::AnyRead);
-    let inputs = TerrainDrawInputs { gbuffer, frame, quads: &h.quads, table: &h.table, palette: &h.palette, indirect: &h.indirect, slots, push: draw_push(eye_t, vs) };
-    vp.terrain_draw.add(g, inputs);
+    h
+}
+
+/// The meshed terrain into the shadow map: every chunk and face (a second cull dispatch with
+/// no planes and no face-direction test writes those arguments), into every atlas cell.
+#[allow(clippy::too_many_arguments)]
+fn add_terrain_shadow<'a>(
+    g: &mut Graph<'a>,
+    vp: &'a VoxelPasses,
+    tm: &'a super::terrain_mesh::TerrainMesh,
+    h: &mut super::terrain_mesh::TerrainMeshHandles,
+    map: &mut Handle<Image>,
+    cells: &'a [glam::Mat4],
+    side: u32,
+    shadow_origin: glam::DVec3,
+    s: &crate::settings::ShadowSettings,
+) {
+    use super::passes::terrain_cull::TerrainCullInputs;
+    use super::passes::terrain_shadow::TerrainShadowInputs;
+    let slots = tm.slots();
+    let push = crate::gpu_types::TerrainCullPush { frac: [0.0, 0.0, 0.0, tm.source.chunk_size() as f32], params: [slots, 0, 0, 0], ..Default::default() };
+    vp.terrain_cull.add(g, TerrainCullInputs { table: &h.table, indirect: &mut h.indirect_all, slots, push });
+    let origin = tm.source.terrain_point(shadow_origin);
+    let inputs = TerrainShadowInputs { map, cells, side, quads: &h.quads, table: &h.table, indirect: &h.indirect_all, slots, origin, voxel_size: tm.source.voxel_size };
+    vp.terrain_shadow.add(g, inputs, s);
 }
 
 /// Records the frame's passes; the result is written into `target`.
@@ -238,6 +258,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         });
     }
     let (march, accum, cubes) = voxel_pass_lists(&all, gpu_index, &s.voxel);
+    // The meshed terrain's uploads and camera cull, before the shadow map and the G-buffer.
+    let mut terrain_mesh = match (i.terrain_mesh, vp) {
+        (Some((tm, plan)), Some(vp)) => Some((tm, prepare_terrain_mesh(g, vp, tm, plan, i.data, i.eye))),
+        _ => None,
+    };
     let voxel_raster = vp.and_then(|v| v.voxel_raster.as_ref());
     let voxel_shadow = vp.and_then(|v| v.voxel_shadow.as_ref());
     // Without geometry shaders there is no cube raster: cubes fall back to the first-hit march.
@@ -259,6 +284,10 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                     if let Some(vs) = voxel_shadow {
                         vs.add(g, inputs, &s.shadow);
                     }
+                }
+                // The meshed terrain too.
+                if let (Some((tm, th)), Some(vp)) = (terrain_mesh.as_mut(), vp) {
+                    add_terrain_shadow(g, vp, tm, th, &mut h, &frame.cells, frame.map_size.1, shadow_origin, &s.shadow);
                 }
                 // Point clouds too (drawn with the meshes: not when the mesh pass is off).
                 if let Some(pp) = p.points.as_ref() {
@@ -296,9 +325,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             raster.add(g, VoxelRasterInputs { gbuffer: &mut gbuffer, frame: i.buffers, index: k, volume: v, handles: &handles[vi], push: v.raster_push(i.eye, &s.voxel, &tf) });
         }
     }
-    // The meshed terrain: uploads, GPU cull (indirect arguments), one multi-draw-indirect.
-    if let (Some((tm, plan)), Some(vp)) = (i.terrain_mesh, vp) {
-        add_terrain_mesh(g, vp, tm, plan, &mut gbuffer, i.buffers, i.data, i.eye);
+    // The meshed terrain: one multi-draw-indirect of the culled chunks' face ranges.
+    if let (Some((tm, h)), Some(vp)) = (terrain_mesh.as_ref(), vp) {
+        let push = super::passes::terrain_cull::draw_push(tm.source.terrain_point(i.eye), tm.source.voxel_size);
+        let inputs = TerrainDrawInputs { gbuffer: &mut gbuffer, frame: i.buffers, quads: &h.quads, table: &h.table, palette: &h.palette, indirect: &h.indirect, slots: tm.slots(), push };
+        vp.terrain_draw.add(g, inputs);
     }
     // Point clouds into the same G-buffer (drawn with the meshes: off when the mesh pass is).
     if let (Some(scene), Some(pp)) = (i.scene.filter(|_| s.gbuffer.enabled), p.points.as_ref()) {

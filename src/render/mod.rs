@@ -141,6 +141,7 @@ fn build_voxel_passes(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<VoxelPass
         gi: voxelizer.then(|| passes::gi_inject::GiPasses::new(gpu, shaders)).transpose()?,
         terrain_cull: passes::terrain_cull::TerrainCullPass::new(gpu, shaders)?,
         terrain_draw: passes::terrain_draw::TerrainDrawPass::new(gpu, shaders)?,
+        terrain_shadow: passes::terrain_shadow::TerrainShadowPass::new(gpu, shaders)?,
     })
 }
 
@@ -501,13 +502,18 @@ impl Renderer {
         }
         let terrain_plan = self.terrain.as_mut().and_then(|t| t.take_plan());
         // Meshed terrain: follow the camera, take meshed chunks within the budget.
+        let mut mesh_changed = false;
         let mesh_plan = match self.terrain_mesh.as_mut() {
             Some(t) => {
-                t.update(extract::camera_of(scene).position, slot)?;
+                mesh_changed = t.update(extract::camera_of(scene).position, slot)?;
                 t.take_plan()
             }
             None => None,
         };
+        // New chunks re-render the static shadow map (they cast shadows too).
+        if mesh_changed {
+            self.invalidate_shadow_map();
+        }
         // Cubes and voxel shadows draw the face lists, built for one iso value.
         if settings.voxel.mode != crate::settings::VoxelRenderMode::Off {
             self.volumes.refresh_faces(&self.gpu, scene, &settings.voxel)?;

@@ -69,6 +69,8 @@ pub struct TerrainMeshHandles {
     pub table: Handle<crate::graph::Buffer>,
     pub palette: Handle<crate::graph::Buffer>,
     pub indirect: Handle<crate::graph::Buffer>,
+    /// Every chunk and face, for the shadow map.
+    pub indirect_all: Handle<crate::graph::Buffer>,
 }
 
 pub struct TerrainMesh {
@@ -93,6 +95,7 @@ pub struct TerrainMesh {
     pub table: Buffer,
     pub palette_buffer: Buffer,
     pub indirect: Buffer,
+    pub indirect_all: Buffer,
     staging: Vec<Buffer>,
     staging_bytes: u64,
     plan: Option<MeshPlan>,
@@ -114,6 +117,7 @@ impl TerrainMesh {
         let table = Buffer::with_data(gpu, "terrain_mesh.table", &vec![0u8; (slots * ENTRY) as usize], usage)?;
         let palette_buffer = Buffer::with_data(gpu, "terrain_mesh.palette", &vec![0u8; Palette::MAX * 4], usage)?;
         let indirect = Buffer::new(gpu, "terrain_mesh.indirect", slots * 6 * 16, usage | vk::BufferUsageFlags::INDIRECT_BUFFER, MemoryLocation::GpuOnly)?;
+        let indirect_all = Buffer::new(gpu, "terrain_mesh.indirect_all", slots * 6 * 16, usage | vk::BufferUsageFlags::INDIRECT_BUFFER, MemoryLocation::GpuOnly)?;
         // Worst chunk: a checkerboard, 3 faces per voxel.
         let worst = 3 * (cs as u64).pow(3) * 8;
         let staging_bytes = source.budget_bytes.max(1) + worst + slots * ENTRY + Palette::MAX as u64 * 4;
@@ -158,6 +162,7 @@ impl TerrainMesh {
             table,
             palette_buffer,
             indirect,
+            indirect_all,
             staging,
             staging_bytes,
             plan: None,
@@ -340,6 +345,7 @@ impl TerrainMesh {
             table: g.import_buffer("terrain_mesh.table", ImportedBuffer::owned(&self.table)),
             palette: g.import_buffer("terrain_mesh.palette", ImportedBuffer::owned(&self.palette_buffer)),
             indirect: g.import_buffer("terrain_mesh.indirect", ImportedBuffer::owned(&self.indirect)),
+            indirect_all: g.import_buffer("terrain_mesh.indirect_all", ImportedBuffer::owned(&self.indirect_all)),
         };
         if let Some(plan) = plan.filter(|p| !p.copies.is_empty()) {
             let staging = &self.staging[plan.slot];

@@ -18,6 +18,7 @@ pub mod ssao;
 pub mod taa;
 pub mod terrain_cull;
 pub mod terrain_draw;
+pub mod terrain_shadow;
 pub mod tonemap;
 pub mod voxelize_gpu;
 pub mod volume_accum;

@@ -1,6 +1,7 @@
 //! Meshed terrain into the G-buffer: every chunk slot's six face ranges (the indirect
 //! arguments `terrain_cull` wrote) in one multi-draw-indirect (a loop of single draws where the
-//! device lacks multiDrawIndirect, logged once at device creation); the vertex shader pulls the
+//! device lacks multiDrawIndirect, with a warning when the pass is created; drawIndirectCount is
+//! not used: culled ranges have instanceCount 0); the vertex shader pulls the
 //! 8-byte quads (no vertex buffers), with the mesh pass's depth test and back-face culling.
 #![deny(unsafe_code)]
 use super::gbuffer::{GbufferOutputs, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
@@ -32,6 +33,9 @@ pub struct TerrainDrawOutputs;
 
 impl TerrainDrawPass {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
+        if !gpu.device().features.multi_draw_indirect {
+            log::warn!("terrain_draw: this device lacks multiDrawIndirect; the meshed terrain is drawn with one vkCmdDrawIndirect per chunk face range instead of one call");
+        }
         let pipeline = Pipeline::graphics(
             gpu,
             &GraphicsDesc {
