@@ -70,6 +70,7 @@ fn main() -> ExitCode {
             post: Default::default(),
             points: Default::default(),
             volume: Default::default(),
+            terrain: Default::default(),
         }),
         None => {
             println!("no display found (DISPLAY/WAYLAND_DISPLAY unset): rendering the demo headless");
@@ -95,6 +96,7 @@ fn main() -> ExitCode {
                 voxels_only: false,
                 terrain_budget: None,
                 volume: Default::default(),
+                terrain: Default::default(),
                 reference: Default::default(),
             };
             args.out = std::env::current_dir().map(|d| d.join("voxen-demo.png")).unwrap_or(args.out);

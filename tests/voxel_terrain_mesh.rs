@@ -182,3 +182,21 @@ fn meshed_render_equals_the_ray_march_and_is_a_golden() {
     common::golden::check_effect("terrain_meshed", &meshed, &background, 0.3, 0.02).unwrap_or_else(|e| panic!("{e}"));
     common::assert_clean(&gpu);
 }
+
+#[test]
+fn cli_terrain_mode_flag() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let out = common::temp_dir("terrain_mode").join("meshed.png");
+    let run = |args: &[&str]| std::process::Command::new(env!("CARGO_BIN_EXE_voxen")).args(args).output().expect("run voxen");
+    let o = run(&["render", "terrain", "--mode", "meshed", "--size", "64x64", "--out", out.to_str().expect("utf-8 path")]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("terrain (meshed): complete") && stdout.contains("terrain_draw"), "{stdout}");
+    assert!(out.exists());
+    // --mode on a scene without a terrain is bad input (exit code 2, the flag named).
+    let o = run(&["render", "demo", "--mode", "cubes", "--size", "64x64", "--out", out.to_str().expect("utf-8 path")]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--mode cubes: only the terrain scene"), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -22,7 +22,8 @@ pub struct BenchArgs {
     /// renderer per knob), "volume" (scalar-volume modes and step sizes on a volume file given
     /// with --scenes, default the hydrogen atom; `app::bench_volume`) or "soak" (N frames with
     /// every effect on under validation: leaks, memory growth; `app::bench_soak`, use
-    /// `--size 160x90`).
+    /// `--size 160x90`) or "mesh" (chunk meshers per input and chunks/s over a whole terrain on
+    /// 1 and 2 threads; `app::bench_mesh`).
     #[arg(default_value = "frame")]
     pub what: String,
     /// Scenes: "demo", "sponza" (../shared/assets/sponza_dabrovic_obj/sponza.obj) or files.
@@ -122,12 +123,13 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     match args.what.as_str() {
         "frame" => {}
         "voxelize" => return run_voxelize(args),
+        "mesh" => return super::bench_mesh::run(),
         "volume" => return super::bench_volume::run(args),
         "quality" => return super::bench_quality::run(args, &args.quality_args),
         // --size is the quality flag's (320x180 by default).
         "soak" => return super::bench_soak::run(args.frames.unwrap_or(10_000), args.quality_args.size, args.json.as_deref()),
         "stream" => return super::bench_stream::run(args.quality_args.size, args.fly_frames, !args.no_shadows, args.terrain_budget, args.json.as_deref(), args.validate),
-        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'quality', 'stream', 'volume' or 'soak'")),
+        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'mesh', 'quality', 'stream', 'volume' or 'soak'")),
     }
     let from_file = args.settings_file.as_deref().map(crate::settings::file::load).transpose()?;
     let gpu = Gpu::headless(args.validate)?;

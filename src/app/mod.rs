@@ -1,5 +1,6 @@
 //! The application edge: CLI commands, the viewer loop, the headless runner.
 pub mod bench;
+pub mod bench_mesh;
 pub mod bench_quality;
 pub mod bench_soak;
 pub mod bench_stream;
@@ -15,5 +16,6 @@ pub mod reference_cmd;
 pub mod render_cmd;
 pub mod scene_source;
 pub mod settings_cmd;
+pub mod terrain_args;
 pub mod viewer;
 pub mod volume_args;

@@ -75,6 +75,8 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub volume: super::volume_args::VolumeArgs,
     #[command(flatten)]
+    pub terrain: super::terrain_args::TerrainArgs,
+    #[command(flatten)]
     pub reference: super::reference_cmd::ReferenceArgs,
 }
 
@@ -158,6 +160,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // Bad volume flags or transfer-function files fail before the device is created (exit 2).
     let mut settings = settings_of(args)?;
     args.volume.apply(&mut settings.voxel)?;
+    args.terrain.apply(&mut scene, &mut settings)?;
     let tf = args.volume.transfer_function()?;
     let validate = validate_default(args.validate);
     let gpu = Gpu::headless(validate).context("creating the Vulkan device")?;
@@ -177,9 +180,25 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // Streamed terrain: render frames until the window around the camera is complete (at most
     // TERRAIN_WAIT), then the requested frames.
     if scene.terrain.is_some() {
-        while !headless.renderer.terrain().map(|t| t.complete()).unwrap_or(true) && t_render.elapsed() < TERRAIN_WAIT {
+        let complete = |h: &Headless| h.renderer.terrain().map(|t| t.complete()).or(h.renderer.terrain_mesh().map(|t| t.complete())).unwrap_or(true);
+        while !complete(&headless) && t_render.elapsed() < TERRAIN_WAIT {
             headless.render(&scene, &settings, 1)?;
             std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        if let Some(t) = headless.renderer.terrain_mesh() {
+            let st = &t.stats;
+            println!(
+                "terrain (meshed): {}{} after {:.0} ms; {} chunks meshed, {} uploaded ({} quads, {:.1} MB), {} dropped (quad buffer full), {} window shifts",
+                if t.complete() { "complete" } else { "incomplete: timed out" },
+                "",
+                t_render.elapsed().as_secs_f64() * 1e3,
+                st.chunks_meshed,
+                st.chunks_uploaded,
+                st.quads_uploaded,
+                st.bytes_uploaded as f64 / 1e6,
+                st.chunks_dropped,
+                st.shifts
+            );
         }
         if let Some(t) = headless.renderer.terrain() {
             let st = &t.stats;

@@ -64,6 +64,8 @@ pub struct ViewArgs {
     pub points: super::point_args::PointArgs,
     #[command(flatten)]
     pub volume: super::volume_args::VolumeArgs,
+    #[command(flatten)]
+    pub terrain: super::terrain_args::TerrainArgs,
 }
 
 /// Counters printed at exit (tests read them).
@@ -136,12 +138,14 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
     let event_loop = EventLoop::new().context("opening the display (is DISPLAY set?)")?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let loader = AssetLoader::new(2);
-    let (scene, request, status) = match &args.scene {
+    let (mut scene, request, status) = match &args.scene {
         None => (demo_scene(), None, vec!["built-in demo scene".to_string()]),
         Some(p) if p.as_os_str() == "demo" => (demo_scene(), None, vec!["built-in demo scene".to_string()]),
         Some(p) if p.as_os_str() == "terrain" => (crate::scene::terrain_scene(), None, vec!["procedural terrain (chunks stream around the camera)".to_string()]),
         Some(p) => (Scene::new("empty"), Some(loader.request(p.clone())), vec![format!("loading {}", p.display())]),
     };
+    // `--mode` (terrain scene only: a file's scene is still loading and has no terrain here).
+    args.terrain.apply(&mut scene, &mut settings)?;
     let mut app = App {
         scene_path: args.scene.as_ref().map(|p| p.display().to_string()).unwrap_or_else(|| "demo".into()),
         args: args.clone(),
