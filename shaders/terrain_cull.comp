@@ -31,17 +31,16 @@ void main() {
         dist = dist + pl.w;
         if (dist < 0.0) visible = false;
     }
-    uint counts[6] = uint[6](c.counts_lo.y, c.counts_lo.z, c.counts_lo.w, c.counts_hi.x, c.counts_hi.y, c.counts_hi.z);
-    uint first = c.counts_lo.x;
+    uint first = c.counts[0];
     for (int f = 0; f < 6; ++f) {
         int a = f / 2;
         bool toward = (f & 1) == 1 ? lo[a] < 0.0 : hi[a] > 0.0;
-        bool draw = visible && counts[f] > 0u && (push.p.params.y == 0u || toward);
+        bool draw = visible && c.counts[1 + f] > 0u && (push.p.params.y == 0u || toward);
         uint o = (s * 6u + uint(f)) * 4u;
-        draws.d[o + 0u] = counts[f] * 6u;
+        draws.d[o + 0u] = c.counts[1 + f] * 6u;
         draws.d[o + 1u] = draw ? 1u : 0u;
         draws.d[o + 2u] = first * 6u;
         draws.d[o + 3u] = s;
-        first += counts[f];
+        first += c.counts[1 + f];
     }
 }

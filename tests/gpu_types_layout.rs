@@ -290,6 +290,10 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
         layout!(GpuPoint { position, color, normal }),
         layout!(PointPush { origin, proj, params }),
         layout!(PointShadowPush { light_view_proj, origin, params }),
+        layout!(TerrainChunkGpu { min, counts }),
+        layout!(TerrainCullPush { planes, eye, frac, params }),
+        layout!(TerrainDrawPush { eye, frac }),
+        layout!(TerrainShadowPush { light_view_proj, eye, frac }),
     ];
     // 1. the table lists every struct and every field of src/gpu_types.rs
     let src = rust_structs();

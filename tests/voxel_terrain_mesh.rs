@@ -1,7 +1,8 @@
 //! The meshed terrain (`TerrainSource::meshed`, `render::terrain_mesh`): the GPU-culled
 //! indirect arguments equal the CPU cull (`terrain_cull::cull_chunk`) for several cameras; the
 //! packed quads read back from the GPU cover every exposed face of the voxel set exactly once
-//! (and nothing else); the lit meshed render equals the ray-marched render of the same voxels
+//! (and nothing else), also after a sphere-brush edit, its undo and redo, which re-mesh only
+//! the touched chunks; the lit meshed render equals the ray-marched render of the same voxels
 //! (FLIP p99 / max) and is a golden that differs from the empty background. Everything under
 //! validation + synchronization validation.
 mod common;
@@ -10,6 +11,7 @@ use voxen::render::headless::Headless;
 use voxen::render::passes::terrain_cull::{cull_chunk, cull_push};
 use voxen::scene::{Camera, Scene, TerrainSource};
 use voxen::settings::RenderSettings;
+use voxen::voxel::chunk_store::Brush;
 use voxen::voxel::mesh::packed::unpack_quad;
 use voxen::voxel::terrain::TerrainParams;
 
@@ -51,7 +53,7 @@ fn until_complete(h: &mut Headless, scene: &Scene, s: &RenderSettings) -> u32 {
 }
 
 #[test]
-fn gpu_culled_arguments_equal_the_cpu_cull_and_quads_cover_every_face_once() {
+fn gpu_cull_equals_cpu_cull_quads_cover_every_face_once_and_edits_remesh_only_touched_chunks() {
     let Some(gpu) = common::gpu() else { return };
     let src = small(true);
     let eye0 = DVec3::new(8.0, 6.0, -8.0);
@@ -101,51 +103,30 @@ fn gpu_culled_arguments_equal_the_cpu_cull_and_quads_cover_every_face_once() {
     }
     assert!(culled_total > 0 && drawn_total > 0, "the cameras exercise both outcomes");
     // Every exposed face of every chunk is covered by exactly one packed quad.
+    assert_eq!(check_cover(&h), 32);
+    // A sphere brush across a chunk corner: only the chunks whose faces change re-mesh; the
+    // quads still cover the new voxel set exactly; undo and redo restore it.
+    let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
+    let surface_z = (0..64).rev().find(|&z| t.store.voxel([16, 16, z]) != 0).expect("ground at (16, 16)");
+    let centre = [16.0, 16.0, surface_z as f64];
+    let before = (t.stats.chunks_meshed, t.store.voxel([16, 16, surface_z]));
+    let touched = t.edit_sphere(centre, 3.0, Brush::Remove);
+    assert!((2..=8).contains(&touched.len()), "a corner brush touches 2..8 chunks: {touched:?}");
+    assert_eq!(t.store.voxel([16, 16, surface_z]), 0);
+    until_complete(&mut h, &scene, &s);
     let t = h.renderer.terrain_mesh().expect("meshed terrain");
-    let cs = t.source.chunk_size();
-    let mut chunks_checked = 0;
-    for k in t.source.window_chunks(t.window()) {
-        let Some(chunk) = t.store.get(k) else { continue };
-        let (entry, quads) = t.read_back_chunk(h.renderer.gpu(), k).expect("readback").expect("resident");
-        assert_eq!(entry.min[..3], [k[0] * cs as i32, k[1] * cs as i32, k[2] * cs as i32]);
-        let n = cs as usize;
-        let mut cover = vec![0u8; n * n * n * 6];
-        let mut counts = [0u32; 6];
-        for p in &quads {
-            let q = unpack_quad(*p);
-            counts[q.face as usize] += 1;
-            let a = (q.face / 2) as usize;
-            let (u, v) = ((a + 1) % 3, (a + 2) % 3);
-            for dv in 0..q.h {
-                for du in 0..q.w {
-                    let mut c = q.min;
-                    c[u] += du;
-                    c[v] += dv;
-                    let key = chunk.get([c[0] + 1, c[1] + 1, c[2] + 1]);
-                    assert_eq!(t.palette()[q.key as usize], key, "chunk {k:?}: quad colour at {c:?}");
-                    cover[((c[0] as usize + n * (c[1] as usize + n * c[2] as usize)) * 6) + q.face as usize] += 1;
-                }
-            }
-        }
-        assert_eq!(&counts[..], &entry.counts[1..7], "chunk {k:?}: face counts in the table");
-        for z in 0..cs {
-            for y in 0..cs {
-                for x in 0..cs {
-                    let solid = chunk.get([x + 1, y + 1, z + 1]) != 0;
-                    for f in 0..6u32 {
-                        let a = (f / 2) as usize;
-                        let mut nb = [x + 1, y + 1, z + 1];
-                        if f % 2 == 1 { nb[a] += 1 } else { nb[a] -= 1 }
-                        let exposed = solid && chunk.get(nb) == 0;
-                        let c = cover[(x as usize + n * (y as usize + n * z as usize)) * 6 + f as usize];
-                        assert_eq!(c, exposed as u8, "chunk {k:?}, voxel {:?}, face {f}: covered {c} times, exposed {exposed}", [x, y, z]);
-                    }
-                }
-            }
-        }
-        chunks_checked += 1;
-    }
-    assert_eq!(chunks_checked, 32);
+    assert_eq!(t.stats.chunks_meshed - before.0, touched.len() as u64, "only the touched chunks re-mesh");
+    assert_eq!(check_cover(&h), 32);
+    let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
+    assert!(t.undo());
+    assert_eq!(t.store.voxel([16, 16, surface_z]), before.1);
+    until_complete(&mut h, &scene, &s);
+    assert_eq!(check_cover(&h), 32);
+    let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
+    assert!(t.redo() && !t.redo());
+    assert_eq!(t.store.voxel([16, 16, surface_z]), 0);
+    until_complete(&mut h, &scene, &s);
+    assert_eq!(check_cover(&h), 32);
     h.finish().expect("finish");
     common::assert_clean(&gpu);
 }
@@ -199,4 +180,54 @@ fn cli_terrain_mode_flag() {
     let o = run(&["render", "demo", "--mode", "cubes", "--size", "64x64", "--out", out.to_str().expect("utf-8 path")]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--mode cubes: only the terrain scene"), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Reads every resident chunk's packed quads back and checks that they cover each exposed face
+/// of the stored voxels exactly once, in the voxel's colour; returns the chunks checked.
+fn check_cover(h: &Headless) -> usize {
+    let t = h.renderer.terrain_mesh().expect("meshed terrain");
+    let cs = t.source.chunk_size();
+    let mut chunks_checked = 0;
+    for k in t.source.window_chunks(t.window()) {
+        let Some(chunk) = t.store.get(k) else { continue };
+        let (entry, quads) = t.read_back_chunk(h.renderer.gpu(), k).expect("readback").expect("resident");
+        assert_eq!(entry.min[..3], [k[0] * cs as i32, k[1] * cs as i32, k[2] * cs as i32]);
+        let n = cs as usize;
+        let mut cover = vec![0u8; n * n * n * 6];
+        let mut counts = [0u32; 6];
+        for p in &quads {
+            let q = unpack_quad(*p);
+            counts[q.face as usize] += 1;
+            let a = (q.face / 2) as usize;
+            let (u, v) = ((a + 1) % 3, (a + 2) % 3);
+            for dv in 0..q.h {
+                for du in 0..q.w {
+                    let mut c = q.min;
+                    c[u] += du;
+                    c[v] += dv;
+                    let key = chunk.get([c[0] + 1, c[1] + 1, c[2] + 1]);
+                    assert_eq!(t.palette()[q.key as usize], key, "chunk {k:?}: quad colour at {c:?}");
+                    cover[((c[0] as usize + n * (c[1] as usize + n * c[2] as usize)) * 6) + q.face as usize] += 1;
+                }
+            }
+        }
+        assert_eq!(&counts[..], &entry.counts[1..7], "chunk {k:?}: face counts in the table");
+        for z in 0..cs {
+            for y in 0..cs {
+                for x in 0..cs {
+                    let solid = chunk.get([x + 1, y + 1, z + 1]) != 0;
+                    for f in 0..6u32 {
+                        let a = (f / 2) as usize;
+                        let mut nb = [x + 1, y + 1, z + 1];
+                        if f % 2 == 1 { nb[a] += 1 } else { nb[a] -= 1 }
+                        let exposed = solid && chunk.get(nb) == 0;
+                        let c = cover[(x as usize + n * (y as usize + n * z as usize)) * 6 + f as usize];
+                        assert_eq!(c, exposed as u8, "chunk {k:?}, voxel {:?}, face {f}: covered {c} times, exposed {exposed}", [x, y, z]);
+                    }
+                }
+            }
+        }
+        chunks_checked += 1;
+    }
+    chunks_checked
 }

@@ -203,8 +203,7 @@ struct PointShadowPush {
 // Meshed terrain (src/gpu_types.rs TerrainChunkGpu, TerrainCullPush, TerrainDrawPush).
 struct TerrainChunkGpu {
     ivec4 min;
-    uvec4 counts_lo;
-    uvec4 counts_hi;
+    uint counts[8];
 };
 struct TerrainCullPush {
     vec4 planes[5];

@@ -14,7 +14,7 @@ use super::terrain_plan::{Key, Layout};
 use crate::gpu_types::TerrainChunkGpu;
 use crate::graph::{Graph, Handle, ImportedBuffer, PassId};
 use crate::scene::TerrainSource;
-use crate::voxel::chunk_store::{generate_masked, ChunkStore};
+use crate::voxel::chunk_store::{generate_masked, Brush, ChunkStore, VoxelChange};
 use crate::voxel::mesh::binary::{binary_quads, MaskedChunk, QuadOptions};
 use crate::voxel::mesh::greedy::Quad;
 use crate::voxel::mesh::packed::{pack_chunk, Palette};
@@ -22,7 +22,7 @@ use crate::voxel::terrain::TerrainGenerator;
 use crate::vk::{raw as vk, Access, Buffer, GfxError, GfxResult, Gpu, MemoryLocation, PassKind, FRAMES_IN_FLIGHT};
 use crossbeam_channel::{unbounded, Receiver, Sender};
 use glam::DVec3;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 /// Quads the buffer holds per window slot on average (8 MiB for the default 8x2x8 window).
 pub const QUADS_PER_SLOT: u64 = 8192;
@@ -39,11 +39,15 @@ pub struct MeshStats {
     /// Chunks that did not fit the quad buffer (not drawn) and colours beyond the palette.
     pub chunks_dropped: u64,
     pub colours_dropped: u64,
+    /// Chunks sent back to the workers by edits (undo and redo included).
+    pub remesh_requests: u64,
 }
 
 /// A chunk meshed on a worker.
 struct Meshed {
     key: Key,
+    /// The job's number: only the latest job of a chunk is kept (an older one is stale).
+    seq: u64,
     chunk: MaskedChunk,
     quads: Vec<Quad>,
 }
@@ -77,13 +81,15 @@ pub struct TerrainMesh {
     pub source: TerrainSource,
     layout: Layout,
     pub ao: bool,
-    jobs: Option<Sender<(Key, Option<MaskedChunk>)>>,
+    jobs: Option<Sender<(Key, Option<MaskedChunk>, u64)>>,
+    next_seq: u64,
     results: Receiver<Meshed>,
     workers: Vec<std::thread::JoinHandle<()>>,
     /// Lowest chunk of the resident window.
     window: Key,
-    /// Chunks asked of the workers, meshed ones waiting for upload, uploaded ones.
-    pending: HashSet<Key>,
+    /// Chunks asked of the workers (with their latest job), meshed ones waiting for upload,
+    /// uploaded ones.
+    pending: HashMap<Key, u64>,
     ready: HashMap<Key, Meshed>,
     resident: HashMap<Key, Resident>,
     pub store: ChunkStore,
@@ -100,6 +106,8 @@ pub struct TerrainMesh {
     staging_bytes: u64,
     plan: Option<MeshPlan>,
     pub stats: MeshStats,
+    undo: Vec<Vec<VoxelChange>>,
+    redo: Vec<Vec<VoxelChange>>,
 }
 
 impl TerrainMesh {
@@ -124,7 +132,7 @@ impl TerrainMesh {
         let staging = (0..FRAMES_IN_FLIGHT)
             .map(|i| Buffer::new(gpu, &format!("terrain_mesh.staging{i}"), staging_bytes, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu))
             .collect::<GfxResult<Vec<_>>>()?;
-        let (jtx, jrx) = unbounded::<(Key, Option<MaskedChunk>)>();
+        let (jtx, jrx) = unbounded::<(Key, Option<MaskedChunk>, u64)>();
         let (rtx, rrx) = unbounded::<Meshed>();
         let gen = std::sync::Arc::new(TerrainGenerator::new(source.params.clone()));
         let ao = false;
@@ -132,11 +140,11 @@ impl TerrainMesh {
         for i in 0..source.threads.max(1) {
             let (jrx, rtx, gen) = (jrx.clone(), rtx.clone(), gen.clone());
             let w = std::thread::Builder::new().name(format!("voxen-mesh-{i}")).spawn(move || {
-                while let Ok((key, given)) = jrx.recv() {
+                while let Ok((key, given, seq)) = jrx.recv() {
                     let Some(chunk) = given.or_else(|| generate_masked(&gen, key)) else { continue };
                     let mut quads = Vec::new();
                     binary_quads(&chunk, QuadOptions { ao, merge: true }, &mut quads);
-                    if rtx.send(Meshed { key, chunk, quads }).is_err() {
+                    if rtx.send(Meshed { key, seq, chunk, quads }).is_err() {
                         break;
                     }
                 }
@@ -148,10 +156,11 @@ impl TerrainMesh {
             layout,
             ao,
             jobs: Some(jtx),
+            next_seq: 0,
             results: rrx,
             workers,
             window: source.window_min(eye),
-            pending: HashSet::new(),
+            pending: HashMap::new(),
             ready: HashMap::new(),
             resident: HashMap::new(),
             store,
@@ -167,6 +176,8 @@ impl TerrainMesh {
             staging_bytes,
             plan: None,
             stats: MeshStats::default(),
+            undo: Vec::new(),
+            redo: Vec::new(),
         };
         me.request(eye);
         Ok(me)
@@ -185,30 +196,66 @@ impl TerrainMesh {
 
     fn request(&mut self, eye: DVec3) {
         let t = self.source.terrain_point(eye) / self.source.chunk_size() as f64;
-        let mut want: Vec<Key> = self.source.window_chunks(self.window).into_iter().filter(|k| !self.resident.contains_key(k) && !self.pending.contains(k) && !self.ready.contains_key(k)).collect();
+        let mut want: Vec<Key> = self.source.window_chunks(self.window).into_iter().filter(|k| !self.resident.contains_key(k) && !self.pending.contains_key(k) && !self.ready.contains_key(k)).collect();
         want.sort_by(|a, b| dist2(t, *a).total_cmp(&dist2(t, *b)));
-        if let Some(tx) = &self.jobs {
-            for k in want {
-                if tx.send((k, None)).is_ok() {
-                    self.pending.insert(k);
+        for k in want {
+            self.send(k, None);
+        }
+    }
+
+    /// A sphere brush at `center` (terrain voxels) of `radius` voxels: only the chunks whose
+    /// faces change (owners and neighbours holding the voxels in their ring) are re-meshed, on
+    /// the workers, from their stored masks, and replace their quads when done (within the
+    /// upload budget). The edit goes on the undo stack (the redo stack is cleared). Returns the
+    /// touched chunks.
+    pub fn edit_sphere(&mut self, center: [f64; 3], radius: f64, brush: Brush) -> Vec<Key> {
+        let (changes, touched) = self.store.apply_sphere(center, radius, brush);
+        if !changes.is_empty() {
+            self.undo.push(changes);
+            self.redo.clear();
+        }
+        self.remesh(&touched);
+        touched
+    }
+
+    /// Undoes the last edit (false when there is none); the touched chunks re-mesh.
+    pub fn undo(&mut self) -> bool {
+        let Some(changes) = self.undo.pop() else { return false };
+        let touched = self.store.apply(changes.iter().rev().map(|&(p, old, _)| (p, old)));
+        self.remesh(&touched);
+        self.redo.push(changes);
+        true
+    }
+
+    /// Redoes the last undone edit (false when there is none).
+    pub fn redo(&mut self) -> bool {
+        let Some(changes) = self.redo.pop() else { return false };
+        let touched = self.store.apply(changes.iter().map(|&(p, _, new)| (p, new)));
+        self.remesh(&touched);
+        self.undo.push(changes);
+        true
+    }
+
+    /// Re-meshes `touched` on the workers (copies of their stored masked chunks).
+    fn remesh(&mut self, touched: &[Key]) {
+        for &k in touched {
+            if let Some(c) = self.store.get(k).cloned() {
+                if self.send(k, Some(c)) {
+                    self.stats.remesh_requests += 1;
                 }
             }
         }
     }
 
-    /// Edits world voxel `p` (terrain voxels; `key` 0 removes): the chunks whose faces change
-    /// are re-meshed on the workers from their stored masks and replace their quads when done.
-    /// Returns the touched chunks.
-    pub fn edit(&mut self, p: [i64; 3], key: u32) -> Vec<Key> {
-        let touched = self.store.set_voxel(p, key);
-        for &k in &touched {
-            if let (Some(tx), Some(c)) = (&self.jobs, self.store.get(k)) {
-                if tx.send((k, Some(c.clone()))).is_ok() {
-                    self.pending.insert(k);
-                }
-            }
+    /// Queues a job for chunk `k` (generate it, or mesh the given chunk).
+    fn send(&mut self, k: Key, chunk: Option<MaskedChunk>) -> bool {
+        let seq = self.next_seq;
+        self.next_seq += 1;
+        let sent = self.jobs.as_ref().is_some_and(|tx| tx.send((k, chunk, seq)).is_ok());
+        if sent {
+            self.pending.insert(k, seq);
         }
-        touched
+        sent
     }
 
     fn alloc(&mut self, n: u64) -> Option<u64> {
@@ -261,13 +308,14 @@ impl TerrainMesh {
                 table_writes.push((self.layout.slot(k), TerrainChunkGpu::default()));
             }
             self.ready.retain(|k, _| src.in_window(want, *k));
-            self.pending.retain(|k| src.in_window(want, *k));
+            self.pending.retain(|k, _| src.in_window(want, *k));
             self.stats.shifts += 1;
             self.request(eye);
         }
         // 2. Meshed chunks arrive (stale ones are dropped).
         while let Ok(m) = self.results.try_recv() {
-            if self.pending.remove(&m.key) && self.source.in_window(self.window, m.key) {
+            if self.pending.get(&m.key) == Some(&m.seq) && self.source.in_window(self.window, m.key) {
+                self.pending.remove(&m.key);
                 self.stats.chunks_meshed += 1;
                 self.ready.insert(m.key, m);
             }

@@ -106,6 +106,72 @@ impl ChunkStore {
     }
 }
 
+/// What a sphere brush does to the voxels it covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Brush {
+    /// Fill with this key.
+    Add(u32),
+    /// Clear.
+    Remove,
+    /// Recolour solid voxels only.
+    Paint(u32),
+}
+
+/// One changed voxel: world position, key before, key after (undo swaps them).
+pub type VoxelChange = ([i64; 3], u32, u32);
+
+impl ChunkStore {
+    /// Applies `brush` to every voxel whose centre lies within `radius` of `center` (world
+    /// voxel coordinates, voxel centres at +0.5) in loaded chunks. Returns the changes (for
+    /// undo) and the chunks whose faces changed, each once.
+    pub fn apply_sphere(&mut self, center: [f64; 3], radius: f64, brush: Brush) -> (Vec<VoxelChange>, Vec<ChunkKey>) {
+        let r = radius.max(0.0);
+        let lo = center.map(|c| (c - r - 0.5).floor() as i64);
+        let hi = center.map(|c| (c + r - 0.5).ceil() as i64);
+        let mut changes = Vec::new();
+        for z in lo[2]..=hi[2] {
+            for y in lo[1]..=hi[1] {
+                for x in lo[0]..=hi[0] {
+                    let d = [x as f64 + 0.5 - center[0], y as f64 + 0.5 - center[1], z as f64 + 0.5 - center[2]];
+                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > r * r {
+                        continue;
+                    }
+                    let p = [x, y, z];
+                    let (k, _) = self.locate(p);
+                    if !self.chunks.contains_key(&k) {
+                        continue;
+                    }
+                    let old = self.voxel(p);
+                    let new = match brush {
+                        Brush::Add(key) => key,
+                        Brush::Remove => 0,
+                        Brush::Paint(key) if old != 0 => key,
+                        Brush::Paint(_) => old,
+                    };
+                    if new != old {
+                        changes.push((p, old, new));
+                    }
+                }
+            }
+        }
+        let touched = self.apply(changes.iter().map(|&(p, _, new)| (p, new)));
+        (changes, touched)
+    }
+
+    /// Sets every `(position, key)`; returns the chunks whose faces changed, each once.
+    pub fn apply(&mut self, edits: impl IntoIterator<Item = ([i64; 3], u32)>) -> Vec<ChunkKey> {
+        let mut touched: Vec<ChunkKey> = Vec::new();
+        for (p, key) in edits {
+            for k in self.set_voxel(p, key) {
+                if !touched.contains(&k) {
+                    touched.push(k);
+                }
+            }
+        }
+        touched
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
