@@ -231,3 +231,50 @@ fn check_cover(h: &Headless) -> usize {
     }
     chunks_checked
 }
+
+#[test]
+fn window_shift_replaces_chunks_and_no_multi_draw_indirect_renders_the_same() {
+    let Some(gpu) = common::gpu() else { return };
+    let s = RenderSettings::default();
+    let look = DVec3::new(0.3, -3.0, -8.0);
+    // Start 3 chunks (12 m) east, stream, then fly back: the window shifts; the chunks that left
+    // are cleared from the table, the new ones streamed, and the image equals a fresh start there.
+    let far = DVec3::new(20.0, 7.0, -8.0);
+    let near = DVec3::new(8.0, 7.0, -8.0);
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    let scene_far = scene_with(small(true), far, look);
+    h.renderer.set_scene(&scene_far, &s).expect("upload");
+    until_complete(&mut h, &scene_far, &s);
+    let w0 = h.renderer.terrain_mesh().expect("meshed").window();
+    let scene_near = scene_with(small(true), near, look);
+    until_complete(&mut h, &scene_near, &s);
+    let t = h.renderer.terrain_mesh().expect("meshed");
+    assert_ne!(t.window(), w0, "the window moved");
+    assert!(t.stats.shifts >= 1);
+    let (win, cs) = (t.window(), t.source.chunk_size() as i32);
+    for e in t.read_back_table(h.renderer.gpu()).expect("table").iter().filter(|e| e.min[3] != 0) {
+        let k = [e.min[0] / cs, e.min[1] / cs, e.min[2] / cs];
+        assert!(t.source.in_window(win, k), "table entry of chunk {k:?} outside the window {win:?}");
+    }
+    assert_eq!(check_cover(&h), 32);
+    let shifted = h.render(&scene_near, &s, 1).expect("render");
+    h.finish().expect("finish");
+    let mut fresh_h = Headless::new(&gpu, W, H).expect("headless");
+    fresh_h.renderer.set_scene(&scene_near, &s).expect("upload");
+    until_complete(&mut fresh_h, &scene_near, &s);
+    let fresh = fresh_h.render(&scene_near, &s, 1).expect("render");
+    fresh_h.finish().expect("finish");
+    common::golden::assert_identical("terrain_mesh_shifted_vs_fresh", &shifted, &fresh);
+    common::assert_clean(&gpu);
+    // Without multiDrawIndirect: one draw per command, the same image.
+    let opts = voxen::vk::InstanceOptions { validation: true, sync_validation: true, window_extensions: vec![], masked_features: vec!["multiDrawIndirect".into()] };
+    let masked = voxen::vk::Gpu::new(&opts, false).expect("a device without multiDrawIndirect");
+    assert!(!masked.device().features.multi_draw_indirect);
+    let mut mh = Headless::new(&masked, W, H).expect("headless");
+    mh.renderer.set_scene(&scene_near, &s).expect("upload");
+    until_complete(&mut mh, &scene_near, &s);
+    let single = mh.render(&scene_near, &s, 1).expect("render");
+    mh.finish().expect("finish");
+    common::golden::assert_identical("terrain_mesh_no_multi_draw", &single, &fresh);
+    common::assert_clean(&masked);
+}

@@ -45,7 +45,7 @@ pub struct EnabledFeatures {
 /// Features that `InstanceOptions::masked_features` (or `VOXEN_MASK_FEATURES`, comma-separated)
 /// may hide from device selection, as Vulkan spells them: a device is then treated as if it
 /// lacked them (tests of the degraded paths on any device).
-pub const MASKABLE_FEATURES: [&str; 2] = ["geometryShader", "fragmentStoresAndAtomics"];
+pub const MASKABLE_FEATURES: [&str; 3] = ["geometryShader", "fragmentStoresAndAtomics", "multiDrawIndirect"];
 
 impl EnabledFeatures {
     /// The features the voxel cube raster and voxel shadow casting need that are missing.
@@ -220,7 +220,7 @@ impl Device {
             sampler_anisotropy: supported.sampler_anisotropy == vk::TRUE,
             timestamps: properties.limits.timestamp_compute_and_graphics == vk::TRUE,
             conservative_rasterization: conservative,
-            multi_draw_indirect: supported.multi_draw_indirect == vk::TRUE,
+            multi_draw_indirect: supported.multi_draw_indirect == vk::TRUE && unmasked("multiDrawIndirect"),
             geometry_shader: supported.geometry_shader == vk::TRUE && unmasked("geometryShader"),
             fragment_stores_and_atomics: supported.fragment_stores_and_atomics == vk::TRUE && unmasked("fragmentStoresAndAtomics"),
         };
