@@ -108,6 +108,10 @@ fn gpu_cull_equals_cpu_cull_quads_cover_every_face_once_and_edits_remesh_only_to
     // quads still cover the new voxel set exactly; undo and redo restore it.
     let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
     let surface_z = (0..64).rev().find(|&z| t.store.voxel([16, 16, z]) != 0).expect("ground at (16, 16)");
+    // The CPU DDA pick straight down the (16, 16) column (world x = 4 m, z = -4 m) finds that
+    // top voxel, entered through its +z face.
+    let picked = t.pick(DVec3::new(4.125, 12.0, -4.125), DVec3::new(0.0, -1.0, 0.0), 200.0);
+    assert_eq!(picked, Some(([16, 16, surface_z], [0, 0, 1])));
     let centre = [16.0, 16.0, surface_z as f64];
     let before = (t.stats.chunks_meshed, t.store.voxel([16, 16, surface_z]));
     let touched = t.edit_sphere(centre, 3.0, Brush::Remove);

@@ -18,6 +18,8 @@ use crate::voxel::chunk_store::{generate_masked, Brush, ChunkStore, VoxelChange}
 use crate::voxel::mesh::binary::{binary_quads, MaskedChunk, QuadOptions};
 use crate::voxel::mesh::greedy::Quad;
 use crate::voxel::mesh::packed::{pack_chunk, Palette};
+use crate::voxel::dda::{raycast, Ray};
+use crate::voxel::storage::{Voxel, VoxelRead};
 use crate::voxel::terrain::TerrainGenerator;
 use crate::vk::{raw as vk, Access, Buffer, GfxError, GfxResult, Gpu, MemoryLocation, PassKind, FRAMES_IN_FLIGHT};
 use crossbeam_channel::{unbounded, Receiver, Sender};
@@ -236,6 +238,22 @@ impl TerrainMesh {
         true
     }
 
+    /// The first solid voxel along a world-space ray from `eye` (CPU DDA, `voxel::dda::raycast`,
+    /// over the stored chunks of the window) and the outward normal of the face it enters
+    /// through (terrain voxels, z up): where a brush under the cursor acts.
+    pub fn pick(&self, eye: DVec3, dir: DVec3, max_voxels: f32) -> Option<([i64; 3], [i32; 3])> {
+        let cs = self.source.chunk_size() as i64;
+        let lo = self.window.map(|c| c as i64 * cs);
+        let o = self.source.terrain_point(eye) - DVec3::new(lo[0] as f64, lo[1] as f64, lo[2] as f64);
+        let d = DVec3::new(dir.x, -dir.z, dir.y).normalize_or_zero();
+        // the window in chunks along terrain x, y (horizontal) and z (up)
+        let dims = [self.source.window[0], self.source.window[2], self.source.window[1]].map(|w| w * cs as u32);
+        let view = WindowVoxels { store: &self.store, lo, dims };
+        let ray = Ray { origin: [o.x as f32, o.y as f32, o.z as f32], dir: [d.x as f32, d.y as f32, d.z as f32] };
+        let hit = raycast(&view, &ray, 0.0, max_voxels)?;
+        Some((std::array::from_fn(|a| lo[a] + hit.voxel[a] as i64), hit.normal))
+    }
+
     /// Re-meshes `touched` on the workers (copies of their stored masked chunks).
     fn remesh(&mut self, touched: &[Key]) {
         for &k in touched {
@@ -450,6 +468,42 @@ impl Drop for TerrainMesh {
         for w in self.workers.drain(..) {
             let _ = w.join();
         }
+    }
+}
+
+/// The window's stored voxels as a grid for the DDA (`lo`: its first voxel).
+struct WindowVoxels<'a> {
+    store: &'a ChunkStore,
+    lo: [i64; 3],
+    dims: [u32; 3],
+}
+
+impl VoxelRead for WindowVoxels<'_> {
+    fn dims(&self) -> [u32; 3] {
+        self.dims
+    }
+    fn get(&self, p: [u32; 3]) -> Option<Voxel> {
+        let k = self.store.voxel(std::array::from_fn(|a| self.lo[a] + p[a] as i64));
+        (k != 0).then(|| Voxel::from_rgba(k.to_le_bytes()))
+    }
+    fn for_each_occupied(&self, f: &mut dyn FnMut([u32; 3], Voxel)) {
+        for z in 0..self.dims[2] {
+            for y in 0..self.dims[1] {
+                for x in 0..self.dims[0] {
+                    if let Some(v) = self.get([x, y, z]) {
+                        f([x, y, z], v);
+                    }
+                }
+            }
+        }
+    }
+    fn count(&self) -> usize {
+        let mut n = 0;
+        self.for_each_occupied(&mut |_, _| n += 1);
+        n
+    }
+    fn memory_bytes(&self) -> usize {
+        std::mem::size_of::<Self>()
     }
 }
 
