@@ -17,6 +17,9 @@ pub enum Command {
     ToggleCapture,
     Screenshot,
     Quit,
+    /// Ctrl+Z / Ctrl+Y: undo / redo the last voxel edit (meshed terrain).
+    Undo,
+    Redo,
 }
 
 impl InputState {
@@ -35,6 +38,8 @@ impl InputState {
             KeyCode::ControlLeft => self.ctrl = pressed,
             KeyCode::ControlRight if pressed => return Some(Command::ToggleUi),
             KeyCode::KeyQ if pressed && self.ctrl => return Some(Command::Quit),
+            KeyCode::KeyZ if pressed && self.ctrl => return Some(Command::Undo),
+            KeyCode::KeyY if pressed && self.ctrl => return Some(Command::Redo),
             KeyCode::Escape if pressed => return Some(Command::ToggleCapture),
             KeyCode::F12 if pressed => return Some(Command::Screenshot),
             _ => {}

@@ -203,6 +203,24 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
 }
 
 impl App {
+    /// A sphere brush (radius 2 voxels) at the voxel under the screen centre (see `window_event`).
+    fn edit_voxels(&mut self, button: winit::event::MouseButton) {
+        use crate::voxel::chunk_store::Brush;
+        use winit::event::MouseButton;
+        let Some(cam) = self.scene.active_camera() else { return };
+        let (eye, dir) = (cam.position, cam.forward().as_dvec3());
+        let Some(t) = self.running.as_mut().and_then(|r| r.renderer.terrain_mesh_mut()) else { return };
+        let Some((v, n)) = t.pick(eye, dir, 1024.0) else { return };
+        let at = |p: [i64; 3]| p.map(|c| c as f64 + 0.5);
+        let (centre, brush) = match button {
+            MouseButton::Left => (at(v), Brush::Remove),
+            MouseButton::Right => (at([v[0] + n[0] as i64, v[1] + n[1] as i64, v[2] + n[2] as i64]), Brush::Add(u32::from_le_bytes(crate::voxel::terrain::STONE))),
+            MouseButton::Middle => (at(v), Brush::Paint(u32::from_le_bytes([200, 40, 40, 255]))),
+            _ => return,
+        };
+        t.edit_sphere(centre, 2.0, brush);
+    }
+
     fn init(&mut self, el: &ActiveEventLoop) -> anyhow::Result<()> {
         let (w, h) = self.args.size;
         let attrs = Window::default_attributes().with_title("voxen").with_inner_size(winit::dpi::PhysicalSize::new(w, h));
@@ -551,9 +569,24 @@ impl ApplicationHandler for App {
                     }
                     Some(Command::Screenshot) => self.want_screenshot = true,
                     Some(Command::Quit) => el.exit(),
+                    Some(Command::Undo) => {
+                        if let Some(t) = self.running.as_mut().and_then(|r| r.renderer.terrain_mesh_mut()) {
+                            t.undo();
+                        }
+                    }
+                    Some(Command::Redo) => {
+                        if let Some(t) = self.running.as_mut().and_then(|r| r.renderer.terrain_mesh_mut()) {
+                            t.redo();
+                        }
+                    }
                     None => {}
                 }
             }
+            // Voxel editing on the meshed terrain (`--mode meshed`), pointer captured: the brush
+            // acts where the CPU DDA from the eye along the view direction (the centre of the
+            // screen, where the captured cursor is) first meets a voxel. Left: remove, right:
+            // add stone in front of the hit face, middle: paint red; radius 2 voxels.
+            WindowEvent::MouseInput { state: ElementState::Pressed, button, .. } if self.captured && !consumed => self.edit_voxels(button),
             WindowEvent::RedrawRequested => {
                 if let Err(e) = self.frame(el) {
                     self.fail(el, e);
