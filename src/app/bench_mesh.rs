@@ -55,6 +55,9 @@ pub fn inputs(n: u32) -> Vec<(&'static str, PaddedChunk)> {
     out
 }
 
+/// A mesher run: name, the run (returns its output count), the output's unit.
+type Row<'a> = (&'static str, Box<dyn FnMut() -> usize + 'a>, &'static str);
+
 /// Median seconds of `f` over repeated runs (at least 5, about `budget` seconds in all).
 fn median_s(budget: f64, mut f: impl FnMut() -> usize) -> (f64, usize) {
     let mut times = Vec::new();
@@ -80,7 +83,7 @@ pub fn run() -> anyhow::Result<()> {
     for (name, padded) in inputs(62) {
         let masked = MaskedChunk::from_padded(&padded).ok_or_else(|| anyhow::anyhow!("62³ input does not fit a masked chunk"))?;
         let mut q = Vec::new();
-        let rows: Vec<(&str, Box<dyn FnMut() -> usize>, &str)> = vec![
+        let rows: Vec<Row> = vec![
             ("binary_quads", Box::new(|| { q.clear(); binary_quads(&masked, QuadOptions::default(), &mut q); q.len() }), "quads"),
             ("binary_quads + AO", Box::new(|| { let mut v = Vec::new(); binary_quads(&masked, QuadOptions { ao: true, merge: true }, &mut v); v.len() }), "quads"),
             ("greedy_quads", Box::new(|| { let mut v = Vec::new(); greedy_quads(&padded, &mut v); v.len() }), "quads"),

@@ -188,9 +188,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         if let Some(t) = headless.renderer.terrain_mesh() {
             let st = &t.stats;
             println!(
-                "terrain (meshed): {}{} after {:.0} ms; {} chunks meshed, {} uploaded ({} quads, {:.1} MB), {} dropped (quad buffer full), {} window shifts",
+                "terrain (meshed): {} after {:.0} ms; {} chunks meshed, {} uploaded ({} quads, {:.1} MB), {} dropped (quad buffer full), {} window shifts",
                 if t.complete() { "complete" } else { "incomplete: timed out" },
-                "",
                 t_render.elapsed().as_secs_f64() * 1e3,
                 st.chunks_meshed,
                 st.chunks_uploaded,
