@@ -260,3 +260,20 @@ fn every_tool_window_draws_in_the_viewer_and_the_layout_is_saved() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("layout.json") && stderr.contains("open"), "{stderr}");
 }
+
+#[test]
+fn viewer_draws_the_meshed_terrain_validation_clean() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = common::temp_dir("meshed_terrain");
+    let out = viewer_output(&["view", "terrain", "--mode", "meshed", "--size", "320x180", "--exit-after", "30", "--validate"], &dir);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
+    assert!(stdout.lines().any(|l| l.starts_with("viewer: 30 frames")), "{stdout}");
+    assert!(!stderr.contains("validation error"), "{stderr}");
+    // --mode on a scene without a terrain is bad input before anything is drawn.
+    let out = viewer_output(&["view", "demo", "--mode", "meshed", "--exit-after", "5"], &dir);
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+}
