@@ -204,4 +204,25 @@ struct PointShadowPush {
     uvec4 params;
 };
 
+// Meshed terrain (src/gpu_types.rs TerrainChunkGpu, TerrainCullPush, TerrainDrawPush).
+struct TerrainChunkGpu {
+    ivec4 min;
+    uint counts[8];
+};
+struct TerrainCullPush {
+    vec4 planes[5];
+    ivec4 eye;
+    vec4 frac;
+    uvec4 params;
+};
+struct TerrainDrawPush {
+    ivec4 eye;
+    vec4 frac;
+};
+struct TerrainShadowPush {
+    mat4 light_view_proj;
+    ivec4 eye;
+    vec4 frac;
+};
+
 #endif
