@@ -13,6 +13,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-600}
+# cargo-fuzz build flags: -O (release, no debug assertions) by default, the profile
+# `cargo fuzz build -O` makes; FUZZ_FLAGS=-a adds overflow checks and debug assertions (a second
+# full build of every dependency, about an hour on two cores).
+flags=${FUZZ_FLAGS:--O}
 shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(gltf obj vox dat nrrd nrrd_gzip ply slice image settings tf)
@@ -39,7 +43,7 @@ if cargo fuzz --version >/dev/null 2>&1; then
         corpus=fuzz/corpus/$t
         mkdir -p "$corpus"
         seeds "$t" | while read -r f; do cp "$f" "$corpus/" 2>/dev/null || true; done
-        (cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run "$t" "corpus/$t" -- -max_total_time="$secs" -rss_limit_mb=4096 -print_final_stats=1)
+        (cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run $flags "$t" "corpus/$t" -- -max_total_time="$secs" -rss_limit_mb=4096 -print_final_stats=1)
     done
 else
     echo "fuzz.sh: cargo-fuzz not found; running the mutation fuzzer (examples/fuzz_mutate.rs)" >&2
