@@ -98,6 +98,20 @@ fn open(h: &mut Harness<'static, State>, name: &str) {
     assert!(h.state().tools.is_open(name), "{name} did not open from the menu");
 }
 
+/// Presses at `from`, moves `dist` points along `dir` in 10-point steps, releases there.
+fn drag_along(h: &mut Harness<'static, State>, from: egui::Pos2, dir: egui::Vec2, dist: f32) {
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    for s in 1..(dist / 10.0).ceil() as i32 {
+        h.hover_at(from + dir * (10.0 * s as f32));
+        h.run();
+    }
+    h.drop_at(from + dir * dist);
+    h.run();
+}
+
 /// Presses the right arrow on a focused slider (one step up).
 fn slider_up(h: &mut Harness<'static, State>, label: &str) {
     h.get_by_role_and_label(Role::Slider, label).focus();
@@ -386,16 +400,7 @@ fn clicking_the_view_picks_a_node_outlines_it_and_its_gizmo_moves_it() {
     let before = voxen::scene::pick::node_world(&h.state().scene, n).unwrap().w_axis.truncate();
     let dir = (b - a).normalized();
     let grab = a + (b - a) * 0.6;
-    h.hover_at(grab);
-    h.run();
-    h.drag_at(grab);
-    h.run();
-    for s in 1..=6 {
-        h.hover_at(grab + dir * (10.0 * s as f32));
-        h.run();
-    }
-    h.drop_at(grab + dir * 60.0);
-    h.run();
+    drag_along(&mut h, grab, dir, 60.0);
     assert_eq!(h.state().tools.selected_node(), Some(n), "the drag re-picked");
     let after = voxen::scene::pick::node_world(&h.state().scene, n).unwrap().w_axis.truncate();
     let moved = after - before;
@@ -474,16 +479,7 @@ fn light_icons_and_the_light_gizmo() {
     let handles = voxen::ui::gizmo::Gizmo::handles_at(&cam, screen, before);
     let &(_, a, b) = handles.iter().find(|(k, _, _)| *k == 1).expect("a Y arrow on screen");
     let (dir, grab) = ((b - a).normalized(), a + (b - a) * 0.7);
-    h.hover_at(grab);
-    h.run();
-    h.drag_at(grab);
-    h.run();
-    for s in 1..=4 {
-        h.hover_at(grab + dir * (10.0 * s as f32));
-        h.run();
-    }
-    h.drop_at(grab + dir * 40.0);
-    h.run();
+    drag_along(&mut h, grab, dir, 40.0);
     let moved = pos(&h) - before;
     assert!(moved.y > 0.0 && moved.x.abs() < 1e-9 && moved.z.abs() < 1e-9, "moved {moved}");
     assert_eq!(h.state().tools.selected_node(), None, "dragging the light's gizmo is not a pick");

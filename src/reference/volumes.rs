@@ -66,25 +66,6 @@ impl VoxelRead for RefVolume<'_> {
         }
     }
 
-    fn for_each_occupied(&self, f: &mut dyn FnMut([u32; 3], Voxel)) {
-        let d = self.v.dims;
-        for z in 0..d[2] {
-            for y in 0..d[1] {
-                for x in 0..d[0] {
-                    if let Some(v) = self.get([x, y, z]) {
-                        f([x, y, z], v);
-                    }
-                }
-            }
-        }
-    }
-
-    fn count(&self) -> usize {
-        let mut n = 0;
-        self.for_each_occupied(&mut |_, _| n += 1);
-        n
-    }
-
     fn memory_bytes(&self) -> usize {
         0
     }

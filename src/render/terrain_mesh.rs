@@ -488,22 +488,6 @@ impl VoxelRead for WindowVoxels<'_> {
         let k = self.store.voxel(std::array::from_fn(|a| self.lo[a] + p[a] as i64));
         (k != 0).then(|| Voxel::from_rgba(k.to_le_bytes()))
     }
-    fn for_each_occupied(&self, f: &mut dyn FnMut([u32; 3], Voxel)) {
-        for z in 0..self.dims[2] {
-            for y in 0..self.dims[1] {
-                for x in 0..self.dims[0] {
-                    if let Some(v) = self.get([x, y, z]) {
-                        f([x, y, z], v);
-                    }
-                }
-            }
-        }
-    }
-    fn count(&self) -> usize {
-        let mut n = 0;
-        self.for_each_occupied(&mut |_, _| n += 1);
-        n
-    }
     fn memory_bytes(&self) -> usize {
         std::mem::size_of::<Self>()
     }

@@ -79,10 +79,26 @@ pub trait VoxelRead: Sync {
         }
         self.is_occupied(q)
     }
-    /// Calls `f` for every occupied voxel (order is storage specific).
-    fn for_each_occupied(&self, f: &mut dyn FnMut([u32; 3], Voxel));
+    /// Calls `f` for every occupied voxel (order is storage specific; by default a dense
+    /// x-fastest scan of `get`, for views without a sparse layout of their own).
+    fn for_each_occupied(&self, f: &mut dyn FnMut([u32; 3], Voxel)) {
+        let d = self.dims();
+        for z in 0..d[2] {
+            for y in 0..d[1] {
+                for x in 0..d[0] {
+                    if let Some(v) = self.get([x, y, z]) {
+                        f([x, y, z], v);
+                    }
+                }
+            }
+        }
+    }
     /// Number of occupied voxels.
-    fn count(&self) -> usize;
+    fn count(&self) -> usize {
+        let mut n = 0;
+        self.for_each_occupied(&mut |_, _| n += 1);
+        n
+    }
     /// Heap + inline bytes used by the storage.
     fn memory_bytes(&self) -> usize;
     /// Inclusive-exclusive bounds `(min, max)` of the occupied voxels, `None` if empty.
