@@ -321,3 +321,60 @@ fn reference_honours_the_volume_clip_plane_and_box() {
     assert!(same.mean < 0.03 && same.max < 0.3, "clipped iso reference and march disagree: {same:?}");
     assert!(unclipped_ref.max > 2.0 * same.max, "the reference's iso clip does not matter to the comparison: {unclipped_ref:?} vs {same:?}");
 }
+
+/// The first-hit depth metric of `voxel.steps` (`quality::first_hit`): the ray march's G-buffer
+/// depth, read back at full precision by the graph's depth readback pass and turned into eye
+/// distances, against the reference's exact DDA first hit along the same pixel-centre rays.
+/// At 512 steps the march is the same exact DDA (error ~0, silhouettes agree); at 8 steps it
+/// loses voxels (one-sided pixels); the knight moved 2 voxels away from the fixed camera puts
+/// the error near 2 voxels (the metric sees depth, not only coverage).
+#[test]
+fn first_hit_depth_error_in_voxels_against_the_exact_dda() {
+    use voxen::quality::first_hit::{engine_distances, first_hit_error};
+    use voxen::reference::first_hit::FirstHitImage;
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let path = assets.join("vox/ephtracy_voxel-model/vox/character/chr_knight.vox");
+    let scene = voxen::scene::load::load_scene_blocking(&path).expect("knight");
+    assert!(scene.meshes.is_empty() && scene.volumes.len() == 1);
+    let (w, h) = (96u32, 54u32);
+    let base = voxen::quality::knobs::sweep_base(&RenderSettings::default());
+    let reference = FirstHitImage::render(&scene, &base, (w, h));
+    let voxel_pixels = reference.voxel_pixels();
+    assert!(voxel_pixels > (w * h / 20) as usize, "the knight covers {voxel_pixels} pixels");
+    let mut hl = Headless::new(&gpu, w, h).expect("headless");
+    hl.renderer.set_scene(&scene, &base).expect("scene");
+    let measure = |hl: &mut Headless, scene: &Scene, steps: u32| {
+        let mut s = base;
+        s.voxel.max_steps = steps;
+        let (_, depth) = hl.render_with_depth(scene, &s, 2).expect("render");
+        assert_eq!(depth.len(), (w * h) as usize);
+        assert!(depth.iter().all(|z| z.is_finite() && (0.0..=1.0).contains(z)), "reverse-Z depth in 0..1");
+        first_hit_error(&engine_distances(&depth, &reference), &reference).expect("voxels in view")
+    };
+    let fine = measure(&mut hl, &scene, 512);
+    let coarse = measure(&mut hl, &scene, 8);
+    let mut moved = scene.clone();
+    let vs = moved.volumes[0].voxel_size.x;
+    // The camera the frame uses (the scene's or the default one) stays where it is.
+    let forward = voxen::render::extract::camera_of(&moved).forward().as_dvec3();
+    moved.volumes[0].origin += forward * (2.0 * vs);
+    hl.renderer.set_scene(&moved, &base).expect("moved scene");
+    let shifted = measure(&mut hl, &moved, 512);
+    drop(hl);
+    common::assert_clean(&gpu);
+    println!("knight {w}x{h} ({voxel_pixels} voxel pixels): 512 steps {fine:?}");
+    println!("knight 8 steps {coarse:?}");
+    println!("knight moved 2 voxels {shifted:?}");
+    // Measured on lavapipe: see DESIGN-NOTES ("First-hit depth error"). The exact march agrees
+    // to float precision (bound 0.05 voxel, p95 0.1) and on nearly every silhouette pixel.
+    assert!(fine.both > voxel_pixels * 9 / 10, "{fine:?}");
+    assert!(fine.mean < 0.05 && fine.p95 < 0.1, "512 steps: {fine:?}");
+    assert!(fine.mismatch < 0.02, "512 steps: {fine:?}");
+    // 8 steps lose voxels: the mismatch and the ranked (capped) figure are clearly larger.
+    // (Measured: 6 of 606 pixels, 0.0099; the pixels that still hit are exact.)
+    assert!(coarse.mismatch > 0.005 && coarse.mismatch > 5.0 * fine.mismatch, "8 steps: {coarse:?} vs {fine:?}");
+    assert!(coarse.capped > 2.0 * fine.capped + 0.04, "8 steps: {coarse:?} vs {fine:?}");
+    // A 2-voxel displacement along the view axis: about 2 voxels of error where both hit.
+    assert!(shifted.mean > 1.5 && shifted.mean < 3.0 && shifted.mean > 20.0 * fine.mean.max(0.01), "moved 2 voxels: {shifted:?}");
+}

@@ -18,6 +18,11 @@ pub enum EffectMetric {
     /// reference's one-bounce diffuse image, over the reference's mean; FLIP of such rows is
     /// against the reference's final image plus its indirect light.
     IndirectError,
+    /// The ray march's first-hit depth against the reference's exact DDA first hit, in voxels
+    /// (`quality::first_hit`): csv effect value = the capped error over covered pixels (a
+    /// one-sided hit counts `CAP_VOXELS`), plus mean / p95 over both-hit pixels and the
+    /// silhouette mismatch in their own columns.
+    FirstHitVoxels,
 }
 
 impl EffectMetric {
@@ -36,6 +41,7 @@ impl EffectMetric {
             EffectMetric::ShadowMismatch => "shadow_mismatch",
             EffectMetric::VoxelIouError => "voxel_1-iou",
             EffectMetric::IndirectError => "indirect_err",
+            EffectMetric::FirstHitVoxels => "depth_err_vox",
         }
     }
 }
@@ -191,7 +197,7 @@ pub const KNOBS: &[Knob] = &[
         values: &["8", "16", "32", "64", "512"],
         apply: |s, i| s.voxel.max_steps = [8, 16, 32, 64, 512][i],
         passes: &["volume_march"],
-        metric: EffectMetric::None,
+        metric: EffectMetric::FirstHitVoxels,
         preset: |_| Some(4),
         doc: "ray-march iterations per pixel (voxel, brick or coarse-cell steps) against the exact CPU DDA first hit of the reference; only scenes with volumes (.vox, .dat, .nrrd) show it",
     },
@@ -200,7 +206,7 @@ pub const KNOBS: &[Knob] = &[
         values: &["0.25", "0.5", "1", "2", "4"],
         apply: |s, i| s.voxel.step_size = [0.25, 0.5, 1.0, 2.0, 4.0][i],
         passes: &["volume_accum"],
-        metric: EffectMetric::None,
+        metric: EffectMetric::FirstHitVoxels,
         preset: |_| Some(1),
         doc: "accumulate-mode sample spacing in voxels against the converged emission-absorption integral of the reference (scalar volumes with --voxel-modes accumulate)",
     },

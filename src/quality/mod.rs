@@ -2,6 +2,7 @@
 //! knobs and their sweeps against the CPU reference renderer (`crate::reference`), the report
 //! (CSV, Markdown, Pareto front) and plots, for `voxen bench quality`.
 #![deny(unsafe_code)]
+pub mod first_hit;
 pub mod knobs;
 pub mod metrics;
 pub mod plot;

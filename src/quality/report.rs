@@ -47,12 +47,12 @@ pub fn pareto(points: &[(f64, f64)]) -> Vec<Pareto> {
 }
 
 pub fn csv(rows: &[Row]) -> String {
-    let mut s = String::from("scene,knob,value,presets,pass_gpu_ms,frame_gpu_ms,flip_mean,flip_p95,flip_max,effect_metric,effect_value\n");
+    let mut s = String::from("scene,knob,value,presets,pass_gpu_ms,frame_gpu_ms,flip_mean,flip_p95,flip_max,effect_metric,effect_value,depth_mean_vox,depth_p95_vox,silhouette_mismatch\n");
     for r in rows {
         let presets: Vec<&str> = r.presets.iter().map(|p| p.name()).collect();
         let _ = writeln!(
             s,
-            "{},{},{},{},{:.4},{:.4},{:.5},{:.5},{:.5},{},{}",
+            "{},{},{},{},{:.4},{:.4},{:.5},{:.5},{:.5},{},{},{}",
             r.scene,
             r.knob,
             r.value,
@@ -63,7 +63,8 @@ pub fn csv(rows: &[Row]) -> String {
             r.flip.p95,
             r.flip.max,
             r.metric.name(),
-            r.effect.map(|e| format!("{e:.5}")).unwrap_or_default()
+            r.effect.map(|e| format!("{e:.5}")).unwrap_or_default(),
+            r.first_hit.map(|f| format!("{:.5},{:.5},{:.5}", f.mean, f.p95, f.mismatch)).unwrap_or_else(|| ",,".into())
         );
     }
     s
@@ -88,13 +89,19 @@ pub fn markdown(rows: &[Row], header: &str) -> String {
         let par = pareto(&pts);
         let metric = g[0].metric.name();
         let _ = writeln!(s, "## {} — {}\n\nPareto front over (GPU ms of the knob's passes, {}).\n", g[0].scene, g[0].knob, g[0].error_name());
-        let _ = writeln!(s, "| value | presets | GPU ms (knob's passes) | GPU ms (frame) | FLIP mean | FLIP p95 | FLIP max |{} Pareto |", if metric.is_empty() { String::new() } else { format!(" {metric} |") });
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|{}---|", if metric.is_empty() { "" } else { "---|" });
+        let depth = g[0].metric == super::knobs::EffectMetric::FirstHitVoxels;
+        let _ = writeln!(
+            s,
+            "| value | presets | GPU ms (knob's passes) | GPU ms (frame) | FLIP mean | FLIP p95 | FLIP max |{}{} Pareto |",
+            if metric.is_empty() { String::new() } else { format!(" {metric} |") },
+            if depth { " depth err mean (vox) | depth err p95 (vox) | silhouette mismatch |" } else { "" }
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|{}{}---|", if metric.is_empty() { "" } else { "---|" }, if depth { "---|---|---|" } else { "" });
         for (r, p) in g.iter().zip(&par) {
             let presets: Vec<&str> = r.presets.iter().map(|p| p.name()).collect();
             let _ = writeln!(
                 s,
-                "| {} | {} | {:.2} | {:.2} | {:.4} | {:.4} | {:.4} |{} {} |",
+                "| {} | {} | {:.2} | {:.2} | {:.4} | {:.4} | {:.4} |{}{} {} |",
                 r.value,
                 presets.join(" "),
                 r.pass_ms,
@@ -103,6 +110,11 @@ pub fn markdown(rows: &[Row], header: &str) -> String {
                 r.flip.p95,
                 r.flip.max,
                 if metric.is_empty() { String::new() } else { format!(" {} |", r.effect.map(|e| format!("{e:.4}")).unwrap_or_default()) },
+                match (depth, r.first_hit) {
+                    (true, Some(f)) => format!(" {:.4} | {:.4} | {:.4} |", f.mean, f.p95, f.mismatch),
+                    (true, None) => " | | |".into(),
+                    _ => String::new(),
+                },
                 p.name()
             );
         }

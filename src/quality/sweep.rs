@@ -4,7 +4,9 @@
 //! reference (FLIP + the knob's own metric); then the four presets as a whole.
 #![deny(unsafe_code)]
 use super::knobs::{sweep_base, EffectMetric, Knob};
+use super::first_hit::{engine_distances, first_hit_error, FirstHitStats};
 use super::metrics::{decode_grey, flip, rmse, shadow_mismatch, to_rgb, FlipStats};
+use crate::reference::first_hit::FirstHitImage;
 use crate::reference::ReferenceImages;
 use crate::render::headless::Headless;
 use crate::scene::Scene;
@@ -38,6 +40,8 @@ pub struct Row {
     pub flip: FlipStats,
     pub metric: EffectMetric,
     pub effect: Option<f32>,
+    /// `FirstHitVoxels` rows: the first-hit depth statistics (mean / p95 in voxels, mismatch).
+    pub first_hit: Option<FirstHitStats>,
 }
 
 impl Row {
@@ -163,6 +167,9 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
         None
     };
     let mut rows = Vec::new();
+    // The reference's first hits along the pixel-centre rays (for the voxel-march knobs; made
+    // on first use).
+    let mut first_hits: Option<FirstHitImage> = None;
     let mut eval = |hl: &mut Headless, knob: &str, value: &str, presets: Vec<Quality>, s: &RenderSettings, passes: &[&str], metric: EffectMetric, parallax_ref: bool| -> anyhow::Result<()> {
         let (img, timings) = measure(hl, scene, s, o.frames)?;
         let against = match (&ref_parallax, parallax_ref) {
@@ -171,8 +178,18 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
             _ => &ref_img,
         };
         let (stats, map) = flip(against, &to_rgb(&img));
+        let mut first_hit = None;
         let effect = match metric {
             EffectMetric::None => None,
+            EffectMetric::FirstHitVoxels => {
+                let r = first_hits.get_or_insert_with(|| FirstHitImage::render(scene, &base, o.size));
+                let (_, depth) = hl.render_with_depth(scene, s, 1)?;
+                first_hit = first_hit_error(&engine_distances(&depth, r), r);
+                if let Some(f) = &first_hit {
+                    println!("{name:<8} first hit {knob} {value}: {} of {} covered pixels both hit, error mean {:.4} p95 {:.4} voxels, silhouette mismatch {:.4}", f.both, f.covered, f.mean, f.p95, f.mismatch);
+                }
+                first_hit.map(|f| f.capped)
+            }
             EffectMetric::AoRmse => Some(rmse(&engine_ao(hl, scene, s)?, &reference.ao)),
             EffectMetric::ShadowMismatch => Some(shadow_mismatch(&img, &unshadowed, &reference.sun_visibility, 3.0).0),
             EffectMetric::VoxelIouError => {
@@ -196,7 +213,7 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
             stats.max,
             effect.map(|e| format!("  {} {e:.4}", metric.name())).unwrap_or_default()
         );
-        rows.push(Row { scene: name.into(), knob: knob.into(), value: value.into(), presets, pass_ms, frame_ms, flip: stats, metric, effect });
+        rows.push(Row { scene: name.into(), knob: knob.into(), value: value.into(), presets, pass_ms, frame_ms, flip: stats, metric, effect, first_hit });
         Ok(())
     };
     for k in knobs {

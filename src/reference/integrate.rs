@@ -154,6 +154,25 @@ impl<'s> Reference<'s> {
         (o, d)
     }
 
+    /// The first hit of the ray through the centre of pixel (x, y) (as the engine's ray march
+    /// and rasterizer sample it): its distance from the eye and, where it is a voxel (exact
+    /// DDA), that volume's voxel edge; None where the ray sees nothing.
+    pub fn centre_hit(&self, x: u32, y: u32) -> Option<(f32, Option<f32>)> {
+        let (o, d) = self.camera_ray(Vec2::new(x as f32 + 0.5, y as f32 + 0.5));
+        let cov = |tri: usize, b: Vec2| covered(self.scene, &self.tex, &self.geo, tri, b, 0.5);
+        let tri = self.geo.closest(o, d, 0.0, f32::INFINITY, Faces::CullBack, &cov);
+        let limit = tri.map_or(f32::INFINITY, |h| h.t);
+        match self.volumes.closest(o, d, 0.0, limit) {
+            Some(v) => Some(((o + d * v.t).length(), Some(v.voxel))),
+            None => tri.map(|h| ((o + d * h.t).length(), None)),
+        }
+    }
+
+    /// The frame's inverse view-projection (camera-relative), as the engine's.
+    pub fn inv_view_proj(&self) -> Mat4 {
+        self.inv_view_proj
+    }
+
     /// Sky radiance towards `dir` (for pixels that see no geometry).
     pub fn sky(&self, dir: Vec3) -> Vec3 {
         sky(&self.frame, self.sun.as_ref(), dir)

@@ -13,6 +13,7 @@
 //!   `volume_composite`: the converged integral of projection-mode (accumulated) volumes;
 //! - `integrate`: the per-pixel sampling loop; `output`: images, EXR/PNG files.
 #![deny(unsafe_code)]
+pub mod first_hit;
 pub mod geometry;
 pub mod integrate;
 pub mod output;

@@ -28,6 +28,9 @@ pub struct VoxelHit {
     pub ng: Vec3,
     /// Linear albedo.
     pub albedo: Vec3,
+    /// The hit volume's voxel edge (its smallest, world units): the unit of the first-hit
+    /// depth error (`quality::first_hit`).
+    pub voxel: f32,
 }
 
 struct RefVolume<'s> {
@@ -171,7 +174,7 @@ impl RefVolume<'_> {
         if let Some(cn) = cut.filter(|_| (h.t - t0).abs() <= 1e-5 * t0.abs().max(1.0)) {
             let n = (self.rot * cn).normalize_or(Vec3::Y);
             let albedo = if matches!(self.v.data, VolumeData::Scalar(_)) { self.iso_albedo } else { Vec3::ONE };
-            return Some(VoxelHit { t: h.t, n, ng: n, albedo });
+            return Some(VoxelHit { t: h.t, n, ng: n, albedo, voxel: self.voxel_size.min_element() });
         }
         let face = Vec3::new(h.normal[0] as f32, h.normal[1] as f32, h.normal[2] as f32);
         // A ray starting inside a solid voxel: facing the ray, as the shader.
@@ -194,7 +197,7 @@ impl RefVolume<'_> {
                 (if g.length() > 1e-6 { -g.normalize() } else { ng }, self.iso_albedo)
             }
         };
-        Some(VoxelHit { t: h.t, n, ng, albedo })
+        Some(VoxelHit { t: h.t, n, ng, albedo, voxel: self.voxel_size.min_element() })
     }
 }
 

@@ -142,6 +142,8 @@ pub struct FrameInputs<'a> {
     /// Voxel cone-traced GI this frame (settings.gi on and a GI volume): its volume and whether
     /// this frame voxelizes / injects.
     pub gi: Option<super::gi::GiFrameInput<'a>>,
+    /// Copy this frame's G-buffer depth into the buffer (`Renderer::request_depth_readback`).
+    pub depth_readback: Option<&'a crate::vk::Buffer>,
 }
 
 /// Which of `all` (the scene's volumes, then the GPU-voxelized scene at `gpu`, a colour volume)
@@ -346,6 +348,10 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         for (k, cloud) in scene.point_clouds.iter().enumerate() {
             pp.point_splat.add(g, PointSplatInputs { gbuffer: &mut gbuffer, frame: i.buffers, constants: &i.data.constants, index: k, cloud, eye: i.eye });
         }
+    }
+    // The first-hit depth of everything drawn, for the quality metrics (armed frames only).
+    if let Some(buffer) = i.depth_readback {
+        super::passes::depth_readback::add(g, super::passes::depth_readback::DepthReadbackInputs { depth: &gbuffer.depth, buffer });
     }
     let ssao = s.ssao.enabled.then(|| p.ssao.add(g, SsaoInputs { gbuffer: &gbuffer, frame: i.buffers }, &s.ssao));
     let tiles = s.light_culling.active(i.data.lights.len()).then(|| p.light_cull.add(g, &gbuffer, i.buffers));

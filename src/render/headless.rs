@@ -46,6 +46,18 @@ impl Headless {
         self.driver.take_readbacks().pop().map(|r| r.image).ok_or_else(|| GfxError::Invalid("the last frame was not read back".into()))
     }
 
+    /// As `render`, and the last frame's G-buffer depth at full precision (D32 reverse-Z,
+    /// row-major, y down; 0 where nothing was drawn), copied by the graph's depth readback pass.
+    pub fn render_with_depth(&mut self, scene: &Scene, settings: &RenderSettings, frames: u32) -> GfxResult<(image::RgbaImage, Vec<f32>)> {
+        if frames > 1 {
+            self.render(scene, settings, frames - 1)?;
+        }
+        self.renderer.request_depth_readback(self.extent)?;
+        let img = self.render(scene, settings, 1)?;
+        let depth = self.renderer.take_depth()?.ok_or_else(|| GfxError::Invalid("the armed frame's depth was not read back".into()))?;
+        Ok((img, depth))
+    }
+
     /// Waits for every frame in flight (before reading timings or shutting down).
     pub fn finish(&mut self) -> GfxResult<()> {
         self.driver.finish(&mut self.renderer)

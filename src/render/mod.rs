@@ -105,6 +105,8 @@ pub struct Renderer {
     gi_voxelize_count: u64,
     gi_inject_count: u64,
     gi_error: Option<(u32, String)>,
+    /// The depth readback a bench or test armed for the next frame (`request_depth_readback`).
+    depth_readback: Option<passes::depth_readback::DepthTarget>,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format, needs: PassNeeds) -> GfxResult<Passes> {
@@ -211,6 +213,7 @@ impl Renderer {
             gi_voxelize_count: 0,
             gi_inject_count: 0,
             gi_error: None,
+            depth_readback: None,
         })
     }
 
@@ -474,6 +477,29 @@ impl Renderer {
         changed
     }
 
+    /// Arms a readback of the next recorded frame's G-buffer depth (D32, reverse-Z) at
+    /// `extent` (the frame's size); `take_depth` returns it once that frame has finished.
+    /// For benches and tests: the copy is a graph pass, the host waits on the frame's fence.
+    pub fn request_depth_readback(&mut self, extent: vk::Extent2D) -> GfxResult<()> {
+        match self.depth_readback.as_mut() {
+            Some(d) if d.extent == extent => (d.armed, d.recorded) = (true, false),
+            _ => self.depth_readback = Some(passes::depth_readback::DepthTarget::new(&self.gpu, extent)?),
+        }
+        Ok(())
+    }
+
+    /// The depth of the frame `request_depth_readback` armed (call after that frame finished),
+    /// or None when no armed frame was recorded since.
+    pub fn take_depth(&mut self) -> GfxResult<Option<Vec<f32>>> {
+        match self.depth_readback.as_mut() {
+            Some(d) if d.recorded => {
+                d.recorded = false;
+                d.values().map(Some)
+            }
+            _ => Ok(None),
+        }
+    }
+
     /// Recompiles one shader (the Shaders tool's Reload) and rebuilds the pipelines if it
     /// compiled; on failure the previous pipelines stay and the error is in `shaders().errors()`.
     pub fn recompile_shader(&mut self, file: &str) -> GfxResult<bool> {
@@ -603,7 +629,14 @@ impl Renderer {
             Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key) || settings.ibl.auto_refresh,
             None => false,
         };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, terrain_mesh, gi: gi_volume, .. } = self;
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, terrain_mesh, gi: gi_volume, depth_readback, .. } = self;
+        let depth_buffer = match depth_readback.as_mut() {
+            Some(d) if d.armed && d.extent == extent => {
+                (d.armed, d.recorded) = (false, true);
+                Some(&d.buffer)
+            }
+            _ => None,
+        };
         let gi_in = gi_volume.as_ref().zip(gi_now).map(|(volume, (voxelize, inject))| gi::GiFrameInput { volume, voxelize, inject });
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = executor.graph(extent);
@@ -629,6 +662,7 @@ impl Renderer {
             ibl_recompute,
             taa,
             gi: gi_in,
+            depth_readback: depth_buffer,
         };
         build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
@@ -693,6 +727,7 @@ impl Renderer {
             taa: settings.taa.enabled.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.taa_previous)),
             // The GI volume as it is (voxelized and injected when it holds nothing yet).
             gi: self.gi.as_ref().filter(|_| settings.gi.enabled()).map(|volume| gi::GiFrameInput { volume, voxelize: !volume.voxelized, inject: volume.light_key.is_none() }),
+            depth_readback: None,
         };
         build_frame(&mut g, inputs, &mut out);
         g.export(&out, final_access);

@@ -361,6 +361,18 @@ impl<'a> Recorder<'a> {
         unsafe { self.dev().cmd_copy_image_to_buffer(self.cmd, image, layout, buffer.raw, &[region]) };
     }
 
+    /// Copies the depth aspect of a single-mip 2D depth image into `buffer`, tightly packed
+    /// (D32_SFLOAT: 4 bytes per texel).
+    pub fn copy_depth_to_buffer(&self, image: vk::Image, layout: vk::ImageLayout, extent: vk::Extent2D, buffer: impl Into<BufferRef>) {
+        let buffer = buffer.into();
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::DEPTH, mip_level: 0, base_array_layer: 0, layer_count: 1 })
+            .buffer_offset(buffer.offset)
+            .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+        // SAFETY: depth image in TRANSFER_SRC layout (graph barrier), buffer large enough (caller).
+        unsafe { self.dev().cmd_copy_image_to_buffer(self.cmd, image, layout, buffer.raw, &[region]) };
+    }
+
     /// Copies a whole single-mip colour image (2D or 3D) into `buffer`, tightly packed.
     pub fn copy_image3d_to_buffer(&self, image: vk::Image, layout: vk::ImageLayout, extent: vk::Extent3D, buffer: impl Into<BufferRef>) {
         let buffer = buffer.into();

@@ -2,6 +2,7 @@
 pub mod bloom;
 pub mod debug_image;
 pub mod debug_view;
+pub mod depth_readback;
 pub mod exposure;
 pub mod fxaa;
 pub mod gbuffer;
