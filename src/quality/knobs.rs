@@ -199,7 +199,7 @@ pub const KNOBS: &[Knob] = &[
         passes: &["volume_march"],
         metric: EffectMetric::FirstHitVoxels,
         preset: |_| Some(4),
-        doc: "ray-march iterations per pixel (voxel, brick or coarse-cell steps) against the exact CPU DDA first hit of the reference; only scenes with volumes (.vox, .dat, .nrrd) show it",
+        doc: "ray-march iterations per pixel (voxel, brick or coarse-cell steps) against the exact CPU DDA first hit of the reference (first-hit depth error in voxels and silhouette mismatch from the read-back G-buffer depth); only scenes with volumes (.vox, .dat, .nrrd) show it",
     },
     Knob {
         name: "voxel.step",
@@ -208,7 +208,7 @@ pub const KNOBS: &[Knob] = &[
         passes: &["volume_accum"],
         metric: EffectMetric::FirstHitVoxels,
         preset: |_| Some(1),
-        doc: "accumulate-mode sample spacing in voxels against the converged emission-absorption integral of the reference (scalar volumes with --voxel-modes accumulate)",
+        doc: "accumulate-mode sample spacing in voxels against the converged emission-absorption integral of the reference (scalar volumes with --voxel-modes accumulate); the first-hit depth metric covers the solid volumes in view (the accumulate pass writes no depth: on an accumulated volume alone it is empty and the knob ranks by FLIP)",
     },
     Knob {
         name: "voxel.resolution",

@@ -82,6 +82,16 @@ pub fn groups(rows: &[Row]) -> Vec<Vec<&Row>> {
     out
 }
 
+/// A figure that may be far below 1e-4 (the exact march's depth error): 4 decimals, or 2
+/// significant digits in scientific notation below 0.001.
+pub fn small(x: f32) -> String {
+    if x != 0.0 && x.abs() < 1e-3 {
+        format!("{x:.1e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
 pub fn markdown(rows: &[Row], header: &str) -> String {
     let mut s = format!("# voxen bench quality\n\n{header}\n\n");
     for g in groups(rows) {
@@ -109,9 +119,9 @@ pub fn markdown(rows: &[Row], header: &str) -> String {
                 r.flip.mean,
                 r.flip.p95,
                 r.flip.max,
-                if metric.is_empty() { String::new() } else { format!(" {} |", r.effect.map(|e| format!("{e:.4}")).unwrap_or_default()) },
+                if metric.is_empty() { String::new() } else { format!(" {} |", r.effect.map(|e| if depth { small(e) } else { format!("{e:.4}") }).unwrap_or_default()) },
                 match (depth, r.first_hit) {
-                    (true, Some(f)) => format!(" {:.4} | {:.4} | {:.4} |", f.mean, f.p95, f.mismatch),
+                    (true, Some(f)) => format!(" {} | {} | {:.4} |", small(f.mean), small(f.p95), f.mismatch),
                     (true, None) => " | | |".into(),
                     _ => String::new(),
                 },

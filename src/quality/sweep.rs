@@ -186,7 +186,7 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
                 let (_, depth) = hl.render_with_depth(scene, s, 1)?;
                 first_hit = first_hit_error(&engine_distances(&depth, r), r);
                 if let Some(f) = &first_hit {
-                    println!("{name:<8} first hit {knob} {value}: {} of {} covered pixels both hit, error mean {:.4} p95 {:.4} voxels, silhouette mismatch {:.4}", f.both, f.covered, f.mean, f.p95, f.mismatch);
+                    println!("{name:<8} first hit {knob} {value}: {} of {} covered pixels both hit, error mean {} p95 {} voxels, silhouette mismatch {:.4}", f.both, f.covered, super::report::small(f.mean), super::report::small(f.p95), f.mismatch);
                 }
                 first_hit.map(|f| f.capped)
             }
@@ -211,7 +211,7 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
             stats.mean,
             stats.p95,
             stats.max,
-            effect.map(|e| format!("  {} {e:.4}", metric.name())).unwrap_or_default()
+            effect.map(|e| format!("  {} {}", metric.name(), super::report::small(e))).unwrap_or_default()
         );
         rows.push(Row { scene: name.into(), knob: knob.into(), value: value.into(), presets, pass_ms, frame_ms, flip: stats, metric, effect, first_hit });
         Ok(())
