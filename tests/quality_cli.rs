@@ -69,6 +69,43 @@ fn bench_quality_writes_csv_markdown_and_plots() {
     }
 }
 
+/// `voxel.steps` ranks by the first-hit depth error: its rows carry `depth_err_vox` and the
+/// depth columns; 8 steps lose silhouette pixels that 512 steps keep, where both hit the error is
+/// far below a voxel (the march is an exact DDA), and the markdown shows the depth columns.
+#[test]
+fn bench_quality_voxel_steps_reports_the_first_hit_depth_error() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let Some(assets) = common::assets() else { return };
+    let knight = assets.join("vox/ephtracy_voxel-model/vox/character/chr_knight.vox");
+    let dir = common::temp_dir("bench_quality_depth");
+    let out = voxen()
+        .args(["bench", "quality", "--knobs", "voxel.steps", "--size", "96x54", "--frames", "1", "--ref-spp", "2", "--validate", "--scenes"])
+        .arg(&knight)
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .expect("run");
+    assert!(out.status.success(), "stdout {}\nstderr: {}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("quality.csv")).expect("csv");
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(lines[0].ends_with("effect_metric,effect_value,depth_mean_vox,depth_p95_vox,silhouette_mismatch"), "{}", lines[0]);
+    let rows: Vec<Vec<&str>> = lines[1..].iter().map(|l| l.split(',').collect::<Vec<_>>()).filter(|f| f[1] == "voxel.steps").collect();
+    assert_eq!(rows.len(), 5, "{csv}");
+    let fig = |f: &Vec<&str>, k: usize| -> f32 { f[k].parse().unwrap_or_else(|_| panic!("column {k} of {f:?}")) };
+    for f in &rows {
+        assert_eq!(f[9], "depth_err_vox", "{f:?}");
+        assert!(fig(f, 11) < 0.05 && fig(f, 12) < 0.1, "both-hit error below a voxel: {f:?}");
+    }
+    let (eight, full) = (&rows[0], &rows[4]);
+    assert_eq!((eight[2], full[2]), ("8", "512"));
+    assert!(fig(full, 13) < 0.02 && fig(eight, 13) > fig(full, 13) + 0.005, "8 steps lose silhouette pixels: {eight:?} vs {full:?}");
+    assert!(fig(eight, 10) > 2.0 * fig(full, 10) + 0.04, "ranked figure: {eight:?} vs {full:?}");
+    let md = std::fs::read_to_string(dir.join("quality.md")).expect("md");
+    assert!(md.contains("voxel.steps") && md.contains("depth_err_vox") && md.contains("silhouette mismatch"), "{md}");
+}
+
 #[test]
 fn ctrl_c_keeps_the_samples_so_far() {
     use std::io::Read;
