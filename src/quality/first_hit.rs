@@ -32,7 +32,7 @@ pub struct FirstHitStats {
 /// inverse view-projection (the camera's projection, `Camera::view_proj_relative`); None for
 /// depth 0 (nothing drawn).
 pub fn eye_distance(inv_view_proj: &Mat4, uv: Vec2, depth: f32) -> Option<f32> {
-    if !(depth > 0.0) {
+    if depth.is_nan() || depth <= 0.0 {
         return None;
     }
     let p = *inv_view_proj * Vec4::new(uv.x * 2.0 - 1.0, uv.y * 2.0 - 1.0, depth, 1.0);
