@@ -15,6 +15,8 @@ struct State {
     tools: ToolBox,
     settings: RenderSettings,
     scene: Scene,
+    /// What the viewer bumps when it replaces the scene.
+    generation: u64,
     path: String,
     status: Vec<String>,
     actions: Vec<UiAction>,
@@ -31,6 +33,7 @@ fn harness() -> Harness<'static, State> {
         tools: ToolBox::default(),
         settings: RenderSettings::default(),
         scene: demo_scene(),
+        generation: 0,
         path: "demo".into(),
         status: Vec::new(),
         actions: Vec::new(),
@@ -41,7 +44,7 @@ fn harness() -> Harness<'static, State> {
     };
     let mut h = Harness::builder().with_size(egui::vec2(1600.0, 1400.0)).build_ui_state(
         |ui, s: &mut State| {
-            let State { tools, settings, scene, path, status, actions, timings, graph, shaders, shader_dir } = s;
+            let State { tools, settings, scene, generation, path, status, actions, timings, graph, shaders, shader_dir } = s;
             let mut m = ToolModel {
                 fps: 60.0,
                 frame_ms: 16.7,
@@ -53,6 +56,7 @@ fn harness() -> Harness<'static, State> {
                 instances: 0,
                 settings,
                 scene,
+                scene_generation: *generation,
                 scene_path: path,
                 status,
                 shaders: shaders.clone(),
@@ -553,4 +557,57 @@ fn volume_editor_drags_opacity_points_over_the_value_histogram() {
     h.get_by_label("opacity point 3").click_secondary();
     h.run();
     assert_eq!(edited(&h).expect("removed").opacity.len(), 2);
+}
+
+/// A scene with one generated 200x100 texture (two colour halves), one still streaming in, and
+/// a material using both (base colour and normal map).
+fn thumbnail_scene(name: &str) -> Scene {
+    let mut s = Scene::new(name);
+    let (w, h) = (200u32, 100u32);
+    let px: Vec<u8> = (0..w * h).flat_map(|i| if i % w < w / 2 { [255, 0, 0, 255] } else { [0, 0, 255, 255] }).collect();
+    s.textures = vec![Some(voxen::scene::TextureData::new("halves", w, h, px).unwrap()), None];
+    let mut mat = voxen::scene::Material { name: "painted".into(), ..Default::default() };
+    mat.maps.base_color = Some(voxen::scene::TextureRef::new(0, true));
+    mat.maps.normal = Some(voxen::scene::TextureRef::new(1, false));
+    s.materials = vec![mat];
+    s
+}
+
+#[test]
+fn textures_and_materials_show_thumbnails_cached_per_scene() {
+    let mut h = harness();
+    h.state_mut().scene = thumbnail_scene("a");
+    h.state_mut().generation = 1;
+    open(&mut h, "Textures");
+    // The loaded texture has an image widget; the streaming one says so.
+    h.get_by_role_and_label(Role::Image, "thumbnail 0: halves");
+    assert_eq!(h.query_all_by_label_contains("thumbnail ").count(), 1, "only the loaded texture has a thumbnail");
+    assert!(h.query_all_by_label("loading").count() >= 1, "the streaming texture is not shown as loading");
+    assert_eq!(voxen::ui::thumbnails::cached(&h.ctx), (1, 1), "one thumbnail per loaded scene texture");
+    // Downsampled to at most 128 px with the aspect kept (and served from the cache).
+    let thumb = voxen::ui::thumbnails::thumbnail(&h.ctx, &h.state().scene.textures, 1, 0).expect("thumbnail");
+    assert_eq!(thumb.size(), [128, 64]);
+    drop(thumb);
+    let tex_count = h.ctx.tex_manager().read().num_allocated();
+    // The Materials tool shows each map slot with the same (cached) thumbnail.
+    toggle(&mut h, "Textures");
+    open(&mut h, "Materials");
+    h.get_by_role_and_label(Role::Image, "thumbnail 0: halves");
+    h.get_by_label_contains("base_color: texture 0");
+    h.get_by_label_contains("normal: texture 1 (loading)");
+    assert_eq!(voxen::ui::thumbnails::cached(&h.ctx), (1, 1));
+    assert_eq!(h.ctx.tex_manager().read().num_allocated(), tex_count, "a cached thumbnail was uploaded again");
+    // A new scene (generation 2) with no textures: the old thumbnail is dropped and freed.
+    h.state_mut().scene = Scene::new("b");
+    h.state_mut().generation = 2;
+    h.run();
+    assert_eq!(voxen::ui::thumbnails::cached(&h.ctx), (0, 2));
+    h.run();
+    assert_eq!(h.ctx.tex_manager().read().num_allocated(), tex_count - 1, "the old thumbnail's egui texture was not freed");
+    // The same texture index in another scene gets a new thumbnail.
+    h.state_mut().scene = thumbnail_scene("c");
+    h.state_mut().generation = 3;
+    h.run();
+    h.run();
+    assert_eq!(voxen::ui::thumbnails::cached(&h.ctx), (1, 3));
 }

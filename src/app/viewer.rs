@@ -118,6 +118,8 @@ struct App {
     layout_path: Option<PathBuf>,
     /// A material was edited: re-upload the material table before the next frame.
     materials_dirty: bool,
+    /// Bumped whenever `scene` is replaced (the tools' thumbnail caches key on it).
+    scene_generation: u64,
 }
 
 mod soak;
@@ -176,6 +178,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         tools: ToolBox::default(),
         layout_path: args.ui_layout.clone().or_else(crate::ui::layout::default_path),
         materials_dirty: false,
+        scene_generation: 0,
     };
     event_loop.run_app(&mut app).context("event loop")?;
     if let (Some(r), Some(p)) = (&app.running, &app.layout_path) {
@@ -287,6 +290,7 @@ impl App {
                         Ok(()) => {
                             self.status.push(format!("loaded {} ({} triangles), textures streaming", path.display(), scene.triangle_count()));
                             self.scene = scene;
+                            self.scene_generation += 1;
                         }
                         Err(e) => self.status.push(format!("{}: GPU upload failed: {e}; previous scene kept", path.display())),
                     }
@@ -317,6 +321,7 @@ impl App {
                         match r.renderer.set_scene(&scene, &self.settings) {
                             Ok(()) => {
                                 self.scene = scene;
+                            self.scene_generation += 1;
                                 self.request = None;
                                 self.status.push("built-in demo scene".into());
                             }
@@ -335,6 +340,7 @@ impl App {
                         match r.renderer.set_scene(&scene, &self.settings) {
                             Ok(()) => {
                                 self.scene = scene;
+                            self.scene_generation += 1;
                                 self.request = None;
                                 self.status.push("scene cleared".into());
                             }
@@ -484,7 +490,8 @@ impl App {
         let graph_capture = r.renderer.capturing_graph();
         let graph = r.renderer.last_graph();
         {
-            let Self { settings, scene, scene_path, status, actions, tools, .. } = self;
+            let Self { settings, scene, scene_path, status, actions, tools, scene_generation, .. } = self;
+            let scene_generation = *scene_generation;
             r.ui.run(&r.window, frame, |ui| {
                 tools.show(
                     ui,
@@ -499,6 +506,7 @@ impl App {
                         instances: stats.total_instances,
                         settings,
                         scene,
+                        scene_generation,
                         scene_path,
                         status,
                         shaders: shaders.clone(),

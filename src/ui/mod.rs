@@ -8,6 +8,7 @@ pub mod light_helpers;
 pub mod model;
 pub mod settings_menu;
 pub mod tf_editor;
+pub mod thumbnails;
 pub mod tools;
 pub mod viewport;
 pub mod volume_panel;

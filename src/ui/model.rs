@@ -43,6 +43,8 @@ pub struct ToolModel<'a> {
     pub instances: usize,
     pub settings: &'a mut RenderSettings,
     pub scene: &'a mut Scene,
+    /// Changes whenever the viewer replaces the scene (load, clear): thumbnail caches key on it.
+    pub scene_generation: u64,
     pub scene_path: &'a mut String,
     /// Messages shown by the Scene tool (loading, saving, errors); tools may add to it.
     pub status: &'a mut Vec<String>,

@@ -1,6 +1,7 @@
 //! Materials: the list and a live editor of every parameter of the selected material
 //! (Blinn-Phong colours and shininess, PBR metallic / roughness, emissive, normal / occlusion /
-//! height scales, alpha, double-sided, wireframe) and its maps. An edit asks the viewer to
+//! height scales, alpha, double-sided, wireframe) and its maps, each slot with its texture's
+//! thumbnail (`ui::thumbnails`). An edit asks the viewer to
 //! re-upload the material table (`UiAction::MaterialsChanged`); the scene is not reloaded.
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel, UiAction};
@@ -17,8 +18,8 @@ impl Tool for Materials {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
-        let textures = &m.scene.textures;
-        let mats = &mut m.scene.materials;
+        let generation = m.scene_generation;
+        let crate::scene::Scene { textures, materials: mats, .. } = &mut *m.scene;
         if mats.is_empty() {
             ui.label("no materials (meshes use the default material)");
             return;
@@ -79,7 +80,10 @@ impl Tool for Materials {
         for (slot, r) in mat.maps.iter() {
             let tex = textures.get(r.texture).and_then(|t| t.as_ref());
             let what = tex.map(|t| format!("{} {}x{}", t.name, t.width, t.height)).unwrap_or_else(|| "loading".into());
-            ui.small(format!("{slot}: texture {} ({what}){}", r.texture, if r.srgb { " sRGB" } else { "" }));
+            ui.horizontal(|ui| {
+                crate::ui::thumbnails::show(ui, textures, generation, r.texture, 40.0);
+                ui.small(format!("{slot}: texture {} ({what}){}", r.texture, if r.srgb { " sRGB" } else { "" }));
+            });
         }
         if *mat != before {
             m.actions.push(UiAction::MaterialsChanged);

@@ -112,6 +112,8 @@ impl ToolBox {
         for w in &mut self.windows {
             w.tool.update(m);
         }
+        // Thumbnails of a replaced scene are freed even while no tool shows them.
+        super::thumbnails::sync(ui.ctx(), m.scene_generation);
         egui::Panel::top("voxen.menu").show(ui, |ui| {
             egui::MenuBar::new().ui(ui, |ui| self.menu_bar(ui, m));
         });

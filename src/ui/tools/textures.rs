@@ -1,5 +1,6 @@
 //! Textures: every scene texture with its size, format, mip count, bytes, the sampler and the
-//! materials that use it (textures still streaming in are listed as loading).
+//! materials that use it, beside a thumbnail (`ui::thumbnails`; textures still streaming in are
+//! listed as loading).
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel};
 
@@ -27,14 +28,17 @@ impl Tool for Textures {
                 Some(t) => format!("{i}: {} {}x{}", t.name, t.width, t.height),
                 None => format!("{i}: loading"),
             };
-            egui::CollapsingHeader::new(title).id_salt(("voxen.texture", i)).show(ui, |ui| {
-                if let Some(t) = t {
-                    let levels = if mips { mip_count(t.width, t.height) } else { 1 };
-                    ui.label(format!("format {}, {levels} mips, {:.1} KiB (level 0)", if srgb { "R8G8B8A8_SRGB" } else { "R8G8B8A8_UNORM" }, t.rgba8.len() as f64 / 1024.0));
-                }
-                for (mat, slot, r) in &users {
-                    ui.small(format!("{mat}.{slot}: {:?}", r.sampler));
-                }
+            ui.horizontal(|ui| {
+                crate::ui::thumbnails::show(ui, &s.textures, m.scene_generation, i, 48.0);
+                egui::CollapsingHeader::new(title).id_salt(("voxen.texture", i)).show(ui, |ui| {
+                    if let Some(t) = t {
+                        let levels = if mips { mip_count(t.width, t.height) } else { 1 };
+                        ui.label(format!("format {}, {levels} mips, {:.1} KiB (level 0)", if srgb { "R8G8B8A8_SRGB" } else { "R8G8B8A8_UNORM" }, t.rgba8.len() as f64 / 1024.0));
+                    }
+                    for (mat, slot, r) in &users {
+                        ui.small(format!("{mat}.{slot}: {:?}", r.sampler));
+                    }
+                });
             });
         }
     }
