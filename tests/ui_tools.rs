@@ -611,3 +611,51 @@ fn textures_and_materials_show_thumbnails_cached_per_scene() {
     h.run();
     assert_eq!(voxen::ui::thumbnails::cached(&h.ctx), (1, 3));
 }
+
+/// Types `path` into the HDR tool's LUT field and clicks Load LUT.
+fn load_lut(h: &mut Harness<'static, State>, path: &std::path::Path) {
+    let field = h.get_by_role_and_label(Role::TextInput, "LUT file");
+    field.focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.key_press(egui::Key::Backspace);
+    h.get_by_role_and_label(Role::TextInput, "LUT file").type_text(&path.display().to_string());
+    h.run();
+    h.get_by_role_and_label(Role::Button, "Load LUT").click_accesskit();
+    h.run();
+    h.run();
+}
+
+#[test]
+fn hdr_tool_loads_a_lut_strip_and_shows_a_bad_files_error() {
+    use voxen::render::post_assets::{lut_from_fn, lut_to_strip};
+    let dir = std::env::temp_dir().join(format!("voxen_test_{}_ui_lut", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("warm.png");
+    let lut = lut_from_fn(|[r, g, b]| [(r * 1.2).min(1.0), g, b * 0.8]);
+    lut_to_strip(&lut).save(&good).unwrap();
+    let bad = dir.join("wrong_size.png");
+    image::RgbaImage::new(64, 16).save(&bad).unwrap();
+    let mut h = harness();
+    open(&mut h, "HDR & Color");
+    // Before any load the preview shows the identity strip.
+    h.get_by_role_and_label(Role::Image, "LUT strip: identity");
+    load_lut(&mut h, &good);
+    let sent: Vec<_> = h.state().actions.iter().filter_map(|a| match a { UiAction::LoadLut { path, texels } => Some((path.clone(), texels.clone())), _ => None }).collect();
+    assert_eq!(sent, vec![(good.clone(), lut)], "Load LUT did not send the file's LUT");
+    assert!(h.state().settings.tonemap.lut, "loading a LUT turns it on");
+    let name = format!("LUT strip: {}", good.display());
+    h.get_by_role_and_label(Role::Image, &name);
+    // A wrong-size strip and a missing file: an error naming the file and why, no action, the
+    // preview of the previous LUT kept.
+    h.state_mut().actions.clear();
+    load_lut(&mut h, &bad);
+    h.get_by_label_contains(&format!("{}: LUT image is 64x16, a strip LUT must be 256x16", bad.display()));
+    h.get_by_label_contains("(previous LUT kept)");
+    assert!(h.state().actions.is_empty(), "a bad LUT was sent: {:?}", h.state().actions);
+    h.get_by_role_and_label(Role::Image, &name);
+    load_lut(&mut h, &dir.join("missing.png"));
+    h.get_by_label_contains("missing.png: file not found");
+    assert!(h.state().actions.is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -349,6 +349,14 @@ impl App {
                     }
                 }
                 UiAction::MaterialsChanged => self.materials_dirty = true,
+                UiAction::LoadLut { path, texels } => {
+                    if let Some(r) = self.running.as_mut() {
+                        match r.renderer.set_lut(&texels) {
+                            Ok(()) => self.status.push(format!("LUT {}", path.display())),
+                            Err(e) => self.status.push(format!("error: {}: {e} (previous LUT kept)", path.display())),
+                        }
+                    }
+                }
                 UiAction::SetTransferFunction(tf) => {
                     self.transfer = Some(tf.clone());
                     if let Some(r) = self.running.as_mut() {

@@ -408,6 +408,11 @@ impl Renderer {
         self.post.load(&self.gpu, assets)
     }
 
+    /// Replaces the colour-grading LUT (decoded texels, see `post_assets::load_lut`).
+    pub fn set_lut(&mut self, lut: &[u8]) -> anyhow::Result<()> {
+        self.post.set_lut(&self.gpu, lut)
+    }
+
     /// The auto-exposure input of a frame at `time` (seconds since the last adaptation).
     fn exposure_input(&mut self, time: f32) -> passes::exposure::ExposureInput {
         let dt = match self.exposure_time {

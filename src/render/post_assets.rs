@@ -168,6 +168,14 @@ impl PostImages {
         Ok(Self { lut: upload_lut(gpu, &identity_lut())?, sky: None, generation: 0 })
     }
 
+    /// Replaces the LUT with `lut` (16^3 RGBA8 texels, e.g. from `load_lut`); on error the old
+    /// one stays.
+    pub fn set_lut(&mut self, gpu: &Gpu, lut: &[u8]) -> anyhow::Result<()> {
+        anyhow::ensure!(lut.len() == (LUT_SIZE * LUT_SIZE * LUT_SIZE * 4) as usize, "LUT: {} bytes, a 16^3 RGBA8 LUT has {}", lut.len(), LUT_SIZE.pow(3) * 4);
+        self.lut = upload_lut(gpu, lut)?;
+        Ok(())
+    }
+
     /// Loads every file of `assets` first, then replaces the images (nothing changes on error).
     pub fn load(&mut self, gpu: &Gpu, assets: &PostAssets) -> anyhow::Result<()> {
         let lut = match &assets.lut {

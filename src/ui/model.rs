@@ -29,6 +29,9 @@ pub enum UiAction {
     /// The Volume tool's transfer-function editor changed the transfer function (it replaces
     /// a `--tf` file's or the colour map's).
     SetTransferFunction(crate::scene::transfer::TransferFunction),
+    /// The HDR & Color tool loaded a LUT strip (`texels`: the decoded 16^3 LUT of `path`); the
+    /// viewer uploads it in place of the current one.
+    LoadLut { path: PathBuf, texels: crate::render::post_assets::LutTexels },
 }
 
 /// One frame's view of the engine for the tools.

@@ -67,7 +67,7 @@ impl Default for ToolBox {
             Box::new(profiler::Profiler::default()),
             Box::new(rendering::Rendering),
             Box::new(effects::Effects),
-            Box::new(hdr::HdrColor),
+            Box::new(hdr::HdrColor::default()),
             Box::new(shadow_map::ShadowMap),
             Box::new(xray::Xray),
             Box::new(lights::Lights::default()),
