@@ -437,6 +437,9 @@ pub struct RenderSettings {
     pub parallax: ParallaxSettings,
     /// Distance mapped to black in the linear-depth debug view.
     pub debug_depth_range: DepthRange,
+    /// The xray's split screen (off by default).
+    #[serde(default)]
+    pub debug: DebugSettings,
     #[serde(default)]
     pub bloom: BloomSettings,
     #[serde(default)]
@@ -461,6 +464,29 @@ pub struct RenderSettings {
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DepthRange(pub f32);
+
+/// The original's split-screen xray: with an xray view, the final image left of `split` (a
+/// fraction of the width) and the chosen channel right of it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DebugSettings {
+    pub split_enabled: bool,
+    /// Where the split is, 0 (all channel) ..= 1 (all final).
+    pub split: f32,
+}
+
+impl Default for DebugSettings {
+    fn default() -> Self {
+        Self { split_enabled: false, split: 0.5 }
+    }
+}
+
+impl DebugSettings {
+    /// The split position when the split screen applies to `view`, clamped to 0..=1.
+    pub fn split_for(&self, view: View) -> Option<f32> {
+        (self.split_enabled && matches!(view, View::Xray(_))).then(|| self.split.clamp(0.0, 1.0))
+    }
+}
 
 impl Default for DepthRange {
     fn default() -> Self {

@@ -157,6 +157,14 @@ fn rendering_xray_and_hdr_edit_the_settings() {
     h.get_by_role_and_label(Role::RadioButton, "normal").click_accesskit();
     h.run();
     assert_eq!(h.state().settings.view, voxen::settings::View::Xray(voxen::settings::DebugChannel::Normal));
+    // The split screen: off by default; its position slider shows once it is on.
+    assert!(!h.state().settings.debug.split_enabled);
+    assert!(h.query_by_role_and_label(Role::Slider, "split (final | channel)").is_none());
+    h.get_by_role_and_label(Role::CheckBox, "split screen (final | channel)").click_accesskit();
+    h.run();
+    assert!(h.state().settings.debug.split_enabled);
+    slider_up(&mut h, "split (final | channel)");
+    assert!(h.state().settings.debug.split > 0.5, "{}", h.state().settings.debug.split);
     open(&mut h, "HDR & Color");
     h.get_by_role_and_label(Role::RadioButton, "pure gamma").click_accesskit();
     h.run();

@@ -5,6 +5,7 @@ use super::extract::FrameData;
 use super::frame_buffers::FrameBuffers;
 use super::passes::debug_image::DebugImagePass;
 use super::passes::debug_view::{DebugViewInputs, DebugViewPass};
+use super::passes::xray_split::{XraySplitInputs, XraySplitPass};
 use super::passes::fxaa::FxaaPass;
 use super::passes::shadow::{ShadowInputs, ShadowPass};
 use super::passes::ssao::{SsaoInputs, SsaoPass};
@@ -46,6 +47,7 @@ pub struct Passes {
     pub fxaa: FxaaPass,
     pub debug_view: DebugViewPass,
     pub debug_image: DebugImagePass,
+    pub xray_split: XraySplitPass,
     pub bloom: BloomPass,
     pub exposure: ExposurePass,
     pub sky: SkyPass,
@@ -412,27 +414,47 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         _ => None,
     };
     let rgb_view = matches!(s.view, View::Xray(DebugChannel::BloomBright | DebugChannel::Bloom));
-    match (s.view, intermediate) {
-        (_, Some(img)) if rgb_view => p.debug_image.add_rgb(g, img, target),
-        (View::Xray(DebugChannel::LightTiles), _) if tiles.is_some() => {
+    let light_tiles = s.view == View::Xray(DebugChannel::LightTiles) && tiles.is_some();
+    // Whether this frame has the xray's channel (else the view falls back to the lit image).
+    let has_channel = intermediate.is_some() || light_tiles || matches!(s.view, View::Xray(c) if c.is_gbuffer());
+    let add_channel = |g: &mut Graph<'a>, out: &mut Handle<Image>| match (s.view, intermediate) {
+        (_, Some(img)) if rgb_view => p.debug_image.add_rgb(g, img, out),
+        (_, _) if light_tiles => {
             if let Some(t) = tiles.as_ref() {
-                p.light_cull.add_view(g, t, target, s.light_culling.heat_max);
+                p.light_cull.add_view(g, t, out, s.light_culling.heat_max);
             }
         }
-        (_, Some(img)) => p.debug_image.add(g, img, target),
-        (View::Xray(channel), None) if channel.is_gbuffer() => p.debug_view.add(
+        (_, Some(img)) => p.debug_image.add(g, img, out),
+        (View::Xray(channel), None) => p.debug_view.add(
             g,
             DebugViewInputs { gbuffer: &gbuffer, frame: i.buffers, near: i.data.constants.camera[0], depth_range: s.debug_depth_range.0 },
             channel,
-            target,
+            out,
         ),
-        // Final, or an intermediate that this frame does not have: the lit image.
-        _ if s.aa_mode() == crate::settings::AaMode::Fxaa => {
-            let format = g.resource(target).format();
+        _ => {}
+    };
+    let add_final = |g: &mut Graph<'a>, tone_in: TonemapInputs<'_>, out: &mut Handle<Image>| {
+        if s.aa_mode() == crate::settings::AaMode::Fxaa {
+            let format = g.resource(out).format();
             let mut ldr = g.create("tonemap.ldr", ImageDesc::new(format, SizeClass::FULL));
             p.tonemap.add(g, tone_in, &mut ldr, &s.tonemap);
-            p.fxaa.add(g, &ldr, target, &s.fxaa);
+            p.fxaa.add(g, &ldr, out, &s.fxaa);
+        } else {
+            p.tonemap.add(g, tone_in, out, &s.tonemap);
         }
-        _ => p.tonemap.add(g, tone_in, target, &s.tonemap),
+    };
+    match (has_channel, s.debug.split_for(s.view)) {
+        // Split screen: the final image | the channel, both full size, composed into the target.
+        (true, Some(split)) => {
+            let format = g.resource(target).format();
+            let mut channel = g.create("xray.channel", ImageDesc::new(format, SizeClass::FULL));
+            add_channel(g, &mut channel);
+            let mut final_image = g.create("xray.final", ImageDesc::new(format, SizeClass::FULL));
+            add_final(g, tone_in, &mut final_image);
+            p.xray_split.add(g, XraySplitInputs { final_image: &final_image, channel: &channel, split }, target);
+        }
+        (true, None) => add_channel(g, target),
+        // Final, or an intermediate that this frame does not have: the lit image.
+        (false, _) => add_final(g, tone_in, target),
     }
 }

@@ -117,6 +117,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format, needs: P
         fxaa: FxaaPass::new(gpu, shaders, output)?,
         debug_view: DebugViewPass::new(gpu, shaders, output)?,
         debug_image: DebugImagePass::new(gpu, shaders, output)?,
+        xray_split: passes::xray_split::XraySplitPass::new(gpu, shaders, output)?,
         bloom: passes::bloom::BloomPass::new(gpu, shaders)?,
         exposure: passes::exposure::ExposurePass::new(gpu, shaders)?,
         sky: passes::sky::SkyPass::new(gpu, shaders)?,

@@ -2,6 +2,7 @@
 pub mod bloom;
 pub mod debug_image;
 pub mod debug_view;
+pub mod xray_split;
 pub mod exposure;
 pub mod fxaa;
 pub mod gbuffer;
