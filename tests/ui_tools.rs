@@ -667,3 +667,35 @@ fn hdr_tool_loads_a_lut_strip_and_shows_a_bad_files_error() {
     assert!(h.state().actions.is_empty());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_split_xray_grip_drags_the_split_on_the_view() {
+    use voxen::settings::{DebugChannel, View};
+    let mut h = harness();
+    // No grip while the split is off, nor with the final view.
+    h.state_mut().settings.debug.split_enabled = true;
+    h.run();
+    assert!(h.query_by_label("xray split handle").is_none(), "a grip on the final view");
+    h.state_mut().settings.view = View::Xray(DebugChannel::Albedo);
+    h.run();
+    let screen = h.ctx.viewport_rect();
+    let grip = voxen::ui::split_handle::grip_rect(screen, 0.5).center();
+    assert!(h.query_by_label("xray split handle").is_some(), "no grip with the split on");
+    let before_status = h.state().status.len();
+    h.hover_at(grip);
+    h.run();
+    h.drag_at(grip);
+    h.run();
+    for s in 1..=8 {
+        h.hover_at(grip + egui::vec2(50.0 * s as f32, 0.0));
+        h.run();
+    }
+    let end = grip + egui::vec2(screen.width() * 0.25, 0.0);
+    h.hover_at(end);
+    h.run();
+    h.drop_at(end);
+    h.run();
+    let split = h.state().settings.debug.split;
+    assert!((split - 0.75).abs() < 0.01, "the split follows the drag: {split}");
+    assert_eq!(h.state().status.len(), before_status, "the drag picked in the view: {:?}", h.state().status);
+}

@@ -7,6 +7,7 @@ pub mod layout;
 pub mod light_helpers;
 pub mod model;
 pub mod settings_menu;
+pub mod split_handle;
 pub mod tf_editor;
 pub mod thumbnails;
 pub mod tools;

@@ -123,12 +123,13 @@ impl ToolBox {
             let tool = &mut w.tool;
             egui::Window::new(name).id(egui::Id::new(("voxen.tool", name))).open(&mut w.open).default_width(320.0).vscroll(true).show(&ctx, |ui| tool.ui(ui, m));
         }
+        // The split-screen xray's grip (a drag on it is not a pick).
+        let mut busy = super::split_handle::interact(&ctx, m.settings);
         // With the Lights tool open: light icons, and the selected light's gizmo.
-        let mut busy = false;
         if let Some(camera) = m.scene.active_camera().cloned() {
             if let Some(l) = self.windows.iter().filter(|w| w.open).find_map(|w| w.tool.selected_light()) {
                 super::light_helpers::draw_icons(&ctx, &camera, m.scene);
-                busy = super::light_helpers::interact(&ctx, &camera, m.scene, l, &mut self.light_gizmo);
+                busy |= super::light_helpers::interact(&ctx, &camera, m.scene, l, &mut self.light_gizmo);
             }
         }
         // A click on the 3D view picks a node; the selection is the Scene tool's.
