@@ -595,6 +595,11 @@ fn textures_and_materials_show_thumbnails_cached_per_scene() {
     // Downsampled to at most 128 px with the aspect kept (and served from the cache).
     let thumb = voxen::ui::thumbnails::thumbnail(&h.ctx, &h.state().scene.textures, 1, 0).expect("thumbnail");
     assert_eq!(thumb.size(), [128, 64]);
+    // What a large texture's thumbnail costs on the CPU (once per texture and scene).
+    let big = voxen::scene::TextureData::new("big", 1024, 1024, vec![128; 1024 * 1024 * 4]).unwrap();
+    let t = std::time::Instant::now();
+    let small = voxen::ui::thumbnails::downsample(&big, voxen::ui::thumbnails::MAX_SIDE);
+    eprintln!("thumbnail of a 1024x1024 texture: {:?} ({}x{})", t.elapsed(), small.size[0], small.size[1]);
     drop(thumb);
     let tex_count = h.ctx.tex_manager().read().num_allocated();
     // The Materials tool shows each map slot with the same (cached) thumbnail.

@@ -49,6 +49,8 @@ fn split_xray_shows_the_final_image_left_and_the_channel_right() {
         let img = hl.render(&scene, &RenderSettings { debug: DebugSettings { split_enabled: true, split }, ..xray }, 1).expect("render");
         assert!(passes(&hl).contains(&PassId::XraySplit), "{channel:?}: no xray_split pass: {:?}", passes(&hl));
         let name = channel.name();
+        let ms: f64 = hl.renderer.gpu_timings().iter().filter(|(p, _)| *p == PassId::XraySplit).map(|(_, t)| t).sum();
+        eprintln!("{name}: xray_split pass {ms:.3} ms GPU ({W}x{H})");
         // Left of the cut exactly the final image, right of it exactly the channel.
         assert_eq!(differing(&img, &final_img, 0..cut, 0), 0, "{name}: the left part is not the final image");
         assert_eq!(differing(&img, &channel_img, cut..W, 0), 0, "{name}: the right part is not the channel");
