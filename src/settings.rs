@@ -889,10 +889,37 @@ pub struct GpuVoxelSettings {
     pub auto_refresh: bool,
     /// Draw only the voxels (the meshes are voxelized but not rasterized or shadowed).
     pub hide_meshes: bool,
+    /// Where the voxelizer's grid is: fitted to the meshes' bounds, or (the original's) a cube
+    /// of side `volume_size` just in front of the main camera, following it when re-voxelized.
+    pub placement: VoxelizerPlacement,
+    /// Side of the cube in front of the main camera (world units).
+    pub volume_size: f32,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum VoxelizerPlacement {
+    #[default]
+    FitMeshes,
+    InFrontOfCamera,
 }
 
 impl Default for GpuVoxelSettings {
     fn default() -> Self {
-        Self { enabled: false, resolution: 128, auto_refresh: false, hide_meshes: false }
+        Self { enabled: false, resolution: 128, auto_refresh: false, hide_meshes: false, placement: VoxelizerPlacement::FitMeshes, volume_size: 10.0 }
+    }
+}
+
+impl GpuVoxelSettings {
+    /// The voxelizer cube in front of `camera` (min corner, side): centred `volume_size / 2`
+    /// along the view direction from the eye, so the eye sits on its near face. None when the
+    /// grid is fitted to the meshes.
+    pub fn camera_box(&self, camera: &crate::scene::Camera) -> Option<([f32; 3], f32)> {
+        if self.placement != VoxelizerPlacement::InFrontOfCamera {
+            return None;
+        }
+        let side = self.volume_size.max(1e-3);
+        let centre = camera.position + camera.forward().as_dvec3() * (side as f64 * 0.5);
+        let min = centre - glam::DVec3::splat(side as f64 * 0.5);
+        Some((min.as_vec3().to_array(), side))
     }
 }

@@ -21,7 +21,7 @@ const RES: u32 = 48;
 fn settings(mode: VoxelRenderMode, auto_refresh: bool) -> RenderSettings {
     RenderSettings {
         voxel: VoxelRenderSettings { mode, ..Default::default() },
-        gpu_voxels: GpuVoxelSettings { enabled: true, resolution: RES, auto_refresh, hide_meshes: true },
+        gpu_voxels: GpuVoxelSettings { enabled: true, resolution: RES, auto_refresh, hide_meshes: true, ..Default::default() },
         ..Default::default()
     }
 }
@@ -201,7 +201,7 @@ fn unsupported_resolution_is_an_error_and_the_previous_volume_stays() {
     let mut h = Headless::new(&gpu, W, H).expect("headless");
     h.renderer.set_scene(&scene, &s).expect("upload");
     let good = h.render(&scene, &s, 1).expect("render");
-    let e = h.renderer.set_gpu_voxel_source(&scene, max + 1).expect_err("too large").to_string();
+    let e = h.renderer.set_gpu_voxel_source(&scene, max + 1, None).expect_err("too large").to_string();
     assert!(e.contains("maxImageDimension3D") && e.contains(&(max + 1).to_string()), "{e}");
     assert_eq!(h.renderer.gpu_voxels().map(|v| v.resolution), Some(RES), "the previous source stays");
     // Through the settings: the frame still renders (no panic, no error), with the old voxels.
@@ -212,6 +212,41 @@ fn unsupported_resolution_is_an_error_and_the_previous_volume_stays() {
     assert_eq!(err.0, max + 1);
     assert!(err.1.contains("maxImageDimension3D"), "{}", err.1);
     assert!(changed(&good, &still) < 10, "the previous volume is still drawn");
+    h.finish().expect("finish");
+    common::assert_clean(&gpu);
+}
+
+/// The original's voxelizer volume in front of the main camera: a cube of `volume_size` with
+/// the eye on its near face, `resolution`^3 voxels, moved with the camera when re-voxelized; it
+/// voxelizes a different part of the scene than the grid fitted to the meshes.
+#[test]
+fn voxelizer_volume_in_front_of_the_main_camera() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut scene = voxen::scene::demo::demo_scene();
+    let fit = settings(VoxelRenderMode::RayMarch, true);
+    let mut placed = fit;
+    placed.gpu_voxels.placement = voxen::settings::VoxelizerPlacement::InFrontOfCamera;
+    placed.gpu_voxels.volume_size = 4.0;
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    h.renderer.set_scene(&scene, &fit).expect("upload");
+    let fit_img = h.render(&scene, &fit, 1).expect("render");
+    let fitted = h.renderer.gpu_voxel_mapping().expect("a voxel source");
+    let img = h.render(&scene, &placed, 1).expect("render");
+    let m = h.renderer.gpu_voxel_mapping().expect("a voxel source");
+    let (min, side) = placed.gpu_voxels.camera_box(scene.main_camera().unwrap()).unwrap();
+    assert_eq!(m.dims, [RES; 3], "a cube of resolution^3 voxels");
+    assert_eq!(m.origin, min);
+    assert!((m.voxel_size[0] - side / RES as f32).abs() < 1e-6, "{:?}", m.voxel_size);
+    assert_ne!(m, fitted);
+    let differ = changed(&img, &fit_img);
+    eprintln!("in front of the camera (side 4, {RES}^3) vs fitted ({:?}): {differ} px differ ({W}x{H})", fitted.dims);
+    assert!(differ > (W * H / 50) as usize, "the placed volume draws what the fitted one does ({differ} px)");
+    // The camera moves: the next voxelization (auto-refresh) moves the cube with it.
+    let main = scene.main_camera;
+    scene.cameras[main].position.x += 1.0;
+    h.render(&scene, &placed, 1).expect("render");
+    let moved = h.renderer.gpu_voxel_mapping().unwrap();
+    assert!((moved.origin[0] - (min[0] + 1.0)).abs() < 1e-4 && moved.origin[1] == min[1], "{:?} vs {min:?}", moved.origin);
     h.finish().expect("finish");
     common::assert_clean(&gpu);
 }

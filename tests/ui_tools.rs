@@ -326,6 +326,13 @@ fn shadow_map_voxelizer_and_volume_edit_the_settings() {
     h.get_by_role_and_label(Role::CheckBox, "auto-refresh (every frame)").click_accesskit();
     h.run();
     assert!(h.state().settings.gpu_voxels.auto_refresh);
+    // The voxelizer volume in front of the main camera, and its size.
+    assert!(h.query_by_role_and_label(Role::Slider, "voxelizer volume size").is_none());
+    h.get_by_role_and_label(Role::RadioButton, "in front of the main camera").click_accesskit();
+    h.run();
+    assert_eq!(h.state().settings.gpu_voxels.placement, voxen::settings::VoxelizerPlacement::InFrontOfCamera);
+    slider_up(&mut h, "voxelizer volume size");
+    assert!(h.state().settings.gpu_voxels.volume_size > 10.0, "{}", h.state().settings.gpu_voxels.volume_size);
     open(&mut h, "Volume");
     h.get_by_role_and_label(Role::RadioButton, "cubes").click_accesskit();
     h.run();

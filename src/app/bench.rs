@@ -180,7 +180,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
                 measure_frame(&gpu, &scene, &settings, &label, (w, h), args.frames())?;
                 for &res in &args.gpu_voxelize {
                     let mut gv = settings;
-                    gv.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: true, hide_meshes: false };
+                    gv.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: true, hide_meshes: false, ..Default::default() };
                     measure_frame(&gpu, &scene, &gv, &format!("{label}+gv{res}"), (w, h), args.frames())?;
                 }
             }

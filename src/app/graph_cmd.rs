@@ -43,8 +43,8 @@ pub fn prepare(r: &RenderArgs) -> anyhow::Result<Prepared> {
     headless.renderer.set_transfer_function(r.volume.transfer_function()?);
     headless.renderer.set_scene(&scene, &settings)?;
     if let Some(res) = r.gpu_voxelize {
-        settings.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: false, hide_meshes: r.voxels_only };
-        headless.renderer.set_gpu_voxel_source(&scene, res).map_err(|e| anyhow!("--gpu-voxelize {res}: {e}"))?;
+        settings.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: false, hide_meshes: r.voxels_only, ..Default::default() };
+        headless.renderer.set_gpu_voxel_source(&scene, res, None).map_err(|e| anyhow!("--gpu-voxelize {res}: {e}"))?;
     }
     headless.renderer.set_post_assets(&r.post.assets())?;
     if r.frames > 1 {

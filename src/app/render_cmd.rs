@@ -172,8 +172,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     headless.renderer.set_transfer_function(tf);
     headless.renderer.set_scene(&scene, &settings)?;
     if let Some(res) = args.gpu_voxelize {
-        settings.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: false, hide_meshes: args.voxels_only };
-        headless.renderer.set_gpu_voxel_source(&scene, res).map_err(|e| anyhow!("--gpu-voxelize {res}: {e}"))?;
+        settings.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: res, auto_refresh: false, hide_meshes: args.voxels_only, ..Default::default() };
+        headless.renderer.set_gpu_voxel_source(&scene, res, None).map_err(|e| anyhow!("--gpu-voxelize {res}: {e}"))?;
     }
     headless.renderer.set_post_assets(&args.post.assets())?;
     let t_render = Instant::now();

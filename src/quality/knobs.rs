@@ -210,7 +210,7 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| {
             // The original's real-time mode: the meshes re-voxelized every frame and drawn as
             // voxels only, so the pass time is the voxelizer's and FLIP is voxels vs meshes.
-            s.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: [32, 64, 128, 256][i], auto_refresh: true, hide_meshes: true };
+            s.gpu_voxels = crate::settings::GpuVoxelSettings { enabled: true, resolution: [32, 64, 128, 256][i], auto_refresh: true, hide_meshes: true, ..Default::default() };
         },
         passes: &["voxelize_gpu", "voxel_convert", "volume_occupancy", "voxel_faces", "volume_march", "voxel_raster"],
         metric: EffectMetric::VoxelIouError,

@@ -25,6 +25,8 @@ pub struct GpuVoxelSource {
     pub voxelized: bool,
     /// Hash of the instance transforms the geometry was uploaded with.
     pub scene_key: u64,
+    /// The grid is a cube placed by the caller (`place`), not fitted to the meshes.
+    pub placed: bool,
     _pool: DescriptorPool,
     _samplers: [Sampler; 2],
 }
@@ -45,10 +47,15 @@ pub fn scene_key(scene: &Scene) -> u64 {
 impl GpuVoxelSource {
     /// Uploads the scene's meshes and creates the volumes at `resolution` voxels along the
     /// longest side of their bounds. A resolution above `maxImageDimension3D` is an error.
-    pub fn new(gpu: &Gpu, pass: &VoxelizeGpuPass, scene: &Scene, resolution: u32, layouts: VolumeLayouts) -> GfxResult<Self> {
+    /// `cube`: (min corner, side) of a cubic grid placed by the caller (in front of the camera,
+    /// `GpuVoxelSettings::camera_box`) instead of the meshes' bounds.
+    pub fn new(gpu: &Gpu, pass: &VoxelizeGpuPass, scene: &Scene, resolution: u32, cube: Option<([f32; 3], f32)>, layouts: VolumeLayouts) -> GfxResult<Self> {
         let inputs = crate::voxel::input::from_scene(scene);
         let geometry = pass.upload(gpu, &inputs)?;
-        let mapping = geometry.mapping(resolution)?;
+        let mapping = match cube {
+            Some(_) => GridMapping { origin: [0.0; 3], voxel_size: [1.0; 3], dims: [resolution.max(1); 3] },
+            None => geometry.mapping(resolution)?,
+        };
         let dims = mapping.dims;
         let volume = VoxelVolume::new(gpu, "gpu_voxels", dims)?;
         let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
@@ -95,7 +102,21 @@ impl GpuVoxelSource {
         if render.dims != volume.dims {
             return Err(GfxError::Invalid("gpu voxels: volume dims mismatch".into()));
         }
-        Ok(Self { geometry, mapping, resolution, volume, render, voxelized: false, scene_key: scene_key(scene), _pool: pool, _samplers: [linear, nearest] })
+        let mut src = Self { geometry, mapping, resolution, volume, render, voxelized: false, scene_key: scene_key(scene), placed: cube.is_some(), _pool: pool, _samplers: [linear, nearest] };
+        if let Some((min, side)) = cube {
+            src.place(min, side);
+        }
+        Ok(src)
+    }
+
+    /// Moves a placed (cubic, `placed`) grid to the cube at `min` with side `side`: only the
+    /// mapping changes, the images stay (their dims are `resolution`^3).
+    pub fn place(&mut self, min: [f32; 3], side: f32) {
+        let voxel = side / self.resolution.max(1) as f32;
+        self.mapping.origin = min;
+        self.mapping.voxel_size = [voxel; 3];
+        self.render.origin = DVec3::from(min.map(f64::from));
+        self.render.voxel_size = DVec3::splat(voxel as f64);
     }
 
     /// Replaces the voxelizer's vertices from `scene` (its nodes moved: a host-written buffer,

@@ -267,6 +267,11 @@ impl Renderer {
         Ok(())
     }
 
+    /// Where the GPU voxel source's grid is (None without one).
+    pub fn gpu_voxel_mapping(&self) -> Option<crate::voxel::voxelize::GridMapping> {
+        self.gpu_voxels.as_ref().map(|v| v.mapping)
+    }
+
     /// Re-voxelizes the scene's meshes (GPU voxel source) in the next recorded frame.
     pub fn request_revoxelize(&mut self) {
         self.revoxelize_requested = true;
@@ -274,7 +279,8 @@ impl Renderer {
 
     /// (Re)creates the GPU voxel source from `scene`'s meshes at `resolution`. On error (e.g. a
     /// resolution above maxImageDimension3D) the previous source stays and is still drawn.
-    pub fn set_gpu_voxel_source(&mut self, scene: &Scene, resolution: u32) -> GfxResult<()> {
+    /// `cube`: a placed cubic grid (min corner, side) instead of the meshes' bounds.
+    pub fn set_gpu_voxel_source(&mut self, scene: &Scene, resolution: u32, cube: Option<([f32; 3], f32)>) -> GfxResult<()> {
         self.ensure_passes(PassNeeds { voxel: true, points: false })?;
         let vp = self.passes.voxel.as_ref().ok_or_else(|| crate::vk::GfxError::Invalid("voxel passes missing after ensure_passes".into()))?;
         let layouts = volume_layouts(vp);
@@ -284,7 +290,7 @@ impl Renderer {
             self.gpu_voxel_error = Some((resolution, e.to_string()));
             return Err(e);
         };
-        match gpu_voxels::GpuVoxelSource::new(&self.gpu, voxelizer, scene, resolution, layouts) {
+        match gpu_voxels::GpuVoxelSource::new(&self.gpu, voxelizer, scene, resolution, cube, layouts) {
             Ok(src) => {
                 // Frames in flight may still read the previous source: dropping it defers the
                 // destruction of its images and buffers to the current frame's fence.
@@ -308,8 +314,9 @@ impl Renderer {
             return Ok(false);
         }
         let failed = self.gpu_voxel_error.as_ref().is_some_and(|(r, _)| *r == s.resolution);
-        if !failed && self.gpu_voxels.as_ref().is_none_or(|v| v.resolution != s.resolution) {
-            if let Err(e) = self.set_gpu_voxel_source(scene, s.resolution) {
+        let cube = scene.main_camera().and_then(|c| s.camera_box(c));
+        if !failed && self.gpu_voxels.as_ref().is_none_or(|v| v.resolution != s.resolution || v.placed != cube.is_some()) {
+            if let Err(e) = self.set_gpu_voxel_source(scene, s.resolution, cube) {
                 log::error!("GPU voxelization: {e}");
             }
         }
@@ -322,6 +329,10 @@ impl Renderer {
             if let Some(voxelizer) = self.passes.voxel.as_ref().and_then(|v| v.voxelize_gpu.as_ref()) {
                 src.update_geometry(&self.gpu, voxelizer, scene)?;
             }
+        }
+        if let (true, Some((min, side))) = (run, cube) {
+            // In front of the main camera where it is now (the grid's images stay).
+            src.place(min, side);
         }
         if run {
             src.voxelized = true;

@@ -93,6 +93,7 @@ pub const KNOBS: &[Knob] = &[
     k("voxel.clip.box_max", 0.0, 1.0, "clip box max"),
     k("voxel.clip.plane", -1.0e6, 1.0e6, "clip plane"),
     log("gpu_voxels.resolution", 8.0, 2048.0, "resolution (longest side)"),
+    log("gpu_voxels.volume_size", 0.01, 10000.0, "voxelizer volume size"),
     k("gi.resolution", 8.0, 512.0, "GI volume resolution"),
     k("gi.cones", 1.0, 16.0, "GI diffuse cones"),
     k("gi.aperture_deg", 0.0, 60.0, "GI cone half-angle (0 = from count)"),

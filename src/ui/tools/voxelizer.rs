@@ -1,7 +1,9 @@
 //! Voxelizer: the GPU voxel source (the scene's meshes voxelized on the GPU inside the frame):
-//! on/off, resolution, auto-refresh or Re-Voxelize, voxels only.
+//! on/off, resolution, auto-refresh or Re-Voxelize, voxels only, and where the grid is (fitted
+//! to the meshes, or the original's cube of a given size in front of the main camera).
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel, UiAction};
+use crate::settings::VoxelizerPlacement;
 use crate::ui::widgets::knob;
 
 pub struct Voxelizer;
@@ -17,6 +19,13 @@ impl Tool for Voxelizer {
         knob(ui, &mut g.resolution, "gpu_voxels.resolution");
         ui.checkbox(&mut g.auto_refresh, "auto-refresh (every frame)");
         ui.checkbox(&mut g.hide_meshes, "voxels only (hide the meshes)");
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut g.placement, VoxelizerPlacement::FitMeshes, "fit the meshes");
+            ui.radio_value(&mut g.placement, VoxelizerPlacement::InFrontOfCamera, "in front of the main camera");
+        });
+        if g.placement == VoxelizerPlacement::InFrontOfCamera {
+            knob(ui, &mut g.volume_size, "gpu_voxels.volume_size");
+        }
         if ui.add_enabled(g.enabled && !g.auto_refresh, egui::Button::new("Re-voxelize")).clicked() {
             m.actions.push(UiAction::Revoxelize);
         }
