@@ -15,6 +15,8 @@ struct State {
     tools: ToolBox,
     settings: RenderSettings,
     scene: Scene,
+    /// What the viewer bumps when it replaces the scene.
+    generation: u64,
     path: String,
     status: Vec<String>,
     actions: Vec<UiAction>,
@@ -31,6 +33,7 @@ fn harness() -> Harness<'static, State> {
         tools: ToolBox::default(),
         settings: RenderSettings::default(),
         scene: demo_scene(),
+        generation: 0,
         path: "demo".into(),
         status: Vec::new(),
         actions: Vec::new(),
@@ -41,7 +44,7 @@ fn harness() -> Harness<'static, State> {
     };
     let mut h = Harness::builder().with_size(egui::vec2(1600.0, 1400.0)).build_ui_state(
         |ui, s: &mut State| {
-            let State { tools, settings, scene, path, status, actions, timings, graph, shaders, shader_dir } = s;
+            let State { tools, settings, scene, generation, path, status, actions, timings, graph, shaders, shader_dir } = s;
             let mut m = ToolModel {
                 fps: 60.0,
                 frame_ms: 16.7,
@@ -53,6 +56,7 @@ fn harness() -> Harness<'static, State> {
                 instances: 0,
                 settings,
                 scene,
+                scene_generation: *generation,
                 scene_path: path,
                 status,
                 shaders: shaders.clone(),
@@ -167,6 +171,14 @@ fn rendering_xray_and_hdr_edit_the_settings() {
     h.get_by_role_and_label(Role::RadioButton, "normal").click_accesskit();
     h.run();
     assert_eq!(h.state().settings.view, voxen::settings::View::Xray(voxen::settings::DebugChannel::Normal));
+    // The split screen: off by default; its position slider shows once it is on.
+    assert!(!h.state().settings.debug.split_enabled);
+    assert!(h.query_by_role_and_label(Role::Slider, "split (final | channel)").is_none());
+    h.get_by_role_and_label(Role::CheckBox, "split screen (final | channel)").click_accesskit();
+    h.run();
+    assert!(h.state().settings.debug.split_enabled);
+    slider_up(&mut h, "split (final | channel)");
+    assert!(h.state().settings.debug.split > 0.5, "{}", h.state().settings.debug.split);
     open(&mut h, "HDR & Color");
     h.get_by_role_and_label(Role::RadioButton, "pure gamma").click_accesskit();
     h.run();
@@ -328,6 +340,13 @@ fn shadow_map_voxelizer_and_volume_edit_the_settings() {
     h.get_by_role_and_label(Role::CheckBox, "auto-refresh (every frame)").click_accesskit();
     h.run();
     assert!(h.state().settings.gpu_voxels.auto_refresh);
+    // The voxelizer volume in front of the main camera, and its size.
+    assert!(h.query_by_role_and_label(Role::Slider, "voxelizer volume size").is_none());
+    h.get_by_role_and_label(Role::RadioButton, "in front of the main camera").click_accesskit();
+    h.run();
+    assert_eq!(h.state().settings.gpu_voxels.placement, voxen::settings::VoxelizerPlacement::InFrontOfCamera);
+    slider_up(&mut h, "voxelizer volume size");
+    assert!(h.state().settings.gpu_voxels.volume_size > 10.0, "{}", h.state().settings.gpu_voxels.volume_size);
     open(&mut h, "Volume");
     h.get_by_role_and_label(Role::RadioButton, "cubes").click_accesskit();
     h.run();
@@ -549,4 +568,142 @@ fn volume_editor_drags_opacity_points_over_the_value_histogram() {
     h.get_by_label("opacity point 3").click_secondary();
     h.run();
     assert_eq!(edited(&h).expect("removed").opacity.len(), 2);
+}
+
+/// A scene with one generated 200x100 texture (two colour halves), one still streaming in, and
+/// a material using both (base colour and normal map).
+fn thumbnail_scene(name: &str) -> Scene {
+    let mut s = Scene::new(name);
+    let (w, h) = (200u32, 100u32);
+    let px: Vec<u8> = (0..w * h).flat_map(|i| if i % w < w / 2 { [255, 0, 0, 255] } else { [0, 0, 255, 255] }).collect();
+    s.textures = vec![Some(voxen::scene::TextureData::new("halves", w, h, px).unwrap()), None];
+    let mut mat = voxen::scene::Material { name: "painted".into(), ..Default::default() };
+    mat.maps.base_color = Some(voxen::scene::TextureRef::new(0, true));
+    mat.maps.normal = Some(voxen::scene::TextureRef::new(1, false));
+    s.materials = vec![mat];
+    s
+}
+
+#[test]
+fn textures_and_materials_show_thumbnails_cached_per_scene() {
+    let mut h = harness();
+    h.state_mut().scene = thumbnail_scene("a");
+    h.state_mut().generation = 1;
+    open(&mut h, "Textures");
+    // The loaded texture has an image widget; the streaming one says so.
+    h.get_by_role_and_label(Role::Image, "thumbnail 0: halves");
+    assert_eq!(h.query_all_by_label_contains("thumbnail ").count(), 1, "only the loaded texture has a thumbnail");
+    assert!(h.query_all_by_label("loading").count() >= 1, "the streaming texture is not shown as loading");
+    assert_eq!(voxen::ui::thumbnails::cached(&h.ctx), (1, 1), "one thumbnail per loaded scene texture");
+    // Downsampled to at most 128 px with the aspect kept (and served from the cache).
+    let thumb = voxen::ui::thumbnails::thumbnail(&h.ctx, &h.state().scene.textures, 1, 0).expect("thumbnail");
+    assert_eq!(thumb.size(), [128, 64]);
+    // What a large texture's thumbnail costs on the CPU (once per texture and scene).
+    let big = voxen::scene::TextureData::new("big", 1024, 1024, vec![128; 1024 * 1024 * 4]).unwrap();
+    let t = std::time::Instant::now();
+    let small = voxen::ui::thumbnails::downsample(&big, voxen::ui::thumbnails::MAX_SIDE);
+    eprintln!("thumbnail of a 1024x1024 texture: {:?} ({}x{})", t.elapsed(), small.size[0], small.size[1]);
+    drop(thumb);
+    let tex_count = h.ctx.tex_manager().read().num_allocated();
+    // The Materials tool shows each map slot with the same (cached) thumbnail.
+    toggle(&mut h, "Textures");
+    open(&mut h, "Materials");
+    h.get_by_role_and_label(Role::Image, "thumbnail 0: halves");
+    h.get_by_label_contains("base_color: texture 0");
+    h.get_by_label_contains("normal: texture 1 (loading)");
+    assert_eq!(voxen::ui::thumbnails::cached(&h.ctx), (1, 1));
+    assert_eq!(h.ctx.tex_manager().read().num_allocated(), tex_count, "a cached thumbnail was uploaded again");
+    // A new scene (generation 2) with no textures: the old thumbnail is dropped and freed.
+    h.state_mut().scene = Scene::new("b");
+    h.state_mut().generation = 2;
+    h.run();
+    assert_eq!(voxen::ui::thumbnails::cached(&h.ctx), (0, 2));
+    h.run();
+    assert_eq!(h.ctx.tex_manager().read().num_allocated(), tex_count - 1, "the old thumbnail's egui texture was not freed");
+    // The same texture index in another scene gets a new thumbnail.
+    h.state_mut().scene = thumbnail_scene("c");
+    h.state_mut().generation = 3;
+    h.run();
+    h.run();
+    assert_eq!(voxen::ui::thumbnails::cached(&h.ctx), (1, 3));
+}
+
+/// Types `path` into the HDR tool's LUT field and clicks Load LUT.
+fn load_lut(h: &mut Harness<'static, State>, path: &std::path::Path) {
+    let field = h.get_by_role_and_label(Role::TextInput, "LUT file");
+    field.focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.key_press(egui::Key::Backspace);
+    h.get_by_role_and_label(Role::TextInput, "LUT file").type_text(&path.display().to_string());
+    h.run();
+    h.get_by_role_and_label(Role::Button, "Load LUT").click_accesskit();
+    h.run();
+    h.run();
+}
+
+#[test]
+fn hdr_tool_loads_a_lut_strip_and_shows_a_bad_files_error() {
+    use voxen::render::post_assets::{lut_from_fn, lut_to_strip};
+    let dir = std::env::temp_dir().join(format!("voxen_test_{}_ui_lut", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("warm.png");
+    let lut = lut_from_fn(|[r, g, b]| [(r * 1.2).min(1.0), g, b * 0.8]);
+    lut_to_strip(&lut).save(&good).unwrap();
+    let bad = dir.join("wrong_size.png");
+    image::RgbaImage::new(64, 16).save(&bad).unwrap();
+    let mut h = harness();
+    open(&mut h, "HDR & Color");
+    // Before any load the preview shows the identity strip.
+    h.get_by_role_and_label(Role::Image, "LUT strip: identity");
+    load_lut(&mut h, &good);
+    let sent: Vec<_> = h.state().actions.iter().filter_map(|a| match a { UiAction::LoadLut { path, texels } => Some((path.clone(), texels.clone())), _ => None }).collect();
+    assert_eq!(sent, vec![(good.clone(), lut)], "Load LUT did not send the file's LUT");
+    assert!(h.state().settings.tonemap.lut, "loading a LUT turns it on");
+    let name = format!("LUT strip: {}", good.display());
+    h.get_by_role_and_label(Role::Image, &name);
+    // A wrong-size strip and a missing file: an error naming the file and why, no action, the
+    // preview of the previous LUT kept.
+    h.state_mut().actions.clear();
+    load_lut(&mut h, &bad);
+    h.get_by_label_contains(&format!("{}: LUT image is 64x16, a strip LUT must be 256x16", bad.display()));
+    h.get_by_label_contains("(previous LUT kept)");
+    assert!(h.state().actions.is_empty(), "a bad LUT was sent: {:?}", h.state().actions);
+    h.get_by_role_and_label(Role::Image, &name);
+    load_lut(&mut h, &dir.join("missing.png"));
+    h.get_by_label_contains("missing.png: file not found");
+    assert!(h.state().actions.is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_split_xray_grip_drags_the_split_on_the_view() {
+    use voxen::settings::{DebugChannel, View};
+    let mut h = harness();
+    // No grip while the split is off, nor with the final view.
+    h.state_mut().settings.debug.split_enabled = true;
+    h.run();
+    assert!(h.query_by_label("xray split handle").is_none(), "a grip on the final view");
+    h.state_mut().settings.view = View::Xray(DebugChannel::Albedo);
+    h.run();
+    let screen = h.ctx.viewport_rect();
+    let grip = voxen::ui::split_handle::grip_rect(screen, 0.5).center();
+    assert!(h.query_by_label("xray split handle").is_some(), "no grip with the split on");
+    let before_status = h.state().status.len();
+    h.hover_at(grip);
+    h.run();
+    h.drag_at(grip);
+    h.run();
+    for s in 1..=8 {
+        h.hover_at(grip + egui::vec2(50.0 * s as f32, 0.0));
+        h.run();
+    }
+    let end = grip + egui::vec2(screen.width() * 0.25, 0.0);
+    h.hover_at(end);
+    h.run();
+    h.drop_at(end);
+    h.run();
+    let split = h.state().settings.debug.split;
+    assert!((split - 0.75).abs() < 0.01, "the split follows the drag: {split}");
+    assert_eq!(h.state().status.len(), before_status, "the drag picked in the view: {:?}", h.state().status);
 }

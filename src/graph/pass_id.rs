@@ -31,6 +31,8 @@ pub enum PassId {
     Fxaa,
     DebugView,
     DebugImage,
+    /// The split-screen xray: final image | channel.
+    XraySplit,
     Ui,
     Readback,
     /// The G-buffer depth copied to a host buffer (`passes::depth_readback`; bench/tests).
@@ -92,6 +94,7 @@ impl PassId {
             Fxaa => "fxaa",
             DebugView => "debug_view",
             DebugImage => "debug_image",
+            XraySplit => "xray_split",
             Ui => "ui",
             Readback => "readback",
             DepthReadback => "readback.depth",
@@ -189,6 +192,7 @@ const NAMED: &[PassId] = &[
     PassId::Fxaa,
     PassId::DebugView,
     PassId::DebugImage,
+    PassId::XraySplit,
     PassId::Ui,
     PassId::Readback,
     PassId::DepthReadback,

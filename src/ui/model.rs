@@ -29,6 +29,9 @@ pub enum UiAction {
     /// The Volume tool's transfer-function editor changed the transfer function (it replaces
     /// a `--tf` file's or the colour map's).
     SetTransferFunction(crate::scene::transfer::TransferFunction),
+    /// The HDR & Color tool loaded a LUT strip (`texels`: the decoded 16^3 LUT of `path`); the
+    /// viewer uploads it in place of the current one.
+    LoadLut { path: PathBuf, texels: crate::render::post_assets::LutTexels },
 }
 
 /// One frame's view of the engine for the tools.
@@ -43,6 +46,8 @@ pub struct ToolModel<'a> {
     pub instances: usize,
     pub settings: &'a mut RenderSettings,
     pub scene: &'a mut Scene,
+    /// Changes whenever the viewer replaces the scene (load, clear): thumbnail caches key on it.
+    pub scene_generation: u64,
     pub scene_path: &'a mut String,
     /// Messages shown by the Scene tool (loading, saving, errors); tools may add to it.
     pub status: &'a mut Vec<String>,
