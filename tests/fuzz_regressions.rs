@@ -27,22 +27,34 @@ fn every_regression_and_seed_replays_without_panic() {
 }
 
 /// The findings fixed so far stay errors (they were panics inside tobj / the gltf crate and a
-/// point/colour mismatch in the PLY reader).
+/// point/colour mismatch in the PLY reader): every regression input is listed here with the
+/// reason its error must name.
 #[test]
 fn fixed_findings_are_errors_naming_the_reason() {
-    for (t, needle) in [(Target::Gltf, "GLB"), (Target::Obj, "index"), (Target::Ply, "'vertex' declared twice")] {
+    let expected: &[(Target, &str, &str)] = &[
+        (Target::Gltf, "crash-82d7dc798e3b5ca8", "GLB"),
+        // libFuzzer, sixth session: `gltf::Image::source` unwraps a missing uri / mimeType.
+        (Target::Gltf, "image-without-source.gltf", "neither a uri nor a bufferView"),
+        (Target::Gltf, "view-image-without-mime.gltf", "needs a mimeType"),
+        (Target::Obj, "crash-abcaeab957b405f6", "index"),
+        (Target::Ply, "crash-4061c96d7d5fe7d1", "'vertex' declared twice"),
+    ];
+    for t in [Target::Gltf, Target::Obj, Target::Ply] {
         let found = files("regressions", t);
-        assert!(!found.is_empty(), "{}: regression inputs missing", t.name());
-        for f in found {
-            let data = std::fs::read(&f).expect("read");
-            let path = t.input_path();
-            let msg = match t {
-                Target::Gltf => voxen::scene::load::gltf::load_bytes(&path, &data).err().map(|e| e.to_string()),
-                Target::Obj => voxen::scene::load::obj::load_bytes(&path, &data).err().map(|e| e.to_string()),
-                _ => voxen::voxel::io::ply::parse_ply(&path, &data).err().map(|e| e.to_string()),
-            };
-            let msg = msg.unwrap_or_else(|| panic!("{}: now loads", f.display()));
-            assert!(msg.contains(needle) && msg.contains("input."), "{}: {msg}", f.display());
-        }
+        let names: Vec<String> = found.iter().map(|f| f.file_name().unwrap().to_string_lossy().into_owned()).collect();
+        let listed: Vec<String> = expected.iter().filter(|e| e.0 == t).map(|e| e.1.to_string()).collect();
+        assert_eq!(names, { let mut l = listed.clone(); l.sort(); l }, "{}: regression inputs and this list differ", t.name());
+    }
+    for &(t, file, needle) in expected {
+        let f = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions").join(t.name()).join(file);
+        let data = std::fs::read(&f).expect("read");
+        let path = t.input_path();
+        let msg = match t {
+            Target::Gltf => voxen::scene::load::gltf::load_bytes(&path, &data).err().map(|e| e.to_string()),
+            Target::Obj => voxen::scene::load::obj::load_bytes(&path, &data).err().map(|e| e.to_string()),
+            _ => voxen::voxel::io::ply::parse_ply(&path, &data).err().map(|e| e.to_string()),
+        };
+        let msg = msg.unwrap_or_else(|| panic!("{}: now loads", f.display()));
+        assert!(msg.contains(needle) && msg.contains("input."), "{}: {msg}", f.display());
     }
 }

@@ -84,8 +84,17 @@ fn check_indices(root: &gltf::json::Root) -> Result<(), String> {
         }
     }
     for (i, img) in root.images.iter().enumerate() {
-        if let Some(v) = img.buffer_view {
-            idx(&format!("images[{i}].bufferView"), "bufferView", v, nv)?;
+        // The gltf crate's `Image::source` unwraps both: a bufferView image needs its mimeType,
+        // and an image needs a uri or a bufferView (glTF 2.0 section 5.18).
+        match (img.buffer_view, &img.uri) {
+            (Some(v), _) => {
+                idx(&format!("images[{i}].bufferView"), "bufferView", v, nv)?;
+                if img.mime_type.is_none() {
+                    return Err(format!("images[{i}]: an image in a bufferView needs a mimeType"));
+                }
+            }
+            (None, Some(_)) => {}
+            (None, None) => return Err(format!("images[{i}]: has neither a uri nor a bufferView")),
         }
     }
     for (i, t) in root.textures.iter().enumerate() {
