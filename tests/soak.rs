@@ -1,4 +1,4 @@
-//! The CI part of `voxen bench soak`: 300 frames at 160x90 with every effect on (ultra, PBR,
+//! The CI part of `voxen bench soak`: 400 frames at 160x90 (two orbits of warm-up, two judged) with every effect on (ultra, PBR,
 //! cascades, 64 lights, a volume, GPU voxelization refreshing, streamed terrain orbiting) under
 //! validation + synchronization validation: no validation message, no GPU memory growth after
 //! warm-up, RSS within the tolerance, nothing alive after the renderer and the device are gone.
@@ -6,12 +6,12 @@ mod common;
 use voxen::app::bench_soak::{soak, verdict, WARMUP};
 
 #[test]
-fn soak_300_frames_everything_on() {
+fn soak_400_frames_everything_on() {
     // Same gate as every GPU test (a missing device fails naming the apt packages); the soak
     // makes a device of its own so that it can destroy it and count what is left.
     let Some(gpu) = common::gpu() else { return };
     drop(gpu);
-    let frames = 300;
+    let frames = 2 * WARMUP;
     let r = soak(frames, (160, 90), 25, |_| {}).expect("soak runs");
     for s in &r.samples {
         eprintln!("frame {:>4}: RSS {} KiB, GPU {} B in {} allocations", s.frame, s.rss_kib, s.gpu_allocated, s.gpu_allocations);

@@ -268,8 +268,11 @@ fn theil_sen_span(pts: &[(f64, f64)]) -> i64 {
     (median * (pts[pts.len() - 1].0 - pts[0].0)).round() as i64
 }
 
-/// Frames after which memory must stay flat.
-pub const WARMUP: u32 = 100;
+/// Frames after which memory must stay flat: two full turns of the orbit. One turn streams every
+/// chunk the soak will see, but on a loaded machine the stream's worker threads, the allocator's
+/// arenas and the driver's caches were measured still settling until frame ~225 of a 300-frame
+/// run (443 → 534 MiB, then flat), while an unloaded run is flat from frame 60.
+pub const WARMUP: u32 = 2 * ORBIT_FRAMES;
 /// The RSS trend after warm-up (`SoakReport::rss_trend_kib`) may reach this (KiB): allocator
 /// steps and the validation layers' own bookkeeping, not per-frame growth (10,000 frames of
 /// 1 KiB would be 10 MiB).
@@ -307,6 +310,9 @@ pub fn verdict(r: &SoakReport, warmup: u32) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The warm-up these synthetic runs were written for (their samples start at frame 100).
+    const WARMUP: u32 = 100;
 
     fn report(samples: &[(u32, u64, u64)]) -> SoakReport {
         let samples = samples.iter().map(|&(frame, rss_kib, gpu_allocated)| MemorySample { frame, rss_kib, gpu_allocated, ..Default::default() }).collect();
