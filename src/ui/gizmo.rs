@@ -6,11 +6,11 @@
 //! transform-gizmo-egui 0.9 targets egui 0.34, and its releases for egui 0.36 need rustc 1.96
 //! (this toolchain is 1.95).
 #![deny(unsafe_code)]
-use super::viewport::ndc;
+use super::viewport::{clip_to_screen, ndc};
 use crate::scene::pick::{camera_ray, node_world};
 use crate::scene::{Camera, Scene};
 use egui::{Color32, Pos2, Rect};
-use glam::{DVec3, Vec2};
+use glam::DVec3;
 
 /// Arrow length as a fraction of the node's distance from the eye (a constant screen size).
 const SIZE: f64 = 0.15;
@@ -46,10 +46,7 @@ pub struct GizmoResult {
 /// Screen position of world point `w` (None behind the eye).
 pub fn project(camera: &Camera, screen: Rect, w: DVec3) -> Option<Pos2> {
     let c = camera.view_proj_relative(screen.width() / screen.height().max(1.0)) * camera.relative(w).extend(1.0);
-    (c.w > 1e-4).then(|| {
-        let n = Vec2::new(c.x, c.y) / c.w;
-        Pos2::new(screen.left() + (n.x + 1.0) * 0.5 * screen.width(), screen.top() + (n.y + 1.0) * 0.5 * screen.height())
-    })
+    (c.w > 1e-4).then(|| clip_to_screen(screen, c))
 }
 
 /// The parameter along `origin + t axis` of the point closest to the ray (None when parallel).
@@ -69,11 +66,6 @@ fn dist_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
 }
 
 impl Gizmo {
-    /// Whether an arrow is being dragged.
-    pub fn dragging(&self) -> bool {
-        self.drag.is_some()
-    }
-
     /// The arrows' screen segments at world point `o`: (axis, start, end).
     pub fn handles_at(camera: &Camera, screen: Rect, o: DVec3) -> Vec<(usize, Pos2, Pos2)> {
         let len = SIZE * (o - camera.position).length().max(1e-6);

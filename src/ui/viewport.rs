@@ -16,6 +16,12 @@ pub fn ndc(screen: Rect, p: Pos2) -> Vec2 {
     Vec2::new((p.x - screen.left()) / screen.width().max(1.0) * 2.0 - 1.0, (p.y - screen.top()) / screen.height().max(1.0) * 2.0 - 1.0)
 }
 
+/// Screen position of a clip-space point in front of the eye (`w > 0`), in a view filling `screen`.
+pub fn clip_to_screen(screen: Rect, c: Vec4) -> Pos2 {
+    let n = Vec2::new(c.x, c.y) / c.w;
+    Pos2::new(screen.left() + (n.x + 1.0) * 0.5 * screen.width(), screen.top() + (n.y + 1.0) * 0.5 * screen.height())
+}
+
 /// The mesh under screen position `p` of a view filling `screen`.
 pub fn pick_at(camera: &Camera, scene: &crate::scene::Scene, screen: Rect, p: Pos2) -> Option<Pick> {
     let (o, d) = camera_ray(camera, screen.width() / screen.height().max(1.0), ndc(screen, p))?;
@@ -31,10 +37,6 @@ pub fn box_outline(camera: &Camera, screen: Rect, b: &Aabb) -> Vec<[Pos2; 2]> {
     let corner = |i: usize| {
         let w = glam::DVec3::new(if i & 1 == 0 { b.min.x } else { b.max.x }, if i & 2 == 0 { b.min.y } else { b.max.y }, if i & 4 == 0 { b.min.z } else { b.max.z });
         vp * camera.relative(w).extend(1.0)
-    };
-    let to_screen = |c: Vec4| {
-        let n = Vec2::new(c.x, c.y) / c.w;
-        Pos2::new(screen.left() + (n.x + 1.0) * 0.5 * screen.width(), screen.top() + (n.y + 1.0) * 0.5 * screen.height())
     };
     const EPS: f32 = 1e-4;
     let mut out = Vec::new();
@@ -53,7 +55,7 @@ pub fn box_outline(camera: &Camera, screen: Rect, b: &Aabb) -> Vec<[Pos2; 2]> {
             } else if c1.w < EPS {
                 c1 = c1 + (c0 - c1) * ((EPS - c1.w) / (c0.w - c1.w));
             }
-            let (p0, p1) = (to_screen(c0), to_screen(c1));
+            let (p0, p1) = (clip_to_screen(screen, c0), clip_to_screen(screen, c1));
             if p0.is_finite() && p1.is_finite() {
                 out.push([p0, p1]);
             }
