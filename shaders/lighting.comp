@@ -1,6 +1,6 @@
 #version 460
 // Lighting pass, compiled once per valid feature key (src/shaders/variants.rs: WITH_SHADOWS,
-// WITH_SHADOW_ATLAS, WITH_AO, WITH_TILES, WITH_IBL, WITH_GI defined or not; render::passes::lighting::LightingFeatures):
+// WITH_SHADOW_ATLAS, WITH_AO, WITH_TILES, WITH_IBL, WITH_GI, WITH_GI_ANISO defined or not; render::passes::lighting::LightingFeatures):
 // a disabled feature has no binding at all (no dummy images).
 // Deferred Blinn-Phong (or Phong, as the original engine) or Cook-Torrance PBR (brdf.glsl) over
 // every light, or with WITH_TILES over the pixel's tile list (light_cull.comp); positions from
@@ -127,7 +127,16 @@ layout(set = 0, binding = 22) uniform sampler2D ibl_lut;
 #endif
 
 #ifdef WITH_GI
-// Voxel cone tracing (include/gi.glsl): the radiance volume with its mips, and its placement.
+// Voxel cone tracing (include/gi.glsl): the radiance volume with its mips, its six directional
+// mip chains with anisotropic mips (WITH_GI_ANISO), and its placement.
+#ifdef WITH_GI_ANISO
+layout(set = 0, binding = 13) uniform sampler3D gi_aniso_px;
+layout(set = 0, binding = 14) uniform sampler3D gi_aniso_nx;
+layout(set = 0, binding = 15) uniform sampler3D gi_aniso_py;
+layout(set = 0, binding = 16) uniform sampler3D gi_aniso_ny;
+layout(set = 0, binding = 17) uniform sampler3D gi_aniso_pz;
+layout(set = 0, binding = 18) uniform sampler3D gi_aniso_nz;
+#endif
 #include "gi.glsl"
 layout(set = 0, binding = 12) uniform sampler3D gi_volume;
 #endif

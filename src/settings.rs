@@ -2,7 +2,7 @@
 #![deny(unsafe_code)]
 use serde::{Deserialize, Serialize};
 mod gi;
-pub use gi::{cone_rings, cone_set, GiMode, GiSettings, CONE_COUNTS};
+pub use gi::{cone_rings, cone_set, GiMips, GiMode, GiSettings, CONE_COUNTS};
 
 pub mod ibl;
 pub use ibl::IblSettings;
@@ -645,8 +645,8 @@ impl RenderSettings {
     /// |---|---|---|---|---|---|
     /// | low | 1024 | 0 (1 tap) | off | off | off |
     /// | medium | 2048 | 1 (3x3) | 8 samples, half res | 2 passes, quarter res | on |
-    /// | high | 2048 | 1 (3x3) | 16 samples | 4 passes, half res | on |
-    /// | ultra | 4096 | 2 (5x5) | 32 samples, blur 3 | 6 passes, half res | on |
+    /// | high | 2048 | 1 (3x3) | 8 samples, full res | 4 passes, half res | on |
+    /// | ultra | 4096 | 1 (3x3) | 8 samples, full res | 6 passes, half res | on |
     ///
     /// Auto exposure is left as it is by default (off): it changes the look, not the cost.
     /// Every effect on at once: the ultra preset plus cascades, parallax, PBR, tiled culling
@@ -672,8 +672,14 @@ impl RenderSettings {
         let (shadow_res, pcf, ssao, bloom, fxaa) = match q {
             Quality::Low => (1024, 0, None, None, false),
             Quality::Medium => (2048, 1, Some((8, true, 2)), Some((2, true)), true),
-            Quality::High => (2048, 1, Some((16, false, 2)), Some((4, false)), true),
-            Quality::Ultra => (4096, 2, Some((32, false, 3)), Some((6, false)), true),
+            // High and ultra take 8 SSAO samples and ultra a 3x3 PCF kernel with a blur of 2:
+            // against ray-traced AO and exact shadow visibility (`voxen bench quality`, demo
+            // and Sponza at 320x180, docs/quality/quality.md), 16 and 32 samples gave a higher
+            // AO RMSE than 8 in both scenes (the kernel's bias, not its noise, dominates once
+            // blurred), a blur of 3 was slower with no lower error, and 5x5 PCF put 16 % of
+            // Sponza's pixels in the wrong shadow state (3x3: 0.35 %).
+            Quality::High => (2048, 1, Some((8, false, 2)), Some((4, false)), true),
+            Quality::Ultra => (4096, 1, Some((8, false, 2)), Some((6, false)), true),
         };
         Self {
             shadow: ShadowSettings { resolution: shadow_res, pcf_radius: pcf, ..d.shadow },

@@ -17,17 +17,20 @@ const SIZE: (u32, u32) = (160, 90);
 
 /// Stated bounds, measured on lavapipe (llvmpipe, LLVM 15; the eprintln of each test prints them).
 /// (a) The shadowed region under the slab (4.5% of the image): mean linear luminance with GI on
-/// at least this much above GI off (measured 0.0137 -> 0.0428), and the `gi` channel's mean
-/// there above GI_CHANNEL_ON (measured 0.0345) and below GI_CHANNEL_OFF with GI off (0).
+/// at least this much above GI off (measured 0.0137 -> 0.0820 with anisotropic mips, 0.0428
+/// with isotropic ones), and the `gi` channel's mean there above GI_CHANNEL_ON (measured
+/// 0.0692; isotropic 0.0345) and below GI_CHANNEL_OFF with GI off (0).
 const SHADOW_BRIGHTEN: f32 = 0.01;
 const GI_CHANNEL_ON: f32 = 0.01;
 const GI_CHANNEL_OFF: f32 = 1e-4;
 /// (b) Irradiance (gi channel) inside the closed box over the same box without its roof, walls
-/// 3 voxels thick. Measured 0.106 with the defaults: `opacity_max` 1 (mips keep a wall's texels
-/// opaque; 0.161 -> 0.325 without it) and the cone's texel size capped at half its height above
-/// the surface (0.161 -> 0.106). Walls under a voxel thick leak 0.63 (printed, not asserted):
-/// isotropic mips cannot tell the lit side of a wall from the dark one.
+/// 3 voxels thick. Measured 0.118 with the defaults (anisotropic mips; isotropic mips with
+/// `opacity_max` 1 gave 0.106, 0.325 with the mean opacity), the cone's texel size capped at
+/// half its height above the surface. Walls under a voxel thick (0.75) leak 0.458 with
+/// anisotropic mips and 0.63 with isotropic ones, which cannot tell a wall's lit side from
+/// its dark one: THIN_LEAK_MAX keeps that gain.
 const LEAK_EPS: f32 = 0.15;
+const THIN_LEAK_MAX: f32 = 0.55;
 /// (c) Consecutive frames of camera steps of 1/10 voxel: the change of the gi channel's image
 /// mean (relative; measured 0.0059) and the mean per-pixel change (relative to the mean;
 /// measured 0.0122, which includes the geometry's own parallax).
@@ -175,6 +178,7 @@ fn closed_box_lit_from_outside_stays_dark_inside() {
     );
     assert!(thick.1 > 0.01, "the open box receives no indirect light: {}", thick.1);
     assert!(leak(thick) < LEAK_EPS, "light leaks into the closed box: {} of the open box's", leak(thick));
+    assert!(leak(thin) < THIN_LEAK_MAX, "light leaks through sub-voxel walls: {} of the open box's", leak(thin));
     common::assert_clean(&gpu);
 }
 
@@ -221,12 +225,15 @@ fn voxelization_runs_once_and_injection_only_when_the_lights_change() {
     let mut h = Headless::new(&gpu, 64, 36).expect("headless");
     h.renderer.set_scene(&scene, &s).expect("upload");
     h.renderer.capture_graph(true);
-    let gi_pass = |p: &PassId| matches!(p, PassId::Voxelize | PassId::GiInject | PassId::GiMip(_));
+    let gi_pass = |p: &PassId| matches!(p, PassId::Voxelize | PassId::GiInject | PassId::GiMip(_) | PassId::GiMipAniso(_));
     h.render(&scene, &settings(GiMode::Off), 1).expect("render");
     assert!(!live_passes(&h).iter().any(gi_pass), "GI off: no GI pass");
     h.render(&scene, &s, 1).expect("render");
     let first = live_passes(&h);
-    assert!(first.contains(&PassId::Voxelize) && first.contains(&PassId::GiInject) && first.contains(&PassId::GiMip(1)), "first GI frame: {first:?}");
+    // Anisotropic mips (the default): six directional chains, no isotropic mip pass.
+    let aniso = first.iter().filter(|p| matches!(p, PassId::GiMipAniso(_))).count();
+    assert!(first.contains(&PassId::Voxelize) && first.contains(&PassId::GiInject) && aniso >= 12 && aniso % 6 == 0, "first GI frame: {first:?}");
+    assert!(!first.iter().any(|p| matches!(p, PassId::GiMip(_))), "anisotropic mips run isotropic mip passes: {first:?}");
     h.render(&scene, &s, 1).expect("render");
     let second = live_passes(&h);
     assert!(!second.iter().any(gi_pass) && second.contains(&PassId::Lighting), "a static second frame voxelizes or injects: {second:?}");
@@ -240,8 +247,13 @@ fn voxelization_runs_once_and_injection_only_when_the_lights_change() {
     }
     h.render(&scene, &s, 1).expect("render");
     let lit = live_passes(&h);
-    assert!(lit.contains(&PassId::GiInject) && lit.contains(&PassId::GiMip(1)) && !lit.contains(&PassId::Voxelize), "a light change: {lit:?}");
+    assert!(lit.contains(&PassId::GiInject) && lit.contains(&PassId::GiMipAniso(0)) && !lit.contains(&PassId::Voxelize), "a light change: {lit:?}");
     assert_eq!(h.renderer.gi_counts(), (1, 2));
+    // Switching to isotropic mips rebuilds the mips (one chain) without re-voxelizing.
+    let iso = RenderSettings { gi: voxen::settings::GiSettings { mips: voxen::settings::GiMips::Isotropic, ..s.gi }, ..s };
+    h.render(&scene, &iso, 1).expect("render");
+    let iso_passes = live_passes(&h);
+    assert!(iso_passes.contains(&PassId::GiMip(1)) && !iso_passes.iter().any(|p| matches!(p, PassId::GiMipAniso(_))) && !iso_passes.contains(&PassId::Voxelize), "isotropic: {iso_passes:?}");
     h.finish().expect("finish");
     common::assert_clean(&gpu);
 }
@@ -338,7 +350,8 @@ fn sponza_against_the_reference() {
     let variants = [
         ("off", voxen::settings::GiSettings::default()),
         ("vct", voxen::settings::GiSettings { mode: GiMode::Vct, ..Default::default() }),
-        ("vct opacity_max 0", voxen::settings::GiSettings { mode: GiMode::Vct, opacity_max: 0.0, ..Default::default() }),
+        ("vct isotropic", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Isotropic, ..Default::default() }),
+        ("vct isotropic opacity_max 0", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Isotropic, opacity_max: 0.0, ..Default::default() }),
         ("vct max_distance 1", voxen::settings::GiSettings { mode: GiMode::Vct, max_distance: 1.0, ..Default::default() }),
         ("vct res 128", voxen::settings::GiSettings { mode: GiMode::Vct, resolution: 128, ..Default::default() }),
     ];

@@ -1,7 +1,9 @@
 // Voxel cone tracing (Crassin, Neyret, Sainz, Green and Eisemann, "Interactive Indirect
 // Illumination Using Voxel Cone Tracing", 2011) over one radiance volume fitted to the scene
 // (render::gi): RGBA16F, rgb = outgoing direct radiance x opacity (premultiplied), a = opacity,
-// isotropic mips (gi_mip.comp). Included by lighting.comp only with WITH_GI.
+// isotropic mips (gi_mip.comp) or six directional chains (gi_mip_aniso.comp; the includer
+// declares them as gi_aniso_px, _nx, _py, _ny, _pz, _nz under WITH_GI_ANISO). Included by
+// lighting.comp only with WITH_GI.
 #ifndef GI_GLSL
 #define GI_GLSL
 
@@ -34,6 +36,23 @@ vec4 gi_cone_dir(uint i, uint count) {
     return vec4(sin(t) * cos(phi), sin(t) * sin(phi), cos(t), cos(t));
 }
 
+// The volume at `uvw` and mip `lod` as seen by a cone travelling along `dir`. Anisotropic
+// mips (Crassin et al. 2011, 5.2): the three directional chains facing the cone, weighted by
+// dir^2 (which sums to 1); chain level 0 is the volume's mip 1, so below lod 1 the isotropic
+// mip 0 is blended in.
+vec4 gi_sample(sampler3D vol, vec3 uvw, float lod, vec3 dir) {
+#ifndef WITH_GI_ANISO
+    return textureLod(vol, uvw, lod);
+#else
+    vec3 w = dir * dir;
+    float al = max(lod - 1.0, 0.0);
+    vec4 a = w.x * (dir.x >= 0.0 ? textureLod(gi_aniso_px, uvw, al) : textureLod(gi_aniso_nx, uvw, al))
+           + w.y * (dir.y >= 0.0 ? textureLod(gi_aniso_py, uvw, al) : textureLod(gi_aniso_ny, uvw, al))
+           + w.z * (dir.z >= 0.0 ? textureLod(gi_aniso_pz, uvw, al) : textureLod(gi_aniso_nz, uvw, al));
+    return lod >= 1.0 ? a : mix(textureLod(vol, uvw, 0.0), a, lod);
+#endif
+}
+
 // One cone from `p` (voxel units) along `dir`: front-to-back compositing of the premultiplied
 // samples, the mip from the cone diameter, opacity corrected for the step length. Returns the
 // gathered radiance (rgb) and opacity (a); `occ` gets the opacity within `ao_dist` voxels.
@@ -55,7 +74,7 @@ vec4 gi_cone(sampler3D vol, GiTrace t, vec3 p, vec3 dir, float cos_n, float tan_
         // clamped edge would smear the boundary's lit surfaces outwards).
         if (any(lessThan(q, vec3(0.0))) || any(greaterThan(q, t.dims.xyz))) break;
         float lod = min(log2(diam), max_lod);
-        vec4 s = textureLod(vol, q * inv_dims, lod);
+        vec4 s = gi_sample(vol, q * inv_dims, lod, dir);
         float step_len = max(diam * t.cone.z, 0.5);
         // The sample covers `diam`; a step of step_len sees (step_len / diam) of it.
         float k = step_len / diam;

@@ -202,10 +202,10 @@ fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettin
                 .renderer
                 .gpu_timings()
                 .iter()
-                .filter(|(p, _)| matches!(p, PassId::VoxelizeClear | PassId::Voxelize | PassId::GiInject | PassId::GiMip(_)))
+                .filter(|(p, _)| matches!(p, PassId::VoxelizeClear | PassId::Voxelize | PassId::GiInject | PassId::GiMip(_) | PassId::GiMipAniso(_)))
                 .map(|(p, ms)| format!("{p} {ms:.3} ms"))
                 .collect();
-            let total: f64 = hl.renderer.gpu_timings().iter().filter(|(p, _)| matches!(p, PassId::VoxelizeClear | PassId::Voxelize | PassId::GiInject | PassId::GiMip(_))).map(|(_, ms)| ms).sum();
+            let total: f64 = hl.renderer.gpu_timings().iter().filter(|(p, _)| matches!(p, PassId::VoxelizeClear | PassId::Voxelize | PassId::GiInject | PassId::GiMip(_) | PassId::GiMipAniso(_))).map(|(_, ms)| ms).sum();
             println!("{label}: GI first frame (voxelize + inject + mips, not in the frame below): {} = {total:.3} ms", once.join(", "));
         }
     }

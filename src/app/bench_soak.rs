@@ -171,7 +171,7 @@ fn sample(gpu: &Gpu, frame: u32) -> anyhow::Result<MemorySample> {
 
 /// Runs the soak on a GPU of its own (validation and synchronization validation on), so that it
 /// can destroy the device at the end and count what was still alive.
-pub fn soak(frames: u32, (w, h): (u32, u32), sample_every: u32, mut progress: impl FnMut(u32)) -> anyhow::Result<SoakReport> {
+pub fn soak(frames: u32, (w, h): (u32, u32), sample_every: u32, mut progress: impl FnMut(&MemorySample)) -> anyhow::Result<SoakReport> {
     let gpu = Gpu::new(&InstanceOptions { validation: true, sync_validation: true, window_extensions: vec![], masked_features: vec![] }, false)?;
     let log = std::sync::Arc::clone(gpu.validation());
     let mut scene = soak_scene();
@@ -192,8 +192,9 @@ pub fn soak(frames: u32, (w, h): (u32, u32), sample_every: u32, mut progress: im
             let n = i + 1;
             if n % sample_every.max(1) == 0 || n == frames {
                 hl.finish()?;
-                report.samples.push(sample(&gpu, n)?);
-                progress(n);
+                let m = sample(&gpu, n)?;
+                progress(&m);
+                report.samples.push(m);
             }
         }
         hl.finish()?;
@@ -220,7 +221,19 @@ pub fn soak(frames: u32, (w, h): (u32, u32), sample_every: u32, mut progress: im
 pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> anyhow::Result<()> {
     let every = (frames / 20).clamp(1, 500).min(WARMUP);
     println!("soak: {frames} frames at {}x{}, every effect on, validation + synchronization validation", size.0, size.1);
-    let r = soak(frames, size, every, |n| eprintln!("  frame {n}: RSS {} MiB", rss_kib() / 1024))?;
+    // Each sample is printed as it is taken, so a run stopped early still shows its figures.
+    let t0 = Instant::now();
+    let r = soak(frames, size, every, |m| {
+        eprintln!(
+            "  frame {}: {:.0} s, RSS {:.1} MiB, GPU allocator {:.2} MiB in {} allocations, {} validation errors",
+            m.frame,
+            t0.elapsed().as_secs_f64(),
+            m.rss_kib as f64 / 1024.0,
+            m.gpu_allocated as f64 / 1048576.0,
+            m.gpu_allocations,
+            m.validation_errors
+        )
+    })?;
     println!("device: {}  ({:.1} s, {:.1} ms/frame)", r.device, r.seconds, r.seconds * 1e3 / frames.max(1) as f64);
     println!("{:>7} {:>10} {:>14} {:>14} {:>6}", "frame", "RSS MiB", "GPU alloc MiB", "GPU block MiB", "allocs");
     for s in &r.samples {

@@ -64,6 +64,8 @@ pub enum PassId {
     /// GI: direct light injected into the radiance volume (mip 0), and its mip `n` (1..).
     GiInject,
     GiMip(u16),
+    /// GI anisotropic mips: index (level - 1) * 6 + direction (+x, -x, +y, -y, +z, -z).
+    GiMipAniso(u16),
     Other(&'static str),
 }
 
@@ -117,6 +119,7 @@ impl PassId {
             Taa => "taa",
             GiInject => "gi.inject",
             GiMip(_) => "gi.mip",
+            GiMipAniso(_) => "gi.mip_aniso",
             Other(s) => s,
         }
     }
@@ -125,7 +128,7 @@ impl PassId {
     pub fn index(&self) -> u32 {
         use PassId::*;
         match *self {
-            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) | GiMip(i) => i as u32,
+            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) | GiMip(i) | GiMipAniso(i) => i as u32,
             BloomBlur { level, .. } => level as u32,
             IblDownsample(l) | IblSpecular(l) => l as u32,
             _ => 0,
@@ -146,6 +149,7 @@ impl PassId {
             VolumeOccupancyCoarse(_) => VolumeOccupancyCoarse(i16),
             VoxelFaces(_) => VoxelFaces(i16),
             GiMip(_) => GiMip(i16),
+            GiMipAniso(_) => GiMipAniso(i16),
             BloomBlur { vertical, .. } => BloomBlur { vertical, level: i.min(255) as u8 },
             IblDownsample(_) => IblDownsample(i.min(255) as u8),
             IblSpecular(_) => IblSpecular(i.min(255) as u8),
@@ -215,6 +219,7 @@ const NAMED: &[PassId] = &[
     PassId::Taa,
     PassId::GiInject,
     PassId::GiMip(0),
+    PassId::GiMipAniso(0),
 ];
 
 /// A known base name maps to its variant (index 0); anything else is `Other`.

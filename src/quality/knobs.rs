@@ -54,14 +54,22 @@ pub struct Knob {
     /// Graph pass-name prefixes whose GPU time the knob changes.
     pub passes: &'static [&'static str],
     pub metric: EffectMetric,
-    /// Index into `values` of each preset's setting (None: the preset sets it differently
-    /// from every swept value, e.g. turns the effect off where "off" is not swept).
-    pub preset: fn(Quality) -> Option<usize>,
     pub doc: &'static str,
 }
 
-fn q(qu: Quality, v: [usize; 4]) -> Option<usize> {
-    Some(v[Quality::ALL.iter().position(|&x| x == qu).unwrap_or(0)])
+impl Knob {
+    /// Index into `values` of preset `p`'s setting: the value that, applied to the preset,
+    /// leaves it unchanged (None: the preset sets the knob differently from every swept value).
+    /// Derived from `RenderSettings::preset`, so the plots' preset marks cannot drift from the
+    /// presets.
+    pub fn preset_value(&self, p: Quality) -> Option<usize> {
+        let preset = RenderSettings::preset(p);
+        (0..self.values.len()).find(|&i| {
+            let mut s = preset;
+            (self.apply)(&mut s, i);
+            s == preset
+        })
+    }
 }
 
 pub const KNOBS: &[Knob] = &[
@@ -74,7 +82,6 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &["ssao", "lighting"],
         metric: EffectMetric::AoRmse,
-        preset: |p| q(p, [0, 3, 4, 5]),
         doc: "SSAO kernel samples (full resolution, blur 2)",
     },
     Knob {
@@ -86,7 +93,6 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &["ssao"],
         metric: EffectMetric::AoRmse,
-        preset: |p| if p == Quality::Low { None } else { q(p, [0, 2, 2, 3]) },
         doc: "SSAO blur radius in texels (16 samples)",
     },
     Knob {
@@ -98,7 +104,6 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &["ssao", "lighting"],
         metric: EffectMetric::AoRmse,
-        preset: |p| if p == Quality::Low { None } else { q(p, [0, 1, 0, 0]) },
         doc: "SSAO at full or half resolution (16 samples, blur 2)",
     },
     Knob {
@@ -107,7 +112,6 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| s.shadow.resolution = [256, 512, 1024, 2048, 4096][i],
         passes: &["shadow", "lighting"],
         metric: EffectMetric::ShadowMismatch,
-        preset: |p| q(p, [2, 3, 3, 4]),
         doc: "static sun shadow map side in texels (3x3 PCF; re-rendered every frame to time it)",
     },
     Knob {
@@ -116,7 +120,6 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| s.shadow.pcf_radius = i as u32,
         passes: &["lighting"],
         metric: EffectMetric::ShadowMismatch,
-        preset: |p| q(p, [0, 1, 1, 2]),
         doc: "PCF kernel (2048 map)",
     },
     Knob {
@@ -128,7 +131,6 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &["shadow", "lighting"],
         metric: EffectMetric::ShadowMismatch,
-        preset: |p| q(p, [0, 0, 0, 0]),
         doc: "static map or 1-4 cascades of 1024 texels",
     },
     Knob {
@@ -137,7 +139,6 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| s.fxaa.enabled = i == 1,
         passes: &["fxaa"],
         metric: EffectMetric::None,
-        preset: |p| q(p, [0, 1, 1, 1]),
         doc: "FXAA (against the 1-sample-per-pixel aliasing of the supersampled reference)",
     },
     Knob {
@@ -146,7 +147,6 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| s.set_aa_mode([crate::settings::AaMode::Off, crate::settings::AaMode::Fxaa, crate::settings::AaMode::Taa][i]),
         passes: &["fxaa", "taa"],
         metric: EffectMetric::None,
-        preset: |p| q(p, [0, 1, 1, 1]),
         doc: "anti-aliasing: none, FXAA or TAA (Halton jitter + history; converges over the measured frames)",
     },
     Knob {
@@ -155,7 +155,6 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| s.ibl.enabled = i == 1,
         passes: &["ibl", "lighting"],
         metric: EffectMetric::None,
-        preset: |_| Some(0),
         doc: "image-based lighting from the sky (environment maps re-made every frame to time the precompute)",
     },
     Knob {
@@ -167,7 +166,6 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &["bloom", "tonemap"],
         metric: EffectMetric::None,
-        preset: |p| if p == Quality::Medium { None } else { q(p, [0, 0, 2, 3]) },
         doc: "bloom blur passes (an artistic effect: the reference has no bloom, so it only adds error)",
     },
     Knob {
@@ -176,7 +174,6 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| s.light_culling.mode = if i == 1 { LightCulling::Tiled } else { LightCulling::Off },
         passes: &["light_cull", "lighting"],
         metric: EffectMetric::None,
-        preset: |_| None,
         doc: "every light per pixel or tiled light lists (exact: the error must not change)",
     },
     Knob {
@@ -189,7 +186,6 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &["gbuffer"],
         metric: EffectMetric::None,
-        preset: |p| q(p, [0, 2, 4, 4]),
         doc: "parallax occlusion mapping layers at grazing view (a quarter of them at normal incidence; 4 refinement steps) against the reference's exact height-field hit (materials with a height map: the demo floor)",
     },
     Knob {
@@ -198,7 +194,6 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| s.voxel.max_steps = [8, 16, 32, 64, 512][i],
         passes: &["volume_march"],
         metric: EffectMetric::FirstHitVoxels,
-        preset: |_| Some(4),
         doc: "ray-march iterations per pixel (voxel, brick or coarse-cell steps) against the exact CPU DDA first hit of the reference (first-hit depth error in voxels and silhouette mismatch from the read-back G-buffer depth); only scenes with volumes (.vox, .dat, .nrrd) show it",
     },
     Knob {
@@ -207,7 +202,6 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| s.voxel.step_size = [0.25, 0.5, 1.0, 2.0, 4.0][i],
         passes: &["volume_accum"],
         metric: EffectMetric::FirstHitVoxels,
-        preset: |_| Some(1),
         doc: "accumulate-mode sample spacing in voxels against the converged emission-absorption integral of the reference (scalar volumes with --voxel-modes accumulate); the first-hit depth metric covers the solid volumes in view (the accumulate pass writes no depth: on an accumulated volume alone it is empty and the knob ranks by FLIP)",
     },
     Knob {
@@ -220,7 +214,6 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &["voxelize_gpu", "voxel_convert", "volume_occupancy", "voxel_faces", "volume_march", "voxel_raster"],
         metric: EffectMetric::VoxelIouError,
-        preset: |_| None,
         doc: "GPU voxelization of the meshes every frame, drawn voxels-only (1-IoU against the exact CPU voxelizer)",
     },
     Knob {
@@ -229,7 +222,6 @@ pub const KNOBS: &[Knob] = &[
         apply: |s, i| s.gi.mode = [GiMode::Off, GiMode::Vct][i],
         passes: &GI_PASSES,
         metric: EffectMetric::IndirectError,
-        preset: |_| Some(0),
         doc: "voxel cone-traced GI (64^3, 6 cones) or none (the error of 'off' is the whole one-bounce image)",
     },
     Knob {
@@ -241,7 +233,6 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &GI_PASSES,
         metric: EffectMetric::IndirectError,
-        preset: |_| None,
         doc: "diffuse cones per pixel (aperture from the count; 64^3)",
     },
     Knob {
@@ -253,8 +244,18 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &GI_PASSES,
         metric: EffectMetric::IndirectError,
-        preset: |_| None,
         doc: "radiance volume voxels along the scene's longest side (6 cones)",
+    },
+    Knob {
+        name: "gi.mips",
+        values: &["isotropic", "anisotropic"],
+        apply: |s, i| {
+            s.gi.mode = GiMode::Vct;
+            s.gi.mips = [crate::settings::GiMips::Isotropic, crate::settings::GiMips::Anisotropic][i];
+        },
+        passes: &GI_PASSES,
+        metric: EffectMetric::IndirectError,
+        doc: "radiance mips: one isotropic chain or six directional chains (64^3, 6 cones)",
     },
     Knob {
         name: "gi.step",
@@ -265,7 +266,6 @@ pub const KNOBS: &[Knob] = &[
         },
         passes: &GI_PASSES,
         metric: EffectMetric::IndirectError,
-        preset: |_| None,
         doc: "cone step as a fraction of the cone diameter (64^3, 6 cones)",
     },
 ];
@@ -311,6 +311,25 @@ pub fn sweep_base(base: &RenderSettings) -> RenderSettings {
 #[cfg(test)]
 mod tests {
     use super::*;
+    /// The preset marks come from `RenderSettings::preset` (a preset edited there moves them).
+    #[test]
+    fn preset_marks_follow_the_presets() {
+        let k = |name: &str| KNOBS.iter().find(|k| k.name == name).unwrap();
+        let marks = |name: &str| Quality::ALL.map(|p| k(name).preset_value(p));
+        assert_eq!(marks("ssao.samples"), [Some(0), Some(3), Some(3), Some(3)]);
+        assert_eq!(marks("shadow.pcf"), [Some(0), Some(1), Some(1), Some(1)]);
+        assert_eq!(marks("shadow.resolution"), [Some(2), Some(3), Some(3), Some(4)]);
+        assert_eq!(marks("bloom.passes"), [Some(0), Some(1), Some(2), Some(3)]);
+        assert_eq!(marks("parallax.steps"), [Some(0), Some(2), Some(4), Some(4)]);
+        // GI is off in every preset; a GI knob's values all turn it on.
+        assert_eq!(marks("gi.cones"), [None; 4]);
+        let mut changed = RenderSettings::preset(Quality::Ultra);
+        changed.shadow.pcf_radius = 2;
+        let mut s = changed;
+        (k("shadow.pcf").apply)(&mut s, 2);
+        assert_eq!(s, changed, "5x5 applied to a 5x5 preset leaves it unchanged");
+    }
+
     #[test]
     fn every_knob_changes_the_settings_and_presets_index_its_values() {
         for k in KNOBS {
@@ -326,7 +345,7 @@ mod tests {
                 assert_ne!(all[i - 1], all[i], "{}: values {} and {} give the same settings", k.name, i - 1, i);
             }
             for p in Quality::ALL {
-                if let Some(i) = (k.preset)(p) {
+                if let Some(i) = k.preset_value(p) {
                     assert!(i < k.values.len(), "{} {p:?}", k.name);
                 }
             }

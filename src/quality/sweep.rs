@@ -220,7 +220,7 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
         for (i, v) in k.values.iter().enumerate() {
             let mut s = base;
             (k.apply)(&mut s, i);
-            let presets = Quality::ALL.iter().copied().filter(|&p| (k.preset)(p) == Some(i)).collect();
+            let presets = Quality::ALL.iter().copied().filter(|&p| k.preset_value(p) == Some(i)).collect();
             let parallax_ref = super::knobs::reference_settings(k, &base).is_some_and(|r| r.parallax.enabled);
             eval(&mut hl, k.name, v, presets, &s, k.passes, k.metric, parallax_ref)?;
         }

@@ -376,7 +376,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             ao: ssao.as_ref().map(|a| &a.ao),
             tiles: tiles.as_ref(),
             ibl: ibl.as_ref().map(|o| (o, lighting_push(&s.ibl))),
-            gi: gi.as_ref().map(|(h, push)| (h, *push)),
+            gi: gi.as_ref(),
         },
     );
     // camera_offset.w: the shadow-casting directional light's index, -1 when only spots cast.

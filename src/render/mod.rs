@@ -383,8 +383,8 @@ impl Renderer {
             v.voxelized = false;
         }
         let voxelize = !v.voxelized;
-        // The mips depend on the opacity rule too.
-        let key = gi::light_key(scene, extract::camera_of(scene).position) ^ (s.opacity_max.to_bits() as u64).rotate_left(29);
+        // The mips depend on the opacity rule and their layout too.
+        let key = gi::light_key(scene, extract::camera_of(scene).position) ^ (s.opacity_max.to_bits() as u64).rotate_left(29) ^ ((s.mips as u64) << 61);
         let inject = voxelize || v.light_key != Some(key);
         v.voxelized = true;
         v.light_key = Some(key);

@@ -27,6 +27,32 @@ impl GiMode {
     }
 }
 
+/// How the radiance volume's coarse mips are built (`shaders/gi_mip*.comp`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum GiMips {
+    /// One 2x2x2 mean per texel (opacity by `GiSettings::opacity_max`): cheapest, but a wall
+    /// thinner than a coarse texel is diluted (its light averaged with the empty texels beside
+    /// it) or leaks (its opacity averaged).
+    Isotropic,
+    /// Six directional mip chains (Crassin et al. 2011, section 5.2): per direction of travel,
+    /// the two children along the axis composited front to back, then the four columns
+    /// averaged; a cone reads the three chains facing it, weighted by its direction squared. A
+    /// thin wall stays opaque and keeps its radiance seen face on.
+    #[default]
+    Anisotropic,
+}
+
+impl GiMips {
+    pub const ALL: [GiMips; 2] = [GiMips::Isotropic, GiMips::Anisotropic];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            GiMips::Isotropic => "isotropic",
+            GiMips::Anisotropic => "anisotropic",
+        }
+    }
+}
+
 /// The diffuse cone counts with a fixed direction set (`cone_set`).
 pub const CONE_COUNTS: [u32; 5] = [1, 5, 6, 9, 16];
 
@@ -57,7 +83,10 @@ pub struct GiSettings {
     pub specular: bool,
     /// Opacity of a coarse mip texel: 0 = the mean of its children, 1 = their maximum (leak
     /// mitigation: walls stay opaque at coarse mips, at the cost of some bounce light).
+    /// Isotropic mips only.
     pub opacity_max: f32,
+    /// Isotropic or anisotropic (six directional) mips.
+    pub mips: GiMips,
 }
 
 impl Default for GiSettings {
@@ -75,6 +104,7 @@ impl Default for GiSettings {
             ao: true,
             specular: false,
             opacity_max: 1.0,
+            mips: GiMips::default(),
         }
     }
 }

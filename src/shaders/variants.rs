@@ -17,11 +17,12 @@ pub struct VariantSpec {
 }
 
 /// The lighting pass: shadow map, shadow atlas (cascades, spot cells; needs the map), SSAO,
-/// tiled light lists, image-based lighting, voxel cone-traced GI.
+/// tiled light lists, image-based lighting, voxel cone-traced GI, GI with anisotropic mips
+/// (needs GI).
 pub const LIGHTING: VariantSpec = VariantSpec {
     file: "lighting.comp",
-    defines: &["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL", "WITH_GI"],
-    requires: &[(0b0010, 0b0001)],
+    defines: &["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL", "WITH_GI", "WITH_GI_ANISO"],
+    requires: &[(0b0010, 0b0001), (0b100_0000, 0b10_0000)],
 };
 
 /// Projections of scalar volumes: pre-integrated transfer function (a 2D table) or not.

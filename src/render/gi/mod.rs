@@ -6,11 +6,13 @@
 //! 2. `gi.inject` writes direct diffuse light (every light, shadowed by a ray march through the
 //!    voxel occupancy) x albedo into mip 0 of the graph-persistent RGBA16F radiance volume
 //!    ("gi.radiance"; rgb premultiplied by opacity, a = opacity), and `gi.mip` passes build its
-//!    isotropic mips. Both run only when the lights change (or the volume is fresh / re-voxelized).
+//!    mips: isotropic (one chain) or anisotropic (six directional chains "gi.aniso.*" beside
+//!    mip 0, `GiSettings::mips`). Both run only when the lights change (or the volume is fresh /
+//!    re-voxelized).
 //! 3. The lighting pass (`LightingFeatures::GI`, `WITH_GI`, shaders/include/gi.glsl) traces
 //!    diffuse cones around the normal, an optional specular cone and cone-traced AO.
 //!
-//! Not here yet (issue #12): clipmaps, anisotropic mips, half-resolution tracing, temporal
+//! Not here yet (issue #12): clipmaps, half-resolution tracing, temporal
 //! accumulation, a second bounce, emissive injection, dynamic objects.
 #![deny(unsafe_code)]
 use super::frame::VoxelPasses;
@@ -21,7 +23,7 @@ use super::voxel_volume::{VoxelVolume, VoxelizeGeometry};
 use crate::graph::resource::full_mip_count;
 use crate::graph::{Graph, Handle, Image, ImageDesc};
 use crate::scene::Scene;
-use crate::settings::GiSettings;
+use crate::settings::{GiMips, GiSettings};
 use crate::voxel::voxelize::{GridMapping, Resolution};
 use crate::vk::{raw as vk, Access, GfxError, GfxResult, Gpu};
 
@@ -143,9 +145,16 @@ impl GiVolume {
     }
 }
 
-/// Adds the frame's GI passes (voxelization when asked, injection + mips when asked or when the
-/// persistent radiance volume is fresh) and returns the radiance volume and the lighting pass's
-/// push constants.
+/// What the lighting pass traces: the radiance volume (all mips), the six directional chains
+/// with anisotropic mips (`passes::gi_inject::ANISO_DIRECTIONS` order), the push constants.
+pub struct GiTrace {
+    pub radiance: Handle<Image>,
+    pub aniso: Option<[Handle<Image>; 6]>,
+    pub push: GiTracePush,
+}
+
+/// Adds the frame's GI passes (voxelization when asked, injection + mips when asked or when a
+/// persistent volume is fresh) and returns what the lighting pass traces.
 #[allow(clippy::too_many_arguments)]
 pub fn add_passes<'a>(
     g: &mut Graph<'a>,
@@ -156,11 +165,21 @@ pub fn add_passes<'a>(
     eye: glam::DVec3,
     s: &GiSettings,
     ao_radius: f32,
-) -> Option<(Handle<Image>, GiTracePush)> {
+) -> Option<GiTrace> {
     let (voxelizer, passes) = (p.voxelize_gpu.as_ref()?, p.gi.as_ref()?);
     let v = gi.volume;
     let desc = ImageDesc::d3(RADIANCE_FORMAT, v.mapping.dims).mips(v.levels());
-    let (mut radiance, fresh) = g.persistent("gi.radiance", desc);
+    let (mut radiance, mut fresh) = g.persistent("gi.radiance", desc);
+    // Level 0 of each chain is the size of the radiance volume's mip 1 (dims >= 8: 3+ levels).
+    let mut aniso = (s.mips == GiMips::Anisotropic).then(|| {
+        let d = v.mapping.dims.map(|x| (x / 2).max(1));
+        let desc = ImageDesc::d3(RADIANCE_FORMAT, d).mips(v.levels().saturating_sub(1).max(1));
+        ["+x", "-x", "+y", "-y", "+z", "-z"].map(|dir| {
+            let (h, f) = g.persistent(&format!("gi.aniso.{dir}"), desc);
+            fresh |= f;
+            h
+        })
+    });
     if gi.voxelize || gi.inject || fresh {
         let (color, normal) = if gi.voxelize {
             let (c, n) = v.volume.import_discard(g, "gi.voxels");
@@ -173,7 +192,11 @@ pub fn add_passes<'a>(
         };
         let inputs = GiInjectInputs { frame, color: &color, normal: &normal, push: v.inject_push(eye, lights) };
         passes.add_inject(g, inputs, &mut radiance);
-        passes.add_mips(g, &mut radiance, s.opacity_max);
+        match aniso.as_mut() {
+            // The lighting pass samples the chains for coarse cones and mip 0 for fine ones.
+            Some(chains) => passes.add_aniso_mips(g, &radiance, chains),
+            None => passes.add_mips(g, &mut radiance, s.opacity_max),
+        }
     }
-    Some((radiance, v.trace_push(eye, s, ao_radius)))
+    Some(GiTrace { radiance, aniso, push: v.trace_push(eye, s, ao_radius) })
 }

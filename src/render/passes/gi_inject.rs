@@ -1,11 +1,12 @@
 //! GI passes over the radiance volume (`render::gi`): `gi_inject` (direct light x albedo per
 //! voxel of the scene voxelization into mip 0, shadows by a ray march through the voxel
 //! occupancy) and one `gi_mip` pass per further mip level (isotropic 2x2x2 mean, sampling mip
-//! N-1 through a view while writing mip N).
+//! N-1 through a view while writing mip N), or with anisotropic mips six directional chains
+//! (`gi_mip_aniso`, one pass per direction and level).
 #![deny(unsafe_code)]
 use crate::graph::{Graph, Handle, Image, ImageRange, PassId};
 use crate::render::frame_buffers::FrameBuffers;
-use crate::shaders::gen::{gi_inject_comp as inj, gi_mip_comp as mip};
+use crate::shaders::gen::{gi_inject_comp as inj, gi_mip_aniso_comp as aniso, gi_mip_comp as mip};
 use crate::shaders::ShaderLibrary;
 use crate::vk::{GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
 
@@ -25,7 +26,11 @@ pub struct GiInjectPush {
 pub struct GiPasses {
     inject: Pipeline,
     mip: Pipeline,
+    mip_aniso: Pipeline,
 }
+
+/// The six directions of travel of the anisotropic chains, in their order: (axis, sign).
+pub const ANISO_DIRECTIONS: [(i32, i32); 6] = [(0, 1), (0, -1), (1, 1), (1, -1), (2, 1), (2, -1)];
 
 pub struct GiInjectInputs<'h, 'a> {
     pub frame: &'a FrameBuffers,
@@ -40,6 +45,7 @@ impl GiPasses {
         Ok(Self {
             inject: Pipeline::compute(gpu, "gi_inject", &shaders.get(inj::FILE)?)?,
             mip: Pipeline::compute(gpu, "gi_mip", &shaders.get(mip::FILE)?)?,
+            mip_aniso: Pipeline::compute(gpu, "gi_mip_aniso", &shaders.get(aniso::FILE)?)?,
         })
     }
 
@@ -80,6 +86,30 @@ impl GiPasses {
                     ctx.rec.dispatch(e.width.div_ceil(4), e.height.div_ceil(4), e.depth.div_ceil(4));
                     Ok(())
                 });
+        }
+    }
+
+    /// The six directional chains (`ANISO_DIRECTIONS` order) from mip 0 of `radiance`: level 0
+    /// of each chain (the size of the radiance volume's mip 1) from the isotropic voxels, each
+    /// further level from the one above it.
+    pub fn add_aniso_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &Handle<Image>, chains: &mut [Handle<Image>; 6]) {
+        let levels = g.shape(&chains[0]).mip_levels;
+        for level in 0..levels {
+            for (d, chain) in chains.iter_mut().enumerate() {
+                let e = g.shape(chain).mip_extent(level);
+                let push = [ANISO_DIRECTIONS[d].0, ANISO_DIRECTIONS[d].1, 0, 0];
+                let p = &self.mip_aniso;
+                let (src, src_mip) = if level == 0 { (radiance.clone(), 0) } else { (chain.clone(), level - 1) };
+                g.pass(PassId::GiMipAniso((level * 6 + d as u32) as u16), PassKind::Compute)
+                    .sampled_range(aniso::SRC_MIP, &src, ImageRange::mip(src_mip), SamplerInfo::NEAREST_CLAMP)
+                    .storage_write_range(aniso::DST_MIP, chain, ImageRange::mip(level))
+                    .record(move |ctx| {
+                        ctx.bind(p)?;
+                        ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
+                        ctx.rec.dispatch(e.width.div_ceil(4), e.height.div_ceil(4), e.depth.div_ceil(4));
+                        Ok(())
+                    });
+            }
         }
     }
 }

@@ -29,6 +29,8 @@ bitflags::bitflags! {
         const IBL = 1 << 4;
         /// Voxel cone-traced GI (`WITH_GI`): the radiance volume (`render::gi`).
         const GI = 1 << 5;
+        /// GI's six directional mip chains (`WITH_GI_ANISO`; needs GI).
+        const GI_ANISO = 1 << 6;
     }
 }
 
@@ -47,6 +49,7 @@ impl LightingFeatures {
         f.set(Self::TILES, i.tiles.is_some());
         f.set(Self::IBL, i.ibl.is_some());
         f.set(Self::GI, i.gi.is_some());
+        f.set(Self::GI_ANISO, i.gi.is_some_and(|t| t.aniso.is_some()));
         f
     }
 }
@@ -76,8 +79,9 @@ pub struct LightingInputs<'h, 'a> {
     pub tiles: Option<&'h Handle<Image>>,
     /// Image-based lighting (`passes::ibl`) and its push constants.
     pub ibl: Option<(&'h super::ibl::IblOutputs, crate::gpu_types::IblPush)>,
-    /// Voxel cone tracing: the radiance volume (all mips) and where it lies (`render::gi`).
-    pub gi: Option<(&'h Handle<Image>, crate::render::gi::GiTracePush)>,
+    /// Voxel cone tracing: the radiance volume (all mips), its directional chains with
+    /// anisotropic mips, and where it lies (`render::gi`).
+    pub gi: Option<&'h crate::render::gi::GiTrace>,
 }
 
 pub struct LightingOutputs {
@@ -122,12 +126,19 @@ impl LightingPass {
             let l = SamplerInfo::LINEAR_CLAMP;
             pass = pass.sampled_with(sh::IBL_SPEC, &ibl.specular, l).sampled_with(sh::IBL_SH, &ibl.sh, n).sampled_with(sh::IBL_LUT, &ibl.lut, l);
         }
-        let gi_push = i.gi.as_ref().map(|(_, push)| *push);
-        if let Some((volume, _)) = i.gi {
+        let gi_push = i.gi.map(|t| t.push);
+        if let Some(t) = i.gi {
             // Transparent black beyond the volume (the default border colour): no clamped edge
             // smearing the boundary's lit surfaces outwards.
             let border = crate::vk::raw::SamplerAddressMode::CLAMP_TO_BORDER;
-            pass = pass.sampled_with(sh::GI_VOLUME, volume, SamplerInfo { wrap_u: border, wrap_v: border, ..SamplerInfo::LINEAR_CLAMP });
+            let linear = SamplerInfo { wrap_u: border, wrap_v: border, ..SamplerInfo::LINEAR_CLAMP };
+            pass = pass.sampled_with(sh::GI_VOLUME, &t.radiance, linear);
+            if let Some(chains) = &t.aniso {
+                let bindings = [sh::GI_ANISO_PX, sh::GI_ANISO_NX, sh::GI_ANISO_PY, sh::GI_ANISO_NY, sh::GI_ANISO_PZ, sh::GI_ANISO_NZ];
+                for (binding, chain) in bindings.into_iter().zip(chains) {
+                    pass = pass.sampled_with(binding, chain, linear);
+                }
+            }
         }
         let key = LightingFeatures::of(&i).bits();
         let pipelines = &self.pipelines;
@@ -158,7 +169,7 @@ mod tests {
         assert_eq!(F::SHADOW.defines(), ["WITH_SHADOWS"]);
         assert_eq!((F::SHADOW | F::ATLAS).defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS"]);
         assert_eq!((F::AO | F::TILES).defines(), ["WITH_AO", "WITH_TILES"]);
-        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL", "WITH_GI"]);
+        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL", "WITH_GI", "WITH_GI_ANISO"]);
         assert_eq!(F::IBL.defines(), ["WITH_IBL"]);
         assert_eq!(F::GI.defines(), ["WITH_GI"]);
         // One define per flag, and every flag is a key bit of the table.
@@ -166,8 +177,10 @@ mod tests {
         // The atlas needs the map; every other combination is a variant.
         assert!(!LIGHTING.is_valid(F::ATLAS.bits()) && !LIGHTING.is_valid((F::ATLAS | F::AO).bits()));
         assert!(LIGHTING.is_valid((F::SHADOW | F::ATLAS | F::AO | F::TILES).bits()));
-        assert!(!LIGHTING.is_valid(1 << 6), "an unknown bit is not a variant");
-        assert_eq!(LIGHTING.keys().len(), 48);
+        // The anisotropic chains need GI.
+        assert!(!LIGHTING.is_valid(F::GI_ANISO.bits()) && LIGHTING.is_valid((F::GI | F::GI_ANISO).bits()));
+        assert!(!LIGHTING.is_valid(1 << 7), "an unknown bit is not a variant");
+        assert_eq!(LIGHTING.keys().len(), 72);
     }
 
     #[test]

@@ -116,7 +116,14 @@ impl Tool for Effects {
             knob(ui, &mut g.cone_offset, "gi.cone_offset");
             knob(ui, &mut g.bias, "gi.bias");
             knob(ui, &mut g.strength, "gi.strength");
-            knob(ui, &mut g.opacity_max, "gi.opacity_max");
+            egui::ComboBox::from_label("GI mips").selected_text(g.mips.name()).show_ui(ui, |ui| {
+                for m in crate::settings::GiMips::ALL {
+                    ui.selectable_value(&mut g.mips, m, m.name());
+                }
+            });
+            if g.mips == crate::settings::GiMips::Isotropic {
+                knob(ui, &mut g.opacity_max, "gi.opacity_max");
+            }
             ui.checkbox(&mut g.ao, "GI cone-traced AO");
             ui.checkbox(&mut g.specular, "GI specular cone");
         }
