@@ -460,6 +460,19 @@ pub struct RenderSettings {
     /// Global illumination (voxel cone tracing; off by default), see `settings::gi`.
     #[serde(default)]
     pub gi: GiSettings,
+    /// Helpers drawn over the view by the developer UI (`ui::helpers`).
+    #[serde(default)]
+    pub helpers: HelperSettings,
+}
+
+/// Outlines the developer UI draws over the view (nothing the renderer draws).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HelperSettings {
+    /// The GPU voxelizer's grid as a box.
+    pub voxelizer_volume: bool,
+    /// The main (culling) camera's frustum, while the view uses another camera.
+    pub main_camera_frustum: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -473,15 +486,27 @@ pub struct DebugSettings {
     pub split_enabled: bool,
     /// Where the split is, 0 (all channel) ..= 1 (all final).
     pub split: f32,
+    /// The original's "animate": the split sweeps across the view and back.
+    pub animate: bool,
+    /// Seconds of one sweep there and back.
+    pub animate_period_s: f32,
 }
 
 impl Default for DebugSettings {
     fn default() -> Self {
-        Self { split_enabled: false, split: 0.5 }
+        Self { split_enabled: false, split: 0.5, animate: false, animate_period_s: 4.0 }
     }
 }
 
 impl DebugSettings {
+    /// The animated split at `time` seconds: a triangle wave from 0 (t = 0) to 1 (half a
+    /// period) and back, so the view sweeps from all channel to all final and back.
+    pub fn animated_split(&self, time: f64) -> f32 {
+        let period = f64::from(self.animate_period_s.max(0.01));
+        let phase = (time / period).rem_euclid(1.0);
+        (1.0 - (2.0 * phase - 1.0).abs()) as f32
+    }
+
     /// The split position when the split screen applies to `view`, clamped to 0..=1.
     pub fn split_for(&self, view: View) -> Option<f32> {
         (self.split_enabled && matches!(view, View::Xray(_))).then(|| self.split.clamp(0.0, 1.0))

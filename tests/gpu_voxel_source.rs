@@ -238,6 +238,9 @@ fn voxelizer_volume_in_front_of_the_main_camera() {
     assert_eq!(m.origin, min);
     assert!((m.voxel_size[0] - side / RES as f32).abs() < 1e-6, "{:?}", m.voxel_size);
     assert_ne!(m, fitted);
+    // The developer UI's "show voxelizer volume" plans the same grids on the CPU.
+    assert_eq!(voxen::render::gpu_voxels::planned_mapping(&scene, &fit.gpu_voxels), Some(fitted), "the planned fitted grid is not the renderer's");
+    assert_eq!(voxen::render::gpu_voxels::planned_mapping(&scene, &placed.gpu_voxels), Some(m), "the planned cube is not the renderer's");
     let differ = changed(&img, &fit_img);
     eprintln!("in front of the camera (side 4, {RES}^3) vs fitted ({:?}): {differ} px differ ({W}x{H})", fitted.dims);
     assert!(differ > (W * H / 50) as usize, "the placed volume draws what the fitted one does ({differ} px)");

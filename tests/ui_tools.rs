@@ -26,6 +26,11 @@ struct State {
     /// What the Shaders tool lists.
     shaders: Vec<(String, voxen::shaders::ShaderSource)>,
     shader_dir: Option<std::path::PathBuf>,
+    /// What the renderer reports: instances in total and inside the main camera's frustum, the
+    /// GPU voxelizer's grid.
+    instances: usize,
+    visible: usize,
+    grid: Option<voxen::voxel::voxelize::GridMapping>,
 }
 
 fn harness() -> Harness<'static, State> {
@@ -41,10 +46,13 @@ fn harness() -> Harness<'static, State> {
         graph: None,
         shaders: Vec::new(),
         shader_dir: None,
+        instances: 0,
+        visible: 0,
+        grid: None,
     };
     let mut h = Harness::builder().with_size(egui::vec2(1600.0, 1400.0)).build_ui_state(
         |ui, s: &mut State| {
-            let State { tools, settings, scene, generation, path, status, actions, timings, graph, shaders, shader_dir } = s;
+            let State { tools, settings, scene, generation, path, status, actions, timings, graph, shaders, shader_dir, instances, visible, grid } = s;
             let mut m = ToolModel {
                 fps: 60.0,
                 frame_ms: 16.7,
@@ -53,7 +61,9 @@ fn harness() -> Harness<'static, State> {
                 cpu_timings: &[],
                 culled: &[],
                 draws: 0,
-                instances: 0,
+                instances: *instances,
+                visible_instances: *visible,
+                voxelizer_grid: *grid,
                 settings,
                 scene,
                 scene_generation: *generation,
@@ -706,4 +716,244 @@ fn the_split_xray_grip_drags_the_split_on_the_view() {
     let split = h.state().settings.debug.split;
     assert!((split - 0.75).abs() < 0.01, "the split follows the drag: {split}");
     assert_eq!(h.state().status.len(), before_status, "the drag picked in the view: {:?}", h.state().status);
+}
+
+/// Selects node `n` as a click in the view would.
+fn select(h: &mut Harness<'static, State>, n: usize) {
+    for w in &mut h.state_mut().tools.windows {
+        w.tool.select_node(Some(n));
+    }
+    h.run();
+}
+
+fn node_by_name(h: &Harness<'static, State>, name: &str) -> usize {
+    h.state().scene.nodes.iter().position(|n| n.name == name).expect(name)
+}
+
+/// The Scene tool's gizmo mode (radio buttons, keys 1 / 2 / 3): the rotate rings turn the
+/// selected node about a world axis through its origin (the grabbed point follows the cursor),
+/// the scale handles scale it along a local axis or uniformly; both written into the node's
+/// local transform, its other parts kept.
+#[test]
+fn the_node_gizmo_rotates_and_scales_in_its_modes() {
+    use voxen::ui::gizmo::GizmoMode;
+    use voxen::ui::{gizmo_rotate, gizmo_scale};
+    let mut h = harness();
+    let n = node_by_name(&h, "stripe_sphere");
+    select(&mut h, n);
+    open(&mut h, "Scene");
+    h.get_by_role_and_label(Role::RadioButton, "rotate (2)").click_accesskit();
+    h.run();
+    h.run();
+    assert_eq!(h.state().tools.gizmo.mode, GizmoMode::Rotate, "the Scene tool's mode did not reach the gizmo");
+    toggle(&mut h, "Scene");
+    let screen = h.ctx.viewport_rect();
+    let cam = h.state().scene.active_camera().cloned().unwrap();
+    let world = |h: &Harness<'static, State>| voxen::scene::pick::node_world(&h.state().scene, n).unwrap();
+    let before = world(&h);
+    let o = before.w_axis.truncate();
+    let local_before = h.state().scene.nodes[n].local;
+    // Grab the Y ring (horizontal) at one of its vertices, 45 degrees between +Z and +X, and
+    // drag 40 points along its screen tangent.
+    let r = voxen::ui::gizmo::handle_length(&cam, o);
+    let a = std::f64::consts::FRAC_PI_4;
+    let at = |a: f64| voxen::ui::gizmo::project(&cam, screen, o + (glam::DVec3::Z * a.cos() + glam::DVec3::X * a.sin()) * r).unwrap();
+    let (grab, next) = (at(a), at(a + 0.05));
+    let dir = (next - grab).normalized();
+    drag_along(&mut h, grab, dir, 40.0);
+    assert_eq!(h.state().tools.selected_node(), Some(n), "the ring drag re-picked");
+    let turned = gizmo_rotate::angle_about(
+        glam::DVec3::Y,
+        gizmo_rotate::ring_vector(&cam, screen, o, 1, grab).unwrap(),
+        gizmo_rotate::ring_vector(&cam, screen, o, 1, grab + dir * 40.0).unwrap(),
+    );
+    assert!(turned.abs() > 0.1, "the drag turned only {turned} rad");
+    let after = world(&h);
+    let (s0, q0, t0) = before.to_scale_rotation_translation();
+    let (s1, q1, t1) = after.to_scale_rotation_translation();
+    assert!((t1 - t0).length() < 1e-9, "the origin moved: {t0} -> {t1}");
+    assert!((s1 - s0).length() < 1e-9, "the scale changed: {s0} -> {s1}");
+    let want = glam::DQuat::from_rotation_y(turned) * q0;
+    assert!(q1.angle_between(want) < 1e-6, "rotation {q1} want {want}");
+    assert_ne!(h.state().scene.nodes[n].local, local_before);
+    // Key 3: scale mode. Drag the X handle's tip outwards by its own screen length.
+    h.key_press(egui::Key::Num3);
+    h.run();
+    h.run();
+    assert_eq!(h.state().tools.gizmo.mode, GizmoMode::Scale, "key 3 did not switch to scale");
+    let w = world(&h);
+    let axes = [w.x_axis, w.y_axis, w.z_axis].map(|a| a.truncate().normalize());
+    let handles = gizmo_scale::handles_at(&cam, screen, o, axes);
+    let &(_, a0, b0) = handles.iter().find(|(k, _, _)| *k == 0).expect("an X handle on screen");
+    let (dir, len) = ((b0 - a0).normalized(), (b0 - a0).length());
+    let scale_before = h.state().scene.nodes[n].local.to_scale_rotation_translation().0;
+    drag_along(&mut h, b0, dir, len);
+    let t = |p: egui::Pos2| {
+        let (ro, rd) = voxen::ui::gizmo::screen_ray(&cam, screen, p).unwrap();
+        voxen::ui::gizmo::closest_on_axis(o, axes[0], ro, rd).unwrap()
+    };
+    let factor = gizmo_scale::axis_factor(t(b0), t(b0 + dir * len));
+    assert!(factor > 1.5, "factor {factor}");
+    let scale = h.state().scene.nodes[n].local.to_scale_rotation_translation().0;
+    assert!((scale.x - scale_before.x * factor).abs() < 1e-6 && (scale.y - scale_before.y).abs() < 1e-9 && (scale.z - scale_before.z).abs() < 1e-9, "{scale_before} -> {scale} (factor {factor})");
+    // The uniform square at the centre: 50 points right is x1.5 on every axis.
+    let c = voxen::ui::gizmo::project(&cam, screen, o).unwrap();
+    drag_along(&mut h, c, egui::vec2(1.0, 0.0), 50.0);
+    let s2 = h.state().scene.nodes[n].local.to_scale_rotation_translation().0;
+    assert!((s2 - scale * 1.5).length() < 1e-6, "{scale} -> {s2}");
+    // Key 1: back to translate.
+    h.key_press(egui::Key::Num1);
+    h.run();
+    h.run();
+    assert_eq!(h.state().tools.gizmo.mode, GizmoMode::Translate);
+}
+
+/// A directional light's gizmo is its rotation rings at the head of its arrow (the scene's
+/// centre): a drag on the X ring turns its direction about world X.
+#[test]
+fn the_light_gizmo_turns_a_directional_lights_direction() {
+    use voxen::ui::gizmo_rotate;
+    let mut h = harness();
+    open(&mut h, "Lights");
+    h.get_by_role_and_label(Role::Button, "New Directional").click_accesskit();
+    h.run();
+    h.run();
+    let i = h.state().scene.lights.len() - 1;
+    let dir = |h: &Harness<'static, State>| match h.state().scene.lights[i].kind {
+        LightKind::Directional { direction } => direction,
+        _ => unreachable!(),
+    };
+    let d0 = dir(&h);
+    let cam = h.state().scene.active_camera().cloned().unwrap();
+    let screen = h.ctx.viewport_rect();
+    let o = h.state().scene.bounds().center();
+    let r = voxen::ui::gizmo::handle_length(&cam, o);
+    // The X ring (in the YZ plane) at its vertex 45 degrees between +Y and +Z.
+    let at = |a: f64| voxen::ui::gizmo::project(&cam, screen, o + (glam::DVec3::Y * a.cos() + glam::DVec3::Z * a.sin()) * r).unwrap();
+    let a = std::f64::consts::FRAC_PI_4;
+    let (grab, next) = (at(a), at(a + 0.05));
+    let step = (next - grab).normalized();
+    drag_along(&mut h, grab, step, 30.0);
+    let turned = gizmo_rotate::angle_about(
+        glam::DVec3::X,
+        gizmo_rotate::ring_vector(&cam, screen, o, 0, grab).unwrap(),
+        gizmo_rotate::ring_vector(&cam, screen, o, 0, grab + step * 30.0).unwrap(),
+    );
+    assert!(turned.abs() > 0.05, "turned {turned}");
+    let d1 = dir(&h);
+    let want = gizmo_rotate::rotate_direction(d0, glam::DVec3::X, turned);
+    assert!((d1 - want).length() < 1e-5, "{d0} -> {d1}, want {want}");
+    assert!((d1.x - d0.x).abs() < 1e-6 && (d1.length() - 1.0).abs() < 1e-5);
+    assert_eq!(h.state().tools.selected_node(), None, "the ring drag was a pick");
+}
+
+fn lines_of(h: &Harness<'static, State>, color: egui::Color32) -> Vec<[egui::Pos2; 2]> {
+    h.output()
+        .shapes
+        .iter()
+        .filter_map(|s| match &s.shape {
+            egui::Shape::LineSegment { points, stroke } if stroke.color == color => Some(*points),
+            _ => None,
+        })
+        .collect()
+}
+
+/// "show voxelizer volume" outlines the renderer's voxelizer grid (or, before there is one,
+/// the grid planned from the settings); "main camera frustum" outlines the main camera's
+/// frustum only while the view uses another camera.
+#[test]
+fn helpers_outline_the_voxelizer_volume_and_the_main_camera_frustum() {
+    use voxen::ui::helpers::{grid_box, main_frustum_on_screen, FRUSTUM_COLOR, VOXELIZER_COLOR};
+    let mut h = harness();
+    open(&mut h, "Voxelizer");
+    assert!(lines_of(&h, VOXELIZER_COLOR).is_empty());
+    h.get_by_role_and_label(Role::CheckBox, "show voxelizer volume").click_accesskit();
+    h.run();
+    assert!(h.state().settings.helpers.voxelizer_volume);
+    toggle(&mut h, "Voxelizer");
+    let screen = h.ctx.viewport_rect();
+    let cam = h.state().scene.active_camera().cloned().unwrap();
+    // The renderer's grid.
+    let grid = voxen::voxel::voxelize::GridMapping { origin: [-1.0, 0.0, -1.0], voxel_size: [0.25; 3], dims: [8, 4, 8] };
+    h.state_mut().grid = Some(grid);
+    h.run();
+    let expected = voxen::ui::viewport::box_outline(&cam, screen, &grid_box(&grid));
+    assert_eq!(expected.len(), 12);
+    assert_eq!(lines_of(&h, VOXELIZER_COLOR), expected);
+    // None yet: the grid fitted to the demo's meshes (floor 20 x 20), then the cube in front of
+    // the main camera.
+    h.state_mut().grid = None;
+    h.run();
+    let planned = voxen::render::gpu_voxels::planned_mapping(&h.state().scene, &h.state().settings.gpu_voxels).unwrap();
+    let b = grid_box(&planned);
+    assert!((b.max.x - b.min.x - 20.0).abs() < 0.2, "{b:?}");
+    assert_eq!(lines_of(&h, VOXELIZER_COLOR), voxen::ui::viewport::box_outline(&cam, screen, &b));
+    h.state_mut().settings.gpu_voxels.placement = voxen::settings::VoxelizerPlacement::InFrontOfCamera;
+    h.run();
+    let (min, side) = h.state().settings.gpu_voxels.camera_box(h.state().scene.main_camera().unwrap()).unwrap();
+    let cube = grid_box(&voxen::voxel::voxelize::GridMapping::cube(min, side, 128));
+    assert_eq!(lines_of(&h, VOXELIZER_COLOR), voxen::ui::viewport::box_outline(&cam, screen, &cube));
+    // The main camera's frustum: nothing while it is the camera in use.
+    open(&mut h, "Rendering");
+    h.get_by_role_and_label(Role::CheckBox, "main camera frustum (when using another camera)").click_accesskit();
+    h.run();
+    assert!(h.state().settings.helpers.main_camera_frustum);
+    toggle(&mut h, "Rendering");
+    assert!(lines_of(&h, FRUSTUM_COLOR).is_empty(), "a frustum drawn through the main camera itself");
+    let above = voxen::scene::Camera::look_at("above", glam::DVec3::new(0.0, 60.0, 0.01), glam::DVec3::ZERO, 60f32.to_radians());
+    h.state_mut().scene.cameras.push(above.clone());
+    h.state_mut().scene.active_camera = h.state().scene.cameras.len() - 1;
+    h.run();
+    let lines = lines_of(&h, FRUSTUM_COLOR);
+    assert_eq!(lines.len(), 12);
+    assert_eq!(Some(lines.clone()), main_frustum_on_screen(&h.state().scene, &above, screen));
+    // The near rectangle is (almost) a point where the main camera is.
+    let eye = voxen::ui::gizmo::project(&above, screen, h.state().scene.main_camera().unwrap().position).unwrap();
+    assert!((lines[0][0] - eye).length() < 5.0 && (lines[1][0] - eye).length() > 50.0, "{:?} vs the eye at {eye:?}", lines[0]);
+    // Off: nothing.
+    h.state_mut().settings.helpers = Default::default();
+    h.run();
+    assert!(lines_of(&h, FRUSTUM_COLOR).is_empty() && lines_of(&h, VOXELIZER_COLOR).is_empty());
+}
+
+/// The Scene tool shows the renderer's culling count of the last frame.
+#[test]
+fn scene_tool_shows_frustum_culling_stats() {
+    let mut h = harness();
+    h.state_mut().instances = 9;
+    h.state_mut().visible = 6;
+    open(&mut h, "Scene");
+    h.get_by_label("instances: 9 total, 6 drawn, 3 culled (main camera frustum)");
+    h.state_mut().visible = 9;
+    h.run();
+    h.get_by_label("instances: 9 total, 9 drawn, 0 culled (main camera frustum)");
+}
+
+/// Xray "animate": the split sweeps with the frame time (here set through egui's input time).
+#[test]
+fn xray_animate_sweeps_the_split_with_time() {
+    let mut h = harness();
+    open(&mut h, "Xray");
+    assert!(h.query_by_role_and_label(Role::CheckBox, "animate (sweep the split)").is_none(), "animate without the split screen");
+    h.get_by_role_and_label(Role::CheckBox, "split screen (final | channel)").click_accesskit();
+    h.run();
+    // While animating the UI keeps repainting: single frames (`step`), not `run`.
+    h.get_by_role_and_label(Role::CheckBox, "animate (sweep the split)").click_accesskit();
+    h.step();
+    h.step();
+    assert!(h.state().settings.debug.animate);
+    let period = h.state().settings.debug.animate_period_s as f64;
+    for (t, want) in [(0.25, 0.5), (0.5, 1.0), (0.75, 0.5), (1.0, 0.0)] {
+        h.input_mut().time = Some(t * period);
+        h.step();
+        let split = h.state().settings.debug.split;
+        assert!((split - want).abs() < 1e-4, "at {t} periods the split is {split}, want {want}");
+    }
+    // Off: the split stays where it was.
+    h.get_by_role_and_label(Role::CheckBox, "animate (sweep the split)").click_accesskit();
+    h.step();
+    h.step();
+    h.input_mut().time = Some(0.5 * period);
+    h.run();
+    assert!(h.state().settings.debug.split.abs() < 1e-4);
 }

@@ -37,7 +37,7 @@ fn split_xray_shows_the_final_image_left_and_the_channel_right() {
     hl.renderer.set_scene(&scene, &base).expect("upload");
     let final_img = hl.render(&scene, &base, 1).expect("render");
     // Split on with the final view: nothing changes.
-    let on = DebugSettings { split_enabled: true, split: 0.5 };
+    let on = DebugSettings { split_enabled: true, split: 0.5, ..Default::default() };
     let final_split = hl.render(&scene, &RenderSettings { debug: on, ..base }, 1).expect("render");
     assert!(!passes(&hl).contains(&PassId::XraySplit));
     assert_eq!(differing(&final_split, &final_img, 0..W, 0), 0, "the split changed the final view");
@@ -46,7 +46,7 @@ fn split_xray_shows_the_final_image_left_and_the_channel_right() {
         let xray = RenderSettings { view: View::Xray(channel), ..base };
         let channel_img = hl.render(&scene, &xray, 1).expect("render");
         assert!(!passes(&hl).contains(&PassId::XraySplit), "the split pass runs while the split is off");
-        let img = hl.render(&scene, &RenderSettings { debug: DebugSettings { split_enabled: true, split }, ..xray }, 1).expect("render");
+        let img = hl.render(&scene, &RenderSettings { debug: DebugSettings { split_enabled: true, split, ..Default::default() }, ..xray }, 1).expect("render");
         assert!(passes(&hl).contains(&PassId::XraySplit), "{channel:?}: no xray_split pass: {:?}", passes(&hl));
         let name = channel.name();
         let ms: f64 = hl.renderer.gpu_timings().iter().filter(|(p, _)| *p == PassId::XraySplit).map(|(_, t)| t).sum();

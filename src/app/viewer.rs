@@ -497,6 +497,7 @@ impl App {
         let (fps, frame_ms) = (self.fps, self.frame_ms);
         let graph_capture = r.renderer.capturing_graph();
         let graph = r.renderer.last_graph();
+        let voxelizer_grid = r.renderer.gpu_voxel_mapping();
         {
             let Self { settings, scene, scene_path, status, actions, tools, scene_generation, .. } = self;
             let scene_generation = *scene_generation;
@@ -512,6 +513,8 @@ impl App {
                         culled: &stats.culled_passes,
                         draws: stats.draws,
                         instances: stats.total_instances,
+                        visible_instances: stats.visible_instances,
+                        voxelizer_grid,
                         settings,
                         scene,
                         scene_generation,

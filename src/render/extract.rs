@@ -130,3 +130,33 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
     let ssao = super::passes::ssao::constants(&settings.ssao);
     FrameData { constants, lights, instances, draws, total_instances, shadow, ssao, unjittered_view_proj, jitter_uv: j_ndc * 0.5 }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{primitives, Material, Model, Node};
+    use glam::{DAffine3, DVec3};
+
+    /// The main camera looks down -Z from the origin: the box at z = -10 is drawn, the one at
+    /// z = +10 (behind it) is culled, and both count in the total.
+    #[test]
+    fn an_instance_behind_the_main_camera_is_culled() {
+        let mut s = Scene::new("cull");
+        s.meshes.push(primitives::cube(1.0));
+        s.materials.push(Material::default());
+        for (name, z) in [("front", -10.0), ("behind", 10.0)] {
+            s.nodes.push(Node::new(name, DAffine3::from_translation(DVec3::new(0.0, 0.0, z))).with_meshes(vec![0]));
+        }
+        s.models.push(Model::new("m", vec![0, 1]));
+        s.cameras.push(Camera::look_at("main", DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), 60f32.to_radians()));
+        let data = extract(&s, 64, 64, &RenderSettings::default(), 0, 0.0);
+        assert_eq!((data.total_instances, data.instances.len(), data.draws.len()), (2, 1, 1));
+        let drawn = glam::Mat4::from_cols_array_2d(&data.instances[0].model).w_axis;
+        assert_eq!(drawn.z, -10.0, "the front box is the one drawn");
+        // Turned round, the camera draws the other one.
+        s.cameras[0] = Camera::look_at("main", DVec3::ZERO, DVec3::new(0.0, 0.0, 1.0), 60f32.to_radians());
+        let data = extract(&s, 64, 64, &RenderSettings::default(), 0, 0.0);
+        assert_eq!(data.instances.len(), 1);
+        assert_eq!(glam::Mat4::from_cols_array_2d(&data.instances[0].model).w_axis.z, 10.0);
+    }
+}

@@ -44,6 +44,18 @@ pub fn scene_key(scene: &Scene) -> u64 {
     h.finish()
 }
 
+/// Where a GPU voxel source made now from `scene` with settings `s` would put its grid: the
+/// cube in front of the main camera (`GpuVoxelSettings::camera_box`), else the grid the CPU
+/// voxelizer fits to the meshes' world bounds (what `GpuVoxelSource::new` uploads and fits).
+/// CPU only (the developer UI shows it before a source exists). None without meshes.
+pub fn planned_mapping(scene: &Scene, s: &crate::settings::GpuVoxelSettings) -> Option<GridMapping> {
+    if let Some((min, side)) = scene.main_camera().and_then(|c| s.camera_box(c)) {
+        return Some(GridMapping::cube(min, side, s.resolution));
+    }
+    let bounds = crate::voxel::input::VoxelizeInput::bounds(&crate::voxel::input::from_scene(scene))?;
+    GridMapping::fit(bounds, crate::voxel::voxelize::Resolution::Cube(s.resolution)).ok()
+}
+
 impl GpuVoxelSource {
     /// Uploads the scene's meshes and creates the volumes at `resolution` voxels along the
     /// longest side of their bounds. A resolution above `maxImageDimension3D` is an error.
@@ -112,11 +124,9 @@ impl GpuVoxelSource {
     /// Moves a placed (cubic, `placed`) grid to the cube at `min` with side `side`: only the
     /// mapping changes, the images stay (their dims are `resolution`^3).
     pub fn place(&mut self, min: [f32; 3], side: f32) {
-        let voxel = side / self.resolution.max(1) as f32;
-        self.mapping.origin = min;
-        self.mapping.voxel_size = [voxel; 3];
+        self.mapping = GridMapping::cube(min, side, self.resolution);
         self.render.origin = DVec3::from(min.map(f64::from));
-        self.render.voxel_size = DVec3::splat(voxel as f64);
+        self.render.voxel_size = DVec3::splat(self.mapping.voxel_size[0] as f64);
     }
 
     /// Replaces the voxelizer's vertices from `scene` (its nodes moved: a host-written buffer,

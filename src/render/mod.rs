@@ -43,6 +43,8 @@ use scene_gpu::SceneGpu;
 pub struct FrameStats {
     pub draws: usize,
     pub total_instances: usize,
+    /// Instances inside the main camera's frustum (the rest were culled in `extract`).
+    pub visible_instances: usize,
     pub lights: usize,
     pub culled_passes: Vec<PassId>,
     pub live_passes: usize,
@@ -607,6 +609,7 @@ impl Renderer {
         let ibl_key = settings.ibl.enabled.then(|| ibl_sky_key(data.constants.background, settings, self.post.generation));
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
+        self.stats.visible_instances = data.instances.len();
         self.stats.lights = data.lights.len();
         // Which volumes cast shadows (and their faces) depends on the voxel settings.
         let voxel_key = {

@@ -67,6 +67,7 @@ pub const KNOBS: &[Knob] = &[
     k("parallax.refinement_steps", 0.0, 16.0, "parallax refinement"),
     log("debug_depth_range", 0.1, 100000.0, "depth range"),
     k("debug.split", 0.0, 1.0, "split (final | channel)"),
+    k("debug.animate_period_s", 0.1, 60.0, "animation period (s)"),
     k("bloom.threshold", 0.0, 64.0, "bloom threshold"),
     k("bloom.weights", 0.0, 1.0, "bloom colour weight"),
     k("bloom.strength", 0.0, 8.0, "bloom strength"),

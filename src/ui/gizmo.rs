@@ -1,52 +1,119 @@
-//! The translate gizmo of the selected node: three world-axis arrows (X red, Y green, Z blue)
-//! from the node's origin, a constant size on screen. Dragging an arrow moves the node along
-//! that world axis: the node follows the point of the axis line closest to the mouse ray (so the
-//! handle stays under the cursor however the axis is foreshortened), converted into the parent's
-//! space and written to the node's local translation, live. Hand-drawn with the egui painter:
-//! transform-gizmo-egui 0.9 targets egui 0.34, and its releases for egui 0.36 need rustc 1.96
-//! (this toolchain is 1.95).
+//! The gizmo of the selected node (and of the selected light, `ui::light_helpers`), a constant
+//! size on screen, in one of three modes (`GizmoMode`; keys 1 / 2 / 3, since W, E, A, S, D, Q
+//! move the camera):
+//! - translate (this file): three world-axis arrows (X red, Y green, Z blue). Dragging an arrow
+//!   moves the target along that world axis: it follows the point of the axis line closest to
+//!   the mouse ray (so the handle stays under the cursor however the axis is foreshortened);
+//! - rotate (`gizmo_rotate`): three rings about the world axes;
+//! - scale (`gizmo_scale`): a handle per local axis and a uniform one at the centre.
+//!
+//! On a node, the drag is written into its local transform (decomposed translation, rotation,
+//! scale, recomposed), live. Hand-drawn with the egui painter: transform-gizmo-egui 0.9 targets
+//! egui 0.34, and its releases for egui 0.36 need rustc 1.96 (this toolchain is 1.95).
 #![deny(unsafe_code)]
 use super::viewport::{clip_to_screen, ndc};
 use crate::scene::pick::{camera_ray, node_world};
 use crate::scene::{Camera, Scene};
 use egui::{Color32, Pos2, Rect};
-use glam::DVec3;
+use glam::{DAffine3, DMat4, DVec3, DVec4};
 
-/// Arrow length as a fraction of the node's distance from the eye (a constant screen size).
-const SIZE: f64 = 0.15;
-/// How close (points) the pointer must press to an arrow to grab it.
-const GRAB: f32 = 8.0;
+/// Arrow length (and ring radius) as a fraction of the target's distance from the eye.
+pub const SIZE: f64 = 0.15;
+/// How close (points) the pointer must press to a handle to grab it.
+pub const GRAB: f32 = 8.0;
 pub const AXES: [(DVec3, Color32); 3] =
     [(DVec3::X, Color32::from_rgb(230, 60, 60)), (DVec3::Y, Color32::from_rgb(60, 200, 60)), (DVec3::Z, Color32::from_rgb(70, 110, 240))];
 
-/// An arrow being dragged: its axis, where along it the drag started, the target's origin and
-/// the caller's value (a local translation, a light position) then.
+/// What a drag on the gizmo changes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum GizmoMode {
+    #[default]
+    Translate,
+    Rotate,
+    Scale,
+}
+
+impl GizmoMode {
+    pub const ALL: [GizmoMode; 3] = [GizmoMode::Translate, GizmoMode::Rotate, GizmoMode::Scale];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            GizmoMode::Translate => "translate (1)",
+            GizmoMode::Rotate => "rotate (2)",
+            GizmoMode::Scale => "scale (3)",
+        }
+    }
+
+    /// The mode a key selects (1, 2, 3).
+    pub fn from_key(k: egui::Key) -> Option<Self> {
+        match k {
+            egui::Key::Num1 => Some(GizmoMode::Translate),
+            egui::Key::Num2 => Some(GizmoMode::Rotate),
+            egui::Key::Num3 => Some(GizmoMode::Scale),
+            _ => None,
+        }
+    }
+}
+
+/// A handle being dragged, with the target and the caller's value when the drag started.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Drag {
-    axis: usize,
-    start_t: f64,
-    start_origin: DVec3,
-    start_value: DVec3,
+pub(super) enum Drag {
+    /// Translate arrow `axis`, grabbed at `start_t` along it.
+    Arrow { axis: usize, start_t: f64, origin: DVec3, value: DVec3 },
+    /// Rotation ring about world axis `axis`, grabbed where the pointer's ray met its plane
+    /// (`start`, relative to the centre); `value` is opaque to the gizmo (a quaternion, a
+    /// direction).
+    Ring { axis: usize, start: DVec3, origin: DVec3, value: DVec4, angle: f64 },
+    /// Scale handle `axis` (0..3 along `dir`, 3 uniform) grabbed at `start_t` along its line
+    /// or at screen point `press`.
+    Scale { axis: usize, dir: DVec3, start_t: f64, press: Pos2, origin: DVec3, value: DVec3 },
 }
 
 #[derive(Default, Debug)]
 pub struct Gizmo {
-    drag: Option<Drag>,
+    pub(super) drag: Option<Drag>,
+    pub mode: GizmoMode,
 }
 
-/// What a frame of the gizmo did.
+/// What a frame of the translate gizmo did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GizmoResult {
     /// While dragging: the caller's value when the drag started and the world offset since.
     pub moved: Option<(DVec3, DVec3)>,
-    /// The pointer is on an arrow or dragging one (the press is not a pick).
+    /// The pointer is on a handle or dragging one (the press is not a pick).
     pub active: bool,
+}
+
+/// This frame's pointer as the gizmo sees it.
+pub(super) struct Pointer {
+    pub pressed: bool,
+    pub down: bool,
+    pub pos: Option<Pos2>,
+    pub press: Option<Pos2>,
+    pub over_ui: bool,
+}
+
+impl Pointer {
+    pub fn read(ctx: &egui::Context) -> Self {
+        let (pressed, down, pos, press) = ctx.input(|i| (i.pointer.primary_pressed(), i.pointer.primary_down(), i.pointer.latest_pos(), i.pointer.press_origin()));
+        Self { pressed, down, pos, press, over_ui: ctx.is_pointer_over_egui() }
+    }
 }
 
 /// Screen position of world point `w` (None behind the eye).
 pub fn project(camera: &Camera, screen: Rect, w: DVec3) -> Option<Pos2> {
     let c = camera.view_proj_relative(screen.width() / screen.height().max(1.0)) * camera.relative(w).extend(1.0);
     (c.w > 1e-4).then(|| clip_to_screen(screen, c))
+}
+
+/// The camera ray through screen point `p`.
+pub fn screen_ray(camera: &Camera, screen: Rect, p: Pos2) -> Option<(DVec3, DVec3)> {
+    camera_ray(camera, screen.width() / screen.height().max(1.0), ndc(screen, p))
+}
+
+/// Handle size in world units at `o` (a constant size on screen).
+pub fn handle_length(camera: &Camera, o: DVec3) -> f64 {
+    SIZE * (o - camera.position).length().max(1e-6)
 }
 
 /// The parameter along `origin + t axis` of the point closest to the ray (None when parallel).
@@ -59,16 +126,33 @@ pub fn closest_on_axis(origin: DVec3, axis: DVec3, ray_o: DVec3, ray_d: DVec3) -
     (den.abs() > 1e-12 * a * c).then(|| (b * e - c * d) / den)
 }
 
-fn dist_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
+pub(super) fn dist_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
     let ab = b - a;
     let t = ((p - a).dot(ab) / ab.length_sq().max(1e-6)).clamp(0.0, 1.0);
     (a + ab * t - p).length()
 }
 
+/// The painter the gizmos draw with (under the tool windows).
+pub(super) fn painter(ctx: &egui::Context) -> egui::Painter {
+    ctx.layer_painter(egui::LayerId::new(egui::Order::Background, egui::Id::new("voxen.gizmo")))
+}
+
+/// The transform of node `n`'s parent space in the world (world = parent * local).
+pub fn parent_world(scene: &Scene, n: usize) -> Option<DMat4> {
+    let world = node_world(scene, n)?;
+    Some(world * DMat4::from(scene.nodes[n].local).inverse())
+}
+
+/// `local` with its translation moved by `world_offset` (taken into the parent's space).
+pub fn translate_local(local: DAffine3, parent: DMat4, start: DVec3, world_offset: DVec3) -> Option<DAffine3> {
+    let delta = parent.inverse().transform_vector3(world_offset);
+    delta.is_finite().then(|| DAffine3 { translation: start + delta, ..local })
+}
+
 impl Gizmo {
     /// The arrows' screen segments at world point `o`: (axis, start, end).
     pub fn handles_at(camera: &Camera, screen: Rect, o: DVec3) -> Vec<(usize, Pos2, Pos2)> {
-        let len = SIZE * (o - camera.position).length().max(1e-6);
+        let len = handle_length(camera, o);
         AXES.iter().enumerate().filter_map(|(k, (axis, _))| Some((k, project(camera, screen, o)?, project(camera, screen, o + *axis * len)?))).collect()
     }
 
@@ -82,35 +166,35 @@ impl Gizmo {
     pub fn drag(&mut self, ctx: &egui::Context, camera: &Camera, origin: DVec3, value: DVec3) -> GizmoResult {
         let screen = ctx.viewport_rect();
         let handles = Self::handles_at(camera, screen, origin);
-        let (pressed, down, pos, press) = ctx.input(|i| (i.pointer.primary_pressed(), i.pointer.primary_down(), i.pointer.latest_pos(), i.pointer.press_origin()));
-        let over_ui = ctx.is_pointer_over_egui();
+        let ptr = Pointer::read(ctx);
         let near = |p: Pos2| handles.iter().map(|&(k, a, b)| (k, dist_to_segment(p, a, b))).filter(|(_, d)| *d <= GRAB).min_by(|a, b| a.1.total_cmp(&b.1)).map(|(k, _)| k);
-        let ray = |p: Pos2| camera_ray(camera, screen.width() / screen.height().max(1.0), ndc(screen, p));
-        if pressed && !over_ui && self.drag.is_none() {
-            if let (Some(k), Some(p)) = (press.and_then(near), press) {
+        let ray = |p: Pos2| screen_ray(camera, screen, p);
+        if ptr.pressed && !ptr.over_ui && self.drag.is_none() {
+            if let (Some(k), Some(p)) = (ptr.press.and_then(near), ptr.press) {
                 if let Some(t) = ray(p).and_then(|(ro, rd)| closest_on_axis(origin, AXES[k].0, ro, rd)) {
-                    self.drag = Some(Drag { axis: k, start_t: t, start_origin: origin, start_value: value });
+                    self.drag = Some(Drag::Arrow { axis: k, start_t: t, origin, value });
                 }
             }
         }
         let mut result = GizmoResult::default();
         // Where the arrows are drawn: where this frame's drag puts the target.
         let mut at = origin;
-        if let (Some(d), Some(p)) = (self.drag, pos) {
-            if let Some(t) = ray(p).and_then(|(ro, rd)| closest_on_axis(d.start_origin, AXES[d.axis].0, ro, rd)) {
-                let offset = AXES[d.axis].0 * (t - d.start_t);
+        let mut active_axis = None;
+        if let Some(Drag::Arrow { axis, start_t, origin: o, value: v }) = self.drag {
+            active_axis = Some(axis);
+            if let Some(t) = ptr.pos.and_then(ray).and_then(|(ro, rd)| closest_on_axis(o, AXES[axis].0, ro, rd)) {
+                let offset = AXES[axis].0 * (t - start_t);
                 if offset.is_finite() {
-                    result.moved = Some((d.start_value, offset));
-                    at = d.start_origin + offset;
+                    result.moved = Some((v, offset));
+                    at = o + offset;
                 }
             }
         }
-        let active_axis = self.drag.map(|d| d.axis);
-        if !down {
+        if !ptr.down {
             self.drag = None;
         }
-        let hover = pos.filter(|_| !over_ui).and_then(near);
-        let painter = ctx.layer_painter(egui::LayerId::new(egui::Order::Background, egui::Id::new("voxen.gizmo")));
+        let hover = ptr.pos.filter(|_| !ptr.over_ui).and_then(near);
+        let painter = painter(ctx);
         for (k, a, b) in Self::handles_at(camera, screen, at) {
             let lit = active_axis == Some(k) || hover == Some(k);
             painter.arrow(a, b - a, egui::Stroke::new(if lit { 4.0 } else { 2.5 }, AXES[k].1));
@@ -119,19 +203,36 @@ impl Gizmo {
         result
     }
 
-    /// The gizmo on node `n`: a drag moves its local translation (world offset taken into the
-    /// parent's space, world = parent * local).
+    /// The gizmo on node `n` in the current mode: a drag changes its local transform (world
+    /// changes taken into the parent's space, world = parent * local). Returns whether the
+    /// pointer is on it.
     pub fn interact(&mut self, ctx: &egui::Context, camera: &Camera, scene: &mut Scene, n: usize) -> bool {
-        let Some(world) = node_world(scene, n) else { return false };
-        let r = self.drag(ctx, camera, world.w_axis.truncate(), scene.nodes[n].local.translation);
-        if let Some((start, offset)) = r.moved {
-            let parent = world * glam::DMat4::from(scene.nodes[n].local).inverse();
-            let delta = parent.inverse().transform_vector3(offset);
-            if delta.is_finite() {
-                scene.nodes[n].local.translation = start + delta;
+        let (Some(world), Some(parent)) = (node_world(scene, n), parent_world(scene, n)) else { return false };
+        let origin = world.w_axis.truncate();
+        let local = scene.nodes[n].local;
+        let (scale, rotation, translation) = local.to_scale_rotation_translation();
+        let new_local = match self.mode {
+            GizmoMode::Translate => {
+                let r = self.drag(ctx, camera, origin, translation);
+                let moved = r.moved.and_then(|(start, offset)| translate_local(local, parent, start, offset));
+                (r.active, moved)
             }
+            GizmoMode::Rotate => {
+                let r = self.rotate(ctx, camera, origin, rotation.into());
+                let turned = r.rotated.and_then(|(start, axis, angle)| super::gizmo_rotate::rotate_local(local, parent, glam::DQuat::from_vec4(start), axis, angle));
+                (r.active, turned)
+            }
+            GizmoMode::Scale => {
+                let axes = [world.x_axis, world.y_axis, world.z_axis].map(|a| a.truncate().normalize_or_zero());
+                let r = self.scale(ctx, camera, origin, axes, scale);
+                let scaled = r.scaled.and_then(|(start, factor)| super::gizmo_scale::scale_local(local, start, factor));
+                (r.active, scaled)
+            }
+        };
+        if let (_, Some(l)) = new_local {
+            scene.nodes[n].local = l;
         }
-        r.active
+        new_local.0
     }
 }
 
@@ -148,5 +249,23 @@ mod tests {
         let t = closest_on_axis(DVec3::new(1.0, 0.0, 0.0), DVec3::X, DVec3::new(-4.0, 1.0, 2.0), DVec3::new(0.0, 0.0, -1.0)).unwrap();
         assert!((t + 5.0).abs() < 1e-12, "{t}");
         assert_eq!(closest_on_axis(DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::X), None, "parallel");
+    }
+
+    #[test]
+    fn a_translation_under_a_scaled_parent_is_divided_by_its_scale() {
+        let parent = DMat4::from_scale(DVec3::splat(2.0));
+        let local = DAffine3::from_scale_rotation_translation(DVec3::splat(3.0), glam::DQuat::from_rotation_y(0.5), DVec3::new(1.0, 0.0, 0.0));
+        let l = translate_local(local, parent, DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 4.0, 0.0)).unwrap();
+        let (s, r, t) = l.to_scale_rotation_translation();
+        assert!((t - DVec3::new(1.0, 2.0, 0.0)).length() < 1e-12, "{t}");
+        assert!((s - DVec3::splat(3.0)).length() < 1e-9 && r.angle_between(glam::DQuat::from_rotation_y(0.5)) < 1e-6);
+    }
+
+    #[test]
+    fn keys_pick_the_mode() {
+        assert_eq!(GizmoMode::from_key(egui::Key::Num1), Some(GizmoMode::Translate));
+        assert_eq!(GizmoMode::from_key(egui::Key::Num2), Some(GizmoMode::Rotate));
+        assert_eq!(GizmoMode::from_key(egui::Key::Num3), Some(GizmoMode::Scale));
+        assert_eq!(GizmoMode::from_key(egui::Key::W), None, "W moves the camera");
     }
 }

@@ -1,10 +1,13 @@
 //! Light helpers over the 3D view while the Lights tool is open: an icon per enabled light
 //! (a disc in its diffuse colour at point and spot lights, with the spot's direction as a
 //! line; directional lights as an arrow along their direction through the scene's centre), and
-//! the translate gizmo on the selected point or spot light (`ui::gizmo`), which moves its world
-//! position (or, for a light that follows the camera, its offset from the camera).
+//! the gizmo on the selected light (`ui::gizmo`): its translate arrows move a point or spot
+//! light's world position (or, for a light that follows the camera, its offset from the
+//! camera); its rotation rings (`ui::gizmo_rotate`) turn a directional light's direction (rings
+//! at the head of its arrow, the scene's centre) and, in rotate mode, a spot light's.
 #![deny(unsafe_code)]
-use super::gizmo::{project, Gizmo};
+use super::gizmo::{project, Gizmo, GizmoMode};
+use super::gizmo_rotate::rotate_direction;
 use crate::scene::{Camera, Light, LightKind, Scene};
 use egui::{Color32, Stroke};
 use glam::DVec3;
@@ -56,10 +59,38 @@ pub fn draw_icons(ctx: &egui::Context, camera: &Camera, scene: &Scene) {
     }
 }
 
+/// Where light `i`'s gizmo is: a point or spot light's position, a directional light's arrow
+/// head (the scene's centre).
+pub fn gizmo_anchor(light: &Light, camera: &Camera, scene: &Scene) -> DVec3 {
+    light_position(light, camera).unwrap_or_else(|| scene.bounds().center())
+}
+
+/// Whether light `l`'s gizmo in `mode` turns its direction (rings) rather than moving it.
+pub fn turns(l: &Light, mode: GizmoMode) -> bool {
+    match l.kind {
+        LightKind::Directional { .. } => true,
+        LightKind::Spot { .. } => mode == GizmoMode::Rotate,
+        LightKind::Point { .. } => false,
+    }
+}
+
 /// The gizmo on light `i`; returns whether the pointer is on it (the press is not a pick).
 pub fn interact(ctx: &egui::Context, camera: &Camera, scene: &mut Scene, i: usize, gizmo: &mut Gizmo) -> bool {
     let Some(light) = scene.lights.get(i) else { return false };
-    let Some(at) = light_position(light, camera) else { return false };
+    let at = gizmo_anchor(light, camera, scene);
+    if turns(light, gizmo.mode) {
+        let direction = match light.kind {
+            LightKind::Directional { direction } | LightKind::Spot { direction, .. } => direction,
+            LightKind::Point { .. } => return false,
+        };
+        let r = gizmo.rotate(ctx, camera, at, direction.as_dvec3().extend(0.0));
+        if let Some((start, axis, angle)) = r.rotated {
+            if let LightKind::Directional { direction } | LightKind::Spot { direction, .. } = &mut scene.lights[i].kind {
+                *direction = rotate_direction(start.truncate().as_vec3(), axis, angle);
+            }
+        }
+        return r.active;
+    }
     let value = match light.kind {
         LightKind::Point { position, .. } | LightKind::Spot { position, .. } => position,
         LightKind::Directional { .. } => return false,

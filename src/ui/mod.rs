@@ -2,7 +2,10 @@
 //! from a menu bar), and a graph pass that draws them.
 #![deny(unsafe_code)]
 pub mod gizmo;
+pub mod gizmo_rotate;
+pub mod gizmo_scale;
 pub mod graph_view;
+pub mod helpers;
 pub mod layout;
 pub mod light_helpers;
 pub mod model;

@@ -43,7 +43,12 @@ pub struct ToolModel<'a> {
     pub cpu_timings: &'a [(PassId, f64)],
     pub culled: &'a [PassId],
     pub draws: usize,
+    /// Mesh instances of the scene, and those inside the main camera's frustum (not culled).
     pub instances: usize,
+    pub visible_instances: usize,
+    /// Where the GPU voxelizer's grid is (None while it has none; `ui::helpers` then shows
+    /// where it would be).
+    pub voxelizer_grid: Option<crate::voxel::voxelize::GridMapping>,
     pub settings: &'a mut RenderSettings,
     pub scene: &'a mut Scene,
     /// Changes whenever the viewer replaces the scene (load, clear): thumbnail caches key on it.

@@ -28,40 +28,52 @@ pub fn pick_at(camera: &Camera, scene: &crate::scene::Scene, screen: Rect, p: Po
     pick(scene, o, d)
 }
 
-/// The twelve edges of `b` on screen, each clipped to the part in front of the eye.
-pub fn box_outline(camera: &Camera, screen: Rect, b: &Aabb) -> Vec<[Pos2; 2]> {
+/// The twelve edges of `b` (world), each as its two corners.
+pub fn box_edges(b: &Aabb) -> Vec<[glam::DVec3; 2]> {
     if b.is_empty() {
         return Vec::new();
     }
-    let vp = camera.view_proj_relative(screen.width() / screen.height().max(1.0));
-    let corner = |i: usize| {
-        let w = glam::DVec3::new(if i & 1 == 0 { b.min.x } else { b.max.x }, if i & 2 == 0 { b.min.y } else { b.max.y }, if i & 4 == 0 { b.min.z } else { b.max.z });
-        vp * camera.relative(w).extend(1.0)
-    };
-    const EPS: f32 = 1e-4;
-    let mut out = Vec::new();
+    let corner = |i: usize| glam::DVec3::new(if i & 1 == 0 { b.min.x } else { b.max.x }, if i & 2 == 0 { b.min.y } else { b.max.y }, if i & 4 == 0 { b.min.z } else { b.max.z });
+    let mut out = Vec::with_capacity(12);
     for a in 0..8usize {
         for bit in [1usize, 2, 4] {
-            if a & bit != 0 {
-                continue;
-            }
-            let (mut c0, mut c1) = (corner(a), corner(a | bit));
-            if c0.w < EPS && c1.w < EPS {
-                continue;
-            }
-            // Clip the edge at w = EPS (just in front of the eye).
-            if c0.w < EPS {
-                c0 = c0 + (c1 - c0) * ((EPS - c0.w) / (c1.w - c0.w));
-            } else if c1.w < EPS {
-                c1 = c1 + (c0 - c1) * ((EPS - c1.w) / (c0.w - c1.w));
-            }
-            let (p0, p1) = (clip_to_screen(screen, c0), clip_to_screen(screen, c1));
-            if p0.is_finite() && p1.is_finite() {
-                out.push([p0, p1]);
+            if a & bit == 0 {
+                out.push([corner(a), corner(a | bit)]);
             }
         }
     }
     out
+}
+
+/// World segments on screen, each clipped to the part in front of the eye (segments wholly
+/// behind it are left out).
+pub fn segments_on_screen(camera: &Camera, screen: Rect, segments: &[[glam::DVec3; 2]]) -> Vec<[Pos2; 2]> {
+    let vp = camera.view_proj_relative(screen.width() / screen.height().max(1.0));
+    let clip = |w: glam::DVec3| vp * camera.relative(w).extend(1.0);
+    const EPS: f32 = 1e-4;
+    let mut out = Vec::new();
+    for [a, b] in segments {
+        let (mut c0, mut c1) = (clip(*a), clip(*b));
+        if c0.w < EPS && c1.w < EPS {
+            continue;
+        }
+        // Clip the edge at w = EPS (just in front of the eye).
+        if c0.w < EPS {
+            c0 = c0 + (c1 - c0) * ((EPS - c0.w) / (c1.w - c0.w));
+        } else if c1.w < EPS {
+            c1 = c1 + (c0 - c1) * ((EPS - c1.w) / (c0.w - c1.w));
+        }
+        let (p0, p1) = (clip_to_screen(screen, c0), clip_to_screen(screen, c1));
+        if p0.is_finite() && p1.is_finite() {
+            out.push([p0, p1]);
+        }
+    }
+    out
+}
+
+/// The twelve edges of `b` on screen, each clipped to the part in front of the eye.
+pub fn box_outline(camera: &Camera, screen: Rect, b: &Aabb) -> Vec<[Pos2; 2]> {
+    segments_on_screen(camera, screen, &box_edges(b))
 }
 
 /// Picks on a click in the view and outlines `selected`. Returns whether a click changed the

@@ -64,6 +64,17 @@ pub struct GridMapping {
 }
 
 impl GridMapping {
+    /// A cubic grid of `resolution`^3 voxels filling the cube at `min` with side `side`.
+    pub fn cube(min: [f32; 3], side: f32, resolution: u32) -> Self {
+        let n = resolution.max(1);
+        Self { origin: min, voxel_size: [side / n as f32; 3], dims: [n; 3] }
+    }
+
+    /// The grid's world box (min corner, max corner).
+    pub fn world_box(&self) -> ([f32; 3], [f32; 3]) {
+        (self.origin, [0, 1, 2].map(|k| self.origin[k] + self.dims[k] as f32 * self.voxel_size[k]))
+    }
+
     pub fn fit(bounds: ([f32; 3], [f32; 3]), res: Resolution) -> Result<Self, VoxelizeError> {
         let (lo, hi) = bounds;
         let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];

@@ -40,6 +40,12 @@ pub trait Tool {
     fn selected_light(&self) -> Option<usize> {
         None
     }
+    /// The gizmo mode this tool chose (the Scene tool).
+    fn gizmo_mode(&self) -> Option<super::gizmo::GizmoMode> {
+        None
+    }
+    /// Sets the gizmo mode (a 1 / 2 / 3 key over the view).
+    fn set_gizmo_mode(&mut self, _mode: super::gizmo::GizmoMode) {}
 }
 
 /// A tool and whether its window is open.
@@ -52,7 +58,7 @@ pub struct ToolWindow {
 pub struct ToolBox {
     pub windows: Vec<ToolWindow>,
     pub settings_path: String,
-    /// The selected node's translate gizmo (its drag state).
+    /// The selected node's gizmo (its mode, from the Scene tool, and drag state).
     pub gizmo: super::gizmo::Gizmo,
     /// The selected light's gizmo (while the Lights tool is open).
     pub light_gizmo: super::gizmo::Gizmo,
@@ -112,6 +118,10 @@ impl ToolBox {
         for w in &mut self.windows {
             w.tool.update(m);
         }
+        // The xray split's animation runs whether its window is open or not.
+        if xray::animate(m.settings, ui.ctx().input(|i| i.time)) {
+            ui.ctx().request_repaint();
+        }
         // Thumbnails of a replaced scene are freed even while no tool shows them.
         super::thumbnails::sync(ui.ctx(), m.scene_generation);
         egui::Panel::top("voxen.menu").show(ui, |ui| {
@@ -123,6 +133,23 @@ impl ToolBox {
             let tool = &mut w.tool;
             egui::Window::new(name).id(egui::Id::new(("voxen.tool", name))).open(&mut w.open).default_width(320.0).vscroll(true).show(&ctx, |ui| tool.ui(ui, m));
         }
+        // 1 / 2 / 3 over the view (not while typing) switch the gizmo's mode.
+        if !ctx.egui_wants_keyboard_input() {
+            let key = ctx.input(|i| i.events.iter().find_map(|e| match e {
+                egui::Event::Key { key, pressed: true, modifiers, .. } if modifiers.is_none() => super::gizmo::GizmoMode::from_key(*key),
+                _ => None,
+            }));
+            if let Some(mode) = key {
+                for w in &mut self.windows {
+                    w.tool.set_gizmo_mode(mode);
+                }
+            }
+        }
+        let mode = self.windows.iter().find_map(|w| w.tool.gizmo_mode()).unwrap_or_default();
+        self.gizmo.mode = mode;
+        self.light_gizmo.mode = mode;
+        // The voxelizer volume and the main camera's frustum, when asked for.
+        super::helpers::draw(&ctx, m);
         // The split-screen xray's grip (a drag on it is not a pick).
         let mut busy = super::split_handle::interact(&ctx, m.settings);
         // With the Lights tool open: light icons, and the selected light's gizmo.

@@ -1,5 +1,6 @@
 //! Rendering: every on/off toggle of the frame (geometry, materials, wireframe, shadows, SSAO,
-//! lighting and shading model, light culling, sky, tone mapping, FXAA, bloom, voxels, GPU voxels).
+//! lighting and shading model, light culling, sky, tone mapping, FXAA, bloom, voxels, GPU voxels)
+//! and the view's helpers (voxelizer volume, main camera frustum: `ui::helpers`).
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel};
 use crate::settings::{LightCulling, Shading, VoxelRenderMode};
@@ -51,5 +52,8 @@ impl Tool for Rendering {
             ui.radio_value(&mut s.voxel.mode, VoxelRenderMode::RayMarch, "ray march");
         });
         ui.checkbox(&mut s.gpu_voxels.enabled, "GPU-voxelize the scene's meshes");
+        ui.label("helpers");
+        ui.checkbox(&mut s.helpers.voxelizer_volume, "show voxelizer volume");
+        ui.checkbox(&mut s.helpers.main_camera_frustum, "main camera frustum (when using another camera)");
     }
 }

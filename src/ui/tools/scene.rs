@@ -1,17 +1,21 @@
 //! Scene: path + LOAD (asynchronous loading, as the original), Clear, the loading status, and
-//! the model / node tree with each model's base transform and each node's local transform
-//! editable (translation, rotation as yaw / pitch / roll degrees, scale), live; per model the
+//! the last frame's frustum-culling stats (instances total / drawn / culled), the model / node
+//! tree with each model's base transform and each node's local transform editable (translation, rotation as yaw / pitch / roll degrees, scale), live; per model the
 //! original's reversible transformations (a translate / rotate / scale step about the model's
-//! local origin, the world origin or a custom point, Apply; Clear undoes them all).
+//! local origin, the world origin or a custom point, Apply; Clear undoes them all). The selected
+//! node's viewport gizmo mode (translate / rotate / scale) is chosen here.
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel, UiAction};
 use crate::scene::{Scene, TransformOrigin};
+use crate::ui::gizmo::GizmoMode;
 use crate::ui::widgets::vec3;
 use glam::{DAffine3, DQuat, DVec3, EulerRot};
 use std::path::PathBuf;
 
 pub struct SceneTool {
     pub selected: Option<usize>,
+    /// What the viewport gizmo on the selected node does (also 1 / 2 / 3 over the view).
+    pub gizmo_mode: GizmoMode,
     /// The reversible step being entered: origin (0 local, 1 world, 2 custom), custom point,
     /// translation, rotation Y X Z degrees, scale.
     pub origin: usize,
@@ -23,7 +27,7 @@ pub struct SceneTool {
 
 impl Default for SceneTool {
     fn default() -> Self {
-        Self { selected: None, origin: 0, custom: [0.0; 3], step_t: [0.0; 3], step_r: [0.0; 3], step_s: [1.0; 3] }
+        Self { selected: None, gizmo_mode: GizmoMode::Translate, origin: 0, custom: [0.0; 3], step_t: [0.0; 3], step_r: [0.0; 3], step_s: [1.0; 3] }
     }
 }
 
@@ -79,6 +83,11 @@ pub fn transform_ui(ui: &mut egui::Ui, t: &mut DAffine3) -> bool {
     changed
 }
 
+/// The frustum-culling line of the last frame: instances in total, drawn and culled.
+pub fn culling_stats(total: usize, visible: usize) -> String {
+    format!("instances: {total} total, {} drawn, {} culled (main camera frustum)", visible.min(total), total.saturating_sub(visible))
+}
+
 fn node_tree(ui: &mut egui::Ui, scene: &Scene, n: usize, depth: usize, selected: &mut Option<usize>) {
     let Some(node) = scene.nodes.get(n) else { return };
     if depth > 64 {
@@ -111,6 +120,14 @@ impl Tool for SceneTool {
         self.selected = node;
     }
 
+    fn gizmo_mode(&self) -> Option<GizmoMode> {
+        Some(self.gizmo_mode)
+    }
+
+    fn set_gizmo_mode(&mut self, mode: GizmoMode) {
+        self.gizmo_mode = mode;
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
         ui.horizontal(|ui| {
             ui.text_edit_singleline(m.scene_path);
@@ -127,6 +144,7 @@ impl Tool for SceneTool {
         ui.separator();
         let s = &mut *m.scene;
         ui.label(format!("{}: {} models, {} nodes, {} volumes, {} point clouds", s.name, s.models.len(), s.nodes.len(), s.volumes.len(), s.point_clouds.len()));
+        ui.label(culling_stats(m.instances, m.visible_instances));
         for mi in 0..s.models.len() {
             let title = format!("model {mi}: {}", s.models[mi].name);
             egui::CollapsingHeader::new(title).id_salt(("voxen.model", mi)).default_open(s.models.len() == 1).show(ui, |ui| {
@@ -141,6 +159,12 @@ impl Tool for SceneTool {
         if let Some(n) = self.selected.filter(|&n| n < s.nodes.len()) {
             ui.separator();
             ui.label(format!("node {n}: {} (local transform)", s.nodes[n].name));
+            ui.horizontal(|ui| {
+                ui.label("gizmo");
+                for mode in GizmoMode::ALL {
+                    ui.radio_value(&mut self.gizmo_mode, mode, mode.name());
+                }
+            });
             transform_ui(ui, &mut s.nodes[n].local);
         }
     }

@@ -30,5 +30,6 @@ impl Tool for Voxelizer {
             m.actions.push(UiAction::Revoxelize);
         }
         ui.checkbox(&mut m.settings.voxel.show_normals, "show normals as colour");
+        ui.checkbox(&mut m.settings.helpers.voxelizer_volume, "show voxelizer volume");
     }
 }
