@@ -957,3 +957,79 @@ fn xray_animate_sweeps_the_split_with_time() {
     h.run();
     assert!(h.state().settings.debug.split.abs() < 1e-4);
 }
+
+/// Delete is enabled only for a texture no material uses; it removes it from the scene,
+/// renumbers the later textures' maps and tells the viewer.
+#[test]
+fn textures_delete_only_unused_ones() {
+    let mut h = harness();
+    let mut s = thumbnail_scene("del");
+    // 0: used (base colour), 1: streaming in (normal map), 2: unused, 3: used by the emissive map.
+    let t = |name: &str| Some(voxen::scene::TextureData::new(name, 2, 2, vec![200; 16]).unwrap());
+    s.textures[1] = t("normals");
+    s.textures.push(t("unused"));
+    s.textures.push(t("glow"));
+    s.materials[0].maps.emissive = Some(voxen::scene::TextureRef::new(3, true));
+    h.state_mut().scene = s;
+    h.state_mut().generation = 7;
+    open(&mut h, "Textures");
+    use egui_kittest::kittest::NodeT;
+    let enabled = |h: &Harness<'static, State>, i: usize| !h.get_by_role_and_label(Role::Button, &format!("Delete {i}")).accesskit_node().is_disabled();
+    assert_eq!((0..4).map(|i| enabled(&h, i)).collect::<Vec<_>>(), [false, false, true, false], "only the unused texture can be deleted");
+    h.get_by_role_and_label(Role::Button, "Delete 2").click_accesskit();
+    h.run();
+    let sc = &h.state().scene;
+    assert_eq!(sc.textures.len(), 3);
+    assert_eq!(sc.textures[2].as_ref().unwrap().name, "glow");
+    assert_eq!(sc.materials[0].maps.emissive.map(|r| r.texture), Some(2), "the emissive map was not renumbered");
+    assert!(h.state().actions.contains(&UiAction::TextureRemoved(2)), "{:?}", h.state().actions);
+    h.get_by_role_and_label(Role::Image, "thumbnail 2: glow");
+    // A disabled Delete does nothing when clicked.
+    h.get_by_role_and_label(Role::Button, "Delete 0").click_accesskit();
+    h.run();
+    assert_eq!(h.state().scene.textures.len(), 3);
+    // While a texture streams in, nothing can be deleted.
+    h.state_mut().scene.textures.push(None);
+    h.state_mut().scene.textures.push(t("late"));
+    h.run();
+    assert!(!enabled(&h, 4), "a delete while textures stream in");
+}
+
+/// Export voxels writes the scene voxelized on the voxelizer's grid to .vox (read back by the
+/// project's loader), and a path that cannot be written gives an error naming it.
+#[test]
+fn voxelizer_exports_the_scenes_voxels() {
+    let dir = std::env::temp_dir().join(format!("voxen_test_{}_ui_vox_export", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut h = harness();
+    h.state_mut().settings.gpu_voxels.resolution = 48;
+    open(&mut h, "Voxelizer");
+    let set_path = |h: &mut Harness<'static, State>, p: &str| {
+        h.get_by_role_and_label(Role::TextInput, "export to").focus();
+        h.run();
+        h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+        h.key_press(egui::Key::Backspace);
+        h.get_by_role_and_label(Role::TextInput, "export to").type_text(p);
+        h.run();
+    };
+    let out = dir.join("scene.vox");
+    set_path(&mut h, out.to_str().unwrap());
+    h.get_by_role_and_label(Role::Button, "Export voxels").click_accesskit();
+    h.run();
+    let last = h.state().status.last().cloned().unwrap_or_default();
+    assert!(last.starts_with("exported ") && last.contains("scene.vox"), "{last}");
+    let planned = voxen::render::gpu_voxels::planned_mapping(&h.state().scene, &h.state().settings.gpu_voxels).unwrap();
+    let want = voxen::voxel::storage::VoxelRead::count(&voxen::voxel::scene_export::voxelize_scene(&h.state().scene, &planned).unwrap().voxels);
+    let (back, _) = voxen::voxel::io::vox::load_vox_volume(&out, 4096, 1 << 26).expect("the export loads");
+    assert_eq!(voxen::voxel::storage::VoxelRead::count(&back), want);
+    assert!(last.contains(&format!("exported {want} voxels")), "{last}");
+    // Into a folder that does not exist: the error names the file.
+    let bad = dir.join("missing/scene.vox");
+    set_path(&mut h, bad.to_str().unwrap());
+    h.get_by_role_and_label(Role::Button, "Export voxels").click_accesskit();
+    h.run();
+    let last = h.state().status.last().cloned().unwrap_or_default();
+    assert!(last.starts_with("export failed: ") && last.contains(&bad.display().to_string()), "{last}");
+    h.get_by_label(&last);
+    std::fs::remove_dir_all(&dir).ok();
+}

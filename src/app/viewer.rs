@@ -349,6 +349,11 @@ impl App {
                     }
                 }
                 UiAction::MaterialsChanged => self.materials_dirty = true,
+                UiAction::TextureRemoved(i) => {
+                    if let Some(r) = self.running.as_mut() {
+                        r.renderer.texture_removed(i);
+                    }
+                }
                 UiAction::LoadLut { path, texels } => {
                     if let Some(r) = self.running.as_mut() {
                         match r.renderer.set_lut(&texels) {

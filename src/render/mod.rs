@@ -464,6 +464,14 @@ impl Renderer {
         }
     }
 
+    /// Scene texture `index` was removed (unused by every material): see
+    /// `SceneGpu::texture_removed`.
+    pub fn texture_removed(&mut self, index: usize) {
+        if let Some(s) = self.scene.as_mut() {
+            s.texture_removed(index);
+        }
+    }
+
     pub fn texture_arrived(&mut self, scene: &Scene, index: usize) -> GfxResult<()> {
         match self.scene.as_mut() {
             Some(s) => s.texture_arrived(&self.gpu, scene, index, self.passes.gbuffer.material_layout()),

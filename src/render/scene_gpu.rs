@@ -200,6 +200,14 @@ impl SceneGpu {
         self.rebind(gpu, scene, layout)
     }
 
+    /// Scene texture `index` was removed (`Scene::remove_texture`; no material used it, so it
+    /// has no image here): the later textures' images move down one index. The material sets
+    /// keep their views.
+    pub fn texture_removed(&mut self, index: usize) {
+        let old = std::mem::take(&mut self.textures);
+        self.textures = old.into_iter().filter(|((i, _), _)| *i != index).map(|((i, srgb), img)| ((if i > index { i - 1 } else { i }, srgb), img)).collect();
+    }
+
     fn upload_texture(&mut self, gpu: &Gpu, scene: &Scene, index: usize) -> GfxResult<()> {
         let Some(Some(tex)) = scene.textures.get(index) else { return Ok(()) };
         for m in &scene.materials {

@@ -251,6 +251,35 @@ impl Scene {
         self.textures.iter().filter(|t| t.is_none()).count()
     }
 
+    /// How many material maps use texture `i`.
+    pub fn texture_users(&self, i: usize) -> usize {
+        self.materials.iter().map(|m| m.maps.iter().filter(|(_, r)| r.texture == i).count()).sum()
+    }
+
+    /// Removes texture `i`, which no material may use; the maps of later textures are
+    /// renumbered. Refused while textures stream in (they arrive by index).
+    pub fn remove_texture(&mut self, i: usize) -> Result<(), String> {
+        if i >= self.textures.len() {
+            return Err(format!("texture {i}: no such texture ({} textures)", self.textures.len()));
+        }
+        let users = self.texture_users(i);
+        if users > 0 {
+            return Err(format!("texture {i}: used by {users} material maps"));
+        }
+        if self.pending_textures() > 0 {
+            return Err(format!("texture {i}: {} textures are still loading", self.pending_textures()));
+        }
+        self.textures.remove(i);
+        for m in &mut self.materials {
+            for r in m.maps.iter_mut() {
+                if r.texture > i {
+                    r.texture -= 1;
+                }
+            }
+        }
+        Ok(())
+    }
+
     pub fn triangle_count(&self) -> usize {
         self.meshes.iter().map(Mesh::triangle_count).sum()
     }
@@ -305,6 +334,27 @@ mod tests {
         assert_eq!(s.models[1].roots, vec![1]);
         assert_eq!(s.nodes[1].meshes, vec![1]);
         assert_eq!(s.instances().len(), 2);
+    }
+
+    #[test]
+    fn removing_an_unused_texture_renumbers_the_later_ones() {
+        let mut s = one_box_scene(0.0);
+        let t = |name: &str| Some(crate::scene::texture::TextureData::new(name, 1, 1, vec![0; 4]).unwrap());
+        s.textures = vec![t("a"), t("unused"), t("c")];
+        s.materials[0].maps.base_color = Some(crate::scene::texture::TextureRef::new(0, true));
+        s.materials[0].maps.normal = Some(crate::scene::texture::TextureRef::new(2, false));
+        assert_eq!((s.texture_users(0), s.texture_users(1), s.texture_users(2)), (1, 0, 1));
+        assert!(s.remove_texture(0).unwrap_err().contains("used by 1"));
+        assert!(s.remove_texture(3).is_err());
+        s.remove_texture(1).unwrap();
+        assert_eq!(s.textures.iter().map(|t| t.as_ref().unwrap().name.as_str()).collect::<Vec<_>>(), ["a", "c"]);
+        assert_eq!(s.materials[0].maps.normal.map(|r| r.texture), Some(1), "the later texture's map was not renumbered");
+        assert_eq!(s.materials[0].maps.base_color.map(|r| r.texture), Some(0));
+        // While a texture streams in, nothing is removed.
+        s.textures.push(None);
+        s.textures.push(t("d"));
+        assert!(s.remove_texture(3).unwrap_err().contains("still loading"));
+        assert_eq!(s.textures.len(), 4);
     }
 
     #[test]

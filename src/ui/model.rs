@@ -26,6 +26,9 @@ pub enum UiAction {
     CaptureGraph(bool),
     /// A material's parameters changed: re-upload the material table (no scene reload).
     MaterialsChanged,
+    /// The Textures tool removed unused texture `0` from the scene (`Scene::remove_texture`):
+    /// the GPU copy renumbers the later ones.
+    TextureRemoved(usize),
     /// The Volume tool's transfer-function editor changed the transfer function (it replaces
     /// a `--tf` file's or the colour map's).
     SetTransferFunction(crate::scene::transfer::TransferFunction),

@@ -68,6 +68,11 @@ pub fn sync(ctx: &egui::Context, generation: u64) {
     });
 }
 
+/// Drops every cached thumbnail (the scene's texture list was renumbered).
+pub fn clear(ctx: &egui::Context) {
+    ctx.data_mut(|d| d.get_temp_mut_or_default::<Cache>(cache_id()).handles.clear());
+}
+
 /// The thumbnail of scene texture `index` (uploaded on first use); `None` while it streams in.
 pub fn thumbnail(ctx: &egui::Context, textures: &[Option<TextureData>], generation: u64, index: usize) -> Option<egui::TextureHandle> {
     let tex = textures.get(index)?.as_ref()?;

@@ -14,6 +14,7 @@ pub mod input;
 pub mod io;
 pub mod mesh;
 pub mod octree;
+pub mod scene_export;
 pub mod storage;
 pub mod terrain;
 pub mod tribox;

@@ -83,7 +83,7 @@ impl Default for ToolBox {
             Box::new(cameras::Cameras),
             Box::new(scene::SceneTool::default()),
             Box::new(shaders::Shaders),
-            Box::new(voxelizer::Voxelizer),
+            Box::new(voxelizer::Voxelizer::default()),
             Box::new(volume::Volume::default()),
             Box::new(graph::RenderGraph),
         ];

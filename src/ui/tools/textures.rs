@@ -1,8 +1,9 @@
 //! Textures: every scene texture with its size, format, mip count, bytes, the sampler and the
 //! materials that use it, beside a thumbnail (`ui::thumbnails`; textures still streaming in are
-//! listed as loading).
+//! listed as loading), and Delete for a texture no material uses (`Scene::remove_texture`; the
+//! viewer renumbers the GPU copy on `UiAction::TextureRemoved`).
 #![deny(unsafe_code)]
-use super::{Tool, ToolModel};
+use super::{Tool, ToolModel, UiAction};
 
 pub struct Textures;
 
@@ -18,6 +19,7 @@ impl Tool for Textures {
 
     fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
         let s = &*m.scene;
+        let mut delete = None;
         ui.label(format!("{} textures, {} loading", s.textures.len(), s.pending_textures()));
         for (i, t) in s.textures.iter().enumerate() {
             let users: Vec<(&str, &str, &crate::scene::TextureRef)> =
@@ -29,6 +31,11 @@ impl Tool for Textures {
                 None => format!("{i}: loading"),
             };
             ui.horizontal(|ui| {
+                let unused = users.is_empty() && s.pending_textures() == 0;
+                let why = if !users.is_empty() { "used by a material" } else { "wait until every texture has loaded" };
+                if ui.add_enabled(unused, egui::Button::new(format!("Delete {i}"))).on_disabled_hover_text(why).clicked() {
+                    delete = Some(i);
+                }
                 crate::ui::thumbnails::show(ui, &s.textures, m.scene_generation, i, 48.0);
                 egui::CollapsingHeader::new(title).id_salt(("voxen.texture", i)).show(ui, |ui| {
                     if let Some(t) = t {
@@ -40,6 +47,17 @@ impl Tool for Textures {
                     }
                 });
             });
+        }
+        if let Some(i) = delete {
+            match m.scene.remove_texture(i) {
+                Ok(()) => {
+                    m.actions.push(UiAction::TextureRemoved(i));
+                    // Later textures moved down one index: their thumbnails are made again.
+                    crate::ui::thumbnails::clear(ui.ctx());
+                    m.status.push(format!("texture {i} deleted"));
+                }
+                Err(e) => m.status.push(format!("delete: {e}")),
+            }
         }
     }
 }
