@@ -845,6 +845,16 @@ fn the_light_gizmo_turns_a_directional_lights_direction() {
     assert!((d1 - want).length() < 1e-5, "{d0} -> {d1}, want {want}");
     assert!((d1.x - d0.x).abs() < 1e-6 && (d1.length() - 1.0).abs() < 1e-5);
     assert_eq!(h.state().tools.selected_node(), None, "the ring drag was a pick");
+    // A spot light: arrows in translate mode, rings (its direction) in rotate mode (key 2).
+    h.get_by_role_and_label(Role::Button, "New Spot").click_accesskit();
+    h.run();
+    h.run();
+    let red = voxen::ui::gizmo::AXES[0].1;
+    assert!(lines_of(&h, red).len() < voxen::ui::gizmo_rotate::SEGMENTS, "rings on a spot light in translate mode");
+    h.key_press(egui::Key::Num2);
+    h.run();
+    h.run();
+    assert_eq!(lines_of(&h, red).len(), voxen::ui::gizmo_rotate::SEGMENTS, "no X ring on the spot light in rotate mode");
 }
 
 fn lines_of(h: &Harness<'static, State>, color: egui::Color32) -> Vec<[egui::Pos2; 2]> {
@@ -884,7 +894,9 @@ fn helpers_outline_the_voxelizer_volume_and_the_main_camera_frustum() {
     // the main camera.
     h.state_mut().grid = None;
     h.run();
+    let t = std::time::Instant::now();
     let planned = voxen::render::gpu_voxels::planned_mapping(&h.state().scene, &h.state().settings.gpu_voxels).unwrap();
+    eprintln!("planned voxelizer grid of the demo (fitted, CPU): {:?} -> {:?}", t.elapsed(), planned.dims);
     let b = grid_box(&planned);
     assert!((b.max.x - b.min.x - 20.0).abs() < 0.2, "{b:?}");
     assert_eq!(lines_of(&h, VOXELIZER_COLOR), voxen::ui::viewport::box_outline(&cam, screen, &b));
@@ -1018,6 +1030,7 @@ fn voxelizer_exports_the_scenes_voxels() {
     h.run();
     let last = h.state().status.last().cloned().unwrap_or_default();
     assert!(last.starts_with("exported ") && last.contains("scene.vox"), "{last}");
+    eprintln!("{last}");
     let planned = voxen::render::gpu_voxels::planned_mapping(&h.state().scene, &h.state().settings.gpu_voxels).unwrap();
     let want = voxen::voxel::storage::VoxelRead::count(&voxen::voxel::scene_export::voxelize_scene(&h.state().scene, &planned).unwrap().voxels);
     let (back, _) = voxen::voxel::io::vox::load_vox_volume(&out, 4096, 1 << 26).expect("the export loads");

@@ -502,7 +502,8 @@ impl App {
         let (fps, frame_ms) = (self.fps, self.frame_ms);
         let graph_capture = r.renderer.capturing_graph();
         let graph = r.renderer.last_graph();
-        let voxelizer_grid = r.renderer.gpu_voxel_mapping();
+        // The helper shows the renderer's grid while the GPU voxelizer is on, else the planned one.
+        let voxelizer_grid = r.renderer.gpu_voxel_mapping().filter(|_| self.settings.gpu_voxels.enabled);
         {
             let Self { settings, scene, scene_path, status, actions, tools, scene_generation, .. } = self;
             let scene_generation = *scene_generation;
