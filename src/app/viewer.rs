@@ -349,6 +349,11 @@ impl App {
                     }
                 }
                 UiAction::MaterialsChanged => self.materials_dirty = true,
+                UiAction::TextureRemoved(i) => {
+                    if let Some(r) = self.running.as_mut() {
+                        r.renderer.texture_removed(i);
+                    }
+                }
                 UiAction::LoadLut { path, texels } => {
                     if let Some(r) = self.running.as_mut() {
                         match r.renderer.set_lut(&texels) {
@@ -497,6 +502,8 @@ impl App {
         let (fps, frame_ms) = (self.fps, self.frame_ms);
         let graph_capture = r.renderer.capturing_graph();
         let graph = r.renderer.last_graph();
+        // The helper shows the renderer's grid while the GPU voxelizer is on, else the planned one.
+        let voxelizer_grid = r.renderer.gpu_voxel_mapping().filter(|_| self.settings.gpu_voxels.enabled);
         {
             let Self { settings, scene, scene_path, status, actions, tools, scene_generation, .. } = self;
             let scene_generation = *scene_generation;
@@ -512,6 +519,8 @@ impl App {
                         culled: &stats.culled_passes,
                         draws: stats.draws,
                         instances: stats.total_instances,
+                        visible_instances: stats.visible_instances,
+                        voxelizer_grid,
                         settings,
                         scene,
                         scene_generation,

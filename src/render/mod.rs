@@ -43,6 +43,8 @@ use scene_gpu::SceneGpu;
 pub struct FrameStats {
     pub draws: usize,
     pub total_instances: usize,
+    /// Instances inside the main camera's frustum (the rest were culled in `extract`).
+    pub visible_instances: usize,
     pub lights: usize,
     pub culled_passes: Vec<PassId>,
     pub live_passes: usize,
@@ -462,6 +464,14 @@ impl Renderer {
         }
     }
 
+    /// Scene texture `index` was removed (unused by every material): see
+    /// `SceneGpu::texture_removed`.
+    pub fn texture_removed(&mut self, index: usize) {
+        if let Some(s) = self.scene.as_mut() {
+            s.texture_removed(index);
+        }
+    }
+
     pub fn texture_arrived(&mut self, scene: &Scene, index: usize) -> GfxResult<()> {
         match self.scene.as_mut() {
             Some(s) => s.texture_arrived(&self.gpu, scene, index, self.passes.gbuffer.material_layout()),
@@ -607,6 +617,7 @@ impl Renderer {
         let ibl_key = settings.ibl.enabled.then(|| ibl_sky_key(data.constants.background, settings, self.post.generation));
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
+        self.stats.visible_instances = data.instances.len();
         self.stats.lights = data.lights.len();
         // Which volumes cast shadows (and their faces) depends on the voxel settings.
         let voxel_key = {

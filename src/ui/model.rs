@@ -26,6 +26,9 @@ pub enum UiAction {
     CaptureGraph(bool),
     /// A material's parameters changed: re-upload the material table (no scene reload).
     MaterialsChanged,
+    /// The Textures tool removed unused texture `0` from the scene (`Scene::remove_texture`):
+    /// the GPU copy renumbers the later ones.
+    TextureRemoved(usize),
     /// The Volume tool's transfer-function editor changed the transfer function (it replaces
     /// a `--tf` file's or the colour map's).
     SetTransferFunction(crate::scene::transfer::TransferFunction),
@@ -43,7 +46,12 @@ pub struct ToolModel<'a> {
     pub cpu_timings: &'a [(PassId, f64)],
     pub culled: &'a [PassId],
     pub draws: usize,
+    /// Mesh instances of the scene, and those inside the main camera's frustum (not culled).
     pub instances: usize,
+    pub visible_instances: usize,
+    /// Where the GPU voxelizer's grid is (None while it has none; `ui::helpers` then shows
+    /// where it would be).
+    pub voxelizer_grid: Option<crate::voxel::voxelize::GridMapping>,
     pub settings: &'a mut RenderSettings,
     pub scene: &'a mut Scene,
     /// Changes whenever the viewer replaces the scene (load, clear): thumbnail caches key on it.
