@@ -65,6 +65,7 @@ fn main() -> ExitCode {
             exit_after: None,
             resize_test: false,
             soak_test: None,
+            edit_test: false,
             shader_dir: None,
             ui_layout: None,
             post: Default::default(),

@@ -26,6 +26,8 @@ struct State {
     /// What the Shaders tool lists.
     shaders: Vec<(String, voxen::shaders::ShaderSource)>,
     shader_dir: Option<std::path::PathBuf>,
+    /// The Voxel edit tool's brush and what the viewer reports of the edited world.
+    voxel_edit: voxen::voxel::edit::EditorState,
 }
 
 fn harness() -> Harness<'static, State> {
@@ -41,10 +43,11 @@ fn harness() -> Harness<'static, State> {
         graph: None,
         shaders: Vec::new(),
         shader_dir: None,
+        voxel_edit: Default::default(),
     };
     let mut h = Harness::builder().with_size(egui::vec2(1600.0, 1400.0)).build_ui_state(
         |ui, s: &mut State| {
-            let State { tools, settings, scene, generation, path, status, actions, timings, graph, shaders, shader_dir } = s;
+            let State { tools, settings, scene, generation, path, status, actions, timings, graph, shaders, shader_dir, voxel_edit } = s;
             let mut m = ToolModel {
                 fps: 60.0,
                 frame_ms: 16.7,
@@ -66,6 +69,7 @@ fn harness() -> Harness<'static, State> {
                 actions,
                 graph: graph.as_ref(),
                 graph_capture: graph.is_some(),
+                voxel_edit,
             };
             tools.show(ui, &mut m);
         },
@@ -128,7 +132,7 @@ fn slider_up(h: &mut Harness<'static, State>, label: &str) {
 fn every_tool_opens_and_closes_from_the_menu() {
     let mut h = harness();
     let names = h.state().tools.names();
-    assert_eq!(names.len(), 16, "{names:?}");
+    assert_eq!(names.len(), 17, "{names:?}");
     for name in names {
         open(&mut h, name);
         // The window is there: its title is shown.
@@ -706,4 +710,70 @@ fn the_split_xray_grip_drags_the_split_on_the_view() {
     let split = h.state().settings.debug.split;
     assert!((split - 0.75).abs() < 0.01, "the split follows the drag: {split}");
     assert_eq!(h.state().status.len(), before_status, "the drag picked in the view: {:?}", h.state().status);
+}
+
+/// The Voxel edit tool: mode, shape and size change the brush through the UI (ranges and labels
+/// from `voxel::edit`); Undo / Redo / Save / Load ask the viewer; with the tool open a click on
+/// the view is a brush stroke at the click's NDC (and not a node pick); over a window it is
+/// neither; without a world to edit the view keeps picking nodes.
+#[test]
+fn voxel_edit_tool_changes_the_brush_and_clicks_on_the_view_edit() {
+    use voxen::voxel::edit::{BrushMode, BrushShape, SIZE_LABEL};
+    let mut h = harness();
+    h.state_mut().voxel_edit.world = Some("a test world".into());
+    open(&mut h, "Voxel edit");
+    assert!(h.query_by_label("editing a test world").is_some());
+    let before = h.state().voxel_edit.brush;
+    assert_eq!((before.shape, before.mode), (BrushShape::Sphere, BrushMode::Add));
+    h.get_by_role_and_label(Role::RadioButton, "box").click_accesskit();
+    h.run();
+    h.get_by_role_and_label(Role::RadioButton, "paint").click_accesskit();
+    h.run();
+    slider_up(&mut h, SIZE_LABEL);
+    slider_up(&mut h, SIZE_LABEL);
+    let b = h.state().voxel_edit.brush;
+    assert_eq!((b.shape, b.mode, b.size), (BrushShape::Box, BrushMode::Paint, before.size + 2));
+    // Undo / Redo are enabled by the viewer's counts.
+    h.get_by_role_and_label(Role::Button, "Undo").click_accesskit();
+    h.run();
+    assert!(h.state().actions.is_empty(), "Undo is disabled without edits");
+    h.state_mut().voxel_edit.edits = 3;
+    h.run();
+    assert!(h.query_by_label("3 edits, 0 to redo").is_some());
+    h.get_by_role_and_label(Role::Button, "Undo").click_accesskit();
+    h.run();
+    assert_eq!(h.state_mut().actions.drain(..).collect::<Vec<_>>(), vec![UiAction::UndoVoxelEdit]);
+    // Save and Load use the path field.
+    h.get_by_role_and_label(Role::Button, "Save .vox...").click_accesskit();
+    h.run();
+    h.get_by_role_and_label(Role::Button, "Load .vox").click_accesskit();
+    h.run();
+    let p = std::path::PathBuf::from(&h.state().voxel_edit.path);
+    assert_eq!(h.state_mut().actions.drain(..).collect::<Vec<_>>(), vec![UiAction::SaveVox(p.clone()), UiAction::LoadVox(p)]);
+    // A click on the view (away from the tool window, lower right) is a stroke at its NDC.
+    let screen = h.ctx.viewport_rect();
+    let at = egui::pos2(screen.width() * 0.8, screen.height() * 0.75);
+    let click = |h: &mut Harness<'static, State>, p: egui::Pos2| {
+        h.hover_at(p);
+        h.run();
+        h.drag_at(p);
+        h.run();
+        h.drop_at(p);
+        h.run();
+    };
+    click(&mut h, at);
+    let actions: Vec<UiAction> = h.state_mut().actions.drain(..).collect();
+    let n = voxen::ui::viewport::ndc(screen, at);
+    assert_eq!(actions, vec![UiAction::EditVoxels { ndc: [n.x, n.y] }]);
+    assert!(!h.state().status.iter().any(|s| s.starts_with("picked")), "a stroke is not a node pick: {:?}", h.state().status);
+    // A click on the tool's window is neither.
+    let label = h.get_by_label("editing a test world").rect().center();
+    click(&mut h, label);
+    assert!(h.state().actions.is_empty(), "{:?}", h.state().actions);
+    // Without a world to edit, clicks on the view pick nodes again.
+    h.state_mut().voxel_edit.world = None;
+    h.run();
+    click(&mut h, at);
+    assert!(h.state().actions.is_empty());
+    assert!(h.state().status.iter().any(|s| s.starts_with("picked")), "{:?}", h.state().status);
 }

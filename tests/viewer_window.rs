@@ -277,3 +277,26 @@ fn viewer_draws_the_meshed_terrain_validation_clean() {
     let out = viewer_output(&["view", "demo", "--mode", "meshed", "--exit-after", "5"], &dir);
     assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// Voxel editing in the viewer (`--edit-test`, `app::viewer::edit_script`): on the meshed
+/// terrain, a box stroke through the Voxel edit tool's click action re-meshes exactly its
+/// touched chunks and changes the frame; undo brings the frame back; save to `.vox`, redo and
+/// load the file back bring it back again. Every wait is on the renderer's state, not on time.
+#[test]
+fn viewer_edits_voxels_undoes_and_round_trips_a_vox_validation_clean() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = common::temp_dir("viewer_edit");
+    let _ = std::fs::remove_file(dir.join("edit-test.vox"));
+    let out = viewer_output(&["view", "terrain", "--mode", "meshed", "--size", "320x180", "--edit-test", "--validate"], &dir);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
+    let summary = stdout.lines().find(|l| l.starts_with("edit test:")).unwrap_or_else(|| panic!("no summary:\n{stdout}"));
+    eprintln!("{summary}");
+    assert!(summary.contains("12 steps") && summary.ends_with(", 0 failures"), "{summary}");
+    assert!(!stderr.contains("validation error"), "{stderr}");
+    let world = voxen::voxel::io::vox_world::load_world(&dir.join("edit-test.vox")).expect("the saved world loads");
+    assert!(world.regions.len() >= 1 && !world.voxels.is_empty());
+}

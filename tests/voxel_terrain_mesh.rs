@@ -12,6 +12,7 @@ use voxen::render::passes::terrain_cull::{cull_chunk, cull_push};
 use voxen::scene::{Camera, Scene, TerrainSource};
 use voxen::settings::RenderSettings;
 use voxen::voxel::chunk_store::Brush;
+use voxen::voxel::edit::{BrushShape, VoxelPick};
 use voxen::voxel::mesh::packed::unpack_quad;
 use voxen::voxel::terrain::TerrainParams;
 
@@ -111,10 +112,10 @@ fn gpu_cull_equals_cpu_cull_quads_cover_every_face_once_and_edits_remesh_only_to
     // The CPU DDA pick straight down the (16, 16) column (world x = 4 m, z = -4 m) finds that
     // top voxel, entered through its +z face.
     let picked = t.pick(DVec3::new(4.125, 12.0, -4.125), DVec3::new(0.0, -1.0, 0.0), 200.0);
-    assert_eq!(picked, Some(([16, 16, surface_z], [0, 0, 1])));
+    assert_eq!(picked, Some(VoxelPick { voxel: [16, 16, surface_z], normal: [0, 0, 1] }));
     let centre = [16.0, 16.0, surface_z as f64];
     let before = (t.stats.chunks_meshed, t.store.voxel([16, 16, surface_z]));
-    let touched = t.edit_sphere(centre, 3.0, Brush::Remove);
+    let touched = t.edit(BrushShape::Sphere, centre, 3.0, Brush::Remove);
     assert!((2..=8).contains(&touched.len()), "a corner brush touches 2..8 chunks: {touched:?}");
     assert_eq!(t.store.voxel([16, 16, surface_z]), 0);
     until_complete(&mut h, &scene, &s);
@@ -131,6 +132,22 @@ fn gpu_cull_equals_cpu_cull_quads_cover_every_face_once_and_edits_remesh_only_to
     assert_eq!(t.store.voxel([16, 16, surface_z]), 0);
     until_complete(&mut h, &scene, &s);
     assert_eq!(check_cover(&h), 32);
+    // A box brush (half-extent 2: 5^3 voxels) adding a new colour across the same corner, then
+    // painting across a border: again only the touched chunks re-mesh, and the quads cover the
+    // new voxels in their colours (a new palette entry).
+    for (brush, at) in [(Brush::Add(0xFF20_40E0), [16.0, 16.0, surface_z as f64 + 1.0]), (Brush::Paint(0xFF10_C0C0), [16.0, 20.5, surface_z as f64 - 1.5])] {
+        let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
+        let before = t.stats.chunks_meshed;
+        let touched = t.edit(BrushShape::Box, at, 2.0, brush);
+        assert!(!touched.is_empty() && t.last_edit_touched() == &touched[..]);
+        until_complete(&mut h, &scene, &s);
+        let t = h.renderer.terrain_mesh().expect("meshed terrain");
+        assert_eq!(t.stats.chunks_meshed - before, touched.len() as u64, "{brush:?}: only the touched chunks re-mesh ({touched:?})");
+        assert_eq!(check_cover(&h), 32);
+    }
+    let t = h.renderer.terrain_mesh().expect("meshed terrain");
+    assert!(t.palette().contains(&0xFF20_40E0) && t.palette().contains(&0xFF10_C0C0));
+    assert_eq!(t.history_depth(), (3, 0));
     h.finish().expect("finish");
     common::assert_clean(&gpu);
 }

@@ -108,5 +108,60 @@ pub fn run() -> anyhow::Result<()> {
         let (s, quads) = per_thread_rate(threads, || keys.par_iter().filter_map(|&k| generate_masked(&gen, k)).map(|c| { let mut v = Vec::new(); binary_quads(&c, QuadOptions::default(), &mut v); v.len() }).sum())?;
         println!("{:<34} {threads:>8} {:>12.0} {quads:>10}", "generate + mesh", keys.len() as f64 / s);
     }
+    edits(&src, &keys, chunks)
+}
+
+/// Brush strokes on the stored window (what a click in the viewer costs on the CPU): the brush
+/// applied to the `ChunkStore` (voxels and the neighbours' rings), then the touched chunks
+/// re-meshed from their stored masks (the workers' job) on 1 and 2 threads; undone between runs.
+/// Median of 21 runs per row; the stroke is centred on the ground at the window's centre, which
+/// is a chunk corner (the worst case: up to 8 owners plus their neighbours).
+fn edits(src: &TerrainSource, keys: &[[i32; 3]], chunks: Vec<MaskedChunk>) -> anyhow::Result<()> {
+    use crate::voxel::chunk_store::{Brush, ChunkStore};
+    use crate::voxel::edit::BrushShape;
+    let cs = src.chunk_size();
+    let mut store = ChunkStore::new(cs).ok_or_else(|| anyhow::anyhow!("chunk size {cs}"))?;
+    for (&k, c) in keys.iter().zip(chunks) {
+        store.insert(k, c);
+    }
+    let min = src.window_min(glam::DVec3::ZERO);
+    let (x, y) = ((min[0] + src.window[0] as i32 / 2) as i64 * cs as i64, (min[1] + src.window[2] as i32 / 2) as i64 * cs as i64);
+    let top = (0..(src.window[1] * cs) as i64).rev().find(|&z| store.voxel([x, y, z]) != 0).unwrap_or(0);
+    let centre = [x as f64, y as f64, top as f64 + 0.5];
+    println!("brush strokes on the stored window at voxel ({x}, {y}, {top}) (a chunk corner on the ground), median of 21 runs");
+    println!("{:<24} {:>9} {:>8} {:>10} {:>16} {:>16} {:>12}", "stroke", "voxels", "chunks", "apply", "re-mesh 1 thr", "re-mesh 2 thr", "total 2 thr");
+    let stone = u32::from_le_bytes(crate::voxel::terrain::STONE);
+    let pools = [1usize, 2].map(|n| rayon::ThreadPoolBuilder::new().num_threads(n).build());
+    let [Ok(p1), Ok(p2)] = pools else { anyhow::bail!("rayon pools") };
+    for (name, shape, brush) in [
+        ("sphere r 8, remove", BrushShape::Sphere, Brush::Remove),
+        ("sphere r 8, add", BrushShape::Sphere, Brush::Add(stone)),
+        ("box half 8, remove", BrushShape::Box, Brush::Remove),
+        ("box half 8, add", BrushShape::Box, Brush::Add(stone)),
+    ] {
+        let (mut apply, mut m1, mut m2) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut voxels, mut touched_n) = (0, 0);
+        for _ in 0..21 {
+            let t0 = Instant::now();
+            let (changes, touched) = store.apply_brush(shape, centre, 8.0, brush);
+            apply.push(t0.elapsed().as_secs_f64());
+            let list: Vec<&MaskedChunk> = touched.iter().filter_map(|&k| store.get(k)).collect();
+            let mesh = || list.par_iter().map(|c| { let mut v = Vec::new(); binary_quads(c, QuadOptions::default(), &mut v); v.len() }).sum::<usize>();
+            let t1 = Instant::now();
+            p1.install(mesh);
+            m1.push(t1.elapsed().as_secs_f64());
+            let t2 = Instant::now();
+            p2.install(mesh);
+            m2.push(t2.elapsed().as_secs_f64());
+            (voxels, touched_n) = (changes.len(), touched.len());
+            store.apply(changes.iter().rev().map(|&(p, old, _)| (p, old)));
+        }
+        let med = |v: &mut Vec<f64>| {
+            v.sort_by(|a, b| a.total_cmp(b));
+            v[v.len() / 2] * 1e3
+        };
+        let (a, r1, r2) = (med(&mut apply), med(&mut m1), med(&mut m2));
+        println!("{name:<24} {voxels:>9} {touched_n:>8} {a:>7.2} ms {r1:>13.2} ms {r2:>13.2} ms {:>9.2} ms", a + r2);
+    }
     Ok(())
 }

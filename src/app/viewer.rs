@@ -50,6 +50,11 @@ pub struct ViewArgs {
     /// (`app::viewer::soak`); exits non-zero if any check fails.
     #[arg(long = "soak-test", value_name = "FRAMES")]
     pub soak_test: Option<u64>,
+    /// Scripted voxel-edit test on a meshed world (`app::viewer::edit_script`): a brush stroke
+    /// through the Voxel edit tool's click action, undo, save to `.vox`, redo and load back,
+    /// each checked on the re-meshed chunks and the frame; exits non-zero if any check fails.
+    #[arg(long = "edit-test")]
+    pub edit_test: bool,
     /// Compile and hot-reload the shaders from this directory (a copy of `shaders/`) instead of
     /// the built-in sources.
     #[arg(long = "shader-dir", value_name = "DIR")]
@@ -120,8 +125,12 @@ struct App {
     materials_dirty: bool,
     /// Bumped whenever `scene` is replaced (the tools' thumbnail caches key on it).
     scene_generation: u64,
+    /// The Voxel edit tool's brush and path, and what it shows of the edited world.
+    voxel_edit: crate::voxel::edit::EditorState,
+    edit_script: edit_script::EditScript,
 }
 
+mod edit_script;
 mod soak;
 
 pub fn has_display() -> bool {
@@ -179,6 +188,8 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         layout_path: args.ui_layout.clone().or_else(crate::ui::layout::default_path),
         materials_dirty: false,
         scene_generation: 0,
+        voxel_edit: Default::default(),
+        edit_script: Default::default(),
     };
     event_loop.run_app(&mut app).context("event loop")?;
     if let (Some(r), Some(p)) = (&app.running, &app.layout_path) {
@@ -199,6 +210,12 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
             anyhow::bail!("viewer soak failed:\n{}", app.soak.failures.join("\n"));
         }
     }
+    if args.edit_test {
+        println!("{}", app.edit_script.summary());
+        if !app.edit_script.failures.is_empty() {
+            anyhow::bail!("viewer edit test failed:\n{}", app.edit_script.failures.join("\n"));
+        }
+    }
     match validation {
         Some(gpu) => super::render_cmd::report_validation(&gpu),
         None => Ok(()),
@@ -206,22 +223,87 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
 }
 
 impl App {
-    /// A sphere brush (radius 2 voxels) at the voxel under the screen centre (see `window_event`).
+    /// A mouse button with the pointer captured: the brush at the voxel under the screen centre
+    /// (where the hidden, locked cursor is): left removes, right adds, middle paints, with the
+    /// Voxel edit tool's shape, size and colour.
     fn edit_voxels(&mut self, button: winit::event::MouseButton) {
-        use crate::voxel::chunk_store::Brush;
+        use crate::voxel::edit::BrushMode;
         use winit::event::MouseButton;
-        let Some(cam) = self.scene.active_camera() else { return };
-        let (eye, dir) = (cam.position, cam.forward().as_dvec3());
-        let Some(t) = self.running.as_mut().and_then(|r| r.renderer.terrain_mesh_mut()) else { return };
-        let Some((v, n)) = t.pick(eye, dir, 1024.0) else { return };
-        let at = |p: [i64; 3]| p.map(|c| c as f64 + 0.5);
-        let (centre, brush) = match button {
-            MouseButton::Left => (at(v), Brush::Remove),
-            MouseButton::Right => (at([v[0] + n[0] as i64, v[1] + n[1] as i64, v[2] + n[2] as i64]), Brush::Add(u32::from_le_bytes(crate::voxel::terrain::STONE))),
-            MouseButton::Middle => (at(v), Brush::Paint(u32::from_le_bytes([200, 40, 40, 255]))),
+        let mode = match button {
+            MouseButton::Left => BrushMode::Remove,
+            MouseButton::Right => BrushMode::Add,
+            MouseButton::Middle => BrushMode::Paint,
             _ => return,
         };
-        t.edit_sphere(centre, 2.0, brush);
+        self.edit_at(glam::Vec2::ZERO, Some(mode));
+    }
+
+    /// The brush (`voxel_edit`, its mode replaced by `mode` when given) at the voxel under
+    /// screen position `ndc`: the active camera's ray through it (`voxel::edit::pick_cursor`,
+    /// the ray of mesh picking) meets the meshed world's stored chunks. Returns the chunks
+    /// sent to re-mesh (None: nothing to edit or nothing under the cursor).
+    fn edit_at(&mut self, ndc: glam::Vec2, mode: Option<crate::voxel::edit::BrushMode>) -> Option<Vec<[i32; 3]>> {
+        let cam = self.scene.active_camera()?.clone();
+        let r = self.running.as_mut()?;
+        let s = r.window.inner_size();
+        let aspect = s.width.max(1) as f32 / s.height.max(1) as f32;
+        let Some(t) = r.renderer.terrain_mesh_mut() else {
+            self.status.push("voxel edit: nothing to edit (open a meshed world: voxen view terrain --mode meshed)".into());
+            return None;
+        };
+        let mut b = self.voxel_edit.brush;
+        if let Some(m) = mode {
+            b.mode = m;
+        }
+        let Some(pick) = t.pick_cursor(&cam, aspect, ndc, MAX_PICK_VOXELS) else {
+            self.status.push(format!("voxel edit: no voxel under the cursor within {MAX_PICK_VOXELS} voxels"));
+            return None;
+        };
+        let touched = t.edit(b.shape, b.centre(&pick), b.size(), b.brush());
+        log::info!("voxel edit: {:?} {:?} of {} at {:?} (face {:?}): {} chunks re-mesh", b.mode, b.shape, b.size, pick.voxel, pick.normal, touched.len());
+        Some(touched)
+    }
+
+    /// Undo / redo / save / load of the meshed world (the Voxel edit tool, Ctrl+Z / Ctrl+Y).
+    fn world_action(&mut self, a: &UiAction) {
+        use crate::voxel::io::vox_world;
+        let Some(t) = self.running.as_mut().and_then(|r| r.renderer.terrain_mesh_mut()) else {
+            self.status.push("voxel edit: nothing to edit (open a meshed world: voxen view terrain --mode meshed)".into());
+            return;
+        };
+        match a {
+            UiAction::UndoVoxelEdit => {
+                t.undo();
+            }
+            UiAction::RedoVoxelEdit => {
+                t.redo();
+            }
+            UiAction::SaveVox(p) => match vox_world::save_world(p, &t.store) {
+                Ok(report) => self.status.push(format!("saved {}: {report}", p.display())),
+                Err(e) => self.status.push(format!("error: save .vox: {e}")),
+            },
+            UiAction::LoadVox(p) => match vox_world::load_world(p) {
+                Ok(world) => {
+                    let (edits, outside) = world.changes(&t.store);
+                    let (n, touched) = t.edit_voxels(edits);
+                    let mut msg = format!("loaded {}: {n} voxels changed in {} chunks (undo restores them)", p.display(), touched.len());
+                    if outside > 0 {
+                        msg.push_str(&format!("; {outside} voxels lie outside the loaded chunks and were not applied"));
+                    }
+                    self.status.push(msg);
+                }
+                Err(e) => self.status.push(format!("error: load .vox: {e}")),
+            },
+            _ => {}
+        }
+    }
+
+    /// What the Voxel edit tool shows of the meshed world this frame.
+    fn sync_voxel_edit(&mut self) {
+        let t = self.running.as_ref().and_then(|r| r.renderer.terrain_mesh());
+        let e = &mut self.voxel_edit;
+        (e.edits, e.redos) = t.map(|t| t.history_depth()).unwrap_or((0, 0));
+        e.world = t.map(|t| format!("the meshed terrain ({} chunks loaded)", t.store.len()));
     }
 
     fn init(&mut self, el: &ActiveEventLoop) -> anyhow::Result<()> {
@@ -387,6 +469,10 @@ impl App {
                         r.renderer.capture_graph(on);
                     }
                 }
+                UiAction::EditVoxels { ndc } => {
+                    self.edit_at(glam::Vec2::from(ndc), None);
+                }
+                a @ (UiAction::UndoVoxelEdit | UiAction::RedoVoxelEdit | UiAction::SaveVox(_) | UiAction::LoadVox(_)) => self.world_action(&a),
                 UiAction::Revoxelize => {
                     if let Some(r) = self.running.as_mut() {
                         r.renderer.request_revoxelize();
@@ -446,6 +532,8 @@ impl App {
         self.handle_actions(el);
         self.resize_script(el);
         self.soak_script(el);
+        self.edit_test_script(el);
+        self.sync_voxel_edit();
         let Some(r) = self.running.as_mut() else { return Ok(()) };
         if r.driver.is_minimised() {
             self.counters.skipped += 1;
@@ -473,6 +561,8 @@ impl App {
         for shot in r.driver.take_readbacks() {
             if let Some((_, path)) = r.screenshot.take_if(|s| s.0 == shot.frame) {
                 save_screenshot(&shot.image, &path, &mut self.status);
+            } else {
+                self.edit_script.readback_arrived(shot);
             }
         }
         let frame = f.number;
@@ -498,7 +588,7 @@ impl App {
         let graph_capture = r.renderer.capturing_graph();
         let graph = r.renderer.last_graph();
         {
-            let Self { settings, scene, scene_path, status, actions, tools, scene_generation, .. } = self;
+            let Self { settings, scene, scene_path, status, actions, tools, scene_generation, voxel_edit, .. } = self;
             let scene_generation = *scene_generation;
             r.ui.run(&r.window, frame, |ui| {
                 tools.show(
@@ -524,6 +614,7 @@ impl App {
                         actions,
                         graph,
                         graph_capture,
+                        voxel_edit,
                     },
                 )
             })?;
@@ -535,6 +626,10 @@ impl App {
         }
         if std::mem::take(&mut self.materials_dirty) {
             r.renderer.update_materials(&self.scene, &self.settings)?;
+        }
+        if std::mem::take(&mut self.edit_script.want_readback) {
+            r.driver.read_back(&mut f)?;
+            self.edit_script.waiting_for = Some(frame);
         }
         if std::mem::take(&mut self.want_screenshot) && r.screenshot.is_none() {
             r.driver.read_back(&mut f)?;
@@ -561,6 +656,9 @@ impl App {
         Ok(())
     }
 }
+
+/// How far (voxels) a brush stroke's pick reaches.
+const MAX_PICK_VOXELS: f32 = 1024.0;
 
 /// Starts the user's editor on `path` ($VISUAL, then $EDITOR, else xdg-open); the status line.
 fn open_in_editor(path: &std::path::Path) -> String {
@@ -619,23 +717,17 @@ impl ApplicationHandler for App {
                     }
                     Some(Command::Screenshot) => self.want_screenshot = true,
                     Some(Command::Quit) => el.exit(),
-                    Some(Command::Undo) => {
-                        if let Some(t) = self.running.as_mut().and_then(|r| r.renderer.terrain_mesh_mut()) {
-                            t.undo();
-                        }
-                    }
-                    Some(Command::Redo) => {
-                        if let Some(t) = self.running.as_mut().and_then(|r| r.renderer.terrain_mesh_mut()) {
-                            t.redo();
-                        }
-                    }
+                    Some(Command::Undo) => self.world_action(&UiAction::UndoVoxelEdit),
+                    Some(Command::Redo) => self.world_action(&UiAction::RedoVoxelEdit),
                     None => {}
                 }
             }
             // Voxel editing on the meshed terrain (`--mode meshed`), pointer captured: the brush
             // acts where the CPU DDA from the eye along the view direction (the centre of the
             // screen, where the captured cursor is) first meets a voxel. Left: remove, right:
-            // add stone in front of the hit face, middle: paint red; radius 2 voxels.
+            // add in front of the hit face, middle: paint; the Voxel edit tool's shape, size and
+            // colour. Uncaptured, a click on the view with the Voxel edit tool open edits at the
+            // cursor (`UiAction::EditVoxels`, from `ui::tools::voxel_edit::interact`).
             WindowEvent::MouseInput { state: ElementState::Pressed, button, .. } if self.captured && !consumed => self.edit_voxels(button),
             WindowEvent::RedrawRequested => {
                 if let Err(e) = self.frame(el) {

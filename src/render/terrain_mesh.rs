@@ -15,11 +15,10 @@ use crate::gpu_types::TerrainChunkGpu;
 use crate::graph::{Graph, Handle, ImportedBuffer, PassId};
 use crate::scene::TerrainSource;
 use crate::voxel::chunk_store::{generate_masked, Brush, ChunkStore, VoxelChange};
+use crate::voxel::edit::{BrushShape, History, VoxelPick};
 use crate::voxel::mesh::binary::{binary_quads, MaskedChunk, QuadOptions};
 use crate::voxel::mesh::greedy::Quad;
 use crate::voxel::mesh::packed::{pack_chunk, Palette};
-use crate::voxel::dda::{raycast, Ray};
-use crate::voxel::storage::{Voxel, VoxelRead};
 use crate::voxel::terrain::TerrainGenerator;
 use crate::vk::{raw as vk, Access, Buffer, GfxError, GfxResult, Gpu, MemoryLocation, PassKind, FRAMES_IN_FLIGHT};
 use crossbeam_channel::{unbounded, Receiver, Sender};
@@ -108,8 +107,9 @@ pub struct TerrainMesh {
     staging_bytes: u64,
     plan: Option<MeshPlan>,
     pub stats: MeshStats,
-    undo: Vec<Vec<VoxelChange>>,
-    redo: Vec<Vec<VoxelChange>>,
+    history: History,
+    /// The chunks the last edit, undo, redo or load sent to re-mesh.
+    last_touched: Vec<Key>,
 }
 
 impl TerrainMesh {
@@ -180,8 +180,8 @@ impl TerrainMesh {
             staging_bytes,
             plan: None,
             stats: MeshStats::default(),
-            undo: Vec::new(),
-            redo: Vec::new(),
+            history: History::default(),
+            last_touched: Vec::new(),
         };
         me.request(eye);
         Ok(me)
@@ -207,57 +207,72 @@ impl TerrainMesh {
         }
     }
 
-    /// A sphere brush at `center` (terrain voxels) of `radius` voxels: only the chunks whose
-    /// faces change (owners and neighbours holding the voxels in their ring) are re-meshed, on
-    /// the workers, from their stored masks, and replace their quads when done (within the
-    /// upload budget). The edit goes on the undo stack (the redo stack is cleared). Returns the
+    /// A brush of `shape` and `size` voxels at `center` (terrain voxels): only the chunks whose
+    /// mesh changes (owners, and neighbours whose ring occupancy changed) are re-meshed, on the
+    /// workers, from their stored masks, and replace their quads when done (within the upload
+    /// budget). The edit goes on the undo stack (the redo stack is cleared). Returns the
     /// touched chunks.
-    pub fn edit_sphere(&mut self, center: [f64; 3], radius: f64, brush: Brush) -> Vec<Key> {
-        let (changes, touched) = self.store.apply_sphere(center, radius, brush);
-        if !changes.is_empty() {
-            self.undo.push(changes);
-            self.redo.clear();
-        }
+    pub fn edit(&mut self, shape: BrushShape, center: [f64; 3], size: f64, brush: Brush) -> Vec<Key> {
+        let (changes, touched) = self.store.apply_brush(shape, center, size, brush);
+        self.history.record(changes);
         self.remesh(&touched);
         touched
     }
 
+    /// Applies `edits` (world voxel, key) as one undoable edit (a loaded `.vox` world);
+    /// returns the voxels changed and the chunks touched.
+    pub fn edit_voxels(&mut self, edits: impl IntoIterator<Item = ([i64; 3], u32)>) -> (usize, Vec<Key>) {
+        let changes: Vec<VoxelChange> = edits.into_iter().filter_map(|(p, new)| {
+            let old = self.store.voxel(p);
+            let (k, _) = self.store.locate(p);
+            (old != new && self.store.get(k).is_some()).then_some((p, old, new))
+        }).collect();
+        // a voxel listed twice: the last write wins, undo restores the first old value
+        let touched = self.store.apply(changes.iter().map(|&(p, _, new)| (p, new)));
+        let n = changes.len();
+        self.history.record(changes);
+        self.remesh(&touched);
+        (n, touched)
+    }
+
     /// Undoes the last edit (false when there is none); the touched chunks re-mesh.
     pub fn undo(&mut self) -> bool {
-        let Some(changes) = self.undo.pop() else { return false };
-        let touched = self.store.apply(changes.iter().rev().map(|&(p, old, _)| (p, old)));
+        let Some(touched) = self.history.undo(&mut self.store) else { return false };
         self.remesh(&touched);
-        self.redo.push(changes);
         true
     }
 
     /// Redoes the last undone edit (false when there is none).
     pub fn redo(&mut self) -> bool {
-        let Some(changes) = self.redo.pop() else { return false };
-        let touched = self.store.apply(changes.iter().map(|&(p, _, new)| (p, new)));
+        let Some(touched) = self.history.redo(&mut self.store) else { return false };
         self.remesh(&touched);
-        self.undo.push(changes);
         true
     }
 
-    /// The first solid voxel along a world-space ray from `eye` (CPU DDA, `voxel::dda::raycast`,
-    /// over the stored chunks of the window) and the outward normal of the face it enters
-    /// through (terrain voxels, z up): where a brush under the cursor acts.
-    pub fn pick(&self, eye: DVec3, dir: DVec3, max_voxels: f32) -> Option<([i64; 3], [i32; 3])> {
-        let cs = self.source.chunk_size() as i64;
-        let lo = self.window.map(|c| c as i64 * cs);
-        let o = self.source.terrain_point(eye) - DVec3::new(lo[0] as f64, lo[1] as f64, lo[2] as f64);
-        let d = DVec3::new(dir.x, -dir.z, dir.y).normalize_or_zero();
-        // the window in chunks along terrain x, y (horizontal) and z (up)
-        let dims = [self.source.window[0], self.source.window[2], self.source.window[1]].map(|w| w * cs as u32);
-        let view = WindowVoxels { store: &self.store, lo, dims };
-        let ray = Ray { origin: [o.x as f32, o.y as f32, o.z as f32], dir: [d.x as f32, d.y as f32, d.z as f32] };
-        let hit = raycast(&view, &ray, 0.0, max_voxels)?;
-        Some((std::array::from_fn(|a| lo[a] + hit.voxel[a] as i64), hit.normal))
+    /// Edits that can be undone and redone.
+    pub fn history_depth(&self) -> (usize, usize) {
+        (self.history.edits(), self.history.redos())
+    }
+
+    /// The first solid voxel along a world-space ray from `eye` over the stored chunks of the
+    /// window (`voxel::edit::pick_ray`) and the face it enters through: where a brush acts.
+    pub fn pick(&self, eye: DVec3, dir: DVec3, max_voxels: f32) -> Option<VoxelPick> {
+        crate::voxel::edit::pick_ray(&self.store, &self.source, self.window, eye, dir, max_voxels)
+    }
+
+    /// The voxel under screen position `ndc` of `camera` at `aspect` (`voxel::edit::pick_cursor`).
+    pub fn pick_cursor(&self, camera: &crate::scene::Camera, aspect: f32, ndc: glam::Vec2, max_voxels: f32) -> Option<VoxelPick> {
+        crate::voxel::edit::pick_cursor(camera, aspect, ndc, &self.store, &self.source, self.window, max_voxels)
+    }
+
+    /// The chunks the last edit, undo, redo or `.vox` load sent to re-mesh.
+    pub fn last_edit_touched(&self) -> &[Key] {
+        &self.last_touched
     }
 
     /// Re-meshes `touched` on the workers (copies of their stored masked chunks).
     fn remesh(&mut self, touched: &[Key]) {
+        self.last_touched = touched.to_vec();
         for &k in touched {
             if let Some(c) = self.store.get(k).cloned() {
                 if self.send(k, Some(c)) {
@@ -372,7 +387,15 @@ impl TerrainMesh {
             }
             table_writes.push((self.layout.slot(k), e));
             self.resident.insert(k, Resident { first, len: n });
-            self.store.insert(k, m.chunk);
+            // A re-mesh job meshed a copy of the stored chunk, which stays authoritative (later
+            // edits may have changed it since); a generated chunk joins the store, its ring
+            // brought up to date with neighbours edited while it was not loaded (then it
+            // re-meshes: its quads came from the generator's ring).
+            if self.store.get(k).is_none() && self.store.insert_synced(k, m.chunk) {
+                if let Some(c) = self.store.get(k).cloned() {
+                    self.send(k, Some(c));
+                }
+            }
             bytes += n * 8;
             self.stats.chunks_uploaded += 1;
             self.stats.quads_uploaded += n;
@@ -470,26 +493,6 @@ impl Drop for TerrainMesh {
         for w in self.workers.drain(..) {
             let _ = w.join();
         }
-    }
-}
-
-/// The window's stored voxels as a grid for the DDA (`lo`: its first voxel).
-struct WindowVoxels<'a> {
-    store: &'a ChunkStore,
-    lo: [i64; 3],
-    dims: [u32; 3],
-}
-
-impl VoxelRead for WindowVoxels<'_> {
-    fn dims(&self) -> [u32; 3] {
-        self.dims
-    }
-    fn get(&self, p: [u32; 3]) -> Option<Voxel> {
-        let k = self.store.voxel(std::array::from_fn(|a| self.lo[a] + p[a] as i64));
-        (k != 0).then(|| Voxel::from_rgba(k.to_le_bytes()))
-    }
-    fn memory_bytes(&self) -> usize {
-        std::mem::size_of::<Self>()
     }
 }
 

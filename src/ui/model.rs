@@ -32,6 +32,14 @@ pub enum UiAction {
     /// The HDR & Color tool loaded a LUT strip (`texels`: the decoded 16^3 LUT of `path`); the
     /// viewer uploads it in place of the current one.
     LoadLut { path: PathBuf, texels: crate::render::post_assets::LutTexels },
+    /// The Voxel edit tool: a click on the view at `ndc` (Vulkan NDC, y down, -1..1) applies
+    /// the brush (`ToolModel::voxel_edit`) to the voxel picked there.
+    EditVoxels { ndc: [f32; 2] },
+    UndoVoxelEdit,
+    RedoVoxelEdit,
+    /// Save the edited world to / load it from a MagicaVoxel `.vox` (`voxel::io::vox_world`).
+    SaveVox(PathBuf),
+    LoadVox(PathBuf),
 }
 
 /// One frame's view of the engine for the tools.
@@ -60,4 +68,7 @@ pub struct ToolModel<'a> {
     /// The last executed frame graph (while `graph_capture` is on).
     pub graph: Option<&'a crate::graph::GraphReport>,
     pub graph_capture: bool,
+    /// The Voxel edit tool's brush and file path, and what the viewer reports back (undo /
+    /// redo depths, the editable world).
+    pub voxel_edit: &'a mut crate::voxel::edit::EditorState,
 }

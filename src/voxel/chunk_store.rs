@@ -8,6 +8,7 @@
 use std::collections::HashMap;
 
 use super::mesh::binary::{MaskedChunk, CHUNK};
+use super::edit::BrushShape;
 use super::terrain::TerrainGenerator;
 
 pub type ChunkKey = [i32; 3];
@@ -68,45 +69,129 @@ impl ChunkStore {
     }
     /// Sets world voxel `p` to `key` (0 clears) in its chunk and in the padding ring of every
     /// loaded neighbour that holds it (up to 7: faces, edges, corners). Returns the chunks whose
-    /// faces may have changed (the owner first), empty when the owner is not loaded.
+    /// mesh may have changed (the owner first), empty when the owner is not loaded: the owner
+    /// when its key changed, a neighbour only when the voxel's *occupancy* changed (a mesh
+    /// reads its ring's occupancy, never its colours, so painting a border voxel re-meshes
+    /// the owner alone; the neighbours' ring keys are still updated).
     pub fn set_voxel(&mut self, p: [i64; 3], key: u32) -> Vec<ChunkKey> {
-        let (k, l) = self.locate(p);
-        if !self.chunks.contains_key(&k) {
-            return Vec::new();
-        }
-        let s = self.size;
         let mut touched = Vec::new();
+        self.set_voxel_into(p, key, &mut touched);
+        touched
+    }
+
+    /// [`ChunkStore::set_voxel`] adding the touched chunks to `touched` (each once).
+    fn set_voxel_into(&mut self, p: [i64; 3], key: u32, touched: &mut Vec<ChunkKey>) {
+        let (k, l) = self.locate(p);
+        let Some(owner) = self.chunks.get_mut(&k) else { return };
+        let s = self.size;
+        let before = owner.get(l.map(|v| v + 1));
+        if before == key {
+            return;
+        }
+        owner.set(l.map(|v| v + 1), key);
+        let mut add = |n: ChunkKey| {
+            if !touched.contains(&n) {
+                touched.push(n);
+            }
+        };
+        add(k);
+        let occupancy = (before == 0) != (key == 0);
         // Along each axis: the owner (offset 0) and, on a border voxel, the neighbour whose
         // ring holds it (padded coordinate 0 or s + 1 there).
-        let opts = |a: usize| -> Vec<(i32, u32)> {
-            let mut v = vec![(0, l[a] + 1)];
+        let opts = |a: usize| -> ([(i32, u32); 3], usize) {
+            let mut v = [(0, l[a] + 1), (0, 0), (0, 0)];
+            let mut n = 1;
             if l[a] == 0 {
-                v.push((-1, s + 1));
+                v[n] = (-1, s + 1);
+                n += 1;
             }
             if l[a] == s - 1 {
-                v.push((1, 0));
+                v[n] = (1, 0);
+                n += 1;
             }
-            v
+            (v, n)
         };
-        let (ox, oy, oz) = (opts(0), opts(1), opts(2));
-        for &(dz, pz) in &oz {
-            for &(dy, py) in &oy {
-                for &(dx, px) in &ox {
+        let ((ox, nx), (oy, ny), (oz, nz)) = (opts(0), opts(1), opts(2));
+        for &(dz, pz) in &oz[..nz] {
+            for &(dy, py) in &oy[..ny] {
+                for &(dx, px) in &ox[..nx] {
+                    if (dx, dy, dz) == (0, 0, 0) {
+                        continue;
+                    }
                     let n = [k[0] + dx, k[1] + dy, k[2] + dz];
                     if let Some(c) = self.chunks.get_mut(&n) {
-                        let before = c.get([px, py, pz]);
-                        if before != key && c.set([px, py, pz], key) {
-                            touched.push(n);
+                        c.set([px, py, pz], key);
+                        if occupancy {
+                            add(n);
                         }
                     }
                 }
             }
         }
-        touched
+    }
+
+    /// Inserts a freshly generated chunk whose ring may be stale: voxels of loaded neighbours
+    /// edited while `k` was not loaded are copied into its ring. Returns whether the ring's
+    /// occupancy changed (then its mesh, made from the generator's ring, must be redone).
+    pub fn insert_synced(&mut self, k: ChunkKey, mut c: MaskedChunk) -> bool {
+        let s = self.size as i64;
+        let mut changed = false;
+        let base = k.map(|v| v as i64 * s);
+        for z in 0..s + 2 {
+            for y in 0..s + 2 {
+                for x in 0..s + 2 {
+                    let q = [x, y, z];
+                    if q.iter().all(|&v| v >= 1 && v <= s) {
+                        continue; // interior
+                    }
+                    let p: [i64; 3] = std::array::from_fn(|a| base[a] + q[a] - 1);
+                    let (nk, l) = self.locate(p);
+                    let Some(n) = self.chunks.get(&nk) else { continue };
+                    let key = n.get(l.map(|v| v + 1));
+                    let pad = q.map(|v| v as u32);
+                    let old = c.get(pad);
+                    if old != key {
+                        changed |= (old == 0) != (key == 0);
+                        c.set(pad, key);
+                    }
+                }
+            }
+        }
+        self.chunks.insert(k, c);
+        changed
+    }
+
+    /// The world voxel box (min, max exclusive) of chunk `k`.
+    pub fn chunk_box(&self, k: ChunkKey) -> ([i64; 3], [i64; 3]) {
+        let s = self.size as i64;
+        (k.map(|v| v as i64 * s), k.map(|v| (v as i64 + 1) * s))
+    }
+
+    /// Every solid voxel of the loaded chunks (world position, key), chunk by chunk in key order.
+    pub fn solid_voxels(&self) -> Vec<([i64; 3], u32)> {
+        let mut keys: Vec<ChunkKey> = self.chunks.keys().copied().collect();
+        keys.sort();
+        let s = self.size;
+        let mut out = Vec::new();
+        for k in keys {
+            let c = &self.chunks[&k];
+            let (lo, _) = self.chunk_box(k);
+            for z in 0..s {
+                for y in 0..s {
+                    for x in 0..s {
+                        let key = c.get([x + 1, y + 1, z + 1]);
+                        if key != 0 {
+                            out.push(([lo[0] + x as i64, lo[1] + y as i64, lo[2] + z as i64], key));
+                        }
+                    }
+                }
+            }
+        }
+        out
     }
 }
 
-/// What a sphere brush does to the voxels it covers.
+/// What a brush does to the voxels it covers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Brush {
     /// Fill with this key.
@@ -121,11 +206,16 @@ pub enum Brush {
 pub type VoxelChange = ([i64; 3], u32, u32);
 
 impl ChunkStore {
-    /// Applies `brush` to every voxel whose centre lies within `radius` of `center` (world
-    /// voxel coordinates, voxel centres at +0.5) in loaded chunks. Returns the changes (for
-    /// undo) and the chunks whose faces changed, each once.
-    pub fn apply_sphere(&mut self, center: [f64; 3], radius: f64, brush: Brush) -> (Vec<VoxelChange>, Vec<ChunkKey>) {
-        let r = radius.max(0.0);
+    /// Applies `brush` to every voxel of `shape` of `size` voxels at `center` (world voxel
+    /// coordinates; voxel centres at +0.5: a voxel is covered when its centre lies within
+    /// `size` of `center`, Euclidean for a sphere, per axis for a box) in loaded chunks.
+    /// Returns the changes (for undo, in a deterministic z, y, x order) and the chunks whose
+    /// mesh changed, each once (see [`ChunkStore::set_voxel`]).
+    pub fn apply_brush(&mut self, shape: BrushShape, center: [f64; 3], size: f64, brush: Brush) -> (Vec<VoxelChange>, Vec<ChunkKey>) {
+        let r = if size.is_finite() { size.max(0.0) } else { 0.0 };
+        if !center.iter().all(|c| c.is_finite()) {
+            return (Vec::new(), Vec::new());
+        }
         let lo = center.map(|c| (c - r - 0.5).floor() as i64);
         let hi = center.map(|c| (c + r - 0.5).ceil() as i64);
         let mut changes = Vec::new();
@@ -133,15 +223,13 @@ impl ChunkStore {
             for y in lo[1]..=hi[1] {
                 for x in lo[0]..=hi[0] {
                     let d = [x as f64 + 0.5 - center[0], y as f64 + 0.5 - center[1], z as f64 + 0.5 - center[2]];
-                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > r * r {
+                    if !shape.contains(d, r) {
                         continue;
                     }
                     let p = [x, y, z];
-                    let (k, _) = self.locate(p);
-                    if !self.chunks.contains_key(&k) {
-                        continue;
-                    }
-                    let old = self.voxel(p);
+                    let (k, l) = self.locate(p);
+                    let Some(c) = self.chunks.get(&k) else { continue };
+                    let old = c.get(l.map(|v| v + 1));
                     let new = match brush {
                         Brush::Add(key) => key,
                         Brush::Remove => 0,
@@ -158,15 +246,22 @@ impl ChunkStore {
         (changes, touched)
     }
 
+    /// [`ChunkStore::apply_brush`] with a sphere of `radius`.
+    pub fn apply_sphere(&mut self, center: [f64; 3], radius: f64, brush: Brush) -> (Vec<VoxelChange>, Vec<ChunkKey>) {
+        self.apply_brush(BrushShape::Sphere, center, radius, brush)
+    }
+
+    /// [`ChunkStore::apply_brush`] with an axis-aligned box of half-extent `half` (a box of
+    /// `2 half + 1` voxels per side around a voxel centre).
+    pub fn apply_box(&mut self, center: [f64; 3], half: f64, brush: Brush) -> (Vec<VoxelChange>, Vec<ChunkKey>) {
+        self.apply_brush(BrushShape::Box, center, half, brush)
+    }
+
     /// Sets every `(position, key)`; returns the chunks whose faces changed, each once.
     pub fn apply(&mut self, edits: impl IntoIterator<Item = ([i64; 3], u32)>) -> Vec<ChunkKey> {
         let mut touched: Vec<ChunkKey> = Vec::new();
         for (p, key) in edits {
-            for k in self.set_voxel(p, key) {
-                if !touched.contains(&k) {
-                    touched.push(k);
-                }
-            }
+            self.set_voxel_into(p, key, &mut touched);
         }
         touched
     }

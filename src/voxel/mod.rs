@@ -9,6 +9,7 @@ pub mod chunk_store;
 pub mod chunks;
 pub mod cli;
 pub mod dda;
+pub mod edit;
 pub mod grid;
 pub mod input;
 pub mod io;

@@ -18,9 +18,12 @@ mod scene;
 mod shaders;
 mod shadow_map;
 mod textures;
+mod voxel_edit;
 mod voxelizer;
 mod volume;
 mod xray;
+
+pub use voxel_edit::NAME as VOXEL_EDIT;
 
 /// One developer tool.
 pub trait Tool {
@@ -78,6 +81,7 @@ impl Default for ToolBox {
             Box::new(scene::SceneTool::default()),
             Box::new(shaders::Shaders),
             Box::new(voxelizer::Voxelizer),
+            Box::new(voxel_edit::VoxelEdit),
             Box::new(volume::Volume::default()),
             Box::new(graph::RenderGraph),
         ];
@@ -132,7 +136,11 @@ impl ToolBox {
                 busy |= super::light_helpers::interact(&ctx, &camera, m.scene, l, &mut self.light_gizmo);
             }
         }
-        // A click on the 3D view picks a node; the selection is the Scene tool's.
+        // With the Voxel edit tool open, a click on the 3D view is a brush stroke.
+        if self.is_open(VOXEL_EDIT) {
+            busy |= voxel_edit::interact(&ctx, m);
+        }
+        // Otherwise it picks a node; the selection is the Scene tool's.
         let mut selected = self.selected_node();
         if super::viewport::interact(&ctx, m, &mut selected, &mut self.gizmo, busy) {
             for w in &mut self.windows {

@@ -7,6 +7,7 @@ pub mod ply;
 pub mod raw;
 pub mod slices;
 pub mod vox;
+pub mod vox_world;
 
 use std::path::{Path, PathBuf};
 
