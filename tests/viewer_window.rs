@@ -300,3 +300,29 @@ fn viewer_edits_voxels_undoes_and_round_trips_a_vox_validation_clean() {
     let world = voxen::voxel::io::vox_world::load_world(&dir.join("edit-test.vox")).expect("the saved world loads");
     assert!(world.regions.len() >= 1 && !world.voxels.is_empty());
 }
+
+/// The same scripted edit on a MagicaVoxel model opened as a meshed world
+/// (`voxen view model.vox --mode meshed`): the stroke lands on the model, undo and the `.vox`
+/// round trip restore the frame; a `.vox` that does not load is bad input (exit 2, file named).
+#[test]
+fn viewer_edits_a_vox_model_opened_as_a_meshed_world() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let Some(assets) = common::assets() else { return };
+    let model = assets.join("vox/ephtracy_voxel-model/vox/monument/monu0.vox");
+    let dir = common::temp_dir("viewer_edit_vox");
+    let out = viewer_output(&["view", model.to_str().unwrap(), "--mode", "meshed", "--size", "320x180", "--edit-test", "--validate"], &dir);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
+    let summary = stdout.lines().find(|l| l.starts_with("edit test:")).unwrap_or_else(|| panic!("no summary:\n{stdout}"));
+    eprintln!("{summary}");
+    assert!(summary.contains("12 steps") && summary.ends_with(", 0 failures"), "{summary}");
+    let bad = dir.join("not-a-model.vox");
+    std::fs::write(&bad, b"VOX junk").unwrap();
+    let out = viewer_output(&["view", bad.to_str().unwrap(), "--mode", "meshed", "--exit-after", "5"], &dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("not-a-model.vox"), "{stderr}");
+}

@@ -299,3 +299,68 @@ fn window_shift_replaces_chunks_and_no_multi_draw_indirect_renders_the_same() {
     common::golden::assert_identical("terrain_mesh_no_multi_draw", &single, &fresh);
     common::assert_clean(&masked);
 }
+
+/// A `.vox` file as a fixed meshed world (`voxen view model.vox --mode meshed`,
+/// `scene::terrain_source::vox_world_scene`): the store holds exactly the file's voxels, the
+/// window (the models' chunks plus a margin of air) does not move, the quads cover every exposed
+/// face; an edit re-meshes only its touched chunks, and saving the edited world and loading the
+/// file gives back exactly the edited voxels.
+#[test]
+fn a_vox_file_becomes_a_fixed_meshed_world_that_edits_and_saves() {
+    let Some(gpu) = common::gpu() else { return };
+    use voxen::voxel::io::vox_world::{load_world, save_world};
+    let dir = common::temp_dir("vox_meshed_world");
+    // A 48x32x32 piece of generated terrain (chunks of 16) with negative x, saved as .vox.
+    let gen = voxen::voxel::terrain::TerrainGenerator::new(TerrainParams { chunk_size: 16, base_height: 14.0, amplitude: 6.0, ..Default::default() });
+    let mut st = voxen::voxel::chunk_store::ChunkStore::new(16).unwrap();
+    for z in 0..2 {
+        for y in 0..2 {
+            for x in -1..2 {
+                st.insert([x, y, z], voxen::voxel::chunk_store::generate_masked(&gen, [x, y, z]).unwrap());
+            }
+        }
+    }
+    let file = dir.join("piece.vox");
+    save_world(&file, &st).expect("save");
+    let scene = voxen::scene::terrain_source::vox_world_scene(&file).expect("a meshed world");
+    let src = scene.terrain.clone().expect("terrain");
+    assert!(src.meshed && src.world.is_some());
+    let s = RenderSettings::default();
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    until_complete(&mut h, &scene, &s);
+    let t = h.renderer.terrain_mesh().expect("meshed");
+    assert_eq!(t.window(), src.world.as_ref().unwrap().min, "the fixed window");
+    // (solid_voxels lists chunk by chunk: sorted, since the chunk sides differ, 16 vs 32)
+    let sorted = |mut v: Vec<([i64; 3], u32)>| {
+        v.sort();
+        v
+    };
+    let (got, want) = (sorted(t.store.solid_voxels()), sorted(st.solid_voxels()));
+    assert!(got == want, "the store holds exactly the file's voxels: {} vs {} solid", got.len(), want.len());
+    let chunks = t.source.window_chunks(t.window()).len();
+    assert_eq!(check_cover(&h), chunks);
+    // Flying away does not move the window.
+    let mut far = scene.clone();
+    far.cameras[0].position += DVec3::new(40.0, 0.0, 40.0);
+    h.render(&far, &s, 3).expect("render");
+    assert_eq!(h.renderer.terrain_mesh().unwrap().window(), src.world.as_ref().unwrap().min);
+    // Edit, save, load: the edited voxels.
+    let t = h.renderer.terrain_mesh_mut().expect("meshed");
+    let before = t.stats.chunks_meshed;
+    let top = (0..64).rev().find(|&z| t.store.voxel([0, 16, z]) != 0).expect("ground at (0, 16)");
+    let touched = t.edit(BrushShape::Box, [0.5, 16.5, top as f64 + 0.5], 3.0, Brush::Remove);
+    assert!(touched.len() >= 2, "the box crosses x = 0: {touched:?}");
+    until_complete(&mut h, &scene, &s);
+    let t = h.renderer.terrain_mesh().expect("meshed");
+    assert_eq!(t.stats.chunks_meshed - before, touched.len() as u64);
+    assert_eq!(check_cover(&h), chunks);
+    let edited = dir.join("edited.vox");
+    save_world(&edited, &t.store).expect("save the edited world");
+    let back = load_world(&edited).expect("load").to_store(32).expect("store");
+    let back = sorted(back.solid_voxels());
+    assert!(back == sorted(t.store.solid_voxels()), "the saved edited world loads back exactly");
+    assert!(back != want && back.len() < want.len(), "the edit is in the file");
+    h.finish().expect("finish");
+    common::assert_clean(&gpu);
+}

@@ -18,7 +18,8 @@ pub enum TerrainMode {
 
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct TerrainArgs {
-    /// How the terrain is drawn (terrain scene only): meshed, raymarch (default), cubes.
+    /// How the terrain is drawn (terrain scene only): meshed, raymarch (default), cubes. `view
+    /// model.vox --mode meshed` opens a MagicaVoxel file as an editable meshed world.
     #[arg(long = "mode", value_enum)]
     pub mode: Option<TerrainMode>,
 }

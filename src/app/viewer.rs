@@ -153,6 +153,11 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         None => (demo_scene(), None, vec!["built-in demo scene".to_string()]),
         Some(p) if p.as_os_str() == "demo" => (demo_scene(), None, vec!["built-in demo scene".to_string()]),
         Some(p) if p.as_os_str() == "terrain" => (crate::scene::terrain_scene(), None, vec!["procedural terrain (chunks stream around the camera)".to_string()]),
+        // A `.vox` with `--mode meshed`: an editable meshed world (loaded here, not streamed).
+        Some(p) if args.terrain.mode == Some(super::terrain_args::TerrainMode::Meshed) && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("vox")) => {
+            let scene = crate::scene::terrain_source::vox_world_scene(p).map_err(|e| super::exit::BadInput(e.to_string()))?;
+            (scene, None, vec![format!("{} as a meshed, editable world", p.display())])
+        }
         Some(p) => (Scene::new("empty"), Some(loader.request(p.clone())), vec![format!("loading {}", p.display())]),
     };
     // `--mode` (terrain scene only: a file's scene is still loading and has no terrain here).
@@ -303,7 +308,7 @@ impl App {
         let t = self.running.as_ref().and_then(|r| r.renderer.terrain_mesh());
         let e = &mut self.voxel_edit;
         (e.edits, e.redos) = t.map(|t| t.history_depth()).unwrap_or((0, 0));
-        e.world = t.map(|t| format!("the meshed terrain ({} chunks loaded)", t.store.len()));
+        e.world = t.map(|t| format!("{} ({} chunks loaded)", if t.source.world.is_some() { "the meshed .vox world" } else { "the meshed terrain" }, t.store.len()));
     }
 
     fn init(&mut self, el: &ActiveEventLoop) -> anyhow::Result<()> {

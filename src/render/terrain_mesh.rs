@@ -139,13 +139,19 @@ impl TerrainMesh {
         let (jtx, jrx) = unbounded::<(Key, Option<MaskedChunk>, u64)>();
         let (rtx, rrx) = unbounded::<Meshed>();
         let gen = std::sync::Arc::new(TerrainGenerator::new(source.params.clone()));
+        // A fixed world (a `.vox`): its chunks, air elsewhere, instead of the generator.
+        let world = source.world.as_ref().map(|w| w.chunks.clone());
         let ao = false;
         let mut workers = Vec::new();
         for i in 0..source.threads.max(1) {
-            let (jrx, rtx, gen) = (jrx.clone(), rtx.clone(), gen.clone());
+            let (jrx, rtx, gen, world) = (jrx.clone(), rtx.clone(), gen.clone(), world.clone());
             let w = std::thread::Builder::new().name(format!("voxen-mesh-{i}")).spawn(move || {
                 while let Ok((key, given, seq)) = jrx.recv() {
-                    let Some(chunk) = given.or_else(|| generate_masked(&gen, key)) else { continue };
+                    let made = || match &world {
+                        Some(w) => w.get(&key).cloned().or_else(|| MaskedChunk::new([cs; 3])),
+                        None => generate_masked(&gen, key),
+                    };
+                    let Some(chunk) = given.or_else(made) else { continue };
                     let mut quads = Vec::new();
                     binary_quads(&chunk, QuadOptions { ao, merge: true }, &mut quads);
                     if rtx.send(Meshed { key, seq, chunk, quads }).is_err() {

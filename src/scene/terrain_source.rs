@@ -34,11 +34,34 @@ pub struct TerrainSource {
     /// Drawn as meshed chunks (`render::terrain_mesh`: packed quads, GPU culling, one
     /// multi-draw-indirect) instead of the streamed window volume (ray march or cubes).
     pub meshed: bool,
+    /// A fixed world (a `.vox` opened with `--mode meshed`) instead of the generator: meshed
+    /// only; its window never moves.
+    pub world: Option<FixedWorld>,
+}
+
+/// The chunks of a fixed voxel world (terrain coordinates, z up) and the lowest chunk of the
+/// window that holds them; window chunks it lacks are air.
+#[derive(Clone)]
+pub struct FixedWorld {
+    pub chunks: std::sync::Arc<std::collections::HashMap<[i32; 3], crate::voxel::mesh::binary::MaskedChunk>>,
+    pub min: [i32; 3],
+}
+
+impl PartialEq for FixedWorld {
+    fn eq(&self, o: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.chunks, &o.chunks) && self.min == o.min
+    }
+}
+
+impl std::fmt::Debug for FixedWorld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "FixedWorld {{ {} chunks from {:?} }}", self.chunks.len(), self.min)
+    }
 }
 
 impl Default for TerrainSource {
     fn default() -> Self {
-        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: 2, hysteresis: 1, meshed: false }
+        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: 2, hysteresis: 1, meshed: false, world: None }
     }
 }
 
@@ -88,6 +111,9 @@ impl TerrainSource {
     /// Lowest terrain chunk of the window around world point `eye` (the eye's chunk is the
     /// window's centre horizontally; vertically the window starts at `base_chunk`).
     pub fn window_min(&self, eye: DVec3) -> [i32; 3] {
+        if let Some(w) = &self.world {
+            return w.min;
+        }
         let t = self.terrain_point(eye) / self.chunk_size() as f64;
         let c = [t.x.floor(), t.y.floor()].map(|v| v.clamp(-1e9, 1e9) as i32);
         [c[0] - (self.window[0] / 2) as i32, c[1] - (self.window[2] / 2) as i32, self.base_chunk]
@@ -175,6 +201,53 @@ impl TerrainSource {
             rotation: glam::DMat3::IDENTITY,
         }
     }
+}
+
+/// A `.vox` file as a meshed, editable world (`voxen view model.vox --mode meshed`): its
+/// models placed at their file coordinates (`voxel::io::vox_world`) in chunks of 32, a window of
+/// those chunks plus one chunk of air around them (above, not below), voxels of 0.1 m, and a
+/// camera looking at the middle from above one corner.
+pub fn vox_world_scene(path: &std::path::Path) -> Result<super::Scene, crate::voxel::io::IoError> {
+    use crate::voxel::io::{vox_world, IoError};
+    const CHUNK: u32 = 32;
+    let world = vox_world::load_world(path)?;
+    let store = world.to_store(CHUNK).ok_or_else(|| IoError::other(path, "chunk size"))?;
+    let keys: Vec<[i32; 3]> = store.keys().copied().collect();
+    if keys.is_empty() {
+        return Err(IoError::other(path, "the file has no models"));
+    }
+    let lo: [i32; 3] = std::array::from_fn(|a| keys.iter().map(|k| k[a]).min().unwrap_or(0) - (a < 2) as i32);
+    let hi: [i32; 3] = std::array::from_fn(|a| keys.iter().map(|k| k[a]).max().unwrap_or(0) + 1);
+    let n = [0, 1, 2].map(|a| (hi[a] - lo[a] + 1) as u32);
+    let chunks = store.into_chunks();
+    let mut t = TerrainSource {
+        params: TerrainParams { chunk_size: CHUNK, ..Default::default() },
+        window: [n[0], n[2], n[1]],
+        base_chunk: lo[2],
+        voxel_size: 0.1,
+        meshed: true,
+        hysteresis: u32::MAX / 2,
+        world: Some(FixedWorld { chunks: std::sync::Arc::new(chunks), min: lo }),
+        ..Default::default()
+    };
+    t.budget_bytes = t.budget_bytes.max(1 << 20);
+    t.validate(u32::MAX).map_err(|e| IoError::other(path, e))?;
+    // Camera: the middle of the models' chunks, seen from above the low corner.
+    let klo: [f64; 3] = std::array::from_fn(|a| keys.iter().map(|k| k[a]).min().unwrap_or(0) as f64);
+    let khi: [f64; 3] = std::array::from_fn(|a| keys.iter().map(|k| k[a]).max().unwrap_or(0) as f64 + 1.0);
+    let cs = CHUNK as f64 * t.voxel_size;
+    let mid = [0, 1, 2].map(|a| (klo[a] + khi[a]) * 0.5 * cs);
+    let span = (0..3).map(|a| (khi[a] - klo[a]) * cs).fold(0.0, f64::max);
+    let to_world = |p: [f64; 3]| DVec3::new(p[0], p[2], -p[1]);
+    let target = to_world(mid);
+    let eye = to_world([mid[0] - span * 0.9, mid[1] - span * 0.9, mid[2] + span * 0.8]);
+    let mut s = super::Scene::new(path.file_stem().map(|n| n.to_string_lossy().to_string()).unwrap_or_else(|| "vox".into()));
+    let mut cam = super::Camera::look_at("main", eye, target, 60f32.to_radians());
+    cam.speed = (span as f32 * 0.3).max(2.0);
+    s.cameras.push(cam);
+    s.terrain = Some(t);
+    s.add_default_lighting_and_camera();
+    Ok(s)
 }
 
 /// The `terrain` scene: the default terrain source, a sun and a camera above the ground.

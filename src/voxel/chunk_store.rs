@@ -161,6 +161,11 @@ impl ChunkStore {
         changed
     }
 
+    /// The chunks, by key.
+    pub fn into_chunks(self) -> HashMap<ChunkKey, MaskedChunk> {
+        self.chunks
+    }
+
     /// The world voxel box (min, max exclusive) of chunk `k`.
     pub fn chunk_box(&self, k: ChunkKey) -> ([i64; 3], [i64; 3]) {
         let s = self.size as i64;

@@ -19,7 +19,8 @@ use winit::event_loop::ActiveEventLoop;
 const TIMEOUT: u64 = 3000;
 /// Frames drawn after the terrain completes before the frame is read back.
 const SETTLE: u64 = 3;
-/// Where the stroke goes (NDC, y down: a little right of and below the centre, on the ground).
+/// Where the stroke goes (NDC, y down: a little right of and below the centre, on the terrain's
+/// ground; other worlds take the first grid point with a voxel under it).
 const STROKE_NDC: [f32; 2] = [0.1, 0.3];
 /// The `.vox` file the test writes in the working folder.
 pub const FILE: &str = "edit-test.vox";
@@ -70,6 +71,18 @@ fn differing(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
 }
 
 impl App {
+    /// Where the stroke goes: `STROKE_NDC` if a voxel is under it, else the first point of a
+    /// 9x9 grid over the screen that has one.
+    fn stroke_position(&self) -> Option<[f32; 2]> {
+        let cam = self.scene.active_camera()?;
+        let r = self.running.as_ref()?;
+        let t = r.renderer.terrain_mesh()?;
+        let s = r.window.inner_size();
+        let aspect = s.width.max(1) as f32 / s.height.max(1) as f32;
+        let grid = (0..81).map(|i| [((i % 9) as f32 - 4.0) * 0.2, ((i / 9) as f32 - 4.0) * 0.2]);
+        std::iter::once(STROKE_NDC).chain(grid).find(|&n| t.pick_cursor(cam, aspect, glam::Vec2::from(n), super::MAX_PICK_VOXELS).is_some())
+    }
+
     pub(super) fn edit_test_script(&mut self, el: &ActiveEventLoop) {
         if !self.args.edit_test || self.edit_script.done {
             return;
@@ -85,6 +98,7 @@ impl App {
         };
         let (complete, meshed, (edits, redos)) = (t.complete(), t.stats.chunks_meshed, t.history_depth());
         let last_touched = t.last_edit_touched().len();
+        let stroke = if self.edit_script.step == 2 && self.edit_script.images.len() == 1 { self.stroke_position() } else { None };
         let s = &mut self.edit_script;
         if f > s.step_start + TIMEOUT {
             let step = s.step;
@@ -130,7 +144,17 @@ impl App {
                     s.meshed_before = meshed;
                     let b = &mut self.voxel_edit.brush;
                     (b.mode, b.shape, b.size) = (BrushMode::Remove, BrushShape::Box, 6);
-                    self.actions.push(UiAction::EditVoxels { ndc: STROKE_NDC });
+                    // The first screen position (the preferred one, then a grid) whose ray meets
+                    // a voxel: a world of any shape gets a stroke.
+                    match stroke {
+                        Some(ndc) => self.actions.push(UiAction::EditVoxels { ndc }),
+                        None => {
+                            s.fail("no voxel under any screen position".into());
+                            s.done = true;
+                            el.exit();
+                            return;
+                        }
+                    }
                 }
             }
             // B arrived: the frame changed and only the touched chunks re-meshed; undo.
