@@ -474,6 +474,9 @@ impl App {
                         r.renderer.capture_graph(on);
                     }
                 }
+                // With the pointer captured the click was already a stroke at the screen centre
+                // (`window_event`); egui still saw it at the stale cursor position.
+                UiAction::EditVoxels { .. } if self.captured => {}
                 UiAction::EditVoxels { ndc } => {
                     self.edit_at(glam::Vec2::from(ndc), None);
                 }
