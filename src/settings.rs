@@ -669,7 +669,7 @@ impl RenderSettings {
     /// | preset | shadow map | PCF | SSAO | bloom | FXAA |
     /// |---|---|---|---|---|---|
     /// | low | 1024 | 0 (1 tap) | off | off | off |
-    /// | medium | 2048 | 1 (3x3) | 8 samples, half res | 2 passes, quarter res | on |
+    /// | medium | 2048 | 1 (3x3) | 8 samples, full res | 2 passes, quarter res | on |
     /// | high | 2048 | 1 (3x3) | 8 samples, full res | 4 passes, half res | on |
     /// | ultra | 4096 | 1 (3x3) | 8 samples, full res | 6 passes, half res | on |
     ///
@@ -696,7 +696,9 @@ impl RenderSettings {
         let d = Self::default();
         let (shadow_res, pcf, ssao, bloom, fxaa) = match q {
             Quality::Low => (1024, 0, None, None, false),
-            Quality::Medium => (2048, 1, Some((8, true, 2)), Some((2, true)), true),
+            // Medium traces SSAO at full resolution: at half resolution Sponza's AO RMSE rose
+            // 0.083 -> 0.116 and FLIP 0.0157 -> 0.0187, putting medium behind low (no SSAO).
+            Quality::Medium => (2048, 1, Some((8, false, 2)), Some((2, true)), true),
             // High and ultra take 8 SSAO samples and ultra a 3x3 PCF kernel with a blur of 2:
             // against ray-traced AO and exact shadow visibility (`voxen bench quality`, demo
             // and Sponza at 320x180, docs/quality/quality.md), 16 and 32 samples gave a higher
