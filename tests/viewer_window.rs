@@ -326,3 +326,60 @@ fn viewer_edits_a_vox_model_opened_as_a_meshed_world() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("not-a-model.vox"), "{stderr}");
 }
+
+/// The developer UI in the viewer (`--ui-test`, `app::viewer::ui_script`): every tool window is
+/// opened and laid out by egui; two frames with nothing edited agree; quartering the first
+/// light's intensity and making the first material red (the writes the Lights and Materials
+/// tools make, with the Materials tool's `MaterialsChanged`) each change at least 1 % of the
+/// frame's pixels; validation stays clean. Every wait is on frame counts and read-backs.
+#[test]
+fn viewer_opens_every_tool_and_light_and_material_edits_change_the_frame() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = common::temp_dir("viewer_ui_test");
+    let out = viewer_output(&["view", "demo", "--size", "320x180", "--ui-test", "--validate"], &dir);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
+    let summary = stdout.lines().find(|l| l.starts_with("ui test:")).unwrap_or_else(|| panic!("no summary:\n{stdout}"));
+    eprintln!("{summary}");
+    let tools = voxen::ui::tools::ToolBox::default().names().len();
+    assert!(summary.contains(&format!("{tools} of {tools} tool windows drawn")), "{summary}");
+    assert!(summary.contains("11 steps") && summary.ends_with(", 0 failures"), "{summary}");
+    assert!(!stderr.contains("validation error"), "{stderr}");
+}
+
+/// `--screenshot-after N FILE` writes the window as shown, UI included, and quits: with the
+/// Profiler open the PNG has the window's size and shows the menu bar where the scene has sky
+/// (F12's capture is the scene without the UI); bad arguments are bad input (exit 2, flag named).
+#[test]
+fn screenshot_after_writes_the_window_with_the_ui() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = common::temp_dir("viewer_screenshot_after");
+    let shot = dir.join("ui.png");
+    let _ = std::fs::remove_file(&shot);
+    let layout = dir.join("layout.json");
+    std::fs::write(&layout, "{\"open\": [\"Profiler\"]}").unwrap();
+    let out = viewer_output(&["view", "demo", "--size", "640x360", "--ui-layout", layout.to_str().unwrap(), "--screenshot-after", "5", shot.to_str().unwrap()], &dir);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
+    assert!(stdout.contains("screenshot of frame 5 (640x360)"), "{stdout}");
+    let img = image::open(&shot).unwrap_or_else(|e| panic!("{}: {e}", shot.display())).to_rgba8();
+    assert_eq!(img.dimensions(), (640, 360));
+    // The menu bar (egui's dark panel) spans the top rows, right of the Profiler window; the
+    // scene there is sky (light blue).
+    let bar = img.get_pixel(630, 5);
+    assert!(bar[2] < 100 && bar[0] < 100, "the UI's menu bar expected at the top, got {bar:?}");
+    for (args, what) in [(vec!["x", "a.png"], "FRAMES 'x'"), (vec!["5", "a.jpg"], ".png"), (vec!["5", "no-such-dir/a.png"], "no-such-dir")] {
+        let mut all = vec!["view", "demo", "--screenshot-after"];
+        all.extend(args);
+        let out = viewer_output(&all, &dir);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains("--screenshot-after") && stderr.contains(what), "{stderr}");
+    }
+}

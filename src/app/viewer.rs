@@ -55,6 +55,20 @@ pub struct ViewArgs {
     /// each checked on the re-meshed chunks and the frame; exits non-zero if any check fails.
     #[arg(long = "edit-test")]
     pub edit_test: bool,
+    /// Scripted developer-UI test (`app::viewer::ui_script`): opens every tool window, then
+    /// edits the first light's intensity and the first material's base colour the way the
+    /// Lights and Materials tools do, and checks each edit changed the rendered frame; exits
+    /// non-zero if any check fails.
+    #[arg(long = "ui-test")]
+    pub ui_test: bool,
+    /// Once FRAMES frames are drawn, write the window as shown (scene and UI) to FILE (.png)
+    /// and quit (README screenshots, scripted runs).
+    #[arg(long = "screenshot-after", num_args = 2, value_names = ["FRAMES", "FILE"])]
+    pub screenshot_after: Option<Vec<String>>,
+    /// Select scene node N at start (the Scene tool's selection, with its gizmo in the view);
+    /// for scenes present at start (demo, terrain, a meshed .vox).
+    #[arg(long = "select-node", value_name = "N")]
+    pub select_node: Option<usize>,
     /// Compile and hot-reload the shaders from this directory (a copy of `shaders/`) instead of
     /// the built-in sources.
     #[arg(long = "shader-dir", value_name = "DIR")]
@@ -128,10 +142,36 @@ struct App {
     /// The Voxel edit tool's brush and path, and what it shows of the edited world.
     voxel_edit: crate::voxel::edit::EditorState,
     edit_script: edit_script::EditScript,
+    ui_script: ui_script::UiScript,
+    /// `--screenshot-after`: the frame count to take it at and the file; then whether it was
+    /// asked for.
+    scripted_shot: Option<(u64, PathBuf)>,
+    scripted_shot_taken: bool,
 }
 
 mod edit_script;
 mod soak;
+mod ui_script;
+
+/// `--screenshot-after FRAMES FILE`, checked before a window opens (bad input: exit 2).
+fn parse_screenshot_after(v: &Option<Vec<String>>) -> anyhow::Result<Option<(u64, PathBuf)>> {
+    let Some(v) = v else { return Ok(None) };
+    let bad = |why: String| super::exit::BadInput(format!("--screenshot-after: {why}"));
+    let [frames, file] = &v[..] else { return Err(bad("expects FRAMES FILE".into()).into()) };
+    let n: u64 = frames.parse().map_err(|_| bad(format!("FRAMES '{frames}' is not a whole number")))?;
+    if n == 0 {
+        return Err(bad("FRAMES must be at least 1".into()).into());
+    }
+    let path = PathBuf::from(file);
+    if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
+        return Err(bad(format!("{file}: the screenshot is written as PNG (name it .png)")).into());
+    }
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !dir.is_dir() {
+        return Err(bad(format!("{file}: folder {} does not exist", dir.display())).into());
+    }
+    Ok(Some((n, path)))
+}
 
 pub fn has_display() -> bool {
     std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some()
@@ -146,6 +186,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
     let mut settings = args.post.settings()?;
     args.volume.apply(&mut settings.voxel)?;
     let transfer = args.volume.transfer_function()?;
+    let scripted_shot = parse_screenshot_after(&args.screenshot_after)?;
     let event_loop = EventLoop::new().context("opening the display (is DISPLAY set?)")?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let loader = AssetLoader::new(2);
@@ -195,7 +236,16 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         scene_generation: 0,
         voxel_edit: Default::default(),
         edit_script: Default::default(),
+        ui_script: Default::default(),
+        scripted_shot,
+        scripted_shot_taken: false,
     };
+    if let Some(n) = args.select_node {
+        let count = app.scene.nodes.len();
+        if n >= count {
+            return Err(super::exit::BadInput(format!("--select-node {n}: the scene has {count} nodes at start (0..{count})")).into());
+        }
+    }
     event_loop.run_app(&mut app).context("event loop")?;
     if let (Some(r), Some(p)) = (&app.running, &app.layout_path) {
         if let Err(e) = crate::ui::layout::save(p, &r.ui.ctx, &app.tools) {
@@ -219,6 +269,12 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         println!("{}", app.edit_script.summary());
         if !app.edit_script.failures.is_empty() {
             anyhow::bail!("viewer edit test failed:\n{}", app.edit_script.failures.join("\n"));
+        }
+    }
+    if args.ui_test {
+        println!("{}", app.ui_script.summary());
+        if !app.ui_script.failures.is_empty() {
+            anyhow::bail!("viewer UI test failed:\n{}", app.ui_script.failures.join("\n"));
         }
     }
     match validation {
@@ -340,6 +396,11 @@ impl App {
                 // An explicit --ui-layout must be readable; the default one is only a convenience.
                 Err(e) if self.args.ui_layout.is_some() => return Err(crate::app::exit::BadInput(e.to_string()).into()),
                 Err(e) => self.status.push(format!("UI layout ignored: {e}")),
+            }
+        }
+        if let Some(n) = self.args.select_node {
+            for w in &mut self.tools.windows {
+                w.tool.select_node(Some(n));
             }
         }
         self.running = Some(Running { ui, renderer, driver, screenshot: None, gpu, window });
@@ -546,6 +607,7 @@ impl App {
         self.resize_script(el);
         self.soak_script(el);
         self.edit_test_script(el);
+        self.ui_test_script(el);
         self.sync_voxel_edit();
         let Some(r) = self.running.as_mut() else { return Ok(()) };
         if r.driver.is_minimised() {
@@ -573,7 +635,16 @@ impl App {
         }
         for shot in r.driver.take_readbacks() {
             if let Some((_, path)) = r.screenshot.take_if(|s| s.0 == shot.frame) {
-                save_screenshot(&shot.image, &path, &mut self.status);
+                if self.scripted_shot_taken {
+                    // `--screenshot-after`: written, then quit (a failed write is an error).
+                    shot.image.save(&path).with_context(|| format!("--screenshot-after: writing {}", path.display()))?;
+                    println!("viewer: screenshot of frame {} ({}x{}) written to {}", shot.frame, shot.image.width(), shot.image.height(), path.display());
+                    el.exit();
+                } else {
+                    save_screenshot(&shot.image, &path, &mut self.status);
+                }
+            } else if self.args.ui_test {
+                self.ui_script.readback_arrived(shot);
             } else {
                 self.edit_script.readback_arrived(shot);
             }
@@ -648,7 +719,16 @@ impl App {
             r.driver.read_back(&mut f)?;
             self.edit_script.waiting_for = Some(frame);
         }
-        if std::mem::take(&mut self.want_screenshot) && r.screenshot.is_none() {
+        if std::mem::take(&mut self.ui_script.want_readback) {
+            r.driver.read_back(&mut f)?;
+            self.ui_script.waiting_for = Some(frame);
+        }
+        let scripted = self.scripted_shot.as_ref().filter(|(n, _)| !self.scripted_shot_taken && self.counters.frames + 1 >= *n);
+        if let (Some((_, path)), None) = (scripted, &r.screenshot) {
+            r.driver.read_back_with_overlays(&mut f)?;
+            r.screenshot = Some((frame, path.clone()));
+            self.scripted_shot_taken = true;
+        } else if std::mem::take(&mut self.want_screenshot) && r.screenshot.is_none() {
             r.driver.read_back(&mut f)?;
             self.screenshots += 1;
             r.screenshot = Some((frame, PathBuf::from(format!("voxen-screenshot-{}.png", self.screenshots))));

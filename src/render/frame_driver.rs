@@ -55,6 +55,8 @@ pub struct Readback {
 
 struct PendingReadback {
     frame: u64,
+    /// Copy after the overlays (the window as the user sees it, UI included) instead of before.
+    overlays: bool,
     buffer: Buffer,
     extent: vk::Extent2D,
 }
@@ -171,20 +173,30 @@ impl FrameDriver {
         Ok(Begin::Frame(Frame { number: self.ring.frame, completed: prev, slot, image, read_back: false }))
     }
 
-    /// Copies `frame`'s final image (after the overlays) into a buffer; it comes back from
-    /// `take_readbacks` once the frame has finished.
+    /// Copies `frame`'s final image (before the overlays: the scene without the UI) into a
+    /// buffer; it comes back from `take_readbacks` once the frame has finished.
     pub fn read_back(&mut self, frame: &mut Frame) -> GfxResult<()> {
+        self.read_back_as(frame, false)
+    }
+
+    /// Like `read_back`, but copies the image after the overlays (the window with the UI).
+    pub fn read_back_with_overlays(&mut self, frame: &mut Frame) -> GfxResult<()> {
+        self.read_back_as(frame, true)
+    }
+
+    fn read_back_as(&mut self, frame: &mut Frame, overlays: bool) -> GfxResult<()> {
         if !frame.read_back {
             let e = self.extent();
             let buffer = Buffer::new(&self.gpu, "frame.readback", e.width as u64 * e.height as u64 * 4, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
-            self.pending.push(PendingReadback { frame: frame.number, buffer, extent: e });
+            self.pending.push(PendingReadback { frame: frame.number, overlays, buffer, extent: e });
             frame.read_back = true;
         }
         Ok(())
     }
 
     /// Records the renderer's frame into the target, then `overlay` (UI) over its output. A
-    /// read-back copies the image before the overlays (screenshots show the scene, not the UI).
+    /// read-back copies the image before the overlays (F12 screenshots and the scripted tests'
+    /// frames show the scene, not the UI) unless it was asked for with them.
     pub fn record<'s>(
         &'s mut self,
         renderer: &'s mut Renderer,
@@ -203,12 +215,15 @@ impl FrameDriver {
             }
         };
         let mut rec = Recorder::new(&self.gpu, self.ring.slots[frame.slot].cmd);
-        let shot = self.pending.iter().find(|p| p.frame == frame.number).map(|p| &p.buffer);
+        let shot = self.pending.iter().find(|p| p.frame == frame.number).map(|p| (&p.buffer, p.overlays));
         renderer.record(&mut rec, frame.slot, frame.number, scene, settings, target, final_access, time, |g, out| {
-            if let Some(buf) = shot {
+            if let Some((buf, false)) = shot {
                 readback::add(g, out, buf);
             }
             overlay(g, out);
+            if let Some((buf, true)) = shot {
+                readback::add(g, out, buf);
+            }
         })?;
         Ok(())
     }
