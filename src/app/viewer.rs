@@ -637,7 +637,7 @@ impl App {
             if let Some((_, path)) = r.screenshot.take_if(|s| s.0 == shot.frame) {
                 if self.scripted_shot_taken {
                     // `--screenshot-after`: written, then quit (a failed write is an error).
-                    shot.image.save(&path).with_context(|| format!("--screenshot-after: writing {}", path.display()))?;
+                    write_png(&shot.image, &path).with_context(|| format!("--screenshot-after: writing {}", path.display()))?;
                     println!("viewer: screenshot of frame {} ({}x{}) written to {}", shot.frame, shot.image.width(), shot.image.height(), path.display());
                     el.exit();
                 } else {
@@ -772,8 +772,18 @@ fn open_in_editor(path: &std::path::Path) -> String {
     }
 }
 
+/// Writes a screenshot as an RGB PNG (the window's alpha is always opaque) at the encoder's
+/// best compression with adaptive filters: about half the size of the default encoding.
+fn write_png(img: &image::RgbaImage, path: &std::path::Path) -> anyhow::Result<()> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let rgb = image::DynamicImage::ImageRgba8(img.clone()).into_rgb8();
+    let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+    rgb.write_with_encoder(PngEncoder::new_with_quality(file, CompressionType::Best, FilterType::Adaptive))?;
+    Ok(())
+}
+
 fn save_screenshot(img: &image::RgbaImage, path: &std::path::Path, status: &mut Vec<String>) {
-    match img.save(path) {
+    match write_png(img, path) {
         Ok(()) => status.push(format!("screenshot saved to {}", path.display())),
         Err(e) => status.push(format!("screenshot {}: {e}", path.display())),
     }
