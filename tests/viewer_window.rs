@@ -352,7 +352,8 @@ fn viewer_opens_every_tool_and_light_and_material_edits_change_the_frame() {
 
 /// `--screenshot-after N FILE` writes the window as shown, UI included, and quits: with the
 /// Profiler open the PNG has the window's size and shows the menu bar where the scene has sky
-/// (F12's capture is the scene without the UI); bad arguments are bad input (exit 2, flag named).
+/// (F12's capture is the scene without the UI); bad arguments (and a `--select-node` the scene
+/// does not have) are bad input (exit 2, flag named).
 #[test]
 fn screenshot_after_writes_the_window_with_the_ui() {
     if common::gpu().is_none() {
@@ -382,4 +383,9 @@ fn screenshot_after_writes_the_window_with_the_ui() {
         assert_eq!(out.status.code(), Some(2), "{stderr}");
         assert!(stderr.contains("--screenshot-after") && stderr.contains(what), "{stderr}");
     }
+    // A node the scene does not have is bad input too.
+    let out = viewer_output(&["view", "demo", "--select-node", "99", "--exit-after", "2"], &dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--select-node 99"), "{stderr}");
 }
