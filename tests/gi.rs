@@ -24,7 +24,7 @@ const SHADOW_BRIGHTEN: f32 = 0.01;
 const GI_CHANNEL_ON: f32 = 0.01;
 const GI_CHANNEL_OFF: f32 = 1e-4;
 /// (b) Irradiance (gi channel) inside the closed box over the same box without its roof, walls
-/// 3 voxels thick. Measured 0.118 with the defaults (anisotropic mips; isotropic mips with
+/// 3 voxels thick. Measured 0.118 with anisotropic mips ( isotropic mips with
 /// `opacity_max` 1 gave 0.106, 0.325 with the mean opacity), the cone's texel size capped at
 /// half its height above the surface. Walls under a voxel thick (0.75) leak 0.458 with
 /// anisotropic mips and 0.63 with isotropic ones, which cannot tell a wall's lit side from
@@ -63,6 +63,9 @@ fn settings(gi: GiMode) -> RenderSettings {
     s.ssao.enabled = false;
     s.gi.mode = gi;
     s.gi.resolution = 64;
+    // The figures below were measured with the six directional chains (the thin-wall leak
+    // bound needs them).
+    s.gi.mips = voxen::settings::GiMips::Anisotropic;
     s
 }
 
@@ -230,7 +233,7 @@ fn voxelization_runs_once_and_injection_only_when_the_lights_change() {
     assert!(!live_passes(&h).iter().any(gi_pass), "GI off: no GI pass");
     h.render(&scene, &s, 1).expect("render");
     let first = live_passes(&h);
-    // Anisotropic mips (the default): six directional chains, no isotropic mip pass.
+    // Anisotropic mips (as `settings` asks): six directional chains, no isotropic mip pass.
     let aniso = first.iter().filter(|p| matches!(p, PassId::GiMipAniso(_))).count();
     assert!(first.contains(&PassId::Voxelize) && first.contains(&PassId::GiInject) && aniso >= 12 && aniso % 6 == 0, "first GI frame: {first:?}");
     assert!(!first.iter().any(|p| matches!(p, PassId::GiMip(_))), "anisotropic mips run isotropic mip passes: {first:?}");
@@ -349,11 +352,11 @@ fn sponza_against_the_reference() {
     h.renderer.set_scene(&scene, &base).expect("upload");
     let variants = [
         ("off", voxen::settings::GiSettings::default()),
-        ("vct", voxen::settings::GiSettings { mode: GiMode::Vct, ..Default::default() }),
+        ("vct anisotropic", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Anisotropic, ..Default::default() }),
         ("vct isotropic", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Isotropic, ..Default::default() }),
         ("vct isotropic opacity_max 0", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Isotropic, opacity_max: 0.0, ..Default::default() }),
         ("vct max_distance 1", voxen::settings::GiSettings { mode: GiMode::Vct, max_distance: 1.0, ..Default::default() }),
-        ("vct res 128", voxen::settings::GiSettings { mode: GiMode::Vct, resolution: 128, ..Default::default() }),
+        ("vct anisotropic res 128", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Anisotropic, resolution: 128, ..Default::default() }),
     ];
     for (name, gi) in variants {
         let s = RenderSettings { gi, ..base };

@@ -72,7 +72,8 @@ fn each_feature_creates_its_variant_once_and_changes_the_image_where_it_matters(
     let ibl_s = RenderSettings { ibl: voxen::settings::IblSettings { enabled: true, ..base().ibl }, ..base() };
     let ibl = render(&mut h, &ibl_s, F::IBL);
     let gi_s = RenderSettings { gi: voxen::settings::GiSettings { mode: voxen::settings::GiMode::Vct, ..base().gi }, ..base() };
-    // Anisotropic mips are the default: their six chains are a variant of their own.
+    // Anisotropic mips: their six chains are a variant of their own.
+    let gi_s = RenderSettings { gi: voxen::settings::GiSettings { mips: voxen::settings::GiMips::Anisotropic, ..gi_s.gi }, ..gi_s };
     let gi = render(&mut h, &gi_s, F::GI | F::GI_ANISO);
     let gi_changed = gi.pixels().zip(plain.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)).count();
     assert!(gi_changed > 0, "the GI variant changed nothing");

@@ -32,13 +32,16 @@ impl GiMode {
 pub enum GiMips {
     /// One 2x2x2 mean per texel (opacity by `GiSettings::opacity_max`): cheapest, but a wall
     /// thinner than a coarse texel is diluted (its light averaged with the empty texels beside
-    /// it) or leaks (its opacity averaged).
+    /// it) or leaks (its opacity averaged). The default: against the reference it is the closer
+    /// of the two on open views (the demo, Sponza from outside), where the anisotropic chains'
+    /// undiluted walls add self-illumination (docs/DESIGN-NOTES.md, "GI: anisotropic mips").
+    #[default]
     Isotropic,
     /// Six directional mip chains (Crassin et al. 2011, section 5.2): per direction of travel,
     /// the two children along the axis composited front to back, then the four columns
     /// averaged; a cone reads the three chains facing it, weighted by its direction squared. A
-    /// thin wall stays opaque and keeps its radiance seen face on.
-    #[default]
+    /// thin wall stays opaque and keeps its radiance seen face on: less leak and a brighter
+    /// bounce indoors (the Sponza courtyard), about 3x the tracing cost.
     Anisotropic,
 }
 
