@@ -150,6 +150,7 @@ struct App {
 }
 
 mod edit_script;
+mod script;
 mod soak;
 mod ui_script;
 
@@ -267,14 +268,14 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
     }
     if args.edit_test {
         println!("{}", app.edit_script.summary());
-        if !app.edit_script.failures.is_empty() {
-            anyhow::bail!("viewer edit test failed:\n{}", app.edit_script.failures.join("\n"));
+        if !app.edit_script.run.failures.is_empty() {
+            anyhow::bail!("viewer edit test failed:\n{}", app.edit_script.run.failures.join("\n"));
         }
     }
     if args.ui_test {
         println!("{}", app.ui_script.summary());
-        if !app.ui_script.failures.is_empty() {
-            anyhow::bail!("viewer UI test failed:\n{}", app.ui_script.failures.join("\n"));
+        if !app.ui_script.run.failures.is_empty() {
+            anyhow::bail!("viewer UI test failed:\n{}", app.ui_script.run.failures.join("\n"));
         }
     }
     match validation {
@@ -644,9 +645,9 @@ impl App {
                     save_screenshot(&shot.image, &path, &mut self.status);
                 }
             } else if self.args.ui_test {
-                self.ui_script.readback_arrived(shot);
+                self.ui_script.run.readback_arrived(shot);
             } else {
-                self.edit_script.readback_arrived(shot);
+                self.edit_script.run.readback_arrived(shot);
             }
         }
         let frame = f.number;
@@ -715,13 +716,11 @@ impl App {
         if std::mem::take(&mut self.materials_dirty) {
             r.renderer.update_materials(&self.scene, &self.settings)?;
         }
-        if std::mem::take(&mut self.edit_script.want_readback) {
-            r.driver.read_back(&mut f)?;
-            self.edit_script.waiting_for = Some(frame);
-        }
-        if std::mem::take(&mut self.ui_script.want_readback) {
-            r.driver.read_back(&mut f)?;
-            self.ui_script.waiting_for = Some(frame);
+        for run in [&mut self.edit_script.run, &mut self.ui_script.run] {
+            if std::mem::take(&mut run.want_readback) {
+                r.driver.read_back(&mut f)?;
+                run.waiting_for = Some(frame);
+            }
         }
         let scripted = self.scripted_shot.as_ref().filter(|(n, _)| !self.scripted_shot_taken && self.counters.frames + 1 >= *n);
         if let (Some((_, path)), None) = (scripted, &r.screenshot) {

@@ -10,7 +10,7 @@
 //! finish within `TIMEOUT` frames fails. The summary line is printed at exit and any failure
 //! makes the viewer exit non-zero.
 use super::App;
-use crate::render::frame_driver::Readback;
+use super::script::{differing, ScriptRun};
 use crate::ui::model::UiAction;
 use crate::voxel::edit::{BrushMode, BrushShape};
 use winit::event_loop::ActiveEventLoop;
@@ -25,49 +25,25 @@ const STROKE_NDC: [f32; 2] = [0.1, 0.3];
 /// The `.vox` file the test writes in the working folder.
 pub const FILE: &str = "edit-test.vox";
 
+const LABEL: &str = "edit test";
+
 #[derive(Default, Debug)]
 pub struct EditScript {
-    step: u8,
-    /// Frame the current step started (for the timeout) and the frame the wait began.
-    step_start: u64,
-    mark: u64,
-    /// Set by the script: read back the next frame; the frame it is.
-    pub want_readback: bool,
-    pub waiting_for: Option<u64>,
-    images: Vec<image::RgbaImage>,
+    pub run: ScriptRun,
     meshed_before: u64,
     touched: usize,
     /// Pixels that differ from A after the edit, the undo and the load.
     pub diffs: Vec<usize>,
-    pub failures: Vec<String>,
-    done: bool,
 }
 
 impl EditScript {
     pub fn summary(&self) -> String {
-        format!("edit test: {} steps, {} chunks touched by the stroke, pixels changed vs the first frame (edit, undo, load): {:?}, {} failures", self.step, self.touched, self.diffs, self.failures.len())
-    }
-
-    /// A read-back frame arrived (the script's, when it waits for it).
-    pub fn readback_arrived(&mut self, shot: Readback) {
-        if self.waiting_for == Some(shot.frame) {
-            self.waiting_for = None;
-            self.images.push(shot.image);
-        }
+        format!("edit test: {} steps, {} chunks touched by the stroke, pixels changed vs the first frame (edit, undo, load): {:?}, {} failures", self.run.step, self.touched, self.diffs, self.run.failures.len())
     }
 
     fn fail(&mut self, what: String) {
-        log::error!("edit test: {what}");
-        self.failures.push(what);
+        self.run.fail(LABEL, what);
     }
-}
-
-/// Pixels whose colour differs by more than 8 (of 255) in any channel.
-fn differing(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
-    if a.dimensions() != b.dimensions() {
-        return usize::MAX;
-    }
-    a.pixels().zip(b.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(&x, y)| x.abs_diff(y) > 8)).count()
 }
 
 impl App {
@@ -84,34 +60,31 @@ impl App {
     }
 
     pub(super) fn edit_test_script(&mut self, el: &ActiveEventLoop) {
-        if !self.args.edit_test || self.edit_script.done {
+        if !self.args.edit_test || self.edit_script.run.done {
             return;
         }
         let f = self.counters.frames;
         let Some(t) = self.running.as_ref().and_then(|r| r.renderer.terrain_mesh()) else {
             if f > 5 {
                 self.edit_script.fail("no meshed terrain (run with `view terrain --mode meshed`)".into());
-                self.edit_script.done = true;
+                self.edit_script.run.done = true;
                 el.exit();
             }
             return;
         };
         let (complete, meshed, (edits, redos)) = (t.complete(), t.stats.chunks_meshed, t.history_depth());
         let last_touched = t.last_edit_touched().len();
-        let stroke = if self.edit_script.step == 2 && self.edit_script.images.len() == 1 { self.stroke_position() } else { None };
+        let stroke = if self.edit_script.run.step == 2 && self.edit_script.run.images.len() == 1 { self.stroke_position() } else { None };
         let s = &mut self.edit_script;
-        if f > s.step_start + TIMEOUT {
-            let step = s.step;
-            s.fail(format!("step {step} did not finish within {TIMEOUT} frames"));
-            s.done = true;
+        if s.run.timed_out(LABEL, f, TIMEOUT) {
             el.exit();
             return;
         }
         let mut next = true;
-        match s.step {
+        match s.run.step {
             // Wait for the whole window, then read a frame back (A).
             0 | 3 | 6 | 9 => {
-                let depth = match s.step {
+                let depth = match s.run.step {
                     0 => (0, 0),
                     3 => (1, 0),
                     6 => (0, 1),
@@ -119,11 +92,11 @@ impl App {
                 };
                 next = complete && (edits, redos) == depth;
                 if next {
-                    s.mark = f;
+                    s.run.mark = f;
                 }
                 // The stroke re-meshed exactly its touched chunks (the camera is still: nothing
                 // streams, so every chunk meshed since is one the stroke sent).
-                if next && s.step == 3 {
+                if next && s.run.step == 3 {
                     s.touched = last_touched;
                     let remeshed = meshed - s.meshed_before;
                     if last_touched == 0 || remeshed != last_touched as u64 {
@@ -132,14 +105,14 @@ impl App {
                 }
             }
             1 | 4 | 7 | 10 => {
-                next = f >= s.mark + SETTLE;
+                next = f >= s.run.mark + SETTLE;
                 if next {
-                    s.want_readback = true;
+                    s.run.want_readback = true;
                 }
             }
             // A arrived: the stroke, through the tool's click action.
             2 => {
-                next = s.images.len() == 1;
+                next = s.run.images.len() == 1;
                 if next {
                     s.meshed_before = meshed;
                     let b = &mut self.voxel_edit.brush;
@@ -150,7 +123,7 @@ impl App {
                         Some(ndc) => self.actions.push(UiAction::EditVoxels { ndc }),
                         None => {
                             s.fail("no voxel under any screen position".into());
-                            s.done = true;
+                            s.run.done = true;
                             el.exit();
                             return;
                         }
@@ -159,9 +132,9 @@ impl App {
             }
             // B arrived: the frame changed and only the touched chunks re-meshed; undo.
             5 => {
-                next = s.images.len() == 2;
+                next = s.run.images.len() == 2;
                 if next {
-                    let d = differing(&s.images[0], &s.images[1]);
+                    let d = differing(&s.run.images[0], &s.run.images[1]);
                     s.diffs.push(d);
                     if d < 50 {
                         s.fail(format!("the stroke changed only {d} pixels"));
@@ -171,9 +144,9 @@ impl App {
             }
             // C arrived: back to A; save, redo, load the file back.
             8 => {
-                next = s.images.len() == 3;
+                next = s.run.images.len() == 3;
                 if next {
-                    let d = differing(&s.images[0], &s.images[2]);
+                    let d = differing(&s.run.images[0], &s.run.images[2]);
                     s.diffs.push(d);
                     if d * 20 > s.diffs[0] {
                         s.fail(format!("after the undo {d} pixels still differ (the stroke changed {})", s.diffs[0]));
@@ -184,22 +157,19 @@ impl App {
                 }
             }
             11 => {
-                next = s.images.len() == 4;
+                next = s.run.images.len() == 4;
                 if next {
-                    let d = differing(&s.images[0], &s.images[3]);
+                    let d = differing(&s.run.images[0], &s.run.images[3]);
                     s.diffs.push(d);
                     if d * 20 > s.diffs[0] {
                         s.fail(format!("after loading {FILE} {d} pixels still differ (the stroke changed {})", s.diffs[0]));
                     }
-                    s.done = true;
+                    s.run.done = true;
                     el.exit();
                 }
             }
             _ => {}
         }
-        if next {
-            s.step += 1;
-            s.step_start = f;
-        }
+        s.run.advance(next, f);
     }
 }

@@ -19,7 +19,7 @@
 //! a step that does not finish within `TIMEOUT` frames fails. The summary line is printed at
 //! exit and any failure makes the viewer exit non-zero.
 use super::App;
-use crate::render::frame_driver::Readback;
+use super::script::{differing, ScriptRun};
 use crate::ui::model::UiAction;
 use winit::event_loop::ActiveEventLoop;
 
@@ -37,55 +37,39 @@ const INTENSITY_SCALE: f32 = 0.25;
 /// The base colour the material edit gives the first material.
 const EDITED_BASE_COLOUR: [f32; 4] = [1.0, 0.1, 0.1, 1.0];
 
+const LABEL: &str = "ui test";
+
 #[derive(Default, Debug)]
 pub struct UiScript {
-    step: u8,
-    /// Frame the current step started (for the timeout) and the frame a settle wait began.
-    step_start: u64,
-    mark: u64,
-    /// Set by the script: read back the next frame; the frame it is.
-    pub want_readback: bool,
-    pub waiting_for: Option<u64>,
-    images: Vec<image::RgbaImage>,
+    pub run: ScriptRun,
     /// Tool windows egui laid out, of how many.
     tools_drawn: usize,
     tools: usize,
     /// Pixels that differ: A vs A' (no edit), A' vs B (light), B vs C (material).
     pub diffs: Vec<usize>,
-    pub failures: Vec<String>,
-    done: bool,
 }
 
 impl UiScript {
     pub fn summary(&self) -> String {
-        let px = self.images.first().map(|i| i.width() as usize * i.height() as usize).unwrap_or(0);
+        let px = self.run.images.first().map(|i| i.width() as usize * i.height() as usize).unwrap_or(0);
         format!(
             "ui test: {} steps, {} of {} tool windows drawn, pixels changed of {px} (no edit, light intensity, material colour): {:?}, {} failures",
-            self.step,
+            self.run.step,
             self.tools_drawn,
             self.tools,
             self.diffs,
-            self.failures.len()
+            self.run.failures.len()
         )
     }
 
-    /// A read-back frame arrived (the script's, when it waits for it).
-    pub fn readback_arrived(&mut self, shot: Readback) {
-        if self.waiting_for == Some(shot.frame) {
-            self.waiting_for = None;
-            self.images.push(shot.image);
-        }
-    }
-
     fn fail(&mut self, what: String) {
-        log::error!("ui test: {what}");
-        self.failures.push(what);
+        self.run.fail(LABEL, what);
     }
 
     /// Compares the last two frames read back; `edit` names what came between them.
     fn check_changed(&mut self, edit: &str) {
-        let n = self.images.len();
-        let (a, b) = (&self.images[n - 2], &self.images[n - 1]);
+        let n = self.run.images.len();
+        let (a, b) = (&self.run.images[n - 2], &self.run.images[n - 1]);
         let d = differing(a, b);
         let least = a.width() as usize * a.height() as usize / MIN_CHANGED_SHARE;
         self.diffs.push(d);
@@ -95,62 +79,51 @@ impl UiScript {
     }
 }
 
-/// Pixels whose colour differs by more than 8 (of 255) in any channel.
-fn differing(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
-    if a.dimensions() != b.dimensions() {
-        return usize::MAX;
-    }
-    a.pixels().zip(b.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(&x, y)| x.abs_diff(y) > 8)).count()
-}
-
 impl App {
     pub(super) fn ui_test_script(&mut self, el: &ActiveEventLoop) {
-        if !self.args.ui_test || self.ui_script.done {
+        if !self.args.ui_test || self.ui_script.run.done {
             return;
         }
         let f = self.counters.frames;
         let names: Vec<String> = self.tools.names().iter().map(|n| n.to_string()).collect();
         let drawn = self.running.as_ref().map(|r| r.ui.ctx.memory(|m| names.iter().filter(|n| m.area_rect(egui::Id::new(("voxen.tool", n.as_str()))).is_some()).count())).unwrap_or(0);
         let s = &mut self.ui_script;
-        if f > s.step_start + TIMEOUT {
-            let step = s.step;
-            s.fail(format!("step {step} did not finish within {TIMEOUT} frames"));
-            s.done = true;
+        if s.run.timed_out(LABEL, f, TIMEOUT) {
             el.exit();
             return;
         }
         let mut next = true;
-        match s.step {
+        match s.run.step {
             // Open every tool, as the Tools menu's checkboxes do.
             0 => {
                 let unknown = self.tools.set_open(&names);
                 debug_assert!(unknown.is_empty());
                 s.tools = names.len();
-                s.mark = f;
+                s.run.mark = f;
             }
             // Settle, then read back A (and later A', B, C).
             1 | 3 | 6 | 9 => {
-                next = f >= s.mark + SETTLE;
+                next = f >= s.run.mark + SETTLE;
                 if next {
-                    s.want_readback = true;
+                    s.run.want_readback = true;
                 }
             }
             // A arrived: every tool window was laid out; read A' with nothing edited.
             2 => {
-                next = s.images.len() == 1;
+                next = s.run.images.len() == 1;
                 if next {
                     s.tools_drawn = drawn;
                     if drawn != names.len() || self.tools.open_names().len() != names.len() {
                         s.fail(format!("{drawn} of {} tool windows were drawn", names.len()));
                     }
-                    s.mark = f;
+                    s.run.mark = f;
                 }
             }
             // A' arrived: with no edit the frame must not change; the light edit.
             4 => {
-                next = s.images.len() == 2;
+                next = s.run.images.len() == 2;
                 if next {
-                    let d = differing(&s.images[0], &s.images[1]);
+                    let d = differing(&s.run.images[0], &s.run.images[1]);
                     s.diffs.push(d);
                     if d > MAX_STILL_DIFF {
                         s.fail(format!("with nothing edited {d} pixels changed between two frames: a change after an edit would prove nothing"));
@@ -160,17 +133,17 @@ impl App {
                         Some(l) => l.intensity *= INTENSITY_SCALE,
                         None => {
                             s.fail("the scene has no light to edit".into());
-                            s.done = true;
+                            s.run.done = true;
                             el.exit();
                             return;
                         }
                     }
                 }
             }
-            5 => s.mark = f,
+            5 => s.run.mark = f,
             // B arrived: the light edit changed the frame; the material edit.
             7 => {
-                next = s.images.len() == 3;
+                next = s.run.images.len() == 3;
                 if next {
                     s.check_changed("quartering the first light's intensity");
                     // The Materials tool's base-colour button, then its change notice.
@@ -178,7 +151,7 @@ impl App {
                         Some(m) => m.base_color = EDITED_BASE_COLOUR,
                         None => {
                             s.fail("the scene has no material to edit".into());
-                            s.done = true;
+                            s.run.done = true;
                             el.exit();
                             return;
                         }
@@ -186,21 +159,18 @@ impl App {
                     self.actions.push(UiAction::MaterialsChanged);
                 }
             }
-            8 => s.mark = f,
+            8 => s.run.mark = f,
             // C arrived: the material edit changed the frame; done.
             10 => {
-                next = s.images.len() == 4;
+                next = s.run.images.len() == 4;
                 if next {
                     s.check_changed("the first material's base colour");
-                    s.done = true;
+                    s.run.done = true;
                     el.exit();
                 }
             }
             _ => {}
         }
-        if next {
-            s.step += 1;
-            s.step_start = f;
-        }
+        s.run.advance(next, f);
     }
 }
