@@ -174,7 +174,7 @@ pub fn add_passes<'a>(
     let mut aniso = (s.mips == GiMips::Anisotropic).then(|| {
         let d = v.mapping.dims.map(|x| (x / 2).max(1));
         let desc = ImageDesc::d3(RADIANCE_FORMAT, d).mips(v.levels().saturating_sub(1).max(1));
-        ["+x", "-x", "+y", "-y", "+z", "-z"].map(|dir| {
+        super::passes::gi_inject::ANISO_DIRECTIONS.map(|(_, _, dir)| {
             let (h, f) = g.persistent(&format!("gi.aniso.{dir}"), desc);
             fresh |= f;
             h

@@ -29,8 +29,8 @@ pub struct GiPasses {
     mip_aniso: Pipeline,
 }
 
-/// The six directions of travel of the anisotropic chains, in their order: (axis, sign).
-pub const ANISO_DIRECTIONS: [(i32, i32); 6] = [(0, 1), (0, -1), (1, 1), (1, -1), (2, 1), (2, -1)];
+/// The six directions of travel of the anisotropic chains, in their order: (axis, sign, name).
+pub const ANISO_DIRECTIONS: [(i32, i32, &str); 6] = [(0, 1, "+x"), (0, -1, "-x"), (1, 1, "+y"), (1, -1, "-y"), (2, 1, "+z"), (2, -1, "-z")];
 
 pub struct GiInjectInputs<'h, 'a> {
     pub frame: &'a FrameBuffers,
