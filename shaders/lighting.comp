@@ -1,6 +1,6 @@
 #version 460
 // Lighting pass, compiled once per valid feature key (src/shaders/variants.rs: WITH_SHADOWS,
-// WITH_SHADOW_ATLAS, WITH_AO, WITH_TILES, WITH_IBL, WITH_GI, WITH_GI_ANISO defined or not; render::passes::lighting::LightingFeatures):
+// WITH_SHADOW_ATLAS, WITH_AO, WITH_TILES, WITH_IBL, WITH_GI defined or not; render::passes::lighting::LightingFeatures):
 // a disabled feature has no binding at all (no dummy images).
 // Deferred Blinn-Phong (or Phong, as the original engine) or Cook-Torrance PBR (brdf.glsl) over
 // every light, or with WITH_TILES over the pixel's tile list (light_cull.comp); positions from
@@ -127,25 +127,16 @@ layout(set = 0, binding = 22) uniform sampler2D ibl_lut;
 #endif
 
 #ifdef WITH_GI
-// Voxel cone tracing (include/gi.glsl): the radiance volume with its mips, its six directional
-// mip chains with anisotropic mips (WITH_GI_ANISO), and its placement.
-#ifdef WITH_GI_ANISO
-layout(set = 0, binding = 13) uniform sampler3D gi_aniso_px;
-layout(set = 0, binding = 14) uniform sampler3D gi_aniso_nx;
-layout(set = 0, binding = 15) uniform sampler3D gi_aniso_py;
-layout(set = 0, binding = 16) uniform sampler3D gi_aniso_ny;
-layout(set = 0, binding = 17) uniform sampler3D gi_aniso_pz;
-layout(set = 0, binding = 18) uniform sampler3D gi_aniso_nz;
-#endif
-#include "gi.glsl"
-layout(set = 0, binding = 12) uniform sampler3D gi_volume;
+// Voxel cone-traced GI, traced at the trace resolution by gi_trace.comp (and accumulated by
+// gi_temporal.comp): rgb irradiance term + a visibility, and the specular cone's radiance.
+layout(set = 0, binding = 12) uniform sampler2D gi_diffuse_tex;
+layout(set = 0, binding = 13) uniform sampler2D gi_specular_tex;
 #endif
 
 #if defined(WITH_IBL) || defined(WITH_GI)
-#ifndef WITH_GI
-// gi.glsl's GiTrace, for the block's layout (unread without GI).
+// gi.glsl's GiTrace, for the block's layout: bias.z (strength), bias.w (flags) and pad.x (trace
+// scale) are read with GI.
 struct GiTrace { vec4 origin; vec4 dims; vec4 cone; vec4 bias; vec4 extra; vec4 pad; };
-#endif
 // One push block (render::passes::lighting::LightingPush): GI's placement, then IBL's params.
 layout(push_constant) uniform LightingPushBlock { GiTrace t; IblPush ibl; } lpush;
 #endif
@@ -161,6 +152,59 @@ vec3 sky(vec3 dir) {
     return dir.y >= 0.0 ? mix(horizon, zenith, pow(dir.y, 0.6)) : mix(horizon, ground, pow(-dir.y, 0.5));
 }
 
+#ifdef WITH_GI
+// The traced GI at G-buffer pixel `p` (surface `pos`, normal `n`). At full trace resolution
+// the trace pixel itself. At half resolution trace pixel q holds G-buffer pixel 2q, and the
+// 2x2 trace samples around p are blended with bilinear weights times how well each sample's
+// surface matches this one: its distance from this pixel's tangent plane relative to the
+// camera distance, and the agreement of the normals (joint bilateral upsampling; Kopf, Cohen,
+// Lischinski and Uyttendaele 2007). Where no sample matches, the best-matching one is used.
+void gi_upsample(ivec2 p, vec3 pos, vec3 n, out vec4 diffuse, out vec3 specular) {
+    int scale = max(int(lpush.t.pad.x), 1);
+    if (scale == 1) {
+        diffuse = texelFetch(gi_diffuse_tex, p, 0);
+        specular = texelFetch(gi_specular_tex, p, 0).rgb;
+        return;
+    }
+    ivec2 tsize = textureSize(gi_diffuse_tex, 0);
+    ivec2 full = textureSize(depth_tex, 0);
+    vec2 tc = vec2(p) / float(scale);
+    ivec2 base = ivec2(floor(tc));
+    vec2 f = tc - vec2(base);
+    float tol = 0.01 * max(length(pos), 1e-4);
+    vec4 dsum = vec4(0.0);
+    vec3 ssum = vec3(0.0);
+    float wsum = 0.0, best = -1.0;
+    ivec2 best_q = clamp(base, ivec2(0), tsize - 1);
+    for (int k = 0; k < 4; ++k) {
+        ivec2 o = ivec2(k & 1, k >> 1);
+        ivec2 q = clamp(base + o, ivec2(0), tsize - 1);
+        ivec2 sp = min(q * scale, full - 1);
+        float d = texelFetch(depth_tex, sp, 0).r;
+        if (d <= 0.0) continue;
+        vec3 spos = reconstruct_position(frame.f.inv_view_proj, (vec2(sp) + 0.5) / vec2(full), d);
+        vec3 sn = decode_normal(texelFetch(normal_tex, sp, 0).rg);
+        float plane = dot(spos - pos, n) / tol;
+        float match = exp(-plane * plane) * pow(max(dot(sn, n), 0.0), 8.0);
+        if (match > best) {
+            best = match;
+            best_q = q;
+        }
+        float w = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y) * match;
+        dsum += w * texelFetch(gi_diffuse_tex, q, 0);
+        ssum += w * texelFetch(gi_specular_tex, q, 0).rgb;
+        wsum += w;
+    }
+    if (wsum > 1e-4) {
+        diffuse = dsum / wsum;
+        specular = ssum / wsum;
+    } else {
+        diffuse = texelFetch(gi_diffuse_tex, best_q, 0);
+        specular = texelFetch(gi_specular_tex, best_q, 0).rgb;
+    }
+}
+#endif
+
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = imageSize(hdr_out);
@@ -170,8 +214,9 @@ void main() {
     if (depth <= 0.0) {
         // Reverse-Z infinite far: depth 0 is the background; w = 0 gives the view direction.
         vec4 d = frame.f.inv_view_proj * vec4(uv * 2.0 - 1.0, 0.0, 1.0);
-        // The GI xray (DebugChannel::Gi) shows no sky.
-        imageStore(hdr_out, p, vec4(frame.f.counts.z == 32u ? vec3(0.0) : sky(normalize(d.xyz)), 1.0));
+        // The GI xrays (DebugChannel::Gi, GiVoxels) show no sky.
+        bool gi_xray = frame.f.counts.z == 32u || frame.f.counts.z == 33u;
+        imageStore(hdr_out, p, vec4(gi_xray ? vec3(0.0) : sky(normalize(d.xyz)), 1.0));
         return;
     }
     vec3 pos = reconstruct_position(frame.f.inv_view_proj, uv, depth);
@@ -203,15 +248,15 @@ void main() {
     // Indirect light by cone tracing; its visibility (cone-traced AO) darkens the ambient terms.
     vec3 gi_indirect = vec3(0.0);
     {
-        vec4 gd = gi_diffuse(gi_volume, lpush.t, pos, n);
+        vec4 gd;
+        vec3 gs;
+        gi_upsample(p, pos, n, gd, gs);
         uint gflags = uint(lpush.t.bias.w);
         if ((gflags & 1u) != 0u) ao *= gd.a;
         gi_indirect = amb_response * gd.rgb;
         if ((gflags & 2u) != 0u) {
-            // Blinn-Phong shininess s ~ a Gaussian lobe of width sqrt(2 / (s + 2)); PBR: roughness^2.
-            float tan_half = clamp(pbr ? roughness * roughness : sqrt(2.0 / (shininess + 2.0)), 0.03, 1.0);
             vec3 f0 = pbr ? mix(vec3(0.04), albedo, metallic) : vec3(spec_intensity);
-            gi_indirect += f0 * gi_specular(gi_volume, lpush.t, pos, n, v, tan_half);
+            gi_indirect += f0 * gs;
         }
         gi_indirect *= lpush.t.bias.z;
     }
@@ -280,8 +325,8 @@ void main() {
         return;
     }
 #else
-    // GI xray without GI: no indirect light.
-    if (frame.f.counts.z == 32u) color = vec3(0.0);
+    // GI xrays without GI: no indirect light, no radiance volume.
+    if (frame.f.counts.z == 32u || frame.f.counts.z == 33u) color = vec3(0.0);
 #endif
     // Rim light (the original's multiplier / start / end on 1 - n.v).
     if (frame.f.fog_rim.y > 0.0) {

@@ -50,6 +50,8 @@ pub enum DebugChannel {
     Cascades = 31,
     /// Indirect light only (voxel cone tracing; black when GI is off).
     Gi = 32,
+    /// The GI radiance volume as voxels at mip `DebugSettings::gi_mip` (black when GI is off).
+    GiVoxels = 33,
 }
 
 impl View {
@@ -77,7 +79,7 @@ impl TryFrom<String> for View {
 }
 
 impl DebugChannel {
-    pub const ALL: [DebugChannel; 18] = [
+    pub const ALL: [DebugChannel; 19] = [
         DebugChannel::Depth,
         DebugChannel::Normal,
         DebugChannel::Albedo,
@@ -96,6 +98,7 @@ impl DebugChannel {
         DebugChannel::LightTiles,
         DebugChannel::Cascades,
         DebugChannel::Gi,
+        DebugChannel::GiVoxels,
     ];
 
     pub fn name(self) -> &'static str {
@@ -118,6 +121,7 @@ impl DebugChannel {
             DebugChannel::LightTiles => "light_tiles",
             DebugChannel::Cascades => "cascades",
             DebugChannel::Gi => "gi",
+            DebugChannel::GiVoxels => "gi_voxels",
         }
     }
 
@@ -490,11 +494,13 @@ pub struct DebugSettings {
     pub animate: bool,
     /// Seconds of one sweep there and back.
     pub animate_period_s: f32,
+    /// The mip of the GI radiance volume the `gi_voxels` xray shows (0 = the voxels injected).
+    pub gi_mip: u32,
 }
 
 impl Default for DebugSettings {
     fn default() -> Self {
-        Self { split_enabled: false, split: 0.5, animate: false, animate_period_s: 4.0 }
+        Self { split_enabled: false, split: 0.5, animate: false, animate_period_s: 4.0, gi_mip: 0 }
     }
 }
 

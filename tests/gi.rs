@@ -240,6 +240,9 @@ fn voxelization_runs_once_and_injection_only_when_the_lights_change() {
     h.render(&scene, &s, 1).expect("render");
     let second = live_passes(&h);
     assert!(!second.iter().any(gi_pass) && second.contains(&PassId::Lighting), "a static second frame voxelizes or injects: {second:?}");
+    // Tracing runs every frame, before the lighting pass that reads it; no accumulation unless asked.
+    let at = |id: PassId| second.iter().position(|p| *p == id);
+    assert!(at(PassId::GiTrace) < at(PassId::Lighting) && at(PassId::GiTrace).is_some() && at(PassId::GiTemporal).is_none(), "{second:?}");
     // The camera moves: nothing to redo.
     scene.cameras[0] = Camera::look_at("main", OVERHANG_EYE + DVec3::new(0.5, 0.0, 0.0), DVec3::ZERO, 1.0);
     h.render(&scene, &s, 1).expect("render");

@@ -110,10 +110,11 @@ fn demo_xray_channels() {
     let final_img = h.render(&scene, &RenderSettings::default(), 1).expect("render");
     for c in DebugChannel::ALL {
         let img = h.render(&scene, &xray(c), 1).expect("render");
-        if c == DebugChannel::Gi {
-            // GI is off by default: the indirect-only view is black (tests/gi.rs covers GI on).
+        if matches!(c, DebugChannel::Gi | DebugChannel::GiVoxels) {
+            // GI is off by default: the indirect-only view and the radiance voxels are black
+            // (tests/gi.rs and tests/gi_trace.rs cover GI on).
             let max = img.pixels().map(|p| p[0].max(p[1]).max(p[2])).max().unwrap_or(0);
-            assert!(max <= 2, "gi view with GI off: max channel {max}");
+            assert!(max <= 2, "{} view with GI off: max channel {max}", c.name());
             continue;
         }
         if FALLS_BACK_TO_FINAL.contains(&c) {

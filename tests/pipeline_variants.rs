@@ -72,20 +72,23 @@ fn each_feature_creates_its_variant_once_and_changes_the_image_where_it_matters(
     let ibl_s = RenderSettings { ibl: voxen::settings::IblSettings { enabled: true, ..base().ibl }, ..base() };
     let ibl = render(&mut h, &ibl_s, F::IBL);
     let gi_s = RenderSettings { gi: voxen::settings::GiSettings { mode: voxen::settings::GiMode::Vct, ..base().gi }, ..base() };
-    // Anisotropic mips: their six chains are a variant of their own.
+    // Anisotropic mips: their six chains are a variant of the trace (`gi_trace.comp`), not of
+    // the lighting pass, which reads the traced image either way.
     let gi_s = RenderSettings { gi: voxen::settings::GiSettings { mips: voxen::settings::GiMips::Anisotropic, ..gi_s.gi }, ..gi_s };
-    let gi = render(&mut h, &gi_s, F::GI | F::GI_ANISO);
+    let gi = render(&mut h, &gi_s, F::GI);
+    assert_eq!(h.renderer.gi_trace_variants(), [1], "the anisotropic trace variant, once");
     let gi_changed = gi.pixels().zip(plain.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)).count();
     assert!(gi_changed > 0, "the GI variant changed nothing");
     let gi_iso_s = RenderSettings { gi: voxen::settings::GiSettings { mips: voxen::settings::GiMips::Isotropic, ..gi_s.gi }, ..gi_s };
     let gi_iso = render(&mut h, &gi_iso_s, F::GI);
+    assert_eq!(h.renderer.gi_trace_variants(), [0, 1], "the isotropic trace variant added");
     let aniso_changed = gi.pixels().zip(gi_iso.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)).count();
     assert!(aniso_changed > 0, "anisotropic mips traced like isotropic ones");
     let all_s = RenderSettings { ssao: ao_s.ssao, light_culling: tiles_s.light_culling, ibl: ibl_s.ibl, gi: gi_s.gi, ..atlas_s };
     render(&mut h, &all_s, F::all());
     // The same key again creates nothing new.
     render(&mut h, &shadow_s, F::SHADOW);
-    assert_eq!(h.renderer.lighting_variants().len(), 9);
+    assert_eq!(h.renderer.lighting_variants().len(), 8);
 
     let (n_shadow, n_ao, ao_brighter) = (darker(&shadow, &plain, 8.0), darker(&ao, &plain, 2.0), darker(&plain, &ao, 2.0));
     let atlas_changed = atlas.pixels().zip(shadow.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)).count();

@@ -3,7 +3,7 @@
 // (render::gi): RGBA16F, rgb = outgoing direct radiance x opacity (premultiplied), a = opacity,
 // isotropic mips (gi_mip.comp) or six directional chains (gi_mip_aniso.comp; the includer
 // declares them as gi_aniso_px, _nx, _py, _ny, _pz, _nz under WITH_GI_ANISO). Included by
-// lighting.comp only with WITH_GI.
+// gi_trace.comp, whose image the lighting pass reads.
 #ifndef GI_GLSL
 #define GI_GLSL
 
@@ -14,7 +14,7 @@ struct GiTrace {
     vec4 cone;    // x: diffuse cone count, y: tan(diffuse half-angle), z: step (x cone diameter), w: max distance (voxels)
     vec4 bias;    // x: cone offset (voxels), y: normal offset (voxels), z: strength, w: flags (1 AO, 2 specular)
     vec4 extra;   // x: AO distance (voxels)
-    vec4 pad;
+    vec4 pad;     // x: trace scale (1 full, 2 half resolution), y: 1 = cones turned per frame (temporal)
 };
 
 // Cone directions: rings around the normal, the same table as settings::gi::cone_rings.
@@ -99,15 +99,18 @@ mat3 gi_basis(vec3 n) {
 }
 
 // Indirect diffuse irradiance term (rgb: the cosine-weighted mean of the cones' radiance, so a
-// Lambertian surface reflects albedo x rgb) and the cone-traced visibility (a: 1 = open).
-vec4 gi_diffuse(sampler3D vol, GiTrace t, vec3 pos, vec3 n) {
+// Lambertian surface reflects albedo x rgb) and the cone-traced visibility (a: 1 = open). The
+// cone set is turned by `turn` radians about the normal (0: the fixed set).
+vec4 gi_diffuse(sampler3D vol, GiTrace t, vec3 pos, vec3 n, float turn) {
     vec3 p = (pos - t.origin.xyz) / t.origin.w + n * t.bias.y;
     uint count = uint(t.cone.x);
     mat3 tbn = gi_basis(n);
+    mat2 spin = mat2(cos(turn), sin(turn), -sin(turn), cos(turn));
     vec3 sum = vec3(0.0);
     float wsum = 0.0, vis = 0.0;
     for (uint i = 0u; i < count; ++i) {
         vec4 cd = gi_cone_dir(i, count);
+        cd.xy = spin * cd.xy;
         float occ;
         vec4 r = gi_cone(vol, t, p, normalize(tbn * cd.xyz), cd.z, t.cone.y, t.cone.w, t.extra.x, occ);
         sum += cd.w * r.rgb;

@@ -66,6 +66,11 @@ pub enum PassId {
     GiMip(u16),
     /// GI anisotropic mips: index (level - 1) * 6 + direction (+x, -x, +y, -y, +z, -z).
     GiMipAniso(u16),
+    /// Cone tracing at the trace resolution and its temporal accumulation (`passes::gi_trace`).
+    GiTrace,
+    GiTemporal,
+    /// The radiance volume drawn as voxels (`passes::gi_voxel_view`, the `gi_voxels` xray).
+    GiVoxelView,
     Other(&'static str),
 }
 
@@ -120,6 +125,9 @@ impl PassId {
             GiInject => "gi.inject",
             GiMip(_) => "gi.mip",
             GiMipAniso(_) => "gi.mip_aniso",
+            GiTrace => "gi.trace",
+            GiTemporal => "gi.temporal",
+            GiVoxelView => "gi.voxel_view",
             Other(s) => s,
         }
     }
@@ -220,6 +228,9 @@ const NAMED: &[PassId] = &[
     PassId::GiInject,
     PassId::GiMip(0),
     PassId::GiMipAniso(0),
+    PassId::GiTrace,
+    PassId::GiTemporal,
+    PassId::GiVoxelView,
 ];
 
 /// A known base name maps to its variant (index 0); anything else is `Other`.

@@ -268,11 +268,34 @@ pub const KNOBS: &[Knob] = &[
         metric: EffectMetric::IndirectError,
         doc: "cone step as a fraction of the cone diameter (64^3, 6 cones)",
     },
+    Knob {
+        name: "gi.half_res",
+        values: &["off", "on"],
+        apply: |s, i| {
+            s.gi.mode = GiMode::Vct;
+            s.gi.half_res = i == 1;
+        },
+        passes: &GI_PASSES,
+        metric: EffectMetric::IndirectError,
+        doc: "cone tracing at full resolution, or one pixel in four with a depth- and normal-aware upsample (64^3, 6 cones)",
+    },
+    Knob {
+        name: "gi.temporal",
+        values: &["off", "on"],
+        apply: |s, i| {
+            s.gi.mode = GiMode::Vct;
+            s.gi.temporal = i == 1;
+        },
+        passes: &GI_PASSES,
+        metric: EffectMetric::IndirectError,
+        doc: "temporal accumulation of the traced indirect light, the cone set turned per pixel and frame (64^3, 6 cones; the sweep's frames of a still camera)",
+    },
 ];
 
 /// The passes GI adds or changes. Voxelization and injection run only in the first frame of a
 /// static scene (before the sweep's warm-up frames end), so a sweep's medians are the per-frame
-/// tracing cost in the lighting pass; `voxen bench frame --gi vct` prints the one-off costs.
+/// cost of the trace, its accumulation and the upsample in the lighting pass; `voxen bench
+/// frame --gi vct` prints the one-off costs.
 const GI_PASSES: [&str; 3] = ["voxelize_gpu", "gi", "lighting"];
 
 /// The settings a knob's reference is rendered with, where it differs from the sweep's base:

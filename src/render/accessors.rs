@@ -39,6 +39,12 @@ impl Renderer {
         self.passes.lighting.variants_created()
     }
 
+    /// The GI trace variants created so far (bit 0: anisotropic chains; none without the
+    /// voxel pass group).
+    pub fn gi_trace_variants(&self) -> Vec<u32> {
+        self.passes.voxel.as_ref().and_then(|v| v.gi_trace.as_ref()).map(|t| t.variants_created()).unwrap_or_default()
+    }
+
     /// The scene's voxel volumes on the GPU (scene volumes, then the terrain's, if any).
     pub fn volumes(&self) -> &[volume_gpu::VolumeGpu] {
         &self.volumes.volumes

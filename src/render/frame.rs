@@ -17,6 +17,8 @@ use super::passes::bloom::BloomPass;
 use super::passes::exposure::{ExposureInput, ExposurePass};
 use super::passes::sky::{SkyInputs, SkyPass};
 use super::passes::ibl::{lighting_push, IblInputs};
+use super::passes::gi_trace::GiTraceInputs;
+use super::passes::gi_voxel_view::GiVoxelViewInputs;
 use super::passes::taa::{TaaFrame, TaaInputs};
 use super::post_assets::{sampled_import, PostImages};
 use super::scene_gpu::SceneGpu;
@@ -78,6 +80,10 @@ pub struct VoxelPasses {
     pub terrain_shadow: super::passes::terrain_shadow::TerrainShadowPass,
     /// GI injection and mips (with the voxelizer only).
     pub gi: Option<super::passes::gi_inject::GiPasses>,
+    /// GI tracing and its temporal accumulation (with the voxelizer only).
+    pub gi_trace: Option<super::passes::gi_trace::GiTracePass>,
+    /// The radiance volume's voxel view (with the voxelizer only).
+    pub gi_voxel_view: Option<super::passes::gi_voxel_view::GiVoxelViewPass>,
 }
 
 /// The passes that splat point clouds into the G-buffer and the shadow map.
@@ -363,7 +369,11 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         let inputs = IblInputs { frame: i.buffers, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)), recompute: i.ibl_recompute };
         p.ibl.add(g, inputs, &s.sky)
     });
-    let gi = i.gi.and_then(|gi| vp.and_then(|vp| super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius)));
+    let gi_volume = i.gi.and_then(|gi| vp.and_then(|vp| super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius)));
+    let gi = match (gi_volume.as_ref(), i.gi, vp.and_then(|vp| vp.gi_trace.as_ref())) {
+        (Some(volume), Some(input), Some(pass)) => Some(pass.add(g, GiTraceInputs { gbuffer: &gbuffer, frame: i.buffers, volume, temporal: input.temporal }, &s.gi)),
+        _ => None,
+    };
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.
     let mut lit = p.lighting.add(
         g,
@@ -382,7 +392,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     // camera_offset.w: the shadow-casting directional light's index, -1 when only spots cast.
     let main_light = i.data.shadow.as_ref().map(|sh| sh.constants.camera_offset[3]).filter(|&l| l >= 0.0).map(|l| l as usize);
     // The GI xray shows the indirect light only (no sky).
-    if s.sky.enabled && s.view != View::Xray(DebugChannel::Gi) {
+    if s.sky.enabled && !matches!(s.view, View::Xray(DebugChannel::Gi | DebugChannel::GiVoxels)) {
         let inputs = SkyInputs { gbuffer: &gbuffer, frame: i.buffers, lights: &i.data.lights, main_light, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)) };
         p.sky.add(g, inputs, &mut lit.hdr, &s.sky);
     }
@@ -400,6 +410,10 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     // TAA on the lit HDR image (sky and accumulated volumes included), before bloom.
     if let Some((now, previous)) = i.taa {
         lit.hdr = p.taa.add(g, TaaInputs { gbuffer: &gbuffer, frame: i.buffers, hdr: &lit.hdr, now, previous }, &s.taa).hdr;
+    }
+    // The radiance volume's voxels instead of the lit image (then tone mapped as it would be).
+    if let (View::Xray(DebugChannel::GiVoxels), Some(volume), Some(pass)) = (s.view, gi_volume.as_ref(), vp.and_then(|vp| vp.gi_voxel_view.as_ref())) {
+        lit.hdr = pass.add(g, GiVoxelViewInputs { frame: i.buffers, volume, mip: s.debug.gi_mip }).hdr;
     }
     // Post chain on the HDR image: bloom; the LUT is always bound (identity unless loaded).
     let bloom = s.bloom.enabled.then(|| p.bloom.add(g, &lit.hdr, &s.bloom));

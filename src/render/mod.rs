@@ -76,6 +76,8 @@ pub struct Renderer {
     ibl_key: Option<u64>,
     /// TAA: the last frame's camera (None: TAA was off or the history is unusable).
     taa_previous: Option<passes::taa::TaaFrame>,
+    /// The previous frame's camera for GI's temporal accumulation (while it is on).
+    gi_previous: Option<passes::taa::TaaFrame>,
     /// LUT and sky images (identity LUT, procedural sky until `set_post_assets`).
     post: post_assets::PostImages,
     /// Auto exposure: the time of the frame that last adapted the persistent state image
@@ -148,6 +150,8 @@ fn build_voxel_passes(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<VoxelPass
         voxelize_gpu: voxelizer.then(|| passes::voxelize_gpu::VoxelizeGpuPass::new(gpu, shaders)).transpose()?,
         voxel_convert: passes::voxel_convert::VoxelConvertPass::new(gpu, shaders)?,
         gi: voxelizer.then(|| passes::gi_inject::GiPasses::new(gpu, shaders)).transpose()?,
+        gi_trace: voxelizer.then(|| passes::gi_trace::GiTracePass::new(gpu, shaders)).transpose()?,
+        gi_voxel_view: voxelizer.then(|| passes::gi_voxel_view::GiVoxelViewPass::new(gpu, shaders)).transpose()?,
         terrain_cull: passes::terrain_cull::TerrainCullPass::new(gpu, shaders)?,
         terrain_draw: passes::terrain_draw::TerrainDrawPass::new(gpu, shaders)?,
         terrain_shadow: passes::terrain_shadow::TerrainShadowPass::new(gpu, shaders)?,
@@ -200,6 +204,7 @@ impl Renderer {
             shadow_key: None,
             ibl_key: None,
             taa_previous: None,
+            gi_previous: None,
             post: post_assets::PostImages::new(gpu)?,
             exposure_time: None,
             volumes: volume_gpu::VolumesGpu::empty(),
@@ -641,18 +646,12 @@ impl Renderer {
         };
         // The queued volume builds are recorded in the first frame that draws voxels.
         let builds = if settings.voxel.mode != crate::settings::VoxelRenderMode::Off { std::mem::take(&mut self.volumes.pending_builds) } else { Vec::new() };
-        let taa = settings.taa.enabled.then(|| {
+        let camera = {
             let d = self.data[slot].as_ref();
-            let now = passes::taa::TaaFrame {
-                view_proj: d.map(|d| d.unjittered_view_proj).unwrap_or_default(),
-                eye: extract::camera_of(scene).position,
-                jitter_uv: d.map(|d| d.jitter_uv).unwrap_or_default(),
-            };
-            (now, self.taa_previous.replace(now))
-        });
-        if !settings.taa.enabled {
-            self.taa_previous = None;
-        }
+            passes::taa::TaaFrame { view_proj: d.map(|d| d.unjittered_view_proj).unwrap_or_default(), eye, jitter_uv: d.map(|d| d.jitter_uv).unwrap_or_default() }
+        };
+        let taa = passes::taa::track(&mut self.taa_previous, settings.taa.enabled, camera);
+        let gi_temporal = passes::taa::track(&mut self.gi_previous, settings.gi.enabled() && settings.gi.temporal, camera);
         let ibl_recompute = match ibl_key {
             Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key) || settings.ibl.auto_refresh,
             None => false,
@@ -665,7 +664,7 @@ impl Renderer {
             }
             _ => None,
         };
-        let gi_in = gi_volume.as_ref().zip(gi_now).map(|(volume, (voxelize, inject))| gi::GiFrameInput { volume, voxelize, inject });
+        let gi_in = gi_volume.as_ref().zip(gi_now).map(|(volume, (voxelize, inject))| gi::GiFrameInput { volume, voxelize, inject, temporal: gi_temporal });
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = executor.graph(extent);
         let mut out = g.import("output", target);
@@ -754,7 +753,10 @@ impl Renderer {
             ibl_recompute: settings.ibl.enabled && self.ibl_key.is_none(),
             taa: settings.taa.enabled.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.taa_previous)),
             // The GI volume as it is (voxelized and injected when it holds nothing yet).
-            gi: self.gi.as_ref().filter(|_| settings.gi.enabled()).map(|volume| gi::GiFrameInput { volume, voxelize: !volume.voxelized, inject: volume.light_key.is_none() }),
+            gi: self.gi.as_ref().filter(|_| settings.gi.enabled()).map(|volume| {
+                let temporal = settings.gi.temporal.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.gi_previous));
+                gi::GiFrameInput { volume, voxelize: !volume.voxelized, inject: volume.light_key.is_none(), temporal }
+            }),
             depth_readback: None,
         };
         build_frame(&mut g, inputs, &mut out);

@@ -90,6 +90,15 @@ pub struct GiSettings {
     pub opacity_max: f32,
     /// Isotropic or anisotropic (six directional) mips.
     pub mips: GiMips,
+    /// Trace one pixel of every 2x2 block (a quarter of the cones) and upsample with depth and
+    /// normal weights (`passes::gi_trace`, `lighting.comp`).
+    pub half_res: bool,
+    /// Accumulate the traced indirect light over frames (a history reprojected with the
+    /// camera's motion, clamped to the current neighbourhood), turning the cone set per pixel
+    /// and per frame so the history averages more directions than one frame traces.
+    pub temporal: bool,
+    /// Weight of the current frame in the temporal average (0.02..1; 1 = no history).
+    pub temporal_blend: f32,
 }
 
 impl Default for GiSettings {
@@ -108,6 +117,9 @@ impl Default for GiSettings {
             specular: false,
             opacity_max: 1.0,
             mips: GiMips::default(),
+            half_res: false,
+            temporal: false,
+            temporal_blend: 0.1,
         }
     }
 }

@@ -17,19 +17,25 @@ pub struct VariantSpec {
 }
 
 /// The lighting pass: shadow map, shadow atlas (cascades, spot cells; needs the map), SSAO,
-/// tiled light lists, image-based lighting, voxel cone-traced GI, GI with anisotropic mips
-/// (needs GI).
+/// tiled light lists, image-based lighting, voxel cone-traced GI (the traced images of
+/// `gi_trace.comp`).
 pub const LIGHTING: VariantSpec = VariantSpec {
     file: "lighting.comp",
-    defines: &["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL", "WITH_GI", "WITH_GI_ANISO"],
-    requires: &[(0b0010, 0b0001), (0b100_0000, 0b10_0000)],
+    defines: &["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL", "WITH_GI"],
+    requires: &[(0b0010, 0b0001)],
 };
+
+/// The GI trace: through the isotropic mips, or the six directional chains of anisotropic mips.
+pub const GI_TRACE: VariantSpec = VariantSpec { file: "gi_trace.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
+
+/// The radiance volume's voxel view: the same two ways of reading the mips.
+pub const GI_VOXEL_VIEW: VariantSpec = VariantSpec { file: "gi_voxel_view.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
 
 /// Projections of scalar volumes: pre-integrated transfer function (a 2D table) or not.
 pub const VOLUME_ACCUM: VariantSpec = VariantSpec { file: "volume_accum.comp", defines: &["WITH_PREINTEGRATION"], requires: &[] };
 
 /// Every shader that is compiled in variants.
-pub const SPECS: &[VariantSpec] = &[LIGHTING, VOLUME_ACCUM];
+pub const SPECS: &[VariantSpec] = &[LIGHTING, VOLUME_ACCUM, GI_TRACE, GI_VOXEL_VIEW];
 
 impl VariantSpec {
     /// A key is valid when it names only known defines and meets every requirement.

@@ -9,11 +9,12 @@
 //!    mips: isotropic (one chain) or anisotropic (six directional chains "gi.aniso.*" beside
 //!    mip 0, `GiSettings::mips`). Both run only when the lights change (or the volume is fresh /
 //!    re-voxelized).
-//! 3. The lighting pass (`LightingFeatures::GI`, `WITH_GI`, shaders/include/gi.glsl) traces
-//!    diffuse cones around the normal, an optional specular cone and cone-traced AO.
+//! 3. `gi.trace` (`passes::gi_trace`, shaders/include/gi.glsl) traces diffuse cones around the
+//!    normal, an optional specular cone and cone-traced AO at full or half resolution, and
+//!    `gi.temporal` optionally accumulates the trace over frames; the lighting pass
+//!    (`LightingFeatures::GI`, `WITH_GI`) upsamples it with depth and normal weights.
 //!
-//! Not here yet (issue #12): clipmaps, half-resolution tracing, temporal
-//! accumulation, a second bounce, emissive injection, dynamic objects.
+//! Not here yet (issue #12): clipmaps, a second bounce, emissive injection, dynamic objects.
 #![deny(unsafe_code)]
 use super::frame::VoxelPasses;
 use super::frame_buffers::FrameBuffers;
@@ -29,7 +30,8 @@ use crate::vk::{raw as vk, Access, GfxError, GfxResult, Gpu};
 
 pub const RADIANCE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
-/// Push constants of the lighting pass's GI variant (mirrors `GiTrace` in include/gi.glsl).
+/// Push constants of the GI trace (mirrors `GiTrace` in include/gi.glsl; the lighting pass
+/// reads the strength, the flags and the trace scale of the same block).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct GiTracePush {
@@ -43,6 +45,7 @@ pub struct GiTracePush {
     pub bias: [f32; 4],
     /// x: AO distance (voxels).
     pub extra: [f32; 4],
+    /// x: trace scale (1 full, 2 half resolution), y: 1 = cones turned per pixel and frame.
     pub pad: [f32; 4],
 }
 
@@ -66,6 +69,8 @@ pub struct GiFrameInput<'a> {
     pub volume: &'a GiVolume,
     pub voxelize: bool,
     pub inject: bool,
+    /// With temporal accumulation: this frame's camera and the previous frame's.
+    pub temporal: Option<(super::passes::taa::TaaFrame, Option<super::passes::taa::TaaFrame>)>,
 }
 
 /// Hash of the enabled lights in world space (what the injection depends on).
@@ -111,7 +116,7 @@ impl GiVolume {
         full_mip_count(vk::Extent3D { width: d[0], height: d[1], depth: d[2] })
     }
 
-    /// The lighting pass's push constants for a camera at `eye`; cone-traced AO gathers within
+    /// The trace's push constants for a camera at `eye`; cone-traced AO gathers within
     /// `ao_radius` world units (the SSAO radius, as the reference's AO term).
     pub fn trace_push(&self, eye: glam::DVec3, s: &GiSettings, ao_radius: f32) -> GiTracePush {
         let m = &self.mapping;
@@ -126,7 +131,7 @@ impl GiVolume {
             cone: [s.cone_count() as f32, s.aperture().tan(), s.step.clamp(0.1, 4.0), max_dist],
             bias: [s.cone_offset.max(0.0), s.bias.max(0.0), s.strength.max(0.0), flags as f32],
             extra: [(ao_radius / m.voxel_size[0].max(1e-9)).clamp(1.0, max_dist), 0.0, 0.0, 0.0],
-            pad: [0.0; 4],
+            pad: [super::passes::gi_trace::trace_scale(s) as f32, s.temporal as u32 as f32, 0.0, 0.0],
         }
     }
 
@@ -145,8 +150,8 @@ impl GiVolume {
     }
 }
 
-/// What the lighting pass traces: the radiance volume (all mips), the six directional chains
-/// with anisotropic mips (`passes::gi_inject::ANISO_DIRECTIONS` order), the push constants.
+/// What the GI trace reads: the radiance volume (all mips), the six directional chains with
+/// anisotropic mips (`passes::gi_inject::ANISO_DIRECTIONS` order), the push constants.
 pub struct GiTrace {
     pub radiance: Handle<Image>,
     pub aniso: Option<[Handle<Image>; 6]>,
@@ -154,7 +159,7 @@ pub struct GiTrace {
 }
 
 /// Adds the frame's GI passes (voxelization when asked, injection + mips when asked or when a
-/// persistent volume is fresh) and returns what the lighting pass traces.
+/// persistent volume is fresh) and returns what the trace reads.
 #[allow(clippy::too_many_arguments)]
 pub fn add_passes<'a>(
     g: &mut Graph<'a>,
@@ -193,7 +198,7 @@ pub fn add_passes<'a>(
         let inputs = GiInjectInputs { frame, color: &color, normal: &normal, push: v.inject_push(eye, lights) };
         passes.add_inject(g, inputs, &mut radiance);
         match aniso.as_mut() {
-            // The lighting pass samples the chains for coarse cones and mip 0 for fine ones.
+            // The trace samples the chains for coarse cones and mip 0 for fine ones.
             Some(chains) => passes.add_aniso_mips(g, &radiance, chains),
             None => passes.add_mips(g, &mut radiance, s.opacity_max),
         }

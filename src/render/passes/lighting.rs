@@ -27,10 +27,8 @@ bitflags::bitflags! {
         const TILES = 1 << 3;
         /// Image-based lighting from the sky (`WITH_IBL`, `passes::ibl`).
         const IBL = 1 << 4;
-        /// Voxel cone-traced GI (`WITH_GI`): the radiance volume (`render::gi`).
+        /// Voxel cone-traced GI (`WITH_GI`): the traced images (`passes::gi_trace`).
         const GI = 1 << 5;
-        /// GI's six directional mip chains (`WITH_GI_ANISO`; needs GI).
-        const GI_ANISO = 1 << 6;
     }
 }
 
@@ -49,7 +47,6 @@ impl LightingFeatures {
         f.set(Self::TILES, i.tiles.is_some());
         f.set(Self::IBL, i.ibl.is_some());
         f.set(Self::GI, i.gi.is_some());
-        f.set(Self::GI_ANISO, i.gi.is_some_and(|t| t.aniso.is_some()));
         f
     }
 }
@@ -79,9 +76,9 @@ pub struct LightingInputs<'h, 'a> {
     pub tiles: Option<&'h Handle<Image>>,
     /// Image-based lighting (`passes::ibl`) and its push constants.
     pub ibl: Option<(&'h super::ibl::IblOutputs, crate::gpu_types::IblPush)>,
-    /// Voxel cone tracing: the radiance volume (all mips), its directional chains with
-    /// anisotropic mips, and where it lies (`render::gi`).
-    pub gi: Option<&'h crate::render::gi::GiTrace>,
+    /// Voxel cone-traced GI: the traced (or accumulated) images at the trace resolution and
+    /// their push constants (`passes::gi_trace`).
+    pub gi: Option<&'h super::gi_trace::GiTraceOutputs>,
 }
 
 pub struct LightingOutputs {
@@ -128,17 +125,7 @@ impl LightingPass {
         }
         let gi_push = i.gi.map(|t| t.push);
         if let Some(t) = i.gi {
-            // Transparent black beyond the volume (the default border colour): no clamped edge
-            // smearing the boundary's lit surfaces outwards.
-            let border = crate::vk::raw::SamplerAddressMode::CLAMP_TO_BORDER;
-            let linear = SamplerInfo { wrap_u: border, wrap_v: border, ..SamplerInfo::LINEAR_CLAMP };
-            pass = pass.sampled_with(sh::GI_VOLUME, &t.radiance, linear);
-            if let Some(chains) = &t.aniso {
-                let bindings = [sh::GI_ANISO_PX, sh::GI_ANISO_NX, sh::GI_ANISO_PY, sh::GI_ANISO_NY, sh::GI_ANISO_PZ, sh::GI_ANISO_NZ];
-                for (binding, chain) in bindings.into_iter().zip(chains) {
-                    pass = pass.sampled_with(binding, chain, linear);
-                }
-            }
+            pass = pass.sampled_with(sh::GI_DIFFUSE_TEX, &t.diffuse, n).sampled_with(sh::GI_SPECULAR_TEX, &t.specular, n);
         }
         let key = LightingFeatures::of(&i).bits();
         let pipelines = &self.pipelines;
@@ -169,7 +156,7 @@ mod tests {
         assert_eq!(F::SHADOW.defines(), ["WITH_SHADOWS"]);
         assert_eq!((F::SHADOW | F::ATLAS).defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS"]);
         assert_eq!((F::AO | F::TILES).defines(), ["WITH_AO", "WITH_TILES"]);
-        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL", "WITH_GI", "WITH_GI_ANISO"]);
+        assert_eq!(F::all().defines(), ["WITH_SHADOWS", "WITH_SHADOW_ATLAS", "WITH_AO", "WITH_TILES", "WITH_IBL", "WITH_GI"]);
         assert_eq!(F::IBL.defines(), ["WITH_IBL"]);
         assert_eq!(F::GI.defines(), ["WITH_GI"]);
         // One define per flag, and every flag is a key bit of the table.
@@ -177,10 +164,8 @@ mod tests {
         // The atlas needs the map; every other combination is a variant.
         assert!(!LIGHTING.is_valid(F::ATLAS.bits()) && !LIGHTING.is_valid((F::ATLAS | F::AO).bits()));
         assert!(LIGHTING.is_valid((F::SHADOW | F::ATLAS | F::AO | F::TILES).bits()));
-        // The anisotropic chains need GI.
-        assert!(!LIGHTING.is_valid(F::GI_ANISO.bits()) && LIGHTING.is_valid((F::GI | F::GI_ANISO).bits()));
-        assert!(!LIGHTING.is_valid(1 << 7), "an unknown bit is not a variant");
-        assert_eq!(LIGHTING.keys().len(), 72);
+        assert!(!LIGHTING.is_valid(1 << 6), "an unknown bit is not a variant");
+        assert_eq!(LIGHTING.keys().len(), 48);
     }
 
     #[test]

@@ -9,6 +9,8 @@ pub mod fxaa;
 pub mod gbuffer;
 pub mod ibl;
 pub mod gi_inject;
+pub mod gi_trace;
+pub mod gi_voxel_view;
 pub mod lighting;
 pub mod point_shadow;
 pub mod point_splat;

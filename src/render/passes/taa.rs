@@ -41,21 +41,38 @@ pub struct TaaOutputs {
     pub hdr: Handle<Image>,
 }
 
+/// This frame's camera and the last one a history-keeping pass saw, kept in `previous` while
+/// `on`; off forgets it, so a pass switched back on starts without a stale history.
+pub fn track(previous: &mut Option<TaaFrame>, on: bool, now: TaaFrame) -> Option<(TaaFrame, Option<TaaFrame>)> {
+    if !on {
+        *previous = None;
+        return None;
+    }
+    Some((now, previous.replace(now)))
+}
+
+/// The matrix taking this frame's camera-relative positions to the previous frame's clip
+/// space (previous unjittered view-projection x translation(eye now - eye before)), that eye
+/// offset, and whether there is a previous frame (else the current matrix).
+pub fn reprojection(now: &TaaFrame, previous: Option<&TaaFrame>) -> (Mat4, glam::Vec3, bool) {
+    match previous {
+        Some(prev) => {
+            let d = (now.eye - prev.eye).as_vec3();
+            (prev.view_proj * Mat4::from_translation(d), d, true)
+        }
+        None => (now.view_proj, glam::Vec3::ZERO, false),
+    }
+}
+
 /// The resolve's push constants.
 pub fn push(now: &TaaFrame, previous: Option<&TaaFrame>, s: &TaaSettings) -> TaaPush {
     let finite = |x: f32, d: f32| if x.is_finite() { x } else { d };
-    let (reproject, delta, ok) = match previous {
-        Some(prev) => {
-            let d = (now.eye - prev.eye).as_vec3();
-            (prev.view_proj * Mat4::from_translation(d), d, 1.0)
-        }
-        None => (now.view_proj, glam::Vec3::ZERO, 0.0),
-    };
+    let (reproject, delta, ok) = reprojection(now, previous);
     TaaPush {
         reproject: reproject.to_cols_array_2d(),
         reproject_eye: [delta.x, delta.y, delta.z, 0.0],
         jitter: [now.jitter_uv.x, now.jitter_uv.y, s.clamp as u32 as f32, 0.0],
-        params: [finite(s.blend, 0.1).clamp(0.01, 1.0), finite(s.sharpen, 0.0).clamp(0.0, 2.0), finite(s.depth_tolerance, 0.05).max(1e-4), ok],
+        params: [finite(s.blend, 0.1).clamp(0.01, 1.0), finite(s.sharpen, 0.0).clamp(0.0, 2.0), finite(s.depth_tolerance, 0.05).max(1e-4), ok as u32 as f32],
     }
 }
 

@@ -32,6 +32,9 @@ impl Tool for Xray {
             ui.radio_value(&mut s.view, View::Xray(c), c.name());
         }
         knob(ui, &mut s.debug_depth_range.0, "debug_depth_range");
+        if s.view == View::Xray(DebugChannel::GiVoxels) {
+            knob(ui, &mut s.debug.gi_mip, "debug.gi_mip");
+        }
         ui.checkbox(&mut s.debug.split_enabled, "split screen (final | channel)");
         if s.debug.split_enabled {
             ui.add_enabled_ui(!s.debug.animate, |ui| knob(ui, &mut s.debug.split, "debug.split"));
