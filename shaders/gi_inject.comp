@@ -3,7 +3,9 @@
 // R32_UINT colour / normal volumes) the direct diffuse light of every light (directional, point,
 // spot; the same terms as lighting.comp) x the voxel's albedo, into the radiance volume's mip 0
 // (RGBA16F: rgb premultiplied by the opacity, a = opacity 0 or 1). Shadows by a ray march
-// through the voxel occupancy towards the light, starting a normal offset away from the voxel.
+// through the voxel occupancy towards the light, starting a normal offset away from the voxel;
+// with WITH_SHADOW_MAP the sun's static shadow map (the whole scene, as the lighting pass uses
+// it) shadows the light that casts it instead, at the voxel centre moved a normal offset out.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 #include "voxel.glsl"
@@ -15,6 +17,11 @@ layout(set = 0, binding = 1, std430) readonly buffer LightBlock { GpuLight l[]; 
 layout(set = 0, binding = 2, r32ui) uniform readonly uimage3D color_volume;
 layout(set = 0, binding = 3, r32ui) uniform readonly uimage3D normal_volume;
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image3D radiance_out;
+
+#ifdef WITH_SHADOW_MAP
+layout(set = 0, binding = 5) uniform ShadowBlock { ShadowConstants s; } shadow;
+layout(set = 0, binding = 6) uniform sampler2D shadow_map;
+#endif
 
 layout(push_constant) uniform PushBlock {
     vec4 origin;  // xyz: volume corner relative to the camera; w: voxel size
@@ -41,6 +48,30 @@ float shadow_ray(vec3 o, vec3 l, float len, ivec3 self_v) {
     }
     return 1.0;
 }
+
+#ifdef WITH_SHADOW_MAP
+// Lit fraction of camera-relative `pos` in the static map (atlas cell 0): 3x3 taps one texel
+// apart, as the lighting pass's PCF, scaled by the shadow strength.
+float map_visibility(vec3 pos) {
+    vec4 lp = shadow.s.light_view_proj * vec4(pos + shadow.s.camera_offset.xyz, 1.0);
+    if (lp.w <= 0.0) return 1.0;
+    vec3 ndc = lp.xyz / lp.w;
+    vec2 uv = ndc.xy * 0.5 + 0.5;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z >= 1.0) return 1.0;
+    float cells = max(shadow.s.cascade.z, 1.0);
+    uv.x /= cells;
+    float lo = 0.5 * shadow.s.texel.x, hi = 1.0 / cells - 0.5 * shadow.s.texel.x;
+    float lit = 0.0;
+    for (int y = -1; y <= 1; ++y) {
+        for (int x = -1; x <= 1; ++x) {
+            vec2 t = uv + vec2(x, y) * shadow.s.texel.xy;
+            t.x = clamp(t.x, lo, hi);
+            lit += ndc.z <= texture(shadow_map, t).r ? 1.0 : 0.0;
+        }
+    }
+    return 1.0 - shadow.s.params.x * (1.0 - lit / 9.0);
+}
+#endif
 
 void main() {
     ivec3 v = ivec3(gl_GlobalInvocationID);
@@ -80,7 +111,11 @@ void main() {
         }
         float ndl = two_sided ? abs(dot(n, l)) : max(dot(n, l), 0.0);
         if (ndl <= 0.0) continue;
+#ifdef WITH_SHADOW_MAP
+        float vis = float(i) == shadow.s.camera_offset.w ? map_visibility(push.origin.xyz + o * vs) : shadow_ray(o, l, len, v);
+#else
         float vis = shadow_ray(o, l, len, v);
+#endif
         radiance += atten * L.direction.w * vis * L.diffuse.rgb * albedo * ndl;
     }
     imageStore(radiance_out, v, vec4(finite_or_zero(radiance), 1.0));

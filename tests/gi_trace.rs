@@ -276,3 +276,37 @@ fn radiance_voxel_view_shows_the_injected_light_at_the_chosen_mip() {
     assert!(frac(&iso1, &sunny, true) > 0.9, "the isotropic mips' view is empty");
     common::assert_clean(&gpu);
 }
+
+/// The sun's injected light shadowed by its static shadow map (`gi.shadow_map`, the default
+/// when the sun casts shadows) instead of the occupancy march: the floor voxels in the slab's
+/// shadow stay dark as with the march, the sunlit ones bright, and the two differ (the map
+/// follows the meshes, the march the voxels).
+#[test]
+fn injection_shadows_from_the_shadow_map_agree_with_the_march() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut scene = overhang(EYE);
+    scene.lights[0].casts_shadow = true;
+    let base = settings(false, false);
+    let voxels = |map: bool| RenderSettings { view: View::Xray(DebugChannel::GiVoxels), gi: voxen::settings::GiSettings { shadow_map: map, ..base.gi }, ..base };
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    h.renderer.set_scene(&scene, &base).expect("upload");
+    let with_map = lum(&h.render(&scene, &voxels(true), 1).expect("render"));
+    let (_, injections) = h.renderer.gi_counts();
+    let march = lum(&h.render(&scene, &voxels(false), 1).expect("render"));
+    assert_eq!(h.renderer.gi_counts().1, injections + 1, "switching the shadows re-injects");
+    let plain = RenderSettings { gi: voxen::settings::GiSettings { mode: GiMode::Off, ..base.gi }, view: View::Final, ..base };
+    let lit = lum(&h.render(&scene, &plain, 1).expect("render"));
+    let albedo = lum(&h.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Albedo), ..plain }, 1).expect("render"));
+    h.finish().expect("finish");
+    let shadow: Vec<bool> = lit.iter().zip(&albedo).map(|(&l, &a)| a > 0.01 && l < 0.04).collect();
+    let sunny: Vec<bool> = lit.iter().zip(&albedo).map(|(&l, &a)| a > 0.01 && l > 0.2).collect();
+    let mean_in = |img: &[f32], m: &[bool]| img.iter().zip(m).filter(|(_, &k)| k).map(|(v, _)| *v as f64).sum::<f64>() as f32 / m.iter().filter(|&&k| k).count().max(1) as f32;
+    let (map_dark, map_bright) = (mean_in(&with_map, &shadow), mean_in(&with_map, &sunny));
+    let (march_dark, march_bright) = (mean_in(&march, &shadow), mean_in(&march, &sunny));
+    let differ = with_map.iter().zip(&march).filter(|(a, b)| (*a - *b).abs() > 0.01).count();
+    eprintln!("injection shadows: map: shadow {map_dark:.4} sun {map_bright:.4}; march: shadow {march_dark:.4} sun {march_bright:.4}; {differ} pixels differ");
+    assert!(map_bright > 2.0 * map_dark.max(1e-4), "the shadow map does not shadow the injection: {map_dark} vs {map_bright}");
+    assert!((map_dark - march_dark).abs() < 0.5 * march_bright, "the map and the march disagree in the slab's shadow: {map_dark} vs {march_dark}");
+    assert!(differ > 0, "the shadow-map variant changed nothing");
+    common::assert_clean(&gpu);
+}

@@ -269,6 +269,17 @@ pub const KNOBS: &[Knob] = &[
         doc: "cone step as a fraction of the cone diameter (64^3, 6 cones)",
     },
     Knob {
+        name: "gi.shadow_map",
+        values: &["march", "map"],
+        apply: |s, i| {
+            s.gi.mode = GiMode::Vct;
+            s.gi.shadow_map = i == 1;
+        },
+        passes: &GI_PASSES,
+        metric: EffectMetric::IndirectError,
+        doc: "the sun's injected light shadowed by a ray march through the voxel occupancy or by its static shadow map (64^3, 6 cones)",
+    },
+    Knob {
         name: "gi.half_res",
         values: &["off", "on"],
         apply: |s, i| {

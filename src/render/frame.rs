@@ -369,7 +369,9 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         let inputs = IblInputs { frame: i.buffers, texture: sky_texture.as_ref().map(|(h, k)| (h, *k)), recompute: i.ibl_recompute };
         p.ibl.add(g, inputs, &s.sky)
     });
-    let gi_volume = i.gi.and_then(|gi| vp.and_then(|vp| super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius)));
+    // The injection may use the sun's map when it covers the whole scene (no cascades).
+    let static_map = shadow.as_ref().filter(|_| i.data.shadow.as_ref().is_some_and(|sh| sh.constants.cascade[0] <= 1.0 && sh.constants.camera_offset[3] >= 0.0));
+    let gi_volume = i.gi.and_then(|gi| vp.and_then(|vp| super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius, static_map)));
     let gi = match (gi_volume.as_ref(), i.gi, vp.and_then(|vp| vp.gi_trace.as_ref())) {
         (Some(volume), Some(input), Some(pass)) => Some(pass.add(g, GiTraceInputs { gbuffer: &gbuffer, frame: i.buffers, volume, temporal: input.temporal }, &s.gi)),
         _ => None,

@@ -392,6 +392,10 @@ impl Renderer {
         let voxelize = !v.voxelized;
         // The mips depend on the opacity rule and their layout too.
         let key = gi::light_key(scene, extract::camera_of(scene).position) ^ (s.opacity_max.to_bits() as u64).rotate_left(29) ^ ((s.mips as u64) << 61);
+        // So do the injection's shadows: the sun's static map (and what it is rendered with) or the march.
+        let sh = &settings.shadow;
+        let map = s.shadow_map && sh.enabled && !settings.cascades.enabled;
+        let key = key ^ ((map as u64) << 60) ^ if map { (sh.resolution as u64).rotate_left(40) ^ (sh.strength.to_bits() as u64).rotate_left(13) } else { 0 };
         let inject = voxelize || v.light_key != Some(key);
         v.voxelized = true;
         v.light_key = Some(key);

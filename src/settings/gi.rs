@@ -99,6 +99,9 @@ pub struct GiSettings {
     pub temporal: bool,
     /// Weight of the current frame in the temporal average (0.02..1; 1 = no history).
     pub temporal_blend: f32,
+    /// Shadow the sun's injected light with its static shadow map (when shadows are on without
+    /// cascades) instead of the ray march through the voxel occupancy.
+    pub shadow_map: bool,
 }
 
 impl Default for GiSettings {
@@ -120,6 +123,7 @@ impl Default for GiSettings {
             half_res: false,
             temporal: false,
             temporal_blend: 0.1,
+            shadow_map: true,
         }
     }
 }

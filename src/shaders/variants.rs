@@ -28,6 +28,9 @@ pub const LIGHTING: VariantSpec = VariantSpec {
 /// The GI trace: through the isotropic mips, or the six directional chains of anisotropic mips.
 pub const GI_TRACE: VariantSpec = VariantSpec { file: "gi_trace.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
 
+/// GI injection: every light shadowed by the occupancy march, or the sun by its static map.
+pub const GI_INJECT: VariantSpec = VariantSpec { file: "gi_inject.comp", defines: &["WITH_SHADOW_MAP"], requires: &[] };
+
 /// The radiance volume's voxel view: the same two ways of reading the mips.
 pub const GI_VOXEL_VIEW: VariantSpec = VariantSpec { file: "gi_voxel_view.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
 
@@ -35,7 +38,7 @@ pub const GI_VOXEL_VIEW: VariantSpec = VariantSpec { file: "gi_voxel_view.comp",
 pub const VOLUME_ACCUM: VariantSpec = VariantSpec { file: "volume_accum.comp", defines: &["WITH_PREINTEGRATION"], requires: &[] };
 
 /// Every shader that is compiled in variants.
-pub const SPECS: &[VariantSpec] = &[LIGHTING, VOLUME_ACCUM, GI_TRACE, GI_VOXEL_VIEW];
+pub const SPECS: &[VariantSpec] = &[LIGHTING, VOLUME_ACCUM, GI_TRACE, GI_VOXEL_VIEW, GI_INJECT];
 
 impl VariantSpec {
     /// A key is valid when it names only known defines and meets every requirement.

@@ -159,7 +159,8 @@ pub struct GiTrace {
 }
 
 /// Adds the frame's GI passes (voxelization when asked, injection + mips when asked or when a
-/// persistent volume is fresh) and returns what the trace reads.
+/// persistent volume is fresh) and returns what the trace reads. `shadow_map`: the sun's static
+/// map (not a cascade atlas), used by the injection with `GiSettings::shadow_map`.
 #[allow(clippy::too_many_arguments)]
 pub fn add_passes<'a>(
     g: &mut Graph<'a>,
@@ -170,6 +171,7 @@ pub fn add_passes<'a>(
     eye: glam::DVec3,
     s: &GiSettings,
     ao_radius: f32,
+    shadow_map: Option<&Handle<Image>>,
 ) -> Option<GiTrace> {
     let (voxelizer, passes) = (p.voxelize_gpu.as_ref()?, p.gi.as_ref()?);
     let v = gi.volume;
@@ -195,7 +197,7 @@ pub fn add_passes<'a>(
         } else {
             v.volume.import_written(g, "gi.voxels")
         };
-        let inputs = GiInjectInputs { frame, color: &color, normal: &normal, push: v.inject_push(eye, lights) };
+        let inputs = GiInjectInputs { frame, color: &color, normal: &normal, shadow_map: shadow_map.filter(|_| s.shadow_map), push: v.inject_push(eye, lights) };
         passes.add_inject(g, inputs, &mut radiance);
         match aniso.as_mut() {
             // The trace samples the chains for coarse cones and mip 0 for fine ones.

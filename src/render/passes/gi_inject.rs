@@ -1,6 +1,7 @@
 //! GI passes over the radiance volume (`render::gi`): `gi_inject` (direct light x albedo per
 //! voxel of the scene voxelization into mip 0, shadows by a ray march through the voxel
-//! occupancy) and one `gi_mip` pass per further mip level (isotropic 2x2x2 mean, sampling mip
+//! occupancy, or for the sun by its static shadow map: `GiSettings::shadow_map`, variant
+//! `shaders::variants::GI_INJECT`) and one `gi_mip` pass per further mip level (isotropic 2x2x2 mean, sampling mip
 //! N-1 through a view while writing mip N), or with anisotropic mips six directional chains
 //! (`gi_mip_aniso`, one pass per direction and level).
 #![deny(unsafe_code)]
@@ -8,6 +9,8 @@ use crate::graph::{Graph, Handle, Image, ImageRange, PassId};
 use crate::render::frame_buffers::FrameBuffers;
 use crate::shaders::gen::{gi_inject_comp as inj, gi_mip_aniso_comp as aniso, gi_mip_comp as mip};
 use crate::shaders::ShaderLibrary;
+use crate::render::pipeline_cache::ComputeVariants;
+use crate::shaders::variants::GI_INJECT;
 use crate::vk::{GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
 
 /// Push constants of `gi_inject.comp` (64 bytes).
@@ -24,7 +27,7 @@ pub struct GiInjectPush {
 }
 
 pub struct GiPasses {
-    inject: Pipeline,
+    inject: ComputeVariants,
     mip: Pipeline,
     mip_aniso: Pipeline,
 }
@@ -37,13 +40,16 @@ pub struct GiInjectInputs<'h, 'a> {
     /// The voxelizer's packed colour and normal volumes (R32_UINT, GENERAL).
     pub color: &'h Handle<Image>,
     pub normal: &'h Handle<Image>,
+    /// The sun's static shadow map (its constants are in `frame.shadow`); None: every light
+    /// is shadowed by the occupancy march.
+    pub shadow_map: Option<&'h Handle<Image>>,
     pub push: GiInjectPush,
 }
 
 impl GiPasses {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
         Ok(Self {
-            inject: Pipeline::compute(gpu, "gi_inject", &shaders.get(inj::FILE)?)?,
+            inject: ComputeVariants::new(gpu, shaders, &GI_INJECT, "gi_inject")?,
             mip: Pipeline::compute(gpu, "gi_mip", &shaders.get(mip::FILE)?)?,
             mip_aniso: Pipeline::compute(gpu, "gi_mip_aniso", &shaders.get(aniso::FILE)?)?,
         })
@@ -53,19 +59,25 @@ impl GiPasses {
     pub fn add_inject<'a>(&'a self, g: &mut Graph<'a>, i: GiInjectInputs<'_, 'a>, radiance: &mut Handle<Image>) {
         let d = i.push.dims;
         let push = i.push;
-        let p = &self.inject;
-        g.pass(PassId::GiInject, PassKind::Compute)
+        let pipelines = &self.inject;
+        let mut pass = g
+            .pass(PassId::GiInject, PassKind::Compute)
             .uniform(inj::FRAME, &i.frame.constants)
             .storage_buffer(inj::LIGHTS, &i.frame.lights)
             .storage_read(inj::COLOR_VOLUME, i.color)
             .storage_read(inj::NORMAL_VOLUME, i.normal)
-            .storage_write_range(inj::RADIANCE_OUT, radiance, ImageRange::mip(0))
-            .record(move |ctx| {
-                ctx.bind(p)?;
-                ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
-                ctx.rec.dispatch(d[0].div_ceil(4), d[1].div_ceil(4), d[2].div_ceil(4));
-                Ok(())
-            });
+            .storage_write_range(inj::RADIANCE_OUT, radiance, ImageRange::mip(0));
+        if let Some(map) = i.shadow_map {
+            pass = pass.uniform(inj::SHADOW, &i.frame.shadow).sampled_with(inj::SHADOW_MAP, map, SamplerInfo::NEAREST_CLAMP);
+        }
+        let key = i.shadow_map.is_some() as u32;
+        pass.record(move |ctx| {
+            let p = pipelines.get(key)?;
+            ctx.bind(p)?;
+            ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
+            ctx.rec.dispatch(d[0].div_ceil(4), d[1].div_ceil(4), d[2].div_ceil(4));
+            Ok(())
+        });
     }
 
     /// Mips 1..levels of `radiance` from mip 0, one pass per level (`opacity_max`: see

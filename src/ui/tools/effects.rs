@@ -126,6 +126,7 @@ impl Tool for Effects {
             }
             ui.checkbox(&mut g.ao, "GI cone-traced AO");
             ui.checkbox(&mut g.specular, "GI specular cone");
+            ui.checkbox(&mut g.shadow_map, "GI sun shadows from the shadow map");
             ui.checkbox(&mut g.half_res, "GI half-resolution tracing");
             ui.checkbox(&mut g.temporal, "GI temporal accumulation");
             if g.temporal {
