@@ -343,7 +343,7 @@ fn sponza_against_the_reference() {
     let eye = DVec3::new(lo.x + 0.2 * (hi.x - lo.x), lo.y + 0.2 * (hi.y - lo.y), c.z);
     let at = DVec3::new(hi.x - 0.2 * (hi.x - lo.x), lo.y + 0.25 * (hi.y - lo.y), c.z);
     scene.cameras = vec![Camera::look_at("inside", eye, at, 70f32.to_radians())];
-    eprintln!("sponza bounds {lo:?} .. {hi:?}; eye {eye:?}; lights {}", scene.lights.len());
+    eprintln!("sponza bounds {lo:?} .. {hi:?}; eye {eye:?}; lights {} (shadow-casting {})", scene.lights.len(), scene.lights.iter().filter(|l| l.casts_shadow).count());
     let base = voxen::quality::knobs::sweep_base(&RenderSettings::default());
     let reference = voxen::reference::render_simple(&scene, &base, SIZE, 64, 0);
     let with_bounce: Vec<glam::Vec3> = reference.final_hdr.iter().zip(&reference.indirect).map(|(a, b)| *a + *b).collect();
@@ -360,15 +360,20 @@ fn sponza_against_the_reference() {
         ("vct isotropic opacity_max 0", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Isotropic, opacity_max: 0.0, ..Default::default() }),
         ("vct max_distance 1", voxen::settings::GiSettings { mode: GiMode::Vct, max_distance: 1.0, ..Default::default() }),
         ("vct anisotropic res 128", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Anisotropic, resolution: 128, ..Default::default() }),
+        ("vct anisotropic march", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Anisotropic, shadow_map: false, ..Default::default() }),
+        ("vct isotropic march", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Isotropic, shadow_map: false, ..Default::default() }),
+        ("vct anisotropic half res", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Anisotropic, half_res: true, ..Default::default() }),
+        ("vct anisotropic temporal", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Anisotropic, temporal: true, ..Default::default() }),
     ];
     for (name, gi) in variants {
         let s = RenderSettings { gi, ..base };
-        let img = h.render(&scene, &s, 2).expect("render");
+        // Eight frames: the temporal variant's history settles (the others are static).
+        let img = h.render(&scene, &s, 8).expect("render");
         img.save(out.join(format!("gi_sponza.{name}.png").replace(' ', "_"))).ok();
         let mut v = RenderSettings { view: View::Xray(DebugChannel::Gi), ..s };
         v.tonemap.operator = ToneOperator::None;
         v.fxaa.enabled = false;
-        let gi_img = h.render(&scene, &v, 1).expect("render");
+        let gi_img = h.render(&scene, &v, if gi.temporal { 8 } else { 1 }).expect("render");
         gi_img.save(out.join(format!("gi_sponza.{name}.gi.png").replace(' ', "_"))).ok();
         let rgb = voxen::quality::metrics::to_rgb(&img);
         let (f_gi, _) = voxen::quality::metrics::flip(&ref_gi, &rgb);
