@@ -5,19 +5,16 @@
 //! the radiance volume's voxels at a chosen mip; the passes and images are the ones the
 //! settings ask for.
 mod common;
+use common::gi_scenes::{lum, mean, overhang};
 use common::golden::flip_pair;
-use glam::{DAffine3, DQuat, DVec3, Vec3};
-use image::RgbaImage;
+use glam::DVec3;
 use voxen::graph::PassId;
 use voxen::render::headless::Headless;
-use voxen::scene::light::Light;
-use voxen::scene::material::Material;
-use voxen::scene::model::{Model, Node};
-use voxen::scene::{primitives, Camera, Scene};
+use voxen::scene::{Camera, Scene};
 use voxen::settings::{DebugChannel, GiMode, RenderSettings, ToneOperator, View};
 
 const SIZE: (u32, u32) = (160, 90);
-const EYE: DVec3 = DVec3::new(0.3, 0.6, 4.5);
+const EYE: DVec3 = common::gi_scenes::OVERHANG_EYE;
 
 /// Stated bounds (lavapipe, llvmpipe; each test prints its figures).
 /// Half resolution against the full trace, gi channel: FLIP mean and p99; the control (the full
@@ -41,18 +38,6 @@ const TEMPORAL_FLICKER_PIXEL: f32 = 0.04;
 /// between the old view's image and the new one (what a kept history would show).
 const GHOST_ERR: f32 = 0.2;
 const GHOST_CONTROL: f32 = 0.5;
-
-fn srgb_to_linear(v: u8) -> f32 {
-    voxen::reference::tonemap::srgb_to_linear(v as f32 / 255.0)
-}
-
-fn lum(img: &RgbaImage) -> Vec<f32> {
-    img.pixels().map(|p| 0.2126 * srgb_to_linear(p[0]) + 0.7152 * srgb_to_linear(p[1]) + 0.0722 * srgb_to_linear(p[2])).collect()
-}
-
-fn mean(v: &[f32]) -> f32 {
-    (v.iter().map(|&x| x as f64).sum::<f64>() / v.len().max(1) as f64) as f32
-}
 
 /// Mean absolute difference of `a` and `b` over the mean of `a`, where `mask` holds.
 fn rel_diff(a: &[f32], b: &[f32], mask: &[bool]) -> f32 {
@@ -81,29 +66,6 @@ fn settings(half_res: bool, temporal: bool) -> RenderSettings {
     s.gi.mips = voxen::settings::GiMips::Anisotropic;
     s.gi.half_res = half_res;
     s.gi.temporal = temporal;
-    s
-}
-
-/// An orange floor in the sun and a grey slab over part of it (the scene of tests/gi.rs).
-fn overhang(eye: DVec3) -> Scene {
-    let parts = [(DVec3::new(0.0, -0.1, 0.0), DVec3::new(8.0, 0.2, 8.0), [0.9f32, 0.5, 0.2]), (DVec3::new(0.0, 1.0, 0.0), DVec3::new(3.0, 0.2, 3.0), [0.7, 0.7, 0.7])];
-    let mut s = Scene::new("overhang");
-    for (k, &(centre, size, albedo)) in parts.iter().enumerate() {
-        let mut m = Material { name: format!("m{k}"), base_color: [albedo[0], albedo[1], albedo[2], 1.0], ..Default::default() };
-        m.derive_blinn_phong();
-        m.specular = [0.0; 3];
-        s.materials.push(m);
-        let mut mesh = primitives::cube(1.0);
-        mesh.material = k;
-        s.meshes.push(mesh);
-        s.nodes.push(Node::new(format!("box{k}"), DAffine3::from_scale_rotation_translation(size, DQuat::IDENTITY, centre)).with_meshes(vec![k]));
-    }
-    s.models = vec![Model::new("overhang", (0..parts.len()).collect())];
-    let mut l = Light::directional("sun", Vec3::new(0.25, -1.0, 0.15), Vec3::ONE, 1.0);
-    l.ambient = Vec3::ZERO;
-    s.lights = vec![l];
-    s.ambient = Vec3::splat(0.02);
-    s.cameras = vec![Camera::look_at("main", eye, DVec3::new(0.0, 0.3, 0.0), 60f32.to_radians())];
     s
 }
 

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 use voxen::vk::Gpu;
 
+pub mod gi_scenes;
 pub mod golden;
 pub mod loader;
 pub mod voxel;
