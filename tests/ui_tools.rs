@@ -138,6 +138,16 @@ fn slider_up(h: &mut Harness<'static, State>, label: &str) {
     h.run();
 }
 
+/// A click at `p`: hover, press and release, one frame each.
+fn click(h: &mut Harness<'static, State>, p: egui::Pos2) {
+    h.hover_at(p);
+    h.run();
+    h.drag_at(p);
+    h.run();
+    h.drop_at(p);
+    h.run();
+}
+
 #[test]
 fn every_tool_opens_and_closes_from_the_menu() {
     let mut h = harness();
@@ -406,14 +416,6 @@ fn clicking_the_view_picks_a_node_outlines_it_and_its_gizmo_moves_it() {
         }
     }
     let ((p, expected), empty) = (hit.expect("the demo shows a mesh somewhere"), miss.expect("and sky somewhere"));
-    let click = |h: &mut Harness<'static, State>, p: egui::Pos2| {
-        h.hover_at(p);
-        h.run();
-        h.drag_at(p);
-        h.run();
-        h.drop_at(p);
-        h.run();
-    };
     click(&mut h, p);
     assert_eq!(h.state().tools.selected_node(), Some(expected.node), "clicked at {p:?}");
     assert!(h.state().status.iter().any(|s| s.starts_with(&format!("picked node {}", expected.node))), "{:?}", h.state().status);
@@ -1092,14 +1094,6 @@ fn voxel_edit_tool_changes_the_brush_and_clicks_on_the_view_edit() {
     // A click on the view (away from the tool window, lower right) is a stroke at its NDC.
     let screen = h.ctx.viewport_rect();
     let at = egui::pos2(screen.width() * 0.8, screen.height() * 0.75);
-    let click = |h: &mut Harness<'static, State>, p: egui::Pos2| {
-        h.hover_at(p);
-        h.run();
-        h.drag_at(p);
-        h.run();
-        h.drop_at(p);
-        h.run();
-    };
     click(&mut h, at);
     let actions: Vec<UiAction> = h.state_mut().actions.drain(..).collect();
     let n = voxen::ui::viewport::ndc(screen, at);

@@ -71,16 +71,23 @@ fn viewer_output(args: &[&str], cwd: &std::path::Path) -> std::process::Output {
     unreachable!()
 }
 
+/// Runs the viewer with `args` in `cwd`, asserts it succeeded, and returns its summary line
+/// (the stdout line starting with `prefix`) and its stderr.
+fn viewer_summary(args: &[&str], cwd: &std::path::Path, prefix: &str) -> (String, String) {
+    let out = viewer_output(args, cwd);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
+    let line = stdout.lines().find(|l| l.starts_with(prefix)).unwrap_or_else(|| panic!("no summary:\n{stdout}"));
+    (line.to_string(), stderr)
+}
+
 #[test]
 fn resize_minimise_restore_sequence_is_validation_clean() {
     if common::gpu().is_none() {
         return;
     }
-    let out = viewer_output(&["view", "demo", "--resize-test", "--size", "400x300"], &common::temp_dir("resize"));
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
-    let line = stdout.lines().find(|l| l.starts_with("viewer:")).unwrap_or_else(|| panic!("no summary: {stdout}"));
+    let (line, stderr) = viewer_summary(&["view", "demo", "--resize-test", "--size", "400x300"], &common::temp_dir("resize"), "viewer:");
     let nums: Vec<u64> = line.split(|c: char| !c.is_ascii_digit()).filter_map(|s| s.parse().ok()).collect();
     let (frames, recreated, skipped) = (nums[0], nums[1], nums[2]);
     assert!(frames >= 25, "{line}");
@@ -289,11 +296,7 @@ fn viewer_edits_voxels_undoes_and_round_trips_a_vox_validation_clean() {
     }
     let dir = common::temp_dir("viewer_edit");
     let _ = std::fs::remove_file(dir.join("edit-test.vox"));
-    let out = viewer_output(&["view", "terrain", "--mode", "meshed", "--size", "320x180", "--edit-test", "--validate"], &dir);
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
-    let summary = stdout.lines().find(|l| l.starts_with("edit test:")).unwrap_or_else(|| panic!("no summary:\n{stdout}"));
+    let (summary, stderr) = viewer_summary(&["view", "terrain", "--mode", "meshed", "--size", "320x180", "--edit-test", "--validate"], &dir, "edit test:");
     eprintln!("{summary}");
     assert!(summary.contains("12 steps") && summary.ends_with(", 0 failures"), "{summary}");
     assert!(!stderr.contains("validation error"), "{stderr}");
@@ -312,11 +315,7 @@ fn viewer_edits_a_vox_model_opened_as_a_meshed_world() {
     let Some(assets) = common::assets() else { return };
     let model = assets.join("vox/ephtracy_voxel-model/vox/monument/monu0.vox");
     let dir = common::temp_dir("viewer_edit_vox");
-    let out = viewer_output(&["view", model.to_str().unwrap(), "--mode", "meshed", "--size", "320x180", "--edit-test", "--validate"], &dir);
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
-    let summary = stdout.lines().find(|l| l.starts_with("edit test:")).unwrap_or_else(|| panic!("no summary:\n{stdout}"));
+    let (summary, _) = viewer_summary(&["view", model.to_str().unwrap(), "--mode", "meshed", "--size", "320x180", "--edit-test", "--validate"], &dir, "edit test:");
     eprintln!("{summary}");
     assert!(summary.contains("12 steps") && summary.ends_with(", 0 failures"), "{summary}");
     let bad = dir.join("not-a-model.vox");
@@ -338,11 +337,7 @@ fn viewer_opens_every_tool_and_light_and_material_edits_change_the_frame() {
         return;
     }
     let dir = common::temp_dir("viewer_ui_test");
-    let out = viewer_output(&["view", "demo", "--size", "320x180", "--ui-test", "--validate"], &dir);
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "viewer failed:\n{stdout}\n{stderr}");
-    let summary = stdout.lines().find(|l| l.starts_with("ui test:")).unwrap_or_else(|| panic!("no summary:\n{stdout}"));
+    let (summary, stderr) = viewer_summary(&["view", "demo", "--size", "320x180", "--ui-test", "--validate"], &dir, "ui test:");
     eprintln!("{summary}");
     let tools = voxen::ui::tools::ToolBox::default().names().len();
     assert!(summary.contains(&format!("{tools} of {tools} tool windows drawn")), "{summary}");

@@ -736,6 +736,7 @@ impl Renderer {
         };
         let builds = if settings.voxel.mode != crate::settings::VoxelRenderMode::Off { self.volumes.pending_builds.clone() } else { Vec::new() };
         let eye = extract::camera_of(scene).position;
+        let camera = passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv };
         let mut g = self.executor.graph(extent);
         let mut out = g.import("output", target);
         let inputs = FrameInputs {
@@ -755,10 +756,10 @@ impl Renderer {
             streams: Vec::new(),
             terrain_mesh: self.terrain_mesh.as_ref().map(|t| (t, None)),
             ibl_recompute: settings.ibl.enabled && self.ibl_key.is_none(),
-            taa: settings.taa.enabled.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.taa_previous)),
+            taa: settings.taa.enabled.then_some((camera, self.taa_previous)),
             // The GI volume as it is (voxelized and injected when it holds nothing yet).
             gi: self.gi.as_ref().filter(|_| settings.gi.enabled()).map(|volume| {
-                let temporal = settings.gi.temporal.then(|| (passes::taa::TaaFrame { view_proj: data.unjittered_view_proj, eye, jitter_uv: data.jitter_uv }, self.gi_previous));
+                let temporal = settings.gi.temporal.then_some((camera, self.gi_previous));
                 gi::GiFrameInput { volume, voxelize: !volume.voxelized, inject: volume.light_key.is_none(), temporal }
             }),
             depth_readback: None,

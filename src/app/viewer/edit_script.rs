@@ -105,10 +105,7 @@ impl App {
                 }
             }
             1 | 4 | 7 | 10 => {
-                next = f >= s.run.mark + SETTLE;
-                if next {
-                    s.run.want_readback = true;
-                }
+                next = s.run.settled_read_back(f, SETTLE);
             }
             // A arrived: the stroke, through the tool's click action.
             2 => {

@@ -45,6 +45,16 @@ impl ScriptRun {
         true
     }
 
+    /// At frame `f`: once `settle` frames have passed since `mark`, asks for the next frame's
+    /// read-back and says the step is done (true).
+    pub fn settled_read_back(&mut self, f: u64, settle: u64) -> bool {
+        let done = f >= self.mark + settle;
+        if done {
+            self.want_readback = true;
+        }
+        done
+    }
+
     /// Moves to the next step at frame `f` when `next`.
     pub fn advance(&mut self, next: bool, f: u64) {
         if next {

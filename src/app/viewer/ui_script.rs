@@ -103,10 +103,7 @@ impl App {
             }
             // Settle, then read back A (and later A', B, C).
             1 | 3 | 6 | 9 => {
-                next = f >= s.run.mark + SETTLE;
-                if next {
-                    s.run.want_readback = true;
-                }
+                next = s.run.settled_read_back(f, SETTLE);
             }
             // A arrived: every tool window was laid out; read A' with nothing edited.
             2 => {
