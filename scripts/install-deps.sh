@@ -12,7 +12,7 @@ PKGS=(
   libshaderc-dev glslang-dev glslc spirv-tools
   xvfb xauth libx11-6 libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon0 libxkbcommon-x11-0
   librenderdoc renderdoccmd
-  xdotool g++ pkg-config graphviz
+  xdotool g++ make pkg-config graphviz
 )
 missing=()
 for p in "${PKGS[@]}"; do

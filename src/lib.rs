@@ -12,3 +12,4 @@ pub mod ui;
 pub mod voxel;
 pub mod reference;
 pub mod quality;
+pub mod heap;

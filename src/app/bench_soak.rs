@@ -27,6 +27,10 @@ pub struct MemorySample {
     pub frame: u32,
     /// Resident set size of the process (KiB, from /proc/self/status; 0 where unavailable).
     pub rss_kib: u64,
+    /// The allocator's live bytes and resident bytes (KiB, `crate::heap`; 0 where the build
+    /// has no counting allocator). Live bytes are what a leak grows.
+    pub heap_live_kib: u64,
+    pub heap_resident_kib: u64,
     /// gpu-allocator: bytes in live allocations, bytes in memory blocks, live allocations.
     pub gpu_allocated: u64,
     pub gpu_capacity: u64,
@@ -78,7 +82,28 @@ impl SoakReport {
 
     /// (frame, RSS KiB) of the samples from the warm-up on.
     fn rss_points(&self, warmup: u32) -> Vec<(f64, f64)> {
-        self.samples.iter().filter(|s| s.frame >= warmup).map(|s| (s.frame as f64, s.rss_kib as f64)).collect()
+        self.points(warmup, |s| s.rss_kib)
+    }
+
+    fn points(&self, warmup: u32, f: impl Fn(&MemorySample) -> u64) -> Vec<(f64, f64)> {
+        self.samples.iter().filter(|s| s.frame >= warmup).map(|s| (s.frame as f64, f(s) as f64)).collect()
+    }
+
+    /// Whether the samples carry the allocator's live-byte counter.
+    pub fn has_heap_counts(&self) -> bool {
+        self.samples.iter().any(|s| s.heap_live_kib > 0)
+    }
+
+    /// Live heap growth after warm-up as a Theil-Sen trend (KiB over the frames after warm-up),
+    /// nothing forgiven: the live bytes swing with the chunks the terrain stream holds in flight
+    /// but a leak is what moves their trend.
+    pub fn heap_trend_kib(&self, warmup: u32) -> i64 {
+        let pts = self.points(warmup, |s| s.heap_live_kib);
+        match pts.len() {
+            0 | 1 => 0,
+            2 => (pts[1].1 - pts[0].1).round() as i64,
+            _ => theil_sen_span(&pts),
+        }
     }
 
     /// RSS growth after warm-up as a trend (KiB over the frames after warm-up): the Theil-Sen
@@ -166,7 +191,8 @@ pub fn rss_kib() -> u64 {
 fn sample(gpu: &Gpu, frame: u32) -> anyhow::Result<MemorySample> {
     let r = gpu.memory_report()?;
     let validation_errors = gpu.validation().error_count();
-    Ok(MemorySample { frame, rss_kib: rss_kib(), gpu_allocated: r.allocated_bytes, gpu_capacity: r.reserved_bytes, gpu_allocations: r.allocations.len(), validation_errors })
+    let heap = crate::heap::stats().unwrap_or_default();
+    Ok(MemorySample { frame, rss_kib: rss_kib(), heap_live_kib: heap.allocated / 1024, heap_resident_kib: heap.resident / 1024, gpu_allocated: r.allocated_bytes, gpu_capacity: r.reserved_bytes, gpu_allocations: r.allocations.len(), validation_errors })
 }
 
 /// Runs the soak on a GPU of its own (validation and synchronization validation on), so that it
@@ -225,19 +251,22 @@ pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> any
     let t0 = Instant::now();
     let r = soak(frames, size, every, |m| {
         eprintln!(
-            "  frame {}: {:.0} s, RSS {:.1} MiB, GPU allocator {:.2} MiB in {} allocations, {} validation errors",
+            "  frame {}: {:.0} s, RSS {:.1} MiB, heap {:.1} MiB live / {:.1} MiB resident, GPU allocator {:.2} MiB in {} allocations, {} validation errors",
             m.frame,
             t0.elapsed().as_secs_f64(),
             m.rss_kib as f64 / 1024.0,
+            m.heap_live_kib as f64 / 1024.0,
+            m.heap_resident_kib as f64 / 1024.0,
             m.gpu_allocated as f64 / 1048576.0,
             m.gpu_allocations,
             m.validation_errors
         )
     })?;
     println!("device: {}  ({:.1} s, {:.1} ms/frame)", r.device, r.seconds, r.seconds * 1e3 / frames.max(1) as f64);
-    println!("{:>7} {:>10} {:>14} {:>14} {:>6}", "frame", "RSS MiB", "GPU alloc MiB", "GPU block MiB", "allocs");
+    println!("{:>7} {:>10} {:>14} {:>14} {:>14} {:>14} {:>6}", "frame", "RSS MiB", "heap live MiB", "heap res. MiB", "GPU alloc MiB", "GPU block MiB", "allocs");
     for s in &r.samples {
-        println!("{:>7} {:>10.1} {:>14.2} {:>14.2} {:>6}", s.frame, s.rss_kib as f64 / 1024.0, s.gpu_allocated as f64 / 1048576.0, s.gpu_capacity as f64 / 1048576.0, s.gpu_allocations);
+        let mib = |k: u64| k as f64 / 1024.0;
+        println!("{:>7} {:>10.1} {:>14.1} {:>14.1} {:>14.2} {:>14.2} {:>6}", s.frame, mib(s.rss_kib), mib(s.heap_live_kib), mib(s.heap_resident_kib), s.gpu_allocated as f64 / 1048576.0, s.gpu_capacity as f64 / 1048576.0, s.gpu_allocations);
     }
     println!(
         "validation: {} errors, {} warnings; terrain: {} shifts, {} chunks; GPU voxelizations: {}",
@@ -245,9 +274,10 @@ pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> any
     );
     let warmup = WARMUP.min(frames);
     println!(
-        "after warm-up (frame {warmup}): RSS {:+} KiB (trend {:+} KiB), GPU allocator {:+} bytes; leaked: {} allocations, {} Vulkan objects",
+        "after warm-up (frame {warmup}): RSS {:+} KiB (trend {:+} KiB), live heap trend {:+} KiB, GPU allocator {:+} bytes; leaked: {} allocations, {} Vulkan objects",
         r.rss_growth_kib(warmup),
         r.rss_trend_kib(warmup),
+        r.heap_trend_kib(warmup),
         r.gpu_growth_bytes(warmup),
         r.leaked_allocations,
         r.leaked_objects
@@ -317,6 +347,9 @@ pub fn verdict(r: &SoakReport, warmup: u32) -> Vec<String> {
             r.rss_leak_kib(warmup)
         ));
     }
+    if r.heap_trend_kib(warmup) > RSS_TOLERANCE_KIB {
+        v.push(format!("the live heap grew: trend {} KiB after frame {warmup} (tolerance {RSS_TOLERANCE_KIB} KiB)", r.heap_trend_kib(warmup)));
+    }
     v
 }
 
@@ -364,6 +397,22 @@ mod tests {
         (leaks.leaked_allocations, leaks.leaked_objects, leaks.validation_errors) = (1, 2, 3);
         let v = verdict(&leaks, WARMUP);
         assert_eq!(v.len(), 3, "{v:?}");
+    }
+
+    #[test]
+    fn verdict_judges_the_live_heap_trend() {
+        let heap = |live: &[u64]| {
+            let samples = live.iter().enumerate().map(|(i, &k)| MemorySample { frame: 100 + 25 * i as u32, rss_kib: 100_000, heap_live_kib: k, ..Default::default() }).collect();
+            SoakReport { samples, ..Default::default() }
+        };
+        // Swinging by ±70 MiB around a level (the stream's chunks in flight, as measured): passes.
+        let swing = heap(&[400_000, 470_000, 330_000, 420_000, 400_000, 470_000, 330_000, 420_000, 400_000]);
+        assert!(verdict(&swing, WARMUP).is_empty(), "{:?} trend {}", verdict(&swing, WARMUP), swing.heap_trend_kib(WARMUP));
+        // 8 KiB a frame under the same swing (1.6 MiB per sample, 12.5 MiB in all): fails.
+        let live: Vec<u64> = [400_000u64, 470_000, 330_000, 420_000, 400_000, 470_000, 330_000, 420_000, 400_000].iter().enumerate().map(|(i, &k)| k + 1_600 * i as u64).collect();
+        let leak = heap(&live);
+        assert!(verdict(&leak, WARMUP).iter().any(|m| m.contains("live heap grew")), "trend {}", leak.heap_trend_kib(WARMUP));
+        assert!(leak.has_heap_counts() && !report(&[(100, 1, 1)]).has_heap_counts());
     }
 
     #[test]
