@@ -248,6 +248,15 @@ pub struct ExposurePush {
 }
 const _: () = assert!(std::mem::size_of::<ExposurePush>() == 32);
 
+/// Push constants of the shadow-map preview passes (`passes::shadow_preview`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ShadowPreviewPush {
+    /// x: cells in the atlas, y: a cell's side in texels, z: a preview tile's side, w: tiles.
+    pub counts: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<ShadowPreviewPush>() == 16);
+
 /// Push constants of the sky pass.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]

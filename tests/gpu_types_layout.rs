@@ -282,6 +282,7 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
         layout!(VoxelizePush { origin, voxel_size, dims, base_color, flags }),
         layout!(BloomPush { params, weights }),
         layout!(ExposurePush { params, flags }),
+        layout!(ShadowPreviewPush { counts }),
         layout!(SkyPush { sun_dir, sun_color, params }),
         layout!(IblPush { params }),
         layout!(TaaPush { reproject, reproject_eye, jitter, params }),

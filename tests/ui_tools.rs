@@ -80,6 +80,7 @@ fn harness() -> Harness<'static, State> {
                 graph: graph.as_ref(),
                 graph_capture: graph.is_some(),
                 voxel_edit,
+                shadow_preview: None,
             };
             tools.show(ui, &mut m);
         },

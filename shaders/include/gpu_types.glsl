@@ -127,6 +127,10 @@ struct ExposurePush {
     uvec4 flags;
 };
 
+struct ShadowPreviewPush {
+    uvec4 counts;
+};
+
 struct SkyPush {
     vec4 sun_dir;
     vec4 sun_color;

@@ -97,6 +97,8 @@ struct Counters {
 
 struct Running {
     ui: UiLayer,
+    /// The renderer's shadow preview image registered with `ui` (once it exists).
+    shadow_preview_texture: Option<egui::TextureId>,
     renderer: Renderer,
     driver: FrameDriver,
     /// The frame a requested screenshot is read back from, and where it goes.
@@ -404,7 +406,7 @@ impl App {
                 w.tool.select_node(Some(n));
             }
         }
-        self.running = Some(Running { ui, renderer, driver, screenshot: None, gpu, window });
+        self.running = Some(Running { ui, shadow_preview_texture: None, renderer, driver, screenshot: None, gpu, window });
         Ok(())
     }
 
@@ -657,6 +659,17 @@ impl App {
                 c.start();
             }
         }
+        // The ShadowMap tool's atlas preview: written by frames while the tool is open.
+        r.renderer.set_shadow_preview(self.tools.is_open("ShadowMap"))?;
+        if let (None, Some(img)) = (r.shadow_preview_texture, r.renderer.shadow_preview()) {
+            r.shadow_preview_texture = Some(r.ui.add_image(crate::render::passes::shadow_preview::IMPORT_NAME, img.image.view)?);
+        }
+        let shadow_preview = match (r.shadow_preview_texture, r.renderer.shadow_preview()) {
+            (Some(texture), Some(img)) if img.written => {
+                Some(crate::ui::model::ShadowPreviewView { texture, labels: img.labels.clone(), tiles: crate::render::passes::shadow_preview::MAX_CELLS, current: r.renderer.stats().shadow_preview })
+            }
+            _ => None,
+        };
         // UI for this frame.
         let gpu_t = r.renderer.gpu_timings().to_vec();
         let cpu_t = r.renderer.cpu_timings().to_vec();
@@ -704,6 +717,7 @@ impl App {
                         graph,
                         graph_capture,
                         voxel_edit,
+                        shadow_preview: shadow_preview.clone(),
                     },
                 )
             })?;

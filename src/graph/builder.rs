@@ -106,6 +106,13 @@ impl<'a> Graph<'a> {
         Handle::new(self.add(name, ResourceKind::Imported(img.into())))
     }
 
+    /// The latest version of the imported image named `name`, for a pass added later that did
+    /// not receive its handle (the UI pass reading an image shown as an egui user texture).
+    pub fn latest_import(&self, name: &str) -> Option<Handle<Image>> {
+        let id = self.resources.iter().position(|r| r.name == name && matches!(r.kind, ResourceKind::Imported(_)))?;
+        Some(Handle { id: id as u32, version: self.resources[id].versions, _m: std::marker::PhantomData })
+    }
+
     /// A transient buffer (pooled per frame in flight); its first access must write it.
     pub fn create_buffer(&mut self, name: &str, desc: BufferDesc) -> Handle<Buffer> {
         Handle::new(self.add(name, ResourceKind::TransientBuffer(desc)))

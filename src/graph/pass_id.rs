@@ -71,6 +71,9 @@ pub enum PassId {
     GiTemporal,
     /// The radiance volume drawn as voxels (`passes::gi_voxel_view`, the `gi_voxels` xray).
     GiVoxelView,
+    /// The ShadowMap tool's preview of the depth atlas: each cell's depth range, then the tiles.
+    ShadowPreviewRange,
+    ShadowPreview,
     Other(&'static str),
 }
 
@@ -128,6 +131,8 @@ impl PassId {
             GiTrace => "gi.trace",
             GiTemporal => "gi.temporal",
             GiVoxelView => "gi.voxel_view",
+            ShadowPreviewRange => "shadow.preview_range",
+            ShadowPreview => "shadow.preview",
             Other(s) => s,
         }
     }
@@ -231,6 +236,8 @@ const NAMED: &[PassId] = &[
     PassId::GiTrace,
     PassId::GiTemporal,
     PassId::GiVoxelView,
+    PassId::ShadowPreviewRange,
+    PassId::ShadowPreview,
 ];
 
 /// A known base name maps to its variant (index 0); anything else is `Other`.

@@ -8,6 +8,7 @@ use super::passes::debug_view::{DebugViewInputs, DebugViewPass};
 use super::passes::xray_split::{XraySplitInputs, XraySplitPass};
 use super::passes::fxaa::FxaaPass;
 use super::passes::shadow::{ShadowInputs, ShadowPass};
+use super::passes::shadow_preview::{self, ShadowPreviewInputs, ShadowPreviewPass};
 use super::passes::ssao::{SsaoInputs, SsaoPass};
 use super::passes::gbuffer::{GbufferInputs, GbufferPass};
 use super::passes::lighting::{LightingInputs, LightingPass};
@@ -61,6 +62,8 @@ pub struct Passes {
     pub voxel: Option<VoxelPasses>,
     /// Created the first time a scene has point clouds.
     pub points: Option<PointPasses>,
+    /// Created the first time the ShadowMap tool asks for its preview.
+    pub shadow_preview: Option<ShadowPreviewPass>,
 }
 
 /// The passes that draw, build and voxelize voxel volumes.
@@ -97,12 +100,13 @@ pub struct PointPasses {
 pub struct PassNeeds {
     pub voxel: bool,
     pub points: bool,
+    pub shadow_preview: bool,
 }
 
 impl PassNeeds {
     /// What `scene` needs drawn (GPU voxelization of its meshes asks for `voxel` separately).
     pub fn of(scene: &crate::scene::Scene) -> Self {
-        Self { voxel: !scene.volumes.is_empty() || scene.terrain.is_some(), points: !scene.point_clouds.is_empty() }
+        Self { voxel: !scene.volumes.is_empty() || scene.terrain.is_some(), points: !scene.point_clouds.is_empty(), shadow_preview: false }
     }
 }
 
@@ -152,6 +156,14 @@ pub struct FrameInputs<'a> {
     pub gi: Option<super::gi::GiFrameInput<'a>>,
     /// Copy this frame's G-buffer depth into the buffer (`Renderer::request_depth_readback`).
     pub depth_readback: Option<&'a crate::vk::Buffer>,
+    /// Write the ShadowMap tool's preview of the shadow atlas into this image.
+    pub shadow_preview: Option<crate::graph::ImageImport>,
+}
+
+/// What a frame made besides its image.
+pub struct FrameProducts {
+    /// The shadow preview was written: what each of its tiles shows.
+    pub shadow_preview: Option<Vec<String>>,
 }
 
 /// Which of `all` (the scene's volumes, then the GPU-voxelized scene at `gpu`, a colour volume)
@@ -234,7 +246,7 @@ fn add_terrain_shadow<'a>(
 }
 
 /// Records the frame's passes; the result is written into `target`.
-pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handle<Image>) {
+pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handle<Image>) -> FrameProducts {
     let p = i.passes;
     let s = i.settings;
     // Every volume's images and buffers in this frame's graph; queued builds (new volumes, a
@@ -330,6 +342,14 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                 }
             }
             Some(h)
+        }
+        _ => None,
+    };
+    // The ShadowMap tool's preview of the atlas (while the tool is open).
+    let shadow_preview = match (i.shadow_preview, p.shadow_preview.as_ref(), shadow.as_ref(), i.data.shadow.as_ref()) {
+        (Some(img), Some(pass), Some(map), Some(frame)) => {
+            pass.add(g, ShadowPreviewInputs { map, cells: frame.cells.len() as u32, side: frame.map_size.1 }, img);
+            Some(shadow_preview::cell_labels(frame))
         }
         _ => None,
     };
@@ -479,4 +499,5 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         // Final, or an intermediate that this frame does not have: the lit image.
         (false, _) => add_final(g, tone_in, target),
     }
+    FrameProducts { shadow_preview }
 }

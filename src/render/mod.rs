@@ -41,6 +41,8 @@ use scene_gpu::SceneGpu;
 /// What the last recorded frame did (for the UI, tests and benchmarks).
 #[derive(Clone, Debug, Default)]
 pub struct FrameStats {
+    /// Whether the last frame wrote the shadow preview (`set_shadow_preview`).
+    pub shadow_preview: bool,
     pub draws: usize,
     pub total_instances: usize,
     /// Instances inside the main camera's frustum (the rest were culled in `extract`).
@@ -111,6 +113,9 @@ pub struct Renderer {
     gi_error: Option<(u32, String)>,
     /// The depth readback a bench or test armed for the next frame (`request_depth_readback`).
     depth_readback: Option<passes::depth_readback::DepthTarget>,
+    /// The ShadowMap tool's preview image (made when first asked for) and whether frames write it.
+    shadow_preview: Option<passes::shadow_preview::ShadowPreviewImage>,
+    shadow_preview_on: bool,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format, needs: PassNeeds) -> GfxResult<Passes> {
@@ -132,6 +137,7 @@ fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format, needs: P
         taa: passes::taa::TaaPass::new(gpu, shaders)?,
         voxel: needs.voxel.then(|| build_voxel_passes(gpu, shaders)).transpose()?,
         points: needs.points.then(|| build_point_passes(gpu, shaders)).transpose()?,
+        shadow_preview: needs.shadow_preview.then(|| passes::shadow_preview::ShadowPreviewPass::new(gpu, shaders)).transpose()?,
     })
 }
 
@@ -222,6 +228,8 @@ impl Renderer {
             gi_inject_count: 0,
             gi_error: None,
             depth_readback: None,
+            shadow_preview: None,
+            shadow_preview_on: false,
         })
     }
 
@@ -234,12 +242,15 @@ impl Renderer {
         if needs.points && self.passes.points.is_none() {
             self.passes.points = Some(build_point_passes(&self.gpu, &self.shaders)?);
         }
+        if needs.shadow_preview && self.passes.shadow_preview.is_none() {
+            self.passes.shadow_preview = Some(passes::shadow_preview::ShadowPreviewPass::new(&self.gpu, &self.shaders)?);
+        }
         Ok(())
     }
 
     /// The optional pass groups this renderer has created.
     pub fn pass_groups(&self) -> PassNeeds {
-        PassNeeds { voxel: self.passes.voxel.is_some(), points: self.passes.points.is_some() }
+        PassNeeds { voxel: self.passes.voxel.is_some(), points: self.passes.points.is_some(), shadow_preview: self.passes.shadow_preview.is_some() }
     }
 
     /// Uploads `scene` (replacing the previous GPU copy only once the new one is complete).
@@ -291,7 +302,7 @@ impl Renderer {
     /// resolution above maxImageDimension3D) the previous source stays and is still drawn.
     /// `cube`: a placed cubic grid (min corner, side) instead of the meshes' bounds.
     pub fn set_gpu_voxel_source(&mut self, scene: &Scene, resolution: u32, cube: Option<([f32; 3], f32)>) -> GfxResult<()> {
-        self.ensure_passes(PassNeeds { voxel: true, points: false })?;
+        self.ensure_passes(PassNeeds { voxel: true, ..Default::default() })?;
         let vp = self.passes.voxel.as_ref().ok_or_else(|| crate::vk::GfxError::Invalid("voxel passes missing after ensure_passes".into()))?;
         let layouts = volume_layouts(vp);
         let Some(voxelizer) = vp.voxelize_gpu.as_ref() else {
@@ -360,7 +371,7 @@ impl Renderer {
             return None;
         }
         // GI voxelizes the meshes: it needs the voxel pass group.
-        if let Err(e) = self.ensure_passes(PassNeeds { voxel: true, points: false }) {
+        if let Err(e) = self.ensure_passes(PassNeeds { voxel: true, ..Default::default() }) {
             log::error!("GI: {e}");
             return None;
         }
@@ -486,6 +497,24 @@ impl Renderer {
             Some(s) => s.texture_arrived(&self.gpu, scene, index, self.passes.gbuffer.material_layout()),
             None => Ok(()),
         }
+    }
+
+    /// Whether frames write the ShadowMap tool's preview of the shadow atlas (while the tool is
+    /// open). The first call that turns it on makes its passes and image.
+    pub fn set_shadow_preview(&mut self, on: bool) -> GfxResult<()> {
+        if on {
+            self.ensure_passes(PassNeeds { shadow_preview: true, ..Default::default() })?;
+            if self.shadow_preview.is_none() {
+                self.shadow_preview = Some(passes::shadow_preview::ShadowPreviewImage::new(&self.gpu)?);
+            }
+        }
+        self.shadow_preview_on = on;
+        Ok(())
+    }
+
+    /// The shadow preview image (once made), with whether a frame wrote it and its tiles' labels.
+    pub fn shadow_preview(&self) -> Option<&passes::shadow_preview::ShadowPreviewImage> {
+        self.shadow_preview.as_ref()
     }
 
     /// Recompiles changed shaders and rebuilds the pipelines. On any failure the previous
@@ -660,7 +689,8 @@ impl Renderer {
             Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key) || settings.ibl.auto_refresh,
             None => false,
         };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, terrain_mesh, gi: gi_volume, depth_readback, .. } = self;
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, terrain_mesh, gi: gi_volume, depth_readback, shadow_preview, shadow_preview_on, .. } = self;
+        let preview_image = shadow_preview.as_mut().filter(|_| *shadow_preview_on);
         let depth_buffer = match depth_readback.as_mut() {
             Some(d) if d.armed && d.extent == extent => {
                 (d.armed, d.recorded) = (false, true);
@@ -694,11 +724,16 @@ impl Renderer {
             taa,
             gi: gi_in,
             depth_readback: depth_buffer,
+            shadow_preview: preview_image.as_ref().map(|p| p.import()),
         };
-        build_frame(&mut g, inputs, &mut out);
+        let products = build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
         let compiled = executor.execute(g, rec, slot)?;
+        stats.shadow_preview = products.shadow_preview.is_some();
+        if let (Some(img), Some(labels)) = (preview_image, products.shadow_preview) {
+            (img.written, img.labels) = (true, labels);
+        }
         stats.culled_passes = executor.last_culled.clone();
         stats.live_passes = compiled.passes.len();
         stats.transient_bytes = compiled.transient_bytes();
@@ -763,6 +798,7 @@ impl Renderer {
                 gi::GiFrameInput { volume, voxelize: !volume.voxelized, inject: volume.light_key.is_none(), temporal }
             }),
             depth_readback: None,
+            shadow_preview: self.shadow_preview.as_ref().filter(|_| self.shadow_preview_on).map(|p| p.import()),
         };
         build_frame(&mut g, inputs, &mut out);
         g.export(&out, final_access);

@@ -19,7 +19,7 @@ pub mod volume_panel;
 pub mod widgets;
 
 use crate::graph::{Graph, Handle, Image, PassId};
-use crate::vk::{raw as vk, GfxResult, Gpu, PassKind, UiRenderer};
+use crate::vk::{raw as vk, Access, GfxResult, Gpu, PassKind, UiRenderer};
 use winit::window::Window;
 
 pub struct UiLayer {
@@ -30,6 +30,9 @@ pub struct UiLayer {
     pixels_per_point: f32,
     /// Right Ctrl toggles the panel, as in the original.
     pub visible: bool,
+    /// Frame-graph imports the UI shows as user textures (`add_image`): the UI pass reads
+    /// each one this frame's graph has, so the graph orders its writers before the UI.
+    user_images: Vec<&'static str>,
 }
 
 impl UiLayer {
@@ -37,7 +40,7 @@ impl UiLayer {
         let ctx = egui::Context::default();
         let max = gpu.limits().max_image_dimension2_d as usize;
         let state = egui_winit::State::new(ctx.clone(), egui::ViewportId::ROOT, window, Some(window.scale_factor() as f32), None, Some(max));
-        Ok(Self { ctx, state, renderer: UiRenderer::new(gpu, format, srgb)?, primitives: Vec::new(), pixels_per_point: 1.0, visible: true })
+        Ok(Self { ctx, state, renderer: UiRenderer::new(gpu, format, srgb)?, primitives: Vec::new(), pixels_per_point: 1.0, visible: true, user_images: Vec::new() })
     }
 
     /// Returns true when egui wants the event (the camera must not see it).
@@ -65,6 +68,14 @@ impl UiLayer {
         self.renderer.update_textures(out.textures_delta, frame)
     }
 
+    /// Shows the image imported into the frame graph as `import_name` (whose view is `view`,
+    /// alive as long as this layer) as an egui texture.
+    pub fn add_image(&mut self, import_name: &'static str, view: vk::ImageView) -> GfxResult<egui::TextureId> {
+        let id = self.renderer.add_user_image(view)?;
+        self.user_images.push(import_name);
+        Ok(id)
+    }
+
     pub fn frame_completed(&mut self, frame: u64) {
         self.renderer.frame_completed(frame);
     }
@@ -75,8 +86,13 @@ impl UiLayer {
             return;
         }
         let extent = g.extent(target);
-        let Self { renderer, primitives, pixels_per_point, .. } = self;
+        let Self { renderer, primitives, pixels_per_point, user_images, .. } = self;
         let ppp = *pixels_per_point;
-        g.pass(PassId::Ui, PassKind::Graphics).color(target, None).record(move |ctx| renderer.draw(ctx.rec.cmd, extent, ppp, primitives));
+        let shown: Vec<_> = user_images.iter().filter_map(|name| g.latest_import(name)).collect();
+        let mut pass = g.pass(PassId::Ui, PassKind::Graphics).color(target, None);
+        for h in &shown {
+            pass = pass.reads(h, Access::Sampled);
+        }
+        pass.record(move |ctx| renderer.draw(ctx.rec.cmd, extent, ppp, primitives));
     }
 }

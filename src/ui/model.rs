@@ -79,4 +79,17 @@ pub struct ToolModel<'a> {
     /// The Voxel edit tool's brush and file path, and what the viewer reports back (undo /
     /// redo depths, the editable world).
     pub voxel_edit: &'a mut crate::voxel::edit::EditorState,
+    /// The ShadowMap tool's preview of the shadow atlas (once a frame rendered it).
+    pub shadow_preview: Option<ShadowPreviewView>,
+}
+
+/// The renderer's shadow preview image as an egui user texture: `tiles` square tiles side by
+/// side, the first `labels.len()` of them showing the atlas cells `labels` names.
+#[derive(Clone, Debug)]
+pub struct ShadowPreviewView {
+    pub texture: egui::TextureId,
+    pub labels: Vec<String>,
+    pub tiles: u32,
+    /// Whether the last frame wrote it (false: no shadow map now; the tiles are the last ones).
+    pub current: bool,
 }

@@ -17,6 +17,7 @@ pub mod point_splat;
 pub mod light_cull;
 pub mod readback;
 pub mod shadow;
+pub mod shadow_preview;
 pub mod sky;
 pub mod ssao;
 pub mod taa;

@@ -1,5 +1,6 @@
 //! ShadowMap: the main directional light's map (auto refresh, resolution, frustum size, biases,
-//! strength, PCF) and the cascades (count, split lambda, distance, resolution, blend, snap).
+//! strength, PCF) and the cascades (count, split lambda, distance, resolution, blend, snap),
+//! and a preview of every cell of the shadow atlas (the map or each cascade, each spot light's).
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel};
 use crate::ui::widgets::knob;
@@ -33,6 +34,32 @@ impl Tool for ShadowMap {
             knob(ui, &mut c.blend, "cascades.blend");
             ui.checkbox(&mut c.snap, "snap to texels");
         }
-        ui.small("Xray > shadow_map / cascades shows the map.");
+        ui.separator();
+        preview(ui, m.shadow_preview.as_ref());
+        ui.small("Xray > shadow_map / cascades shows the map in the view.");
     }
+}
+
+/// Side of a preview tile on screen (points).
+const TILE_POINTS: f32 = 128.0;
+
+/// The atlas cells side by side, each under its label (tile k of the preview texture).
+fn preview(ui: &mut egui::Ui, p: Option<&crate::ui::model::ShadowPreviewView>) {
+    let Some(p) = p.filter(|p| !p.labels.is_empty()) else {
+        ui.small("Preview: no light casts shadows.");
+        return;
+    };
+    if !p.current {
+        ui.small("Preview: no shadow map this frame; the last one rendered:");
+    }
+    ui.horizontal_wrapped(|ui| {
+        for (k, label) in p.labels.iter().enumerate() {
+            ui.vertical(|ui| {
+                ui.small(label);
+                let (u0, u1) = (k as f32 / p.tiles as f32, (k + 1) as f32 / p.tiles as f32);
+                let uv = egui::Rect::from_min_max(egui::pos2(u0, 0.0), egui::pos2(u1, 1.0));
+                ui.add(egui::Image::new(egui::load::SizedTexture::new(p.texture, [TILE_POINTS, TILE_POINTS])).uv(uv));
+            });
+        }
+    });
 }
