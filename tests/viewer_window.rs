@@ -341,6 +341,7 @@ fn viewer_opens_every_tool_and_light_and_material_edits_change_the_frame() {
     eprintln!("{summary}");
     let tools = voxen::ui::tools::ToolBox::default().names().len();
     assert!(summary.contains(&format!("{tools} of {tools} tool windows drawn")), "{summary}");
+    assert!(summary.contains("shadow preview tiles") && !summary.contains(" 0 shadow preview tiles"), "the ShadowMap tool's preview was written: {summary}");
     assert!(summary.contains("11 steps") && summary.ends_with(", 0 failures"), "{summary}");
     assert!(!stderr.contains("validation error"), "{stderr}");
 }

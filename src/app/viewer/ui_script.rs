@@ -45,6 +45,8 @@ pub struct UiScript {
     /// Tool windows egui laid out, of how many.
     tools_drawn: usize,
     tools: usize,
+    /// Tiles of the ShadowMap tool's atlas preview the frames wrote while it was open.
+    shadow_tiles: usize,
     /// Pixels that differ: A vs A' (no edit), A' vs B (light), B vs C (material).
     pub diffs: Vec<usize>,
 }
@@ -53,10 +55,11 @@ impl UiScript {
     pub fn summary(&self) -> String {
         let px = self.run.images.first().map(|i| i.width() as usize * i.height() as usize).unwrap_or(0);
         format!(
-            "ui test: {} steps, {} of {} tool windows drawn, pixels changed of {px} (no edit, light intensity, material colour): {:?}, {} failures",
+            "ui test: {} steps, {} of {} tool windows drawn, {} shadow preview tiles, pixels changed of {px} (no edit, light intensity, material colour): {:?}, {} failures",
             self.run.step,
             self.tools_drawn,
             self.tools,
+            self.shadow_tiles,
             self.diffs,
             self.run.failures.len()
         )
@@ -87,6 +90,8 @@ impl App {
         let f = self.counters.frames;
         let names: Vec<String> = self.tools.names().iter().map(|n| n.to_string()).collect();
         let drawn = self.running.as_ref().map(|r| r.ui.ctx.memory(|m| names.iter().filter(|n| m.area_rect(egui::Id::new(("voxen.tool", n.as_str()))).is_some()).count())).unwrap_or(0);
+        // The ShadowMap tool is open: frames write its preview (the demo's sun casts shadows).
+        let shadow_tiles = self.running.as_ref().and_then(|r| r.renderer.shadow_preview().filter(|p| p.written && r.renderer.stats().shadow_preview)).map_or(0, |p| p.labels.len());
         let s = &mut self.ui_script;
         if s.run.timed_out(LABEL, f, TIMEOUT) {
             el.exit();
@@ -112,6 +117,10 @@ impl App {
                     s.tools_drawn = drawn;
                     if drawn != names.len() || self.tools.open_names().len() != names.len() {
                         s.fail(format!("{drawn} of {} tool windows were drawn", names.len()));
+                    }
+                    s.shadow_tiles = shadow_tiles;
+                    if shadow_tiles == 0 {
+                        s.fail("the open ShadowMap tool's atlas preview was not written".into());
                     }
                     s.run.mark = f;
                 }
