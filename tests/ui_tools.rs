@@ -808,6 +808,30 @@ fn the_node_gizmo_rotates_and_scales_in_its_modes() {
     drag_along(&mut h, c, egui::vec2(1.0, 0.0), 50.0);
     let s2 = h.state().scene.nodes[n].local.to_scale_rotation_translation().0;
     assert!((s2 - scale * 1.5).length() < 1e-6, "{scale} -> {s2}");
+    // Key 4: scale along the world axes. The node is turned about Y (the ring drag), so world X
+    // is not one of its axes: the X handle's drag scales the x of every world axis.
+    h.key_press(egui::Key::Num4);
+    h.run();
+    h.run();
+    assert_eq!(h.state().tools.gizmo.mode, GizmoMode::ScaleWorld, "key 4 did not switch to world-axis scale");
+    let w0 = world(&h);
+    let world_axes = [glam::DVec3::X, glam::DVec3::Y, glam::DVec3::Z];
+    let handles = gizmo_scale::handles_at(&cam, screen, o, world_axes);
+    let &(_, a0, b0) = handles.iter().find(|(k, _, _)| *k == 0).expect("a world X handle on screen");
+    let (dir, len) = ((b0 - a0).normalized(), (b0 - a0).length());
+    drag_along(&mut h, b0, dir, len);
+    let tw = |p: egui::Pos2| {
+        let (ro, rd) = voxen::ui::gizmo::screen_ray(&cam, screen, p).unwrap();
+        voxen::ui::gizmo::closest_on_axis(o, glam::DVec3::X, ro, rd).unwrap()
+    };
+    let fx = gizmo_scale::axis_factor(tw(b0), tw(b0 + dir * len));
+    assert!(fx > 1.5, "factor {fx}");
+    let w1 = world(&h);
+    for k in 0..3 {
+        let (a, b) = (w0.col(k).truncate(), w1.col(k).truncate());
+        assert!((b - glam::DVec3::new(a.x * fx, a.y, a.z)).length() < 1e-6, "world axis {k}: {a} -> {b} (factor {fx})");
+    }
+    assert!((w1.w_axis - w0.w_axis).length() < 1e-9, "the origin moved");
     // Key 1: back to translate.
     h.key_press(egui::Key::Num1);
     h.run();

@@ -1,14 +1,16 @@
 //! The gizmo of the selected node (and of the selected light, `ui::light_helpers`), a constant
-//! size on screen, in one of three modes (`GizmoMode`; keys 1 / 2 / 3, since W, E, A, S, D, Q
+//! size on screen, in one of four modes (`GizmoMode`; keys 1 / 2 / 3 / 4, since W, E, A, S, D, Q
 //! move the camera):
 //! - translate (this file): three world-axis arrows (X red, Y green, Z blue). Dragging an arrow
 //!   moves the target along that world axis: it follows the point of the axis line closest to
 //!   the mouse ray (so the handle stays under the cursor however the axis is foreshortened);
 //! - rotate (`gizmo_rotate`): three rings about the world axes;
-//! - scale (`gizmo_scale`): a handle per local axis and a uniform one at the centre.
+//! - scale (`gizmo_scale`): a handle per local axis and a uniform one at the centre;
+//! - scale along the world axes (key 4): the same handles along world X, Y, Z.
 //!
 //! On a node, the drag is written into its local transform (decomposed translation, rotation,
-//! scale, recomposed), live. Hand-drawn with the egui painter: transform-gizmo-egui 0.9 targets
+//! scale, recomposed; a world-axis scale of a rotated node is a general affine local transform,
+//! sheared in the node's own axes, as the world matrix it makes), live. Hand-drawn with the egui painter: transform-gizmo-egui 0.9 targets
 //! egui 0.34, and its releases for egui 0.36 need rustc 1.96 (this toolchain is 1.95).
 #![deny(unsafe_code)]
 use super::viewport::{clip_to_screen, ndc};
@@ -31,16 +33,19 @@ pub enum GizmoMode {
     Translate,
     Rotate,
     Scale,
+    /// Scale along the world axes instead of the node's own.
+    ScaleWorld,
 }
 
 impl GizmoMode {
-    pub const ALL: [GizmoMode; 3] = [GizmoMode::Translate, GizmoMode::Rotate, GizmoMode::Scale];
+    pub const ALL: [GizmoMode; 4] = [GizmoMode::Translate, GizmoMode::Rotate, GizmoMode::Scale, GizmoMode::ScaleWorld];
 
     pub fn name(self) -> &'static str {
         match self {
             GizmoMode::Translate => "translate (1)",
             GizmoMode::Rotate => "rotate (2)",
             GizmoMode::Scale => "scale (3)",
+            GizmoMode::ScaleWorld => "scale, world axes (4)",
         }
     }
 
@@ -50,6 +55,7 @@ impl GizmoMode {
             egui::Key::Num1 => Some(GizmoMode::Translate),
             egui::Key::Num2 => Some(GizmoMode::Rotate),
             egui::Key::Num3 => Some(GizmoMode::Scale),
+            egui::Key::Num4 => Some(GizmoMode::ScaleWorld),
             _ => None,
         }
     }
@@ -73,6 +79,8 @@ pub(super) enum Drag {
 pub struct Gizmo {
     pub(super) drag: Option<Drag>,
     pub mode: GizmoMode,
+    /// The node's local transform when the current world-axis scale drag started.
+    scale_start: Option<DAffine3>,
 }
 
 /// What a frame of the translate gizmo did.
@@ -228,6 +236,16 @@ impl Gizmo {
                 let scaled = r.scaled.and_then(|(start, factor)| super::gizmo_scale::scale_local(local, start, factor));
                 (r.active, scaled)
             }
+            GizmoMode::ScaleWorld => {
+                let dragging = self.drag.is_some();
+                let r = self.scale(ctx, camera, origin, [DVec3::X, DVec3::Y, DVec3::Z], scale);
+                // The factor is relative to where the drag started: keep the local transform then.
+                if !dragging && self.drag.is_some() {
+                    self.scale_start = Some(local);
+                }
+                let scaled = r.scaled.zip(self.scale_start).and_then(|((_, factor), start)| super::gizmo_scale::scale_world(start, parent, factor));
+                (r.active, scaled)
+            }
         };
         if let (_, Some(l)) = new_local {
             scene.nodes[n].local = l;
@@ -266,6 +284,7 @@ mod tests {
         assert_eq!(GizmoMode::from_key(egui::Key::Num1), Some(GizmoMode::Translate));
         assert_eq!(GizmoMode::from_key(egui::Key::Num2), Some(GizmoMode::Rotate));
         assert_eq!(GizmoMode::from_key(egui::Key::Num3), Some(GizmoMode::Scale));
+        assert_eq!(GizmoMode::from_key(egui::Key::Num4), Some(GizmoMode::ScaleWorld));
         assert_eq!(GizmoMode::from_key(egui::Key::W), None, "W moves the camera");
     }
 }

@@ -1,5 +1,6 @@
-//! The gizmo's scale mode (`ui::gizmo`): a handle along each of the node's local axes (a line
-//! ending in a square, in the axis colour) and a uniform handle (a white square at the centre).
+//! The gizmo's scale modes (`ui::gizmo`): a handle along each of the node's local axes, or
+//! along the world axes (a line ending in a square, in the axis colour), and a uniform handle
+//! (a white square at the centre).
 //! Dragging an axis handle scales along that local axis by the ratio of where the pointer's ray
 //! is along the axis line now to where it was grabbed (the grabbed point follows the cursor);
 //! dragging the uniform handle scales all three by `1 + (right - up) / UNIFORM_POINTS` of the
@@ -43,6 +44,18 @@ pub fn scale_local(local: DAffine3, start: DVec3, factor: DVec3) -> Option<DAffi
     let (_, r, t) = local.to_scale_rotation_translation();
     let s = start * factor;
     (s.is_finite() && s.min_element().abs() > 0.0).then(|| DAffine3::from_scale_rotation_translation(s, r, t))
+}
+
+/// The local transform that scales node world matrix `parent * start` by `factor` along the
+/// world axes about the node's origin (world' = T(o) diag(factor) T(-o) world), taken back into
+/// the parent's space. For a rotated node this is not a scale of its own axes: the local
+/// transform gets shear, exactly as the world matrix has it. None when not invertible.
+pub fn scale_world(start: DAffine3, parent: glam::DMat4, factor: DVec3) -> Option<DAffine3> {
+    let world = parent * glam::DMat4::from(start);
+    let o = world.w_axis.truncate();
+    let step = glam::DMat4::from_translation(o) * glam::DMat4::from_scale(factor) * glam::DMat4::from_translation(-o);
+    let local = DAffine3::from_mat4(parent.inverse() * step * world);
+    (local.is_finite() && local.matrix3.determinant().abs() > 1e-12).then_some(local)
 }
 
 /// What a frame of the scale gizmo did.
@@ -140,6 +153,29 @@ mod tests {
         let (s, r, tr) = l.to_scale_rotation_translation();
         assert!((s - DVec3::new(3.0, 1.0, 1.0)).length() < 1e-3, "{s}");
         assert!(r.angle_between(DQuat::from_rotation_y(0.4)) < 1e-6 && (tr - DVec3::new(1.0, 2.0, 3.0)).length() < 1e-9);
+    }
+
+    /// A node turned 45° about Y under a parent scaled by 2 and moved: doubling along world X
+    /// doubles the world x of every axis of its world matrix, keeps y and z and its origin.
+    #[test]
+    fn world_axis_scale_of_a_turned_node_under_a_scaled_parent() {
+        let parent = glam::DMat4::from_scale_rotation_translation(DVec3::splat(2.0), DQuat::IDENTITY, DVec3::new(5.0, 0.0, 0.0));
+        let start = DAffine3::from_scale_rotation_translation(DVec3::new(1.0, 3.0, 1.0), DQuat::from_rotation_y(std::f64::consts::FRAC_PI_4), DVec3::new(1.0, 2.0, 0.0));
+        let world0 = parent * glam::DMat4::from(start);
+        let l = scale_world(start, parent, DVec3::new(2.0, 1.0, 1.0)).unwrap();
+        let world1 = parent * glam::DMat4::from(l);
+        for k in 0..3 {
+            let (a, b) = (world0.col(k).truncate(), world1.col(k).truncate());
+            assert!((b - DVec3::new(2.0 * a.x, a.y, a.z)).length() < 1e-9, "axis {k}: {a} -> {b}");
+        }
+        assert!((world1.w_axis - world0.w_axis).length() < 1e-9, "the origin stays");
+        // Local axes turned 45° in the scaled world direction: no longer orthogonal (sheared).
+        assert!(world1.x_axis.truncate().dot(world1.z_axis.truncate()).abs() > 0.1);
+        // The local-axis mode of the same node keeps its axes orthogonal.
+        let local = scale_local(start, DVec3::new(1.0, 3.0, 1.0), DVec3::new(2.0, 1.0, 1.0)).unwrap();
+        let w = parent * glam::DMat4::from(local);
+        assert!(w.x_axis.truncate().dot(w.z_axis.truncate()).abs() < 1e-9);
+        assert!(scale_world(start, parent, DVec3::new(0.0, 1.0, 1.0)).is_none(), "a zero factor is refused");
     }
 
     #[test]

@@ -47,7 +47,7 @@ pub trait Tool {
     fn gizmo_mode(&self) -> Option<super::gizmo::GizmoMode> {
         None
     }
-    /// Sets the gizmo mode (a 1 / 2 / 3 key over the view).
+    /// Sets the gizmo mode (a 1 / 2 / 3 / 4 key over the view).
     fn set_gizmo_mode(&mut self, _mode: super::gizmo::GizmoMode) {}
 }
 
@@ -137,7 +137,7 @@ impl ToolBox {
             let tool = &mut w.tool;
             egui::Window::new(name).id(egui::Id::new(("voxen.tool", name))).open(&mut w.open).default_width(320.0).vscroll(true).show(&ctx, |ui| tool.ui(ui, m));
         }
-        // 1 / 2 / 3 over the view (not while typing) switch the gizmo's mode.
+        // 1 / 2 / 3 / 4 over the view (not while typing) switch the gizmo's mode.
         if !ctx.egui_wants_keyboard_input() {
             let key = ctx.input(|i| i.events.iter().find_map(|e| match e {
                 egui::Event::Key { key, pressed: true, modifiers, .. } if modifiers.is_none() => super::gizmo::GizmoMode::from_key(*key),

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 pub struct SceneTool {
     pub selected: Option<usize>,
-    /// What the viewport gizmo on the selected node does (also 1 / 2 / 3 over the view).
+    /// What the viewport gizmo on the selected node does (also 1 / 2 / 3 / 4 over the view).
     pub gizmo_mode: GizmoMode,
     /// The reversible step being entered: origin (0 local, 1 world, 2 custom), custom point,
     /// translation, rotation Y X Z degrees, scale.
