@@ -20,3 +20,6 @@ shot viewer_tools '"Lights", "Materials", "Profiler"'
 shot viewer_scene '"Scene"' --select-node 4
 printf 'view = "normal"\n[debug]\nsplit_enabled = true\nsplit = 0.55\n' >"$tmp/xray.toml"
 shot viewer_xray '"Xray"' --settings "$tmp/xray.toml"
+# The ShadowMap tool with its preview of the three cascades.
+printf '[cascades]\nenabled = true\ncount = 3\n' >"$tmp/cascades.toml"
+shot viewer_shadow_map '"ShadowMap"' --settings "$tmp/cascades.toml"

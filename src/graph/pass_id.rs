@@ -34,6 +34,8 @@ pub enum PassId {
     /// The split-screen xray: final image | channel.
     XraySplit,
     Ui,
+    /// The UI's texture uploads (egui's font atlas, thumbnails) before the "ui" pass.
+    UiUpload,
     Readback,
     /// The G-buffer depth copied to a host buffer (`passes::depth_readback`; bench/tests).
     DepthReadback,
@@ -106,6 +108,7 @@ impl PassId {
             DebugImage => "debug_image",
             XraySplit => "xray_split",
             Ui => "ui",
+            UiUpload => "ui.upload",
             Readback => "readback",
             DepthReadback => "readback.depth",
             VoxelizeClear => "voxelize_gpu.clear",
@@ -211,6 +214,7 @@ const NAMED: &[PassId] = &[
     PassId::DebugImage,
     PassId::XraySplit,
     PassId::Ui,
+    PassId::UiUpload,
     PassId::Readback,
     PassId::DepthReadback,
     PassId::VoxelizeClear,

@@ -18,7 +18,7 @@ pub mod viewport;
 pub mod volume_panel;
 pub mod widgets;
 
-use crate::graph::{Graph, Handle, Image, PassId};
+use crate::graph::{Graph, Handle, Image, ImportedImage, PassId};
 use crate::vk::{raw as vk, Access, GfxResult, Gpu, PassKind, UiRenderer};
 use winit::window::Window;
 
@@ -33,6 +33,8 @@ pub struct UiLayer {
     /// Frame-graph imports the UI shows as user textures (`add_image`): the UI pass reads
     /// each one this frame's graph has, so the graph orders its writers before the UI.
     user_images: Vec<&'static str>,
+    /// The frame number the last `run` was for (its uploads are recorded by that frame).
+    frame: u64,
 }
 
 impl UiLayer {
@@ -40,7 +42,7 @@ impl UiLayer {
         let ctx = egui::Context::default();
         let max = gpu.limits().max_image_dimension2_d as usize;
         let state = egui_winit::State::new(ctx.clone(), egui::ViewportId::ROOT, window, Some(window.scale_factor() as f32), None, Some(max));
-        Ok(Self { ctx, state, renderer: UiRenderer::new(gpu, format, srgb)?, primitives: Vec::new(), pixels_per_point: 1.0, visible: true, user_images: Vec::new() })
+        Ok(Self { ctx, state, renderer: UiRenderer::new(gpu, format, srgb)?, primitives: Vec::new(), pixels_per_point: 1.0, visible: true, user_images: Vec::new(), frame: 0 })
     }
 
     /// Returns true when egui wants the event (the camera must not see it).
@@ -52,8 +54,8 @@ impl UiLayer {
         self.visible && (self.ctx.egui_wants_pointer_input() || self.ctx.is_pointer_over_egui())
     }
 
-    /// Runs the UI for this frame and uploads its textures (`frame` is the frame number that
-    /// will draw it).
+    /// Runs the UI for this frame (`frame`: the number of the frame that will draw it) and
+    /// queues its texture uploads for that frame's graph.
     pub fn run(&mut self, window: &Window, frame: u64, mut build: impl FnMut(&mut egui::Ui)) -> GfxResult<()> {
         let input = self.state.take_egui_input(window);
         let visible = self.visible;
@@ -65,7 +67,10 @@ impl UiLayer {
         self.state.handle_platform_output(window, out.platform_output);
         self.pixels_per_point = out.pixels_per_point;
         self.primitives = self.ctx.tessellate(out.shapes, out.pixels_per_point);
-        self.renderer.update_textures(out.textures_delta, frame)
+        self.renderer.update_textures(out.textures_delta, frame)?;
+        self.renderer.remap(&mut self.primitives);
+        self.frame = frame;
+        Ok(())
     }
 
     /// Shows the image imported into the frame graph as `import_name` (whose view is `view`,
@@ -80,19 +85,44 @@ impl UiLayer {
         self.renderer.frame_completed(frame);
     }
 
-    /// Adds the "ui" pass drawing this frame's UI over `target`.
+    /// Adds this frame's texture uploads ("ui.upload" transfer passes) and the "ui" pass
+    /// drawing the UI over `target`, which reads the uploaded textures and the engine images
+    /// shown (`add_image`) that this graph writes.
     pub fn add<'a>(&'a mut self, g: &mut Graph<'a>, target: &mut Handle<Image>) {
-        if self.primitives.is_empty() {
+        let extent = g.extent(target);
+        let Self { renderer, primitives, pixels_per_point, user_images, frame, .. } = self;
+        let ui = renderer.frame(*frame);
+        let mut shown: Vec<Handle<Image>> = user_images.iter().filter_map(|name| g.latest_import(name)).collect();
+        for (image, written, uploads) in ui.uploads {
+            // Written by an earlier frame: as the UI pass left it (sampled); else undefined.
+            let (layout, stages, access) = match written {
+                true => (vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::PipelineStageFlags2::FRAGMENT_SHADER, vk::AccessFlags2::SHADER_SAMPLED_READ),
+                false => (vk::ImageLayout::UNDEFINED, vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+            };
+            let mut h = g.import("ui.texture", ImportedImage::owned(image, layout, stages, access));
+            for u in uploads {
+                let dst = h.clone();
+                let pass = g.pass(PassId::UiUpload, PassKind::Transfer);
+                let pass = if u.full { pass.transfer_dst(&mut h) } else { pass.transfer_dst_keep(&mut h) };
+                pass.record(move |ctx| {
+                    let img = ctx.image(&dst)?;
+                    ctx.rec.copy_buffer_to_image_regions(&u.staging, img.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[u.region]);
+                    Ok(())
+                });
+            }
+            // Later frames sample it without the graph.
+            g.export(&h, Access::AnyRead);
+            shown.push(h);
+        }
+        if primitives.is_empty() {
             return;
         }
-        let extent = g.extent(target);
-        let Self { renderer, primitives, pixels_per_point, user_images, .. } = self;
         let ppp = *pixels_per_point;
-        let shown: Vec<_> = user_images.iter().filter_map(|name| g.latest_import(name)).collect();
+        let mut draw = ui.draw;
         let mut pass = g.pass(PassId::Ui, PassKind::Graphics).color(target, None);
         for h in &shown {
             pass = pass.reads(h, Access::Sampled);
         }
-        pass.record(move |ctx| renderer.draw(ctx.rec.cmd, extent, ppp, primitives));
+        pass.record(move |ctx| draw.draw(ctx.rec.cmd, extent, ppp, primitives));
     }
 }

@@ -22,6 +22,23 @@ impl DescriptorPool {
         Ok(Self { shared: gpu.shared.clone(), raw })
     }
 
+    /// As `new`, for sets freed one by one (`free`).
+    pub fn freeable(gpu: &Gpu, name: &str, max_sets: u32, images_per_set: u32) -> GfxResult<Self> {
+        let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: (max_sets * images_per_set).max(1) }];
+        let info = vk::DescriptorPoolCreateInfo::default().flags(vk::DescriptorPoolCreateFlags::FREE_DESCRIPTOR_SET).max_sets(max_sets.max(1)).pool_sizes(&sizes);
+        // SAFETY: valid device and create info.
+        let raw = unsafe { gpu.raw().create_descriptor_pool(&info, None) }.ctx("vkCreateDescriptorPool")?;
+        gpu.device().set_name(raw, name);
+        Ok(Self { shared: gpu.shared.clone(), raw })
+    }
+
+    /// Returns a set of a `freeable` pool (no command buffer in flight may still use it).
+    pub fn free(&self, set: vk::DescriptorSet) -> GfxResult<()> {
+        // SAFETY: the pool was created with FREE_DESCRIPTOR_SET; the caller guarantees the set
+        // is no longer in use.
+        unsafe { self.shared.raw().free_descriptor_sets(self.raw, &[set]) }.ctx("vkFreeDescriptorSets")
+    }
+
     /// Allocates one set of `layout` and writes combined image samplers into it.
     pub fn allocate_images(&self, layout: vk::DescriptorSetLayout, images: &[(u32, vk::ImageView, vk::Sampler)]) -> GfxResult<vk::DescriptorSet> {
         let layouts = [layout];

@@ -13,6 +13,8 @@ impl Tool for ShadowMap {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
+        preview(ui, m.shadow_preview.as_ref());
+        ui.separator();
         let s = &mut m.settings.shadow;
         ui.checkbox(&mut s.enabled, "shadow map");
         ui.checkbox(&mut s.auto_refresh, "auto refresh (every frame)");
@@ -34,14 +36,12 @@ impl Tool for ShadowMap {
             knob(ui, &mut c.blend, "cascades.blend");
             ui.checkbox(&mut c.snap, "snap to texels");
         }
-        ui.separator();
-        preview(ui, m.shadow_preview.as_ref());
         ui.small("Xray > shadow_map / cascades shows the map in the view.");
     }
 }
 
 /// Side of a preview tile on screen (points).
-const TILE_POINTS: f32 = 128.0;
+const TILE_POINTS: f32 = 92.0;
 
 /// The atlas cells side by side, each under its label (tile k of the preview texture).
 fn preview(ui: &mut egui::Ui, p: Option<&crate::ui::model::ShadowPreviewView>) {
