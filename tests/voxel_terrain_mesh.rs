@@ -300,6 +300,50 @@ fn window_shift_replaces_chunks_and_no_multi_draw_indirect_renders_the_same() {
     common::assert_clean(&masked);
 }
 
+/// An edit survives its chunk leaving the streamed window: the edited chunk stays in the store
+/// while the camera is away (the generator would give back the unedited voxels), is meshed from
+/// there when the window returns, and its quads cover the edited surface; undo then still
+/// reaches it.
+#[test]
+fn edits_survive_their_chunk_leaving_the_window_and_coming_back() {
+    let Some(gpu) = common::gpu() else { return };
+    let s = RenderSettings::default();
+    let look = DVec3::new(0.3, -3.0, -8.0);
+    let (near, far) = (DVec3::new(8.0, 7.0, -8.0), DVec3::new(20.0, 7.0, -8.0));
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    let scene_near = scene_with(small(true), near, look);
+    h.renderer.set_scene(&scene_near, &s).expect("upload");
+    until_complete(&mut h, &scene_near, &s);
+    // A solid voxel in the westmost chunk column, which the window leaves when the camera flies east.
+    let t = h.renderer.terrain_mesh_mut().expect("meshed");
+    let west = t.window()[0];
+    let (p, _) = t.store.solid_voxels().into_iter().filter(|(p, _)| p[0].div_euclid(16) == west as i64).last().expect("a solid voxel in the west column");
+    let (k, _) = t.store.locate(p);
+    let centre = p.map(|v| v as f64 + 0.5);
+    let touched = t.edit(BrushShape::Sphere, centre, 2.0, Brush::Remove);
+    assert!(touched.contains(&k));
+    assert_eq!(t.store.voxel(p), 0);
+    until_complete(&mut h, &scene_near, &s);
+    let scene_far = scene_with(small(true), far, look);
+    until_complete(&mut h, &scene_far, &s);
+    let t = h.renderer.terrain_mesh().expect("meshed");
+    assert!(!t.source.in_window(t.window(), k), "the edited chunk {k:?} left the window {:?}", t.window());
+    assert!(t.store.get(k).is_some() && t.edited_chunks() >= 1, "the edited chunk is kept while away");
+    until_complete(&mut h, &scene_near, &s);
+    let t = h.renderer.terrain_mesh().expect("meshed");
+    assert!(t.source.in_window(t.window(), k), "back in the window");
+    assert_eq!(t.store.voxel(p), 0, "the removed voxel is still removed after coming back");
+    // Every exposed face of the store (with the edit) is covered by exactly one quad.
+    assert_eq!(check_cover(&h), 32);
+    // Undo reaches the chunk: the voxel is back.
+    let t = h.renderer.terrain_mesh_mut().expect("meshed");
+    assert!(t.undo());
+    assert_ne!(t.store.voxel(p), 0);
+    until_complete(&mut h, &scene_near, &s);
+    assert_eq!(check_cover(&h), 32);
+    common::assert_clean(&gpu);
+}
+
 /// A `.vox` file as a fixed meshed world (`voxen view model.vox --mode meshed`,
 /// `scene::terrain_source::vox_world_scene`): the store holds exactly the file's voxels, the
 /// window (the models' chunks plus a margin of air) does not move, the quads cover every exposed

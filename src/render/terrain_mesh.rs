@@ -110,6 +110,10 @@ pub struct TerrainMesh {
     history: History,
     /// The chunks the last edit, undo, redo or load sent to re-mesh.
     last_touched: Vec<Key>,
+    /// Chunks an edit, undo, redo or `.vox` load touched: they stay in `store` when the window
+    /// leaves them (the generator would give back the unedited voxels) and are meshed from there
+    /// when it returns, so edits, undo and saving see them wherever the camera went.
+    edited: std::collections::HashSet<Key>,
 }
 
 impl TerrainMesh {
@@ -188,6 +192,7 @@ impl TerrainMesh {
             stats: MeshStats::default(),
             history: History::default(),
             last_touched: Vec::new(),
+            edited: Default::default(),
         };
         me.request(eye);
         Ok(me)
@@ -209,7 +214,9 @@ impl TerrainMesh {
         let mut want: Vec<Key> = self.source.window_chunks(self.window).into_iter().filter(|k| !self.resident.contains_key(k) && !self.pending.contains_key(k) && !self.ready.contains_key(k)).collect();
         want.sort_by(|a, b| dist2(t, *a).total_cmp(&dist2(t, *b)));
         for k in want {
-            self.send(k, None);
+            // An edited chunk coming back is meshed from the store, not generated again.
+            let kept = self.store.get(k).cloned();
+            self.send(k, kept);
         }
     }
 
@@ -271,6 +278,11 @@ impl TerrainMesh {
         crate::voxel::edit::pick_cursor(camera, aspect, ndc, &self.store, &self.source, self.window, max_voxels)
     }
 
+    /// Chunks kept in the store because an edit touched them (`edited`).
+    pub fn edited_chunks(&self) -> usize {
+        self.edited.len()
+    }
+
     /// The chunks the last edit, undo, redo or `.vox` load sent to re-mesh.
     pub fn last_edit_touched(&self) -> &[Key] {
         &self.last_touched
@@ -279,6 +291,7 @@ impl TerrainMesh {
     /// Re-meshes `touched` on the workers (copies of their stored masked chunks).
     fn remesh(&mut self, touched: &[Key]) {
         self.last_touched = touched.to_vec();
+        self.edited.extend(touched.iter().copied());
         for &k in touched {
             if let Some(c) = self.store.get(k).cloned() {
                 if self.send(k, Some(c)) {
@@ -345,7 +358,9 @@ impl TerrainMesh {
                 if let Some(r) = self.resident.remove(&k) {
                     self.release(r);
                 }
-                self.store.remove(k);
+                if !self.edited.contains(&k) {
+                    self.store.remove(k);
+                }
                 table_writes.push((self.layout.slot(k), TerrainChunkGpu::default()));
             }
             self.ready.retain(|k, _| src.in_window(want, *k));
