@@ -217,7 +217,12 @@ pub fn soak(frames: u32, (w, h): (u32, u32), sample_every: u32, mut progress: im
             hl.render_frames(&scene, &settings, 1, |_, _| {})?;
             let n = i + 1;
             if n % sample_every.max(1) == 0 || n == frames {
-                hl.finish()?;
+                // The two frame slots' recorded command buffers (the driver's command memory
+                // and the synchronization layer's access state for each, tens of MiB on a frame
+                // that shifts the terrain) are freed first: they are remade every frame, and
+                // whether 0, 1 or 2 heavy ones happen to be alive made the live heap jump in
+                // ~45 MiB steps between samples.
+                hl.finish_and_release()?;
                 let m = sample(&gpu, n)?;
                 progress(&m);
                 report.samples.push(m);
@@ -311,11 +316,13 @@ fn theil_sen_span(pts: &[(f64, f64)]) -> i64 {
     (median * (pts[pts.len() - 1].0 - pts[0].0)).round() as i64
 }
 
-/// Frames after which memory must stay flat: two full turns of the orbit. One turn streams every
-/// chunk the soak will see, but on a loaded machine the stream's worker threads, the allocator's
-/// arenas and the driver's caches were measured still settling until frame ~225 of a 300-frame
-/// run (443 → 534 MiB, then flat), while an unloaded run is flat from frame 60.
-pub const WARMUP: u32 = 2 * ORBIT_FRAMES;
+/// Frames after which memory must stay flat: three full turns of the orbit. One turn streams
+/// every chunk the soak will see, but the stream's worker threads, the allocator's caches and
+/// the driver's and layers' caches go on settling: with glibc RSS was measured settling until
+/// frame ~225 of a 300-frame run (443 → 534 MiB, then flat); with jemalloc and the command
+/// memory released before each sample the live heap stepped between 320 and 430 MiB until frame
+/// 275 and was 397.7 MiB (±0.1) at every sample from 300 to 400.
+pub const WARMUP: u32 = 3 * ORBIT_FRAMES;
 /// The RSS trend after warm-up (`SoakReport::rss_trend_kib`) may reach this (KiB): allocator
 /// steps and the validation layers' own bookkeeping, not per-frame growth (10,000 frames of
 /// 1 KiB would be 10 MiB).

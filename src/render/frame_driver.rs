@@ -244,6 +244,12 @@ impl FrameDriver {
         Ok(())
     }
 
+    /// After `finish`: the slots' recorded command buffers give their memory back
+    /// (`FrameRing::release_idle`).
+    pub fn release_command_memory(&mut self) -> GfxResult<()> {
+        self.ring.release_idle()
+    }
+
     /// Waits for every frame in flight, reporting each to the renderer (before reading the last
     /// frame's read-back or timings, and before shutting down).
     pub fn finish(&mut self, renderer: &mut Renderer) -> GfxResult<()> {

@@ -62,4 +62,11 @@ impl Headless {
     pub fn finish(&mut self) -> GfxResult<()> {
         self.driver.finish(&mut self.renderer)
     }
+
+    /// `finish`, then the recorded command buffers' memory returned to the driver and the
+    /// validation layers (what a memory sample should not count: it is remade every frame).
+    pub fn finish_and_release(&mut self) -> GfxResult<()> {
+        self.finish()?;
+        self.driver.release_command_memory()
+    }
 }

@@ -99,6 +99,23 @@ impl FrameRing {
         }
     }
 
+    /// Returns the memory of every slot's recorded command buffer to the driver (and the
+    /// validation layers, which keep per-command-buffer access state): resets each slot's pool
+    /// with RELEASE_RESOURCES after waiting for its fence. For measuring what the process
+    /// retains (`voxen bench soak`); the next `start` records into a reset buffer as always.
+    pub fn release_idle(&mut self) -> GfxResult<()> {
+        let dev = self.gpu.raw();
+        for s in &self.slots {
+            // SAFETY: the fence is this ring's; once it signalled the slot's command buffer is
+            // not pending, so its pool may be reset.
+            unsafe {
+                dev.wait_for_fences(&[s.fence], true, u64::MAX).ctx("vkWaitForFences")?;
+                dev.reset_command_pool(s.pool, vk::CommandPoolResetFlags::RELEASE_RESOURCES).ctx("vkResetCommandPool")?;
+            }
+        }
+        Ok(())
+    }
+
     /// Blocks until slot `i`'s submission finished.
     pub fn wait(&self, i: usize) -> GfxResult<()> {
         // SAFETY: fence of this ring.
