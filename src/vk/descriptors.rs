@@ -14,18 +14,17 @@ pub struct DescriptorPool {
 impl DescriptorPool {
     /// A pool for `max_sets` sets of up to `images_per_set` combined image samplers.
     pub fn new(gpu: &Gpu, name: &str, max_sets: u32, images_per_set: u32) -> GfxResult<Self> {
-        let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: (max_sets * images_per_set).max(1) }];
-        let info = vk::DescriptorPoolCreateInfo::default().max_sets(max_sets.max(1)).pool_sizes(&sizes);
-        // SAFETY: valid device and create info.
-        let raw = unsafe { gpu.raw().create_descriptor_pool(&info, None) }.ctx("vkCreateDescriptorPool")?;
-        gpu.device().set_name(raw, name);
-        Ok(Self { shared: gpu.shared.clone(), raw })
+        Self::with_flags(gpu, name, max_sets, images_per_set, vk::DescriptorPoolCreateFlags::empty())
     }
 
     /// As `new`, for sets freed one by one (`free`).
     pub fn freeable(gpu: &Gpu, name: &str, max_sets: u32, images_per_set: u32) -> GfxResult<Self> {
+        Self::with_flags(gpu, name, max_sets, images_per_set, vk::DescriptorPoolCreateFlags::FREE_DESCRIPTOR_SET)
+    }
+
+    fn with_flags(gpu: &Gpu, name: &str, max_sets: u32, images_per_set: u32, flags: vk::DescriptorPoolCreateFlags) -> GfxResult<Self> {
         let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: (max_sets * images_per_set).max(1) }];
-        let info = vk::DescriptorPoolCreateInfo::default().flags(vk::DescriptorPoolCreateFlags::FREE_DESCRIPTOR_SET).max_sets(max_sets.max(1)).pool_sizes(&sizes);
+        let info = vk::DescriptorPoolCreateInfo::default().flags(flags).max_sets(max_sets.max(1)).pool_sizes(&sizes);
         // SAFETY: valid device and create info.
         let raw = unsafe { gpu.raw().create_descriptor_pool(&info, None) }.ctx("vkCreateDescriptorPool")?;
         gpu.device().set_name(raw, name);
