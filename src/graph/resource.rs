@@ -259,6 +259,16 @@ impl ImportedImage {
     pub fn owned(img: &crate::vk::Image, layout: vk::ImageLayout, stages: vk::PipelineStageFlags2, access: vk::AccessFlags2) -> ImageImport {
         ImageImport { image: img.raw, view: img.view, shape: ImageShape::from_info(&img.info), initial_layout: layout, initial_stages: stages, initial_access: access }
     }
+
+    /// An engine-owned image a graph writes and later work samples outside it (the UI's
+    /// textures): once `written`, last sampled in `stages` in SHADER_READ_ONLY_OPTIMAL (the
+    /// write after it waits for those reads); before that, contents undefined.
+    pub fn sampled_before(img: &crate::vk::Image, written: bool, stages: vk::PipelineStageFlags2) -> ImageImport {
+        match written {
+            true => Self::owned(img, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, stages, vk::AccessFlags2::SHADER_SAMPLED_READ),
+            false => Self::owned(img, vk::ImageLayout::UNDEFINED, vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+        }
+    }
 }
 
 /// An image of any shape owned outside the graph. Every subresource starts in the same state.

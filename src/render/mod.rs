@@ -113,9 +113,8 @@ pub struct Renderer {
     gi_error: Option<(u32, String)>,
     /// The depth readback a bench or test armed for the next frame (`request_depth_readback`).
     depth_readback: Option<passes::depth_readback::DepthTarget>,
-    /// The ShadowMap tool's preview image (made when first asked for) and whether frames write it.
+    /// The ShadowMap tool's preview image (made when first asked for).
     shadow_preview: Option<passes::shadow_preview::ShadowPreviewImage>,
-    shadow_preview_on: bool,
 }
 
 fn build_passes(gpu: &Gpu, shaders: &ShaderLibrary, output: vk::Format, needs: PassNeeds) -> GfxResult<Passes> {
@@ -229,7 +228,6 @@ impl Renderer {
             gi_error: None,
             depth_readback: None,
             shadow_preview: None,
-            shadow_preview_on: false,
         })
     }
 
@@ -508,7 +506,9 @@ impl Renderer {
                 self.shadow_preview = Some(passes::shadow_preview::ShadowPreviewImage::new(&self.gpu)?);
             }
         }
-        self.shadow_preview_on = on;
+        if let Some(p) = self.shadow_preview.as_mut() {
+            p.enabled = on;
+        }
         Ok(())
     }
 
@@ -689,8 +689,7 @@ impl Renderer {
             Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key) || settings.ibl.auto_refresh,
             None => false,
         };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, terrain_mesh, gi: gi_volume, depth_readback, shadow_preview, shadow_preview_on, .. } = self;
-        let preview_image = shadow_preview.as_mut().filter(|_| *shadow_preview_on);
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, terrain_mesh, gi: gi_volume, depth_readback, shadow_preview, .. } = self;
         let depth_buffer = match depth_readback.as_mut() {
             Some(d) if d.armed && d.extent == extent => {
                 (d.armed, d.recorded) = (false, true);
@@ -724,14 +723,14 @@ impl Renderer {
             taa,
             gi: gi_in,
             depth_readback: depth_buffer,
-            shadow_preview: preview_image.as_ref().map(|p| p.import()),
+            shadow_preview: shadow_preview.as_ref().and_then(|p| p.frame_import()),
         };
         let products = build_frame(&mut g, inputs, &mut out);
         extra(&mut g, &mut out);
         g.export(&out, final_access);
         let compiled = executor.execute(g, rec, slot)?;
         stats.shadow_preview = products.shadow_preview.is_some();
-        if let (Some(img), Some(labels)) = (preview_image, products.shadow_preview) {
+        if let (Some(img), Some(labels)) = (shadow_preview.as_mut(), products.shadow_preview) {
             (img.written, img.labels) = (true, labels);
         }
         stats.culled_passes = executor.last_culled.clone();
@@ -798,7 +797,7 @@ impl Renderer {
                 gi::GiFrameInput { volume, voxelize: !volume.voxelized, inject: volume.light_key.is_none(), temporal }
             }),
             depth_readback: None,
-            shadow_preview: self.shadow_preview.as_ref().filter(|_| self.shadow_preview_on).map(|p| p.import()),
+            shadow_preview: self.shadow_preview.as_ref().and_then(|p| p.frame_import()),
         };
         build_frame(&mut g, inputs, &mut out);
         g.export(&out, final_access);

@@ -95,11 +95,7 @@ impl UiLayer {
         let mut shown: Vec<Handle<Image>> = user_images.iter().filter_map(|name| g.latest_import(name)).collect();
         for (image, written, uploads) in ui.uploads {
             // Written by an earlier frame: as the UI pass left it (sampled); else undefined.
-            let (layout, stages, access) = match written {
-                true => (vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::PipelineStageFlags2::FRAGMENT_SHADER, vk::AccessFlags2::SHADER_SAMPLED_READ),
-                false => (vk::ImageLayout::UNDEFINED, vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
-            };
-            let mut h = g.import("ui.texture", ImportedImage::owned(image, layout, stages, access));
+            let mut h = g.import("ui.texture", ImportedImage::sampled_before(image, written, vk::PipelineStageFlags2::FRAGMENT_SHADER));
             for u in uploads {
                 let dst = h.clone();
                 let pass = g.pass(PassId::UiUpload, PassKind::Transfer);

@@ -43,6 +43,8 @@ pub struct ShadowPreviewOutputs {
 /// The preview image the renderer keeps (one for its lifetime: the UI registers it once).
 pub struct ShadowPreviewImage {
     pub image: crate::vk::Image,
+    /// Whether frames write it (the tool is open: `Renderer::set_shadow_preview`).
+    pub enabled: bool,
     /// Whether a frame has written it (before that its contents are undefined).
     pub written: bool,
     /// What each tile shows ("cascade 0", "spot light 2", ...), from the last frame that wrote it.
@@ -54,18 +56,14 @@ impl ShadowPreviewImage {
         // (TRANSFER_SRC: tests read it back.)
         let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
         let image = crate::vk::Image::new(gpu, IMPORT_NAME, ImageInfo::d2(FORMAT, TILE * MAX_CELLS, TILE, usage))?;
-        Ok(Self { image, written: false, labels: Vec::new() })
+        Ok(Self { image, enabled: true, written: false, labels: Vec::new() })
     }
 
-    /// This frame's import: its contents discarded until a frame wrote it, else as the UI's
-    /// fragment shader last sampled them.
-    pub fn import(&self) -> crate::graph::ImageImport {
-        let (layout, stages) = match self.written {
-            false => (vk::ImageLayout::UNDEFINED, vk::PipelineStageFlags2::NONE),
-            true => (vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER),
-        };
-        let access = if self.written { vk::AccessFlags2::SHADER_SAMPLED_READ } else { vk::AccessFlags2::NONE };
-        ImportedImage::owned(&self.image, layout, stages, access)
+    /// This frame's import while frames write the preview (`enabled`): its contents discarded
+    /// until a frame wrote it, else as the UI's fragment shader last sampled them.
+    pub fn frame_import(&self) -> Option<crate::graph::ImageImport> {
+        let stages = vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER;
+        self.enabled.then(|| ImportedImage::sampled_before(&self.image, self.written, stages))
     }
 }
 
@@ -78,7 +76,7 @@ impl ShadowPreviewPass {
     }
 
     /// Writes `target`'s tiles from `i.map` and publishes it for the UI.
-    /// (`target`: `ShadowPreviewImage::import` of this frame.)
+    /// (`target`: `ShadowPreviewImage::frame_import` of this frame.)
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: ShadowPreviewInputs<'_>, target: crate::graph::ImageImport) -> ShadowPreviewOutputs {
         let cells = i.cells.min(MAX_CELLS);
         let push = ShadowPreviewPush { counts: [cells, i.side.max(1), TILE, MAX_CELLS] };
