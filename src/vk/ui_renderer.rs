@@ -193,19 +193,15 @@ impl UiRenderer {
                 order.push(u.texture);
             }
         }
-        let fresh: Vec<bool> = order.iter().map(|id| self.textures.get(id).is_some_and(|t| !t.written)).collect();
-        for id in &order {
-            if let Some(t) = self.textures.get_mut(id) {
-                t.written = true;
-            }
-        }
+        // Whether an earlier frame wrote each texture; from this frame on they all are.
+        let written: Vec<bool> = order.iter().map(|id| self.textures.get_mut(id).is_some_and(|t| std::mem::replace(&mut t.written, true))).collect();
         let Self { renderer, textures, uploads, .. } = self;
         let uploads = order
             .iter()
-            .zip(fresh)
-            .filter_map(|(id, fresh)| {
+            .zip(written)
+            .filter_map(|(id, written)| {
                 let t = textures.get(id)?;
-                Some((&t.image, !fresh, uploads.iter().filter(|u| u.texture == *id && u.recorded == Some(frame)).collect()))
+                Some((&t.image, written, uploads.iter().filter(|u| u.texture == *id && u.recorded == Some(frame)).collect()))
             })
             .collect();
         UiFrame { uploads, draw: UiDraw { renderer: renderer.as_mut() } }
