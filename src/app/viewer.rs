@@ -660,7 +660,7 @@ impl App {
             }
         }
         // The ShadowMap tool's atlas preview: written by frames while the tool is open.
-        r.renderer.set_shadow_preview(self.tools.is_open("ShadowMap"))?;
+        r.renderer.set_shadow_preview(self.tools.is_open(crate::ui::tools::SHADOW_MAP))?;
         if let (None, Some(img)) = (r.shadow_preview_texture, r.renderer.shadow_preview()) {
             r.shadow_preview_texture = Some(r.ui.add_image(crate::render::passes::shadow_preview::IMPORT_NAME, img.image.view)?);
         }

@@ -23,6 +23,7 @@ mod voxelizer;
 mod volume;
 mod xray;
 
+pub use shadow_map::NAME as SHADOW_MAP;
 pub use voxel_edit::NAME as VOXEL_EDIT;
 
 /// One developer tool.

@@ -7,9 +7,12 @@ use crate::ui::widgets::knob;
 
 pub struct ShadowMap;
 
+/// The tool's window title (the viewer writes its preview while a window of this name is open).
+pub const NAME: &str = "ShadowMap";
+
 impl Tool for ShadowMap {
     fn name(&self) -> &'static str {
-        "ShadowMap"
+        NAME
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, m: &mut ToolModel) {
