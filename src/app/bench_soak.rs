@@ -95,8 +95,8 @@ impl SoakReport {
     }
 
     /// Live heap growth after warm-up as a Theil-Sen trend (KiB over the frames after warm-up),
-    /// nothing forgiven: the live bytes swing with the chunks the terrain stream holds in flight
-    /// but a leak is what moves their trend.
+    /// nothing forgiven: a swing of the live bytes between samples moves few pairwise slopes, a
+    /// leak moves them all.
     pub fn heap_trend_kib(&self, warmup: u32) -> i64 {
         let pts = self.points(warmup, |s| s.heap_live_kib);
         match pts.len() {
@@ -287,6 +287,9 @@ pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> any
         r.leaked_allocations,
         r.leaked_objects
     );
+    if !r.has_heap_counts() {
+        println!("the live heap is not judged: this build has no counting allocator (feature jemalloc)");
+    }
     for e in &r.first_errors {
         println!("  {e}");
     }
@@ -354,8 +357,9 @@ pub fn verdict(r: &SoakReport, warmup: u32) -> Vec<String> {
             r.rss_leak_kib(warmup)
         ));
     }
-    if r.heap_trend_kib(warmup) > RSS_TOLERANCE_KIB {
-        v.push(format!("the live heap grew: trend {} KiB after frame {warmup} (tolerance {RSS_TOLERANCE_KIB} KiB)", r.heap_trend_kib(warmup)));
+    let heap = r.heap_trend_kib(warmup);
+    if heap > RSS_TOLERANCE_KIB {
+        v.push(format!("the live heap grew: trend {heap} KiB after frame {warmup} (tolerance {RSS_TOLERANCE_KIB} KiB)"));
     }
     v
 }
@@ -412,7 +416,7 @@ mod tests {
             let samples = live.iter().enumerate().map(|(i, &k)| MemorySample { frame: 100 + 25 * i as u32, rss_kib: 100_000, heap_live_kib: k, ..Default::default() }).collect();
             SoakReport { samples, ..Default::default() }
         };
-        // Swinging by ±70 MiB around a level (the stream's chunks in flight, as measured): passes.
+        // Swinging by ±70 MiB around a level (as glibc's malloc_stats measured it): passes.
         let swing = heap(&[400_000, 470_000, 330_000, 420_000, 400_000, 470_000, 330_000, 420_000, 400_000]);
         assert!(verdict(&swing, WARMUP).is_empty(), "{:?} trend {}", verdict(&swing, WARMUP), swing.heap_trend_kib(WARMUP));
         // 8 KiB a frame under the same swing (1.6 MiB per sample, 12.5 MiB in all): fails.
