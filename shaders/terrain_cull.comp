@@ -6,7 +6,8 @@
 // params.y = 1, when the face direction points away from the eye for every voxel of the chunk
 // (+a faces are invisible when the eye's a < the chunk's min a, -a faces when it is > max a).
 // firstVertex = 6 x the face range's first quad (terrain_draw.vert pulls the quad), and
-// firstInstance = the slot (the chunk table entry the vertex shader reads).
+// firstInstance = the slot (the chunk table entry the vertex shader reads). Chunks of LOD level
+// L (counts[7]) are 2^L times the chunk side.
 #include "common.glsl"
 
 layout(local_size_x = 64) in;
@@ -19,7 +20,8 @@ void main() {
     if (s >= push.p.params.x) return;
     TerrainChunkGpu c = chunks.c[s];
     vec3 lo = vec3(c.min.xyz - push.p.eye.xyz) - push.p.frac.xyz;
-    vec3 hi = lo + vec3(push.p.frac.w);
+    // a chunk of LOD level counts[7] is 2^level chunk sides wide
+    vec3 hi = lo + vec3(push.p.frac.w * float(1u << c.counts[7]));
     bool visible = c.min.w != 0;
     for (int i = 0; i < 5; ++i) {
         vec4 pl = push.p.planes[i];

@@ -25,5 +25,10 @@ void main() {
     gl_Position = frame.f.view_proj * vec4(v.rel, 1.0);
     v_normal = v.normal;
     v_albedo = srgb_decode(unpackUnorm4x8(palette.k[v.colour]).rgb);
+    // eye.w = 1: the LOD debug tint (level 0 unchanged, then red, green, blue, repeating)
+    if (push.p.eye.w == 1 && v.level > 0u) {
+        const vec3 tints[3] = vec3[3](vec3(1.0, 0.25, 0.2), vec3(0.3, 1.0, 0.3), vec3(0.3, 0.45, 1.0));
+        v_albedo = mix(v_albedo, tints[(v.level - 1u) % 3u], 0.6);
+    }
     v_ao = v.ao;
 }

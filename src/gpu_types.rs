@@ -523,7 +523,8 @@ pub struct TerrainChunkGpu {
     /// xyz: the chunk's first voxel (terrain voxels, z up), w: 1 = holds quads, 0 = empty slot.
     pub min: [i32; 4],
     /// [0]: the chunk's first quad in the quad buffer; [1..7]: quads per face (-x, +x, -y, +y,
-    /// -z, +z, stored in that order from [0]); [7] unused.
+    /// -z, +z, stored in that order from [0]); [7]: the chunk's LOD level L (its cells are 2^L
+    /// voxels, `render::terrain_lod`).
     pub counts: [u32; 8],
 }
 const _: () = assert!(std::mem::size_of::<TerrainChunkGpu>() == 48);
@@ -547,7 +548,7 @@ const _: () = assert!(std::mem::size_of::<TerrainCullPush>() == 128);
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct TerrainDrawPush {
-    /// xyz: the eye's voxel (floor), w unused.
+    /// xyz: the eye's voxel (floor), w: 1 = tint chunks by LOD level (`TerrainLod::tint`).
     pub eye: [i32; 4],
     /// xyz: the eye's position within that voxel, w: the voxel size (world units).
     pub frac: [f32; 4],

@@ -12,6 +12,7 @@ struct TerrainVertex {
     vec3 normal;  // world normal
     uint colour;  // palette index
     float ao;     // 0..1
+    uint level;   // the chunk's LOD level
 };
 
 TerrainVertex terrain_vertex(uint vertex_index, uint slot, ivec3 eye, vec3 frac, float voxel_size) {
@@ -42,7 +43,8 @@ TerrainVertex terrain_vertex(uint vertex_index, uint slot, ivec3 eye, vec3 frac,
     p[(a + 1) % 3] += d.x * w;
     p[(a + 2) % 3] += d.y * h;
     TerrainChunkGpu c = chunks.c[slot];
-    vec3 t = vec3(c.min.xyz + p - eye) - frac;
+    // cells of a chunk of LOD level L (counts[7]) are 2^L voxels
+    vec3 t = vec3(c.min.xyz + (p << c.counts[7]) - eye) - frac;
     vec3 n = vec3(0.0);
     n[a] = positive ? 1.0 : -1.0;
     TerrainVertex v;
@@ -50,6 +52,7 @@ TerrainVertex terrain_vertex(uint vertex_index, uint slot, ivec3 eye, vec3 frac,
     v.normal = vec3(n.x, n.z, -n.y);
     v.colour = q.y >> 16;
     v.ao = float(lv[k]) / 3.0;
+    v.level = c.counts[7];
     return v;
 }
 #endif

@@ -92,6 +92,10 @@ pub struct BenchArgs {
     pub brick_budget: u64,
     #[command(flatten)]
     pub quality_args: super::bench_quality::QualityArgs,
+    /// Stream mode: `--mode meshed` measures the meshed terrain (with `--lod`,
+    /// `--view-distance`) instead of the streamed window volume.
+    #[command(flatten)]
+    pub terrain: super::terrain_args::TerrainArgs,
 }
 
 impl BenchArgs {
@@ -135,7 +139,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "quality" => return super::bench_quality::run(args, &args.quality_args),
         // --size is the quality flag's (320x180 by default).
         "soak" => return super::bench_soak::run(args.frames.unwrap_or(10_000), args.quality_args.size, args.json.as_deref()),
-        "stream" => return super::bench_stream::run(args.quality_args.size, args.fly_frames, !args.no_shadows, args.terrain_budget, args.json.as_deref(), args.validate),
+        "stream" => return super::bench_stream::run(args.quality_args.size, args.fly_frames, !args.no_shadows, args.terrain_budget, &args.terrain, args.json.as_deref(), args.validate),
         other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'mesh', 'quality', 'stream', 'volume' or 'soak'")),
     }
     let from_file = args.settings_file.as_deref().map(crate::settings::file::load).transpose()?;

@@ -10,6 +10,7 @@
 //! - **gpu**: the sum of the frame graph's pass timestamps,
 //! - **wall**: the whole frame (cpu + waiting for the GPU + the readback copy).
 #![deny(unsafe_code)]
+use super::terrain_args::TerrainArgs;
 use crate::render::headless::Headless;
 use crate::scene::terrain_scene;
 use crate::settings::RenderSettings;
@@ -105,17 +106,23 @@ pub struct StreamBench {
     pub chunk_size: u32,
     pub budget_bytes: u64,
     pub shadows: bool,
+    /// The meshed terrain (with `lod_levels` coarser rings, `slots` chunks in all) instead of
+    /// the window volume.
+    pub meshed: bool,
+    pub lod_levels: u32,
+    pub slots: u32,
     pub phases: Vec<Phase>,
 }
 
 /// Runs both phases (see the module comment).
-pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, shadows: bool, budget_mib: Option<f64>) -> anyhow::Result<StreamBench> {
+pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, shadows: bool, budget_mib: Option<f64>, terrain: &TerrainArgs) -> anyhow::Result<StreamBench> {
     let mut scene = terrain_scene();
     if let (Some(mb), Some(t)) = (budget_mib, scene.terrain.as_mut()) {
         anyhow::ensure!(mb.is_finite() && mb >= 0.0, "--terrain-budget {mb}: must be a non-negative number of MiB");
         t.budget_bytes = (mb * 1048576.0) as u64;
     }
     let mut settings = RenderSettings::default();
+    terrain.apply(&mut scene, &mut settings)?;
     settings.shadow.enabled = shadows;
     let src = scene.terrain.clone().ok_or_else(|| anyhow::anyhow!("the terrain scene has no terrain"))?;
     let mut hl = Headless::new(gpu, w, h)?;
@@ -124,6 +131,9 @@ pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, shadows: bool, budg
         device: gpu.device().name().to_string(),
         size: [w, h],
         window_chunks: src.window,
+        meshed: src.meshed,
+        lod_levels: if src.meshed { src.lod.levels } else { 0 },
+        slots: hl.renderer.terrain_mesh().map(|t| t.slots()).unwrap_or(0),
         chunk_size: src.chunk_size(),
         budget_bytes: src.budget_bytes,
         shadows,
@@ -133,7 +143,7 @@ pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, shadows: bool, budg
     // (a) fill: the camera still, until the window is complete.
     let t0 = Instant::now();
     let mut fill = phase_begin(&hl, "fill");
-    while !hl.renderer.terrain().is_none_or(|t| t.complete()) {
+    while !stream(&hl).complete {
         if t0.elapsed() > FILL_TIMEOUT {
             anyhow::bail!("bench stream: the terrain window did not complete within {FILL_TIMEOUT:?}");
         }
@@ -162,13 +172,34 @@ pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, shadows: bool, budg
     Ok(out)
 }
 
+/// The stream's counters, of the window volume or of the meshed terrain.
+#[derive(Default)]
+struct StreamState {
+    uploaded: u64,
+    shifts: u64,
+    updates: u64,
+    resident: usize,
+    complete: bool,
+}
+
+fn stream(hl: &Headless) -> StreamState {
+    if let Some(t) = hl.renderer.terrain() {
+        return StreamState { uploaded: t.stats.chunks_uploaded, shifts: t.stats.shifts, updates: t.stats.updates, resident: t.resident_count(), complete: t.complete() };
+    }
+    if let Some(t) = hl.renderer.terrain_mesh() {
+        return StreamState { uploaded: t.stats.chunks_uploaded, shifts: t.stats.shifts, updates: t.stats.chunks_uploaded, resident: t.resident_count(), complete: t.complete() };
+    }
+    StreamState { complete: true, ..Default::default() }
+}
+
 fn phase_begin(hl: &Headless, name: &str) -> Phase {
-    let st = hl.renderer.terrain().map(|t| t.stats.clone()).unwrap_or_default();
-    Phase { name: name.into(), chunks_uploaded: st.chunks_uploaded, shifts: st.shifts, updates: st.updates, ..Default::default() }
+    let st = stream(hl);
+    Phase { name: name.into(), chunks_uploaded: st.uploaded, shifts: st.shifts, updates: st.updates, ..Default::default() }
 }
 
 fn counters(hl: &Headless) -> (u64, u64) {
-    hl.renderer.terrain().map(|t| (t.stats.chunks_uploaded, t.stats.shifts)).unwrap_or_default()
+    let st = stream(hl);
+    (st.uploaded, st.shifts)
 }
 
 fn event(a: (u64, u64), b: (u64, u64)) -> (u64, bool) {
@@ -196,13 +227,12 @@ fn phase_end(hl: &Headless, p: &mut Phase, t0: Instant) {
     p.cpu_ms = Percentiles::of(&col(0));
     p.gpu_ms = Percentiles::of(&col(1));
     p.wall_ms = Percentiles::of(&col(2));
-    if let Some(t) = hl.renderer.terrain() {
-        p.chunks_uploaded = t.stats.chunks_uploaded - p.chunks_uploaded;
-        p.shifts = t.stats.shifts - p.shifts;
-        p.updates = t.stats.updates - p.updates;
-        p.resident_at_end = t.resident_count();
-        p.complete_at_end = t.complete();
-    }
+    let st = stream(hl);
+    p.chunks_uploaded = st.uploaded - p.chunks_uploaded;
+    p.shifts = st.shifts - p.shifts;
+    p.updates = st.updates - p.updates;
+    p.resident_at_end = st.resident;
+    p.complete_at_end = st.complete;
 }
 
 /// Renders one frame and returns its [cpu, gpu, wall] milliseconds.
@@ -225,6 +255,9 @@ fn one_frame(hl: &mut Headless, scene: &crate::scene::Scene, settings: &RenderSe
 /// The table `voxen bench stream` prints.
 pub fn print_table(b: &StreamBench) {
     println!("device: {}", b.device);
+    if b.meshed {
+        println!("meshed terrain: {} LOD levels beyond the window, {} chunks in all", b.lod_levels, b.slots);
+    }
     println!(
         "terrain window {}x{}x{} chunks of {} voxels, budget {:.2} MiB per frame, {}x{}{}",
         b.window_chunks[0],
@@ -270,11 +303,12 @@ pub fn print_table(b: &StreamBench) {
     }
 }
 
-/// `voxen bench stream [--size WxH] [--fly-frames N] [--terrain-budget MiB] [--no-shadows] [--json FILE|-]`.
-pub fn run(size: (u32, u32), fly_frames: u32, shadows: bool, budget_mib: Option<f64>, json: Option<&std::path::Path>, validate: bool) -> anyhow::Result<()> {
+/// `voxen bench stream [--size WxH] [--fly-frames N] [--terrain-budget MiB] [--no-shadows]
+/// [--mode meshed [--lod N] [--view-distance V]] [--json FILE|-]`.
+pub fn run(size: (u32, u32), fly_frames: u32, shadows: bool, budget_mib: Option<f64>, terrain: &TerrainArgs, json: Option<&std::path::Path>, validate: bool) -> anyhow::Result<()> {
     let gpu = Gpu::headless(validate)?;
     let path = FlyPath { frames: fly_frames, ..Default::default() };
-    let b = measure(&gpu, size, path, shadows, budget_mib)?;
+    let b = measure(&gpu, size, path, shadows, budget_mib, terrain)?;
     match json {
         Some(p) if p.as_os_str() == "-" => println!("{}", serde_json::to_string_pretty(&b)?),
         Some(p) => {

@@ -238,9 +238,9 @@ fn add_terrain_shadow<'a>(
     use super::passes::terrain_cull::TerrainCullInputs;
     use super::passes::terrain_shadow::TerrainShadowInputs;
     let slots = tm.slots();
-    let push = crate::gpu_types::TerrainCullPush { frac: [0.0, 0.0, 0.0, tm.source.chunk_size() as f32], params: [slots, 0, 0, 0], ..Default::default() };
-    vp.terrain_cull.add(g, TerrainCullInputs { table: &h.table, indirect: &mut h.indirect_all, slots, push });
     let origin = tm.source.terrain_point(shadow_origin);
+    let push = super::passes::terrain_cull::shadow_cull_push(cells, origin, tm.source.voxel_size, tm.source.chunk_size(), slots);
+    vp.terrain_cull.add(g, TerrainCullInputs { table: &h.table, indirect: &mut h.indirect_all, slots, push });
     let inputs = TerrainShadowInputs { map, cells, side, quads: &h.quads, table: &h.table, indirect: &h.indirect_all, slots, origin, voxel_size: tm.source.voxel_size };
     vp.terrain_shadow.add(g, inputs, s);
 }
@@ -367,7 +367,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     }
     // The meshed terrain: one multi-draw-indirect of the culled chunks' face ranges.
     if let (Some((tm, h)), Some(vp)) = (terrain_mesh.as_ref(), vp) {
-        let push = super::passes::terrain_cull::draw_push(tm.source.terrain_point(i.eye), tm.source.voxel_size);
+        let push = super::passes::terrain_cull::draw_push(tm.source.terrain_point(i.eye), tm.source.voxel_size, tm.source.lod.tint);
         let inputs = TerrainDrawInputs { gbuffer: &mut gbuffer, frame: i.buffers, quads: &h.quads, table: &h.table, palette: &h.palette, indirect: &h.indirect, slots: tm.slots(), push };
         vp.terrain_draw.add(g, inputs);
     }

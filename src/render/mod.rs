@@ -12,6 +12,7 @@ pub mod pipeline_cache;
 pub mod post_assets;
 pub mod scene_gpu;
 pub mod voxel_volume;
+pub mod terrain_lod;
 pub mod terrain_mesh;
 pub mod terrain_plan;
 pub mod terrain_stream;

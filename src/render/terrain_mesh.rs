@@ -9,12 +9,17 @@
 //! resources (imported, tracked): the graph orders the uploads, the cull and the draw, and this
 //! frame's uploads after the previous frames' draws. Nothing here waits for the device or
 //! submits (`read_back_*` for tests do, outside the frame).
+//!
+//! With chunk LOD (`TerrainSource::lod`), coarser rings of chunks (`terrain_lod`) stream the
+//! same way beside the window, in the same buffers and table; the table entry of each chunk
+//! says its level, and only the chunks of the LOD cut are marked drawn.
 #![deny(unsafe_code)]
-use super::terrain_plan::{Key, Layout};
+use super::terrain_lod::{LodKey, LodRings};
+use super::terrain_plan::Key;
 use crate::gpu_types::TerrainChunkGpu;
 use crate::graph::{Graph, Handle, ImportedBuffer, PassId};
 use crate::scene::TerrainSource;
-use crate::voxel::chunk_store::{generate_masked, Brush, ChunkStore, VoxelChange};
+use crate::voxel::chunk_store::{generate_masked, generate_masked_level, Brush, ChunkStore, VoxelChange};
 use crate::voxel::edit::{BrushShape, History, VoxelPick};
 use crate::voxel::mesh::binary::{binary_quads, MaskedChunk, QuadOptions};
 use crate::voxel::mesh::greedy::Quad;
@@ -27,6 +32,9 @@ use std::collections::HashMap;
 
 /// Quads the buffer holds per window slot on average (8 MiB for the default 8x2x8 window).
 pub const QUADS_PER_SLOT: u64 = 8192;
+/// Quads per slot of the coarser LOD rings (a coarse chunk is mostly air: its cells are 2^L
+/// voxels tall over a terrain 64 voxels tall).
+pub const LOD_QUADS_PER_SLOT: u64 = 2048;
 const ENTRY: u64 = std::mem::size_of::<TerrainChunkGpu>() as u64;
 
 /// Counters of the meshed stream (cumulative).
@@ -46,19 +54,25 @@ pub struct MeshStats {
 
 /// A chunk meshed on a worker.
 struct Meshed {
-    key: Key,
+    key: LodKey,
     /// The job's number: only the latest job of a chunk is kept (an older one is stale).
     seq: u64,
-    chunk: MaskedChunk,
+    /// The chunk meshed (level 0 only: it joins the store).
+    chunk: Option<MaskedChunk>,
     quads: Vec<Quad>,
 }
 
-/// One resident chunk: its slot's quad range (`len` 0: all air / no visible face).
+/// One resident chunk: its slot's quad range (`len` 0: all air / no visible face) and its
+/// table entry when drawn.
 #[derive(Clone, Copy, Debug)]
 struct Resident {
     first: u64,
     len: u64,
+    entry: TerrainChunkGpu,
 }
+
+/// A worker's job: the chunk, the masked chunk to mesh (else generated) and the job's number.
+type Job = (LodKey, Option<MaskedChunk>, u64);
 
 /// What `terrain_mesh.upload` copies this frame (from the frame slot's staging buffer).
 #[derive(Default)]
@@ -80,9 +94,9 @@ pub struct TerrainMeshHandles {
 
 pub struct TerrainMesh {
     pub source: TerrainSource,
-    layout: Layout,
+    rings: LodRings,
     pub ao: bool,
-    jobs: Option<Sender<(Key, Option<MaskedChunk>, u64)>>,
+    jobs: Option<Sender<Job>>,
     next_seq: u64,
     results: Receiver<Meshed>,
     workers: Vec<std::thread::JoinHandle<()>>,
@@ -90,9 +104,11 @@ pub struct TerrainMesh {
     window: Key,
     /// Chunks asked of the workers (with their latest job), meshed ones waiting for upload,
     /// uploaded ones.
-    pending: HashMap<Key, u64>,
-    ready: HashMap<Key, Meshed>,
-    resident: HashMap<Key, Resident>,
+    pending: HashMap<LodKey, u64>,
+    ready: HashMap<LodKey, Meshed>,
+    resident: HashMap<LodKey, Resident>,
+    /// The chunks marked drawn in the table (the LOD cut of the resident chunks).
+    drawn: std::collections::HashSet<LodKey>,
     pub store: ChunkStore,
     palette: Palette,
     palette_uploaded: usize,
@@ -123,9 +139,10 @@ impl TerrainMesh {
         source.validate(gpu.limits().max_image_dimension3_d).map_err(GfxError::Invalid)?;
         let cs = source.chunk_size();
         let store = ChunkStore::new(cs).ok_or_else(|| GfxError::Invalid(format!("terrain chunk size {cs}: the meshed terrain needs chunks of at most 62 voxels")))?;
-        let layout = Layout::new(source);
-        let slots = layout.slots() as u64;
-        let capacity = slots * QUADS_PER_SLOT;
+        let rings = LodRings::new(source, eye);
+        let slots = rings.slots() as u64;
+        let window_slots = rings.rings[0].slots() as u64;
+        let capacity = window_slots * QUADS_PER_SLOT + (slots - window_slots) * LOD_QUADS_PER_SLOT;
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST | vk::BufferUsageFlags::TRANSFER_SRC;
         let quads = Buffer::new(gpu, "terrain_mesh.quads", capacity * 8, usage, MemoryLocation::GpuOnly)?;
         let table = Buffer::with_data(gpu, "terrain_mesh.table", &vec![0u8; (slots * ENTRY) as usize], usage)?;
@@ -140,25 +157,34 @@ impl TerrainMesh {
         let staging = (0..FRAMES_IN_FLIGHT)
             .map(|i| Buffer::new(gpu, &format!("terrain_mesh.staging{i}"), staging_bytes, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu))
             .collect::<GfxResult<Vec<_>>>()?;
-        let (jtx, jrx) = unbounded::<(Key, Option<MaskedChunk>, u64)>();
+        let (jtx, jrx) = unbounded::<Job>();
         let (rtx, rrx) = unbounded::<Meshed>();
         let gen = std::sync::Arc::new(TerrainGenerator::new(source.params.clone()));
         // A fixed world (a `.vox`): its chunks, air elsewhere, instead of the generator.
         let world = source.world.as_ref().map(|w| w.chunks.clone());
         let ao = false;
+        let skirts = rings.levels() > 1 && source.lod.skirts;
         let mut workers = Vec::new();
         for i in 0..source.threads.max(1) {
             let (jrx, rtx, gen, world) = (jrx.clone(), rtx.clone(), gen.clone(), world.clone());
             let w = std::thread::Builder::new().name(format!("voxen-mesh-{i}")).spawn(move || {
-                while let Ok((key, given, seq)) = jrx.recv() {
-                    let made = || match &world {
-                        Some(w) => w.get(&key).cloned().or_else(|| MaskedChunk::new([cs; 3])),
-                        None => generate_masked(&gen, key),
+                while let Ok(((level, key), given, seq)) = jrx.recv() {
+                    let made = || match (&world, level) {
+                        (Some(w), _) => w.get(&key).cloned().or_else(|| MaskedChunk::new([cs; 3])),
+                        (None, 0) => generate_masked(&gen, key),
+                        (None, l) => generate_masked_level(&gen, key, l as u32),
                     };
                     let Some(chunk) = given.or_else(made) else { continue };
                     let mut quads = Vec::new();
-                    binary_quads(&chunk, QuadOptions { ao, merge: true }, &mut quads);
-                    if rtx.send(Meshed { key, seq, chunk, quads }).is_err() {
+                    if skirts {
+                        let mut open = chunk.clone();
+                        open.clear_side_ring();
+                        binary_quads(&open, QuadOptions { ao, merge: true }, &mut quads);
+                    } else {
+                        binary_quads(&chunk, QuadOptions { ao, merge: true }, &mut quads);
+                    }
+                    let chunk = (level == 0).then_some(chunk);
+                    if rtx.send(Meshed { key: (level, key), seq, chunk, quads }).is_err() {
                         break;
                     }
                 }
@@ -167,7 +193,7 @@ impl TerrainMesh {
         }
         let mut me = Self {
             source: source.clone(),
-            layout,
+            rings,
             ao,
             jobs: Some(jtx),
             next_seq: 0,
@@ -177,6 +203,7 @@ impl TerrainMesh {
             pending: HashMap::new(),
             ready: HashMap::new(),
             resident: HashMap::new(),
+            drawn: Default::default(),
             store,
             palette: Palette::default(),
             palette_uploaded: 0,
@@ -199,23 +226,36 @@ impl TerrainMesh {
     }
 
     pub fn slots(&self) -> u32 {
-        self.layout.slots()
+        self.rings.slots()
+    }
+    /// The LOD rings (ring 0: the window).
+    pub fn rings(&self) -> &LodRings {
+        &self.rings
+    }
+    /// The chunks drawn now (the LOD cut of the resident chunks).
+    pub fn drawn(&self) -> &std::collections::HashSet<LodKey> {
+        &self.drawn
+    }
+    /// Chunks uploaded and on the GPU (all rings).
+    pub fn resident_count(&self) -> usize {
+        self.resident.len()
     }
     pub fn window(&self) -> Key {
         self.window
     }
     /// Every chunk of the window is uploaded (after the next frame's passes).
     pub fn complete(&self) -> bool {
-        self.pending.is_empty() && self.ready.is_empty() && self.source.window_chunks(self.window).iter().all(|k| self.resident.contains_key(k))
+        self.pending.is_empty() && self.ready.is_empty() && self.rings.all().iter().all(|k| self.resident.contains_key(k))
     }
 
     fn request(&mut self, eye: DVec3) {
-        let t = self.source.terrain_point(eye) / self.source.chunk_size() as f64;
-        let mut want: Vec<Key> = self.source.window_chunks(self.window).into_iter().filter(|k| !self.resident.contains_key(k) && !self.pending.contains_key(k) && !self.ready.contains_key(k)).collect();
-        want.sort_by(|a, b| dist2(t, *a).total_cmp(&dist2(t, *b)));
+        let t = self.source.terrain_point(eye);
+        let cs = self.source.chunk_size() as f64;
+        let mut want: Vec<LodKey> = self.rings.all().into_iter().filter(|k| !self.resident.contains_key(k) && !self.pending.contains_key(k) && !self.ready.contains_key(k)).collect();
+        want.sort_by(|a, b| dist2(t, cs, *a).total_cmp(&dist2(t, cs, *b)));
         for k in want {
             // An edited chunk coming back is meshed from the store, not generated again.
-            let kept = self.store.get(k).cloned();
+            let kept = if k.0 == 0 { self.store.get(k.1).cloned() } else { None };
             self.send(k, kept);
         }
     }
@@ -294,7 +334,7 @@ impl TerrainMesh {
         self.edited.extend(touched.iter().copied());
         for &k in touched {
             if let Some(c) = self.store.get(k).cloned() {
-                if self.send(k, Some(c)) {
+                if self.send((0, k), Some(c)) {
                     self.stats.remesh_requests += 1;
                 }
             }
@@ -302,7 +342,7 @@ impl TerrainMesh {
     }
 
     /// Queues a job for chunk `k` (generate it, or mesh the given chunk).
-    fn send(&mut self, k: Key, chunk: Option<MaskedChunk>) -> bool {
+    fn send(&mut self, k: LodKey, chunk: Option<MaskedChunk>) -> bool {
         let seq = self.next_seq;
         self.next_seq += 1;
         let sent = self.jobs.as_ref().is_some_and(|tx| tx.send((k, chunk, seq)).is_ok());
@@ -347,39 +387,49 @@ impl TerrainMesh {
         let mut staged: Vec<u8> = Vec::new();
         let mut plan = MeshPlan { slot, copies: Vec::new() };
         let mut table_writes: Vec<(u32, TerrainChunkGpu)> = Vec::new();
-        // 1. The window follows the camera (with hysteresis, like the volume stream).
+        // 1. The window follows the camera (with hysteresis, like the volume stream), and the
+        // LOD rings follow it with theirs.
         let want = self.source.window_min(eye);
         let slack = self.source.hysteresis as i32;
+        let mut moved = self.rings.follow(&self.source, eye);
         if want[2] != self.window[2] || (0..2).any(|i| (want[i] - self.window[i]).abs() > slack) {
             self.window = want;
-            let src = self.source.clone();
-            let gone: Vec<Key> = self.resident.keys().filter(|k| !src.in_window(want, **k)).copied().collect();
+            self.rings.rings[0].min = want;
+            moved.push(0);
+            self.stats.shifts += 1;
+        }
+        let mut cut_changed = !moved.is_empty();
+        if !moved.is_empty() {
+            let rings = &self.rings;
+            let gone: Vec<LodKey> = self.resident.keys().filter(|k| moved.contains(&k.0) && !rings.contains(**k)).copied().collect();
             for k in gone {
                 if let Some(r) = self.resident.remove(&k) {
                     self.release(r);
                 }
-                if !self.edited.contains(&k) {
-                    self.store.remove(k);
+                if k.0 == 0 && !self.edited.contains(&k.1) {
+                    self.store.remove(k.1);
                 }
-                table_writes.push((self.layout.slot(k), TerrainChunkGpu::default()));
+                self.drawn.remove(&k);
+                table_writes.push((self.rings.slot(k), TerrainChunkGpu::default()));
             }
-            self.ready.retain(|k, _| src.in_window(want, *k));
-            self.pending.retain(|k, _| src.in_window(want, *k));
-            self.stats.shifts += 1;
+            let rings = &self.rings;
+            self.ready.retain(|k, _| rings.contains(*k));
+            self.pending.retain(|k, _| rings.contains(*k));
             self.request(eye);
         }
         // 2. Meshed chunks arrive (stale ones are dropped).
         while let Ok(m) = self.results.try_recv() {
-            if self.pending.get(&m.key) == Some(&m.seq) && self.source.in_window(self.window, m.key) {
+            if self.pending.get(&m.key) == Some(&m.seq) && self.rings.contains(m.key) {
                 self.pending.remove(&m.key);
                 self.stats.chunks_meshed += 1;
                 self.ready.insert(m.key, m);
             }
         }
         // 3. Uploads, nearest first, within the budget (at least one chunk per frame).
-        let t = self.source.terrain_point(eye) / self.source.chunk_size() as f64;
-        let mut order: Vec<Key> = self.ready.keys().copied().collect();
-        order.sort_by(|a, b| dist2(t, *a).total_cmp(&dist2(t, *b)));
+        let t = self.source.terrain_point(eye);
+        let cs = self.source.chunk_size() as i32;
+        let mut order: Vec<LodKey> = self.ready.keys().copied().collect();
+        order.sort_by(|a, b| dist2(t, cs as f64, *a).total_cmp(&dist2(t, cs as f64, *b)));
         let mut bytes = 0u64;
         for k in order {
             let n = self.ready[&k].quads.len() as u64;
@@ -392,34 +442,52 @@ impl TerrainMesh {
             if let Some(old) = self.resident.remove(&k) {
                 self.release(old);
             }
+            cut_changed = true;
             let first = if n == 0 { Some(0) } else { self.alloc(n) };
             let Some(first) = first else {
                 self.stats.chunks_dropped += 1;
-                self.resident.insert(k, Resident { first: 0, len: 0 });
-                table_writes.push((self.layout.slot(k), TerrainChunkGpu::default()));
+                self.resident.insert(k, Resident { first: 0, len: 0, entry: TerrainChunkGpu::default() });
+                table_writes.push((self.rings.slot(k), TerrainChunkGpu::default()));
                 continue;
             };
-            let cs = self.source.chunk_size() as i32;
-            let mut e = TerrainChunkGpu { min: [k[0] * cs, k[1] * cs, k[2] * cs, (n > 0) as i32], counts: [first as u32, 0, 0, 0, 0, 0, 0, 0] };
+            let side = self.rings.side(k.0);
+            let c = k.1;
+            let mut e = TerrainChunkGpu { min: [c[0] * side, c[1] * side, c[2] * side, (n > 0) as i32], counts: [first as u32, 0, 0, 0, 0, 0, 0, k.0 as u32] };
             e.counts[1..7].copy_from_slice(&packed.face_counts);
             if n > 0 {
                 plan.copies.push((staged.len() as u64, 0, first * 8, n * 8));
                 staged.extend_from_slice(bytemuck::cast_slice(&packed.quads));
             }
-            table_writes.push((self.layout.slot(k), e));
-            self.resident.insert(k, Resident { first, len: n });
+            // drawn or not: the LOD cut below decides (the entry is written there)
+            self.drawn.remove(&k);
+            table_writes.push((self.rings.slot(k), TerrainChunkGpu { min: [e.min[0], e.min[1], e.min[2], 0], ..e }));
+            self.resident.insert(k, Resident { first, len: n, entry: e });
             // A re-mesh job meshed a copy of the stored chunk, which stays authoritative (later
             // edits may have changed it since); a generated chunk joins the store, its ring
             // brought up to date with neighbours edited while it was not loaded (then it
             // re-meshes: its quads came from the generator's ring).
-            if self.store.get(k).is_none() && self.store.insert_synced(k, m.chunk) {
-                if let Some(c) = self.store.get(k).cloned() {
-                    self.send(k, Some(c));
+            if let (0, Some(chunk)) = (k.0, m.chunk) {
+                if self.store.get(k.1).is_none() && self.store.insert_synced(k.1, chunk) {
+                    if let Some(c) = self.store.get(k.1).cloned() {
+                        self.send(k, Some(c));
+                    }
                 }
             }
             bytes += n * 8;
             self.stats.chunks_uploaded += 1;
             self.stats.quads_uploaded += n;
+        }
+        // The LOD cut of the resident chunks: entries whose drawn state changed are rewritten.
+        if cut_changed {
+            let resident = &self.resident;
+            let cut = self.rings.cut(|k| resident.contains_key(&k));
+            for k in cut.symmetric_difference(&self.drawn) {
+                let Some(r) = self.resident.get(k) else { continue };
+                let mut e = r.entry;
+                e.min[3] = (cut.contains(k) && r.len > 0) as i32;
+                table_writes.push((self.rings.slot(*k), e));
+            }
+            self.drawn = cut;
         }
         // 4. Table entries (the last write of a slot wins: copies run in order) and new colours.
         for (s, e) in &table_writes {
@@ -495,9 +563,9 @@ impl TerrainMesh {
     }
     /// The packed quads of resident chunk `k` read back, with the chunk's table entry (tests).
     pub fn read_back_chunk(&self, gpu: &Gpu, k: Key) -> GfxResult<Option<(TerrainChunkGpu, Vec<[u32; 2]>)>> {
-        let Some(r) = self.resident.get(&k) else { return Ok(None) };
+        let Some(r) = self.resident.get(&(0, k)) else { return Ok(None) };
         let table = self.read_back_table(gpu)?;
-        let e = table[self.layout.slot(k) as usize];
+        let e = table[self.rings.slot((0, k)) as usize];
         let all: Vec<[u32; 2]> = bytemuck::cast_slice(&gpu.read_back_buffer(&self.quads)?).to_vec();
         Ok(Some((e, all[r.first as usize..(r.first + r.len) as usize].to_vec())))
     }
@@ -517,7 +585,10 @@ impl Drop for TerrainMesh {
     }
 }
 
-fn dist2(t: DVec3, k: Key) -> f64 {
-    let c = DVec3::new(k[0] as f64 + 0.5, k[1] as f64 + 0.5, k[2] as f64 + 0.5);
-    (c - t).length_squared()
+/// Squared distance from terrain point `t` to chunk `k`'s centre, in chunks of `k`'s level
+/// (`cs`: level-0 chunk side), so each ring streams nearest first at its own scale.
+fn dist2(t: DVec3, cs: f64, k: LodKey) -> f64 {
+    let side = cs * (1u64 << k.0) as f64;
+    let c = DVec3::new(k.1[0] as f64 + 0.5, k.1[1] as f64 + 0.5, k.1[2] as f64 + 0.5);
+    (c - t / side).length_squared()
 }

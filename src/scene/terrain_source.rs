@@ -37,6 +37,28 @@ pub struct TerrainSource {
     /// A fixed world (a `.vox` opened with `--mode meshed`) instead of the generator: meshed
     /// only; its window never moves.
     pub world: Option<FixedWorld>,
+    /// Chunk LOD of the meshed terrain (`render::terrain_lod`).
+    pub lod: TerrainLod,
+}
+
+/// Chunk LOD of the meshed terrain: coarser rings of chunks around the window.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TerrainLod {
+    /// Coarser levels beyond the window (0 = off; 3: chunks of 2x, 4x and 8x voxels).
+    pub levels: u32,
+    /// Voxels from the eye the coarsest ring reaches at least (its width follows from it).
+    pub view_distance: u32,
+    /// Skirts on every chunk's four sides (hide the seams between levels); off only to show
+    /// what they hide.
+    pub skirts: bool,
+    /// Tints each chunk by its level (a debug view: level 0 unchanged, then red, green, blue).
+    pub tint: bool,
+}
+
+impl Default for TerrainLod {
+    fn default() -> Self {
+        Self { levels: 0, view_distance: 4096, skirts: true, tint: false }
+    }
 }
 
 /// The chunks of a fixed voxel world (terrain coordinates, z up) and the lowest chunk of the
@@ -61,7 +83,7 @@ impl std::fmt::Debug for FixedWorld {
 
 impl Default for TerrainSource {
     fn default() -> Self {
-        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: 2, hysteresis: 1, meshed: false, world: None }
+        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: 2, hysteresis: 1, meshed: false, world: None, lod: TerrainLod::default() }
     }
 }
 

@@ -20,8 +20,15 @@ pub fn generate_masked(gen: &TerrainGenerator, c: ChunkKey) -> Option<MaskedChun
     if s > CHUNK {
         return None;
     }
-    let padded = gen.generate(c);
-    MaskedChunk::from_padded(&padded)
+    generate_masked_level(gen, c, 0)
+}
+
+/// Chunk `c` of LOD `level` (`TerrainGenerator::generate_level`) as a masked chunk.
+pub fn generate_masked_level(gen: &TerrainGenerator, c: ChunkKey, level: u32) -> Option<MaskedChunk> {
+    if gen.params.chunk_size > CHUNK {
+        return None;
+    }
+    MaskedChunk::from_padded(&gen.generate_level(c, level))
 }
 
 /// Loaded chunks in meshing form, keyed by chunk coordinate (terrain voxels, z up).

@@ -63,44 +63,60 @@ impl TerrainGenerator {
     }
     /// Material of world voxel `p` (`None` = air). `h` is the column height.
     fn material(&self, p: [i64; 3], h: f64) -> Option<[u8; 4]> {
+        self.material_cell(p, h, 0, true)
+    }
+    /// Material of the cell sampled at world voxel `p` that reaches `half` voxels above it (a
+    /// coarse LOD cell: its top layer is grass when the surface lies within it); `caves`: carve
+    /// the caves (they never reach the surface, so coarse levels leave them out).
+    fn material_cell(&self, p: [i64; 3], h: f64, half: i64, caves: bool) -> Option<[u8; 4]> {
         let z = p[2] as f64;
+        let top = z + half as f64;
         if z >= h {
             return None;
         }
-        if self.params.cave_frequency > 0.0 && z < h - 3.0 {
+        if caves && self.params.cave_frequency > 0.0 && top < h - 3.0 {
             let f = self.params.cave_frequency;
             let n = self.caves.get([p[0] as f64 * f, p[1] as f64 * f, z * f * 1.5]);
             if n.abs() < self.params.cave_threshold {
                 return None;
             }
         }
-        Some(if z >= h - 1.0 { GRASS } else if z >= h - 4.0 { DIRT } else { STONE })
+        Some(if top >= h - 1.0 { GRASS } else if top >= h - 4.0 { DIRT } else { STONE })
     }
     pub fn voxel(&self, p: [i64; 3]) -> Option<[u8; 4]> {
         self.material(p, self.height_at(p[0], p[1]))
     }
     /// Generates chunk `c` with a one-voxel border.
     pub fn generate(&self, c: [i32; 3]) -> PaddedChunk {
+        self.generate_level(c, 0)
+    }
+    /// Generates chunk `c` of LOD `level` with a one-cell border: `chunk_size`³ cells of
+    /// 2^level voxels, each point-sampled at its centre (its colour is that of the layer its
+    /// top reaches), so level 0 is the voxels themselves. Coarser levels have no caves: the
+    /// caves never open to the surface, so they are only faces nobody sees from afar.
+    pub fn generate_level(&self, c: [i32; 3], level: u32) -> PaddedChunk {
         let s = self.params.chunk_size;
+        let k = 1i64 << level.min(20);
+        let half = k / 2;
         let mut chunk = PaddedChunk::new([s; 3]);
         let o = c.map(|v| v as i64 * s as i64 - 1);
         let d = chunk.padded_dims();
+        let at = |a: usize, i: u32| (o[a] + i as i64) * k + half;
         let mut heights = vec![0f64; (d[0] * d[1]) as usize];
         for y in 0..d[1] {
             for x in 0..d[0] {
-                heights[(x + d[0] * y) as usize] = self.height_at(o[0] + x as i64, o[1] + y as i64);
+                heights[(x + d[0] * y) as usize] = self.height_at(at(0, x), at(1, y));
             }
         }
-        let (hmin, hmax) = heights.iter().fold((f64::MAX, f64::MIN), |(a, b), &h| (a.min(h), b.max(h)));
-        if (o[2] as f64) >= hmax {
+        let hmax = heights.iter().fold(f64::MIN, |b, &h| b.max(h));
+        if (at(2, 0) as f64) >= hmax {
             return chunk; // all air
         }
-        let _ = hmin;
         for z in 0..d[2] {
             for y in 0..d[1] {
                 for x in 0..d[0] {
                     let h = heights[(x + d[0] * y) as usize];
-                    if let Some(m) = self.material([o[0] + x as i64, o[1] + y as i64, o[2] + z as i64], h) {
+                    if let Some(m) = self.material_cell([at(0, x), at(1, y), at(2, z)], h, half, level == 0) {
                         let i = chunk.index([x, y, z]);
                         chunk.keys[i] = u32::from_le_bytes(m);
                     }

@@ -52,9 +52,37 @@ pub fn cull_push(view_proj: &Mat4, eye_t: DVec3, voxel_size: f64, chunk: u32, sl
     TerrainCullPush { planes, eye, frac: [frac[0], frac[1], frac[2], chunk as f32], params: [slots, face_cull as u32, 0, 0] }
 }
 
-/// The draw's push constants for the same eye.
-pub fn draw_push(eye_t: DVec3, voxel_size: f64) -> TerrainDrawPush {
-    let (eye, frac) = eye_split(eye_t);
+/// Push constants of the shadow maps' cull (no face-direction test): the four side planes of
+/// the union of the atlas cells' light frusta, so chunks outside every cell (the far LOD
+/// rings) are skipped. The cells of the sun's map and cascades share its orientation: each
+/// side's planes are parallel, and the union keeps the farthest out. Cells whose sides are not
+/// parallel (spot lights) or no cells: no planes (every chunk). `cells` are relative to the
+/// world point whose terrain point is `origin_t`. There is no near plane: casters in front of a
+/// cell's near plane still cast.
+pub fn shadow_cull_push(cells: &[Mat4], origin_t: DVec3, voxel_size: f64, chunk: u32, slots: u32) -> TerrainCullPush {
+    let (eye, frac) = eye_split(origin_t);
+    let mut push = TerrainCullPush { eye, frac: [frac[0], frac[1], frac[2], chunk as f32], params: [slots, 0, 0, 0], ..Default::default() };
+    let frusta: Vec<Frustum> = cells.iter().map(|m| Frustum::from_relative_view_proj(m, DVec3::ZERO, true)).collect();
+    let Some(first) = frusta.first() else { return push };
+    let mut sides = [first.planes()[0], first.planes()[1], first.planes()[2], first.planes()[3]];
+    for f in &frusta[1..] {
+        for (side, p) in sides.iter_mut().zip(f.planes()) {
+            if side.truncate().dot(p.truncate()) < 0.9999 {
+                return push;
+            }
+            side.w = side.w.max(p.w);
+        }
+    }
+    for (p, w) in push.planes.iter_mut().zip(sides) {
+        *p = [(w.x * voxel_size) as f32, (-w.z * voxel_size) as f32, (w.y * voxel_size) as f32, w.w as f32];
+    }
+    push
+}
+
+/// The draw's push constants for the same eye (`lod_tint`: the LOD debug tint).
+pub fn draw_push(eye_t: DVec3, voxel_size: f64, lod_tint: bool) -> TerrainDrawPush {
+    let (mut eye, frac) = eye_split(eye_t);
+    eye[3] = lod_tint as i32;
     TerrainDrawPush { eye, frac: [frac[0], frac[1], frac[2], voxel_size as f32] }
 }
 
@@ -63,7 +91,7 @@ pub fn draw_push(eye_t: DVec3, voxel_size: f64) -> TerrainDrawPush {
 /// (a chunk touching a plane within rounding may go either way on another processor).
 pub fn cull_chunk(p: &TerrainCullPush, slot: u32, c: &TerrainChunkGpu) -> ([[u32; 4]; 6], f32) {
     let lo: [f32; 3] = std::array::from_fn(|a| (c.min[a] - p.eye[a]) as f32 - p.frac[a]);
-    let hi: [f32; 3] = std::array::from_fn(|a| lo[a] + p.frac[3]);
+    let hi: [f32; 3] = std::array::from_fn(|a| lo[a] + p.frac[3] * (1u32 << c.counts[7]) as f32);
     let mut visible = c.min[3] != 0;
     let mut closest = f32::INFINITY;
     for pl in &p.planes {

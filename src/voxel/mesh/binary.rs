@@ -111,6 +111,24 @@ impl MaskedChunk {
         }
         Some(m)
     }
+    /// Clears the padding ring on the chunk's four sides (x and y; the layers above and below
+    /// stay): the mesher then closes every side with faces, a skirt that hides the seam to a
+    /// neighbour of another LOD level.
+    pub fn clear_side_ring(&mut self) {
+        let [sx, sy, sz] = self.size;
+        for z in 0..=sz + 1 {
+            for y in 0..=sy + 1 {
+                for x in [0, sx + 1] {
+                    self.set([x, y, z], 0);
+                }
+            }
+            for x in 1..=sx {
+                for y in [0, sy + 1] {
+                    self.set([x, y, z], 0);
+                }
+            }
+        }
+    }
     /// Back to the plain padded layout.
     pub fn to_padded(&self) -> PaddedChunk {
         let mut c = PaddedChunk::new(self.size);
