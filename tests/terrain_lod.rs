@@ -120,14 +120,27 @@ fn every_ring_streams_the_table_draws_the_lod_cut_and_gpu_cull_equals_cpu_cull()
     common::assert_clean(&gpu);
 }
 
-/// Pixels where nothing was drawn (depth 0: the background shows).
+/// Views over the seams between the window (level 0) and level 1 where every pixel sees the
+/// ground: towards +x, +z (down 39 degrees) and -x (from 3 chunks east), and the first one.
+const SEAM_VIEWS: [(DVec3, DVec3); 4] = [
+    (EYE, LOOK),
+    (DVec3::new(8.0, 5.0, -8.0), DVec3::new(1.0, -0.8, 0.0)),
+    (DVec3::new(8.0, 5.0, -8.0), DVec3::new(0.0, -0.8, 1.0)),
+    (DVec3::new(20.0, 8.0, -8.0), DVec3::new(-1.0, -0.7, 0.0)),
+];
+
+/// Pixels where nothing was drawn (depth 0: the background shows), over the seam views.
 fn holes(h: &mut Headless, src: TerrainSource) -> usize {
     let s = RenderSettings::default();
-    let scene = scene_with(src, EYE, LOOK);
-    h.renderer.set_scene(&scene, &s).expect("upload");
-    until_complete(h, &scene, &s);
-    let (_, depth) = h.render_with_depth(&scene, &s, 1).expect("render");
-    depth.iter().filter(|&&d| d == 0.0).count()
+    let mut n = 0;
+    for (eye, look) in SEAM_VIEWS {
+        let scene = scene_with(src.clone(), eye, look);
+        h.renderer.set_scene(&scene, &s).expect("upload");
+        until_complete(h, &scene, &s);
+        let (_, depth) = h.render_with_depth(&scene, &s, 1).expect("render");
+        n += depth.iter().filter(|&&d| d == 0.0).count();
+    }
+    n
 }
 
 #[test]
@@ -137,7 +150,7 @@ fn skirts_hide_the_seams_between_lod_levels() {
     let with = holes(&mut h, lod_terrain(true));
     let without = holes(&mut h, lod_terrain(false));
     eprintln!("background pixels over the seams: {with} with skirts, {without} without");
-    assert!(without > 0, "without skirts the seams must show (else this view tests nothing)");
+    assert!(without >= 10, "without skirts the seams must show (else these views test nothing): {without} pixels");
     assert_eq!(with, 0, "the skirts leave cracks");
     common::assert_clean(&gpu);
 }

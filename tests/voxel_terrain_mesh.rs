@@ -201,6 +201,17 @@ fn cli_terrain_mode_flag() {
     let o = run(&["render", "demo", "--mode", "cubes", "--size", "64x64", "--out", out.to_str().expect("utf-8 path")]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--mode cubes: only the terrain scene"), "{}", String::from_utf8_lossy(&o.stderr));
+    // LOD flags: too many levels, or without the meshed mode, are bad input too.
+    for (args, says) in [
+        (&["--mode", "meshed", "--lod", "9"][..], "--lod 9: at most 7 levels"),
+        (&["--mode", "raymarch", "--lod", "2"][..], "apply to --mode meshed (not --mode raymarch)"),
+        (&["--lod-tint"][..], "apply to --mode meshed (no --mode given)"),
+        (&["--mode", "meshed", "--view-distance", "0"][..], "--view-distance 0: must be within"),
+    ] {
+        let o = run(&[&["render", "terrain", "--size", "64x64", "--out", out.to_str().expect("utf-8 path")][..], args].concat());
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(says), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    }
 }
 
 /// Reads every resident chunk's packed quads back and checks that they cover each exposed face
