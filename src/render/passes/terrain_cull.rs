@@ -134,3 +134,42 @@ impl TerrainCullPass {
         TerrainCullOutputs
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::camera::rh::proj::directx as proj;
+    use glam::camera::rh::view::look_at_mat4;
+    use glam::Vec3;
+
+    fn chunk_at(min: [i32; 3], level: u32) -> TerrainChunkGpu {
+        TerrainChunkGpu { min: [min[0], min[1], min[2], 1], counts: [0, 1, 1, 1, 1, 1, 1, level] }
+    }
+    fn drawn(p: &TerrainCullPush, c: &TerrainChunkGpu) -> bool {
+        cull_chunk(p, 0, c).0.iter().any(|cmd| cmd[1] == 1)
+    }
+
+    #[test]
+    fn the_shadow_cull_keeps_chunks_in_any_cascade_and_skips_the_far_rings() {
+        // Two cascades of one sun straight down (same orientation), 20 m and 60 m wide, around
+        // the origin; voxels of 0.25 m, chunks of 16 voxels (4 m).
+        let view = look_at_mat4(Vec3::new(0.0, 50.0, 0.0), Vec3::ZERO, Vec3::Z);
+        let cells = [proj::orthographic(-10.0, 10.0, -10.0, 10.0, 0.1, 100.0) * view, proj::orthographic(-30.0, 30.0, -30.0, 30.0, 0.1, 100.0) * view];
+        let p = shadow_cull_push(&cells, DVec3::ZERO, 0.25, 16, 4);
+        // inside the wide cascade (x = 100 voxels = 25 m), below the camera, a 64-voxel coarse
+        // chunk straddling its edge: drawn; 50 m east, and a coarse chunk beyond: skipped
+        assert!(drawn(&p, &chunk_at([0, 0, 0], 0)));
+        assert!(drawn(&p, &chunk_at([100, -20, 0], 0)));
+        assert!(drawn(&p, &chunk_at([96, 0, 0], 2)));
+        assert!(!drawn(&p, &chunk_at([200, 0, 0], 0)));
+        assert!(!drawn(&p, &chunk_at([0, 130, 0], 0)));
+        assert!(!drawn(&p, &chunk_at([256, 256, 0], 3)));
+        // high above or deep below the cells' near/far: still casts (no near plane)
+        assert!(drawn(&p, &chunk_at([0, 0, 4000], 0)));
+        // a spot light's perspective cell beside them: no planes, every chunk
+        let spot = proj::perspective(1.0, 1.0, 0.1, 50.0) * look_at_mat4(Vec3::new(5.0, 5.0, 5.0), Vec3::ZERO, Vec3::Y);
+        let all = shadow_cull_push(&[cells[0], spot], DVec3::ZERO, 0.25, 16, 4);
+        assert!(drawn(&all, &chunk_at([2560, 0, 0], 3)));
+        assert!(drawn(&shadow_cull_push(&[], DVec3::ZERO, 0.25, 16, 4), &chunk_at([2560, 0, 0], 3)));
+    }
+}
