@@ -1122,8 +1122,32 @@ fn voxel_edit_tool_changes_the_brush_and_clicks_on_the_view_edit() {
     click(&mut h, at);
     let actions: Vec<UiAction> = h.state_mut().actions.drain(..).collect();
     let n = voxen::ui::viewport::ndc(screen, at);
-    assert_eq!(actions, vec![UiAction::EditVoxels { ndc: [n.x, n.y] }]);
+    assert_eq!(actions, vec![UiAction::EditVoxels { ndc: [n.x, n.y], drag: false }]);
     assert!(!h.state().status.iter().any(|s| s.starts_with("picked")), "a stroke is not a node pick: {:?}", h.state().status);
+    // A drag on the view: the press starts the stroke, each move with the button held goes on
+    // (the viewer joins them into one undo entry).
+    drag_along(&mut h, at, egui::vec2(-1.0, 0.0), 40.0);
+    let actions: Vec<UiAction> = h.state_mut().actions.drain(..).collect();
+    assert_eq!(actions.first(), Some(&UiAction::EditVoxels { ndc: [n.x, n.y], drag: false }), "{actions:?}");
+    assert!(actions.len() >= 4 && actions[1..].iter().all(|a| matches!(a, UiAction::EditVoxels { drag: true, .. })), "{actions:?}");
+    let end = voxen::ui::viewport::ndc(screen, at - egui::vec2(30.0, 0.0));
+    assert!(actions.iter().any(|a| *a == UiAction::EditVoxels { ndc: [end.x, end.y], drag: true }), "{actions:?}");
+    // Moving without the button is no stroke, but the pointer is where the preview is picked.
+    h.hover_at(at);
+    h.run();
+    assert!(h.state().actions.is_empty());
+    assert_eq!(h.state().voxel_edit.hover, Some([n.x, n.y]));
+    // The brush preview the viewer picked for it is drawn over the view: its segments.
+    let lines = |h: &Harness<'static, State>| h.output().shapes.iter().filter(|c| matches!(c.shape, egui::Shape::LineSegment { .. })).count();
+    h.run();
+    let without = lines(&h);
+    let cam = h.state().scene.active_camera().cloned().expect("camera");
+    let c = cam.position + cam.forward().as_dvec3() * 4.0;
+    let pick = voxen::voxel::edit::VoxelPick { voxel: [0, 0, 0], normal: [0, 0, 1] };
+    let outline: Vec<[glam::DVec3; 2]> = voxen::voxel::edit::brush_outline(&Default::default(), &pick, 0.1).into_iter().map(|[a, b]| [a + c, b + c]).collect();
+    h.state_mut().voxel_edit.preview = outline.clone();
+    h.run();
+    assert_eq!(lines(&h), without + outline.len(), "every segment of the preview is drawn");
     // A click on the tool's window is neither.
     let label = h.get_by_label("editing a test world").rect().center();
     click(&mut h, label);

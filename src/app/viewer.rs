@@ -143,6 +143,8 @@ struct App {
     scene_generation: u64,
     /// The Voxel edit tool's brush and path, and what it shows of the edited world.
     voxel_edit: crate::voxel::edit::EditorState,
+    /// The brush stroke being dragged: where it last applied, and how often it applied.
+    stroke: StrokeState,
     edit_script: edit_script::EditScript,
     ui_script: ui_script::UiScript,
     /// `--screenshot-after`: the frame count to take it at and the file; then whether it was
@@ -238,6 +240,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         materials_dirty: false,
         scene_generation: 0,
         voxel_edit: Default::default(),
+        stroke: Default::default(),
         edit_script: Default::default(),
         ui_script: Default::default(),
         scripted_shot,
@@ -299,14 +302,17 @@ impl App {
             MouseButton::Middle => BrushMode::Paint,
             _ => return,
         };
-        self.edit_at(glam::Vec2::ZERO, Some(mode));
+        self.edit_at(glam::Vec2::ZERO, Some(mode), false);
     }
 
     /// The brush (`voxel_edit`, its mode replaced by `mode` when given) at the voxel under
     /// screen position `ndc`: the active camera's ray through it (`voxel::edit::pick_cursor`,
-    /// the ray of mesh picking) meets the meshed world's stored chunks. Returns the chunks
-    /// sent to re-mesh (None: nothing to edit or nothing under the cursor).
-    fn edit_at(&mut self, ndc: glam::Vec2, mode: Option<crate::voxel::edit::BrushMode>) -> Option<Vec<[i32; 3]>> {
+    /// the ray of mesh picking) meets the meshed world's stored chunks. `drag`: the stroke goes
+    /// on (`TerrainMesh::edit_stroke`: one undo entry), applied only once its centre is
+    /// `stroke_spacing` voxels from where it last applied (an even line, not a pile of
+    /// applications while the pointer creeps). Returns the chunks sent to re-mesh (None:
+    /// nothing to edit, nothing under the cursor, or too close to the last application).
+    fn edit_at(&mut self, ndc: glam::Vec2, mode: Option<crate::voxel::edit::BrushMode>, drag: bool) -> Option<Vec<[i32; 3]>> {
         let cam = self.scene.active_camera()?.clone();
         let r = self.running.as_mut()?;
         let s = r.window.inner_size();
@@ -320,10 +326,22 @@ impl App {
             b.mode = m;
         }
         let Some(pick) = t.pick_cursor(&cam, aspect, ndc, MAX_PICK_VOXELS) else {
-            self.status.push(format!("voxel edit: no voxel under the cursor within {MAX_PICK_VOXELS} voxels"));
+            if !drag {
+                self.status.push(format!("voxel edit: no voxel under the cursor within {MAX_PICK_VOXELS} voxels"));
+            }
             return None;
         };
-        let touched = t.edit(b.shape, b.centre(&pick), b.size(), b.brush());
+        let centre = b.centre(&pick);
+        let continued = drag && self.stroke.last.is_some();
+        if let (true, Some(last)) = (continued, self.stroke.last) {
+            let d = (0..3).map(|a| (centre[a] - last[a]).powi(2)).sum::<f64>().sqrt();
+            if d < stroke_spacing(&b) {
+                return None;
+            }
+        }
+        let touched = t.edit_stroke(b.shape, centre, b.size(), b.brush(), continued);
+        self.stroke.applied = if continued { self.stroke.applied + 1 } else { 1 };
+        self.stroke.last = Some(centre);
         log::info!("voxel edit: {:?} {:?} of {} at {:?} (face {:?}): {} chunks re-mesh", b.mode, b.shape, b.size, pick.voxel, pick.normal, touched.len());
         Some(touched)
     }
@@ -362,8 +380,30 @@ impl App {
         }
     }
 
+    /// The brush's outline (world segments) at the voxel under screen position `ndc`, as the
+    /// Voxel edit tool draws it (empty: nothing under it, or nothing to edit).
+    fn brush_preview(&self, ndc: [f32; 2]) -> Vec<[glam::DVec3; 2]> {
+        self.brush_preview_with(&self.voxel_edit.brush, ndc)
+    }
+
+    /// `brush_preview` for brush `b`.
+    fn brush_preview_with(&self, b: &crate::voxel::edit::BrushSettings, ndc: [f32; 2]) -> Vec<[glam::DVec3; 2]> {
+        let (Some(cam), Some(r)) = (self.scene.active_camera(), self.running.as_ref()) else { return Vec::new() };
+        let Some(t) = r.renderer.terrain_mesh() else { return Vec::new() };
+        let s = r.window.inner_size();
+        let aspect = s.width.max(1) as f32 / s.height.max(1) as f32;
+        match t.pick_cursor(cam, aspect, glam::Vec2::from(ndc), MAX_PICK_VOXELS) {
+            Some(pick) => crate::voxel::edit::brush_outline(b, &pick, t.source.voxel_size),
+            None => Vec::new(),
+        }
+    }
+
     /// What the Voxel edit tool shows of the meshed world this frame.
     fn sync_voxel_edit(&mut self) {
+        self.voxel_edit.preview = self.voxel_edit.hover.map(|h| self.brush_preview(h)).unwrap_or_default();
+        if !self.voxel_edit.stroking {
+            self.stroke.last = None;
+        }
         let t = self.running.as_ref().and_then(|r| r.renderer.terrain_mesh());
         let e = &mut self.voxel_edit;
         (e.edits, e.redos) = t.map(|t| t.history_depth()).unwrap_or((0, 0));
@@ -546,8 +586,8 @@ impl App {
                 // With the pointer captured the click was already a stroke at the screen centre
                 // (`window_event`); egui still saw it at the stale cursor position.
                 UiAction::EditVoxels { .. } if self.captured => {}
-                UiAction::EditVoxels { ndc } => {
-                    self.edit_at(glam::Vec2::from(ndc), None);
+                UiAction::EditVoxels { ndc, drag } => {
+                    self.edit_at(glam::Vec2::from(ndc), None, drag);
                 }
                 a @ (UiAction::UndoVoxelEdit | UiAction::RedoVoxelEdit | UiAction::SaveVox(_) | UiAction::LoadVox(_)) => self.world_action(&a),
                 UiAction::Revoxelize => {
@@ -871,4 +911,19 @@ impl ApplicationHandler for App {
             r.window.request_redraw();
         }
     }
+}
+
+/// The brush stroke being dragged (`App::edit_at`).
+#[derive(Default, Debug)]
+struct StrokeState {
+    /// Where the stroke last applied (brush centre, world voxels); None: no stroke.
+    last: Option<[f64; 3]>,
+    /// Applications of the current (or last) stroke.
+    applied: usize,
+}
+
+/// Voxels a dragged stroke's centre moves before it applies again: the brush's size (so the
+/// applications overlap into a continuous line), at least one voxel.
+fn stroke_spacing(b: &crate::voxel::edit::BrushSettings) -> f64 {
+    b.size().max(1.0)
 }

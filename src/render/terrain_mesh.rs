@@ -272,6 +272,24 @@ impl TerrainMesh {
         touched
     }
 
+    /// One application of a dragged stroke (`edit`, but the applications after the first,
+    /// `continued`, join the first's undo entry: one undo takes back the whole stroke). The
+    /// chunks the stroke touched so far are `last_edit_touched`.
+    pub fn edit_stroke(&mut self, shape: BrushShape, center: [f64; 3], size: f64, brush: Brush, continued: bool) -> Vec<Key> {
+        let (changes, touched) = self.store.apply_brush(shape, center, size, brush);
+        self.history.record_stroke(changes, continued);
+        let before = if continued { std::mem::take(&mut self.last_touched) } else { Vec::new() };
+        self.remesh(&touched);
+        let mut all = before;
+        for k in &touched {
+            if !all.contains(k) {
+                all.push(*k);
+            }
+        }
+        self.last_touched = all;
+        touched
+    }
+
     /// Applies `edits` (world voxel, key) as one undoable edit (a loaded `.vox` world);
     /// returns the voxels changed and the chunks touched.
     pub fn edit_voxels(&mut self, edits: impl IntoIterator<Item = ([i64; 3], u32)>) -> (usize, Vec<Key>) {

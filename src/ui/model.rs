@@ -35,9 +35,10 @@ pub enum UiAction {
     /// The HDR & Color tool loaded a LUT strip (`texels`: the decoded 16^3 LUT of `path`); the
     /// viewer uploads it in place of the current one.
     LoadLut { path: PathBuf, texels: crate::render::post_assets::LutTexels },
-    /// The Voxel edit tool: a click on the view at `ndc` (Vulkan NDC, y down, -1..1) applies
-    /// the brush (`ToolModel::voxel_edit`) to the voxel picked there.
-    EditVoxels { ndc: [f32; 2] },
+    /// The Voxel edit tool: a press on the view at `ndc` (Vulkan NDC, y down, -1..1) applies
+    /// the brush (`ToolModel::voxel_edit`) to the voxel picked there; `drag`: the pointer moved
+    /// there with the button held (the stroke goes on, one undo entry for all of it).
+    EditVoxels { ndc: [f32; 2], drag: bool },
     UndoVoxelEdit,
     RedoVoxelEdit,
     /// Save the edited world to / load it from a MagicaVoxel `.vox` (`voxel::io::vox_world`).

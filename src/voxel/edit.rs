@@ -124,11 +124,58 @@ pub struct EditorState {
     pub redos: usize,
     /// A description of the editable world (None: nothing to edit, e.g. no meshed terrain).
     pub world: Option<String>,
+    /// Where the pointer is over the view (NDC, y down), set by the tool each frame (None: over
+    /// a window, or off the view).
+    pub hover: Option<[f32; 2]>,
+    /// The brush's outline at the voxel under `hover` (`brush_outline`, world segments), set by
+    /// the viewer each frame; empty when nothing is under the pointer.
+    pub preview: Vec<[DVec3; 2]>,
+    /// A stroke is being dragged (the primary button went down on the view and is held).
+    pub stroking: bool,
 }
 
 impl Default for EditorState {
     fn default() -> Self {
-        Self { brush: BrushSettings::default(), path: "voxen-world.vox".into(), edits: 0, redos: 0, world: None }
+        Self { brush: BrushSettings::default(), path: "voxen-world.vox".into(), edits: 0, redos: 0, world: None, hover: None, preview: Vec::new(), stroking: false }
+    }
+}
+
+/// Segments of a circle outline.
+const CIRCLE_SEGMENTS: usize = 32;
+
+/// The outline of what `b` covers for `pick`, as world-space segments (y up, `voxel_size`
+/// metres a voxel): a box brush's 12 edges around the voxels it covers (half-extent `size`
+/// voxels about the centre voxel: `size + 0.5` from its centre), a sphere brush's three great
+/// circles of radius `size + 0.5` about its centre, the outer hull of its voxels' faces.
+pub fn brush_outline(b: &BrushSettings, pick: &VoxelPick, voxel_size: f64) -> Vec<[DVec3; 2]> {
+    let c = b.centre(pick);
+    let world = |t: DVec3| DVec3::new(t.x, t.z, -t.y) * voxel_size;
+    let r = b.size() + 0.5;
+    let c = DVec3::from(c);
+    match b.shape {
+        BrushShape::Box => {
+            let mut out = Vec::with_capacity(12);
+            let corner = |i: usize| c + DVec3::new(if i & 1 == 0 { -r } else { r }, if i & 2 == 0 { -r } else { r }, if i & 4 == 0 { -r } else { r });
+            for i in 0..8usize {
+                for bit in [1usize, 2, 4] {
+                    if i & bit == 0 {
+                        out.push([world(corner(i)), world(corner(i | bit))]);
+                    }
+                }
+            }
+            out
+        }
+        BrushShape::Sphere => {
+            let mut out = Vec::with_capacity(3 * CIRCLE_SEGMENTS);
+            for (u, v) in [(DVec3::X, DVec3::Y), (DVec3::X, DVec3::Z), (DVec3::Y, DVec3::Z)] {
+                let at = |k: usize| {
+                    let a = k as f64 / CIRCLE_SEGMENTS as f64 * std::f64::consts::TAU;
+                    world(c + (u * a.cos() + v * a.sin()) * r)
+                };
+                out.extend((0..CIRCLE_SEGMENTS).map(|k| [at(k), at(k + 1)]));
+            }
+            out
+        }
     }
 }
 
@@ -141,11 +188,34 @@ pub const MAX_HISTORY_CHANGES: usize = 1 << 22;
 pub struct History {
     undo: Vec<Vec<VoxelChange>>,
     redo: Vec<Vec<VoxelChange>>,
+    /// The last undo entry is a dragged stroke that `record_stroke` may still extend.
+    open: bool,
 }
 
 impl History {
     /// Records an applied edit (nothing when it changed nothing); clears the redo stack.
     pub fn record(&mut self, changes: Vec<VoxelChange>) {
+        self.open = false;
+        self.push(changes);
+    }
+
+    /// Records one application of a dragged stroke: the first (`continued` false) starts a new
+    /// undo entry, the next ones join it, so one undo takes back the whole stroke. An undo,
+    /// redo or other edit in between closes the stroke (a continued one then starts afresh).
+    pub fn record_stroke(&mut self, changes: Vec<VoxelChange>, continued: bool) {
+        if continued && self.open && !self.undo.is_empty() {
+            if let Some(last) = self.undo.last_mut() {
+                last.extend(changes);
+            }
+            self.redo.clear();
+            return;
+        }
+        let before = self.undo.len();
+        self.push(changes);
+        self.open = self.undo.len() > before;
+    }
+
+    fn push(&mut self, changes: Vec<VoxelChange>) {
         if changes.is_empty() {
             return;
         }
@@ -158,6 +228,7 @@ impl History {
     }
     /// Undoes the last edit in `store`: the chunks whose mesh changed, or None without one.
     pub fn undo(&mut self, store: &mut ChunkStore) -> Option<Vec<ChunkKey>> {
+        self.open = false;
         let changes = self.undo.pop()?;
         let touched = store.apply(changes.iter().rev().map(|&(p, old, _)| (p, old)));
         self.redo.push(changes);
@@ -165,6 +236,7 @@ impl History {
     }
     /// Redoes the last undone edit.
     pub fn redo(&mut self, store: &mut ChunkStore) -> Option<Vec<ChunkKey>> {
+        self.open = false;
         let changes = self.redo.pop()?;
         let touched = store.apply(changes.iter().map(|&(p, _, new)| (p, new)));
         self.undo.push(changes);
@@ -438,6 +510,59 @@ mod tests {
         assert_eq!(h.edits(), 1, "two halves exceed the budget: the first is forgotten");
         h.record(Vec::new());
         assert_eq!(h.edits(), 1, "an empty edit is not recorded");
+    }
+
+    #[test]
+    fn a_dragged_stroke_is_one_undo_entry_and_undo_takes_all_of_it_back() {
+        let mut st = terrain_store();
+        let before = snapshot(&st);
+        let mut h = History::default();
+        let mut applied = 0;
+        for (i, x) in [8.5, 10.5, 12.5, 14.5, 16.5].into_iter().enumerate() {
+            let (changes, _) = st.apply_box([x, 8.5, 12.5], 1.0, Brush::Remove);
+            applied += !changes.is_empty() as usize;
+            h.record_stroke(changes, i > 0);
+        }
+        assert!(applied >= 4);
+        assert_eq!(h.edits(), 1, "one stroke, one undo entry");
+        h.undo(&mut st).unwrap();
+        assert!(snapshot(&st) == before, "the undo takes the whole stroke back");
+        assert!(h.redo(&mut st).is_some());
+        // after an undo or a plain edit the stroke is closed: a continued application starts
+        // a new entry instead of joining an older one
+        let (c, _) = st.apply_box([20.5, 8.5, 12.5], 1.0, Brush::Add(9));
+        h.record(c);
+        let (c, _) = st.apply_box([22.5, 8.5, 12.5], 1.0, Brush::Add(9));
+        h.record_stroke(c, true);
+        assert_eq!(h.edits(), 3);
+        // an empty first application does not open the previous entry for the next
+        let mut h2 = History::default();
+        h2.record(vec![([0, 0, 0], 0, 1)]);
+        h2.record_stroke(Vec::new(), false);
+        h2.record_stroke(vec![([1, 0, 0], 0, 1)], true);
+        assert_eq!(h2.edits(), 2);
+    }
+
+    #[test]
+    fn the_brush_outline_is_the_covered_voxels_hull_in_world_space() {
+        let pick = VoxelPick { voxel: [10, 20, 5], normal: [0, 0, 1] };
+        let b = BrushSettings { mode: BrushMode::Remove, shape: BrushShape::Box, size: 2, colour: [0; 3] };
+        let segs = brush_outline(&b, &pick, 0.5);
+        assert_eq!(segs.len(), 12);
+        let (lo, hi) = segs.iter().flatten().fold((DVec3::MAX, DVec3::MIN), |(a, c), p| (a.min(*p), c.max(*p)));
+        // voxels x 8..=12, y 18..=22, z 3..=7: world (x, z, -y) * 0.5
+        assert_eq!((lo, hi), (DVec3::new(4.0, 1.5, -11.5), DVec3::new(6.5, 4.0, -9.0)));
+        for [a, c] in &segs {
+            assert_eq!(((*a - *c).abs().cmpgt(DVec3::splat(1e-9))).bitmask().count_ones(), 1, "an edge along one axis");
+        }
+        // a sphere brush adding: centred in front of the picked face, radius size + 0.5
+        let s = BrushSettings { mode: BrushMode::Add, shape: BrushShape::Sphere, size: 3, colour: [0; 3] };
+        let centre = DVec3::new(10.5, 6.5, -20.5) * 0.5;
+        let segs = brush_outline(&s, &pick, 0.5);
+        assert_eq!(segs.len(), 3 * CIRCLE_SEGMENTS);
+        for p in segs.iter().flatten() {
+            assert!(((*p - centre).length() - 3.5 * 0.5).abs() < 1e-9);
+        }
     }
 
     /// A world of 2x2x2 chunks of 16 at voxel size 1: a floor (z 0..4) and a wall at x = 24

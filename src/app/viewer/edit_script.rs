@@ -22,6 +22,9 @@ const SETTLE: u64 = 3;
 /// Where the stroke goes (NDC, y down: a little right of and below the centre, on the terrain's
 /// ground; other worlds take the first grid point with a voxel under it).
 const STROKE_NDC: [f32; 2] = [0.1, 0.3];
+/// The drag after the press: steps of this much NDC to the right.
+const DRAG_STEPS: u32 = 4;
+const DRAG_STEP: f32 = 0.08;
 /// The `.vox` file the test writes in the working folder.
 pub const FILE: &str = "edit-test.vox";
 
@@ -32,13 +35,22 @@ pub struct EditScript {
     pub run: ScriptRun,
     meshed_before: u64,
     touched: usize,
+    /// Brush applications of the dragged stroke.
+    applied: usize,
     /// Pixels that differ from A after the edit, the undo and the load.
     pub diffs: Vec<usize>,
 }
 
 impl EditScript {
     pub fn summary(&self) -> String {
-        format!("edit test: {} steps, {} chunks touched by the stroke, pixels changed vs the first frame (edit, undo, load): {:?}, {} failures", self.run.step, self.touched, self.diffs, self.run.failures.len())
+        format!(
+            "edit test: {} steps, {} chunks touched by the stroke ({} brush applications), pixels changed vs the first frame (edit, undo, load): {:?}, {} failures",
+            self.run.step,
+            self.touched,
+            self.applied,
+            self.diffs,
+            self.run.failures.len()
+        )
     }
 
     fn fail(&mut self, what: String) {
@@ -74,7 +86,12 @@ impl App {
         };
         let (complete, meshed, (edits, redos)) = (t.complete(), t.stats.chunks_meshed, t.history_depth());
         let last_touched = t.last_edit_touched().len();
+        let applied = self.stroke.applied;
         let stroke = if self.edit_script.run.step == 2 && self.edit_script.run.images.len() == 1 { self.stroke_position() } else { None };
+        // The brush preview there outlines the box the stroke will remove (12 edges, 13 voxels
+        // a side, around the picked voxel), as the Voxel edit tool draws it.
+        let brush = stroke_brush(&self.voxel_edit.brush);
+        let preview_err = stroke.and_then(|ndc| preview_error(&self.brush_preview_with(&brush, ndc), t.source.voxel_size));
         let s = &mut self.edit_script;
         if s.run.timed_out(LABEL, f, TIMEOUT) {
             el.exit();
@@ -98,6 +115,10 @@ impl App {
                 // streams, so every chunk meshed since is one the stroke sent).
                 if next && s.run.step == 3 {
                     s.touched = last_touched;
+                    s.applied = applied;
+                    if applied < 2 {
+                        s.fail(format!("the drag applied the brush {applied} times (one undo entry: {edits})"));
+                    }
                     let remeshed = meshed - s.meshed_before;
                     if last_touched == 0 || remeshed != last_touched as u64 {
                         s.fail(format!("the stroke touched {last_touched} chunks but {remeshed} were re-meshed"));
@@ -112,12 +133,21 @@ impl App {
                 next = s.run.images.len() == 1;
                 if next {
                     s.meshed_before = meshed;
-                    let b = &mut self.voxel_edit.brush;
-                    (b.mode, b.shape, b.size) = (BrushMode::Remove, BrushShape::Box, 6);
+                    self.voxel_edit.brush = brush;
                     // The first screen position (the preferred one, then a grid) whose ray meets
                     // a voxel: a world of any shape gets a stroke.
                     match stroke {
-                        Some(ndc) => self.actions.push(UiAction::EditVoxels { ndc }),
+                        Some(ndc) => {
+                            if let Some(e) = preview_err {
+                                s.fail(e);
+                            }
+                            // A press there, then a drag to the right with the button held:
+                            // one stroke, one undo entry.
+                            self.actions.push(UiAction::EditVoxels { ndc, drag: false });
+                            for k in 1..=DRAG_STEPS {
+                                self.actions.push(UiAction::EditVoxels { ndc: [ndc[0] + DRAG_STEP * k as f32, ndc[1]], drag: true });
+                            }
+                        }
                         None => {
                             s.fail("no voxel under any screen position".into());
                             s.run.done = true;
@@ -169,4 +199,19 @@ impl App {
         }
         s.run.advance(next, f);
     }
+}
+
+/// What is wrong with the box brush's preview (None: 12 edges of a cube 13 voxels wide).
+fn preview_error(segments: &[[glam::DVec3; 2]], voxel_size: f64) -> Option<String> {
+    if segments.len() != 12 {
+        return Some(format!("the brush preview has {} segments, not a box's 12", segments.len()));
+    }
+    let (lo, hi) = segments.iter().flatten().fold((glam::DVec3::MAX, glam::DVec3::MIN), |(a, b), p| (a.min(*p), b.max(*p)));
+    let side = (hi - lo) / voxel_size;
+    ((side - glam::DVec3::splat(13.0)).abs().max_element() > 1e-6).then(|| format!("the brush preview spans {side:?} voxels, not 13"))
+}
+
+/// The stroke's brush: a box of half-extent 6 removing voxels (the colour kept).
+fn stroke_brush(b: &crate::voxel::edit::BrushSettings) -> crate::voxel::edit::BrushSettings {
+    crate::voxel::edit::BrushSettings { mode: BrushMode::Remove, shape: BrushShape::Box, size: 6, ..*b }
 }

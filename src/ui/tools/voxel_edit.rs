@@ -3,7 +3,9 @@
 //! (`voxel::edit::pick_cursor`), undo / redo with the edit count, and Save / Load of the world
 //! as a multi-model MagicaVoxel `.vox`. The settings, their ranges and labels are
 //! `voxel::edit`'s; this file only lays them out. While the tool is open (and there is a world
-//! to edit), a primary click on the view (not on a window) is a brush stroke, not a node pick.
+//! to edit), a primary press on the view (not on a window) starts a brush stroke, not a node
+//! pick, and dragging with the button held paints on (one undo entry); the brush's outline is
+//! drawn at the voxel under the pointer (`EditorState::preview`, which the viewer picks).
 #![deny(unsafe_code)]
 use super::{Tool, ToolModel, UiAction};
 use crate::voxel::edit::{BrushMode, BrushShape, BRUSH_SIZE, COLOUR_LABEL, MODE_LABEL, SHAPE_LABEL, SIZE_LABEL};
@@ -24,7 +26,7 @@ impl Tool for VoxelEdit {
             Some(w) => ui.label(format!("editing {w}")),
             None => ui.colored_label(egui::Color32::YELLOW, "nothing to edit: open a meshed world (voxen view terrain --mode meshed)"),
         };
-        ui.label("click the view to apply the brush; with the mouse captured (Escape) left removes, right adds, middle paints at the screen centre; Ctrl+Z / Ctrl+Y undo / redo");
+        ui.label("click or drag on the view to apply the brush (one undo per stroke); with the mouse captured (Escape) left removes, right adds, middle paints at the screen centre; Ctrl+Z / Ctrl+Y undo / redo");
         let b = &mut e.brush;
         ui.horizontal(|ui| {
             ui.label(MODE_LABEL);
@@ -69,17 +71,46 @@ impl Tool for VoxelEdit {
     }
 }
 
-/// With the tool open and a world to edit: a primary click on the view (not over a window,
-/// panel or menu) asks the viewer for a brush stroke at its NDC. Returns whether the tool
-/// takes view clicks this frame (then they do not pick nodes).
+/// With the tool open and a world to edit: a primary press on the view (not over a window,
+/// panel or menu) asks the viewer for a brush stroke at its NDC, and each move with the button
+/// held for the stroke to go on there; the pointer's position is the preview's (`hover`), and
+/// the preview the viewer picked for it is drawn. Returns whether the tool takes view clicks
+/// this frame (then they do not pick nodes).
 pub fn interact(ctx: &egui::Context, m: &mut ToolModel) -> bool {
-    if m.voxel_edit.world.is_none() {
+    let e = &mut *m.voxel_edit;
+    if e.world.is_none() {
+        e.hover = None;
         return false;
     }
-    let click = ctx.input(|i| i.pointer.primary_clicked().then(|| i.pointer.interact_pos()).flatten());
-    if let Some(p) = click.filter(|_| !ctx.is_pointer_over_egui()) {
-        let n = crate::ui::viewport::ndc(ctx.viewport_rect(), p);
-        m.actions.push(UiAction::EditVoxels { ndc: [n.x, n.y] });
+    let (pressed, down, pos, moved) = ctx.input(|i| (i.pointer.primary_pressed(), i.pointer.primary_down(), i.pointer.latest_pos(), i.pointer.delta() != egui::Vec2::ZERO));
+    let screen = ctx.viewport_rect();
+    let over_ui = ctx.is_pointer_over_egui();
+    let at = pos.map(|p| crate::ui::viewport::ndc(screen, p)).map(|n| [n.x, n.y]);
+    e.hover = at.filter(|_| !over_ui || e.stroking);
+    match at {
+        Some(ndc) if pressed && !over_ui => {
+            e.stroking = true;
+            m.actions.push(UiAction::EditVoxels { ndc, drag: false });
+        }
+        Some(ndc) if e.stroking && down && moved => m.actions.push(UiAction::EditVoxels { ndc, drag: true }),
+        _ => {}
+    }
+    if !down {
+        e.stroking = false;
+    }
+    if let (Some(camera), false) = (m.scene.active_camera(), e.preview.is_empty() || e.hover.is_none()) {
+        draw_preview(ctx, camera, &e.preview, screen);
     }
     true
+}
+
+/// The brush outline (world segments) over the view.
+fn draw_preview(ctx: &egui::Context, camera: &crate::scene::Camera, segments: &[[glam::DVec3; 2]], screen: egui::Rect) {
+    let painter = ctx.layer_painter(egui::LayerId::new(egui::Order::Background, egui::Id::new("voxen.brush")));
+    let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 220, 60));
+    for [a, b] in segments {
+        if let (Some(a), Some(b)) = (crate::ui::gizmo::project(camera, screen, *a), crate::ui::gizmo::project(camera, screen, *b)) {
+            painter.line_segment([a, b], stroke);
+        }
+    }
 }
