@@ -22,9 +22,10 @@ const SETTLE: u64 = 3;
 /// Where the stroke goes (NDC, y down: a little right of and below the centre, on the terrain's
 /// ground; other worlds take the first grid point with a voxel under it).
 const STROKE_NDC: [f32; 2] = [0.1, 0.3];
-/// The drag after the press: steps of this much NDC to the right.
-const DRAG_STEPS: u32 = 4;
-const DRAG_STEP: f32 = 0.08;
+/// The drag after the press: up to this many steps of this much NDC, along the screen
+/// direction that stays over the world longest.
+const DRAG_STEPS: u32 = 20;
+const DRAG_STEP: f32 = 0.02;
 /// The `.vox` file the test writes in the working folder.
 pub const FILE: &str = "edit-test.vox";
 
@@ -71,6 +72,26 @@ impl App {
         std::iter::once(STROKE_NDC).chain(grid).find(|&n| t.pick_cursor(cam, aspect, glam::Vec2::from(n), super::MAX_PICK_VOXELS).is_some())
     }
 
+    /// The drag's positions after a press at `from`: steps of `DRAG_STEP` along the screen
+    /// direction (right, left, down, up) with a voxel under the most consecutive steps.
+    fn drag_path(&self, from: [f32; 2]) -> Vec<[f32; 2]> {
+        let (Some(cam), Some(r)) = (self.scene.active_camera(), self.running.as_ref()) else { return Vec::new() };
+        let Some(t) = r.renderer.terrain_mesh() else { return Vec::new() };
+        let s = r.window.inner_size();
+        let aspect = s.width.max(1) as f32 / s.height.max(1) as f32;
+        let mut best = Vec::new();
+        for d in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
+            let path: Vec<[f32; 2]> = (1..=DRAG_STEPS)
+                .map(|k| [from[0] + d[0] * DRAG_STEP * k as f32, from[1] + d[1] * DRAG_STEP * k as f32])
+                .take_while(|p| t.pick_cursor(cam, aspect, glam::Vec2::from(*p), super::MAX_PICK_VOXELS).is_some())
+                .collect();
+            if path.len() > best.len() {
+                best = path;
+            }
+        }
+        best
+    }
+
     pub(super) fn edit_test_script(&mut self, el: &ActiveEventLoop) {
         if !self.args.edit_test || self.edit_script.run.done {
             return;
@@ -92,6 +113,7 @@ impl App {
         // a side, around the picked voxel), as the Voxel edit tool draws it.
         let brush = stroke_brush(&self.voxel_edit.brush);
         let preview_err = stroke.and_then(|ndc| preview_error(&self.brush_preview_with(&brush, ndc), t.source.voxel_size));
+        let drag = stroke.map(|ndc| self.drag_path(ndc)).unwrap_or_default();
         let s = &mut self.edit_script;
         if s.run.timed_out(LABEL, f, TIMEOUT) {
             el.exit();
@@ -141,11 +163,11 @@ impl App {
                             if let Some(e) = preview_err {
                                 s.fail(e);
                             }
-                            // A press there, then a drag to the right with the button held:
-                            // one stroke, one undo entry.
+                            // A press there, then a drag with the button held: one stroke, one
+                            // undo entry.
                             self.actions.push(UiAction::EditVoxels { ndc, drag: false });
-                            for k in 1..=DRAG_STEPS {
-                                self.actions.push(UiAction::EditVoxels { ndc: [ndc[0] + DRAG_STEP * k as f32, ndc[1]], drag: true });
+                            for at in drag {
+                                self.actions.push(UiAction::EditVoxels { ndc: at, drag: true });
                             }
                         }
                         None => {
