@@ -4,7 +4,8 @@
 // VkDrawIndirectCommands (one per face direction): instanceCount 0 when the chunk is empty,
 // outside the view frustum (p-vertex test of its AABB, eye-relative terrain voxels) or, with
 // params.y = 1, when the face direction points away from the eye for every voxel of the chunk
-// (+a faces are invisible when the eye's a < the chunk's min a, -a faces when it is > max a).
+// (+a faces are invisible when the eye's a < the chunk's min a, -a faces when it is > max a);
+// with params.y = 2, when it points along the light's direction of travel (planes[4].xyz).
 // firstVertex = 6 x the face range's first quad (terrain_draw.vert pulls the quad), and
 // firstInstance = the slot (the chunk table entry the vertex shader reads). Chunks of LOD level
 // L (counts[7]) are 2^L times the chunk side.
@@ -23,7 +24,10 @@ void main() {
     // a chunk of LOD level counts[7] is 2^level chunk sides wide
     vec3 hi = lo + vec3(push.p.frac.w * float(1u << c.counts[7]));
     bool visible = c.min.w != 0;
-    for (int i = 0; i < 5; ++i) {
+    // params.y = 2 (the sun's shadow map): planes[4] is not a plane but the light's direction
+    // of travel (terrain axes); faces whose normal points along it are skipped.
+    bool light = push.p.params.y == 2u;
+    for (int i = 0; i < (light ? 4 : 5); ++i) {
         vec4 pl = push.p.planes[i];
         vec3 pv = vec3(pl.x >= 0.0 ? hi.x : lo.x, pl.y >= 0.0 ? hi.y : lo.y, pl.z >= 0.0 ? hi.z : lo.z);
         // Written as the CPU reference (terrain_mesh::cull_chunk) writes it, no fma.
@@ -36,7 +40,7 @@ void main() {
     uint first = c.counts[0];
     for (int f = 0; f < 6; ++f) {
         int a = f / 2;
-        bool toward = (f & 1) == 1 ? lo[a] < 0.0 : hi[a] > 0.0;
+        bool toward = light ? ((f & 1) == 1 ? push.p.planes[4][a] <= 0.0 : push.p.planes[4][a] >= 0.0) : ((f & 1) == 1 ? lo[a] < 0.0 : hi[a] > 0.0);
         bool draw = visible && c.counts[1 + f] > 0u && (push.p.params.y == 0u || toward);
         uint o = (s * 6u + uint(f)) * 4u;
         draws.d[o + 0u] = c.counts[1 + f] * 6u;

@@ -81,9 +81,17 @@ impl std::fmt::Debug for FixedWorld {
     }
 }
 
+/// Chunk generator / mesher threads: every core but one, which stays for the render thread
+/// and the driver (on a CPU-rendered device they compete for the same cores: with all of them
+/// meshing, frames after a window shift took 2.5x a quiet one on this 2-core machine, 1.8x with
+/// one mesher).
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism().map(|n| n.get().saturating_sub(1)).unwrap_or(1).max(1)
+}
+
 impl Default for TerrainSource {
     fn default() -> Self {
-        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: 2, hysteresis: 1, meshed: false, world: None, lod: TerrainLod::default() }
+        Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: default_threads(), hysteresis: 1, meshed: false, world: None, lod: TerrainLod::default() }
     }
 }
 

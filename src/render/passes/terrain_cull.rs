@@ -58,7 +58,8 @@ pub fn cull_push(view_proj: &Mat4, eye_t: DVec3, voxel_size: f64, chunk: u32, sl
 /// side's planes are parallel, and the union keeps the farthest out. Cells whose sides are not
 /// parallel (spot lights) or no cells: no planes (every chunk). `cells` are relative to the
 /// world point whose terrain point is `origin_t`. There is no near plane: casters in front of a
-/// cell's near plane still cast.
+/// cell's near plane still cast. With orthographic cells only (the sun's), faces turned away
+/// from the light are skipped too.
 pub fn shadow_cull_push(cells: &[Mat4], origin_t: DVec3, voxel_size: f64, chunk: u32, slots: u32) -> TerrainCullPush {
     let (eye, frac) = eye_split(origin_t);
     let mut push = TerrainCullPush { eye, frac: [frac[0], frac[1], frac[2], chunk as f32], params: [slots, 0, 0, 0], ..Default::default() };
@@ -76,7 +77,21 @@ pub fn shadow_cull_push(cells: &[Mat4], origin_t: DVec3, voxel_size: f64, chunk:
     for (p, w) in push.planes.iter_mut().zip(sides) {
         *p = [(w.x * voxel_size) as f32, (-w.z * voxel_size) as f32, (w.y * voxel_size) as f32, w.w as f32];
     }
+    // Orthographic cells (the sun's): only faces turned towards the light can be the nearest
+    // surface of the closed terrain, so the others are skipped (params.y = 2).
+    if let Some(d) = light_travel(&cells[0]).filter(|_| cells.iter().all(|m| m.row(3) == glam::Vec4::W)) {
+        push.planes[4] = [d.x as f32, -d.z as f32, d.y as f32, 0.0];
+        push.params[1] = 2;
+    }
     push
+}
+
+/// The direction of travel (world) of the light of orthographic cell `m` (standard depth, 0 at
+/// the near plane): perpendicular to the cell's x and y rows, towards increasing depth.
+fn light_travel(m: &Mat4) -> Option<DVec3> {
+    let m = m.as_dmat4();
+    let d = m.row(0).truncate().cross(m.row(1).truncate()).try_normalize()?;
+    Some(if m.row(2).truncate().dot(d) < 0.0 { -d } else { d })
 }
 
 /// The draw's push constants for the same eye (`lod_tint`: the LOD debug tint).
@@ -94,7 +109,8 @@ pub fn cull_chunk(p: &TerrainCullPush, slot: u32, c: &TerrainChunkGpu) -> ([[u32
     let hi: [f32; 3] = std::array::from_fn(|a| lo[a] + p.frac[3] * (1u32 << c.counts[7]) as f32);
     let mut visible = c.min[3] != 0;
     let mut closest = f32::INFINITY;
-    for pl in &p.planes {
+    let light = p.params[1] == 2;
+    for pl in &p.planes[..if light { 4 } else { 5 }] {
         let pv: [f32; 3] = std::array::from_fn(|a| if pl[a] >= 0.0 { hi[a] } else { lo[a] });
         let dist = pl[0] * pv[0] + pl[1] * pv[1] + pl[2] * pv[2] + pl[3];
         closest = closest.min(dist.abs());
@@ -107,7 +123,12 @@ pub fn cull_chunk(p: &TerrainCullPush, slot: u32, c: &TerrainChunkGpu) -> ([[u32
     for (f, cmd) in out.iter_mut().enumerate() {
         let n = c.counts[1 + f];
         let a = f / 2;
-        let toward = if f % 2 == 1 { lo[a] < 0.0 } else { hi[a] > 0.0 };
+        let toward = match (light, f % 2 == 1) {
+            (true, true) => p.planes[4][a] <= 0.0,
+            (true, false) => p.planes[4][a] >= 0.0,
+            (false, true) => lo[a] < 0.0,
+            (false, false) => hi[a] > 0.0,
+        };
         let draw = visible && n > 0 && (p.params[1] == 0 || toward);
         *cmd = [n * 6, draw as u32, first * 6, slot];
         first += n;
@@ -166,10 +187,19 @@ mod tests {
         assert!(!drawn(&p, &chunk_at([256, 256, 0], 3)));
         // high above or deep below the cells' near/far: still casts (no near plane)
         assert!(drawn(&p, &chunk_at([0, 0, 4000], 0)));
+        // the sun shines straight down (travel -y world = -z terrain): +z faces (index 5) are
+        // drawn, -z faces (4) and nothing else turned away; sides are edge-on: kept
+        let cmds = cull_chunk(&p, 0, &chunk_at([0, 0, 0], 0)).0;
+        assert_eq!(cmds.map(|c| c[1]), [1, 1, 1, 1, 0, 1]);
         // a spot light's perspective cell beside them: no planes, every chunk
         let spot = proj::perspective(1.0, 1.0, 0.1, 50.0) * look_at_mat4(Vec3::new(5.0, 5.0, 5.0), Vec3::ZERO, Vec3::Y);
         let all = shadow_cull_push(&[cells[0], spot], DVec3::ZERO, 0.25, 16, 4);
         assert!(drawn(&all, &chunk_at([2560, 0, 0], 3)));
+        assert_eq!(cull_chunk(&all, 0, &chunk_at([0, 0, 0], 0)).0.map(|c| c[1]), [1; 6], "no face test with a spot cell");
+        // an oblique sun (travel +x, -y world): faces -x and +y world (terrain -x, +z) are lit
+        let view = look_at_mat4(Vec3::new(-30.0, 30.0, 0.0), Vec3::ZERO, Vec3::Y);
+        let oblique = shadow_cull_push(&[proj::orthographic(-30.0, 30.0, -30.0, 30.0, 0.1, 100.0) * view], DVec3::ZERO, 0.25, 16, 4);
+        assert_eq!(cull_chunk(&oblique, 0, &chunk_at([0, 0, 0], 0)).0.map(|c| c[1]), [1, 0, 1, 1, 0, 1]);
         assert!(drawn(&shadow_cull_push(&[], DVec3::ZERO, 0.25, 16, 4), &chunk_at([2560, 0, 0], 3)));
     }
 }
