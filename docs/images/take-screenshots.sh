@@ -23,3 +23,8 @@ shot viewer_xray '"Xray"' --settings "$tmp/xray.toml"
 # The ShadowMap tool with its preview of the three cascades.
 printf '[cascades]\nenabled = true\ncount = 3\n' >"$tmp/cascades.toml"
 shot viewer_shadow_map '"ShadowMap"' --settings "$tmp/cascades.toml"
+# The meshed terrain with chunk LOD from above, without and with the LOD tint (headless).
+for tint in "" --lod-tint; do
+    name=terrain_lod${tint:+_tint}
+    "$voxen" render terrain --mode meshed $tint --size 960x540 --camera 0,110,0 --look-at 220,0,-220 --out "$out/$name.png"
+done

@@ -81,7 +81,9 @@ impl TerrainGenerator {
                 return None;
             }
         }
-        Some(if top >= h - 1.0 { GRASS } else if top >= h - 4.0 { DIRT } else { STONE })
+        // grass on the top solid cell (the next cell up, a step of 2 half or 1 voxel, is air)
+        let next = z + (2 * half).max(1) as f64;
+        Some(if next >= h { GRASS } else if top >= h - 4.0 { DIRT } else { STONE })
     }
     pub fn voxel(&self, p: [i64; 3]) -> Option<[u8; 4]> {
         self.material(p, self.height_at(p[0], p[1]))
