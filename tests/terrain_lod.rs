@@ -154,3 +154,42 @@ fn skirts_hide_the_seams_between_lod_levels() {
     assert_eq!(with, 0, "the skirts leave cracks");
     common::assert_clean(&gpu);
 }
+
+/// Face counts (the six per-direction quad counts) of chunk `k`'s table entry.
+fn counts(h: &Headless, k: voxen::render::terrain_lod::LodKey) -> [u32; 6] {
+    let t = h.renderer.terrain_mesh().expect("meshed terrain");
+    let e = t.read_back_table(h.renderer.gpu()).expect("table")[t.rings().slot(k) as usize];
+    assert_eq!(e.counts[7], k.0 as u32);
+    e.counts[1..7].try_into().unwrap()
+}
+
+#[test]
+fn edits_show_in_the_coarse_chunks_above_them_and_undo_restores_them() {
+    use voxen::voxel::chunk_store::Brush;
+    use voxen::voxel::edit::BrushShape;
+    let Some(gpu) = common::gpu() else { return };
+    let s = RenderSettings::default();
+    let mut h = Headless::new(&gpu, W, H).expect("headless");
+    let scene = scene_with(lod_terrain(true), EYE, LOOK);
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    until_complete(&mut h, &scene, &s);
+    // a 13-voxel box removed at the surface of column (40, 40): chunk (2, 2), under the level-1
+    // chunk (1, 1, 0) and the level-2 chunk (0, 0, 0)
+    let above = [(1u8, [1, 1, 0]), (2u8, [0, 0, 0])];
+    let before = above.map(|k| counts(&h, k));
+    let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
+    let z = (0..32).rev().find(|&z| t.store.voxel([40, 40, z]) != 0).expect("ground");
+    let touched = t.edit(BrushShape::Box, [40.5, 40.5, z as f64 + 0.5], 6.0, Brush::Remove);
+    assert!(!touched.is_empty());
+    assert_eq!(t.stats.coarse_remesh_requests, 2, "one coarse chunk above per level");
+    until_complete(&mut h, &scene, &s);
+    let after = above.map(|k| counts(&h, k));
+    for i in 0..2 {
+        assert_ne!(after[i], before[i], "the level-{} chunk shows the edit", above[i].0);
+    }
+    let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
+    assert!(t.undo());
+    until_complete(&mut h, &scene, &s);
+    assert_eq!(above.map(|k| counts(&h, k)), before, "undo restores the coarse chunks");
+    common::assert_clean(&gpu);
+}

@@ -14,12 +14,17 @@
 //!   vertical extent (air), or itself replaced by represented children. So the drawn set tiles
 //!   the terrain without overlap, finer where the finer rings are complete, and a new finer
 //!   chunk shows only once all its siblings arrived (no holes while chunks stream in).
+//! - **Edits** show at every level: a coarse chunk over edited level-0 chunks is generated with
+//!   the edited voxels at its cells' centres (`edit_overrides`), and an edit re-meshes the coarse
+//!   chunks above the chunks it touched.
 //! - **Seams** between levels are hidden by skirts (the mesher sees air beyond the chunk's
 //!   four sides: `MaskedChunk::clear_side_ring`), since neighbours may differ by any number of
 //!   levels.
 #![deny(unsafe_code)]
 use super::terrain_plan::Key;
 use crate::scene::TerrainSource;
+use crate::voxel::chunk_store::ChunkStore;
+use crate::voxel::terrain::TerrainGenerator;
 use glam::DVec3;
 use std::collections::HashSet;
 
@@ -183,6 +188,46 @@ impl LodRings {
     }
 }
 
+/// The cells of level-`k.0` chunk `k` (padded cell coordinates, ring included) that edits
+/// changed: each coarse cell is the voxel at its centre (`TerrainGenerator::generate_level`),
+/// so where that voxel lies in an `edited` level-0 chunk of `store` and differs from what the
+/// generator gives, the stored voxel (its key, 0 = air) replaces the generated cell. `cs`: the
+/// level-0 chunk side.
+pub fn edit_overrides(store: &ChunkStore, edited: &HashSet<Key>, gen: &TerrainGenerator, k: LodKey, cs: i32) -> Vec<([u32; 3], u32)> {
+    let (level, c) = k;
+    let step = 1i64 << level;
+    let half = step / 2;
+    let side = (cs as i64) << level;
+    let lo = c.map(|v| v as i64 * side - step);
+    let hi = c.map(|v| (v as i64 + 1) * side + step);
+    let mut out = Vec::new();
+    for e in edited {
+        let (elo, ehi) = (e.map(|v| v as i64 * cs as i64), e.map(|v| (v as i64 + 1) * cs as i64));
+        if (0..3).any(|a| ehi[a] <= lo[a] || elo[a] >= hi[a]) {
+            continue;
+        }
+        // padded cells whose centre voxel lies in the edited chunk
+        let range: [(i64, i64); 3] = std::array::from_fn(|a| {
+            let first = (elo[a].max(lo[a]) - lo[a] - half + step - 1).div_euclid(step);
+            let last = (ehi[a].min(hi[a]) - 1 - lo[a] - half).div_euclid(step);
+            (first.max(0), last.min(cs as i64 + 1))
+        });
+        for z in range[2].0..=range[2].1 {
+            for y in range[1].0..=range[1].1 {
+                for x in range[0].0..=range[0].1 {
+                    let p = [lo[0] + x * step + half, lo[1] + y * step + half, lo[2] + z * step + half];
+                    let now = store.voxel(p);
+                    let generated = gen.voxel(p).map(u32::from_le_bytes).unwrap_or(0);
+                    if now != generated {
+                        out.push(([x as u32, y as u32, z as u32], now));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The lowest chunk of `r` centred on terrain point `t` (voxels) for chunks of `side` voxels.
 fn centred(r: &Ring, t: DVec3, side: f64) -> Key {
     let c = [t.x / side, t.y / side].map(|v| v.floor().clamp(-1e9, 1e9) as i32);
@@ -260,6 +305,44 @@ mod tests {
         assert!(!cut2.contains(&parent) && cut2.contains(&(0, [0, 0, 0])));
         // nothing resident: nothing drawn (no chunk drawn from a missing one)
         assert!(r.cut(|_| false).is_empty());
+    }
+
+    #[test]
+    fn coarse_cells_over_edits_take_the_edited_voxels() {
+        use crate::voxel::chunk_store::{generate_masked, Brush};
+        use crate::voxel::terrain::TerrainParams;
+        let gen = TerrainGenerator::new(TerrainParams { chunk_size: 16, base_height: 12.0, amplitude: 4.0, cave_frequency: 0.0, ..Default::default() });
+        let mut store = ChunkStore::new(16).unwrap();
+        for x in 0..2 {
+            for y in 0..2 {
+                for z in 0..2 {
+                    store.insert([x, y, z], generate_masked(&gen, [x, y, z]).unwrap());
+                }
+            }
+        }
+        let parent: LodKey = (1, [0, 0, 0]);
+        assert!(edit_overrides(&store, &HashSet::new(), &gen, parent, 16).is_empty(), "no edits, nothing overridden");
+        let mut edited = HashSet::new();
+        edited.insert([0, 0, 0]);
+        assert!(edit_overrides(&store, &edited, &gen, parent, 16).is_empty(), "an edited chunk that equals the generator");
+        // remove the box x, y 4..=12, z 4..=12 (below the surface at 8..16): inside chunk 0
+        let (changes, touched) = store.apply_box([8.5, 8.5, 8.5], 4.0, Brush::Remove);
+        assert!(!changes.is_empty());
+        let edited: HashSet<Key> = touched.into_iter().collect();
+        let o = edit_overrides(&store, &edited, &gen, parent, 16);
+        // level-1 cell (padded) p samples voxel 2 (p - 1) + 1: the cells sampling the removed
+        // solid voxels, all cleared
+        let expect: Vec<[u32; 3]> = changes.iter().filter(|c| c.1 != 0 && c.0.iter().all(|v| v.rem_euclid(2) == 1)).map(|c| c.0.map(|v| ((v - 1) / 2 + 1) as u32)).collect();
+        assert!(!expect.is_empty());
+        let mut got: Vec<[u32; 3]> = o.iter().map(|(p, _)| *p).collect();
+        let mut want = expect.clone();
+        got.sort();
+        want.sort();
+        assert_eq!(got, want);
+        assert!(o.iter().all(|(_, v)| *v == 0));
+        // the level-2 chunk above sees them too, at its own cells
+        let o2 = edit_overrides(&store, &edited, &gen, (2, [0, 0, 0]), 16);
+        assert!(!o2.is_empty() && o2.len() < o.len());
     }
 
     #[test]

@@ -50,6 +50,10 @@ pub struct MeshStats {
     pub colours_dropped: u64,
     /// Chunks sent back to the workers by edits (undo and redo included).
     pub remesh_requests: u64,
+    /// Coarse LOD chunks above them sent to be generated again with the edits.
+    pub coarse_remesh_requests: u64,
+    /// Of `chunks_meshed`, the coarse LOD chunks.
+    pub coarse_meshed: u64,
 }
 
 /// A chunk meshed on a worker.
@@ -71,8 +75,9 @@ struct Resident {
     entry: TerrainChunkGpu,
 }
 
-/// A worker's job: the chunk, the masked chunk to mesh (else generated) and the job's number.
-type Job = (LodKey, Option<MaskedChunk>, u64);
+/// A worker's job: the chunk, the masked chunk to mesh (else generated), the job's number and,
+/// for a coarse chunk, the cells edits changed (`terrain_lod::edit_overrides`).
+type Job = (LodKey, Option<MaskedChunk>, u64, Vec<([u32; 3], u32)>);
 
 /// What `terrain_mesh.upload` copies this frame (from the frame slot's staging buffer).
 #[derive(Default)]
@@ -95,6 +100,8 @@ pub struct TerrainMeshHandles {
 pub struct TerrainMesh {
     pub source: TerrainSource,
     rings: LodRings,
+    /// The generator the workers use (coarse chunks over edits compare with it).
+    gen: std::sync::Arc<TerrainGenerator>,
     pub ao: bool,
     jobs: Option<Sender<Job>>,
     next_seq: u64,
@@ -160,6 +167,7 @@ impl TerrainMesh {
         let (jtx, jrx) = unbounded::<Job>();
         let (rtx, rrx) = unbounded::<Meshed>();
         let gen = std::sync::Arc::new(TerrainGenerator::new(source.params.clone()));
+        let generator = gen.clone();
         // A fixed world (a `.vox`): its chunks, air elsewhere, instead of the generator.
         let world = source.world.as_ref().map(|w| w.chunks.clone());
         let ao = false;
@@ -168,13 +176,16 @@ impl TerrainMesh {
         for i in 0..source.threads.max(1) {
             let (jrx, rtx, gen, world) = (jrx.clone(), rtx.clone(), gen.clone(), world.clone());
             let w = std::thread::Builder::new().name(format!("voxen-mesh-{i}")).spawn(move || {
-                while let Ok(((level, key), given, seq)) = jrx.recv() {
+                while let Ok(((level, key), given, seq, overrides)) = jrx.recv() {
                     let made = || match (&world, level) {
                         (Some(w), _) => w.get(&key).cloned().or_else(|| MaskedChunk::new([cs; 3])),
                         (None, 0) => generate_masked(&gen, key),
                         (None, l) => generate_masked_level(&gen, key, l as u32),
                     };
-                    let Some(chunk) = given.or_else(made) else { continue };
+                    let Some(mut chunk) = given.or_else(made) else { continue };
+                    for (p, v) in overrides {
+                        chunk.set(p, v);
+                    }
                     let mut quads = Vec::new();
                     if skirts {
                         let mut open = chunk.clone();
@@ -194,6 +205,7 @@ impl TerrainMesh {
         let mut me = Self {
             source: source.clone(),
             rings,
+            gen: generator,
             ao,
             jobs: Some(jtx),
             next_seq: 0,
@@ -357,13 +369,29 @@ impl TerrainMesh {
                 }
             }
         }
+        // The coarse chunks above them, generated again with the edits.
+        let mut above: Vec<LodKey> = Vec::new();
+        for l in 1..self.rings.levels() as u8 {
+            for &k in touched {
+                let a = (l, k.map(|v| v.div_euclid(1 << l)));
+                if self.rings.contains(a) && !above.contains(&a) {
+                    above.push(a);
+                }
+            }
+        }
+        for a in above {
+            if self.send(a, None) {
+                self.stats.coarse_remesh_requests += 1;
+            }
+        }
     }
 
     /// Queues a job for chunk `k` (generate it, or mesh the given chunk).
     fn send(&mut self, k: LodKey, chunk: Option<MaskedChunk>) -> bool {
         let seq = self.next_seq;
         self.next_seq += 1;
-        let sent = self.jobs.as_ref().is_some_and(|tx| tx.send((k, chunk, seq)).is_ok());
+        let overrides = if k.0 > 0 && !self.edited.is_empty() { super::terrain_lod::edit_overrides(&self.store, &self.edited, &self.gen, k, self.source.chunk_size() as i32) } else { Vec::new() };
+        let sent = self.jobs.as_ref().is_some_and(|tx| tx.send((k, chunk, seq, overrides)).is_ok());
         if sent {
             self.pending.insert(k, seq);
         }
@@ -440,6 +468,7 @@ impl TerrainMesh {
             if self.pending.get(&m.key) == Some(&m.seq) && self.rings.contains(m.key) {
                 self.pending.remove(&m.key);
                 self.stats.chunks_meshed += 1;
+                self.stats.coarse_meshed += (m.key.0 > 0) as u64;
                 self.ready.insert(m.key, m);
             }
         }
