@@ -5,12 +5,13 @@
 //! them no pixel of a view over the seams lets the background through, without them some do.
 //! Everything under validation + synchronization validation.
 mod common;
+use common::terrain::{terrain_scene_with, until_terrain_complete};
 use glam::DVec3;
 use std::collections::HashSet;
 use voxen::render::headless::Headless;
 use voxen::render::passes::terrain_cull::{cull_chunk, cull_push};
 use voxen::scene::terrain_source::TerrainLod;
-use voxen::scene::{Camera, Scene, TerrainSource};
+use voxen::scene::TerrainSource;
 use voxen::settings::RenderSettings;
 use voxen::voxel::terrain::TerrainParams;
 
@@ -24,27 +25,6 @@ fn lod_terrain(skirts: bool) -> TerrainSource {
     TerrainSource { params, window: [4, 2, 4], voxel_size: 0.25, threads: 2, meshed: true, budget_bytes: 256 << 10, lod, ..Default::default() }
 }
 
-fn scene_with(t: TerrainSource, eye: DVec3, look: DVec3) -> Scene {
-    let mut s = Scene::new("terrain-lod-test");
-    s.cameras.push(Camera::look_at("cam", eye, eye + look, 60f32.to_radians()));
-    s.terrain = Some(t);
-    s.add_default_lighting_and_camera();
-    s
-}
-
-fn until_complete(h: &mut Headless, scene: &Scene, s: &RenderSettings) -> u32 {
-    let mut n = 0;
-    loop {
-        h.render(scene, s, 1).expect("render");
-        n += 1;
-        if h.renderer.terrain_mesh().expect("meshed terrain").complete() {
-            h.render(scene, s, 1).expect("render");
-            return n;
-        }
-        assert!(n < 2000, "terrain did not finish streaming");
-    }
-}
-
 const EYE: DVec3 = DVec3::new(8.0, 6.0, -8.0);
 /// Down 45 degrees towards +x: the window's +x seam (16 m) and both side seams are in view,
 /// and every pixel sees the ground.
@@ -56,9 +36,9 @@ fn every_ring_streams_the_table_draws_the_lod_cut_and_gpu_cull_equals_cpu_cull()
     let src = lod_terrain(true);
     let s = RenderSettings::default();
     let mut h = Headless::new(&gpu, W, H).expect("headless");
-    let scene = scene_with(src.clone(), EYE, LOOK);
+    let scene = terrain_scene_with(src.clone(), EYE, LOOK);
     h.renderer.set_scene(&scene, &s).expect("upload");
-    until_complete(&mut h, &scene, &s);
+    until_terrain_complete(&mut h, &scene, &s);
     let t = h.renderer.terrain_mesh().expect("meshed terrain");
     let rings = t.rings().clone();
     assert_eq!(rings.levels(), 3);
@@ -102,7 +82,7 @@ fn every_ring_streams_the_table_draws_the_lod_cut_and_gpu_cull_equals_cpu_cull()
     // nothing streams, the cut stays
     let before = (t.stats.chunks_meshed, t.stats.shifts);
     for dx in [3.0, -3.0, 2.0, -2.5, 0.0] {
-        let scene = scene_with(src.clone(), EYE + DVec3::new(dx, 0.0, 0.0), LOOK);
+        let scene = terrain_scene_with(src.clone(), EYE + DVec3::new(dx, 0.0, 0.0), LOOK);
         h.render(&scene, &s, 2).expect("render");
     }
     let t = h.renderer.terrain_mesh().expect("meshed terrain");
@@ -111,8 +91,8 @@ fn every_ring_streams_the_table_draws_the_lod_cut_and_gpu_cull_equals_cpu_cull()
     // flying 3 chunks east moves the window: the cut follows, still without overlap, and
     // every chunk of every ring streams again
     let far = EYE + DVec3::new(12.0, 0.0, 0.0);
-    let scene = scene_with(src.clone(), far, LOOK);
-    until_complete(&mut h, &scene, &s);
+    let scene = terrain_scene_with(src.clone(), far, LOOK);
+    until_terrain_complete(&mut h, &scene, &s);
     let t = h.renderer.terrain_mesh().expect("meshed terrain");
     assert!(t.stats.shifts > before.1);
     assert_ne!(t.drawn(), &drawn);
@@ -134,9 +114,9 @@ fn holes(h: &mut Headless, src: TerrainSource) -> usize {
     let s = RenderSettings::default();
     let mut n = 0;
     for (eye, look) in SEAM_VIEWS {
-        let scene = scene_with(src.clone(), eye, look);
+        let scene = terrain_scene_with(src.clone(), eye, look);
         h.renderer.set_scene(&scene, &s).expect("upload");
-        until_complete(h, &scene, &s);
+        until_terrain_complete(h, &scene, &s);
         let (_, depth) = h.render_with_depth(&scene, &s, 1).expect("render");
         n += depth.iter().filter(|&&d| d == 0.0).count();
     }
@@ -170,9 +150,9 @@ fn edits_show_in_the_coarse_chunks_above_them_and_undo_restores_them() {
     let Some(gpu) = common::gpu() else { return };
     let s = RenderSettings::default();
     let mut h = Headless::new(&gpu, W, H).expect("headless");
-    let scene = scene_with(lod_terrain(true), EYE, LOOK);
+    let scene = terrain_scene_with(lod_terrain(true), EYE, LOOK);
     h.renderer.set_scene(&scene, &s).expect("upload");
-    until_complete(&mut h, &scene, &s);
+    until_terrain_complete(&mut h, &scene, &s);
     // a 13-voxel box removed at the surface of column (40, 40): chunk (2, 2), under the level-1
     // chunk (1, 1, 0) and the level-2 chunk (0, 0, 0)
     let above = [(1u8, [1, 1, 0]), (2u8, [0, 0, 0])];
@@ -182,14 +162,14 @@ fn edits_show_in_the_coarse_chunks_above_them_and_undo_restores_them() {
     let touched = t.edit(BrushShape::Box, [40.5, 40.5, z as f64 + 0.5], 6.0, Brush::Remove);
     assert!(!touched.is_empty());
     assert_eq!(t.stats.coarse_remesh_requests, 2, "one coarse chunk above per level");
-    until_complete(&mut h, &scene, &s);
+    until_terrain_complete(&mut h, &scene, &s);
     let after = above.map(|k| counts(&h, k));
     for i in 0..2 {
         assert_ne!(after[i], before[i], "the level-{} chunk shows the edit", above[i].0);
     }
     let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
     assert!(t.undo());
-    until_complete(&mut h, &scene, &s);
+    until_terrain_complete(&mut h, &scene, &s);
     assert_eq!(above.map(|k| counts(&h, k)), before, "undo restores the coarse chunks");
     common::assert_clean(&gpu);
 }

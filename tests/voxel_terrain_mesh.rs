@@ -6,10 +6,11 @@
 //! (FLIP p99 / max) and is a golden that differs from the empty background. Everything under
 //! validation + synchronization validation.
 mod common;
+use common::terrain::{terrain_scene_with, until_terrain_complete};
 use glam::DVec3;
 use voxen::render::headless::Headless;
 use voxen::render::passes::terrain_cull::{cull_chunk, cull_push};
-use voxen::scene::{Camera, Scene, TerrainSource};
+use voxen::scene::TerrainSource;
 use voxen::settings::RenderSettings;
 use voxen::voxel::chunk_store::Brush;
 use voxen::voxel::edit::{BrushShape, VoxelPick};
@@ -25,34 +26,6 @@ fn small(meshed: bool) -> TerrainSource {
     TerrainSource { params, window: [4, 2, 4], voxel_size: 0.25, threads: 2, meshed, budget_bytes: 64 << 10, ..Default::default() }
 }
 
-fn scene_with(t: TerrainSource, eye: DVec3, look: DVec3) -> Scene {
-    let mut s = Scene::new("terrain-mesh-test");
-    s.cameras.push(Camera::look_at("cam", eye, eye + look, 60f32.to_radians()));
-    s.terrain = Some(t);
-    s.add_default_lighting_and_camera();
-    s
-}
-
-/// Renders until every chunk of the window is drawn (bounded by 2000 frames).
-fn until_complete(h: &mut Headless, scene: &Scene, s: &RenderSettings) -> u32 {
-    let mut n = 0;
-    loop {
-        h.render(scene, s, 1).expect("render");
-        n += 1;
-        let done = match (h.renderer.terrain_mesh(), h.renderer.terrain()) {
-            (Some(t), _) => t.complete(),
-            (None, Some(t)) => t.complete(),
-            _ => panic!("no terrain"),
-        };
-        if done {
-            // the last upload is recorded by this frame; one more draws it everywhere
-            h.render(scene, s, 1).expect("render");
-            return n;
-        }
-        assert!(n < 2000, "terrain did not finish streaming");
-    }
-}
-
 #[test]
 fn gpu_cull_equals_cpu_cull_quads_cover_every_face_once_and_edits_remesh_only_touched_chunks() {
     let Some(gpu) = common::gpu() else { return };
@@ -60,9 +33,9 @@ fn gpu_cull_equals_cpu_cull_quads_cover_every_face_once_and_edits_remesh_only_to
     let eye0 = DVec3::new(8.0, 6.0, -8.0);
     let s = RenderSettings::default();
     let mut h = Headless::new(&gpu, W, H).expect("headless");
-    let scene = scene_with(src.clone(), eye0, DVec3::new(0.0, -3.0, -8.0));
+    let scene = terrain_scene_with(src.clone(), eye0, DVec3::new(0.0, -3.0, -8.0));
     h.renderer.set_scene(&scene, &s).expect("upload");
-    let frames = until_complete(&mut h, &scene, &s);
+    let frames = until_terrain_complete(&mut h, &scene, &s);
     assert!(frames > 1, "the upload budget spreads the chunks over frames");
     // Cameras inside the window (the window does not move: hysteresis 1 chunk = 4 m).
     let cams = [
@@ -74,7 +47,7 @@ fn gpu_cull_equals_cpu_cull_quads_cover_every_face_once_and_edits_remesh_only_to
     let mut drawn_total = 0;
     let mut culled_total = 0;
     for (k, (eye, look)) in cams.into_iter().enumerate() {
-        let scene = scene_with(src.clone(), eye, look);
+        let scene = terrain_scene_with(src.clone(), eye, look);
         h.render(&scene, &s, 1).expect("render");
         let t = h.renderer.terrain_mesh().expect("meshed terrain");
         let table = t.read_back_table(h.renderer.gpu()).expect("table");
@@ -118,19 +91,19 @@ fn gpu_cull_equals_cpu_cull_quads_cover_every_face_once_and_edits_remesh_only_to
     let touched = t.edit(BrushShape::Sphere, centre, 3.0, Brush::Remove);
     assert!((2..=8).contains(&touched.len()), "a corner brush touches 2..8 chunks: {touched:?}");
     assert_eq!(t.store.voxel([16, 16, surface_z]), 0);
-    until_complete(&mut h, &scene, &s);
+    until_terrain_complete(&mut h, &scene, &s);
     let t = h.renderer.terrain_mesh().expect("meshed terrain");
     assert_eq!(t.stats.chunks_meshed - before.0, touched.len() as u64, "only the touched chunks re-mesh");
     assert_eq!(check_cover(&h), 32);
     let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
     assert!(t.undo());
     assert_eq!(t.store.voxel([16, 16, surface_z]), before.1);
-    until_complete(&mut h, &scene, &s);
+    until_terrain_complete(&mut h, &scene, &s);
     assert_eq!(check_cover(&h), 32);
     let t = h.renderer.terrain_mesh_mut().expect("meshed terrain");
     assert!(t.redo() && !t.redo());
     assert_eq!(t.store.voxel([16, 16, surface_z]), 0);
-    until_complete(&mut h, &scene, &s);
+    until_terrain_complete(&mut h, &scene, &s);
     assert_eq!(check_cover(&h), 32);
     // A box brush (half-extent 2: 5^3 voxels) adding a new colour across the same corner, then
     // painting across a border: again only the touched chunks re-mesh, and the quads cover the
@@ -140,7 +113,7 @@ fn gpu_cull_equals_cpu_cull_quads_cover_every_face_once_and_edits_remesh_only_to
         let before = t.stats.chunks_meshed;
         let touched = t.edit(BrushShape::Box, at, 2.0, brush);
         assert!(!touched.is_empty() && t.last_edit_touched() == &touched[..]);
-        until_complete(&mut h, &scene, &s);
+        until_terrain_complete(&mut h, &scene, &s);
         let t = h.renderer.terrain_mesh().expect("meshed terrain");
         assert_eq!(t.stats.chunks_meshed - before, touched.len() as u64, "{brush:?}: only the touched chunks re-mesh ({touched:?})");
         assert_eq!(check_cover(&h), 32);
@@ -160,17 +133,17 @@ fn meshed_render_equals_the_ray_march_and_is_a_golden() {
     let eye = DVec3::new(8.0, 7.0, -4.0);
     let look = DVec3::new(0.2, -4.0, -8.0);
     let render = |meshed: bool| {
-        let scene = scene_with(small(meshed), eye, look);
+        let scene = terrain_scene_with(small(meshed), eye, look);
         let mut h = Headless::new(&gpu, W, H).expect("headless");
         h.renderer.set_scene(&scene, &s).expect("upload");
-        until_complete(&mut h, &scene, &s);
+        until_terrain_complete(&mut h, &scene, &s);
         let img = h.render(&scene, &s, 1).expect("render");
         h.finish().expect("finish");
         img
     };
     let meshed = render(true);
     let marched = render(false);
-    let mut empty_scene = scene_with(small(true), eye, look);
+    let mut empty_scene = terrain_scene_with(small(true), eye, look);
     empty_scene.terrain = None;
     let mut h = Headless::new(&gpu, W, H).expect("headless");
     h.renderer.set_scene(&empty_scene, &s).expect("upload");
@@ -274,12 +247,12 @@ fn window_shift_replaces_chunks_and_no_multi_draw_indirect_renders_the_same() {
     let far = DVec3::new(20.0, 7.0, -8.0);
     let near = DVec3::new(8.0, 7.0, -8.0);
     let mut h = Headless::new(&gpu, W, H).expect("headless");
-    let scene_far = scene_with(small(true), far, look);
+    let scene_far = terrain_scene_with(small(true), far, look);
     h.renderer.set_scene(&scene_far, &s).expect("upload");
-    until_complete(&mut h, &scene_far, &s);
+    until_terrain_complete(&mut h, &scene_far, &s);
     let w0 = h.renderer.terrain_mesh().expect("meshed").window();
-    let scene_near = scene_with(small(true), near, look);
-    until_complete(&mut h, &scene_near, &s);
+    let scene_near = terrain_scene_with(small(true), near, look);
+    until_terrain_complete(&mut h, &scene_near, &s);
     let t = h.renderer.terrain_mesh().expect("meshed");
     assert_ne!(t.window(), w0, "the window moved");
     assert!(t.stats.shifts >= 1);
@@ -293,7 +266,7 @@ fn window_shift_replaces_chunks_and_no_multi_draw_indirect_renders_the_same() {
     h.finish().expect("finish");
     let mut fresh_h = Headless::new(&gpu, W, H).expect("headless");
     fresh_h.renderer.set_scene(&scene_near, &s).expect("upload");
-    until_complete(&mut fresh_h, &scene_near, &s);
+    until_terrain_complete(&mut fresh_h, &scene_near, &s);
     let fresh = fresh_h.render(&scene_near, &s, 1).expect("render");
     fresh_h.finish().expect("finish");
     common::golden::assert_identical("terrain_mesh_shifted_vs_fresh", &shifted, &fresh);
@@ -304,7 +277,7 @@ fn window_shift_replaces_chunks_and_no_multi_draw_indirect_renders_the_same() {
     assert!(!masked.device().features.multi_draw_indirect);
     let mut mh = Headless::new(&masked, W, H).expect("headless");
     mh.renderer.set_scene(&scene_near, &s).expect("upload");
-    until_complete(&mut mh, &scene_near, &s);
+    until_terrain_complete(&mut mh, &scene_near, &s);
     let single = mh.render(&scene_near, &s, 1).expect("render");
     mh.finish().expect("finish");
     common::golden::assert_identical("terrain_mesh_no_multi_draw", &single, &fresh);
@@ -322,9 +295,9 @@ fn edits_survive_their_chunk_leaving_the_window_and_coming_back() {
     let look = DVec3::new(0.3, -3.0, -8.0);
     let (near, far) = (DVec3::new(8.0, 7.0, -8.0), DVec3::new(20.0, 7.0, -8.0));
     let mut h = Headless::new(&gpu, W, H).expect("headless");
-    let scene_near = scene_with(small(true), near, look);
+    let scene_near = terrain_scene_with(small(true), near, look);
     h.renderer.set_scene(&scene_near, &s).expect("upload");
-    until_complete(&mut h, &scene_near, &s);
+    until_terrain_complete(&mut h, &scene_near, &s);
     // A solid voxel in the westmost chunk column, which the window leaves when the camera flies east.
     let t = h.renderer.terrain_mesh_mut().expect("meshed");
     let west = t.window()[0];
@@ -334,13 +307,13 @@ fn edits_survive_their_chunk_leaving_the_window_and_coming_back() {
     let touched = t.edit(BrushShape::Sphere, centre, 2.0, Brush::Remove);
     assert!(touched.contains(&k));
     assert_eq!(t.store.voxel(p), 0);
-    until_complete(&mut h, &scene_near, &s);
-    let scene_far = scene_with(small(true), far, look);
-    until_complete(&mut h, &scene_far, &s);
+    until_terrain_complete(&mut h, &scene_near, &s);
+    let scene_far = terrain_scene_with(small(true), far, look);
+    until_terrain_complete(&mut h, &scene_far, &s);
     let t = h.renderer.terrain_mesh().expect("meshed");
     assert!(!t.source.in_window(t.window(), k), "the edited chunk {k:?} left the window {:?}", t.window());
     assert!(t.store.get(k).is_some() && t.edited_chunks() >= 1, "the edited chunk is kept while away");
-    until_complete(&mut h, &scene_near, &s);
+    until_terrain_complete(&mut h, &scene_near, &s);
     let t = h.renderer.terrain_mesh().expect("meshed");
     assert!(t.source.in_window(t.window(), k), "back in the window");
     assert_eq!(t.store.voxel(p), 0, "the removed voxel is still removed after coming back");
@@ -350,7 +323,7 @@ fn edits_survive_their_chunk_leaving_the_window_and_coming_back() {
     let t = h.renderer.terrain_mesh_mut().expect("meshed");
     assert!(t.undo());
     assert_ne!(t.store.voxel(p), 0);
-    until_complete(&mut h, &scene_near, &s);
+    until_terrain_complete(&mut h, &scene_near, &s);
     assert_eq!(check_cover(&h), 32);
     common::assert_clean(&gpu);
 }
@@ -383,7 +356,7 @@ fn a_vox_file_becomes_a_fixed_meshed_world_that_edits_and_saves() {
     let s = RenderSettings::default();
     let mut h = Headless::new(&gpu, W, H).expect("headless");
     h.renderer.set_scene(&scene, &s).expect("upload");
-    until_complete(&mut h, &scene, &s);
+    until_terrain_complete(&mut h, &scene, &s);
     let t = h.renderer.terrain_mesh().expect("meshed");
     assert_eq!(t.window(), src.world.as_ref().unwrap().min, "the fixed window");
     // (solid_voxels lists chunk by chunk: sorted, since the chunk sides differ, 16 vs 32)
@@ -406,7 +379,7 @@ fn a_vox_file_becomes_a_fixed_meshed_world_that_edits_and_saves() {
     let top = (0..64).rev().find(|&z| t.store.voxel([0, 16, z]) != 0).expect("ground at (0, 16)");
     let touched = t.edit(BrushShape::Box, [0.5, 16.5, top as f64 + 0.5], 3.0, Brush::Remove);
     assert!(touched.len() >= 2, "the box crosses x = 0: {touched:?}");
-    until_complete(&mut h, &scene, &s);
+    until_terrain_complete(&mut h, &scene, &s);
     let t = h.renderer.terrain_mesh().expect("meshed");
     assert_eq!(t.stats.chunks_meshed - before, touched.len() as u64);
     assert_eq!(check_cover(&h), chunks);

@@ -6,6 +6,7 @@ use voxen::vk::Gpu;
 pub mod gi_scenes;
 pub mod golden;
 pub mod loader;
+pub mod terrain;
 pub mod voxel;
 #[allow(unused_imports)]
 pub use voxel::*;
