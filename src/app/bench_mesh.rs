@@ -108,7 +108,39 @@ pub fn run() -> anyhow::Result<()> {
         let (s, quads) = per_thread_rate(threads, || keys.par_iter().filter_map(|&k| generate_masked(&gen, k)).map(|c| { let mut v = Vec::new(); binary_quads(&c, QuadOptions::default(), &mut v); v.len() }).sum())?;
         println!("{:<34} {threads:>8} {:>12.0} {quads:>10}", "generate + mesh", keys.len() as f64 / s);
     }
+    lod_build(&src, &gen)?;
     edits(&src, &keys, chunks)
+}
+
+/// The LOD rings of `voxen view terrain --mode meshed` (3 levels, 4096 voxels): each ring's
+/// chunks generated and meshed with skirts, as the mesh workers do, on 1 and 2 threads.
+fn lod_build(src: &TerrainSource, gen: &TerrainGenerator) -> anyhow::Result<()> {
+    use crate::render::terrain_lod::LodRings;
+    use crate::voxel::chunk_store::generate_masked_level;
+    let lod = TerrainSource { lod: crate::scene::terrain_source::TerrainLod { levels: 3, ..Default::default() }, ..src.clone() };
+    let rings = LodRings::new(&lod, glam::DVec3::ZERO);
+    println!("LOD build: {} rings, {} chunks in all (generate + skirts + binary_quads), rayon across chunks", rings.levels(), rings.slots());
+    println!("{:<34} {:>8} {:>12} {:>10} {:>10}", "ring", "threads", "chunks/s", "chunks", "quads");
+    for threads in [1usize, 2] {
+        let mut total = 0.0;
+        for (l, r) in rings.rings.iter().enumerate() {
+            let keys = r.chunks();
+            let one = |k: &[i32; 3]| {
+                generate_masked_level(gen, *k, l as u32).map(|mut c| {
+                    c.clear_side_ring();
+                    let mut v = Vec::new();
+                    binary_quads(&c, QuadOptions::default(), &mut v);
+                    v.len()
+                })
+            };
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+            let (s, quads) = pool.install(|| median_s(1.0, || keys.par_iter().filter_map(one).sum()));
+            total += s;
+            println!("{:<34} {threads:>8} {:>12.0} {:>10} {quads:>10}", format!("level {l} (cells of {} voxels)", 1 << l), keys.len() as f64 / s, keys.len());
+        }
+        println!("{:<34} {threads:>8} {:>12.0} {:>10} {:>10}", format!("all rings: {:.0} ms", total * 1e3), rings.slots() as f64 / total, rings.slots(), "");
+    }
+    Ok(())
 }
 
 /// Brush strokes on the stored window (what a click in the viewer costs on the CPU): the brush
