@@ -157,10 +157,11 @@ impl TerrainMesh {
         let indirect = Buffer::new(gpu, "terrain_mesh.indirect", slots * 6 * 16, usage | vk::BufferUsageFlags::INDIRECT_BUFFER, MemoryLocation::GpuOnly)?;
         let indirect_all = Buffer::new(gpu, "terrain_mesh.indirect_all", slots * 6 * 16, usage | vk::BufferUsageFlags::INDIRECT_BUFFER, MemoryLocation::GpuOnly)?;
         // Worst frame: the budget plus one worst chunk (a checkerboard, 3 faces per voxel: the
-        // first chunk of a frame may exceed the budget), two table writes per slot (a shift
-        // clears the slots that left, uploads fill them) and the whole palette.
+        // first chunk of a frame may exceed the budget), three table writes per slot (a shift
+        // clears the slots that left, an upload writes its chunk undrawn, the LOD cut marks it
+        // drawn; a slot with no upload gets at most the cut's write) and the whole palette.
         let worst = 3 * (cs as u64).pow(3) * 8;
-        let staging_bytes = source.budget_bytes.max(1) + worst + 2 * slots * ENTRY + Palette::MAX as u64 * 4;
+        let staging_bytes = source.budget_bytes.max(1) + worst + 3 * slots * ENTRY + Palette::MAX as u64 * 4;
         let staging = (0..FRAMES_IN_FLIGHT)
             .map(|i| Buffer::new(gpu, &format!("terrain_mesh.staging{i}"), staging_bytes, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu))
             .collect::<GfxResult<Vec<_>>>()?;
