@@ -87,7 +87,7 @@ impl LodRings {
     pub fn new(src: &TerrainSource, eye: DVec3) -> Self {
         let cs = src.chunk_size() as i32;
         let w = src.window.map(|v| v as i32);
-        let r0 = Ring { n: [w[0], w[2], w[1]], base: 0, min: src.window_min(eye), slack: src.hysteresis.min(1 << 20) as i32 };
+        let r0 = Ring { n: [w[0], w[2], w[1]], base: 0, min: src.window_min(eye), slack: src.hysteresis.min(i32::MAX as u32) as i32 };
         let z0 = [r0.min[2], r0.min[2] + r0.n[2]];
         let mut me = Self { rings: vec![r0], cs, z0 };
         let levels = if src.world.is_some() { 0 } else { src.lod.levels.min(MAX_LEVELS) };
@@ -134,16 +134,17 @@ impl LodRings {
         hi > self.z0[0] && lo < self.z0[1]
     }
 
-    /// Moves rings 1.. after the eye (world position), each with its hysteresis (ring 0 is
-    /// moved by its owner, which also sets `rings[0].min`). Returns the levels that moved.
+    /// Moves the rings after the eye (world position), each with its hysteresis: ring 0 to the
+    /// terrain's window (`TerrainSource::window_min`: a fixed world's never moves), the others
+    /// centred on the eye. Returns the levels that moved.
     pub fn follow(&mut self, src: &TerrainSource, eye: DVec3) -> Vec<u8> {
         let t = src.terrain_point(eye);
         let mut moved = Vec::new();
-        for l in 1..self.rings.len() {
+        for l in 0..self.rings.len() {
             let side = self.side(l as u8) as f64;
             let r = &self.rings[l];
-            let want = centred(r, t, side);
-            if (0..2).any(|i| (want[i] - r.min[i]).abs() > r.slack) {
+            let want = if l == 0 { src.window_min(eye) } else { centred(r, t, side) };
+            if want[2] != r.min[2] || (0..2).any(|i| (want[i] - r.min[i]).abs() > r.slack) {
                 self.rings[l].min = want;
                 moved.push(l as u8);
             }
@@ -350,13 +351,15 @@ mod tests {
         let s = src(3, 4096);
         let mut r = LodRings::new(&s, eye_at([16.0, 16.0], &s));
         let before = r.clone();
-        // back and forth across a level-1 chunk boundary (64 voxels), by less than a chunk
-        for x in [70.0, 20.0, 90.0, 10.0, 100.0] {
+        // back and forth across x = 0, a chunk boundary of every level, by less than the
+        // window's hysteresis (one 32-voxel chunk)
+        for x in [-10.0, 20.0, -25.0, 10.0, 40.0] {
             assert!(r.follow(&s, eye_at([x, 16.0], &s)).is_empty(), "ring moved at x = {x}");
         }
         assert_eq!(r, before);
-        // far enough: ring 1 moves (two level-1 chunks), the coarser rings not yet
-        assert_eq!(r.follow(&s, eye_at([150.0, 16.0], &s)), vec![1]);
+        // far enough: the window (4 level-0 chunks) and ring 1 (two level-1 chunks) move, the
+        // coarser rings not yet
+        assert_eq!(r.follow(&s, eye_at([150.0, 16.0], &s)), vec![0, 1]);
         // slots stay toroidal: no two chunks of a ring share one, rings do not share slots
         let slots: HashSet<u32> = r.all().iter().map(|&k| r.slot(k)).collect();
         assert_eq!(slots.len(), r.slots() as usize);

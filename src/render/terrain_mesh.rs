@@ -109,8 +109,6 @@ pub struct TerrainMesh {
     next_seq: u64,
     results: Receiver<Meshed>,
     workers: Vec<std::thread::JoinHandle<()>>,
-    /// Lowest chunk of the resident window.
-    window: Key,
     /// Chunks asked of the workers (with their latest job), meshed ones waiting for upload,
     /// uploaded ones.
     pending: HashMap<LodKey, u64>,
@@ -189,14 +187,15 @@ impl TerrainMesh {
                     for (p, v) in overrides {
                         chunk.set(p, v);
                     }
+                    // with skirts, a copy meshed with air beyond its sides (the chunk kept is
+                    // the real one)
+                    let open = skirts.then(|| {
+                        let mut c = chunk.clone();
+                        c.clear_side_ring();
+                        c
+                    });
                     let mut quads = Vec::new();
-                    if skirts {
-                        let mut open = chunk.clone();
-                        open.clear_side_ring();
-                        binary_quads(&open, QuadOptions { ao, merge: true }, &mut quads);
-                    } else {
-                        binary_quads(&chunk, QuadOptions { ao, merge: true }, &mut quads);
-                    }
+                    binary_quads(open.as_ref().unwrap_or(&chunk), QuadOptions { ao, merge: true }, &mut quads);
                     let chunk = (level == 0).then_some(chunk);
                     if rtx.send(Meshed { key: (level, key), seq, chunk, quads }).is_err() {
                         break;
@@ -214,7 +213,6 @@ impl TerrainMesh {
             next_seq: 0,
             results: rrx,
             workers,
-            window: source.window_min(eye),
             pending: HashMap::new(),
             ready: HashMap::new(),
             resident: HashMap::new(),
@@ -255,8 +253,9 @@ impl TerrainMesh {
     pub fn resident_count(&self) -> usize {
         self.resident.len()
     }
+    /// Lowest chunk of the resident window (ring 0).
     pub fn window(&self) -> Key {
-        self.window
+        self.rings.rings[0].min
     }
     /// Every chunk of the window is uploaded (after the next frame's passes).
     pub fn complete(&self) -> bool {
@@ -324,13 +323,8 @@ impl TerrainMesh {
         let mut table_writes: Vec<(u32, TerrainChunkGpu)> = Vec::new();
         // 1. The window follows the camera (with hysteresis, like the volume stream), and the
         // LOD rings follow it with theirs.
-        let want = self.source.window_min(eye);
-        let slack = self.source.hysteresis as i32;
-        let mut moved = self.rings.follow(&self.source, eye);
-        if want[2] != self.window[2] || (0..2).any(|i| (want[i] - self.window[i]).abs() > slack) {
-            self.window = want;
-            self.rings.rings[0].min = want;
-            moved.push(0);
+        let moved = self.rings.follow(&self.source, eye);
+        if moved.contains(&0) {
             self.stats.shifts += 1;
         }
         let mut cut_changed = !moved.is_empty();
@@ -363,9 +357,9 @@ impl TerrainMesh {
         }
         // 3. Uploads, nearest first, within the budget (at least one chunk per frame).
         let t = self.source.terrain_point(eye);
-        let cs = self.source.chunk_size() as i32;
+        let cs = self.source.chunk_size() as f64;
         let mut order: Vec<LodKey> = self.ready.keys().copied().collect();
-        order.sort_by(|a, b| dist2(t, cs as f64, *a).total_cmp(&dist2(t, cs as f64, *b)));
+        order.sort_by(|a, b| dist2(t, cs, *a).total_cmp(&dist2(t, cs, *b)));
         let mut bytes = 0u64;
         for k in order {
             let n = self.ready[&k].quads.len() as u64;

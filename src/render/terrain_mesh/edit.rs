@@ -76,12 +76,12 @@ impl TerrainMesh {
     /// The first solid voxel along a world-space ray from `eye` over the stored chunks of the
     /// window (`voxel::edit::pick_ray`) and the face it enters through: where a brush acts.
     pub fn pick(&self, eye: DVec3, dir: DVec3, max_voxels: f32) -> Option<VoxelPick> {
-        crate::voxel::edit::pick_ray(&self.store, &self.source, self.window, eye, dir, max_voxels)
+        crate::voxel::edit::pick_ray(&self.store, &self.source, self.window(), eye, dir, max_voxels)
     }
 
     /// The voxel under screen position `ndc` of `camera` at `aspect` (`voxel::edit::pick_cursor`).
     pub fn pick_cursor(&self, camera: &crate::scene::Camera, aspect: f32, ndc: glam::Vec2, max_voxels: f32) -> Option<VoxelPick> {
-        crate::voxel::edit::pick_cursor(camera, aspect, ndc, &self.store, &self.source, self.window, max_voxels)
+        crate::voxel::edit::pick_cursor(camera, aspect, ndc, &self.store, &self.source, self.window(), max_voxels)
     }
 
     /// Chunks kept in the store because an edit touched them (`edited`).
