@@ -46,7 +46,7 @@ pub fn cull_push(view_proj: &Mat4, eye_t: DVec3, voxel_size: f64, chunk: u32, sl
     let f = Frustum::from_relative_view_proj(view_proj, DVec3::ZERO, true);
     let mut planes = [[0.0f32; 4]; 5];
     for (p, w) in planes.iter_mut().zip(f.planes().iter()) {
-        *p = [(w.x * voxel_size) as f32, (-w.z * voxel_size) as f32, (w.y * voxel_size) as f32, w.w as f32];
+        *p = terrain_plane(*w, voxel_size);
     }
     let (eye, frac) = eye_split(eye_t);
     TerrainCullPush { planes, eye, frac: [frac[0], frac[1], frac[2], chunk as f32], params: [slots, face_cull as u32, 0, 0] }
@@ -75,15 +75,22 @@ pub fn shadow_cull_push(cells: &[Mat4], origin_t: DVec3, voxel_size: f64, chunk:
         }
     }
     for (p, w) in push.planes.iter_mut().zip(sides) {
-        *p = [(w.x * voxel_size) as f32, (-w.z * voxel_size) as f32, (w.y * voxel_size) as f32, w.w as f32];
+        *p = terrain_plane(w, voxel_size);
     }
     // Orthographic cells (the sun's): only faces turned towards the light can be the nearest
     // surface of the closed terrain, so the others are skipped (params.y = 2).
     if let Some(d) = light_travel(&cells[0]).filter(|_| cells.iter().all(|m| m.row(3) == glam::Vec4::W)) {
-        push.planes[4] = [d.x as f32, -d.z as f32, d.y as f32, 0.0];
+        // a direction: the plane mapping's normal part (its scale does not matter to the sign test)
+        push.planes[4] = terrain_plane(d.extend(0.0), 1.0);
         push.params[1] = 2;
     }
     push
+}
+
+/// World plane `w` (n.p + d, p in world units) as a plane in terrain voxels: world (x, y, z) =
+/// (tx, tz, -ty) x `voxel_size`, so n_t = voxel_size (n.x, -n.z, n.y), d unchanged.
+fn terrain_plane(w: glam::DVec4, voxel_size: f64) -> [f32; 4] {
+    [(w.x * voxel_size) as f32, (-w.z * voxel_size) as f32, (w.y * voxel_size) as f32, w.w as f32]
 }
 
 /// The direction of travel (world) of the light of orthographic cell `m` (standard depth, 0 at
