@@ -313,19 +313,16 @@ impl App {
     /// applications while the pointer creeps). Returns the chunks sent to re-mesh (None:
     /// nothing to edit, nothing under the cursor, or too close to the last application).
     fn edit_at(&mut self, ndc: glam::Vec2, mode: Option<crate::voxel::edit::BrushMode>, drag: bool) -> Option<Vec<[i32; 3]>> {
-        let cam = self.scene.active_camera()?.clone();
-        let r = self.running.as_mut()?;
-        let s = r.window.inner_size();
-        let aspect = s.width.max(1) as f32 / s.height.max(1) as f32;
-        let Some(t) = r.renderer.terrain_mesh_mut() else {
+        self.scene.active_camera()?;
+        if self.running.as_ref()?.renderer.terrain_mesh().is_none() {
             self.status.push("voxel edit: nothing to edit (open a meshed world: voxen view terrain --mode meshed)".into());
             return None;
-        };
+        }
         let mut b = self.voxel_edit.brush;
         if let Some(m) = mode {
             b.mode = m;
         }
-        let Some(pick) = t.pick_cursor(&cam, aspect, ndc, MAX_PICK_VOXELS) else {
+        let Some(pick) = self.pick_at(ndc.into()) else {
             if !drag {
                 self.status.push(format!("voxel edit: no voxel under the cursor within {MAX_PICK_VOXELS} voxels"));
             }
@@ -334,11 +331,11 @@ impl App {
         let centre = b.centre(&pick);
         let continued = drag && self.stroke.last.is_some();
         if let (true, Some(last)) = (continued, self.stroke.last) {
-            let d = (0..3).map(|a| (centre[a] - last[a]).powi(2)).sum::<f64>().sqrt();
-            if d < stroke_spacing(&b) {
+            if glam::DVec3::from(centre).distance(glam::DVec3::from(last)) < stroke_spacing(&b) {
                 return None;
             }
         }
+        let t = self.running.as_mut()?.renderer.terrain_mesh_mut()?;
         let touched = t.edit_stroke(b.shape, centre, b.size(), b.brush(), continued);
         self.stroke.applied = if continued { self.stroke.applied + 1 } else { 1 };
         self.stroke.last = Some(centre);
@@ -388,14 +385,22 @@ impl App {
 
     /// `brush_preview` for brush `b`.
     fn brush_preview_with(&self, b: &crate::voxel::edit::BrushSettings, ndc: [f32; 2]) -> Vec<[glam::DVec3; 2]> {
-        let (Some(cam), Some(r)) = (self.scene.active_camera(), self.running.as_ref()) else { return Vec::new() };
-        let Some(t) = r.renderer.terrain_mesh() else { return Vec::new() };
+        let voxel_size = self.running.as_ref().and_then(|r| r.renderer.terrain_mesh()).map(|t| t.source.voxel_size);
+        match (self.pick_at(ndc), voxel_size) {
+            (Some(pick), Some(vs)) => crate::voxel::edit::brush_outline(b, &pick, vs),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The meshed world's voxel under screen position `ndc` (NDC, y down) for the active
+    /// camera and the window's aspect (`TerrainMesh::pick_cursor`); None without a meshed world.
+    fn pick_at(&self, ndc: [f32; 2]) -> Option<crate::voxel::edit::VoxelPick> {
+        let cam = self.scene.active_camera()?;
+        let r = self.running.as_ref()?;
+        let t = r.renderer.terrain_mesh()?;
         let s = r.window.inner_size();
         let aspect = s.width.max(1) as f32 / s.height.max(1) as f32;
-        match t.pick_cursor(cam, aspect, glam::Vec2::from(ndc), MAX_PICK_VOXELS) {
-            Some(pick) => crate::voxel::edit::brush_outline(b, &pick, t.source.voxel_size),
-            None => Vec::new(),
-        }
+        t.pick_cursor(cam, aspect, glam::Vec2::from(ndc), MAX_PICK_VOXELS)
     }
 
     /// What the Voxel edit tool shows of the meshed world this frame.

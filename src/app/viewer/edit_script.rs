@@ -63,27 +63,18 @@ impl App {
     /// Where the stroke goes: `STROKE_NDC` if a voxel is under it, else the first point of a
     /// 9x9 grid over the screen that has one.
     fn stroke_position(&self) -> Option<[f32; 2]> {
-        let cam = self.scene.active_camera()?;
-        let r = self.running.as_ref()?;
-        let t = r.renderer.terrain_mesh()?;
-        let s = r.window.inner_size();
-        let aspect = s.width.max(1) as f32 / s.height.max(1) as f32;
         let grid = (0..81).map(|i| [((i % 9) as f32 - 4.0) * 0.2, ((i / 9) as f32 - 4.0) * 0.2]);
-        std::iter::once(STROKE_NDC).chain(grid).find(|&n| t.pick_cursor(cam, aspect, glam::Vec2::from(n), super::MAX_PICK_VOXELS).is_some())
+        std::iter::once(STROKE_NDC).chain(grid).find(|&n| self.pick_at(n).is_some())
     }
 
     /// The drag's positions after a press at `from`: steps of `DRAG_STEP` along the screen
     /// direction (right, left, down, up) with a voxel under the most consecutive steps.
     fn drag_path(&self, from: [f32; 2]) -> Vec<[f32; 2]> {
-        let (Some(cam), Some(r)) = (self.scene.active_camera(), self.running.as_ref()) else { return Vec::new() };
-        let Some(t) = r.renderer.terrain_mesh() else { return Vec::new() };
-        let s = r.window.inner_size();
-        let aspect = s.width.max(1) as f32 / s.height.max(1) as f32;
         let mut best = Vec::new();
         for d in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
             let path: Vec<[f32; 2]> = (1..=DRAG_STEPS)
                 .map(|k| [from[0] + d[0] * DRAG_STEP * k as f32, from[1] + d[1] * DRAG_STEP * k as f32])
-                .take_while(|p| t.pick_cursor(cam, aspect, glam::Vec2::from(*p), super::MAX_PICK_VOXELS).is_some())
+                .take_while(|p| self.pick_at(*p).is_some())
                 .collect();
             if path.len() > best.len() {
                 best = path;
