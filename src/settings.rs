@@ -275,11 +275,15 @@ pub struct ShadowSettings {
     pub pcf_radius: u32,
     /// Rotate the PCF kernel per pixel (trades banding for noise).
     pub pcf_randomize: bool,
+    /// Static map rebuilds caused by a streamed meshed terrain (new chunks, the window moving)
+    /// are spread over frames, drawing at most about this many terrain quads per frame into a
+    /// second map while the previous one keeps lighting (0: the whole map at once).
+    pub rebuild_quads: u32,
 }
 
 impl Default for ShadowSettings {
     fn default() -> Self {
-        Self { enabled: true, auto_refresh: false, resolution: 2048, frustum_size: 0.0, bias_constant: 1.25, bias_slope: 1.75, strength: 0.85, pcf_radius: 1, pcf_randomize: false }
+        Self { enabled: true, auto_refresh: false, resolution: 2048, frustum_size: 0.0, bias_constant: 1.25, bias_slope: 1.75, strength: 0.85, pcf_radius: 1, pcf_randomize: false, rebuild_quads: 150_000 }
     }
 }
 

@@ -110,12 +110,14 @@ impl PassNeeds {
     }
 }
 
-/// The persistent shadow map this frame (a graph `persistent` image of this size), and whether
-/// it must be re-rendered (it is also rendered when the image is fresh).
+/// The persistent shadow maps this frame (graph `persistent` images of this size, named
+/// `shadow_rebuild::MAP_NAMES`): the one lighting reads, and what is drawn into which (the lit
+/// map is also rendered whole when its image is fresh).
 #[derive(Clone)]
 pub struct ShadowMapInput {
     pub size: (u32, u32),
-    pub render: bool,
+    pub lit: usize,
+    pub draw: Option<super::shadow_rebuild::MapDraw>,
     /// Face-list blocks of a volume (index in `volumes`) added since the map was rendered (a
     /// streamed terrain's new chunks): drawn into the kept map when it is not re-rendered.
     pub added: Option<(usize, Vec<u32>)>,
@@ -221,8 +223,57 @@ fn prepare_terrain_mesh<'a>(
     h
 }
 
-/// The meshed terrain into the shadow map: every chunk and face (a second cull dispatch with
-/// no planes and no face-direction test writes those arguments), into every atlas cell.
+/// What drawing into a shadow map needs of the frame.
+struct ShadowDrawCtx<'a, 'f> {
+    p: &'a Passes,
+    vp: Option<&'a VoxelPasses>,
+    scene: &'a SceneGpu,
+    frame: &'a super::shadow_setup::ShadowFrame,
+    instances: &'a crate::vk::Buffer,
+    /// The voxel volumes drawn as first hit and as cubes (indices into `all`).
+    march: &'f [usize],
+    cubes: &'f [usize],
+    all: &'f [&'a VolumeGpu],
+    handles: &'f [VolumeHandles],
+    tf: &'f super::volume_tf::TfParams,
+    s: &'a RenderSettings,
+}
+
+impl<'a> ShadowDrawCtx<'a, '_> {
+    /// Draws `d` into `map`: with `first`, cleared, the meshes, the solid voxels (first hit or
+    /// cubes; not accumulated ones, not bricked ones: they have no face lists) and the point
+    /// clouds (drawn with the meshes: not when the mesh pass is off), all with the frame's own
+    /// setup; then the meshed terrain's slots `d.slots` with `d`'s cells and origin.
+    fn draw(&self, g: &mut Graph<'a>, map: &mut Handle<Image>, terrain_mesh: Option<&mut (&'a super::terrain_mesh::TerrainMesh, super::terrain_mesh::TerrainMeshHandles)>, d: &super::shadow_rebuild::MapDraw) {
+        let (frame, s, side) = (self.frame, self.s, self.frame.map_size.1);
+        if d.first {
+            self.p.shadow.add(g, ShadowInputs { scene: self.scene, frame, instances: self.instances }, map, &s.shadow);
+            let voxel_shadow = self.vp.and_then(|v| v.voxel_shadow.as_ref());
+            for (k, &vi) in self.march.iter().chain(self.cubes).filter(|&&vi| self.all[vi].stream.is_none()).enumerate() {
+                let mut push = self.all[vi].raster_push(frame.origin, &s.voxel, self.tf);
+                push.voxel_size[3] = 1.0;
+                let inputs = VoxelShadowInputs { map, cells: &frame.cells, side, index: k, handles: &self.handles[vi], volume: self.all[vi], blocks: None, push };
+                if let Some(vs) = voxel_shadow {
+                    vs.add(g, inputs, &s.shadow);
+                }
+            }
+            if let Some(pp) = self.p.points.as_ref() {
+                for (k, cloud) in self.scene.point_clouds.iter().filter(|c| c.casts_shadow && s.gbuffer.enabled).enumerate() {
+                    let inputs = PointShadowInputs { map, cells: &frame.cells, side, index: k, cloud, shadow_origin: frame.origin };
+                    pp.point_shadow.add(g, inputs, &s.shadow);
+                }
+            }
+        }
+        if let (Some((tm, h)), Some(vp)) = (terrain_mesh, self.vp) {
+            let slots = d.slots.clone().unwrap_or(0..tm.slots());
+            add_terrain_shadow(g, vp, tm, h, map, d, side, slots, &s.shadow);
+        }
+    }
+}
+
+/// The meshed terrain's chunk slots `slots` into the shadow map with `d`'s cells and origin:
+/// a second cull dispatch (the union of the cells' side planes, faces turned away from the sun
+/// skipped) writes those arguments.
 #[allow(clippy::too_many_arguments)]
 fn add_terrain_shadow<'a>(
     g: &mut Graph<'a>,
@@ -230,18 +281,18 @@ fn add_terrain_shadow<'a>(
     tm: &'a super::terrain_mesh::TerrainMesh,
     h: &mut super::terrain_mesh::TerrainMeshHandles,
     map: &mut Handle<Image>,
-    cells: &'a [glam::Mat4],
+    d: &super::shadow_rebuild::MapDraw,
     side: u32,
-    shadow_origin: glam::DVec3,
+    slots: std::ops::Range<u32>,
     s: &crate::settings::ShadowSettings,
 ) {
     use super::passes::terrain_cull::TerrainCullInputs;
     use super::passes::terrain_shadow::TerrainShadowInputs;
-    let slots = tm.slots();
-    let origin = tm.source.terrain_point(shadow_origin);
-    let push = super::passes::terrain_cull::shadow_cull_push(cells, origin, tm.source.voxel_size, tm.source.chunk_size(), slots);
-    vp.terrain_cull.add(g, TerrainCullInputs { table: &h.table, indirect: &mut h.indirect_all, slots, push });
-    let inputs = TerrainShadowInputs { map, cells, side, quads: &h.quads, table: &h.table, indirect: &h.indirect_all, slots, origin, voxel_size: tm.source.voxel_size };
+    let n = tm.slots();
+    let origin = tm.source.terrain_point(d.origin);
+    let push = super::passes::terrain_cull::shadow_cull_push(&d.cells, origin, tm.source.voxel_size, tm.source.chunk_size(), n);
+    vp.terrain_cull.add(g, TerrainCullInputs { table: &h.table, indirect: &mut h.indirect_all, slots: n, push });
+    let inputs = TerrainShadowInputs { map, cells: d.cells.clone(), side, quads: &h.quads, table: &h.table, indirect: &h.indirect_all, slots, origin, voxel_size: tm.source.voxel_size };
     vp.terrain_shadow.add(g, inputs, s);
 }
 
@@ -302,46 +353,35 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     let shadow = match (i.shadow_map, i.data.shadow.as_ref(), i.scene) {
         (Some(map), Some(frame), Some(scene)) => {
             let desc = ImageDesc::new(super::passes::shadow::SHADOW_FORMAT, SizeClass::Absolute { width: map.size.0, height: map.size.1 });
-            let (mut h, fresh) = g.persistent("shadow.map", desc);
-            if map.render || fresh {
-                p.shadow.add(g, ShadowInputs { scene, frame, instances: &i.buffers.shadow_instances }, &mut h, &s.shadow);
-                // Solid voxels (first hit or cubes; not accumulated ones) cast shadows too.
-                let o = frame.constants.camera_offset;
-                let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
-                // (Bricked volumes have no face lists to draw.)
-                for (k, &vi) in march.iter().chain(&cubes).filter(|&&vi| all[vi].stream.is_none()).enumerate() {
-                    let mut push = all[vi].raster_push(shadow_origin, &s.voxel, &tf);
-                    push.voxel_size[3] = 1.0;
-                    let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: None, push };
-                    if let Some(vs) = voxel_shadow {
-                        vs.add(g, inputs, &s.shadow);
-                    }
+            let names = super::shadow_rebuild::MAP_NAMES;
+            let (mut lit, fresh) = g.persistent(names[map.lit], desc);
+            let whole = || super::shadow_rebuild::MapDraw { map: map.lit, first: true, slots: None, cells: frame.cells.clone(), origin: frame.origin };
+            let mut draws: Vec<_> = map.draw.into_iter().collect();
+            if fresh && !draws.iter().any(|d| d.map == map.lit && d.first) {
+                draws.insert(0, whole());
+            }
+            let drawn_lit = draws.iter().any(|d| d.map == map.lit);
+            let sh = ShadowDrawCtx { p, vp, scene, frame, instances: &i.buffers.shadow_instances, march: &march, cubes: &cubes, all: &all, handles: &handles, tf: &tf, s };
+            for d in draws {
+                if d.map == map.lit {
+                    sh.draw(g, &mut lit, terrain_mesh.as_mut(), &d);
+                } else {
+                    let (mut next, _) = g.persistent(names[d.map], desc);
+                    sh.draw(g, &mut next, terrain_mesh.as_mut(), &d);
                 }
-                // The meshed terrain too.
-                if let (Some((tm, th)), Some(vp)) = (terrain_mesh.as_mut(), vp) {
-                    add_terrain_shadow(g, vp, tm, th, &mut h, &frame.cells, frame.map_size.1, shadow_origin, &s.shadow);
-                }
-                // Point clouds too (drawn with the meshes: not when the mesh pass is off).
-                if let Some(pp) = p.points.as_ref() {
-                    for (k, cloud) in scene.point_clouds.iter().filter(|c| c.casts_shadow && s.gbuffer.enabled).enumerate() {
-                        let inputs = PointShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, cloud, shadow_origin };
-                        pp.point_shadow.add(g, inputs, &s.shadow);
-                    }
-                }
-            } else if let Some((tv, blocks)) = map.added {
+            }
+            if let (false, Some((tv, blocks))) = (drawn_lit, map.added) {
                 // Only new voxels since the map was rendered: drawing them into it is exact.
-                let o = frame.constants.camera_offset;
-                let shadow_origin = i.eye - glam::DVec3::new(o[0] as f64, o[1] as f64, o[2] as f64);
                 for (k, &vi) in march.iter().chain(&cubes).enumerate().filter(|(_, &vi)| vi == tv) {
-                    let mut push = all[vi].raster_push(shadow_origin, &s.voxel, &tf);
+                    let mut push = all[vi].raster_push(frame.origin, &s.voxel, &tf);
                     push.voxel_size[3] = 1.0;
-                    let inputs = VoxelShadowInputs { map: &mut h, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: Some(blocks.clone()), push };
+                    let inputs = VoxelShadowInputs { map: &mut lit, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: Some(blocks.clone()), push };
                     if let Some(vs) = voxel_shadow {
                         vs.add(g, inputs, &s.shadow);
                     }
                 }
             }
-            Some(h)
+            Some(lit)
         }
         _ => None,
     };

@@ -21,6 +21,7 @@ pub mod volume_gpu;
 pub mod volume_stream;
 pub mod volume_tf;
 pub mod shadow_setup;
+pub mod shadow_rebuild;
 pub mod accessors;
 pub mod brdf;
 pub mod ibl;
@@ -74,6 +75,8 @@ pub struct Renderer {
     /// Key of what the persistent shadow map ("shadow.map", owned by the graph executor) holds
     /// (None: must be re-rendered).
     shadow_key: Option<u64>,
+    /// The two static maps' state: which one lights, and a time-sliced rebuild in progress.
+    shadow_rebuild: shadow_rebuild::ShadowRebuild,
     /// Key of the sky the persistent IBL maps ("ibl.specular", "ibl.sh") were made from (None:
     /// recompute).
     ibl_key: Option<u64>,
@@ -208,6 +211,7 @@ impl Renderer {
             pipeline_error: None,
             rebind_materials: false,
             shadow_key: None,
+            shadow_rebuild: Default::default(),
             ibl_key: None,
             taa_previous: None,
             gi_previous: None,
@@ -462,16 +466,32 @@ impl Renderer {
     /// Forces the static shadow map to be re-rendered next frame.
     pub fn invalidate_shadow_map(&mut self) {
         self.shadow_key = None;
+        self.shadow_rebuild.invalidate();
     }
 
-    /// The shadow map's size this frame and whether it must be rendered (its key changed or
-    /// auto-refresh; the graph also renders it when the persistent image is fresh).
-    fn shadow_map_input(&mut self, key: u64, size: (u32, u32), settings: &crate::settings::ShadowSettings) -> ShadowMapInput {
+    /// Whether the static shadow map is being rebuilt over several frames (or a rebuild is
+    /// due): the lit map is not yet this frame's (`shadow_rebuild`).
+    pub fn shadow_rebuilding(&self) -> bool {
+        self.shadow_rebuild.rebuilding()
+    }
+
+    /// This frame's shadow maps: the size, the map lighting reads and what is drawn into which
+    /// map (`shadow_rebuild`: its key changed or auto-refresh re-renders it; a meshed terrain's
+    /// changes of a static map are rebuilt over several frames). `frame`'s constants become
+    /// what lighting reads.
+    fn shadow_map_input(&mut self, key: u64, frame: &mut shadow_setup::ShadowFrame, settings: &crate::settings::ShadowSettings, eye: glam::DVec3) -> ShadowMapInput {
         let max = self.gpu.limits().max_image_dimension2_d;
-        let size = (size.0.clamp(16, max), size.1.clamp(16, max));
+        let size = (frame.map_size.0.clamp(16, max), frame.map_size.1.clamp(16, max));
         let render = settings.auto_refresh || self.shadow_key != Some(key);
         self.shadow_key = Some(key);
-        ShadowMapInput { size, render, added: None }
+        let setup = shadow_rebuild::MapSetup { key, size, constants: frame.constants, origin: frame.origin, cells: frame.cells.clone() };
+        // Sliced: a meshed terrain and the static map (no cascades), not re-rendered every frame.
+        let budget = settings.rebuild_quads as u64;
+        let sliced = budget > 0 && !settings.auto_refresh && frame.constants.cascade[0] <= 1.0 && self.terrain_mesh.is_some();
+        let mesh = self.terrain_mesh.as_ref();
+        let plan = self.shadow_rebuild.plan(&setup, render, sliced, eye, |s| mesh.map(|m| m.shadow_slices(&s.cells, s.origin, budget)).unwrap_or_default());
+        frame.constants = plan.constants;
+        ShadowMapInput { size, lit: plan.lit, draw: plan.draw, added: None }
     }
 
     /// Applies edited material parameters of `scene` (the scene given to `set_scene`) without
@@ -626,9 +646,10 @@ impl Renderer {
             }
             None => None,
         };
-        // New chunks re-render the static shadow map (they cast shadows too).
+        // New chunks re-render the static shadow map (they cast shadows too), over several
+        // frames (`shadow_rebuild`).
         if mesh_changed {
-            self.invalidate_shadow_map();
+            self.shadow_rebuild.mark_dirty();
         }
         // Cubes and voxel shadows draw the face lists, built for one iso value.
         if settings.voxel.mode != crate::settings::VoxelRenderMode::Off {
@@ -652,7 +673,6 @@ impl Renderer {
                 sh.draws.clear();
             }
         }
-        self.buffers[slot].write(&self.gpu, &data)?;
         let ibl_key = settings.ibl.enabled.then(|| ibl_sky_key(data.constants.background, settings, self.post.generation));
         self.stats.draws = data.draws.len();
         self.stats.total_instances = data.total_instances;
@@ -666,14 +686,16 @@ impl Renderer {
             (v.mode as u32, v.scalar as u32, v.iso.to_bits(), self.volumes.volumes.len(), settings.gpu_voxels.enabled && self.gpu_voxels.is_some()).hash(&mut h);
             h.finish()
         };
-        let shadow_key = data.shadow.as_ref().map(|s| (s.key ^ voxel_key, s.map_size));
-        self.data[slot] = Some(data);
-        let shadow_map = match (shadow_key, self.scene.is_some()) {
-            (Some((key, size)), true) => Some(ShadowMapInput { added: terrain_added, ..self.shadow_map_input(key, size, &settings.shadow) }),
+        // The shadow maps' plan (it sets the constants lighting reads) before the frame's
+        // buffers are written.
+        let eye = extract::camera_of(scene).position;
+        let shadow_map = match (data.shadow.as_mut(), self.scene.is_some()) {
+            (Some(frame), true) => Some(ShadowMapInput { added: terrain_added, ..self.shadow_map_input(frame.key ^ voxel_key, frame, &settings.shadow, eye) }),
             _ => None,
         };
+        self.buffers[slot].write(&self.gpu, &data)?;
+        self.data[slot] = Some(data);
         let exposure = if settings.auto_exposure.enabled { Some(self.exposure_input(time)) } else { None };
-        let eye = extract::camera_of(scene).position;
         let gpu_voxels_in = match (&self.gpu_voxels, settings.gpu_voxels.enabled) {
             (Some(src), true) if src.voxelized => Some((src, voxelize_now)),
             _ => None,
@@ -759,8 +781,10 @@ impl Renderer {
             (Some(s), true) => {
                 let size = (s.map_size.0.clamp(16, max), s.map_size.1.clamp(16, max));
                 // The key also hashes the voxel settings (see `record`): unknown here, so the map
-                // is shown re-rendered unless auto-refresh is off and a key is held.
-                Some(ShadowMapInput { size, render: settings.shadow.auto_refresh || self.shadow_key.is_none(), added: None })
+                // is shown re-rendered (whole, into map 0) unless auto-refresh is off and a key is held.
+                let render = settings.shadow.auto_refresh || self.shadow_key.is_none();
+                let draw = render.then(|| shadow_rebuild::MapDraw { map: 0, first: true, slots: None, cells: s.cells.clone(), origin: s.origin });
+                Some(ShadowMapInput { size, lit: 0, draw, added: None })
             }
             _ => None,
         };

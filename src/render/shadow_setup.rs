@@ -26,6 +26,8 @@ pub struct ShadowFrame {
     pub cells: Vec<Mat4>,
     /// Width and height of the depth atlas (`side * cells` x `side`).
     pub map_size: (u32, u32),
+    /// The world point the cells and instances are relative to.
+    pub origin: DVec3,
 }
 
 /// Widest shadow atlas: cells shrink so that `side * cells` stays within it.
@@ -162,7 +164,7 @@ pub fn shadow_frame_with(scene: &Scene, s: &ShadowSettings, cascades: Option<(&C
     for v in [side as f32, s.bias_constant, s.bias_slope] {
         v.to_bits().hash(&mut h);
     }
-    Some(ShadowFrame { view_proj, constants, instances, draws, key: h.finish(), cells, map_size: (side * n, side) })
+    Some(ShadowFrame { view_proj, constants, instances, draws, key: h.finish(), cells, map_size: (side * n, side), origin })
 }
 
 #[cfg(test)]

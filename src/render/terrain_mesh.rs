@@ -31,6 +31,7 @@ use glam::DVec3;
 use std::collections::HashMap;
 
 mod edit;
+mod shadow_slices;
 
 /// Quads the buffer holds per window slot on average (8 MiB for the default 8x2x8 window).
 pub const QUADS_PER_SLOT: u64 = 8192;

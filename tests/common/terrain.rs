@@ -15,15 +15,15 @@ pub fn terrain_scene_with(t: TerrainSource, eye: DVec3, look: DVec3) -> Scene {
     s
 }
 
-/// Renders until every chunk of the terrain (meshed: every ring) is drawn (bounded by 2000
-/// frames); returns the frames it took.
+/// Renders until every chunk of the terrain (meshed: every ring) is drawn, into the shadow map
+/// too (its time-sliced rebuild finished; bounded by 2000 frames); returns the frames it took.
 pub fn until_terrain_complete(h: &mut Headless, scene: &Scene, s: &RenderSettings) -> u32 {
     let mut n = 0;
     loop {
         h.render(scene, s, 1).expect("render");
         n += 1;
         let done = match (h.renderer.terrain_mesh(), h.renderer.terrain()) {
-            (Some(t), _) => t.complete(),
+            (Some(t), _) => t.complete() && !h.renderer.shadow_rebuilding(),
             (None, Some(t)) => t.complete(),
             _ => panic!("no terrain"),
         };

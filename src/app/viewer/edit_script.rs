@@ -98,6 +98,8 @@ impl App {
         };
         // window chunks only (an edit also re-meshes the coarse LOD chunks above its chunks)
         let (complete, meshed, (edits, redos)) = (t.complete(), t.stats.chunks_meshed - t.stats.coarse_meshed, t.history_depth());
+        // ... and the shadow map drawn with every chunk (its time-sliced rebuild finished)
+        let complete = complete && !self.running.as_ref().is_some_and(|r| r.renderer.shadow_rebuilding());
         let last_touched = t.last_edit_touched().len();
         let applied = self.stroke.applied;
         let stroke = if self.edit_script.run.step == 2 && self.edit_script.run.images.len() == 1 { self.stroke_position() } else { None };

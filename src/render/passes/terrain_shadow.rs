@@ -1,7 +1,8 @@
 //! The meshed terrain casts shadows: after the mesh shadow pass (when the static map is
-//! re-rendered), every chunk's quads (the all-chunks, all-faces indirect arguments that
-//! `terrain_cull` writes for the shadow map) are drawn into every atlas cell by vertex pulling
-//! (`terrain_shadow.vert`), depth only, biased like the mesh shadow pass.
+//! re-rendered), the chunks of a range of slots (all of them, or one slice of a time-sliced
+//! rebuild, `shadow_rebuild`) are drawn with the indirect arguments `terrain_cull` writes for
+//! the shadow map into every atlas cell by vertex pulling (`terrain_shadow.vert`), depth only,
+//! biased like the mesh shadow pass.
 #![deny(unsafe_code)]
 use super::shadow::SHADOW_FORMAT;
 use super::terrain_cull::eye_split;
@@ -16,17 +17,18 @@ pub struct TerrainShadowPass {
     pipeline: Pipeline,
 }
 
-pub struct TerrainShadowInputs<'a, 'h> {
+pub struct TerrainShadowInputs<'h> {
     /// The shadow map (loaded, depth written).
     pub map: &'h mut Handle<Image>,
     /// The atlas cells' light matrices and a cell's side.
-    pub cells: &'a [glam::Mat4],
+    pub cells: Vec<glam::Mat4>,
     pub side: u32,
     pub quads: &'h Handle<Buffer>,
     pub table: &'h Handle<Buffer>,
-    /// Indirect arguments of every chunk and face (no frustum or face-direction culling).
+    /// Indirect arguments of every slot (6 commands each: the shadow cull's).
     pub indirect: &'h Handle<Buffer>,
-    pub slots: u32,
+    /// The slots drawn.
+    pub slots: std::ops::Range<u32>,
     /// The shadow map's origin in terrain voxels, and the voxel size.
     pub origin: glam::DVec3,
     pub voxel_size: f64,
@@ -52,10 +54,12 @@ impl TerrainShadowPass {
         Ok(Self { pipeline })
     }
 
-    pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: TerrainShadowInputs<'a, '_>, s: &ShadowSettings) -> TerrainShadowOutputs {
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: TerrainShadowInputs<'_>, s: &ShadowSettings) -> TerrainShadowOutputs {
         let p = &self.pipeline;
         let (bias_c, bias_s) = (s.bias_constant, s.bias_slope);
-        let (cells, side, count) = (i.cells, i.side, i.slots * 6);
+        let (cells, side) = (i.cells, i.side);
+        // 6 commands of 16 bytes per slot
+        let (offset, count) = (i.slots.start as u64 * 6 * 16, i.slots.len() as u32 * 6);
         let (eye, frac) = eye_split(i.origin);
         let frac = [frac[0], frac[1], frac[2], i.voxel_size as f32];
         let indirect = i.indirect.clone();
@@ -72,7 +76,9 @@ impl TerrainShadowPass {
                     ctx.rec.set_viewport_rect(c as u32 * side, 0, side, side);
                     let cell = TerrainShadowPush { light_view_proj: view_proj.to_cols_array_2d(), eye, frac };
                     ctx.rec.push_constants(p, bytemuck::bytes_of(&cell))?;
-                    ctx.rec.draw_indirect_multi(args, 0, count, 16);
+                    if count > 0 {
+                        ctx.rec.draw_indirect_multi(args, offset, count, 16);
+                    }
                 }
                 Ok(())
             });
