@@ -76,6 +76,10 @@ pub struct BenchArgs {
     /// re-renders that terrain changes and camera moves cause).
     #[arg(long = "no-shadows")]
     pub no_shadows: bool,
+    /// Stream mode: the meshed terrain's static shadow map rebuilds draw about N terrain quads
+    /// per frame (`shadow.rebuild_quads`; 0: the whole map in one frame).
+    #[arg(long = "shadow-rebuild-quads", value_name = "N")]
+    pub shadow_rebuild_quads: Option<u32>,
     /// Stream mode: also write the figures as JSON to FILE ("-": JSON on stdout instead of the table).
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
@@ -139,7 +143,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "quality" => return super::bench_quality::run(args, &args.quality_args),
         // --size is the quality flag's (320x180 by default).
         "soak" => return super::bench_soak::run(args.frames.unwrap_or(10_000), args.quality_args.size, args.json.as_deref()),
-        "stream" => return super::bench_stream::run(args.quality_args.size, args.fly_frames, !args.no_shadows, args.terrain_budget, &args.terrain, args.json.as_deref(), args.validate),
+        "stream" => {
+            let o = super::bench_stream::StreamOptions { shadows: !args.no_shadows, budget_mib: args.terrain_budget, shadow_rebuild_quads: args.shadow_rebuild_quads };
+            return super::bench_stream::run(args.quality_args.size, args.fly_frames, o, &args.terrain, args.json.as_deref(), args.validate);
+        }
         other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'mesh', 'quality', 'stream', 'volume' or 'soak'")),
     }
     let from_file = args.settings_file.as_deref().map(crate::settings::file::load).transpose()?;

@@ -106,6 +106,8 @@ pub struct StreamBench {
     pub chunk_size: u32,
     pub budget_bytes: u64,
     pub shadows: bool,
+    /// Static shadow map rebuilds of the meshed terrain: terrain quads per frame (0: whole).
+    pub shadow_rebuild_quads: u32,
     /// The meshed terrain (with `lod_levels` coarser rings, `slots` chunks in all) instead of
     /// the window volume.
     pub meshed: bool,
@@ -114,8 +116,19 @@ pub struct StreamBench {
     pub phases: Vec<Phase>,
 }
 
+/// What `voxen bench stream` measures besides the terrain and the fly path.
+#[derive(Clone, Copy, Debug)]
+pub struct StreamOptions {
+    pub shadows: bool,
+    /// The terrain's upload budget per frame in MiB (None: the scene's).
+    pub budget_mib: Option<f64>,
+    /// `ShadowSettings::rebuild_quads` (None: the default).
+    pub shadow_rebuild_quads: Option<u32>,
+}
+
 /// Runs both phases (see the module comment).
-pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, shadows: bool, budget_mib: Option<f64>, terrain: &TerrainArgs) -> anyhow::Result<StreamBench> {
+pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, o: StreamOptions, terrain: &TerrainArgs) -> anyhow::Result<StreamBench> {
+    let (shadows, budget_mib) = (o.shadows, o.budget_mib);
     let mut scene = terrain_scene();
     if let (Some(mb), Some(t)) = (budget_mib, scene.terrain.as_mut()) {
         anyhow::ensure!(mb.is_finite() && mb >= 0.0, "--terrain-budget {mb}: must be a non-negative number of MiB");
@@ -124,6 +137,9 @@ pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, shadows: bool, budg
     let mut settings = RenderSettings::default();
     terrain.apply(&mut scene, &mut settings)?;
     settings.shadow.enabled = shadows;
+    if let Some(q) = o.shadow_rebuild_quads {
+        settings.shadow.rebuild_quads = q;
+    }
     let src = scene.terrain.clone().ok_or_else(|| anyhow::anyhow!("the terrain scene has no terrain"))?;
     let mut hl = Headless::new(gpu, w, h)?;
     hl.renderer.set_scene(&scene, &settings)?;
@@ -137,6 +153,7 @@ pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, shadows: bool, budg
         chunk_size: src.chunk_size(),
         budget_bytes: src.budget_bytes,
         shadows,
+        shadow_rebuild_quads: settings.shadow.rebuild_quads,
         phases: Vec::new(),
     };
     let start = scene.active_camera().map(|c| c.position).unwrap_or_default();
@@ -269,6 +286,12 @@ pub fn print_table(b: &StreamBench) {
         b.size[1],
         if b.shadows { "" } else { ", shadows off" }
     );
+    if b.meshed && b.shadows {
+        match b.shadow_rebuild_quads {
+            0 => println!("static shadow map rebuilds: whole, in one frame"),
+            q => println!("static shadow map rebuilds: sliced, about {q} terrain quads per frame"),
+        }
+    }
     println!("{:<6} {:>6} {:>5} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9}", "phase", "frames", "s", "chunks", "shifts", "what", "p50 ms", "p95 ms", "p99 ms", "max ms");
     for p in &b.phases {
         for (i, (what, v)) in [("cpu", p.cpu_ms), ("gpu", p.gpu_ms), ("wall", p.wall_ms)].into_iter().enumerate() {
@@ -304,11 +327,11 @@ pub fn print_table(b: &StreamBench) {
 }
 
 /// `voxen bench stream [--size WxH] [--fly-frames N] [--terrain-budget MiB] [--no-shadows]
-/// [--mode meshed [--lod N] [--view-distance V]] [--json FILE|-]`.
-pub fn run(size: (u32, u32), fly_frames: u32, shadows: bool, budget_mib: Option<f64>, terrain: &TerrainArgs, json: Option<&std::path::Path>, validate: bool) -> anyhow::Result<()> {
+/// [--shadow-rebuild-quads N] [--mode meshed [--lod N] [--view-distance V]] [--json FILE|-]`.
+pub fn run(size: (u32, u32), fly_frames: u32, o: StreamOptions, terrain: &TerrainArgs, json: Option<&std::path::Path>, validate: bool) -> anyhow::Result<()> {
     let gpu = Gpu::headless(validate)?;
     let path = FlyPath { frames: fly_frames, ..Default::default() };
-    let b = measure(&gpu, size, path, shadows, budget_mib, terrain)?;
+    let b = measure(&gpu, size, path, o, terrain)?;
     match json {
         Some(p) if p.as_os_str() == "-" => println!("{}", serde_json::to_string_pretty(&b)?),
         Some(p) => {

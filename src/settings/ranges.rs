@@ -34,6 +34,7 @@ pub const KNOBS: &[Knob] = &[
     k("shadow.bias_slope", 0.0, 16.0, "shadow slope bias"),
     k("shadow.strength", 0.0, 1.0, "shadow strength"),
     k("shadow.pcf_radius", 0.0, 4.0, "PCF radius"),
+    log("shadow.rebuild_quads", 0.0, 1.0e7, "terrain shadow rebuild quads per frame (0 = whole)"),
     log("ssao.radius", 0.01, 10.0, "SSAO radius"),
     k("ssao.bias", 0.0, 0.5, "SSAO bias"),
     k("ssao.strength", 0.1, 8.0, "SSAO strength"),

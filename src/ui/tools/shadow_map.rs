@@ -28,6 +28,7 @@ impl Tool for ShadowMap {
         knob(ui, &mut s.strength, "shadow.strength");
         knob(ui, &mut s.pcf_radius, "shadow.pcf_radius");
         ui.checkbox(&mut s.pcf_randomize, "PCF randomize");
+        knob(ui, &mut s.rebuild_quads, "shadow.rebuild_quads");
         ui.separator();
         let c = &mut m.settings.cascades;
         ui.checkbox(&mut c.enabled, "cascaded shadow maps");
