@@ -173,3 +173,25 @@ fn edits_show_in_the_coarse_chunks_above_them_and_undo_restores_them() {
     assert_eq!(above.map(|k| counts(&h, k)), before, "undo restores the coarse chunks");
     common::assert_clean(&gpu);
 }
+
+/// `quality::terrain_lod` (what `voxen bench lod` reports): against the same terrain at full
+/// resolution out to the view distance, the window's own pixels are identical (the control: the
+/// error is the LOD's), the coarse chunks lie where the full-resolution surface is (eye-distance
+/// error and silhouette mismatch of a few percent at most: a coarse ring misplaced by one chunk
+/// fails both), and the error of the coarse pixels is measured, not zero.
+#[test]
+fn lod_error_against_the_full_resolution_terrain_is_measured_and_bounded() {
+    let Some(gpu) = common::gpu() else { return };
+    let base = TerrainSource { lod: TerrainLod::default(), ..lod_terrain(true) };
+    let cameras = voxen::quality::terrain_lod::views(DVec3::new(8.0, 6.0, -8.0), 2, 0.5);
+    let r = voxen::quality::terrain_lod::measure(&gpu, &base, 1, 96, &cameras, (W, H), &RenderSettings::default()).expect("measure");
+    eprintln!("LOD error: {r:?}");
+    assert!(r.reference_chunks > r.chunks, "the reference draws more chunks: {} vs {}", r.reference_chunks, r.chunks);
+    assert!(r.pixels_beyond_window > 1000, "the views see the coarse ring: {} pixels", r.pixels_beyond_window);
+    let (window, coarse) = (r.bands[0], r.bands[1..].iter().filter(|b| b.1 > 0).copied().collect::<Vec<_>>());
+    // (SSAO near the window's edge sees the coarse neighbours: a few thousandths)
+    assert!(window.1 > 1000 && window.2 < 0.01, "inside the window both are level 0: {window:?}");
+    assert!(!coarse.is_empty() && coarse.iter().all(|b| b.2 > 10.0 * window.2.max(0.005)), "the coarse ring differs measurably: {coarse:?}");
+    assert!(r.depth_rel_mean < 0.02 && r.coverage_mismatch < 0.02, "coarse chunks off the surface: depth {} silhouettes {}", r.depth_rel_mean, r.coverage_mismatch);
+    common::assert_clean(&gpu);
+}

@@ -185,6 +185,12 @@ fn cli_terrain_mode_flag() {
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         assert!(String::from_utf8_lossy(&o.stderr).contains(says), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
     }
+    // `bench lod` builds a full-resolution reference: its distance and levels are bounded.
+    for (args, says) in [(&["--view-distance", "5000"][..], "--view-distance 5000: bench lod builds a full-resolution reference"), (&["--lod", "0"][..], "--lod 0: bench lod measures 1..=7 levels")] {
+        let o = run(&[&["bench", "lod"][..], args].concat());
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(says), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    }
 }
 
 /// Reads every resident chunk's packed quads back and checks that they cover each exposed face

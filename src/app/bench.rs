@@ -23,7 +23,9 @@ pub struct BenchArgs {
     /// with --scenes, default the hydrogen atom; `app::bench_volume`) or "soak" (N frames with
     /// every effect on under validation: leaks, memory growth; `app::bench_soak`, use
     /// `--size 160x90`) or "mesh" (chunk meshers per input and chunks/s over a whole terrain on
-    /// 1 and 2 threads; `app::bench_mesh`).
+    /// 1 and 2 threads; `app::bench_mesh`) or "lod" (the meshed terrain's chunk LOD with 1..=--lod
+    /// levels to --view-distance, default 512: FLIP and depth error against the full-resolution
+    /// terrain, beside chunks, quads and frame ms; `app::bench_lod`).
     #[arg(default_value = "frame")]
     pub what: String,
     /// Scenes: "demo", "sponza" (../shared/assets/sponza_dabrovic_obj/sponza.obj) or files.
@@ -139,6 +141,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "frame" => {}
         "voxelize" => return run_voxelize(args),
         "mesh" => return super::bench_mesh::run(),
+        "lod" => return super::bench_lod::run(args.quality_args.size, args.terrain.lod, args.terrain.view_distance, args.json.as_deref(), args.validate),
         "volume" => return super::bench_volume::run(args),
         "quality" => return super::bench_quality::run(args, &args.quality_args),
         // --size is the quality flag's (320x180 by default).
@@ -147,7 +150,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             let o = super::bench_stream::StreamOptions { shadows: !args.no_shadows, budget_mib: args.terrain_budget, shadow_rebuild_quads: args.shadow_rebuild_quads };
             return super::bench_stream::run(args.quality_args.size, args.fly_frames, o, &args.terrain, args.json.as_deref(), args.validate);
         }
-        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'mesh', 'quality', 'stream', 'volume' or 'soak'")),
+        other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'mesh', 'lod', 'quality', 'stream', 'volume' or 'soak'")),
     }
     let from_file = args.settings_file.as_deref().map(crate::settings::file::load).transpose()?;
     let gpu = Gpu::headless(args.validate)?;

@@ -1,5 +1,6 @@
 //! The application edge: CLI commands, the viewer loop, the headless runner.
 pub mod bench;
+pub mod bench_lod;
 pub mod bench_mesh;
 pub mod bench_quality;
 pub mod bench_soak;

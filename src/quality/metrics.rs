@@ -5,7 +5,7 @@
 use image::{RgbImage, RgbaImage};
 
 /// FLIP statistics (per-pixel error in [0, 1]).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct FlipStats {
     pub mean: f32,
     pub p95: f32,
@@ -28,6 +28,27 @@ pub fn flip(reference: &RgbImage, test: &RgbImage) -> (FlipStats, RgbImage) {
     let vis = err.apply_color_lut(&nv_flip::magma_lut());
     let map = RgbImage::from_raw(vis.width(), vis.height(), vis.to_vec()).unwrap_or_else(|| RgbImage::new(w, h));
     (stats, map)
+}
+
+/// The per-pixel FLIP errors of `test` against `reference` (row-major), for statistics over a
+/// mask of pixels.
+pub fn flip_errors(reference: &RgbImage, test: &RgbImage) -> Vec<f32> {
+    let (w, h) = reference.dimensions();
+    assert_eq!((w, h), test.dimensions(), "FLIP needs equal sizes");
+    let r = nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw());
+    let t = nv_flip::FlipImageRgb8::with_data(w, h, test.as_raw());
+    nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec()
+}
+
+/// Mean, nearest-rank 95th percentile and maximum of `values` (zeros when empty).
+pub fn stats_of(values: &[f32]) -> FlipStats {
+    if values.is_empty() {
+        return FlipStats::default();
+    }
+    let mut v = values.to_vec();
+    v.sort_by(f32::total_cmp);
+    let p95 = v[((v.len() as f64 * 0.95).ceil() as usize).clamp(1, v.len()) - 1];
+    FlipStats { mean: v.iter().sum::<f32>() / v.len() as f32, p95, max: v[v.len() - 1] }
 }
 
 /// Root-mean-square difference of two equally long series.

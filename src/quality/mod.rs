@@ -8,5 +8,6 @@ pub mod metrics;
 pub mod plot;
 pub mod report;
 pub mod sweep;
+pub mod terrain_lod;
 pub mod extremes;
 pub mod voxel_set;

@@ -89,6 +89,9 @@ pub fn default_threads() -> usize {
     std::thread::available_parallelism().map(|n| n.get().saturating_sub(1)).unwrap_or(1).max(1)
 }
 
+/// The most chunks a meshed terrain's window (ring 0) may hold.
+pub const MAX_MESHED_WINDOW_CHUNKS: u64 = 16_384;
+
 impl Default for TerrainSource {
     fn default() -> Self {
         Self { params: TerrainParams::default(), window: [8, 2, 8], base_chunk: 0, voxel_size: 0.25, budget_bytes: 256 << 10, threads: default_threads(), hysteresis: 1, meshed: false, world: None, lod: TerrainLod::default() }
@@ -117,14 +120,21 @@ impl TerrainSource {
             return Err(format!("terrain window {:?} chunks: every side must be at least 1", self.window));
         }
         let d = self.dims();
+        // The meshed terrain's window is a table of chunk slots, not a 3D image.
+        if self.meshed {
+            let chunks = self.window.iter().map(|&n| n as u64).product::<u64>();
+            if chunks > MAX_MESHED_WINDOW_CHUNKS {
+                return Err(format!("terrain window {:?} chunks: the meshed terrain's window holds at most {MAX_MESHED_WINDOW_CHUNKS} chunks", self.window));
+            }
+        }
         let max = max_3d.min(super::volume::MAX_VOLUME_SIDE);
-        if d.iter().any(|&s| s > max) {
+        if !self.meshed && d.iter().any(|&s| s > max) {
             return Err(format!(
                 "terrain window {}x{}x{} chunks of {cs} = {}x{}x{} voxels exceeds {max} voxels per side (the device's maxImageDimension3D is {max_3d}, the volume limit {})",
                 self.window[0], self.window[1], self.window[2], d[0], d[1], d[2], super::volume::MAX_VOLUME_SIDE
             ));
         }
-        if d.iter().map(|&s| s as u64).product::<u64>() > super::volume::MAX_VOLUME_VOXELS {
+        if !self.meshed && d.iter().map(|&s| s as u64).product::<u64>() > super::volume::MAX_VOLUME_VOXELS {
             return Err(format!("terrain window {:?} voxels exceeds {} voxels", d, super::volume::MAX_VOLUME_VOXELS));
         }
         if !(self.voxel_size.is_finite() && self.voxel_size > 0.0) {
