@@ -40,7 +40,7 @@ fn the_kept_map_lights_every_frame_of_a_sliced_rebuild() {
     until_terrain_complete(&mut h, &scene, &s);
     let before = h.render(&scene, &s, 1).expect("render");
     // The shadows are visible: without them the frame differs.
-    let mut off = s.clone();
+    let mut off = s;
     off.shadow.enabled = false;
     let unshadowed = h.render(&scene, &off, 1).expect("render");
     let shadowed = before.pixels().zip(unshadowed.pixels()).filter(|(a, b)| a != b).count();

@@ -48,7 +48,7 @@ pub fn views(eye: DVec3, n: u32, pitch: f64) -> Vec<Camera> {
         .map(|k| {
             let yaw = k as f64 / n as f64 * std::f64::consts::TAU;
             let dir = DVec3::new(yaw.sin() * pitch.cos(), -pitch.sin(), -yaw.cos() * pitch.cos());
-            Camera::look_at(&format!("view{k}"), eye, eye + dir, 60f32.to_radians())
+            Camera::look_at(format!("view{k}"), eye, eye + dir, 60f32.to_radians())
         })
         .collect()
 }
@@ -105,7 +105,7 @@ fn render(gpu: &Gpu, t: &TerrainSource, cameras: &[Camera], (w, h): (u32, u32), 
 /// window moves between views), at `size` with `settings` (shadows forced off).
 pub fn measure(gpu: &Gpu, base: &TerrainSource, levels: u32, view_distance: u32, cameras: &[Camera], size: (u32, u32), settings: &RenderSettings) -> anyhow::Result<LodErrorRow> {
     anyhow::ensure!(!cameras.is_empty() && levels > 0, "LOD error: at least one view and one level");
-    let mut s = settings.clone();
+    let mut s = *settings;
     s.shadow.enabled = false;
     let mut lod = base.clone();
     lod.meshed = true;
@@ -131,7 +131,7 @@ pub fn measure(gpu: &Gpu, base: &TerrainSource, levels: u32, view_distance: u32,
     for (k, c) in cameras.iter().enumerate() {
         let inv = c.view_proj_relative(aspect).inverse();
         let flip = flip_errors(&to_rgb(&r.images[k]), &to_rgb(&a.images[k]));
-        for i in 0..(w * h) as usize {
+        for (i, &fe) in flip.iter().enumerate() {
             let uv = Vec2::new(((i % w as usize) as f32 + 0.5) / w as f32, ((i / w as usize) as f32 + 0.5) / h as f32);
             let dr = eye_distance(&inv, uv, r.depths[k][i]);
             let dl = eye_distance(&inv, uv, a.depths[k][i]);
@@ -141,11 +141,11 @@ pub fn measure(gpu: &Gpu, base: &TerrainSource, levels: u32, view_distance: u32,
             }
             pixels += 1;
             beyond += (nearest > half_window) as usize;
-            errors.push(flip[i]);
+            errors.push(fe);
             // band 0: inside the window; band b: out to 2^b half windows
             let band = if nearest <= half_window { 0 } else { ((nearest / half_window).log2().ceil() as usize).min(bands.len() - 1) };
             bands[band].1 += 1;
-            bands[band].2 += flip[i] as f64;
+            bands[band].2 += fe as f64;
             match (dr, dl) {
                 (Some(x), Some(y)) => rel.push((x - y).abs() / x.max(1e-6)),
                 _ => one_sided += 1,
