@@ -6,6 +6,8 @@
 // through the voxel occupancy towards the light, starting a normal offset away from the voxel;
 // with WITH_SHADOW_MAP the sun's static shadow map (the whole scene, as the lighting pass uses
 // it) shadows the light that casts it instead, at the voxel centre moved a normal offset out.
+// WITH_EMISSION adds the emissive meshes' emitted radiance (the emission volume, packed like the
+// colour volume, scaled by pad.x).
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 #include "voxel.glsl"
@@ -23,11 +25,15 @@ layout(set = 0, binding = 5) uniform ShadowBlock { ShadowConstants s; } shadow;
 layout(set = 0, binding = 6) uniform sampler2D shadow_map;
 #endif
 
+#ifdef WITH_EMISSION
+layout(set = 0, binding = 7, r32ui) uniform readonly uimage3D emission_volume;
+#endif
+
 layout(push_constant) uniform PushBlock {
     vec4 origin;  // xyz: volume corner relative to the camera; w: voxel size
     uvec4 dims;   // xyz: voxels; w: light count
     vec4 params;  // x: shadow-ray normal offset (voxels), y: shadow ray start (voxels), z: max shadow steps
-    vec4 pad;
+    vec4 pad;     // x: the emission volume's scale
 } push;
 
 bool occupied(ivec3 v) {
@@ -118,5 +124,9 @@ void main() {
 #endif
         radiance += atten * L.direction.w * vis * L.diffuse.rgb * albedo * ndl;
     }
+#ifdef WITH_EMISSION
+    uint e = imageLoad(emission_volume, v).r;
+    if (e != 0u) radiance += avg_value(e) * push.pad.x;
+#endif
     imageStore(radiance_out, v, vec4(finite_or_zero(radiance), 1.0));
 }

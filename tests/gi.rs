@@ -32,6 +32,9 @@ const THIN_LEAK_MAX: f32 = 0.55;
 /// mean (relative; measured 0.0059) and the mean per-pixel change (relative to the mean;
 /// measured 0.0122, which includes the geometry's own parallax).
 const FLICKER_MEAN: f32 = 0.015;
+/// (d) An emissive panel's indirect light against the reference's: mean absolute luminance
+/// error of 16x15-pixel block means over the reference's mean (measured in the eprintln).
+const EMISSION_BLOCK_ERROR_MAX: f32 = 0.9;
 const FLICKER_PIXEL: f32 = 0.04;
 
 /// Linear output, no screen-space effects that would blur what is measured.
@@ -275,6 +278,58 @@ fn explore_self_illumination() {
 /// 160x90, GI on and off against the reference renderer: FLIP against the reference's final
 /// image plus its one-bounce light, and the indirect light's mean absolute luminance error over
 /// the reference's mean. `cargo test --test gi sponza -- --ignored --nocapture`.
+/// A floor and a grey wall lit only by an emissive panel standing between them (no light
+/// enabled), the camera looking at the floor beside the panel. `emissive` scales the panel's
+/// emitted radiance.
+fn emissive_panel(emissive: f32) -> Scene {
+    let parts = [
+        (DVec3::new(0.0, -0.1, 0.0), DVec3::new(6.0, 0.2, 6.0), [0.8, 0.8, 0.8]),
+        (DVec3::new(0.0, 1.0, -1.5), DVec3::new(4.0, 2.0, 0.2), [0.8, 0.8, 0.8]),
+        (DVec3::new(0.0, 0.6, 0.0), DVec3::new(1.2, 1.2, 0.2), [0.1, 0.1, 0.1]),
+    ];
+    let cam = Camera::look_at("main", DVec3::new(2.2, 2.0, 3.2), DVec3::new(0.0, 0.2, -0.3), 60f32.to_radians());
+    let mut scene = boxes("emissive", &parts, Vec3::new(0.3, -1.0, 0.2), 0.0, cam);
+    scene.lights[0].enabled = false;
+    scene.materials[2].emissive = [3.0 * emissive, 2.0 * emissive, 1.0 * emissive];
+    scene
+}
+
+/// Emissive meshes light the scene through the cones: with no light enabled, the indirect
+/// light GI gives the floor and the wall next to an emissive panel follows the reference's
+/// one-bounce light (which counts emission at the bounce), and without the emission (the same
+/// scene with the panel's emission off) both are dark.
+#[test]
+fn emissive_surfaces_light_the_scene_through_the_cones() {
+    let Some(gpu) = common::gpu() else { return };
+    let s = gi_view(settings(GiMode::Vct));
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    let mut indirect = |scene: &Scene| {
+        h.renderer.set_scene(scene, &s).expect("upload");
+        lum(&h.render(scene, &s, 1).expect("render"))
+    };
+    let (lit, dark) = (indirect(&emissive_panel(1.0)), indirect(&emissive_panel(0.0)));
+    h.finish().expect("finish");
+    let base = voxen::quality::knobs::sweep_base(&settings(GiMode::Vct));
+    let reference = voxen::reference::render_simple(&emissive_panel(1.0), &base, SIZE, 16, 0);
+    let ref_lum: Vec<f32> = reference.indirect.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).min(1.0)).collect();
+    let err = voxen::quality::sweep::indirect_error(&lit, &reference.indirect);
+    // The reference's 16 paths a pixel rarely find the small panel: compare 16x15-pixel block
+    // means (3,840 paths each), where its noise averages out.
+    let blocks = |v: &[f32]| -> Vec<f32> {
+        let (w, hh) = (SIZE.0 as usize, SIZE.1 as usize);
+        (0..hh / 15).flat_map(|by| (0..w / 16).map(move |bx| (by, bx))).map(|(by, bx)| (0..15).flat_map(|y| (0..16).map(move |x| v[(by * 15 + y) * w + bx * 16 + x])).sum::<f32>() / 240.0).collect()
+    };
+    let (eb, rb) = (blocks(&lit), blocks(&ref_lum));
+    let block_err = eb.iter().zip(&rb).map(|(a, b)| (a - b).abs()).sum::<f32>() / rb.iter().sum::<f32>().max(1e-9);
+    eprintln!("emissive panel: engine indirect mean {:.4} (emission off {:.5}), reference {:.4}; mean abs error / reference mean {err:.3} per pixel, {block_err:.3} over 16x15 blocks", mean(&lit), mean(&dark), mean(&ref_lum));
+    assert!(mean(&ref_lum) > 0.02, "the reference sees no light from the panel: {}", mean(&ref_lum));
+    assert!(mean(&dark) < 1e-3, "indirect light without any emission or light: {}", mean(&dark));
+    assert!(mean(&lit) > 0.3 * mean(&ref_lum), "the panel's emission does not reach the scene: {} against the reference's {}", mean(&lit), mean(&ref_lum));
+    assert!(mean(&lit) < 3.0 * mean(&ref_lum), "the panel lights the scene too much: {} against the reference's {}", mean(&lit), mean(&ref_lum));
+    assert!(block_err < EMISSION_BLOCK_ERROR_MAX, "indirect light from the panel: block error {block_err} over the reference mean (per pixel {err})");
+    common::assert_clean(&gpu);
+}
+
 #[test]
 #[ignore]
 fn sponza_against_the_reference() {

@@ -7,7 +7,7 @@ use voxen::voxel::voxelize::*;
 use voxen::voxel::{VoxelRead, VoxelWrite};
 
 fn mesh(p: Vec<[f32; 3]>, i: Vec<u32>) -> VoxelizeInput {
-    VoxelizeInput { positions: p, indices: i, uvs: None, texture: None, base_color: [1.0; 4] }
+    VoxelizeInput { positions: p, indices: i, uvs: None, texture: None, base_color: [1.0; 4], emissive: [0.0; 3] }
 }
 
 fn occupancy(v: &Voxelized) -> Vec<u64> {
@@ -200,6 +200,7 @@ fn texture_colour_at_closest_point() {
         uvs: Some(uv),
         texture: Some(Arc::new(tex)),
         base_color: [1.0; 4],
+        emissive: [0.0; 3],
     }];
     let v = voxelize(&input, &opts_box([4, 4, 1], [0.0; 3], [4.0, 4.0, 1.0])).expect("voxelize");
     assert_eq!(v.voxels.count(), 16);

@@ -151,6 +151,8 @@ pub struct GeometryMesh {
     pub index_count: u32,
     pub base_color: [f32; 4],
     pub textured: bool,
+    /// Linear emitted radiance (zero: none).
+    pub emissive: [f32; 3],
     /// Descriptor set 1 (base-colour texture) of the voxelize pipeline.
     pub set: vk::DescriptorSet,
 }
@@ -162,6 +164,8 @@ pub struct VoxelizeGeometry {
     pub indices: Buffer,
     pub meshes: Vec<GeometryMesh>,
     pub triangles: usize,
+    /// The largest emitted radiance component of any mesh (0: nothing emits).
+    pub emissive_max: f32,
     pub bounds: Option<([f32; 3], [f32; 3])>,
     _textures: Vec<Image>,
     _sampler: Sampler,
@@ -199,7 +203,7 @@ impl VoxelizeGeometry {
             };
             let view = tex.as_ref().map(|t| t.view).unwrap_or(white.view);
             let set = pool.allocate_images(layout, &[(binding, view, sampler.raw)])?;
-            meshes.push(GeometryMesh { first_index, index_count: m.indices.len() as u32, base_color: m.base_color, textured: tex.is_some(), set });
+            meshes.push(GeometryMesh { first_index, index_count: m.indices.len() as u32, base_color: m.base_color, textured: tex.is_some(), emissive: m.emissive, set });
             textures.extend(tex);
         }
         textures.push(white);
@@ -211,6 +215,7 @@ impl VoxelizeGeometry {
         Ok(Self {
             vertices: vb,
             indices: ib,
+            emissive_max: meshes.iter().flat_map(|m| m.emissive).fold(0.0, f32::max),
             meshes,
             triangles: indices.len() / 3,
             bounds: VoxelizeInput::bounds(inputs),

@@ -28,8 +28,9 @@ pub const LIGHTING: VariantSpec = VariantSpec {
 /// The GI trace: through the isotropic mips, or the six directional chains of anisotropic mips.
 pub const GI_TRACE: VariantSpec = VariantSpec { file: "gi_trace.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
 
-/// GI injection: every light shadowed by the occupancy march, or the sun by its static map.
-pub const GI_INJECT: VariantSpec = VariantSpec { file: "gi_inject.comp", defines: &["WITH_SHADOW_MAP"], requires: &[] };
+/// GI injection: every light shadowed by the occupancy march, or the sun by its static map;
+/// with or without the emissive meshes' emission volume.
+pub const GI_INJECT: VariantSpec = VariantSpec { file: "gi_inject.comp", defines: &["WITH_SHADOW_MAP", "WITH_EMISSION"], requires: &[] };
 
 /// The radiance volume's voxel view: the same two ways of reading the mips.
 pub const GI_VOXEL_VIEW: VariantSpec = VariantSpec { file: "gi_voxel_view.comp", defines: &["WITH_GI_ANISO"], requires: &[] };

@@ -47,6 +47,9 @@ pub struct VoxelizeInput {
     pub texture: Option<Arc<TextureRgba8>>,
     /// Linear multiplier of the texture (or the colour when there is no texture), 0..1.
     pub base_color: [f32; 4],
+    /// Linear emitted radiance (the material's emissive colour x strength; zero: none), which
+    /// GI injects as light (`render::gi`).
+    pub emissive: [f32; 3],
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -111,6 +114,7 @@ pub fn from_scene(scene: &Scene) -> Vec<VoxelizeInput> {
             mesh.vertices.iter().map(|v| inst.world.transform_point3(glam::DVec3::from(v.position.map(f64::from))).as_vec3().to_array()).collect();
         let material = scene.materials.get(mesh.material);
         let base_color = material.map(|m| m.base_color).unwrap_or([1.0; 4]);
+        let emissive = material.map(|m| m.emissive.map(|c| (c * m.emissive_strength).max(0.0))).filter(|e| e.iter().all(|c| c.is_finite())).unwrap_or([0.0; 3]);
         let texture = material.and_then(|m| m.maps.base_color.as_ref()).and_then(|r| {
             if let Some(t) = textures.get(&r.texture) {
                 return Some(t.clone());
@@ -121,7 +125,7 @@ pub fn from_scene(scene: &Scene) -> Vec<VoxelizeInput> {
             Some(t)
         });
         let uvs = texture.is_some().then(|| mesh.vertices.iter().map(|v| v.uv).collect());
-        out.push(VoxelizeInput { positions, indices: mesh.indices.clone(), uvs, texture, base_color });
+        out.push(VoxelizeInput { positions, indices: mesh.indices.clone(), uvs, texture, base_color, emissive });
     }
     out
 }

@@ -14,12 +14,16 @@
 //!    `gi.temporal` optionally accumulates the trace over frames; the lighting pass
 //!    (`LightingFeatures::GI`, `WITH_GI`) upsamples it with depth and normal weights.
 //!
-//! Not here yet (issue #12): clipmaps, a second bounce, emissive injection, dynamic objects.
+//! Emissive meshes are voxelized a second time into an emission volume (their emitted
+//! radiance, `VoxelizeContent::Emission`), which the injection adds to mip 0: they light the
+//! scene through the cones.
+//!
+//! Not here yet (issue #12): clipmaps, a second bounce, dynamic objects.
 #![deny(unsafe_code)]
 use super::frame::VoxelPasses;
 use super::frame_buffers::FrameBuffers;
 use super::passes::gi_inject::{GiInjectInputs, GiInjectPush};
-use super::passes::voxelize_gpu::{VoxelizeGpuInputs, VoxelizeGpuPass, VoxelizeGpuSettings};
+use super::passes::voxelize_gpu::{VoxelizeContent, VoxelizeGpuInputs, VoxelizeGpuPass, VoxelizeGpuSettings};
 use super::voxel_volume::{VoxelVolume, VoxelizeGeometry};
 use crate::graph::resource::full_mip_count;
 use crate::graph::{Graph, Handle, Image, ImageDesc};
@@ -55,6 +59,9 @@ pub struct GiVolume {
     pub mapping: GridMapping,
     pub resolution: u32,
     pub volume: VoxelVolume,
+    /// The emissive meshes' emitted radiance (over `geometry.emissive_max`), voxelized beside
+    /// `volume` (its normal image is written, not read); None when nothing emits.
+    pub emission: Option<VoxelVolume>,
     /// The packed volume holds a voxelization (false until the first GI frame).
     pub voxelized: bool,
     /// `gpu_voxels::scene_key` of the geometry.
@@ -108,7 +115,8 @@ impl GiVolume {
         let bounds = (lo.map(|v| v - pad), hi.map(|v| v + pad));
         let mapping = GridMapping::fit(bounds, Resolution::Cube(res)).map_err(|e| GfxError::Invalid(format!("gi grid: {e}")))?;
         let volume = VoxelVolume::new(gpu, "gi.voxels", mapping.dims)?;
-        Ok(Self { geometry, mapping, resolution, volume, voxelized: false, scene_key: super::gpu_voxels::scene_key(scene), light_key: None })
+        let emission = if geometry.emissive_max > 0.0 { Some(VoxelVolume::new(gpu, "gi.emission", mapping.dims)?) } else { None };
+        Ok(Self { geometry, mapping, resolution, volume, emission, voxelized: false, scene_key: super::gpu_voxels::scene_key(scene), light_key: None })
     }
 
     pub fn levels(&self) -> u32 {
@@ -145,7 +153,8 @@ impl GiVolume {
             dims: [d[0], d[1], d[2], lights as u32],
             // Normal offset 1 voxel, the ray leaves the voxel's own neighbourhood first.
             params: [1.0, 1.0, steps as f32, 0.0],
-            pad: [0.0; 4],
+            // x: the emission volume's scale (its values are emitted radiance over it)
+            pad: [self.geometry.emissive_max, 0.0, 0.0, 0.0],
         }
     }
 }
@@ -188,16 +197,20 @@ pub fn add_passes<'a>(
         })
     });
     if gi.voxelize || gi.inject || fresh {
-        let (color, normal) = if gi.voxelize {
-            let (c, n) = v.volume.import_discard(g, "gi.voxels");
-            let out = voxelizer.add(g, VoxelizeGpuInputs { geometry: &v.geometry, mapping: v.mapping, color: c, normal: n }, &VoxelizeGpuSettings::default());
-            g.export(&out.color, Access::StorageRead);
-            g.export(&out.normal, Access::StorageRead);
-            (out.color, out.normal)
-        } else {
-            v.volume.import_written(g, "gi.voxels")
+        let mut voxelize = |volume: &'a VoxelVolume, name: &str, content: VoxelizeContent| {
+            if gi.voxelize {
+                let (c, n) = volume.import_discard(g, name);
+                let out = voxelizer.add(g, VoxelizeGpuInputs { geometry: &v.geometry, content, mapping: v.mapping, color: c, normal: n }, &VoxelizeGpuSettings::default());
+                g.export(&out.color, Access::StorageRead);
+                g.export(&out.normal, Access::StorageRead);
+                (out.color, out.normal)
+            } else {
+                volume.import_written(g, name)
+            }
         };
-        let inputs = GiInjectInputs { frame, color: &color, normal: &normal, shadow_map: shadow_map.filter(|_| s.shadow_map), push: v.inject_push(eye, lights) };
+        let (color, normal) = voxelize(&v.volume, "gi.voxels", VoxelizeContent::Albedo);
+        let emission = v.emission.as_ref().map(|e| voxelize(e, "gi.emission", VoxelizeContent::Emission).0);
+        let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: emission.as_ref(), shadow_map: shadow_map.filter(|_| s.shadow_map), push: v.inject_push(eye, lights) };
         passes.add_inject(g, inputs, &mut radiance);
         match aniso.as_mut() {
             // The trace samples the chains for coarse cones and mip 0 for fine ones.

@@ -23,6 +23,7 @@ pub struct GiInjectPush {
     pub dims: [u32; 4],
     /// x: shadow-ray normal offset (voxels), y: shadow-ray start (voxels), z: max steps.
     pub params: [f32; 4],
+    /// x: the emission volume's scale.
     pub pad: [f32; 4],
 }
 
@@ -40,6 +41,9 @@ pub struct GiInjectInputs<'h, 'a> {
     /// The voxelizer's packed colour and normal volumes (R32_UINT, GENERAL).
     pub color: &'h Handle<Image>,
     pub normal: &'h Handle<Image>,
+    /// The emission volume (packed R32_UINT, emitted radiance over `push.pad.x`), when
+    /// anything emits (variant `WITH_EMISSION`).
+    pub emission: Option<&'h Handle<Image>>,
     /// The sun's static shadow map (its constants are in `frame.shadow`); None: every light
     /// is shadowed by the occupancy march.
     pub shadow_map: Option<&'h Handle<Image>>,
@@ -70,7 +74,10 @@ impl GiPasses {
         if let Some(map) = i.shadow_map {
             pass = pass.uniform(inj::SHADOW, &i.frame.shadow).sampled_with(inj::SHADOW_MAP, map, SamplerInfo::NEAREST_CLAMP);
         }
-        let key = i.shadow_map.is_some() as u32;
+        if let Some(e) = i.emission {
+            pass = pass.storage_read(inj::EMISSION_VOLUME, e);
+        }
+        let key = i.shadow_map.is_some() as u32 | (i.emission.is_some() as u32) << 1;
         pass.record(move |ctx| {
             let p = pipelines.get(key)?;
             ctx.bind(p)?;

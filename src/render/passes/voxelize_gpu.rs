@@ -50,8 +50,19 @@ pub struct VoxelizeGpuPass {
     pub hardware_conservative: bool,
 }
 
+/// What the voxelizer averages into the colour volume.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VoxelizeContent {
+    /// Every mesh's base colour (x texture).
+    Albedo,
+    /// Only the emissive meshes, their emitted radiance over `VoxelizeGeometry::emissive_max`
+    /// (GI's emission volume; the normals are written too, but not read).
+    Emission,
+}
+
 pub struct VoxelizeGpuInputs<'a> {
     pub geometry: &'a VoxelizeGeometry,
+    pub content: VoxelizeContent,
     /// Must be the mapping the volume was sized for (`mapping.dims == volume dims`).
     pub mapping: GridMapping,
     /// The volume's images (imported), overwritten by this pass.
@@ -122,7 +133,7 @@ impl VoxelizeGpuPass {
             dims: [m.dims[0], m.dims[1], m.dims[2], side],
             ..Default::default()
         };
-        let geo = i.geometry;
+        let (geo, content) = (i.geometry, i.content);
         let p = &self.pipeline;
         g.pass(PassId::Voxelize, PassKind::Graphics)
             .storage_rw(voxelize_frag::COLOR_VOLUME, &mut color)
@@ -132,10 +143,16 @@ impl VoxelizeGpuPass {
                 ctx.bind(p)?;
                 ctx.rec.bind_vertex_buffer(&geo.vertices);
                 ctx.rec.bind_index_buffer(&geo.indices);
-                for mesh in geo.meshes.iter().filter(|m| m.index_count > 0) {
+                let emits = |m: &&crate::render::voxel_volume::GeometryMesh| content == VoxelizeContent::Albedo || m.emissive.iter().any(|&c| c > 0.0);
+                for mesh in geo.meshes.iter().filter(|m| m.index_count > 0).filter(emits) {
                     ctx.rec.bind_set(p, voxelize_frag::BASE_COLOR_MAP.set, mesh.set);
-                    push.base_color = mesh.base_color;
-                    push.flags = [mesh.textured as u32, 0, 0, 0];
+                    (push.base_color, push.flags) = match content {
+                        VoxelizeContent::Albedo => (mesh.base_color, [mesh.textured as u32, 0, 0, 0]),
+                        VoxelizeContent::Emission => {
+                            let e = mesh.emissive.map(|c| c / geo.emissive_max.max(1e-12));
+                            ([e[0], e[1], e[2], 1.0], [0; 4])
+                        }
+                    };
                     ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
                     ctx.rec.draw_indexed(mesh.index_count, mesh.first_index, 0);
                 }
@@ -168,7 +185,7 @@ impl VoxelizeGpuPass {
         let side = mapping.dims.iter().copied().max().unwrap_or(1);
         let mut g = Graph::new(vk::Extent2D { width: side, height: side });
         let (color, normal) = volume.import_discard(&mut g, "voxelize");
-        let out = self.add(&mut g, VoxelizeGpuInputs { geometry, mapping, color, normal }, s);
+        let out = self.add(&mut g, VoxelizeGpuInputs { geometry, content: VoxelizeContent::Albedo, mapping, color, normal }, s);
         match &buffers {
             Some((bc, bn)) => add_readback(&mut g, &out, volume.dims, bc, bn),
             None => {
