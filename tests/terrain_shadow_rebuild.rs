@@ -1,7 +1,8 @@
 //! The static shadow map's time-sliced rebuild for the meshed terrain (`render::shadow_rebuild`):
 //! while a rebuild is drawn into the second map over several frames, the previous map keeps
 //! lighting (a frame mid-rebuild equals the frame before it, where nothing visible changed);
-//! a rebuild after a window shift (a new map origin) ends exactly as a whole re-render at once.
+//! a rebuild after a window shift (a new map origin) ends exactly as a whole re-render at once,
+//! for the meshed terrain and for the ray-marched window volume.
 //! Everything under validation + synchronization validation.
 mod common;
 use common::terrain::{terrain_scene_with, until_terrain_complete};
@@ -18,8 +19,13 @@ const H: u32 = 90;
 
 /// 4x2x4 chunks of 16 voxels (64x32x64), meshed.
 fn small() -> TerrainSource {
+    small_with(true)
+}
+
+/// The same terrain, meshed or the ray-marched window volume.
+fn small_with(meshed: bool) -> TerrainSource {
     let params = TerrainParams { chunk_size: 16, base_height: 12.0, amplitude: 8.0, frequency: 0.03, ..Default::default() };
-    TerrainSource { params, window: [4, 2, 4], voxel_size: 0.25, threads: 2, meshed: true, budget_bytes: 64 << 10, ..Default::default() }
+    TerrainSource { params, window: [4, 2, 4], voxel_size: 0.25, threads: 2, meshed, budget_bytes: 64 << 10, ..Default::default() }
 }
 
 /// Default settings with rebuilds sliced into pieces of about `quads` quads (0: whole).
@@ -73,30 +79,50 @@ fn the_kept_map_lights_every_frame_of_a_sliced_rebuild() {
     common::assert_clean(&gpu);
 }
 
+/// Flies `path` (streaming the terrain complete at each eye) and renders at its end; returns
+/// the image, the window shifts and the frames during which the shadow map was being rebuilt.
+fn fly(gpu: &voxen::vk::Gpu, meshed: bool, s: &RenderSettings, path: &[DVec3], look: DVec3) -> (image::RgbaImage, u64, u32) {
+    let mut h = Headless::new(gpu, W, H).expect("headless");
+    let (mut shifts, mut rebuilding) = (0, 0);
+    for (k, &eye) in path.iter().enumerate() {
+        let scene = terrain_scene_with(small_with(meshed), eye, look);
+        if k == 0 {
+            h.renderer.set_scene(&scene, s).expect("upload");
+        }
+        // until_terrain_complete, counting the rebuild's frames
+        for n in 0.. {
+            h.render(&scene, s, 1).expect("render");
+            rebuilding += h.renderer.shadow_rebuilding() as u32;
+            let done = match (h.renderer.terrain_mesh(), h.renderer.terrain()) {
+                (Some(t), _) => t.complete(),
+                (None, Some(t)) => t.complete(),
+                _ => panic!("no terrain"),
+            };
+            if done && !h.renderer.shadow_rebuilding() {
+                break;
+            }
+            assert!(n < 2000, "the terrain did not finish streaming");
+        }
+        shifts = h.renderer.terrain_mesh().map(|t| t.stats.shifts).or(h.renderer.terrain().map(|t| t.stats.shifts)).unwrap_or(0);
+    }
+    let img = h.render(&terrain_scene_with(small_with(meshed), *path.last().expect("a path"), look), s, 1).expect("render");
+    h.finish().expect("finish");
+    (img, shifts, rebuilding)
+}
+
 #[test]
 fn a_sliced_rebuild_after_a_window_shift_equals_a_whole_render() {
     let Some(gpu) = common::gpu() else { return };
     let look = DVec3::new(0.3, -3.0, -8.0);
     let (far, near) = (DVec3::new(20.0, 7.0, -8.0), DVec3::new(8.0, 7.0, -8.0));
-    let render = |s: &RenderSettings, path: &[DVec3]| {
-        let mut h = Headless::new(&gpu, W, H).expect("headless");
-        let mut shifts = 0;
-        for &eye in path {
-            let scene = terrain_scene_with(small(), eye, look);
-            if h.renderer.terrain_mesh().is_none() {
-                h.renderer.set_scene(&scene, s).expect("upload");
-            }
-            until_terrain_complete(&mut h, &scene, s);
-            shifts = h.renderer.terrain_mesh().expect("meshed").stats.shifts;
-        }
-        let img = h.render(&terrain_scene_with(small(), near, look), s, 1).expect("render");
-        h.finish().expect("finish");
-        (img, shifts)
-    };
-    // The window moves (and with it the map's origin): the rebuild is sliced.
-    let (shifted, shifts) = render(&sliced(400), &[far, near]);
-    assert!(shifts >= 1, "the window moved");
-    let (whole, _) = render(&sliced(0), &[near]);
-    common::golden::assert_identical("terrain_shadow_rebuild_shifted_vs_whole", &shifted, &whole);
+    // The window moves (and with it the map's origin): the rebuild is sliced, for the meshed
+    // terrain (by quads) and for the ray-marched window volume (its face-list blocks).
+    for meshed in [true, false] {
+        let (shifted, shifts, rebuilding) = fly(&gpu, meshed, &sliced(400), &[far, near], look);
+        assert!(shifts >= 1, "meshed {meshed}: the window moved");
+        assert!(rebuilding >= 3, "meshed {meshed}: the rebuilds took {rebuilding} frames: not sliced");
+        let (whole, _, _) = fly(&gpu, meshed, &sliced(0), &[near], look);
+        common::golden::assert_identical(&format!("terrain_shadow_rebuild_shifted_vs_whole_meshed_{meshed}"), &shifted, &whole);
+    }
     common::assert_clean(&gpu);
 }

@@ -41,7 +41,8 @@ fn covered(img: &image::RgbaImage) -> usize {
 fn stream_until_complete(h: &mut Headless, scene: &Scene, s: &RenderSettings) -> u32 {
     let t0 = std::time::Instant::now();
     let mut n = 0;
-    while !h.renderer.terrain().expect("terrain").complete() {
+    // (the shadow map too: a window shift rebuilds it over several frames)
+    while !h.renderer.terrain().expect("terrain").complete() || h.renderer.shadow_rebuilding() {
         assert!(t0.elapsed().as_secs() < 30, "terrain did not finish streaming");
         h.render(scene, s, 1).expect("render");
         n += 1;

@@ -144,6 +144,8 @@ pub struct FrameInputs<'a> {
     /// The streamed terrain and this frame's plan for its volume: its passes (uploads, shift,
     /// region rebuilds) import the volume instead of `VolumeGpu::import`.
     pub terrain: Option<(&'a TerrainStream, FramePlan)>,
+    /// The streamed window volume's index in `volumes` (with or without a plan this frame).
+    pub terrain_volume: Option<usize>,
     /// This frame's brick copies of bricked volumes (volume index, plan): the `volume_stream`
     /// pass replaces the volume's import, before every reader.
     pub streams: Vec<(usize, super::volume_stream::StreamPlan)>,
@@ -237,26 +239,36 @@ struct ShadowDrawCtx<'a, 'f> {
     handles: &'f [VolumeHandles],
     tf: &'f super::volume_tf::TfParams,
     s: &'a RenderSettings,
+    /// The streamed window volume (index into `all`): `MapDraw::slots` are its face-list blocks.
+    terrain_volume: Option<usize>,
 }
 
 impl<'a> ShadowDrawCtx<'a, '_> {
     /// Draws `d` into `map`: with `first`, cleared, the meshes, the solid voxels (first hit or
     /// cubes; not accumulated ones, not bricked ones: they have no face lists) and the point
     /// clouds (drawn with the meshes: not when the mesh pass is off), all with the frame's own
-    /// setup; then the meshed terrain's slots `d.slots` with `d`'s cells and origin.
+    /// setup; then the slots `d.slots` of the streamed terrain (the meshed terrain's chunk
+    /// slots, or the window volume's face-list blocks) with `d`'s cells and origin.
     fn draw(&self, g: &mut Graph<'a>, map: &mut Handle<Image>, terrain_mesh: Option<&mut (&'a super::terrain_mesh::TerrainMesh, super::terrain_mesh::TerrainMeshHandles)>, d: &super::shadow_rebuild::MapDraw) {
         let (frame, s, side) = (self.frame, self.s, self.frame.map_size.1);
         if d.first {
             self.p.shadow.add(g, ShadowInputs { scene: self.scene, frame, instances: self.instances }, map, &s.shadow);
-            let voxel_shadow = self.vp.and_then(|v| v.voxel_shadow.as_ref());
-            for (k, &vi) in self.march.iter().chain(self.cubes).filter(|&&vi| self.all[vi].stream.is_none()).enumerate() {
-                let mut push = self.all[vi].raster_push(frame.origin, &s.voxel, self.tf);
-                push.voxel_size[3] = 1.0;
-                let inputs = VoxelShadowInputs { map, cells: &frame.cells, side, index: k, handles: &self.handles[vi], volume: self.all[vi], blocks: None, push };
-                if let Some(vs) = voxel_shadow {
-                    vs.add(g, inputs, &s.shadow);
-                }
+        }
+        let voxel_shadow = self.vp.and_then(|v| v.voxel_shadow.as_ref());
+        for (k, &vi) in self.march.iter().chain(self.cubes).filter(|&&vi| self.all[vi].stream.is_none()).enumerate() {
+            let terrain = Some(vi) == self.terrain_volume;
+            if !d.first && !terrain {
+                continue;
             }
+            let mut push = self.all[vi].raster_push(d.origin, &s.voxel, self.tf);
+            push.voxel_size[3] = 1.0;
+            let blocks = d.slots.clone().filter(|_| terrain).map(|r| r.collect());
+            let inputs = VoxelShadowInputs { map, cells: d.cells.clone(), side, index: k, handles: &self.handles[vi], volume: self.all[vi], blocks, push };
+            if let Some(vs) = voxel_shadow {
+                vs.add(g, inputs, &s.shadow);
+            }
+        }
+        if d.first {
             if let Some(pp) = self.p.points.as_ref() {
                 for (k, cloud) in self.scene.point_clouds.iter().filter(|c| c.casts_shadow && s.gbuffer.enabled).enumerate() {
                     let inputs = PointShadowInputs { map, cells: &frame.cells, side, index: k, cloud, shadow_origin: frame.origin };
@@ -307,6 +319,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     let mut all: Vec<&'a VolumeGpu> = Vec::new();
     let mut handles: Vec<VolumeHandles> = Vec::new();
     let mut gpu_index = None;
+    let terrain_volume = i.terrain_volume;
     if let Some(vp) = vp {
         all = i.volumes.volumes.iter().collect();
         let mut terrain = i.terrain;
@@ -361,7 +374,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                 draws.insert(0, whole());
             }
             let drawn_lit = draws.iter().any(|d| d.map == map.lit);
-            let sh = ShadowDrawCtx { p, vp, scene, frame, instances: &i.buffers.shadow_instances, march: &march, cubes: &cubes, all: &all, handles: &handles, tf: &tf, s };
+            let sh = ShadowDrawCtx { p, vp, scene, frame, instances: &i.buffers.shadow_instances, march: &march, cubes: &cubes, all: &all, handles: &handles, tf: &tf, s, terrain_volume };
             for d in draws {
                 if d.map == map.lit {
                     sh.draw(g, &mut lit, terrain_mesh.as_mut(), &d);
@@ -375,7 +388,7 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
                 for (k, &vi) in march.iter().chain(&cubes).enumerate().filter(|(_, &vi)| vi == tv) {
                     let mut push = all[vi].raster_push(frame.origin, &s.voxel, &tf);
                     push.voxel_size[3] = 1.0;
-                    let inputs = VoxelShadowInputs { map: &mut lit, cells: &frame.cells, side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: Some(blocks.clone()), push };
+                    let inputs = VoxelShadowInputs { map: &mut lit, cells: frame.cells.clone(), side: frame.map_size.1, index: k, handles: &handles[vi], volume: all[vi], blocks: Some(blocks.clone()), push };
                     if let Some(vs) = voxel_shadow {
                         vs.add(g, inputs, &s.shadow);
                     }

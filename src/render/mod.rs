@@ -485,11 +485,18 @@ impl Renderer {
         let render = settings.auto_refresh || self.shadow_key != Some(key);
         self.shadow_key = Some(key);
         let setup = shadow_rebuild::MapSetup { key, size, constants: frame.constants, origin: frame.origin, cells: frame.cells.clone() };
-        // Sliced: a meshed terrain and the static map (no cascades), not re-rendered every frame.
+        // Sliced: a streamed terrain and the static map (no cascades), not re-rendered every
+        // frame. The meshed terrain's slots by their shadow quads; the window volume's face-list
+        // blocks (built on the GPU: their sizes are not known here) in equal ranges.
         let budget = settings.rebuild_quads as u64;
-        let sliced = budget > 0 && !settings.auto_refresh && frame.constants.cascade[0] <= 1.0 && self.terrain_mesh.is_some();
+        let sliced = budget > 0 && !settings.auto_refresh && frame.constants.cascade[0] <= 1.0 && (self.terrain_mesh.is_some() || self.terrain.is_some());
         let mesh = self.terrain_mesh.as_ref();
-        let plan = self.shadow_rebuild.plan(&setup, render, sliced, eye, |s| mesh.map(|m| m.shadow_slices(&s.cells, s.origin, budget)).unwrap_or_default());
+        let volume_blocks = self.terrain.as_ref().and_then(|t| self.volumes.volumes.get(t.volume_index)).map(|v| v.draws.blocks);
+        let plan = self.shadow_rebuild.plan(&setup, render, sliced, eye, |s| match (mesh, volume_blocks) {
+            (Some(m), _) => m.shadow_slices(&s.cells, s.origin, budget),
+            (None, Some(blocks)) => shadow_rebuild::equal_slices(blocks, shadow_rebuild::VOLUME_REBUILD_SLICES),
+            _ => Vec::new(),
+        });
         frame.constants = plan.constants;
         ShadowMapInput { size, lit: plan.lit, draw: plan.draw, added: None }
     }
@@ -630,9 +637,11 @@ impl Renderer {
             if let Some(v) = self.volumes.volumes.get_mut(t.volume_index) {
                 match t.update(eye, v, slot)? {
                     terrain_stream::Change::None => {}
-                    // New chunks only: drawn into the kept shadow map (unless it is re-rendered).
+                    // New chunks only: drawn into the kept shadow map (unless it is re-rendered),
+                    // or, while it is being rebuilt, left to the next rebuild.
                     terrain_stream::Change::Added(blocks) => terrain_added = Some((t.volume_index, blocks)),
-                    terrain_stream::Change::Replaced => self.invalidate_shadow_map(),
+                    // A window shift: the map is rebuilt (over several frames, `shadow_rebuild`).
+                    terrain_stream::Change::Replaced => self.shadow_rebuild.mark_dirty(),
                 }
             }
         }
@@ -690,7 +699,16 @@ impl Renderer {
         // buffers are written.
         let eye = extract::camera_of(scene).position;
         let shadow_map = match (data.shadow.as_mut(), self.scene.is_some()) {
-            (Some(frame), true) => Some(ShadowMapInput { added: terrain_added, ..self.shadow_map_input(frame.key ^ voxel_key, frame, &settings.shadow, eye) }),
+            (Some(frame), true) => {
+                let mut input = self.shadow_map_input(frame.key ^ voxel_key, frame, &settings.shadow, eye);
+                // New voxels go into the lit map only when it was drawn with this frame's setup.
+                if terrain_added.is_some() && self.shadow_rebuild.rebuilding() {
+                    self.shadow_rebuild.mark_dirty();
+                } else {
+                    input.added = terrain_added;
+                }
+                Some(input)
+            }
             _ => None,
         };
         self.buffers[slot].write(&self.gpu, &data)?;
@@ -725,6 +743,7 @@ impl Renderer {
         let mut g = executor.graph(extent);
         let mut out = g.import("output", target);
         // The terrain's uploads and rebuilds replace its volume's import (before every reader).
+        let terrain_volume = terrain.as_ref().map(|t| t.volume_index);
         let terrain = terrain.as_ref().zip(terrain_plan);
         let inputs = FrameInputs {
             passes,
@@ -739,6 +758,7 @@ impl Renderer {
             builds,
             eye,
             gpu_voxels: gpu_voxels_in,
+            terrain_volume,
             terrain,
             streams,
             terrain_mesh: terrain_mesh.as_ref().map(|t| (t, mesh_plan)),
@@ -812,6 +832,7 @@ impl Renderer {
             eye,
             gpu_voxels: gpu_voxels_in.filter(|(src, now)| src.voxelized || *now),
             terrain: None,
+            terrain_volume: self.terrain.as_ref().map(|t| t.volume_index),
             streams: Vec::new(),
             terrain_mesh: self.terrain_mesh.as_ref().map(|t| (t, None)),
             ibl_recompute: settings.ibl.enabled && self.ibl_key.is_none(),

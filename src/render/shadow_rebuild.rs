@@ -1,15 +1,16 @@
-//! The static shadow map's time-sliced rebuild. A streamed meshed terrain changes the static
-//! map often: chunks arrive, and the window (and with it the map's origin) follows the camera.
+//! The static shadow map's time-sliced rebuild. A streamed terrain changes the static map
+//! often: chunks arrive, and the window (and with it the map's origin) follows the camera.
 //! Drawing the whole terrain into the map again in one frame made those the slowest frames of
 //! a fly-through. Such a rebuild instead goes into the second of two persistent maps over
 //! several frames: the first slice clears it and draws the meshes, volumes and point clouds
-//! with the terrain's first chunk slots, each later slice the next slots, about
-//! `ShadowSettings::rebuild_quads` quads a frame. Meanwhile the previous map keeps lighting,
+//! with the terrain's first slots, each later slice the next slots (the meshed terrain's chunk
+//! slots, about `ShadowSettings::rebuild_quads` quads a frame; the ray-marched window volume's
+//! face-list blocks in `VOLUME_REBUILD_SLICES` ranges). Meanwhile the previous map keeps lighting,
 //! with the matrices and the origin it was drawn with; the maps swap on the last slice. A
 //! change during a rebuild does not restart it (so a rebuild always finishes while the terrain
 //! streams): another rebuild follows it.
 //!
-//! Everything else (no meshed terrain, cascades, auto-refresh, the first map, a new size, an
+//! Everything else (no streamed terrain, cascades, auto-refresh, the first map, a new size, an
 //! explicit invalidation) renders the whole map at once into the lit map, as before.
 #![deny(unsafe_code)]
 use crate::gpu_types::ShadowConstants;
@@ -146,6 +147,15 @@ impl ShadowRebuild {
     }
 }
 
+/// Slices of a rebuild of the streamed window volume's shadows (its face-list blocks).
+pub const VOLUME_REBUILD_SLICES: u32 = 32;
+
+/// `0..n` in `k` contiguous ranges of (nearly) equal length (fewer when `n < k`).
+pub fn equal_slices(n: u32, k: u32) -> Vec<Range<u32>> {
+    let len = n.div_ceil(k.max(1)).max(1);
+    (0..n.div_ceil(len)).map(|i| i * len..((i + 1) * len).min(n)).collect()
+}
+
 /// Splits `weights` (terrain quads each slot draws into the map) into contiguous ranges of
 /// about `budget` quads (a range holds at least one slot; a slot heavier than the budget is a
 /// range of its own); together they cover every slot.
@@ -183,6 +193,9 @@ mod tests {
         assert_eq!(split_slots(&[0, 30, 0, 0, 4, 4, 4], 10), vec![0..2, 2..6, 6..7]);
         assert_eq!(split_slots(&[0, 0, 0], 10), vec![0..3]);
         assert_eq!(split_slots(&[], 10), vec![0..0]);
+        assert_eq!(equal_slices(128, 8), (0..8).map(|i| i * 16..i * 16 + 16).collect::<Vec<_>>());
+        assert_eq!(equal_slices(10, 4), vec![0..3, 3..6, 6..9, 9..10]);
+        assert_eq!(equal_slices(2, 8), vec![0..1, 1..2]);
     }
 
     #[test]

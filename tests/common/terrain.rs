@@ -24,7 +24,7 @@ pub fn until_terrain_complete(h: &mut Headless, scene: &Scene, s: &RenderSetting
         n += 1;
         let done = match (h.renderer.terrain_mesh(), h.renderer.terrain()) {
             (Some(t), _) => t.complete() && !h.renderer.shadow_rebuilding(),
-            (None, Some(t)) => t.complete(),
+            (None, Some(t)) => t.complete() && !h.renderer.shadow_rebuilding(),
             _ => panic!("no terrain"),
         };
         if done {

@@ -72,7 +72,7 @@ pub struct VoxelShadowInputs<'a, 'h> {
     /// The shadow map (loaded, depth written).
     pub map: &'h mut Handle<Image>,
     /// The atlas cells' light matrices and a cell's side.
-    pub cells: &'a [glam::Mat4],
+    pub cells: Vec<glam::Mat4>,
     pub side: u32,
     /// Which volume of the frame (the pass index).
     pub index: usize,
