@@ -283,7 +283,7 @@ pub struct ShadowSettings {
 
 impl Default for ShadowSettings {
     fn default() -> Self {
-        Self { enabled: true, auto_refresh: false, resolution: 2048, frustum_size: 0.0, bias_constant: 1.25, bias_slope: 1.75, strength: 0.85, pcf_radius: 1, pcf_randomize: false, rebuild_quads: 16_000 }
+        Self { enabled: true, auto_refresh: false, resolution: 2048, frustum_size: 0.0, bias_constant: 1.25, bias_slope: 1.75, strength: 0.85, pcf_radius: 1, pcf_randomize: false, rebuild_quads: 10_000 }
     }
 }
 
