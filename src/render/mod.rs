@@ -22,6 +22,7 @@ pub mod volume_stream;
 pub mod volume_tf;
 pub mod shadow_setup;
 pub mod shadow_rebuild;
+pub mod shadow_draw;
 pub mod accessors;
 pub mod brdf;
 pub mod ibl;
