@@ -5,7 +5,7 @@
 //! for the meshed terrain and for the ray-marched window volume.
 //! Everything under validation + synchronization validation.
 mod common;
-use common::terrain::{terrain_scene_with, until_terrain_complete};
+use common::terrain::{terrain_scene_with, until_terrain_complete, until_terrain_complete_counting};
 use glam::DVec3;
 use voxen::render::headless::Headless;
 use voxen::scene::TerrainSource;
@@ -89,20 +89,7 @@ fn fly(gpu: &voxen::vk::Gpu, meshed: bool, s: &RenderSettings, path: &[DVec3], l
         if k == 0 {
             h.renderer.set_scene(&scene, s).expect("upload");
         }
-        // until_terrain_complete, counting the rebuild's frames
-        for n in 0.. {
-            h.render(&scene, s, 1).expect("render");
-            rebuilding += h.renderer.shadow_rebuilding() as u32;
-            let done = match (h.renderer.terrain_mesh(), h.renderer.terrain()) {
-                (Some(t), _) => t.complete(),
-                (None, Some(t)) => t.complete(),
-                _ => panic!("no terrain"),
-            };
-            if done && !h.renderer.shadow_rebuilding() {
-                break;
-            }
-            assert!(n < 2000, "the terrain did not finish streaming");
-        }
+        rebuilding += until_terrain_complete_counting(&mut h, &scene, s).1;
         shifts = h.renderer.terrain_mesh().map(|t| t.stats.shifts).or(h.renderer.terrain().map(|t| t.stats.shifts)).unwrap_or(0);
     }
     let img = h.render(&terrain_scene_with(small_with(meshed), *path.last().expect("a path"), look), s, 1).expect("render");
