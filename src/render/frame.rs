@@ -285,10 +285,9 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
             let desc = ImageDesc::new(super::passes::shadow::SHADOW_FORMAT, SizeClass::Absolute { width: map.size.0, height: map.size.1 });
             let names = super::shadow_rebuild::MAP_NAMES;
             let (mut lit, fresh) = g.persistent(names[map.lit], desc);
-            let whole = || super::shadow_rebuild::MapDraw { map: map.lit, first: true, slots: None, cells: frame.cells.clone(), origin: frame.origin };
             let mut draws: Vec<_> = map.draw.into_iter().collect();
             if fresh && !draws.iter().any(|d| d.map == map.lit && d.first) {
-                draws.insert(0, whole());
+                draws.insert(0, super::shadow_rebuild::MapDraw::whole(map.lit, &frame.cells, frame.origin));
             }
             let drawn_lit = draws.iter().any(|d| d.map == map.lit);
             let sh = super::shadow_draw::ShadowDrawCtx { p, vp, scene, frame, instances: &i.buffers.shadow_instances, march: &march, cubes: &cubes, all: &all, handles: &handles, tf: &tf, s, terrain_volume };

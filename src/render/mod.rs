@@ -477,9 +477,9 @@ impl Renderer {
     }
 
     /// This frame's shadow maps: the size, the map lighting reads and what is drawn into which
-    /// map (`shadow_rebuild`: its key changed or auto-refresh re-renders it; a meshed terrain's
-    /// changes of a static map are rebuilt over several frames). `frame`'s constants become
-    /// what lighting reads.
+    /// map (`shadow_rebuild`: its key changed or auto-refresh re-renders it; a streamed
+    /// terrain's changes of a static map are rebuilt over several frames). `frame`'s constants
+    /// become what lighting reads.
     fn shadow_map_input(&mut self, key: u64, frame: &mut shadow_setup::ShadowFrame, settings: &crate::settings::ShadowSettings, eye: glam::DVec3) -> ShadowMapInput {
         let max = self.gpu.limits().max_image_dimension2_d;
         let size = (frame.map_size.0.clamp(16, max), frame.map_size.1.clamp(16, max));
@@ -802,10 +802,11 @@ impl Renderer {
             (Some(s), true) => {
                 let size = (s.map_size.0.clamp(16, max), s.map_size.1.clamp(16, max));
                 // The key also hashes the voxel settings (see `record`): unknown here, so the map
-                // is shown re-rendered (whole, into map 0) unless auto-refresh is off and a key is held.
-                let render = settings.shadow.auto_refresh || self.shadow_key.is_none();
-                let draw = render.then(|| shadow_rebuild::MapDraw { map: 0, first: true, slots: None, cells: s.cells.clone(), origin: s.origin });
-                Some(ShadowMapInput { size, lit: 0, draw, added: None })
+                // is shown re-rendered (whole, into the lit map) unless auto-refresh is off and a
+                // key is held.
+                let (render, lit) = (settings.shadow.auto_refresh || self.shadow_key.is_none(), self.shadow_rebuild.lit());
+                let draw = render.then(|| shadow_rebuild::MapDraw::whole(lit, &s.cells, s.origin));
+                Some(ShadowMapInput { size, lit, draw, added: None })
             }
             _ => None,
         };

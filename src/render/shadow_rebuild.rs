@@ -38,11 +38,19 @@ pub struct MapDraw {
     /// The map is cleared and the meshes, volumes and point clouds are drawn (the frame's own
     /// setup); otherwise only terrain slots are added.
     pub first: bool,
-    /// The meshed terrain's chunk slots drawn (None: all of them).
+    /// The streamed terrain's slots drawn (the meshed terrain's chunk slots, or the window
+    /// volume's face-list blocks; None: all of them).
     pub slots: Option<Range<u32>>,
     /// The cells and the origin the terrain is drawn with (the rebuild's).
     pub cells: Vec<Mat4>,
     pub origin: DVec3,
+}
+
+impl MapDraw {
+    /// The whole map into `map` at once, with `cells` around `origin`.
+    pub fn whole(map: usize, cells: &[Mat4], origin: DVec3) -> Self {
+        Self { map, first: true, slots: None, cells: cells.to_vec(), origin }
+    }
 }
 
 /// One frame's plan: the map lighting reads (after this frame's drawing), what is drawn, and
@@ -84,6 +92,11 @@ impl ShadowRebuild {
         self.dirty = true;
     }
 
+    /// Which map (index into `MAP_NAMES`) lights the frames.
+    pub fn lit(&self) -> usize {
+        self.lit
+    }
+
     /// Whether a rebuild is in progress or due (the lit map is not this frame's).
     pub fn rebuilding(&self) -> bool {
         self.build.is_some() || self.dirty || self.again
@@ -91,7 +104,7 @@ impl ShadowRebuild {
 
     /// This frame's plan for `target` (this frame's setup): `render`, the map's contents
     /// changed (its key, or auto-refresh); `sliced`, this frame may continue or start a sliced
-    /// rebuild (a meshed terrain, a static map, no auto-refresh); `slices` splits the
+    /// rebuild (a streamed terrain, a static map, no auto-refresh); `slices` splits the
     /// terrain's slots for a rebuild with that setup (called when one starts).
     pub fn plan(&mut self, target: &MapSetup, render: bool, sliced: bool, eye: DVec3, slices: impl FnOnce(&MapSetup) -> Vec<Range<u32>>) -> ShadowPlan {
         let render = render || std::mem::take(&mut self.dirty);
@@ -100,7 +113,7 @@ impl ShadowRebuild {
             (self.build, self.again) = (None, false);
             let draw = (render || !valid).then(|| {
                 self.lit_map = Some(target.clone());
-                MapDraw { map: self.lit, first: true, slots: None, cells: target.cells.clone(), origin: target.origin }
+                MapDraw::whole(self.lit, &target.cells, target.origin)
             });
             return ShadowPlan { lit: self.lit, draw, constants: self.lighting_constants(target, eye) };
         }
