@@ -36,6 +36,11 @@ const FLICKER_MEAN: f32 = 0.015;
 /// error of 16x15-pixel block means over the reference's mean (measured in the eprintln).
 const EMISSION_BLOCK_ERROR_MAX: f32 = 0.9;
 const FLICKER_PIXEL: f32 = 0.04;
+/// (e) Inside the box without a roof: the second bounce's gain over the first (engine
+/// two bounces / one - 1: measured 0.657) over the reference's (second / first: 0.659); with
+/// the first-bounce volume's isotropic mips where the frame uses anisotropic ones the gain
+/// was 0.30 (ratio 0.45).
+const SECOND_BOUNCE_RATIO: (f32, f32) = (0.6, 1.6);
 
 /// Linear output, no screen-space effects that would blur what is measured.
 fn settings(gi: GiMode) -> RenderSettings {
@@ -330,6 +335,49 @@ fn emissive_surfaces_light_the_scene_through_the_cones() {
     common::assert_clean(&gpu);
 }
 
+/// The second bounce (`GiMode::VctTwoBounces`) adds what the reference's second bounce adds:
+/// inside a sunlit box without a roof, the light the engine adds over one bounce (the `gi`
+/// channel's mean), as a gain over its first bounce, is within SECOND_BOUNCE_RATIO of the
+/// reference's, and against the reference's two-bounce light the error falls.
+#[test]
+fn the_second_bounce_adds_the_references_second_bounce() {
+    let Some(gpu) = common::gpu() else { return };
+    let scene = closed_box(0.4, false);
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    h.renderer.capture_graph(true);
+    let mut indirect = |mode: GiMode| {
+        let s = gi_view(settings(mode));
+        h.renderer.set_scene(&scene, &s).expect("upload");
+        let img = lum(&h.render(&scene, &s, 1).expect("render"));
+        let passes = live_passes(&h);
+        (img, passes)
+    };
+    let ((one, passes1), (two, passes2)) = (indirect(GiMode::Vct), indirect(GiMode::VctTwoBounces));
+    h.finish().expect("finish");
+    assert!(!passes1.contains(&PassId::GiBounce) && passes2.contains(&PassId::GiBounce), "the bounce pass runs only with two bounces");
+    let base = voxen::quality::knobs::sweep_base(&settings(GiMode::VctTwoBounces));
+    let reference = voxen::reference::render_simple(&scene, &base, SIZE, 16, 0);
+    let l = |v: &[glam::Vec3]| -> Vec<f32> { v.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).min(1.0)).collect() };
+    let (ref1, ref2) = (l(&reference.indirect), l(&reference.indirect2));
+    let both = reference.indirect_bounces(2);
+    let (err1, err2) = (voxen::quality::sweep::indirect_error(&one, &both), voxen::quality::sweep::indirect_error(&two, &both));
+    let added = mean(&two) - mean(&one);
+    eprintln!(
+        "second bounce (open box): engine one bounce {:.4}, two {:.4} (+{added:.4}); reference first bounce {:.4}, second {:.4}; error against the two-bounce reference: one bounce {err1:.3}, two {err2:.3}",
+        mean(&one),
+        mean(&two),
+        mean(&ref1),
+        mean(&ref2)
+    );
+    assert!(mean(&ref2) > 0.1 * mean(&ref1), "the scene has no second bounce to measure: {} of {}", mean(&ref2), mean(&ref1));
+    // The second bounce gathers the engine's own first bounce, so it is compared as a gain
+    // over that first bounce: (engine added / engine first) over (reference second / first).
+    let ratio = (added / mean(&one)) / (mean(&ref2) / mean(&ref1));
+    assert!((SECOND_BOUNCE_RATIO.0..SECOND_BOUNCE_RATIO.1).contains(&ratio), "the second bounce adds {added} over the engine's first {} against the reference's {} over {} ({ratio}x)", mean(&one), mean(&ref2), mean(&ref1));
+    assert!(err2 < err1, "two bounces are not closer to the two-bounce reference: error {err2} against {err1} with one");
+    common::assert_clean(&gpu);
+}
+
 #[test]
 #[ignore]
 fn sponza_against_the_reference() {
@@ -345,7 +393,9 @@ fn sponza_against_the_reference() {
     scene.cameras = vec![Camera::look_at("inside", eye, at, 70f32.to_radians())];
     eprintln!("sponza bounds {lo:?} .. {hi:?}; eye {eye:?}; lights {} (shadow-casting {})", scene.lights.len(), scene.lights.iter().filter(|l| l.casts_shadow).count());
     let base = voxen::quality::knobs::sweep_base(&RenderSettings::default());
-    let reference = voxen::reference::render_simple(&scene, &base, SIZE, 64, 0);
+    // The reference traces two bounces (its `indirect` stays the first alone).
+    let two = RenderSettings { gi: voxen::settings::GiSettings { mode: GiMode::VctTwoBounces, ..base.gi }, ..base };
+    let reference = voxen::reference::render_simple(&scene, &two, SIZE, 64, 0);
     let with_bounce: Vec<glam::Vec3> = reference.final_hdr.iter().zip(&reference.indirect).map(|(a, b)| *a + *b).collect();
     let ref_gi = reference.tonemapped(&with_bounce);
     let ref_plain = reference.final_srgb8();
@@ -364,7 +414,13 @@ fn sponza_against_the_reference() {
         ("vct isotropic march", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Isotropic, shadow_map: false, ..Default::default() }),
         ("vct anisotropic half res", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Anisotropic, half_res: true, ..Default::default() }),
         ("vct anisotropic temporal", voxen::settings::GiSettings { mode: GiMode::Vct, mips: voxen::settings::GiMips::Anisotropic, temporal: true, ..Default::default() }),
+        ("vct2 anisotropic", voxen::settings::GiSettings { mode: GiMode::VctTwoBounces, mips: voxen::settings::GiMips::Anisotropic, ..Default::default() }),
+        ("vct2 isotropic", voxen::settings::GiSettings { mode: GiMode::VctTwoBounces, mips: voxen::settings::GiMips::Isotropic, ..Default::default() }),
     ];
+    let both = reference.indirect_bounces(2);
+    let l = |v: &[glam::Vec3]| mean(&v.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).min(1.0)).collect::<Vec<_>>());
+    eprintln!("sponza reference indirect: first bounce mean {:.4}, second {:.4}", l(&reference.indirect), l(&reference.indirect2));
+    let ref_gi2 = reference.tonemapped(&reference.final_hdr.iter().zip(&both).map(|(a, b)| *a + *b).collect::<Vec<_>>());
     for (name, gi) in variants {
         let s = RenderSettings { gi, ..base };
         // Eight frames: the temporal variant's history settles (the others are static).
@@ -379,10 +435,13 @@ fn sponza_against_the_reference() {
         let (f_gi, _) = voxen::quality::metrics::flip(&ref_gi, &rgb);
         let (f_plain, _) = voxen::quality::metrics::flip(&ref_plain, &rgb);
         let err = voxen::quality::sweep::indirect_error(&lum(&gi_img), &reference.indirect);
-        let ref_mean = mean(&reference.indirect.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).min(1.0)).collect::<Vec<_>>());
+        let err2 = voxen::quality::sweep::indirect_error(&lum(&gi_img), &both);
+        let (f_gi2, _) = voxen::quality::metrics::flip(&ref_gi2, &rgb);
+        let ref_mean = l(&reference.indirect);
         eprintln!(
-            "sponza gi {name}: FLIP vs reference+bounce mean {:.4} (vs reference without bounce {:.4}); indirect: engine mean {:.4}, reference mean {ref_mean:.4}, mean abs error / reference mean {err:.3}",
+            "sponza gi {name}: FLIP vs reference+bounce mean {:.4} (+2 bounces {:.4}; without bounce {:.4}); indirect: engine mean {:.4}, reference mean {ref_mean:.4}, mean abs error / reference mean {err:.3} (against two bounces {err2:.3})",
             f_gi.mean,
+            f_gi2.mean,
             f_plain.mean,
             mean(&lum(&gi_img))
         );

@@ -85,7 +85,7 @@ pub struct BenchArgs {
     /// Stream mode: also write the figures as JSON to FILE ("-": JSON on stdout instead of the table).
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
-    /// Frame mode: GI mode (off, vct); with vct the one-off voxelization / injection passes of
+    /// Frame mode: GI mode (off, vct, vct2 = two bounces); with vct the one-off voxelization / injection passes of
     /// the first frame are printed apart from the per-frame passes.
     #[arg(long, value_parser = super::post_args::parse_gi)]
     pub gi: Option<crate::settings::GiMode>,

@@ -27,7 +27,7 @@ pub struct PostArgs {
     /// Anti-aliasing: off, fxaa (the default settings' choice) or taa.
     #[arg(long, value_parser = AaMode::parse)]
     pub aa: Option<AaMode>,
-    /// Global illumination: off, vct (voxel cone tracing over the scene's static meshes).
+    /// Global illumination: off, vct (voxel cone tracing over the scene's static meshes), vct2 (with a second bounce).
     #[arg(long, value_parser = parse_gi)]
     pub gi: Option<crate::settings::GiMode>,
 }

@@ -66,6 +66,11 @@ pub enum PassId {
     /// GI: direct light injected into the radiance volume (mip 0), and its mip `n` (1..).
     GiInject,
     GiMip(u16),
+    /// GI second bounce: the first-bounce volume's mip `n` (1..; with anisotropic mips its
+    /// chains, numbered as `GiMipAniso`), then the gather into the radiance volume's mip 0
+    /// (`passes::gi_bounce`).
+    GiDirectMip(u16),
+    GiBounce,
     /// GI anisotropic mips: index (level - 1) * 6 + direction (+x, -x, +y, -y, +z, -z).
     GiMipAniso(u16),
     /// Cone tracing at the trace resolution and its temporal accumulation (`passes::gi_trace`).
@@ -130,6 +135,8 @@ impl PassId {
             Taa => "taa",
             GiInject => "gi.inject",
             GiMip(_) => "gi.mip",
+            GiDirectMip(_) => "gi.direct_mip",
+            GiBounce => "gi.bounce",
             GiMipAniso(_) => "gi.mip_aniso",
             GiTrace => "gi.trace",
             GiTemporal => "gi.temporal",
@@ -144,7 +151,7 @@ impl PassId {
     pub fn index(&self) -> u32 {
         use PassId::*;
         match *self {
-            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) | GiMip(i) | GiMipAniso(i) => i as u32,
+            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) | GiMip(i) | GiDirectMip(i) | GiMipAniso(i) => i as u32,
             BloomBlur { level, .. } => level as u32,
             IblDownsample(l) | IblSpecular(l) => l as u32,
             _ => 0,
@@ -165,6 +172,7 @@ impl PassId {
             VolumeOccupancyCoarse(_) => VolumeOccupancyCoarse(i16),
             VoxelFaces(_) => VoxelFaces(i16),
             GiMip(_) => GiMip(i16),
+            GiDirectMip(_) => GiDirectMip(i16),
             GiMipAniso(_) => GiMipAniso(i16),
             BloomBlur { vertical, .. } => BloomBlur { vertical, level: i.min(255) as u8 },
             IblDownsample(_) => IblDownsample(i.min(255) as u8),
@@ -236,6 +244,8 @@ const NAMED: &[PassId] = &[
     PassId::Taa,
     PassId::GiInject,
     PassId::GiMip(0),
+    PassId::GiDirectMip(0),
+    PassId::GiBounce,
     PassId::GiMipAniso(0),
     PassId::GiTrace,
     PassId::GiTemporal,

@@ -218,11 +218,11 @@ pub const KNOBS: &[Knob] = &[
     },
     Knob {
         name: "gi.mode",
-        values: &["off", "vct"],
-        apply: |s, i| s.gi.mode = [GiMode::Off, GiMode::Vct][i],
+        values: &["off", "vct", "vct2"],
+        apply: |s, i| s.gi.mode = [GiMode::Off, GiMode::Vct, GiMode::VctTwoBounces][i],
         passes: &GI_PASSES,
         metric: EffectMetric::IndirectError,
-        doc: "voxel cone-traced GI (64^3, 6 cones) or none (the error of 'off' is the whole one-bounce image)",
+        doc: "voxel cone-traced GI (64^3, 6 cones) with one bounce, with two (against the reference's two-bounce light), or none (the error of 'off' is the whole one-bounce image)",
     },
     Knob {
         name: "gi.cones",

@@ -137,11 +137,18 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
     let (w, h) = o.size;
     let t = Instant::now();
     let base = sweep_base(&o.base);
-    let reference = crate::reference::render_simple(scene, &base, o.size, o.spp, 0);
+    // With a GI knob the reference traces the second bounce too (for the rows with two).
+    let gi_knobs = knobs.iter().any(|k| k.metric == EffectMetric::IndirectError);
+    let ref_settings = if gi_knobs { RenderSettings { gi: crate::settings::GiSettings { mode: crate::settings::GiMode::VctTwoBounces, ..base.gi }, ..base } } else { base };
+    let reference = crate::reference::render_simple(scene, &ref_settings, o.size, o.spp, 0);
     let ref_img = reference.final_srgb8();
-    // What GI rows are compared with: the reference's final image plus its one-bounce light.
-    let with_bounce: Vec<glam::Vec3> = reference.final_hdr.iter().zip(&reference.indirect).map(|(a, b)| *a + *b).collect();
-    let ref_gi_img = reference.tonemapped(&with_bounce);
+    // What GI rows are compared with: the reference's final image plus its indirect light of
+    // as many bounces as the row's GI traces (one with GI off).
+    let with_bounces = |n: u32| {
+        let hdr: Vec<glam::Vec3> = reference.final_hdr.iter().zip(&reference.indirect_bounces(n)).map(|(a, b)| *a + *b).collect();
+        reference.tonemapped(&hdr)
+    };
+    let ref_gi_img = [with_bounces(1), if gi_knobs { with_bounces(2) } else { ref_img.clone() }];
     println!("{name}: reference {w}x{h} at {} spp in {:.1} s", reference.spp, t.elapsed().as_secs_f64());
     if let Some(dir) = &o.images {
         reference.write(&dir.join(format!("{name}.reference.png")))?;
@@ -174,7 +181,7 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
         let (img, timings) = measure(hl, scene, s, o.frames)?;
         let against = match (&ref_parallax, parallax_ref) {
             (Some(r), true) => r,
-            _ if metric == EffectMetric::IndirectError => &ref_gi_img,
+            _ if metric == EffectMetric::IndirectError => &ref_gi_img[(s.gi.mode.bounces() >= 2) as usize],
             _ => &ref_img,
         };
         let (stats, map) = flip(against, &to_rgb(&img));
@@ -197,7 +204,7 @@ pub fn sweep_scene(gpu: &Gpu, name: &str, scene: &Scene, knobs: &[&Knob], o: &Sw
                 println!("{name:<8} voxel set {}: exact {} gpu {} IoU {:.4} false positives {:.3}% false negatives {:.3}%", s.gpu_voxels.resolution, a.cpu, a.gpu, a.iou(), 100.0 * a.false_positive_rate(), 100.0 * a.false_negative_rate());
                 Some((1.0 - a.iou()) as f32)
             }
-            EffectMetric::IndirectError => Some(indirect_error(&engine_indirect(hl, scene, s)?, &reference.indirect)),
+            EffectMetric::IndirectError => Some(indirect_error(&engine_indirect(hl, scene, s)?, &reference.indirect_bounces(s.gi.mode.bounces()))),
         };
         if let Some(dir) = &o.images {
             let stem = format!("{name}.{knob}.{value}").replace(['/', ' '], "_");

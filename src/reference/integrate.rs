@@ -2,7 +2,7 @@
 //! 2018 with a per-pixel Cranley-Patterson rotation), one primary ray each against the BVH,
 //! then exact visibility rays to the shadowed lights, one cosine-weighted ambient-occlusion
 //! ray of the SSAO radius and one cosine-weighted diffuse bounce (next-event estimation at the
-//! bounce), accumulated per pixel. Progressive: each call adds one sample to every pixel (rows
+//! bounce; a second one from that hit when `Reference::bounces` is 2), accumulated per pixel. Progressive: each call adds one sample to every pixel (rows
 //! in parallel with rayon) and can stop between rows, so an interrupted render keeps what it has.
 #![deny(unsafe_code)]
 use super::geometry::{Faces, SceneGeometry};
@@ -33,6 +33,8 @@ pub struct PixelAcc {
     pub direct: Vec3,
     /// Σ one-bounce diffuse indirect light.
     pub indirect: Vec3,
+    /// Σ the second diffuse bounce's light (with `Reference::bounces` 2; zero otherwise).
+    pub indirect2: Vec3,
     /// Σ unoccluded AO rays.
     pub ao_vis: f32,
     /// Samples facing the shadow light (n.l > 0) and, of those, the lit ones.
@@ -46,6 +48,9 @@ pub struct Reference<'s> {
     pub width: u32,
     pub height: u32,
     pub seed: u64,
+    /// Diffuse bounces of the indirect light: 1, or 2 when the settings ask the engine for two
+    /// (`GiMode::VctTwoBounces`); the second costs two more rays a sample.
+    pub bounces: u32,
     pub geo: SceneGeometry,
     /// The solid voxel volumes (exact DDA first hit).
     pub volumes: RefVolumes<'s>,
@@ -119,7 +124,7 @@ impl<'s> Reference<'s> {
         let sun = if settings.sky.enabled { crate::render::passes::sky::sun(&data.lights, sun_light, &settings.sky) } else { None };
         let inv_view_proj = Mat4::from_cols_array_2d(&data.constants.inv_view_proj);
         let projections = RefProjections::new(scene, settings, cam.position, &data.lights, sun_light);
-        Self { scene, settings: *settings, width, height, seed, geo, volumes, projections, tex, frame: data.constants, lights: data.lights, sun, shadowed, sun_light, inv_view_proj }
+        Self { scene, settings: *settings, width, height, seed, bounces: settings.gi.mode.bounces().clamp(1, 2), geo, volumes, projections, tex, frame: data.constants, lights: data.lights, sun, shadowed, sun_light, inv_view_proj }
     }
 
     /// The nearest surface along `o + d t` — a triangle (BVH) or a solid voxel (DDA) — and
@@ -253,17 +258,40 @@ impl<'s> Reference<'s> {
         if bd.dot(surf.ng) > 0.0 {
             if let Some((t2, s2)) = self.trace(origin, bd, Faces::Both, &cov, false) {
                 let p2 = origin + bd * t2;
-                let e2 = self.ray_eps(p2);
-                let o2 = p2 + s2.ng * e2;
-                let sh2 = shade(&self.frame, &self.lights, &s2, p2, -bd, |i, ld, dist| {
-                    let Some(k) = self.shadowed.get(i).copied().flatten() else { return 1.0 };
-                    let visible = ld.dot(s2.ng) > 0.0 && self.unoccluded(o2, ld, 0.0, if dist.is_finite() { dist - 2.0 * e2 } else { f32::INFINITY }, &cov);
-                    1.0 - k * (1.0 - visible as u32 as f32)
-                });
-                let diffuse = if self.frame.counts[1] == 3 { surf.albedo * (1.0 - surf.metallic) } else { surf.albedo };
-                acc.indirect += finite(diffuse * (sh2.direct + s2.emissive));
+                let diffuse = self.diffuse(&surf);
+                acc.indirect += finite(diffuse * self.bounce_light(p2, -bd, &s2, &cov));
+                // The second bounce: the same again from the first bounce's hit.
+                let bd2 = cosine_dir(s2.n, Vec2::new(r(5), r(6)));
+                if self.bounces >= 2 && bd2.dot(s2.ng) > 0.0 {
+                    let o2 = p2 + s2.ng * self.ray_eps(p2);
+                    if let Some((t3, s3)) = self.trace(o2, bd2, Faces::Both, &cov, false) {
+                        acc.indirect2 += finite(diffuse * self.diffuse(&s2) * self.bounce_light(o2 + bd2 * t3, -bd2, &s3, &cov));
+                    }
+                }
             }
         }
+    }
+
+    /// The albedo that reflects diffuse light (PBR: the non-metallic part).
+    fn diffuse(&self, s: &Surface) -> Vec3 {
+        if self.frame.counts[1] == 3 {
+            s.albedo * (1.0 - s.metallic)
+        } else {
+            s.albedo
+        }
+    }
+
+    /// What a bounce hit `s` at `p` sends back along `view`: its direct light (exact visibility
+    /// to the shadowed lights) plus its emission.
+    fn bounce_light(&self, p: Vec3, view: Vec3, s: &Surface, cov: &dyn Fn(usize, Vec2) -> bool) -> Vec3 {
+        let e = self.ray_eps(p);
+        let o = p + s.ng * e;
+        let sh = shade(&self.frame, &self.lights, s, p, view, |i, ld, dist| {
+            let Some(k) = self.shadowed.get(i).copied().flatten() else { return 1.0 };
+            let visible = ld.dot(s.ng) > 0.0 && self.unoccluded(o, ld, 0.0, if dist.is_finite() { dist - 2.0 * e } else { f32::INFINITY }, cov);
+            1.0 - k * (1.0 - visible as u32 as f32)
+        });
+        sh.direct + s.emissive
     }
 }
 

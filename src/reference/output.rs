@@ -20,6 +20,8 @@ pub struct ReferenceImages {
     pub direct: Vec<Vec3>,
     /// One-bounce diffuse indirect light.
     pub indirect: Vec<Vec3>,
+    /// The second diffuse bounce's light alone (zeros unless the reference traced two).
+    pub indirect2: Vec<Vec3>,
     /// Ambient occlusion term as SSAO defines it (visibility^strength; 1 where no geometry).
     pub ao: Vec<f32>,
     /// Fraction of the pixel's shadow-light-facing samples that see the shadow light (NaN
@@ -40,6 +42,7 @@ impl ReferenceImages {
             final_hdr: Vec::with_capacity(acc.len()),
             direct: Vec::with_capacity(acc.len()),
             indirect: Vec::with_capacity(acc.len()),
+            indirect2: Vec::with_capacity(acc.len()),
             ao: Vec::with_capacity(acc.len()),
             sun_visibility: Vec::with_capacity(acc.len()),
             coverage: Vec::with_capacity(acc.len()),
@@ -51,6 +54,7 @@ impl ReferenceImages {
             out.final_hdr.push(p.amb / n * ao + p.rest / n);
             out.direct.push(p.direct / n);
             out.indirect.push(p.indirect / n);
+            out.indirect2.push(p.indirect2 / n);
             out.ao.push(ao);
             out.sun_visibility.push(if p.sun_facing > 0.0 { p.sun_lit / p.sun_facing } else { f32::NAN });
             out.coverage.push(p.geo as f32 / n);
@@ -59,6 +63,15 @@ impl ReferenceImages {
     }
 
     /// The final image through the engine's tone map, as the engine's readback would hold it.
+    /// The diffuse indirect light of `bounces` bounces (1, or 2 with `indirect2`).
+    pub fn indirect_bounces(&self, bounces: u32) -> Vec<Vec3> {
+        if bounces >= 2 {
+            self.indirect.iter().zip(&self.indirect2).map(|(a, b)| *a + *b).collect()
+        } else {
+            self.indirect.clone()
+        }
+    }
+
     pub fn final_srgb8(&self) -> RgbImage {
         self.tonemapped(&self.final_hdr)
     }

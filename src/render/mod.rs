@@ -411,6 +411,8 @@ impl Renderer {
         let sh = &settings.shadow;
         let map = s.shadow_map && sh.enabled && !settings.cascades.enabled;
         let key = key ^ ((map as u64) << 60) ^ if map { (sh.resolution as u64).rotate_left(40) ^ (sh.strength.to_bits() as u64).rotate_left(13) } else { 0 };
+        // And the second bounce on its cones.
+        let key = key ^ if s.mode.bounces() >= 2 { gi::bounce_key(s) } else { 0 };
         let inject = voxelize || v.light_key != Some(key);
         v.voxelized = true;
         v.light_key = Some(key);

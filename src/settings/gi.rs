@@ -7,23 +7,36 @@ use serde::{Deserialize, Serialize};
 pub enum GiMode {
     #[default]
     Off,
-    /// Voxel cone tracing (Crassin et al. 2011): one bounded volume, isotropic mips.
+    /// Voxel cone tracing (Crassin et al. 2011): one bounded volume; one diffuse bounce.
     Vct,
+    /// Voxel cone tracing with a second bounce: each voxel gathers the first bounce through
+    /// the same cones before the pixels trace (`passes::gi_bounce`).
+    VctTwoBounces,
 }
 
 impl GiMode {
-    pub const ALL: [GiMode; 2] = [GiMode::Off, GiMode::Vct];
+    pub const ALL: [GiMode; 3] = [GiMode::Off, GiMode::Vct, GiMode::VctTwoBounces];
 
     pub fn name(self) -> &'static str {
         match self {
             GiMode::Off => "off",
             GiMode::Vct => "vct",
+            GiMode::VctTwoBounces => "vct2",
         }
     }
 
-    /// Parses `off` / `vct` (the `--gi` flag), naming the accepted values on error.
+    /// Diffuse bounces the indirect light carries (0 with GI off).
+    pub fn bounces(self) -> u32 {
+        match self {
+            GiMode::Off => 0,
+            GiMode::Vct => 1,
+            GiMode::VctTwoBounces => 2,
+        }
+    }
+
+    /// Parses `off` / `vct` / `vct2` (the `--gi` flag), naming the accepted values on error.
     pub fn parse(s: &str) -> Result<GiMode, String> {
-        Self::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| format!("unknown GI mode '{s}'; one of: off, vct"))
+        Self::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| format!("unknown GI mode '{s}'; one of: off, vct, vct2"))
     }
 }
 
@@ -203,6 +216,8 @@ mod tests {
         let s = |cones| GiSettings { cones, ..Default::default() }.cone_count();
         assert_eq!((s(0), s(1), s(5), s(7), s(16), s(40)), (1, 1, 5, 6, 16, 16));
         assert_eq!(GiMode::parse("vct"), Ok(GiMode::Vct));
+        assert_eq!(GiMode::parse("vct2"), Ok(GiMode::VctTwoBounces));
+        assert_eq!(GiMode::ALL.map(GiMode::bounces), [0, 1, 2]);
         assert!(GiMode::parse("on").unwrap_err().contains("off, vct"));
         assert!(!GiSettings::default().enabled());
         let a = GiSettings { cones: 16, ..Default::default() }.aperture().to_degrees();

@@ -32,6 +32,10 @@ pub const GI_TRACE: VariantSpec = VariantSpec { file: "gi_trace.comp", defines: 
 /// with or without the emissive meshes' emission volume.
 pub const GI_INJECT: VariantSpec = VariantSpec { file: "gi_inject.comp", defines: &["WITH_SHADOW_MAP", "WITH_EMISSION"], requires: &[] };
 
+/// GI second bounce: the voxels gather the first bounce through its isotropic mips or the six
+/// directional chains built from it.
+pub const GI_BOUNCE: VariantSpec = VariantSpec { file: "gi_bounce.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
+
 /// The radiance volume's voxel view: the same two ways of reading the mips.
 pub const GI_VOXEL_VIEW: VariantSpec = VariantSpec { file: "gi_voxel_view.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
 
@@ -39,7 +43,7 @@ pub const GI_VOXEL_VIEW: VariantSpec = VariantSpec { file: "gi_voxel_view.comp",
 pub const VOLUME_ACCUM: VariantSpec = VariantSpec { file: "volume_accum.comp", defines: &["WITH_PREINTEGRATION"], requires: &[] };
 
 /// Every shader that is compiled in variants.
-pub const SPECS: &[VariantSpec] = &[LIGHTING, VOLUME_ACCUM, GI_TRACE, GI_VOXEL_VIEW, GI_INJECT];
+pub const SPECS: &[VariantSpec] = &[LIGHTING, VOLUME_ACCUM, GI_TRACE, GI_VOXEL_VIEW, GI_INJECT, GI_BOUNCE];
 
 impl VariantSpec {
     /// A key is valid when it names only known defines and meets every requirement.

@@ -18,15 +18,21 @@
 //! radiance, `VoxelizeContent::Emission`), which the injection adds to mip 0: they light the
 //! scene through the cones.
 //!
-//! Not here yet (issue #12): clipmaps, a second bounce, dynamic objects.
+//! With `GiMode::VctTwoBounces` the injection writes a first-bounce volume ("gi.direct",
+//! with its own mips or the directional chains) instead, and `gi.bounce` (`passes::gi_bounce`) writes each voxel's direct
+//! light plus its albedo times the cones it gathers from that volume into mip 0: the pixels'
+//! cones then carry two bounces.
+//!
+//! Not here yet (issue #12): clipmaps, dynamic objects.
 #![deny(unsafe_code)]
 use super::frame::VoxelPasses;
 use super::frame_buffers::FrameBuffers;
+use super::passes::gi_bounce::GiBounceInputs;
 use super::passes::gi_inject::{GiInjectInputs, GiInjectPush};
 use super::passes::voxelize_gpu::{VoxelizeContent, VoxelizeGpuInputs, VoxelizeGpuPass, VoxelizeGpuSettings};
 use super::voxel_volume::{VoxelVolume, VoxelizeGeometry};
 use crate::graph::resource::full_mip_count;
-use crate::graph::{Graph, Handle, Image, ImageDesc};
+use crate::graph::{Graph, Handle, Image, ImageDesc, PassId};
 use crate::scene::Scene;
 use crate::settings::{GiMips, GiSettings};
 use crate::voxel::voxelize::{GridMapping, Resolution};
@@ -102,6 +108,17 @@ pub fn light_key(scene: &Scene, eye: glam::DVec3) -> u64 {
     h.finish()
 }
 
+/// Hash of what the second bounce depends on beside the lights: the cones and the strength.
+pub fn bounce_key(s: &GiSettings) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    (s.mode.bounces(), s.cone_count()).hash(&mut h);
+    for v in [s.aperture_deg, s.step, s.max_distance, s.cone_offset, s.bias, s.strength] {
+        v.to_bits().hash(&mut h);
+    }
+    h.finish()
+}
+
 impl GiVolume {
     /// Uploads `scene`'s meshes and sizes the grid: `resolution` voxels along the longest side
     /// of their bounds padded by two voxels on every side.
@@ -141,6 +158,13 @@ impl GiVolume {
             extra: [(ao_radius / m.voxel_size[0].max(1e-9)).clamp(1.0, max_dist), 0.0, 0.0, 0.0],
             pad: [super::passes::gi_trace::trace_scale(s) as f32, s.temporal as u32 as f32, 0.0, 0.0],
         }
+    }
+
+    /// The second bounce's cones (`passes::gi_bounce`): the settings' cone set and offsets in
+    /// voxel units from the voxel centre, through the isotropic first-bounce volume, no AO.
+    fn bounce_push(&self, s: &GiSettings) -> GiTracePush {
+        let t = self.trace_push(glam::DVec3::ZERO, s, 0.0);
+        GiTracePush { origin: [0.0, 0.0, 0.0, 1.0], bias: [t.bias[0], t.bias[1], t.bias[2], 0.0], extra: [0.0; 4], pad: [1.0, 0.0, 0.0, 0.0], ..t }
     }
 
     fn inject_push(&self, eye: glam::DVec3, lights: usize) -> GiInjectPush {
@@ -211,11 +235,26 @@ pub fn add_passes<'a>(
         let (color, normal) = voxelize(&v.volume, "gi.voxels", VoxelizeContent::Albedo);
         let emission = v.emission.as_ref().map(|e| voxelize(e, "gi.emission", VoxelizeContent::Emission).0);
         let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: emission.as_ref(), shadow_map: shadow_map.filter(|_| s.shadow_map), push: v.inject_push(eye, lights) };
-        passes.add_inject(g, inputs, &mut radiance);
+        if s.mode.bounces() >= 2 {
+            // The first bounce goes to its own volume, mipped as the settings ask (the
+            // directional chains are built from it here and again from the result below);
+            // each voxel gathers it into the radiance volume's mip 0.
+            let levels = if aniso.is_some() { 1 } else { v.levels() };
+            let (mut direct, _) = g.persistent("gi.direct", ImageDesc::d3(RADIANCE_FORMAT, v.mapping.dims).mips(levels));
+            passes.add_inject(g, inputs, &mut direct);
+            match aniso.as_mut() {
+                Some(chains) => passes.add_aniso_mips(g, &direct, chains, PassId::GiDirectMip),
+                None => passes.add_mips(g, &mut direct, s.opacity_max, PassId::GiDirectMip),
+            }
+            let bounce = GiBounceInputs { color: &color, normal: &normal, direct: &direct, aniso: aniso.as_ref(), push: v.bounce_push(s) };
+            passes.bounce.add(g, bounce, &mut radiance);
+        } else {
+            passes.add_inject(g, inputs, &mut radiance);
+        }
         match aniso.as_mut() {
             // The trace samples the chains for coarse cones and mip 0 for fine ones.
-            Some(chains) => passes.add_aniso_mips(g, &radiance, chains),
-            None => passes.add_mips(g, &mut radiance, s.opacity_max),
+            Some(chains) => passes.add_aniso_mips(g, &radiance, chains, PassId::GiMipAniso),
+            None => passes.add_mips(g, &mut radiance, s.opacity_max, PassId::GiMip),
         }
     }
     Some(GiTrace { radiance, aniso, push: v.trace_push(eye, s, ao_radius) })

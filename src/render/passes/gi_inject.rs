@@ -28,6 +28,8 @@ pub struct GiInjectPush {
 }
 
 pub struct GiPasses {
+    /// The second bounce (`GiMode::VctTwoBounces`).
+    pub bounce: super::gi_bounce::GiBouncePass,
     inject: ComputeVariants,
     mip: Pipeline,
     mip_aniso: Pipeline,
@@ -53,6 +55,7 @@ pub struct GiInjectInputs<'h, 'a> {
 impl GiPasses {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
         Ok(Self {
+            bounce: super::gi_bounce::GiBouncePass::new(gpu, shaders)?,
             inject: ComputeVariants::new(gpu, shaders, &GI_INJECT, "gi_inject")?,
             mip: Pipeline::compute(gpu, "gi_mip", &shaders.get(mip::FILE)?)?,
             mip_aniso: Pipeline::compute(gpu, "gi_mip_aniso", &shaders.get(aniso::FILE)?)?,
@@ -88,15 +91,15 @@ impl GiPasses {
     }
 
     /// Mips 1..levels of `radiance` from mip 0, one pass per level (`opacity_max`: see
-    /// `GiSettings::opacity_max`).
-    pub fn add_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &mut Handle<Image>, opacity_max: f32) {
+    /// `GiSettings::opacity_max`), each named `id(level)`.
+    pub fn add_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &mut Handle<Image>, opacity_max: f32, id: fn(u16) -> PassId) {
         let push = [opacity_max, 0.0, 0.0, 0.0];
         let shape = g.shape(radiance);
         for m in 1..shape.mip_levels {
             let e = shape.mip_extent(m);
             let p = &self.mip;
             let src = radiance.clone();
-            g.pass(PassId::GiMip(m as u16), PassKind::Compute)
+            g.pass(id(m as u16), PassKind::Compute)
                 .sampled_range(mip::SRC_MIP, &src, ImageRange::mip(m - 1), SamplerInfo::NEAREST_CLAMP)
                 .storage_write_range(mip::DST_MIP, radiance, ImageRange::mip(m))
                 .record(move |ctx| {
@@ -110,8 +113,8 @@ impl GiPasses {
 
     /// The six directional chains (`ANISO_DIRECTIONS` order) from mip 0 of `radiance`: level 0
     /// of each chain (the size of the radiance volume's mip 1) from the isotropic voxels, each
-    /// further level from the one above it.
-    pub fn add_aniso_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &Handle<Image>, chains: &mut [Handle<Image>; 6]) {
+    /// further level from the one above it; the passes are named `id(level * 6 + direction)`.
+    pub fn add_aniso_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &Handle<Image>, chains: &mut [Handle<Image>; 6], id: fn(u16) -> PassId) {
         let levels = g.shape(&chains[0]).mip_levels;
         for level in 0..levels {
             for (d, chain) in chains.iter_mut().enumerate() {
@@ -119,7 +122,7 @@ impl GiPasses {
                 let push = [ANISO_DIRECTIONS[d].0, ANISO_DIRECTIONS[d].1, 0, 0];
                 let p = &self.mip_aniso;
                 let (src, src_mip) = if level == 0 { (radiance.clone(), 0) } else { (chain.clone(), level - 1) };
-                g.pass(PassId::GiMipAniso((level * 6 + d as u32) as u16), PassKind::Compute)
+                g.pass(id((level * 6 + d as u32) as u16), PassKind::Compute)
                     .sampled_range(aniso::SRC_MIP, &src, ImageRange::mip(src_mip), SamplerInfo::NEAREST_CLAMP)
                     .storage_write_range(aniso::DST_MIP, chain, ImageRange::mip(level))
                     .record(move |ctx| {

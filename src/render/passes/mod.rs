@@ -8,6 +8,7 @@ pub mod exposure;
 pub mod fxaa;
 pub mod gbuffer;
 pub mod ibl;
+pub mod gi_bounce;
 pub mod gi_inject;
 pub mod gi_trace;
 pub mod gi_voxel_view;
