@@ -21,11 +21,12 @@ const SHADOW_BRIGHTEN: f32 = 0.01;
 const GI_CHANNEL_ON: f32 = 0.01;
 const GI_CHANNEL_OFF: f32 = 1e-4;
 /// (b) Irradiance (gi channel) inside the closed box over the same box without its roof, walls
-/// 3 voxels thick. Measured 0.118 with anisotropic mips ( isotropic mips with
-/// `opacity_max` 1 gave 0.106, 0.325 with the mean opacity), the cone's texel size capped at
-/// half its height above the surface. Walls under a voxel thick (0.75) leak 0.458 with
-/// anisotropic mips and 0.63 with isotropic ones, which cannot tell a wall's lit side from
-/// its dark one: THIN_LEAK_MAX keeps that gain.
+/// 3 voxels thick. Measured 0.077 with anisotropic mips (0.118 before their first level saw a
+/// voxel only from the side it faces; isotropic mips with `opacity_max` 1 gave 0.106, 0.325
+/// with the mean opacity), the cone's texel size capped at half its height above the surface.
+/// Walls under a voxel thick (0.75) leak 0.42 with anisotropic mips (0.458 before) and 0.63
+/// with isotropic ones, which cannot tell a wall's lit side from its dark one: THIN_LEAK_MAX
+/// keeps that gain.
 const LEAK_EPS: f32 = 0.15;
 const THIN_LEAK_MAX: f32 = 0.55;
 /// (c) Consecutive frames of camera steps of 1/10 voxel: the change of the gi channel's image
@@ -37,10 +38,13 @@ const FLICKER_MEAN: f32 = 0.015;
 const EMISSION_BLOCK_ERROR_MAX: f32 = 0.9;
 const FLICKER_PIXEL: f32 = 0.04;
 /// (e) Inside the box without a roof: the second bounce's gain over the first (engine
-/// two bounces / one - 1: measured 0.657) over the reference's (second / first: 0.659); with
+/// two bounces / one - 1: measured 0.626) over the reference's (second / first: 0.659); with
 /// the first-bounce volume's isotropic mips where the frame uses anisotropic ones the gain
 /// was 0.30 (ratio 0.45).
 const SECOND_BOUNCE_RATIO: (f32, f32) = (0.6, 1.6);
+/// (f) The `gi` channel's mean of the box under a sunlit ledge: measured 0.0016 with the
+/// chains seeing a voxel only from the side it faces, 0.0046 without (the reference: 0.0000x).
+const LEDGE_GI_MAX: f32 = 0.003;
 
 /// Linear output, no screen-space effects that would blur what is measured.
 fn settings(gi: GiMode) -> RenderSettings {
@@ -447,4 +451,28 @@ fn sponza_against_the_reference() {
         );
     }
     h.finish().expect("finish");
+}
+
+/// A sunlit box with a ledge over its walls (the ledge 0.1 thick, about one voxel, its top in the
+/// sun and its underside in shadow) seen from outside: the walls see only sky and the dark
+/// underside, so the reference's indirect light is near zero. The anisotropic chains see each
+/// voxel's light only from the side its surface faces, so the walls must not gather the
+/// ledge's sunlit top: the `gi` channel's mean stays under LEDGE_GI_MAX.
+#[test]
+fn a_sunlit_ledge_does_not_light_the_wall_under_it() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    let parts = [(DVec3::new(0.0, 1.5, 0.0), DVec3::new(6.0, 3.0, 4.0), [0.8, 0.8, 0.8]), (DVec3::new(0.0, 3.05, 0.0), DVec3::new(7.0, 0.1, 5.0), [0.8, 0.8, 0.8])];
+    let scene = boxes("ledge", &parts, Vec3::new(0.3, -1.0, -0.4), 0.0, Camera::look_at("main", DVec3::new(4.0, 4.5, 9.0), DVec3::new(0.0, 1.5, 0.0), 60f32.to_radians()));
+    let s = settings(GiMode::Vct);
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    let fin = lum(&h.render(&scene, &s, 1).expect("render"));
+    let g = lum(&h.render(&scene, &gi_view(s), 1).expect("render"));
+    h.finish().expect("finish");
+    let reference = voxen::reference::render_simple(&scene, &voxen::quality::knobs::sweep_base(&s), SIZE, 16, 0);
+    let ref_mean = mean(&reference.indirect.iter().map(|c| 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).collect::<Vec<_>>());
+    eprintln!("ledge: final mean {:.4}, gi mean {:.5}, reference indirect mean {ref_mean:.5}", mean(&fin), mean(&g));
+    assert!(mean(&fin) > 0.3, "the box is not in view or not lit: {}", mean(&fin));
+    assert!(mean(&g) < LEDGE_GI_MAX, "the walls gather {} of indirect light from under the ledge (reference {ref_mean})", mean(&g));
+    common::assert_clean(&gpu);
 }

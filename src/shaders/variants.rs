@@ -36,6 +36,10 @@ pub const GI_INJECT: VariantSpec = VariantSpec { file: "gi_inject.comp", defines
 /// directional chains built from it.
 pub const GI_BOUNCE: VariantSpec = VariantSpec { file: "gi_bounce.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
 
+/// A level of the GI directional chains: plain, or the first level from mip 0 with each
+/// voxel's light seen only from the side its surface faces (its normal volume).
+pub const GI_MIP_ANISO: VariantSpec = VariantSpec { file: "gi_mip_aniso.comp", defines: &["WITH_FACING"], requires: &[] };
+
 /// The radiance volume's voxel view: the same two ways of reading the mips.
 pub const GI_VOXEL_VIEW: VariantSpec = VariantSpec { file: "gi_voxel_view.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
 
@@ -43,7 +47,7 @@ pub const GI_VOXEL_VIEW: VariantSpec = VariantSpec { file: "gi_voxel_view.comp",
 pub const VOLUME_ACCUM: VariantSpec = VariantSpec { file: "volume_accum.comp", defines: &["WITH_PREINTEGRATION"], requires: &[] };
 
 /// Every shader that is compiled in variants.
-pub const SPECS: &[VariantSpec] = &[LIGHTING, VOLUME_ACCUM, GI_TRACE, GI_VOXEL_VIEW, GI_INJECT, GI_BOUNCE];
+pub const SPECS: &[VariantSpec] = &[LIGHTING, VOLUME_ACCUM, GI_TRACE, GI_VOXEL_VIEW, GI_INJECT, GI_BOUNCE, GI_MIP_ANISO];
 
 impl VariantSpec {
     /// A key is valid when it names only known defines and meets every requirement.

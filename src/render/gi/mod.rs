@@ -243,7 +243,7 @@ pub fn add_passes<'a>(
             let (mut direct, _) = g.persistent("gi.direct", ImageDesc::d3(RADIANCE_FORMAT, v.mapping.dims).mips(levels));
             passes.add_inject(g, inputs, &mut direct);
             match aniso.as_mut() {
-                Some(chains) => passes.add_aniso_mips(g, &direct, chains, PassId::GiDirectMip),
+                Some(chains) => passes.add_aniso_mips(g, &direct, chains, Some(&normal), PassId::GiDirectMip),
                 None => passes.add_mips(g, &mut direct, s.opacity_max, PassId::GiDirectMip),
             }
             let bounce = GiBounceInputs { color: &color, normal: &normal, direct: &direct, aniso: aniso.as_ref(), push: v.bounce_push(s) };
@@ -253,7 +253,7 @@ pub fn add_passes<'a>(
         }
         match aniso.as_mut() {
             // The trace samples the chains for coarse cones and mip 0 for fine ones.
-            Some(chains) => passes.add_aniso_mips(g, &radiance, chains, PassId::GiMipAniso),
+            Some(chains) => passes.add_aniso_mips(g, &radiance, chains, Some(&normal), PassId::GiMipAniso),
             None => passes.add_mips(g, &mut radiance, s.opacity_max, PassId::GiMip),
         }
     }

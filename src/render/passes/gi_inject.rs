@@ -10,7 +10,7 @@ use crate::render::frame_buffers::FrameBuffers;
 use crate::shaders::gen::{gi_inject_comp as inj, gi_mip_aniso_comp as aniso, gi_mip_comp as mip};
 use crate::shaders::ShaderLibrary;
 use crate::render::pipeline_cache::ComputeVariants;
-use crate::shaders::variants::GI_INJECT;
+use crate::shaders::variants::{GI_INJECT, GI_MIP_ANISO};
 use crate::vk::{GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
 
 /// Push constants of `gi_inject.comp` (64 bytes).
@@ -32,7 +32,7 @@ pub struct GiPasses {
     pub bounce: super::gi_bounce::GiBouncePass,
     inject: ComputeVariants,
     mip: Pipeline,
-    mip_aniso: Pipeline,
+    mip_aniso: ComputeVariants,
 }
 
 /// The six directions of travel of the anisotropic chains, in their order: (axis, sign, name).
@@ -58,7 +58,7 @@ impl GiPasses {
             bounce: super::gi_bounce::GiBouncePass::new(gpu, shaders)?,
             inject: ComputeVariants::new(gpu, shaders, &GI_INJECT, "gi_inject")?,
             mip: Pipeline::compute(gpu, "gi_mip", &shaders.get(mip::FILE)?)?,
-            mip_aniso: Pipeline::compute(gpu, "gi_mip_aniso", &shaders.get(aniso::FILE)?)?,
+            mip_aniso: ComputeVariants::new(gpu, shaders, &GI_MIP_ANISO, "gi_mip_aniso")?,
         })
     }
 
@@ -114,7 +114,9 @@ impl GiPasses {
     /// The six directional chains (`ANISO_DIRECTIONS` order) from mip 0 of `radiance`: level 0
     /// of each chain (the size of the radiance volume's mip 1) from the isotropic voxels, each
     /// further level from the one above it; the passes are named `id(level * 6 + direction)`.
-    pub fn add_aniso_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &Handle<Image>, chains: &mut [Handle<Image>; 6], id: fn(u16) -> PassId) {
+    /// `normal`: the voxelizer's packed normal volume, so level 0 sees each voxel's light only
+    /// from the side its surface faces (variant `WITH_FACING`); None: from every side.
+    pub fn add_aniso_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &Handle<Image>, chains: &mut [Handle<Image>; 6], normal: Option<&Handle<Image>>, id: fn(u16) -> PassId) {
         let levels = g.shape(&chains[0]).mip_levels;
         for level in 0..levels {
             for (d, chain) in chains.iter_mut().enumerate() {
@@ -122,10 +124,17 @@ impl GiPasses {
                 let push = [ANISO_DIRECTIONS[d].0, ANISO_DIRECTIONS[d].1, 0, 0];
                 let p = &self.mip_aniso;
                 let (src, src_mip) = if level == 0 { (radiance.clone(), 0) } else { (chain.clone(), level - 1) };
-                g.pass(id((level * 6 + d as u32) as u16), PassKind::Compute)
+                let facing = normal.filter(|_| level == 0);
+                let mut pass = g
+                    .pass(id((level * 6 + d as u32) as u16), PassKind::Compute)
                     .sampled_range(aniso::SRC_MIP, &src, ImageRange::mip(src_mip), SamplerInfo::NEAREST_CLAMP)
-                    .storage_write_range(aniso::DST_MIP, chain, ImageRange::mip(level))
-                    .record(move |ctx| {
+                    .storage_write_range(aniso::DST_MIP, chain, ImageRange::mip(level));
+                if let Some(n) = facing {
+                    pass = pass.storage_read(aniso::NORMAL_VOLUME, n);
+                }
+                let key = facing.is_some() as u32;
+                pass.record(move |ctx| {
+                        let p = p.get(key)?;
                         ctx.bind(p)?;
                         ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
                         ctx.rec.dispatch(e.width.div_ceil(4), e.height.div_ceil(4), e.depth.div_ceil(4));
