@@ -453,6 +453,37 @@ fn sponza_against_the_reference() {
     h.finish().expect("finish");
 }
 
+/// A material edit re-voxelizes: after the sunlit floor turns blue (the Materials tool's
+/// `update_materials`), the `gi` channel equals a fresh renderer's of the edited scene, and
+/// differs from the image before the edit.
+#[test]
+fn a_material_edit_changes_the_bounced_light() {
+    let Some(gpu) = common::gpu() else { return };
+    let s = gi_view(settings(GiMode::Vct));
+    let mut scene = overhang(OVERHANG_EYE);
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    let before = h.render(&scene, &s, 1).expect("render");
+    scene.materials[0].base_color = [0.1, 0.2, 0.9, 1.0];
+    // What the Materials tool calls (the G-buffer's colours).
+    assert!(h.renderer.update_materials(&scene, &s).expect("update"));
+    let counts = h.renderer.gi_counts();
+    let edited = h.render(&scene, &s, 2).expect("render");
+    assert_eq!(h.renderer.gi_counts(), (counts.0 + 1, counts.1 + 1), "the edit re-voxelizes and re-injects once");
+    h.finish().expect("finish");
+    let mut fresh = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    fresh.renderer.set_scene(&scene, &s).expect("upload");
+    let want = fresh.render(&scene, &s, 2).expect("render");
+    fresh.finish().expect("finish");
+    let differ = |a: &image::RgbaImage, b: &image::RgbaImage| a.pixels().zip(b.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2)).count();
+    let blue = |img: &image::RgbaImage| img.pixels().map(|p| p[2] as f64 - p[0] as f64).sum::<f64>() / img.len() as f64;
+    eprintln!("material edit: {} pixels differ from before, {} from a fresh render; mean blue - red {:.2} before, {:.2} after, {:.2} fresh", differ(&before, &edited), differ(&edited, &want), blue(&before), blue(&edited), blue(&want));
+    assert!(differ(&before, &edited) > 500, "the edit did not change the bounced light");
+    assert_eq!(differ(&edited, &want), 0, "the edited scene's GI differs from a fresh render of it");
+    assert!(blue(&edited) > blue(&before) + 1.0, "the bounced light did not turn blue");
+    common::assert_clean(&gpu);
+}
+
 /// A sunlit box with a ledge over its walls (the ledge 0.1 thick, about one voxel, its top in the
 /// sun and its underside in shadow) seen from outside: the walls see only sky and the dark
 /// underside, so the reference's indirect light is near zero. The anisotropic chains see each

@@ -382,7 +382,10 @@ impl Renderer {
         let vp = self.passes.voxel.as_ref()?;
         let voxelizer = vp.voxelize_gpu.as_ref().filter(|_| vp.gi.is_some())?;
         let failed = self.gi_error.as_ref().is_some_and(|(r, _)| *r == s.resolution);
-        if !failed && self.gi.as_ref().is_none_or(|v| v.resolution != s.resolution) {
+        // A material edit (colour, texture, emission) changes what is voxelized, and whether
+        // an emission volume is needed: the volume is made again from the scene.
+        let stale = |v: &gi::GiVolume| v.resolution != s.resolution || v.material_key != gi::material_key(scene);
+        if !failed && self.gi.as_ref().is_none_or(stale) {
             match gi::GiVolume::new(&self.gpu, voxelizer, scene, s.resolution) {
                 Ok(v) => {
                     self.gi = Some(v);

@@ -72,6 +72,8 @@ pub struct GiVolume {
     pub voxelized: bool,
     /// `gpu_voxels::scene_key` of the geometry.
     pub scene_key: u64,
+    /// `material_key` of the materials it was uploaded with.
+    pub material_key: u64,
     /// Key of the lights last injected (None: inject next frame).
     pub light_key: Option<u64>,
 }
@@ -108,6 +110,19 @@ pub fn light_key(scene: &Scene, eye: glam::DVec3) -> u64 {
     h.finish()
 }
 
+/// Hash of what the voxelization takes from the materials: base colour, its texture, emission.
+pub fn material_key(scene: &Scene) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for m in &scene.materials {
+        for v in m.base_color.iter().chain(&m.emissive).chain([&m.emissive_strength]) {
+            v.to_bits().hash(&mut h);
+        }
+        m.maps.base_color.as_ref().map(|r| r.texture).hash(&mut h);
+    }
+    h.finish()
+}
+
 /// Hash of what the second bounce depends on beside the lights: the cones and the strength.
 pub fn bounce_key(s: &GiSettings) -> u64 {
     use std::hash::{Hash, Hasher};
@@ -133,7 +148,7 @@ impl GiVolume {
         let mapping = GridMapping::fit(bounds, Resolution::Cube(res)).map_err(|e| GfxError::Invalid(format!("gi grid: {e}")))?;
         let volume = VoxelVolume::new(gpu, "gi.voxels", mapping.dims)?;
         let emission = if geometry.emissive_max > 0.0 { Some(VoxelVolume::new(gpu, "gi.emission", mapping.dims)?) } else { None };
-        Ok(Self { geometry, mapping, resolution, volume, emission, voxelized: false, scene_key: super::gpu_voxels::scene_key(scene), light_key: None })
+        Ok(Self { geometry, mapping, resolution, volume, emission, voxelized: false, scene_key: super::gpu_voxels::scene_key(scene), material_key: material_key(scene), light_key: None })
     }
 
     pub fn levels(&self) -> u32 {
