@@ -18,11 +18,15 @@ layout(location = 0) in vec3 v_position;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec4 v_tangent;
 layout(location = 3) in vec2 v_uv;
+layout(location = 4) in vec3 v_prev_position;
 
 layout(location = 0) out vec2 o_normal;
 layout(location = 1) out vec4 o_albedo;
 layout(location = 2) out vec4 o_material;
 layout(location = 3) out vec4 o_emissive;
+// xyz: the surface's own motion since the previous frame (previous minus current position,
+// camera-relative; zero for a still object), which TAA adds before reprojecting.
+layout(location = 4) out vec4 o_motion;
 
 // 4x4 ordered dither threshold (Bayer), for alpha BLEND drawn as screen-door transparency.
 float bayer4(ivec2 p) {
@@ -175,4 +179,5 @@ void main() {
     o_albedo = vec4(base.rgb, clamp(spec, 0.0, 1.0));
     o_material = vec4(encode_shininess(shininess), metallic, roughness, ao);
     o_emissive = vec4(finite_or_zero(emissive), 1.0);
+    o_motion = vec4(finite_or_zero(v_prev_position - v_position), 0.0);
 }

@@ -3,7 +3,8 @@
 #include "common.glsl"
 #include "gbuffer.glsl"
 // TAA resolve (Karis 2014, "High-Quality Temporal Supersampling"): the jittered current HDR
-// frame blended into a history reprojected through the depth buffer and the camera motion,
+// frame blended into a history reprojected through the depth buffer, the surface's own motion
+// (the G-buffer's motion target: moving instances) and the camera motion,
 // the history clamped to the current 3x3 neighbourhood's variance box in YCoCg (Salvi 2016,
 // "An Excursion in Temporal Supersampling") and rejected where the surface it holds is not the
 // one seen now (disocclusion: its stored camera distance differs). History alpha = camera
@@ -18,6 +19,8 @@ layout(set = 0, binding = 2) uniform sampler2D hdr_tex;
 layout(set = 0, binding = 3) uniform sampler2D history_tex;
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D history_out;
 layout(set = 0, binding = 5, rgba16f) uniform writeonly image2D taa_out;
+// The G-buffer's per-object motion: xyz = where the surface was last frame minus where it is.
+layout(set = 0, binding = 6) uniform sampler2D motion_tex;
 layout(push_constant) uniform PushBlock { TaaPush p; } push;
 
 const float SKY_DISTANCE = 65000.0;
@@ -67,10 +70,24 @@ void main() {
         expected = SKY_DISTANCE;
     } else {
         vec3 pos = reconstruct_position(frame.f.inv_view_proj, uv, depth);
-        prev_clip = push.p.reproject * vec4(pos, 1.0);
         dist = length(pos);
-        // The same point relative to the previous eye (reproject's translation column).
-        expected = length(pos + push.p.reproject_eye.xyz);
+        // Where the surface was (a moving object's own motion added), then through the
+        // previous camera; its distance relative to the previous eye (reproject's translation).
+        // The motion of the nearest surface in the 3x3 neighbourhood (Karis 2014): an edge
+        // pixel moves with the object in front, so a moving object's anti-aliased edge
+        // follows it instead of trailing behind.
+        ivec2 mp = p;
+        float nearest = depth;
+        for (int y = -1; y <= 1; ++y) {
+            for (int x = -1; x <= 1; ++x) {
+                ivec2 q = clamp(p + ivec2(x, y), ivec2(0), size - 1);
+                float d = texelFetch(depth_tex, q, 0).r;
+                if (d > nearest) { nearest = d; mp = q; }
+            }
+        }
+        vec3 was = pos + finite_or_zero(texelFetch(motion_tex, mp, 0).xyz);
+        prev_clip = push.p.reproject * vec4(was, 1.0);
+        expected = length(was + push.p.reproject_eye.xyz);
     }
     vec2 prev_uv = prev_clip.xy / max(prev_clip.w, 1e-6) * 0.5 + 0.5 + push.p.jitter.xy;
     float alpha = clamp(push.p.params.x, 0.0, 1.0);

@@ -13,10 +13,13 @@ layout(location = 0) out vec2 o_normal;
 layout(location = 1) out vec4 o_albedo;
 layout(location = 2) out vec4 o_material;
 layout(location = 3) out vec4 o_emissive;
+// Still in the world: no motion of their own (TAA reprojects them with the camera).
+layout(location = 4) out vec4 o_motion;
 
 void main() {
     o_normal = encode_normal(v_normal);
     o_albedo = vec4(clamp(v_albedo, 0.0, 1.0), 0.1);
     o_material = vec4(encode_shininess(16.0), 0.0, 0.8, v_ao);
     o_emissive = vec4(0.0, 0.0, 0.0, 1.0);
+    o_motion = vec4(0.0);
 }

@@ -51,14 +51,17 @@ pub struct GpuLight {
 }
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);
 
-/// One drawn instance (storage buffer array): camera-relative model and normal matrices.
+/// One drawn instance (storage buffer array): camera-relative model and normal matrices, and
+/// the model matrix of the previous frame relative to this frame's eye (TAA's per-object
+/// motion; equal to `model` for an instance that did not move or has no previous frame).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct GpuInstance {
     pub model: [[f32; 4]; 4],
     pub normal: [[f32; 4]; 4],
+    pub prev_model: [[f32; 4]; 4],
 }
-const _: () = assert!(std::mem::size_of::<GpuInstance>() == 128);
+const _: () = assert!(std::mem::size_of::<GpuInstance>() == 192);
 
 pub const MAP_BASE_COLOR: u32 = 1;
 pub const MAP_NORMAL: u32 = 2;

@@ -82,6 +82,7 @@ fn light_instance_material_match() {
     check(gen::gbuffer_vert::SPIRV, "gbuffer.vert", "GpuInstance", &[
         ("model", offset_of!(GpuInstance, model)),
         ("normal", offset_of!(GpuInstance, normal)),
+        ("prev_model", offset_of!(GpuInstance, prev_model)),
     ]);
     check(gen::gbuffer_frag::SPIRV, "gbuffer.frag", "GpuMaterial", &[
         ("base_color", offset_of!(GpuMaterial, base_color)),
@@ -269,7 +270,7 @@ fn every_shared_struct_matches_every_shader_that_uses_it() {
     let table = vec![
         layout!(FrameConstants { view_proj, inv_view_proj, view, viewport, ambient, background, camera, counts, fog, fog_rim }),
         layout!(GpuLight { position, direction, ambient, diffuse, specular, attenuation }),
-        layout!(GpuInstance { model, normal }),
+        layout!(GpuInstance { model, normal, prev_model }),
         layout!(GpuMaterial { base_color, emissive, ambient, diffuse, specular, pbr, extra, flags }),
         layout!(ShadowConstants { light_view_proj, camera_offset, params, texel, cascade_view_proj, splits, cascade_texel, cascade, spot_view_proj, spot_lights, spot_texel, spot }),
         layout!(ShadowPush { light_view_proj, instance }),

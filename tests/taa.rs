@@ -27,6 +27,10 @@ const STATIC_FACTOR: f32 = 4.0;
 /// ghost must show when rejection and clamping are both off (measured 40.8).
 const GHOST_MAX: f32 = 2.0;
 const GHOST_SEEN: f32 = 20.0;
+/// A cube sliding 0.7 pixel a frame: TAA's edge FLIP mean against the supersampled final
+/// position with per-object motion vectors over the camera's reprojection alone (measured
+/// 0.113 vs 0.191: 0.59, each run from a fresh renderer).
+const MOVING_VS_CAMERA_ONLY: f32 = 0.8;
 
 fn material(name: &str, c: f32) -> Material {
     let mut m = Material { name: name.into(), base_color: [c, c, c, 1.0], ..Default::default() };
@@ -233,5 +237,55 @@ fn a_moved_object_leaves_no_ghost() {
     assert!(results[2] >= GHOST_SEEN, "without rejection or clamping the test must see the ghost: {:.2} levels", results[2]);
     h.finish().expect("finish");
     drop(h);
+    common::assert_clean(&gpu);
+}
+
+/// The 4x4 supersampled render of `sc` (box-filtered to W x H).
+fn supersampled(gpu: &voxen::vk::Gpu, sc: &Scene) -> RgbaImage {
+    let mut h = Headless::new(gpu, W * 4, H * 4).expect("headless 4x");
+    h.renderer.set_scene(sc, &settings(AaMode::Off)).expect("upload");
+    let big = h.render(sc, &settings(AaMode::Off), 1).expect("4x");
+    h.finish().expect("finish");
+    downsample(&big, 4)
+}
+
+/// Per-object motion vectors: cube 0 slides 0.7 pixel a frame for 32 TAA frames. Its
+/// history follows it (the G-buffer's motion target), so over the moving cube's edge pixels
+/// TAA is closer to the supersampled image at the final position than with the camera's
+/// reprojection alone, where the edges trail behind the cube (FLIP mean at most
+/// MOVING_VS_CAMERA_ONLY of it; no AA is printed beside: a moving edge under TAA is still
+/// softer than the aliased one at this size).
+#[test]
+fn a_moving_object_keeps_anti_aliased_edges_through_its_motion_vectors() {
+    let Some(gpu) = common::gpu() else { return };
+    let x = |k: u32| -0.6 + 0.02 * k as f64;
+    let last = scene(x(32));
+    let reference = supersampled(&gpu, &last);
+    let without = supersampled(&gpu, &scene(100.0));
+    let (edge, static_edge) = (edge_mask(&reference), edge_mask(&without));
+    let mask: Vec<bool> = edge.iter().zip(&static_edge).map(|(&e, &s)| e && !s).collect();
+    let n = mask.iter().filter(|&&m| m).count();
+    assert!(n > 100, "the moving cube has only {n} edge pixels");
+    // Each run from a fresh renderer (no history).
+    let slide = |aa: AaMode, motion_vectors: bool| {
+        let s = settings(aa);
+        let s = RenderSettings { taa: voxen::settings::TaaSettings { motion_vectors, ..s.taa }, ..s };
+        let mut h = Headless::new(&gpu, W, H).expect("headless");
+        h.renderer.set_scene(&last, &s).expect("upload");
+        let mut img = None;
+        for k in 0..=32 {
+            img = Some(h.render(&scene(x(k)), &s, 1).expect("frame"));
+        }
+        h.finish().expect("finish");
+        img.expect("frames")
+    };
+    let (off, taa, camera_only) = (slide(AaMode::Off, true), slide(AaMode::Taa, true), slide(AaMode::Taa, false));
+    for (name, img) in [("taa_moving", &taa), ("taa_moving_camera_only", &camera_only), ("taa_moving_reference", &reference)] {
+        img.save(common::out_dir().join(format!("{name}.png"))).ok();
+    }
+    let flip = |img: &RgbaImage| masked_flip(&reference, img, &mask);
+    let ((off_mean, off_p99), (taa_mean, taa_p99), (cam_mean, cam_p99)) = (flip(&off), flip(&taa), flip(&camera_only));
+    eprintln!("moving cube ({n} edge px): FLIP mean / p99 against the supersampled final position: no AA {off_mean:.4} / {off_p99:.4}, TAA {taa_mean:.4} / {taa_p99:.4}, TAA with the camera's motion only {cam_mean:.4} / {cam_p99:.4}");
+    assert!(taa_mean <= MOVING_VS_CAMERA_ONLY * cam_mean, "motion vectors do not help the moving cube's edges: FLIP mean {taa_mean:.4} against {cam_mean:.4} with the camera's motion only");
     common::assert_clean(&gpu);
 }

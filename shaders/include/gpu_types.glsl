@@ -31,6 +31,7 @@ struct GpuLight {
 struct GpuInstance {
     mat4 model;
     mat4 normal;
+    mat4 prev_model;  // the previous frame's model matrix relative to this frame's eye
 };
 
 #define MAP_BASE_COLOR 1u

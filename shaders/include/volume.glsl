@@ -229,6 +229,8 @@ layout(location = 0) out vec2 o_normal;
 layout(location = 1) out vec4 o_albedo;
 layout(location = 2) out vec4 o_material;
 layout(location = 3) out vec4 o_emissive;
+// Still in the world: no motion of their own (TAA reprojects them with the camera).
+layout(location = 4) out vec4 o_motion;
 
 // Voxels are diffuse with a little specular (shininess 16, roughness 0.8, no metal, no AO map).
 void write_voxel_gbuffer(vec3 n, vec3 albedo) {
@@ -237,6 +239,7 @@ void write_voxel_gbuffer(vec3 n, vec3 albedo) {
     o_albedo = vec4(clamp(albedo, 0.0, 1.0), 0.1);
     o_material = vec4(encode_shininess(16.0), 0.0, 0.8, 1.0);
     o_emissive = vec4(0.0, 0.0, 0.0, 1.0);
+    o_motion = vec4(0.0);
 }
 #endif
 #endif

@@ -21,6 +21,9 @@ pub struct FrameData {
     pub constants: FrameConstants,
     pub lights: Vec<GpuLight>,
     pub instances: Vec<GpuInstance>,
+    /// Per entry of `instances`: its (node, mesh) and world matrix (`render::motion` keeps
+    /// them for the next frame's `prev_model`).
+    pub instance_worlds: Vec<((usize, usize), DMat4)>,
     pub draws: Vec<Draw>,
     /// Instances before culling.
     pub total_instances: usize,
@@ -55,12 +58,14 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
     let visible = scene.visible_instances(aspect);
     let mut instances = Vec::with_capacity(visible.len());
     let mut draws = Vec::with_capacity(visible.len());
+    let mut instance_worlds = Vec::with_capacity(visible.len());
     for inst in &visible {
         let Some(mesh) = scene.meshes.get(inst.mesh) else { continue };
         let rel = DMat4::from_translation(-eye) * inst.world;
         let n3 = DMat3::from_mat4(inst.world).inverse().transpose();
         let normal = if n3.is_finite() { DMat4::from_mat3(n3) } else { DMat4::IDENTITY };
-        instances.push(GpuInstance { model: cols(rel.as_mat4()), normal: cols(normal.as_mat4()) });
+        instances.push(GpuInstance { model: cols(rel.as_mat4()), normal: cols(normal.as_mat4()), prev_model: cols(rel.as_mat4()) });
+        instance_worlds.push(((inst.node, inst.mesh), inst.world));
         let material = mesh.material.min(scene.materials.len().saturating_sub(1));
         let m = scene.materials.get(material);
         draws.push(Draw {
@@ -128,7 +133,7 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
     let cascades = Some((&main, aspect, &settings.cascades));
     let shadow = if settings.shadow.enabled { shadow_frame_with(scene, &settings.shadow, cascades, eye) } else { None };
     let ssao = super::passes::ssao::constants(&settings.ssao);
-    FrameData { constants, lights, instances, draws, total_instances, shadow, ssao, unjittered_view_proj, jitter_uv: j_ndc * 0.5 }
+    FrameData { constants, lights, instances, instance_worlds, draws, total_instances, shadow, ssao, unjittered_view_proj, jitter_uv: j_ndc * 0.5 }
 }
 
 #[cfg(test)]

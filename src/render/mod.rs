@@ -7,6 +7,7 @@ pub mod frame_buffers;
 pub mod frame_driver;
 pub mod gbuffer_layout;
 pub mod headless;
+pub mod motion;
 pub mod passes;
 pub mod pipeline_cache;
 pub mod post_assets;
@@ -83,6 +84,8 @@ pub struct Renderer {
     ibl_key: Option<u64>,
     /// TAA: the last frame's camera (None: TAA was off or the history is unusable).
     taa_previous: Option<passes::taa::TaaFrame>,
+    /// The instances' world matrices of the previous frame (TAA's per-object motion).
+    motion: motion::MotionHistory,
     /// The previous frame's camera for GI's temporal accumulation (while it is on).
     gi_previous: Option<passes::taa::TaaFrame>,
     /// LUT and sky images (identity LUT, procedural sky until `set_post_assets`).
@@ -215,6 +218,7 @@ impl Renderer {
             shadow_rebuild: Default::default(),
             ibl_key: None,
             taa_previous: None,
+            motion: motion::MotionHistory::default(),
             gi_previous: None,
             post: post_assets::PostImages::new(gpu)?,
             exposure_time: None,
@@ -264,6 +268,7 @@ impl Renderer {
         let gpu_scene = SceneGpu::new(&self.gpu, scene, settings.gbuffer.use_materials, self.passes.gbuffer.material_layout())?;
         self.terrain = None;
         self.terrain_mesh = None;
+        self.motion.clear();
         match self.passes.voxel.as_ref().filter(|_| needs.voxel) {
             Some(vp) => {
                 let layouts = volume_layouts(vp);
@@ -682,6 +687,7 @@ impl Renderer {
             self.invalidate_shadow_map();
         }
         let mut data = extract(scene, extent.width, extent.height, settings, frame_index, time);
+        self.motion.apply(&mut data, extract::camera_of(scene).position, settings.taa.enabled && settings.taa.motion_vectors);
         if settings.gpu_voxels.enabled && settings.gpu_voxels.hide_meshes && self.gpu_voxels.is_some() {
             data.draws.clear();
             if let Some(sh) = data.shadow.as_mut() {

@@ -95,7 +95,7 @@ pub fn shadow_frame_with(scene: &Scene, s: &ShadowSettings, cascades: Option<(&C
             c.to_bits().hash(&mut h);
         }
         inst.mesh.hash(&mut h);
-        instances.push(GpuInstance { model: rel.as_mat4().to_cols_array_2d(), normal: Mat4::IDENTITY.to_cols_array_2d() });
+        instances.push(GpuInstance { model: rel.as_mat4().to_cols_array_2d(), normal: Mat4::IDENTITY.to_cols_array_2d(), prev_model: rel.as_mat4().to_cols_array_2d() });
         draws.push((inst.mesh, instances.len() as u32 - 1));
     }
     let offset = (camera - origin).as_vec3();

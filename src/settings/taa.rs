@@ -20,11 +20,15 @@ pub struct TaaSettings {
     /// Clamp the history to the current neighbourhood (YCoCg variance box). Off only to
     /// measure what the disocclusion test alone does.
     pub clamp: bool,
+    /// Per-object motion vectors: moving instances reproject their history with their own
+    /// motion (the G-buffer's motion target, `render::motion`). Off: the camera's motion only
+    /// (to compare; a moving object's edges then trail behind it).
+    pub motion_vectors: bool,
 }
 
 impl Default for TaaSettings {
     fn default() -> Self {
-        Self { enabled: false, blend: 0.1, sharpen: 0.0, depth_tolerance: 0.05, jitter_samples: 16, clamp: true }
+        Self { enabled: false, blend: 0.1, sharpen: 0.0, depth_tolerance: 0.05, jitter_samples: 16, clamp: true, motion_vectors: true }
     }
 }
 

@@ -17,6 +17,11 @@ pub const NORMAL_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
 pub const ALBEDO_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 pub const MATERIAL_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 pub const EMISSIVE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// xyz: the surface's own motion since the previous frame (camera-relative world units;
+/// TAA's per-object motion vectors).
+pub const MOTION_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// The G-buffer's colour targets in attachment order, for every pass that draws into it.
+pub const COLOR_FORMATS: [vk::Format; 5] = [NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT, MOTION_FORMAT];
 
 pub struct GbufferPass {
     /// Indexed by `variant(double_sided, wireframe)`.
@@ -37,6 +42,8 @@ pub struct GbufferOutputs {
     pub albedo: Handle<Image>,
     pub material: Handle<Image>,
     pub emissive: Handle<Image>,
+    /// Per-object motion (`MOTION_FORMAT`), read by TAA.
+    pub motion: Handle<Image>,
 }
 
 fn variant(double_sided: bool, wireframe: bool) -> usize {
@@ -58,7 +65,7 @@ impl GbufferPass {
                     vertex_attributes: vertex_attributes.clone(),
                     polygon_mode: if wire { vk::PolygonMode::LINE } else { vk::PolygonMode::FILL },
                     cull_mode: if double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK },
-                    color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
+                    color_formats: COLOR_FORMATS.to_vec(),
                     depth_format: Some(DEPTH_FORMAT),
                     depth_test: true,
                     depth_write: true,
@@ -85,6 +92,7 @@ impl GbufferPass {
         let mut albedo = g.create("gbuffer.albedo", ImageDesc::new(ALBEDO_FORMAT, SizeClass::FULL));
         let mut material = g.create("gbuffer.material", ImageDesc::new(MATERIAL_FORMAT, SizeClass::FULL));
         let mut emissive = g.create("gbuffer.emissive", ImageDesc::new(EMISSIVE_FORMAT, SizeClass::FULL));
+        let mut motion = g.create("gbuffer.motion", ImageDesc::new(MOTION_FORMAT, SizeClass::FULL));
         let draw = s.enabled;
         let parallax = i.parallax;
         g.pass(PassId::Gbuffer, PassKind::Graphics)
@@ -93,6 +101,7 @@ impl GbufferPass {
             .color(&mut albedo, Some([0.0, 0.0, 0.0, 0.0]))
             .color(&mut material, Some([0.0, 0.0, 0.0, 1.0]))
             .color(&mut emissive, Some([0.0, 0.0, 0.0, 0.0]))
+            .color(&mut motion, Some([0.0, 0.0, 0.0, 0.0]))
             .uniform(gbuffer_vert::FRAME, &i.frame.constants)
             .storage_buffer(gbuffer_vert::INSTANCES, &i.frame.instances)
             .storage_buffer(gbuffer_frag::MATERIALS, match i.scene { Some(s) => &s.materials, None => &i.frame.instances })
@@ -120,6 +129,6 @@ impl GbufferPass {
                 }
                 Ok(())
             });
-        GbufferOutputs { depth, normal, albedo, material, emissive }
+        GbufferOutputs { depth, normal, albedo, material, emissive, motion }
     }
 }

@@ -4,7 +4,7 @@
 //! depth (`point_splat.frag`), depth tested and written like meshes, so the lighting pass lights
 //! and shadows them like any G-buffer surface.
 #![deny(unsafe_code)]
-use super::gbuffer::{GbufferOutputs, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
+use super::gbuffer::{GbufferOutputs, COLOR_FORMATS, DEPTH_FORMAT};
 use crate::gpu_types::{FrameConstants, PointPush, POINT_SCREEN, POINT_WORLD};
 use crate::graph::{Graph, PassId};
 use crate::render::frame_buffers::FrameBuffers;
@@ -54,7 +54,7 @@ impl PointSplatPass {
             gpu,
             &GraphicsDesc {
                 fragment: Some(shaders.get(frag::FILE)?),
-                color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
+                color_formats: COLOR_FORMATS.to_vec(),
                 depth_format: Some(DEPTH_FORMAT),
                 depth_test: true,
                 depth_write: true,
@@ -77,6 +77,7 @@ impl PointSplatPass {
             .color(&mut gb.albedo, None)
             .color(&mut gb.material, None)
             .color(&mut gb.emissive, None)
+            .color(&mut gb.motion, None)
             .uniform(vert::FRAME, &i.frame.constants)
             .storage_buffer(vert::POINTS, &i.cloud.points)
             .record(move |ctx| {

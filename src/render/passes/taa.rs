@@ -1,6 +1,7 @@
 //! TAA resolve pass (compute): blends the jittered lit HDR image into a graph history resource
 //! (`taa.history`: colour + camera distance), reprojected through the depth buffer with the
-//! camera's motion, clamped in YCoCg and rejected on disocclusion (`shaders/taa.comp`). The
+//! camera's motion and each moving instance's own (the G-buffer's motion target, from
+//! `render::motion`), clamped in YCoCg and rejected on disocclusion (`shaders/taa.comp`). The
 //! jitter itself is in the projection (`render::extract`, Halton(2,3)); the renderer keeps the
 //! previous frame's camera (`TaaFrame`). Runs before bloom and tone mapping.
 #![deny(unsafe_code)]
@@ -92,6 +93,7 @@ impl TaaPass {
             .sampled_with(sh::DEPTH_TEX, &i.gbuffer.depth, SamplerInfo::NEAREST_CLAMP)
             .sampled_with(sh::HDR_TEX, i.hdr, SamplerInfo::NEAREST_CLAMP)
             .sampled_with(sh::HISTORY_TEX, &previous, SamplerInfo::LINEAR_CLAMP)
+            .sampled_with(sh::MOTION_TEX, &i.gbuffer.motion, SamplerInfo::NEAREST_CLAMP)
             .storage_write(sh::HISTORY_OUT, &mut history)
             .storage_write(sh::TAA_OUT, &mut out)
             .record(move |ctx| {

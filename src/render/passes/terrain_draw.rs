@@ -4,7 +4,7 @@
 //! not used: culled ranges have instanceCount 0); the vertex shader pulls the
 //! 8-byte quads (no vertex buffers), with the mesh pass's depth test and back-face culling.
 #![deny(unsafe_code)]
-use super::gbuffer::{GbufferOutputs, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
+use super::gbuffer::{GbufferOutputs, COLOR_FORMATS, DEPTH_FORMAT};
 use crate::gpu_types::TerrainDrawPush;
 use crate::graph::{Buffer, Graph, Handle, PassId};
 use crate::render::frame_buffers::FrameBuffers;
@@ -41,7 +41,7 @@ impl TerrainDrawPass {
             &GraphicsDesc {
                 fragment: Some(shaders.get(frag::FILE)?),
                 cull_mode: vk::CullModeFlags::BACK,
-                color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
+                color_formats: COLOR_FORMATS.to_vec(),
                 depth_format: Some(DEPTH_FORMAT),
                 depth_test: true,
                 depth_write: true,
@@ -62,6 +62,7 @@ impl TerrainDrawPass {
             .color(&mut gb.albedo, None)
             .color(&mut gb.material, None)
             .color(&mut gb.emissive, None)
+            .color(&mut gb.motion, None)
             .uniform(vert::FRAME, &i.frame.constants)
             .storage_read(vert::QUADS, i.quads)
             .storage_read(vert::CHUNKS, i.table)

@@ -4,7 +4,7 @@
 //! scalar volume) and albedo into the SAME G-buffer attachments (loaded). The depth test
 //! (GREATER) keeps whichever of mesh and voxel is nearer.
 #![deny(unsafe_code)]
-use super::gbuffer::{GbufferOutputs, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
+use super::gbuffer::{GbufferOutputs, COLOR_FORMATS, DEPTH_FORMAT};
 use crate::gpu_types::VolumePush;
 use crate::graph::{Graph, PassId};
 use crate::render::frame_buffers::FrameBuffers;
@@ -42,7 +42,7 @@ impl VolumeMarchPass {
                 gpu,
                 &GraphicsDesc {
                     fragment: Some(shaders.get(sh::FILE)?),
-                    color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
+                    color_formats: COLOR_FORMATS.to_vec(),
                     depth_format: Some(DEPTH_FORMAT),
                     depth_test: true,
                     depth_write: true,
@@ -74,6 +74,7 @@ impl VolumeMarchPass {
             .color(&mut gbuffer.albedo, None)
             .color(&mut gbuffer.material, None)
             .color(&mut gbuffer.emissive, None)
+            .color(&mut gbuffer.motion, None)
             .uniform(sh::FRAME, &i.frame.constants);
         // Set 1 (pooled) of each volume: the volume and its occupancy.
         for (_, h, _) in &i.volumes {

@@ -3,7 +3,7 @@
 //! each point into the camera-facing visible faces of a cube (edge = cube scale x voxel size),
 //! drawn into the G-buffer with the mesh pass's depth test.
 #![deny(unsafe_code)]
-use super::gbuffer::{GbufferOutputs, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
+use super::gbuffer::{GbufferOutputs, COLOR_FORMATS, DEPTH_FORMAT};
 use crate::gpu_types::VolumePush;
 use crate::graph::{Graph, PassId};
 use crate::render::frame_buffers::FrameBuffers;
@@ -24,7 +24,7 @@ impl VoxelRasterPass {
                 geometry: Some(shaders.get(geom::FILE)?),
                 fragment: Some(shaders.get(voxel_raster_frag::FILE)?),
                 topology: vk::PrimitiveTopology::POINT_LIST,
-                color_formats: vec![NORMAL_FORMAT, ALBEDO_FORMAT, MATERIAL_FORMAT, EMISSIVE_FORMAT],
+                color_formats: COLOR_FORMATS.to_vec(),
                 depth_format: Some(DEPTH_FORMAT),
                 depth_test: true,
                 depth_write: true,
@@ -52,6 +52,7 @@ impl VoxelRasterPass {
             .color(&mut gb.albedo, None)
             .color(&mut gb.material, None)
             .color(&mut gb.emissive, None)
+            .color(&mut gb.motion, None)
             .uniform(geom::FRAME, &i.frame.constants)
             .storage_read(vert::FACES, &h.faces)
             .indirect(&h.indirect)

@@ -87,6 +87,7 @@ impl Tool for Effects {
             knob(ui, &mut t.depth_tolerance, "taa.depth_tolerance");
             knob(ui, &mut t.jitter_samples, "taa.jitter_samples");
             ui.checkbox(&mut t.clamp, "TAA neighbourhood clamp");
+            ui.checkbox(&mut t.motion_vectors, "TAA per-object motion vectors");
         }
         ui.separator();
         let l = &mut s.ibl;
