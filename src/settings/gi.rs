@@ -46,15 +46,18 @@ pub enum GiMips {
     /// One 2x2x2 mean per texel (opacity by `GiSettings::opacity_max`): cheapest, but a wall
     /// thinner than a coarse texel is diluted (its light averaged with the empty texels beside
     /// it) or leaks (its opacity averaged). The default: against the reference it is the closer
-    /// of the two on open views (the demo, Sponza from outside), where the anisotropic chains'
-    /// undiluted walls add self-illumination (docs/DESIGN-NOTES.md, "GI: anisotropic mips").
+    /// of the two on the demo's open view, and far cheaper (Sponza from outside now favours the
+    /// anisotropic chains: docs/DESIGN-NOTES.md, "GI: a second bounce, chains that see a voxel
+    /// from the side it faces").
     #[default]
     Isotropic,
     /// Six directional mip chains (Crassin et al. 2011, section 5.2): per direction of travel,
     /// the two children along the axis composited front to back, then the four columns
     /// averaged; a cone reads the three chains facing it, weighted by its direction squared. A
     /// thin wall stays opaque and keeps its radiance seen face on: less leak and a brighter
-    /// bounce indoors (the Sponza courtyard), about 3x the tracing cost.
+    /// bounce indoors (the Sponza courtyard), about 3x the tracing cost. The first level sees
+    /// each voxel's light only from the side its surface faces (its normal), so a sunlit ledge
+    /// does not light the wall under it.
     Anisotropic,
 }
 
