@@ -45,6 +45,9 @@ const SECOND_BOUNCE_RATIO: (f32, f32) = (0.6, 1.6);
 /// (f) The `gi` channel's mean of the box under a sunlit ledge: measured 0.0016 with the
 /// chains seeing a voxel only from the side it faces, 0.0046 without (the reference: 0.0000x).
 const LEDGE_GI_MAX: f32 = 0.003;
+/// (g) Pixels of the `gi` image (of 14,400) that may differ by more than 2 levels between the
+/// dynamic-only voxelization after three moves and a fresh one (measured in the eprintln).
+const MOVED_PIXELS_MAX: usize = 20;
 
 /// Linear output, no screen-space effects that would blur what is measured.
 fn settings(gi: GiMode) -> RenderSettings {
@@ -453,6 +456,54 @@ fn sponza_against_the_reference() {
     h.finish().expect("finish");
 }
 
+/// The overhang scene with a small box on the floor at `x` (node 2: the one that moves).
+fn with_box(x: f64) -> Scene {
+    let parts = [
+        (DVec3::new(0.0, -0.1, 0.0), DVec3::new(8.0, 0.2, 8.0), [0.9, 0.5, 0.2]),
+        (DVec3::new(0.0, 1.0, 0.0), DVec3::new(3.0, 0.2, 3.0), [0.7, 0.7, 0.7]),
+        (DVec3::new(x, 0.3, 1.8), DVec3::new(0.6, 0.6, 0.6), [0.2, 0.8, 0.3]),
+    ];
+    boxes("moving box", &parts, Vec3::new(0.25, -1.0, 0.15), 0.02, Camera::look_at("main", OVERHANG_EYE, DVec3::new(0.0, 0.3, 0.0), 60f32.to_radians()))
+}
+
+/// Moving one instance voxelizes only it: the first move voxelizes the static instances once
+/// into their own volume, each move copies them and adds the moving box (no clear pass after
+/// the first), and the `gi` image after three moves equals a fresh renderer's of the final
+/// scene (the voxels' running averages may round differently where the box meets the floor).
+#[test]
+fn a_moving_instance_is_voxelized_alone_over_the_static_voxels() {
+    let Some(gpu) = common::gpu() else { return };
+    let s = gi_view(settings(GiMode::Vct));
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    h.renderer.capture_graph(true);
+    h.renderer.set_scene(&with_box(-2.0), &s).expect("upload");
+    h.render(&with_box(-2.0), &s, 1).expect("render");
+    assert_eq!(h.renderer.gi_dynamic_voxelizations(), 0, "the first voxelization is the whole scene");
+    let mut clears = Vec::new();
+    let mut img = None;
+    for (k, x) in [-1.0, 0.0, 1.2].into_iter().enumerate() {
+        img = Some(h.render(&with_box(x), &s, 1).expect("render"));
+        assert_eq!(h.renderer.gi_dynamic_voxelizations(), k as u64 + 1, "move {k} voxelized the whole scene");
+        let passes = live_passes(&h);
+        assert!(passes.contains(&PassId::VoxelizeCopy), "move {k}: no copy of the static voxels: {passes:?}");
+        clears.push(passes.iter().filter(|p| **p == PassId::VoxelizeClear).count());
+        let t = h.renderer.gpu_timings().iter().filter(|(p, _)| matches!(p, PassId::Voxelize | PassId::VoxelizeClear | PassId::VoxelizeCopy)).map(|(p, ms)| format!("{p} {ms:.2} ms")).collect::<Vec<_>>();
+        eprintln!("move {k}: {}", t.join(", "));
+    }
+    h.finish().expect("finish");
+    assert_eq!(clears, [1, 0, 0], "the static voxels are voxelized on the first move only");
+    let moved = img.expect("frames");
+    let mut fresh = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    fresh.renderer.set_scene(&with_box(1.2), &s).expect("upload");
+    let want = fresh.render(&with_box(1.2), &s, 1).expect("render");
+    fresh.finish().expect("finish");
+    let differ = moved.pixels().zip(want.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2)).count();
+    let worst = moved.pixels().zip(want.pixels()).flat_map(|(p, q)| p.0.iter().zip(q.0).map(|(x, y)| x.abs_diff(y)).collect::<Vec<_>>()).max().unwrap_or(0);
+    eprintln!("moving box: after three moves {differ} pixels differ by more than 2 levels from a fresh render (largest difference {worst})");
+    assert!(differ <= MOVED_PIXELS_MAX, "the moved box's GI differs from a fresh render on {differ} pixels");
+    common::assert_clean(&gpu);
+}
+
 /// A material edit re-voxelizes: after the sunlit floor turns blue (the Materials tool's
 /// `update_materials`), the `gi` channel equals a fresh renderer's of the edited scene, and
 /// differs from the image before the edit.
@@ -506,4 +557,38 @@ fn a_sunlit_ledge_does_not_light_the_wall_under_it() {
     assert!(mean(&fin) > 0.3, "the box is not in view or not lit: {}", mean(&fin));
     assert!(mean(&g) < LEDGE_GI_MAX, "the walls gather {} of indirect light from under the ledge (reference {ref_mean})", mean(&g));
     common::assert_clean(&gpu);
+}
+
+/// Sponza with a small box moved across the courtyard: the GPU time of the whole voxelization
+/// against the dynamic-only one (printed; `--ignored`, needs ../shared/assets).
+#[test]
+#[ignore]
+fn sponza_moving_box_voxelization_cost() {
+    let Some(gpu) = common::gpu() else { return };
+    let Some(assets) = common::assets() else { return };
+    let mut scene = voxen::scene::load::load_scene_blocking(&assets.join("sponza_dabrovic_obj/sponza.obj")).expect("sponza");
+    scene.add_default_lighting_and_camera();
+    let mut m = voxen::scene::material::Material { name: "box".into(), base_color: [0.2, 0.8, 0.3, 1.0], ..Default::default() };
+    m.derive_blinn_phong();
+    scene.materials.push(m);
+    let mut mesh = voxen::scene::primitives::cube(1.0);
+    mesh.material = scene.materials.len() - 1;
+    scene.meshes.push(mesh);
+    scene.nodes.push(voxen::scene::model::Node::new("box", glam::DAffine3::from_translation(DVec3::new(-5.0, 0.5, 0.0))).with_meshes(vec![scene.meshes.len() - 1]));
+    let node = scene.nodes.len() - 1;
+    scene.models.push(voxen::scene::model::Model::new("box", vec![node]));
+    let s = RenderSettings { gi: voxen::settings::GiSettings { mode: GiMode::Vct, ..Default::default() }, ..RenderSettings::default() };
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    h.renderer.set_scene(&scene, &s).expect("upload");
+    let ms = |h: &Headless| h.renderer.gpu_timings().iter().filter(|(p, _)| matches!(p, PassId::Voxelize | PassId::VoxelizeClear | PassId::VoxelizeCopy)).map(|(_, ms)| ms).sum::<f64>();
+    h.render(&scene, &s, 1).expect("render");
+    let whole = ms(&h);
+    let mut moves = Vec::new();
+    for k in 0..4 {
+        scene.nodes[node].local = glam::DAffine3::from_translation(DVec3::new(-4.0 + k as f64, 0.5, 0.0));
+        h.render(&scene, &s, 1).expect("render");
+        moves.push(ms(&h));
+    }
+    h.finish().expect("finish");
+    eprintln!("sponza + a moving box, GI voxelization GPU ms: whole scene {whole:.2}; moves {moves:.2?} (the first voxelizes the static instances once more); dynamic voxelizations {}", h.renderer.gi_dynamic_voxelizations());
 }

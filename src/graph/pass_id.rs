@@ -40,6 +40,8 @@ pub enum PassId {
     /// The G-buffer depth copied to a host buffer (`passes::depth_readback`; bench/tests).
     DepthReadback,
     VoxelizeClear,
+    /// GI's static voxels copied under the dynamic instances (`VoxelizeGpuPass::add_copy`).
+    VoxelizeCopy,
     Voxelize,
     VoxelizeReadback,
     VoxelConvert,
@@ -117,6 +119,7 @@ impl PassId {
             Readback => "readback",
             DepthReadback => "readback.depth",
             VoxelizeClear => "voxelize_gpu.clear",
+            VoxelizeCopy => "voxelize_gpu.copy",
             Voxelize => "voxelize_gpu",
             VoxelizeReadback => "voxelize_gpu.readback",
             VoxelConvert => "voxel_convert",
@@ -226,6 +229,7 @@ const NAMED: &[PassId] = &[
     PassId::Readback,
     PassId::DepthReadback,
     PassId::VoxelizeClear,
+    PassId::VoxelizeCopy,
     PassId::Voxelize,
     PassId::VoxelizeReadback,
     PassId::VoxelConvert,

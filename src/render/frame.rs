@@ -194,7 +194,7 @@ fn add_gpu_voxelize<'a>(g: &mut Graph<'a>, p: &'a VoxelPasses, src: &'a GpuVoxel
     let Some(voxelize) = p.voxelize_gpu.as_ref() else { return };
     let (packed, normal) = src.volume.import_discard(g, "gpu_voxels.packed");
     let settings = VoxelizeGpuSettings::default();
-    let vox = voxelize.add(g, VoxelizeGpuInputs { geometry: &src.geometry, content: super::passes::voxelize_gpu::VoxelizeContent::Albedo, mapping: src.mapping, color: packed, normal }, &settings);
+    let vox = voxelize.add(g, VoxelizeGpuInputs { geometry: &src.geometry, content: super::passes::voxelize_gpu::VoxelizeContent::Albedo, mapping: src.mapping, color: packed, normal, clear: true, meshes: super::passes::voxelize_gpu::MeshSelection::All }, &settings);
     let conv = p.voxel_convert.add(g, VoxelConvertInputs { packed: &vox.color, color: h.image.clone(), indirect: h.indirect.clone(), dims: src.render.dims });
     (h.image, h.indirect) = (conv.color, conv.indirect);
     let built = p.volume_build.add(g, VolumeBuildInputs { volume: &h.image, targets: h.targets(), index, push: src.build_push(), reset_count: false });

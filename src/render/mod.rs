@@ -117,6 +117,8 @@ pub struct Renderer {
     /// resolution or the scene changes).
     gi: Option<gi::GiVolume>,
     gi_voxelize_count: u64,
+    /// Of those, the voxelizations of the dynamic instances alone.
+    gi_dynamic_count: u64,
     gi_inject_count: u64,
     gi_error: Option<(u32, String)>,
     /// The depth readback a bench or test armed for the next frame (`request_depth_readback`).
@@ -234,6 +236,7 @@ impl Renderer {
             terrain_mesh: None,
             gi: None,
             gi_voxelize_count: 0,
+            gi_dynamic_count: 0,
             gi_inject_count: 0,
             gi_error: None,
             depth_readback: None,
@@ -374,7 +377,7 @@ impl Renderer {
     /// Before a frame: creates the GI volume as the settings and the scene ask (re-created when
     /// the resolution changes, its geometry re-uploaded and re-voxelized when the meshes move)
     /// and says whether this frame voxelizes and injects. None: no GI this frame.
-    fn prepare_gi(&mut self, scene: &Scene, settings: &RenderSettings) -> Option<(bool, bool)> {
+    fn prepare_gi(&mut self, scene: &Scene, settings: &RenderSettings) -> Option<(Option<gi::GiVoxelize>, bool)> {
         let s = &settings.gi;
         if !s.enabled() {
             return None;
@@ -405,14 +408,17 @@ impl Renderer {
         let v = self.gi.as_mut()?;
         if gpu_voxels::scene_key(scene) != v.scene_key {
             let inputs = crate::voxel::input::from_scene(scene);
-            let moved = v.geometry.update_vertices(&self.gpu, &inputs).and_then(|same| if same { Ok(()) } else { voxelizer.upload(&self.gpu, &inputs).map(|g| v.geometry = g) });
-            if let Err(e) = moved {
+            let moved = v.geometry.update_vertices(&self.gpu, &inputs).and_then(|same| if same { Ok(true) } else { voxelizer.upload(&self.gpu, &inputs).map(|g| v.geometry = g).map(|_| false) });
+            // Only the instances that moved are voxelized again (over the others' voxels).
+            let planned = moved.and_then(|same| v.plan_moves(&self.gpu, gi::voxelize::instance_worlds(scene), same));
+            if let Err(e) = planned {
                 log::error!("GI geometry: {e}");
+                v.plan = gi::GiVoxelize::Whole;
             }
             v.scene_key = gpu_voxels::scene_key(scene);
             v.voxelized = false;
         }
-        let voxelize = !v.voxelized;
+        let voxelize = (!v.voxelized).then_some(v.plan);
         // The mips depend on the opacity rule and their layout too.
         let key = gi::light_key(scene, extract::camera_of(scene).position) ^ (s.opacity_max.to_bits() as u64).rotate_left(29) ^ ((s.mips as u64) << 61);
         // So do the injection's shadows: the sun's static map (and what it is rendered with) or the march.
@@ -421,10 +427,11 @@ impl Renderer {
         let key = key ^ ((map as u64) << 60) ^ if map { (sh.resolution as u64).rotate_left(40) ^ (sh.strength.to_bits() as u64).rotate_left(13) } else { 0 };
         // And the second bounce on its cones.
         let key = key ^ if s.mode.bounces() >= 2 { gi::bounce_key(s) } else { 0 };
-        let inject = voxelize || v.light_key != Some(key);
+        let inject = voxelize.is_some() || v.light_key != Some(key);
         v.voxelized = true;
         v.light_key = Some(key);
-        self.gi_voxelize_count += voxelize as u64;
+        self.gi_voxelize_count += voxelize.is_some() as u64;
+        self.gi_dynamic_count += matches!(voxelize, Some(gi::GiVoxelize::Dynamic { .. })) as u64;
         self.gi_inject_count += inject as u64;
         Some((voxelize, inject))
     }
@@ -432,6 +439,11 @@ impl Renderer {
     /// How many frames voxelized the GI volume and injected light into it.
     pub fn gi_counts(&self) -> (u64, u64) {
         (self.gi_voxelize_count, self.gi_inject_count)
+    }
+
+    /// How many of the GI voxelizations drew only the dynamic instances (over the static voxels).
+    pub fn gi_dynamic_voxelizations(&self) -> u64 {
+        self.gi_dynamic_count
     }
 
     /// The transfer function of scalar volumes (e.g. from `scene::transfer::load_transfer_function`),
@@ -853,7 +865,7 @@ impl Renderer {
             // The GI volume as it is (voxelized and injected when it holds nothing yet).
             gi: self.gi.as_ref().filter(|_| settings.gi.enabled()).map(|volume| {
                 let temporal = settings.gi.temporal.then_some((camera, self.gi_previous));
-                gi::GiFrameInput { volume, voxelize: !volume.voxelized, inject: volume.light_key.is_none(), temporal }
+                gi::GiFrameInput { volume, voxelize: (!volume.voxelized).then_some(volume.plan), inject: volume.light_key.is_none(), temporal }
             }),
             depth_readback: None,
             shadow_preview: self.shadow_preview.as_ref().and_then(|p| p.frame_import()),

@@ -29,14 +29,16 @@ use super::frame::VoxelPasses;
 use super::frame_buffers::FrameBuffers;
 use super::passes::gi_bounce::GiBounceInputs;
 use super::passes::gi_inject::{GiInjectInputs, GiInjectPush};
-use super::passes::voxelize_gpu::{VoxelizeContent, VoxelizeGpuInputs, VoxelizeGpuPass, VoxelizeGpuSettings};
+use super::passes::voxelize_gpu::VoxelizeGpuPass;
+pub mod voxelize;
+pub use voxelize::GiVoxelize;
 use super::voxel_volume::{VoxelVolume, VoxelizeGeometry};
 use crate::graph::resource::full_mip_count;
 use crate::graph::{Graph, Handle, Image, ImageDesc, PassId};
 use crate::scene::Scene;
 use crate::settings::{GiMips, GiSettings};
 use crate::voxel::voxelize::{GridMapping, Resolution};
-use crate::vk::{raw as vk, Access, GfxError, GfxResult, Gpu};
+use crate::vk::{raw as vk, GfxError, GfxResult, Gpu};
 
 pub const RADIANCE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
@@ -70,6 +72,14 @@ pub struct GiVolume {
     pub emission: Option<VoxelVolume>,
     /// The packed volume holds a voxelization (false until the first GI frame).
     pub voxelized: bool,
+    /// Per instance the voxelizer draws (`voxelize::instance_worlds`): its world matrix when
+    /// last voxelized, and whether it has moved since the volume was made (dynamic).
+    pub worlds: Vec<glam::DMat4>,
+    pub dynamic: Vec<bool>,
+    /// The static instances' voxels, made when the first instance moves.
+    pub static_volume: Option<VoxelVolume>,
+    /// What the next voxelization does.
+    pub plan: GiVoxelize,
     /// `gpu_voxels::scene_key` of the geometry.
     pub scene_key: u64,
     /// `material_key` of the materials it was uploaded with.
@@ -82,7 +92,8 @@ pub struct GiVolume {
 #[derive(Clone, Copy)]
 pub struct GiFrameInput<'a> {
     pub volume: &'a GiVolume,
-    pub voxelize: bool,
+    /// What to voxelize this frame (None: the volume as it is).
+    pub voxelize: Option<GiVoxelize>,
     pub inject: bool,
     /// With temporal accumulation: this frame's camera and the previous frame's.
     pub temporal: Option<(super::passes::taa::TaaFrame, Option<super::passes::taa::TaaFrame>)>,
@@ -147,8 +158,23 @@ impl GiVolume {
         let bounds = (lo.map(|v| v - pad), hi.map(|v| v + pad));
         let mapping = GridMapping::fit(bounds, Resolution::Cube(res)).map_err(|e| GfxError::Invalid(format!("gi grid: {e}")))?;
         let volume = VoxelVolume::new(gpu, "gi.voxels", mapping.dims)?;
+        let geometry_meshes = geometry.meshes.len();
         let emission = if geometry.emissive_max > 0.0 { Some(VoxelVolume::new(gpu, "gi.emission", mapping.dims)?) } else { None };
-        Ok(Self { geometry, mapping, resolution, volume, emission, voxelized: false, scene_key: super::gpu_voxels::scene_key(scene), material_key: material_key(scene), light_key: None })
+        Ok(Self {
+            geometry,
+            mapping,
+            resolution,
+            volume,
+            emission,
+            voxelized: false,
+            worlds: voxelize::instance_worlds(scene),
+            dynamic: vec![false; geometry_meshes],
+            static_volume: None,
+            plan: GiVoxelize::Whole,
+            scene_key: super::gpu_voxels::scene_key(scene),
+            material_key: material_key(scene),
+            light_key: None,
+        })
     }
 
     pub fn levels(&self) -> u32 {
@@ -235,20 +261,8 @@ pub fn add_passes<'a>(
             h
         })
     });
-    if gi.voxelize || gi.inject || fresh {
-        let mut voxelize = |volume: &'a VoxelVolume, name: &str, content: VoxelizeContent| {
-            if gi.voxelize {
-                let (c, n) = volume.import_discard(g, name);
-                let out = voxelizer.add(g, VoxelizeGpuInputs { geometry: &v.geometry, content, mapping: v.mapping, color: c, normal: n }, &VoxelizeGpuSettings::default());
-                g.export(&out.color, Access::StorageRead);
-                g.export(&out.normal, Access::StorageRead);
-                (out.color, out.normal)
-            } else {
-                volume.import_written(g, name)
-            }
-        };
-        let (color, normal) = voxelize(&v.volume, "gi.voxels", VoxelizeContent::Albedo);
-        let emission = v.emission.as_ref().map(|e| voxelize(e, "gi.emission", VoxelizeContent::Emission).0);
+    if gi.voxelize.is_some() || gi.inject || fresh {
+        let (color, normal, emission) = voxelize::add_voxelization(g, voxelizer, v, gi.voxelize);
         let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: emission.as_ref(), shadow_map: shadow_map.filter(|_| s.shadow_map), push: v.inject_push(eye, lights) };
         if s.mode.bounces() >= 2 {
             // The first bounce goes to its own volume, mipped as the settings ask (the

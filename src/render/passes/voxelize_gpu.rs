@@ -60,14 +60,34 @@ pub enum VoxelizeContent {
     Emission,
 }
 
+/// Which of the geometry's meshes a voxelization draws.
+#[derive(Clone, Copy, Debug)]
+pub enum MeshSelection<'a> {
+    All,
+    /// Mesh `i` when `mask[i] == want` (GI's static and dynamic instances).
+    Where(&'a [bool], bool),
+}
+
+impl MeshSelection<'_> {
+    pub fn draws(&self, i: usize) -> bool {
+        match *self {
+            MeshSelection::All => true,
+            MeshSelection::Where(mask, want) => mask.get(i).copied().unwrap_or(false) == want,
+        }
+    }
+}
+
 pub struct VoxelizeGpuInputs<'a> {
     pub geometry: &'a VoxelizeGeometry,
     pub content: VoxelizeContent,
     /// Must be the mapping the volume was sized for (`mapping.dims == volume dims`).
     pub mapping: GridMapping,
-    /// The volume's images (imported), overwritten by this pass.
+    /// The volume's images (imported): cleared and overwritten by this pass, or with `clear`
+    /// false added to (what they hold must be written before, e.g. by `add_copy`).
     pub color: Handle<Image>,
     pub normal: Handle<Image>,
+    pub clear: bool,
+    pub meshes: MeshSelection<'a>,
 }
 
 pub struct VoxelizeGpuOutputs {
@@ -119,12 +139,14 @@ impl VoxelizeGpuPass {
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: VoxelizeGpuInputs<'a>, s: &VoxelizeGpuSettings) -> VoxelizeGpuOutputs {
         let (mut color, mut normal) = (i.color, i.normal);
         let (hc, hn) = (color.clone(), normal.clone());
-        g.pass(PassId::VoxelizeClear, PassKind::Transfer).transfer_dst(&mut color).transfer_dst(&mut normal).record(move |ctx| {
-            for h in [&hc, &hn] {
-                ctx.rec.clear_color_image_u32(ctx.image(h)?.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, 0);
-            }
-            Ok(())
-        });
+        if i.clear {
+            g.pass(PassId::VoxelizeClear, PassKind::Transfer).transfer_dst(&mut color).transfer_dst(&mut normal).record(move |ctx| {
+                for h in [&hc, &hn] {
+                    ctx.rec.clear_color_image_u32(ctx.image(h)?.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, 0);
+                }
+                Ok(())
+            });
+        }
         let m = i.mapping;
         let side = m.dims.iter().copied().max().unwrap_or(1);
         let mut push = VoxelizePush {
@@ -133,7 +155,7 @@ impl VoxelizeGpuPass {
             dims: [m.dims[0], m.dims[1], m.dims[2], side],
             ..Default::default()
         };
-        let (geo, content) = (i.geometry, i.content);
+        let (geo, content, selection) = (i.geometry, i.content, i.meshes);
         let p = &self.pipeline;
         g.pass(PassId::Voxelize, PassKind::Graphics)
             .storage_rw(voxelize_frag::COLOR_VOLUME, &mut color)
@@ -144,7 +166,8 @@ impl VoxelizeGpuPass {
                 ctx.rec.bind_vertex_buffer(&geo.vertices);
                 ctx.rec.bind_index_buffer(&geo.indices);
                 let emits = |m: &&crate::render::voxel_volume::GeometryMesh| content == VoxelizeContent::Albedo || m.emissive.iter().any(|&c| c > 0.0);
-                for mesh in geo.meshes.iter().filter(|m| m.index_count > 0).filter(emits) {
+                let selected = geo.meshes.iter().enumerate().filter(|(k, _)| selection.draws(*k)).map(|(_, m)| m);
+                for mesh in selected.filter(|m| m.index_count > 0).filter(emits) {
                     ctx.rec.bind_set(p, voxelize_frag::BASE_COLOR_MAP.set, mesh.set);
                     (push.base_color, push.flags) = match content {
                         VoxelizeContent::Albedo => (mesh.base_color, [mesh.textured as u32, 0, 0, 0]),
@@ -155,6 +178,26 @@ impl VoxelizeGpuPass {
                     };
                     ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
                     ctx.rec.draw_indexed(mesh.index_count, mesh.first_index, 0);
+                }
+                Ok(())
+            });
+        VoxelizeGpuOutputs { color, normal }
+    }
+
+    /// Copies a voxelization (`src`'s colour and normal images) over `dst`'s, of the same
+    /// dims: GI's static voxels under the dynamic instances voxelized next (`clear: false`).
+    pub fn add_copy<'a>(&'a self, g: &mut Graph<'a>, src: (&Handle<Image>, &Handle<Image>), dst: (Handle<Image>, Handle<Image>), dims: [u32; 3]) -> VoxelizeGpuOutputs {
+        let (mut color, mut normal) = dst;
+        let pairs = [(src.0.clone(), color.clone()), (src.1.clone(), normal.clone())];
+        g.pass(PassId::VoxelizeCopy, PassKind::Transfer)
+            .transfer_src(src.0)
+            .transfer_src(src.1)
+            .transfer_dst(&mut color)
+            .transfer_dst(&mut normal)
+            .record(move |ctx| {
+                for (s, d) in &pairs {
+                    let (s, d) = (ctx.image(s)?.image, ctx.image(d)?.image);
+                    ctx.rec.copy_image_regions(s, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, d, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[([0; 3], [0; 3], dims)]);
                 }
                 Ok(())
             });
@@ -185,7 +228,7 @@ impl VoxelizeGpuPass {
         let side = mapping.dims.iter().copied().max().unwrap_or(1);
         let mut g = Graph::new(vk::Extent2D { width: side, height: side });
         let (color, normal) = volume.import_discard(&mut g, "voxelize");
-        let out = self.add(&mut g, VoxelizeGpuInputs { geometry, content: VoxelizeContent::Albedo, mapping, color, normal }, s);
+        let out = self.add(&mut g, VoxelizeGpuInputs { geometry, content: VoxelizeContent::Albedo, mapping, color, normal, clear: true, meshes: MeshSelection::All }, s);
         match &buffers {
             Some((bc, bn)) => add_readback(&mut g, &out, volume.dims, bc, bn),
             None => {
