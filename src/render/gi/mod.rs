@@ -23,7 +23,9 @@
 //! light plus its albedo times the cones it gathers from that volume into mip 0: the pixels'
 //! cones then carry two bounces.
 //!
-//! Not here yet (issue #12): clipmaps, dynamic objects.
+//! Moved instances are voxelized alone over a copy of the static ones (`voxelize`).
+//!
+//! Not here yet (issue #12): clipmaps (open scenes, the streamed terrain).
 #![deny(unsafe_code)]
 use super::frame::VoxelPasses;
 use super::frame_buffers::FrameBuffers;
