@@ -48,6 +48,9 @@ const LEDGE_GI_MAX: f32 = 0.003;
 /// (g) Pixels of the `gi` image (of 14,400) that may differ by more than 2 levels between the
 /// dynamic-only voxelization after three moves and a fresh one (measured in the eprintln).
 const MOVED_PIXELS_MAX: usize = 20;
+/// (h) The floor's `gi` difference between a voxel block and a mesh box of its size over the
+/// box's gain (measured 0.0023 of 0.0414: 0.06).
+const VOLUME_VS_MESH: f32 = 0.2;
 
 /// Linear output, no screen-space effects that would blur what is measured.
 fn settings(gi: GiMode) -> RenderSettings {
@@ -501,6 +504,65 @@ fn a_moving_instance_is_voxelized_alone_over_the_static_voxels() {
     let worst = moved.pixels().zip(want.pixels()).flat_map(|(p, q)| p.0.iter().zip(q.0).map(|(x, y)| x.abs_diff(y)).collect::<Vec<_>>()).max().unwrap_or(0);
     eprintln!("moving box: after three moves {differ} pixels differ by more than 2 levels from a fresh render (largest difference {worst})");
     assert!(differ <= MOVED_PIXELS_MAX, "the moved box's GI differs from a fresh render on {differ} pixels");
+    common::assert_clean(&gpu);
+}
+
+/// A sunlit floor with a white block on it: `block` 0 none, 1 a mesh box, 2 a voxel volume of
+/// the same size and colour (12^3 voxels of 0.1).
+fn floor_and_block(block: u32) -> Scene {
+    let mut parts = vec![(DVec3::new(0.0, -0.1, 0.0), DVec3::new(6.0, 0.2, 6.0), [0.8, 0.8, 0.8])];
+    let white = voxen::reference::tonemap::srgb_to_linear(230.0 / 255.0);
+    if block == 1 {
+        parts.push((DVec3::new(0.0, 0.6, 0.0), DVec3::splat(1.2), [white; 3]));
+    }
+    let cam = Camera::look_at("main", DVec3::new(1.5, 2.2, 3.6), DVec3::new(0.0, 0.3, 0.0), 60f32.to_radians());
+    let mut scene = boxes("block", &parts, Vec3::new(-0.6, -1.0, -0.3), 0.0, cam);
+    if block == 2 {
+        use voxen::voxel::VoxelWrite;
+        let mut g = voxen::voxel::grid::DenseGrid::new([12; 3]);
+        for z in 0..12 {
+            for y in 0..12 {
+                for x in 0..12 {
+                    g.set([x, y, z], voxen::voxel::Voxel::from_rgba([230, 230, 230, 255]));
+                }
+            }
+        }
+        scene.volumes.push(voxen::scene::SceneVolume::from_voxels("block", &g, DVec3::new(-0.6, 0.0, -0.6), DVec3::splat(0.1)).expect("volume"));
+    }
+    scene
+}
+
+/// Voxels and meshes light each other: a solid voxel volume is voxelized into the GI volume, so
+/// the light its sunlit block bounces onto the floor matches a mesh box of the same size and
+/// colour (the `gi` channel over the floor pixels all three scenes show): the two differ by
+/// less than VOLUME_VS_MESH of what either block adds over no block.
+#[test]
+fn a_voxel_volume_bounces_light_like_a_mesh_of_its_shape() {
+    let Some(gpu) = common::gpu() else { return };
+    let s = gi_view(settings(GiMode::Vct));
+    let mut h = Headless::new(&gpu, SIZE.0, SIZE.1).expect("headless");
+    h.renderer.capture_graph(true);
+    let mut render = |block: u32| {
+        let scene = floor_and_block(block);
+        h.renderer.set_scene(&scene, &s).expect("upload");
+        let gi = lum(&h.render(&scene, &s, 1).expect("render"));
+        let passes = live_passes(&h);
+        let albedo: Vec<u8> = h.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Albedo), ..s }, 1).expect("albedo").pixels().map(|p| p[1]).collect();
+        (gi, albedo, passes)
+    };
+    let ((none, a0, _), (mesh, a1, _), (voxels, a2, p2)) = (render(0), render(1), render(2));
+    h.finish().expect("finish");
+    assert!(p2.iter().any(|p| matches!(p, PassId::GiVolumeVoxels(_))), "the volume is not voxelized into GI: {p2:?}");
+    // Floor pixels in all three images.
+    let floor: Vec<bool> = (0..a0.len()).map(|i| a0[i] > 100 && a0[i] == a1[i] && a0[i] == a2[i]).collect();
+    let n = floor.iter().filter(|&&m| m).count();
+    let (m0, m1, m2) = (mean_where(&none, &floor), mean_where(&mesh, &floor), mean_where(&voxels, &floor));
+    let gap = floor.iter().enumerate().filter(|(_, &m)| m).map(|(i, _)| (mesh[i] - voxels[i]).abs()).sum::<f32>() / n.max(1) as f32;
+    eprintln!("block bounce on {n} floor pixels: gi mean no block {m0:.4}, mesh box {m1:.4}, voxel block {m2:.4}; mean abs difference mesh vs voxels {gap:.4} (of the mesh box's gain {:.4})", m1 - m0);
+    assert!(n > 2000, "too few floor pixels: {n}");
+    assert!(m1 - m0 > 0.005, "the mesh box adds no bounce: {m0} -> {m1}");
+    assert!(m2 - m0 > 0.5 * (m1 - m0), "the voxel block adds too little bounce: {m0} -> {m2} (mesh {m1})");
+    assert!(gap < VOLUME_VS_MESH * (m1 - m0), "the voxel block's bounce differs from the mesh box's by {gap} (the box adds {})", m1 - m0);
     common::assert_clean(&gpu);
 }
 

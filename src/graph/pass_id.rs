@@ -73,6 +73,8 @@ pub enum PassId {
     /// (`passes::gi_bounce`).
     GiDirectMip(u16),
     GiBounce,
+    /// A scene volume `n` added to the GI voxelization (`passes::gi_volume_voxels`).
+    GiVolumeVoxels(u16),
     /// GI anisotropic mips: index (level - 1) * 6 + direction (+x, -x, +y, -y, +z, -z).
     GiMipAniso(u16),
     /// Cone tracing at the trace resolution and its temporal accumulation (`passes::gi_trace`).
@@ -140,6 +142,7 @@ impl PassId {
             GiMip(_) => "gi.mip",
             GiDirectMip(_) => "gi.direct_mip",
             GiBounce => "gi.bounce",
+            GiVolumeVoxels(_) => "gi.volume_voxels",
             GiMipAniso(_) => "gi.mip_aniso",
             GiTrace => "gi.trace",
             GiTemporal => "gi.temporal",
@@ -154,7 +157,7 @@ impl PassId {
     pub fn index(&self) -> u32 {
         use PassId::*;
         match *self {
-            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) | GiMip(i) | GiDirectMip(i) | GiMipAniso(i) => i as u32,
+            VoxelShadow(i) | VoxelRaster(i) | PointSplat(i) | PointShadow(i) | VoxelFacesReset(i) | VolumeOccupancy(i) | VolumeOccupancyCoarse(i) | VoxelFaces(i) | GiMip(i) | GiDirectMip(i) | GiMipAniso(i) | GiVolumeVoxels(i) => i as u32,
             BloomBlur { level, .. } => level as u32,
             IblDownsample(l) | IblSpecular(l) => l as u32,
             _ => 0,
@@ -176,6 +179,7 @@ impl PassId {
             VoxelFaces(_) => VoxelFaces(i16),
             GiMip(_) => GiMip(i16),
             GiDirectMip(_) => GiDirectMip(i16),
+            GiVolumeVoxels(_) => GiVolumeVoxels(i16),
             GiMipAniso(_) => GiMipAniso(i16),
             BloomBlur { vertical, .. } => BloomBlur { vertical, level: i.min(255) as u8 },
             IblDownsample(_) => IblDownsample(i.min(255) as u8),
@@ -250,6 +254,7 @@ const NAMED: &[PassId] = &[
     PassId::GiMip(0),
     PassId::GiDirectMip(0),
     PassId::GiBounce,
+    PassId::GiVolumeVoxels(0),
     PassId::GiMipAniso(0),
     PassId::GiTrace,
     PassId::GiTemporal,

@@ -360,7 +360,16 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     });
     // The injection may use the sun's map when it covers the whole scene (no cascades).
     let static_map = shadow.as_ref().filter(|_| i.data.shadow.as_ref().is_some_and(|sh| sh.constants.cascade[0] <= 1.0 && sh.constants.camera_offset[3] >= 0.0));
-    let gi_volume = i.gi.and_then(|gi| vp.and_then(|vp| super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius, static_map)));
+    // The scene's solid colour volumes go into the GI voxelization (not the terrain window or
+    // the GPU voxel source: those are not scene objects).
+    let gi_volumes: Vec<super::gi::voxelize::GiSceneVolume> = all
+        .iter()
+        .zip(&handles)
+        .enumerate()
+        .filter(|(k, (v, _))| Some(*k) != terrain_volume && Some(*k) != gpu_index && super::passes::gi_volume_voxels::takes(v))
+        .map(|(k, (v, h))| super::gi::voxelize::GiSceneVolume { index: k as u16, volume: v, image: h.image.clone() })
+        .collect();
+    let gi_volume = i.gi.and_then(|gi| vp.and_then(|vp| super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius, static_map, &gi_volumes)));
     let gi = match (gi_volume.as_ref(), i.gi, vp.and_then(|vp| vp.gi_trace.as_ref())) {
         (Some(volume), Some(input), Some(pass)) => Some(pass.add(g, GiTraceInputs { gbuffer: &gbuffer, frame: i.buffers, volume, temporal: input.temporal }, &s.gi)),
         _ => None,

@@ -418,7 +418,15 @@ impl Renderer {
             v.scene_key = gpu_voxels::scene_key(scene);
             v.voxelized = false;
         }
+        if gi::volumes_key(scene) != v.volumes_key {
+            v.volumes_key = gi::volumes_key(scene);
+            v.voxelized = false;
+        }
         let voxelize = (!v.voxelized).then_some(v.plan);
+        // The static voxels are made once per change of the dynamic set.
+        if let gi::GiVoxelize::Dynamic { .. } = v.plan {
+            v.plan = gi::GiVoxelize::Dynamic { static_again: false };
+        }
         // The mips depend on the opacity rule and their layout too.
         let key = gi::light_key(scene, extract::camera_of(scene).position) ^ (s.opacity_max.to_bits() as u64).rotate_left(29) ^ ((s.mips as u64) << 61);
         // So do the injection's shadows: the sun's static map (and what it is rendered with) or the march.

@@ -23,7 +23,8 @@
 //! light plus its albedo times the cones it gathers from that volume into mip 0: the pixels'
 //! cones then carry two bounces.
 //!
-//! Moved instances are voxelized alone over a copy of the static ones (`voxelize`).
+//! Moved instances are voxelized alone over a copy of the static ones (`voxelize`); the scene's
+//! solid colour volumes are added to every voxelization (`passes::gi_volume_voxels`).
 //!
 //! Not here yet (issue #12): clipmaps (open scenes, the streamed terrain).
 #![deny(unsafe_code)]
@@ -86,6 +87,8 @@ pub struct GiVolume {
     pub scene_key: u64,
     /// `material_key` of the materials it was uploaded with.
     pub material_key: u64,
+    /// `volumes_key` of the scene volumes last voxelized.
+    pub volumes_key: u64,
     /// Key of the lights last injected (None: inject next frame).
     pub light_key: Option<u64>,
 }
@@ -136,6 +139,19 @@ pub fn material_key(scene: &Scene) -> u64 {
     h.finish()
 }
 
+/// Hash of the scene volumes' placement (a moved volume is voxelized again).
+pub fn volumes_key(scene: &Scene) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for v in &scene.volumes {
+        v.dims.hash(&mut h);
+        for x in v.origin.to_array().iter().chain(&v.voxel_size.to_array()).chain(&v.rotation.to_cols_array()) {
+            x.to_bits().hash(&mut h);
+        }
+    }
+    h.finish()
+}
+
 /// Hash of what the second bounce depends on beside the lights: the cones and the strength.
 pub fn bounce_key(s: &GiSettings) -> u64 {
     use std::hash::{Hash, Hasher};
@@ -153,7 +169,14 @@ impl GiVolume {
     pub fn new(gpu: &Gpu, pass: &VoxelizeGpuPass, scene: &Scene, resolution: u32) -> GfxResult<Self> {
         let inputs = crate::voxel::input::from_scene(scene);
         let geometry = pass.upload(gpu, &inputs)?;
-        let (lo, hi) = geometry.bounds.ok_or_else(|| GfxError::Invalid("gi: the scene has no finite mesh positions".into()))?;
+        let (mut lo, mut hi) = geometry.bounds.ok_or_else(|| GfxError::Invalid("gi: the scene has no finite mesh positions".into()))?;
+        // The solid colour volumes are voxelized into the grid too.
+        for b in scene.volumes.iter().filter(|v| !v.is_scalar()).map(|v| v.bounds()) {
+            for k in 0..3 {
+                lo[k] = lo[k].min(b.min[k] as f32);
+                hi[k] = hi[k].max(b.max[k] as f32);
+            }
+        }
         let longest = (0..3).map(|k| hi[k] - lo[k]).fold(0f32, f32::max).max(1e-3);
         let res = resolution.clamp(8, 512);
         let pad = 2.0 * longest / (res as f32 - 4.0).max(1.0);
@@ -175,6 +198,7 @@ impl GiVolume {
             plan: GiVoxelize::Whole,
             scene_key: super::gpu_voxels::scene_key(scene),
             material_key: material_key(scene),
+            volumes_key: volumes_key(scene),
             light_key: None,
         })
     }
@@ -235,7 +259,8 @@ pub struct GiTrace {
 }
 
 /// Adds the frame's GI passes (voxelization when asked, injection + mips when asked or when a
-/// persistent volume is fresh) and returns what the trace reads. `shadow_map`: the sun's static
+/// persistent volume is fresh) and returns what the trace reads. `volumes`: the scene's solid
+/// colour volumes, added to the voxelization. `shadow_map`: the sun's static
 /// map (not a cascade atlas), used by the injection with `GiSettings::shadow_map`.
 #[allow(clippy::too_many_arguments)]
 pub fn add_passes<'a>(
@@ -248,6 +273,7 @@ pub fn add_passes<'a>(
     s: &GiSettings,
     ao_radius: f32,
     shadow_map: Option<&Handle<Image>>,
+    volumes: &[voxelize::GiSceneVolume<'a>],
 ) -> Option<GiTrace> {
     let (voxelizer, passes) = (p.voxelize_gpu.as_ref()?, p.gi.as_ref()?);
     let v = gi.volume;
@@ -264,7 +290,7 @@ pub fn add_passes<'a>(
         })
     });
     if gi.voxelize.is_some() || gi.inject || fresh {
-        let (color, normal, emission) = voxelize::add_voxelization(g, voxelizer, v, gi.voxelize);
+        let (color, normal, emission) = voxelize::add_voxelization(g, voxelizer, passes, v, gi.voxelize, volumes);
         let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: emission.as_ref(), shadow_map: shadow_map.filter(|_| s.shadow_map), push: v.inject_push(eye, lights) };
         if s.mode.bounces() >= 2 {
             // The first bounce goes to its own volume, mipped as the settings ask (the

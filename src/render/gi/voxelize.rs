@@ -7,6 +7,9 @@
 use super::GiVolume;
 use crate::graph::{Graph, Handle, Image};
 use crate::render::passes::voxelize_gpu::{MeshSelection, VoxelizeContent, VoxelizeGpuInputs, VoxelizeGpuOutputs, VoxelizeGpuPass, VoxelizeGpuSettings};
+use crate::render::passes::gi_inject::GiPasses;
+use crate::render::passes::gi_volume_voxels::{GiVolumeVoxelsInputs, GiVolumeVoxelsPush};
+use crate::render::volume_gpu::VolumeGpu;
 use crate::render::voxel_volume::VoxelVolume;
 use crate::scene::Scene;
 use crate::vk::{Access, GfxResult, Gpu};
@@ -59,20 +62,29 @@ impl GiVolume {
     }
 }
 
+/// A scene volume the GI voxelization takes: its pass index, placement and imported image.
+pub struct GiSceneVolume<'a> {
+    pub index: u16,
+    pub volume: &'a VolumeGpu,
+    pub image: Handle<Image>,
+}
+
 /// Adds the passes of `plan` and returns the packed colour and normal volumes and the emission
 /// volume (re-voxelized with any voxelization: only the emitters draw); None: imported as left.
-pub fn add_voxelization<'a>(g: &mut Graph<'a>, voxelizer: &'a VoxelizeGpuPass, v: &'a GiVolume, plan: Option<GiVoxelize>) -> (Handle<Image>, Handle<Image>, Option<Handle<Image>>) {
+/// `volumes` are added after the meshes (`passes::gi_volume_voxels`) whenever anything is voxelized.
+pub fn add_voxelization<'a>(g: &mut Graph<'a>, voxelizer: &'a VoxelizeGpuPass, passes: &'a GiPasses, v: &'a GiVolume, plan: Option<GiVoxelize>, volumes: &[GiSceneVolume<'a>]) -> (Handle<Image>, Handle<Image>, Option<Handle<Image>>) {
     let settings = VoxelizeGpuSettings::default();
-    let run = |g: &mut Graph<'a>, (color, normal): (Handle<Image>, Handle<Image>), content, clear, meshes| {
-        let out = voxelizer.add(g, VoxelizeGpuInputs { geometry: &v.geometry, content, mapping: v.mapping, color, normal, clear, meshes }, &settings);
+    let export = |g: &mut Graph<'a>, out: &VoxelizeGpuOutputs| {
         g.export(&out.color, Access::StorageRead);
         g.export(&out.normal, Access::StorageRead);
-        out
     };
+    let run = |g: &mut Graph<'a>, (color, normal): (Handle<Image>, Handle<Image>), content, clear, meshes| voxelizer.add(g, VoxelizeGpuInputs { geometry: &v.geometry, content, mapping: v.mapping, color, normal, clear, meshes }, &settings);
     let emission = v.emission.as_ref().map(|e| match plan {
         Some(_) => {
             let target = e.import_discard(g, "gi.emission");
-            run(g, target, VoxelizeContent::Emission, true, MeshSelection::All).color
+            let out = run(g, target, VoxelizeContent::Emission, true, MeshSelection::All);
+            export(g, &out);
+            out.color
         }
         None => e.import_written(g, "gi.emission").0,
     });
@@ -92,9 +104,8 @@ pub fn add_voxelization<'a>(g: &mut Graph<'a>, voxelizer: &'a VoxelizeGpuPass, v
             };
             let target = v.volume.import_discard(g, "gi.voxels");
             let copied = voxelizer.add_copy(g, (&base.color, &base.normal), target, v.mapping.dims);
-            // The static volume stays readable for the next copy.
-            g.export(&base.color, Access::StorageRead);
-            g.export(&base.normal, Access::StorageRead);
+            // The static volume stays readable (GENERAL) for the next copy.
+            export(g, &base);
             run(g, (copied.color, copied.normal), albedo, false, MeshSelection::Where(&v.dynamic, true))
         }
         (Some(_), _) => {
@@ -102,5 +113,13 @@ pub fn add_voxelization<'a>(g: &mut Graph<'a>, voxelizer: &'a VoxelizeGpuPass, v
             run(g, target, albedo, true, MeshSelection::All)
         }
     };
-    (out.color, out.normal, emission)
+    let (mut color, mut normal) = (out.color, out.normal);
+    if plan.is_some() {
+        for sv in volumes {
+            let push = GiVolumeVoxelsPush::new(&v.mapping, sv.volume.origin, sv.volume.voxel_size, sv.volume.rotation);
+            passes.volume_voxels.add(g, GiVolumeVoxelsInputs { volume: &sv.image, push, index: sv.index }, &mut color, &mut normal);
+        }
+        export(g, &VoxelizeGpuOutputs { color: color.clone(), normal: normal.clone() });
+    }
+    (color, normal, emission)
 }

@@ -30,6 +30,8 @@ pub struct GiInjectPush {
 pub struct GiPasses {
     /// The second bounce (`GiMode::VctTwoBounces`).
     pub bounce: super::gi_bounce::GiBouncePass,
+    /// Scene volumes into the voxelization.
+    pub volume_voxels: super::gi_volume_voxels::GiVolumeVoxelsPass,
     inject: ComputeVariants,
     mip: Pipeline,
     mip_aniso: ComputeVariants,
@@ -56,6 +58,7 @@ impl GiPasses {
     pub fn new(gpu: &Gpu, shaders: &ShaderLibrary) -> GfxResult<Self> {
         Ok(Self {
             bounce: super::gi_bounce::GiBouncePass::new(gpu, shaders)?,
+            volume_voxels: super::gi_volume_voxels::GiVolumeVoxelsPass::new(gpu, shaders)?,
             inject: ComputeVariants::new(gpu, shaders, &GI_INJECT, "gi_inject")?,
             mip: Pipeline::compute(gpu, "gi_mip", &shaders.get(mip::FILE)?)?,
             mip_aniso: ComputeVariants::new(gpu, shaders, &GI_MIP_ANISO, "gi_mip_aniso")?,

@@ -11,6 +11,7 @@ pub mod ibl;
 pub mod gi_bounce;
 pub mod gi_inject;
 pub mod gi_trace;
+pub mod gi_volume_voxels;
 pub mod gi_voxel_view;
 pub mod lighting;
 pub mod point_shadow;
