@@ -213,10 +213,10 @@ fn measure_frame(gpu: &Gpu, scene: &crate::scene::Scene, settings: &RenderSettin
         if k == 0 && settings.gi.enabled() {
             // GI's one-off passes (static scene: voxelized once, injected when the lights change).
             let timings = hl.renderer.gpu_timings();
-            let once: Vec<_> = timings.iter().filter(|(p, _)| matches!(p, PassId::VoxelizeClear | PassId::Voxelize | PassId::GiInject | PassId::GiMip(_) | PassId::GiMipAniso(_))).collect();
+            let once: Vec<_> = timings.iter().filter(|(p, _)| matches!(p, PassId::VoxelizeClear | PassId::Voxelize | PassId::VoxelizeCopy | PassId::GiVolumeVoxels(_) | PassId::GiInject | PassId::GiMip(_) | PassId::GiMipAniso(_) | PassId::GiDirectMip(_) | PassId::GiBounce)).collect();
             let total: f64 = once.iter().map(|(_, ms)| ms).sum();
             let listed: Vec<String> = once.iter().map(|(p, ms)| format!("{p} {ms:.3} ms")).collect();
-            println!("{label}: GI first frame (voxelize + inject + mips, not in the frame below): {} = {total:.3} ms", listed.join(", "));
+            println!("{label}: GI first frame (voxelize + inject + mips + second bounce, not in the frame below): {} = {total:.3} ms", listed.join(", "));
         }
     }
     // The volumes were built inside the first frame that drew them.

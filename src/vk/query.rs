@@ -3,7 +3,7 @@ use super::error::{GfxResult, VkContext};
 use super::gpu::Gpu;
 use ash::vk;
 
-pub const MAX_TIMED_PASSES: u32 = 64;
+pub const MAX_TIMED_PASSES: u32 = 256;
 
 pub struct TimestampPool {
     gpu: Gpu,
