@@ -51,6 +51,16 @@ impl ComputeVariants {
     }
 
     /// The keys whose pipeline exists (created by a frame that used it), ascending.
+    /// Binds variant `key`, pushes `push` and dispatches 4x4x4 groups over `dims` voxels (the
+    /// GI volume passes' local size).
+    pub fn dispatch_voxels(&self, ctx: &mut crate::graph::PassContext, key: u32, push: &[u8], dims: [u32; 3]) -> GfxResult<()> {
+        let p = self.get(key)?;
+        ctx.bind(p)?;
+        ctx.rec.push_constants(p, push)?;
+        ctx.rec.dispatch(dims[0].div_ceil(4), dims[1].div_ceil(4), dims[2].div_ceil(4));
+        Ok(())
+    }
+
     pub fn created(&self) -> Vec<u32> {
         self.variants.iter().filter(|v| v.pipeline.get().is_some()).map(|v| v.key).collect()
     }

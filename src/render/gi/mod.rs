@@ -37,11 +37,11 @@ pub mod voxelize;
 pub use voxelize::GiVoxelize;
 use super::voxel_volume::{VoxelVolume, VoxelizeGeometry};
 use crate::graph::resource::full_mip_count;
-use crate::graph::{Graph, Handle, Image, ImageDesc, PassId};
+use crate::graph::{Graph, Handle, Image, ImageDesc, PassBuilder, PassId};
 use crate::scene::Scene;
 use crate::settings::{GiMips, GiSettings};
 use crate::voxel::voxelize::{GridMapping, Resolution};
-use crate::vk::{raw as vk, GfxError, GfxResult, Gpu};
+use crate::vk::{raw as vk, GfxError, GfxResult, Gpu, SamplerInfo};
 
 pub const RADIANCE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
@@ -102,6 +102,20 @@ pub struct GiFrameInput<'a> {
     pub inject: bool,
     /// With temporal accumulation: this frame's camera and the previous frame's.
     pub temporal: Option<(super::passes::taa::TaaFrame, Option<super::passes::taa::TaaFrame>)>,
+}
+
+/// How the radiance volume and its chains are sampled: trilinear, transparent black beyond the
+/// volume (the default border colour: no clamped edge smearing the boundary's lit surfaces
+/// outwards).
+pub fn volume_sampler() -> SamplerInfo {
+    let border = vk::SamplerAddressMode::CLAMP_TO_BORDER;
+    SamplerInfo { wrap_u: border, wrap_v: border, ..SamplerInfo::LINEAR_CLAMP }
+}
+
+/// Binds the six directional chains (`passes::gi_inject::ANISO_DIRECTIONS` order) at `bindings`
+/// (the shader's gi_aniso_px, _nx, _py, _ny, _pz, _nz).
+pub fn bind_chains<'g, 'a>(pass: PassBuilder<'g, 'a>, bindings: [crate::shaders::Binding; 6], chains: &[Handle<Image>; 6]) -> PassBuilder<'g, 'a> {
+    bindings.into_iter().zip(chains).fold(pass, |pass, (b, chain)| pass.sampled_with(b, chain, volume_sampler()))
 }
 
 /// Hash of the enabled lights in world space (what the injection depends on).

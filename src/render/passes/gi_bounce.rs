@@ -11,7 +11,7 @@ use crate::shaders::gen::gi_bounce_comp as b;
 use crate::shaders::ShaderLibrary;
 use crate::render::pipeline_cache::ComputeVariants;
 use crate::shaders::variants::GI_BOUNCE;
-use crate::vk::{raw as vk, GfxResult, Gpu, PassKind, SamplerInfo};
+use crate::vk::{GfxResult, Gpu, PassKind};
 
 pub struct GiBouncePass {
     pipelines: ComputeVariants,
@@ -39,9 +39,8 @@ impl GiBouncePass {
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: GiBounceInputs<'_>, radiance: &mut Handle<Image>) {
         let push = i.push;
         let d = push.dims.map(|x| x as u32);
-        let border = vk::SamplerAddressMode::CLAMP_TO_BORDER;
-        // Transparent black beyond the volume, as the frame's trace samples it.
-        let linear = SamplerInfo { wrap_u: border, wrap_v: border, ..SamplerInfo::LINEAR_CLAMP };
+
+        let linear = crate::render::gi::volume_sampler();
         let pipelines = &self.pipelines;
         let mut pass = g
             .pass(PassId::GiBounce, PassKind::Compute)
@@ -50,18 +49,9 @@ impl GiBouncePass {
             .sampled_with(b::DIRECT_VOLUME, i.direct, linear)
             .storage_write_range(b::RADIANCE_OUT, radiance, ImageRange::mip(0));
         if let Some(chains) = i.aniso {
-            let bindings = [b::GI_ANISO_PX, b::GI_ANISO_NX, b::GI_ANISO_PY, b::GI_ANISO_NY, b::GI_ANISO_PZ, b::GI_ANISO_NZ];
-            for (binding, chain) in bindings.into_iter().zip(chains) {
-                pass = pass.sampled_with(binding, chain, linear);
-            }
+            pass = crate::render::gi::bind_chains(pass, [b::GI_ANISO_PX, b::GI_ANISO_NX, b::GI_ANISO_PY, b::GI_ANISO_NY, b::GI_ANISO_PZ, b::GI_ANISO_NZ], chains);
         }
         let key = i.aniso.is_some() as u32;
-        pass.record(move |ctx| {
-                let p = pipelines.get(key)?;
-                ctx.bind(p)?;
-                ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
-                ctx.rec.dispatch(d[0].div_ceil(4), d[1].div_ceil(4), d[2].div_ceil(4));
-                Ok(())
-            });
+        pass.record(move |ctx| pipelines.dispatch_voxels(ctx, key, bytemuck::bytes_of(&push), [d[0], d[1], d[2]]));
     }
 }

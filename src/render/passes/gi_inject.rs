@@ -84,13 +84,7 @@ impl GiPasses {
             pass = pass.storage_read(inj::EMISSION_VOLUME, e);
         }
         let key = i.shadow_map.is_some() as u32 | (i.emission.is_some() as u32) << 1;
-        pass.record(move |ctx| {
-            let p = pipelines.get(key)?;
-            ctx.bind(p)?;
-            ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
-            ctx.rec.dispatch(d[0].div_ceil(4), d[1].div_ceil(4), d[2].div_ceil(4));
-            Ok(())
-        });
+        pass.record(move |ctx| pipelines.dispatch_voxels(ctx, key, bytemuck::bytes_of(&push), [d[0], d[1], d[2]]));
     }
 
     /// Mips 1..levels of `radiance` from mip 0, one pass per level (`opacity_max`: see
@@ -136,13 +130,7 @@ impl GiPasses {
                     pass = pass.storage_read(aniso::NORMAL_VOLUME, n);
                 }
                 let key = facing.is_some() as u32;
-                pass.record(move |ctx| {
-                        let p = p.get(key)?;
-                        ctx.bind(p)?;
-                        ctx.rec.push_constants(p, bytemuck::bytes_of(&push))?;
-                        ctx.rec.dispatch(e.width.div_ceil(4), e.height.div_ceil(4), e.depth.div_ceil(4));
-                        Ok(())
-                    });
+                pass.record(move |ctx| p.dispatch_voxels(ctx, key, bytemuck::bytes_of(&push), [e.width, e.height, e.depth]));
             }
         }
     }

@@ -88,10 +88,7 @@ impl GiTracePass {
         let v = i.volume;
         let push = v.push;
         let n = SamplerInfo::NEAREST_CLAMP;
-        // Transparent black beyond the volume (the default border colour): no clamped edge
-        // smearing the boundary's lit surfaces outwards.
-        let border = crate::vk::raw::SamplerAddressMode::CLAMP_TO_BORDER;
-        let linear = SamplerInfo { wrap_u: border, wrap_v: border, ..SamplerInfo::LINEAR_CLAMP };
+        let linear = crate::render::gi::volume_sampler();
         let mut pass = g
             .pass(PassId::GiTrace, PassKind::Compute)
             .uniform(tr::FRAME, &i.frame.constants)
@@ -102,10 +99,7 @@ impl GiTracePass {
             .storage_write(tr::DIFFUSE_OUT, &mut diffuse)
             .storage_write(tr::SPECULAR_OUT, &mut specular);
         if let Some(chains) = &v.aniso {
-            let bindings = [tr::GI_ANISO_PX, tr::GI_ANISO_NX, tr::GI_ANISO_PY, tr::GI_ANISO_NY, tr::GI_ANISO_PZ, tr::GI_ANISO_NZ];
-            for (binding, chain) in bindings.into_iter().zip(chains) {
-                pass = pass.sampled_with(binding, chain, linear);
-            }
+            pass = crate::render::gi::bind_chains(pass, [tr::GI_ANISO_PX, tr::GI_ANISO_NX, tr::GI_ANISO_PY, tr::GI_ANISO_NY, tr::GI_ANISO_PZ, tr::GI_ANISO_NZ], chains);
         }
         let key = if v.aniso.is_some() { ANISO } else { 0 };
         let pipelines = &self.trace;

@@ -11,7 +11,7 @@ use crate::render::pipeline_cache::ComputeVariants;
 use crate::shaders::gen::gi_voxel_view_comp as sh;
 use crate::shaders::variants::GI_VOXEL_VIEW;
 use crate::shaders::ShaderLibrary;
-use crate::vk::{GfxResult, Gpu, PassKind, SamplerInfo};
+use crate::vk::{GfxResult, Gpu, PassKind};
 
 pub struct GiVoxelViewPass {
     pipelines: ComputeVariants,
@@ -40,19 +40,14 @@ impl GiVoxelViewPass {
         let v = i.volume;
         let mut push = v.push;
         push.pad[2] = i.mip.min(v.push.dims[3].max(1.0) as u32 - 1) as f32;
-        // Transparent black beyond the volume (the default border colour), as the trace.
-        let border = crate::vk::raw::SamplerAddressMode::CLAMP_TO_BORDER;
-        let linear = SamplerInfo { wrap_u: border, wrap_v: border, ..SamplerInfo::LINEAR_CLAMP };
+        let linear = crate::render::gi::volume_sampler();
         let mut pass = g
             .pass(PassId::GiVoxelView, PassKind::Compute)
             .uniform(sh::FRAME, &i.frame.constants)
             .sampled_with(sh::GI_VOLUME, &v.radiance, linear)
             .storage_write(sh::HDR_OUT, &mut hdr);
         if let Some(chains) = &v.aniso {
-            let bindings = [sh::GI_ANISO_PX, sh::GI_ANISO_NX, sh::GI_ANISO_PY, sh::GI_ANISO_NY, sh::GI_ANISO_PZ, sh::GI_ANISO_NZ];
-            for (binding, chain) in bindings.into_iter().zip(chains) {
-                pass = pass.sampled_with(binding, chain, linear);
-            }
+            pass = crate::render::gi::bind_chains(pass, [sh::GI_ANISO_PX, sh::GI_ANISO_NX, sh::GI_ANISO_PY, sh::GI_ANISO_NY, sh::GI_ANISO_PZ, sh::GI_ANISO_NZ], chains);
         }
         let key = v.aniso.is_some() as u32;
         let pipelines = &self.pipelines;
