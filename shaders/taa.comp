@@ -71,8 +71,6 @@ void main() {
     } else {
         vec3 pos = reconstruct_position(frame.f.inv_view_proj, uv, depth);
         dist = length(pos);
-        // Where the surface was (a moving object's own motion added), then through the
-        // previous camera; its distance relative to the previous eye (reproject's translation).
         // The motion of the nearest surface in the 3x3 neighbourhood (Karis 2014): an edge
         // pixel moves with the object in front, so a moving object's anti-aliased edge
         // follows it instead of trailing behind.
@@ -85,6 +83,8 @@ void main() {
                 if (d > nearest) { nearest = d; mp = q; }
             }
         }
+        // Where the surface was (a moving object's own motion added), then through the
+        // previous camera; its distance relative to the previous eye (reproject's translation).
         vec3 was = pos + finite_or_zero(texelFetch(motion_tex, mp, 0).xyz);
         prev_clip = push.p.reproject * vec4(was, 1.0);
         expected = length(was + push.p.reproject_eye.xyz);

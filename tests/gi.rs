@@ -3,7 +3,7 @@
 //! leak, measured against the same box opened); sub-voxel camera moves do not flicker; the
 //! scene is voxelized once and light is injected only when the lights change.
 mod common;
-use common::gi_scenes::{boxes, lum, mean, mean_where, overhang, OVERHANG_EYE};
+use common::gi_scenes::{boxes, lum, mean, mean_where, overhang, reference_lum, OVERHANG_EYE};
 use glam::{DVec3, Vec3};
 use voxen::graph::PassId;
 use voxen::render::headless::Headless;
@@ -326,7 +326,7 @@ fn emissive_surfaces_light_the_scene_through_the_cones() {
     h.finish().expect("finish");
     let base = voxen::quality::knobs::sweep_base(&settings(GiMode::Vct));
     let reference = voxen::reference::render_simple(&emissive_panel(1.0), &base, SIZE, 16, 0);
-    let ref_lum: Vec<f32> = reference.indirect.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).min(1.0)).collect();
+    let ref_lum = reference_lum(&reference.indirect);
     let err = voxen::quality::sweep::indirect_error(&lit, &reference.indirect);
     // The reference's 16 paths a pixel rarely find the small panel: compare 16x15-pixel block
     // means (3,840 paths each), where its noise averages out.
@@ -367,8 +367,7 @@ fn the_second_bounce_adds_the_references_second_bounce() {
     assert!(!passes1.contains(&PassId::GiBounce) && passes2.contains(&PassId::GiBounce), "the bounce pass runs only with two bounces");
     let base = voxen::quality::knobs::sweep_base(&settings(GiMode::VctTwoBounces));
     let reference = voxen::reference::render_simple(&scene, &base, SIZE, 16, 0);
-    let l = |v: &[glam::Vec3]| -> Vec<f32> { v.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).min(1.0)).collect() };
-    let (ref1, ref2) = (l(&reference.indirect), l(&reference.indirect2));
+    let (ref1, ref2) = (reference_lum(&reference.indirect), reference_lum(&reference.indirect2));
     let both = reference.indirect_bounces(2);
     let (err1, err2) = (voxen::quality::sweep::indirect_error(&one, &both), voxen::quality::sweep::indirect_error(&two, &both));
     let added = mean(&two) - mean(&one);
@@ -428,7 +427,7 @@ fn sponza_against_the_reference() {
         ("vct2 isotropic", voxen::settings::GiSettings { mode: GiMode::VctTwoBounces, mips: voxen::settings::GiMips::Isotropic, ..Default::default() }),
     ];
     let both = reference.indirect_bounces(2);
-    let l = |v: &[glam::Vec3]| mean(&v.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).min(1.0)).collect::<Vec<_>>());
+    let l = |v: &[glam::Vec3]| mean(&reference_lum(v));
     eprintln!("sponza reference indirect: first bounce mean {:.4}, second {:.4}", l(&reference.indirect), l(&reference.indirect2));
     let ref_gi2 = reference.tonemapped(&reference.final_hdr.iter().zip(&both).map(|(a, b)| *a + *b).collect::<Vec<_>>());
     for (name, gi) in variants {
@@ -500,7 +499,7 @@ fn a_moving_instance_is_voxelized_alone_over_the_static_voxels() {
     fresh.renderer.set_scene(&with_box(1.2), &s).expect("upload");
     let want = fresh.render(&with_box(1.2), &s, 1).expect("render");
     fresh.finish().expect("finish");
-    let differ = moved.pixels().zip(want.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2)).count();
+    let differ = common::changed_pixels(&moved, &want, 2);
     let worst = moved.pixels().zip(want.pixels()).flat_map(|(p, q)| p.0.iter().zip(q.0).map(|(x, y)| x.abs_diff(y)).collect::<Vec<_>>()).max().unwrap_or(0);
     eprintln!("moving box: after three moves {differ} pixels differ by more than 2 levels from a fresh render (largest difference {worst})");
     assert!(differ <= MOVED_PIXELS_MAX, "the moved box's GI differs from a fresh render on {differ} pixels");
@@ -588,7 +587,7 @@ fn a_material_edit_changes_the_bounced_light() {
     fresh.renderer.set_scene(&scene, &s).expect("upload");
     let want = fresh.render(&scene, &s, 2).expect("render");
     fresh.finish().expect("finish");
-    let differ = |a: &image::RgbaImage, b: &image::RgbaImage| a.pixels().zip(b.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2)).count();
+    let differ = |a: &image::RgbaImage, b: &image::RgbaImage| common::changed_pixels(a, b, 2);
     let blue = |img: &image::RgbaImage| img.pixels().map(|p| p[2] as f64 - p[0] as f64).sum::<f64>() / img.len() as f64;
     eprintln!("material edit: {} pixels differ from before, {} from a fresh render; mean blue - red {:.2} before, {:.2} after, {:.2} fresh", differ(&before, &edited), differ(&edited, &want), blue(&before), blue(&edited), blue(&want));
     assert!(differ(&before, &edited) > 500, "the edit did not change the bounced light");
@@ -614,7 +613,7 @@ fn a_sunlit_ledge_does_not_light_the_wall_under_it() {
     let g = lum(&h.render(&scene, &gi_view(s), 1).expect("render"));
     h.finish().expect("finish");
     let reference = voxen::reference::render_simple(&scene, &voxen::quality::knobs::sweep_base(&s), SIZE, 16, 0);
-    let ref_mean = mean(&reference.indirect.iter().map(|c| 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).collect::<Vec<_>>());
+    let ref_mean = mean(&reference_lum(&reference.indirect));
     eprintln!("ledge: final mean {:.4}, gi mean {:.5}, reference indirect mean {ref_mean:.5}", mean(&fin), mean(&g));
     assert!(mean(&fin) > 0.3, "the box is not in view or not lit: {}", mean(&fin));
     assert!(mean(&g) < LEDGE_GI_MAX, "the walls gather {} of indirect light from under the ledge (reference {ref_mean})", mean(&g));

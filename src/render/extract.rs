@@ -64,7 +64,8 @@ pub fn extract(scene: &Scene, width: u32, height: u32, settings: &RenderSettings
         let rel = DMat4::from_translation(-eye) * inst.world;
         let n3 = DMat3::from_mat4(inst.world).inverse().transpose();
         let normal = if n3.is_finite() { DMat4::from_mat3(n3) } else { DMat4::IDENTITY };
-        instances.push(GpuInstance { model: cols(rel.as_mat4()), normal: cols(normal.as_mat4()), prev_model: cols(rel.as_mat4()) });
+        let model = cols(rel.as_mat4());
+        instances.push(GpuInstance { model, normal: cols(normal.as_mat4()), prev_model: model });
         instance_worlds.push(((inst.node, inst.mesh), inst.world));
         let material = mesh.material.min(scene.materials.len().saturating_sub(1));
         let m = scene.materials.get(material);

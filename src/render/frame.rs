@@ -361,11 +361,12 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     // The injection may use the sun's map when it covers the whole scene (no cascades).
     let static_map = shadow.as_ref().filter(|_| i.data.shadow.as_ref().is_some_and(|sh| sh.constants.cascade[0] <= 1.0 && sh.constants.camera_offset[3] >= 0.0));
     // The scene's solid colour volumes go into the GI voxelization (not the terrain window or
-    // the GPU voxel source: those are not scene objects).
+    // the GPU voxel source: those are not scene objects); listed only on GI frames.
     let gi_volumes: Vec<super::gi::voxelize::GiSceneVolume> = all
         .iter()
         .zip(&handles)
         .enumerate()
+        .filter(|_| i.gi.is_some())
         .filter(|(k, (v, _))| Some(*k) != terrain_volume && Some(*k) != gpu_index && super::passes::gi_volume_voxels::takes(v))
         .map(|(k, (v, h))| super::gi::voxelize::GiSceneVolume { index: k as u16, volume: v, image: h.image.clone() })
         .collect();

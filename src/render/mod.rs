@@ -406,7 +406,8 @@ impl Renderer {
             }
         }
         let v = self.gi.as_mut()?;
-        if gpu_voxels::scene_key(scene) != v.scene_key {
+        let scene_key = gpu_voxels::scene_key(scene);
+        if scene_key != v.scene_key {
             let inputs = crate::voxel::input::from_scene(scene);
             let moved = v.geometry.update_vertices(&self.gpu, &inputs).and_then(|same| if same { Ok(true) } else { voxelizer.upload(&self.gpu, &inputs).map(|g| v.geometry = g).map(|_| false) });
             // Only the instances that moved are voxelized again (over the others' voxels).
@@ -415,11 +416,12 @@ impl Renderer {
                 log::error!("GI geometry: {e}");
                 v.plan = gi::GiVoxelize::Whole;
             }
-            v.scene_key = gpu_voxels::scene_key(scene);
+            v.scene_key = scene_key;
             v.voxelized = false;
         }
-        if gi::volumes_key(scene) != v.volumes_key {
-            v.volumes_key = gi::volumes_key(scene);
+        let volumes_key = gi::volumes_key(scene);
+        if volumes_key != v.volumes_key {
+            v.volumes_key = volumes_key;
             v.voxelized = false;
         }
         let voxelize = (!v.voxelized).then_some(v.plan);

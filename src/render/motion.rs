@@ -35,7 +35,9 @@ impl MotionHistory {
                 }
             }
         }
-        self.previous = data.instance_worlds.iter().copied().collect();
+        // Refilled in place: the map keeps its allocation from frame to frame.
+        self.previous.clear();
+        self.previous.extend(data.instance_worlds.iter().copied());
     }
 }
 

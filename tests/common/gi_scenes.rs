@@ -15,6 +15,11 @@ pub fn lum(img: &RgbaImage) -> Vec<f32> {
     img.pixels().map(|p| 0.2126 * srgb_to_linear(p[0]) + 0.7152 * srgb_to_linear(p[1]) + 0.0722 * srgb_to_linear(p[2])).collect()
 }
 
+/// Linear luminance of the reference's HDR values, clipped at 1 like the engine's 8-bit readback.
+pub fn reference_lum(v: &[glam::Vec3]) -> Vec<f32> {
+    v.iter().map(|c| (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).min(1.0)).collect()
+}
+
 pub fn mean_where(v: &[f32], mask: &[bool]) -> f32 {
     let (s, n) = v.iter().zip(mask).filter(|(_, &m)| m).fold((0f64, 0usize), |(s, n), (x, _)| (s + *x as f64, n + 1));
     (s / n.max(1) as f64) as f32

@@ -18,10 +18,10 @@
 //! radiance, `VoxelizeContent::Emission`), which the injection adds to mip 0: they light the
 //! scene through the cones.
 //!
-//! With `GiMode::VctTwoBounces` the injection writes a first-bounce volume ("gi.direct",
-//! with its own mips or the directional chains) instead, and `gi.bounce` (`passes::gi_bounce`) writes each voxel's direct
-//! light plus its albedo times the cones it gathers from that volume into mip 0: the pixels'
-//! cones then carry two bounces.
+//! With `GiMode::VctTwoBounces` the injection writes a first-bounce volume ("gi.direct", with
+//! its own mips or the directional chains) instead, and `gi.bounce` (`passes::gi_bounce`)
+//! writes each voxel's direct light plus its albedo times the cones it gathers from that
+//! volume into mip 0: the pixels' cones then carry two bounces.
 //!
 //! Moved instances are voxelized alone over a copy of the static ones (`voxelize`); the scene's
 //! solid colour volumes are added to every voxelization (`passes::gi_volume_voxels`).
@@ -185,7 +185,8 @@ impl GiVolume {
     }
 
     /// The second bounce's cones (`passes::gi_bounce`): the settings' cone set and offsets in
-    /// voxel units from the voxel centre, through the isotropic first-bounce volume, no AO.
+    /// voxel units from the voxel centre (through the first-bounce volume and, with
+    /// anisotropic mips, its chains), no AO.
     fn bounce_push(&self, s: &GiSettings) -> GiTracePush {
         let t = self.trace_push(glam::DVec3::ZERO, s, 0.0);
         GiTracePush { origin: [0.0, 0.0, 0.0, 1.0], bias: [t.bias[0], t.bias[1], t.bias[2], 0.0], extra: [0.0; 4], pad: [1.0, 0.0, 0.0, 0.0], ..t }
@@ -257,7 +258,7 @@ pub fn add_passes<'a>(
             let (mut direct, _) = g.persistent("gi.direct", ImageDesc::d3(RADIANCE_FORMAT, v.mapping.dims).mips(levels));
             passes.add_inject(g, inputs, &mut direct);
             match aniso.as_mut() {
-                Some(chains) => passes.add_aniso_mips(g, &direct, chains, Some(&normal), PassId::GiDirectMip),
+                Some(chains) => passes.add_aniso_mips(g, &direct, chains, &normal, PassId::GiDirectMip),
                 None => passes.add_mips(g, &mut direct, s.opacity_max, PassId::GiDirectMip),
             }
             let bounce = GiBounceInputs { color: &color, normal: &normal, direct: &direct, aniso: aniso.as_ref(), push: v.bounce_push(s) };
@@ -267,7 +268,7 @@ pub fn add_passes<'a>(
         }
         match aniso.as_mut() {
             // The trace samples the chains for coarse cones and mip 0 for fine ones.
-            Some(chains) => passes.add_aniso_mips(g, &radiance, chains, Some(&normal), PassId::GiMipAniso),
+            Some(chains) => passes.add_aniso_mips(g, &radiance, chains, &normal, PassId::GiMipAniso),
             None => passes.add_mips(g, &mut radiance, s.opacity_max, PassId::GiMip),
         }
     }

@@ -112,8 +112,8 @@ impl GiPasses {
     /// of each chain (the size of the radiance volume's mip 1) from the isotropic voxels, each
     /// further level from the one above it; the passes are named `id(level * 6 + direction)`.
     /// `normal`: the voxelizer's packed normal volume, so level 0 sees each voxel's light only
-    /// from the side its surface faces (variant `WITH_FACING`); None: from every side.
-    pub fn add_aniso_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &Handle<Image>, chains: &mut [Handle<Image>; 6], normal: Option<&Handle<Image>>, id: fn(u16) -> PassId) {
+    /// from the side its surface faces (variant `WITH_FACING`; the further levels are plain).
+    pub fn add_aniso_mips<'a>(&'a self, g: &mut Graph<'a>, radiance: &Handle<Image>, chains: &mut [Handle<Image>; 6], normal: &Handle<Image>, id: fn(u16) -> PassId) {
         let levels = g.shape(&chains[0]).mip_levels;
         for level in 0..levels {
             for (d, chain) in chains.iter_mut().enumerate() {
@@ -121,7 +121,7 @@ impl GiPasses {
                 let push = [ANISO_DIRECTIONS[d].0, ANISO_DIRECTIONS[d].1, 0, 0];
                 let p = &self.mip_aniso;
                 let (src, src_mip) = if level == 0 { (radiance.clone(), 0) } else { (chain.clone(), level - 1) };
-                let facing = normal.filter(|_| level == 0);
+                let facing = (level == 0).then_some(normal);
                 let mut pass = g
                     .pass(id((level * 6 + d as u32) as u16), PassKind::Compute)
                     .sampled_range(aniso::SRC_MIP, &src, ImageRange::mip(src_mip), SamplerInfo::NEAREST_CLAMP)
