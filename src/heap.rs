@@ -10,7 +10,7 @@
 
 #[cfg(feature = "jemalloc")]
 #[global_allocator]
-static GLOBAL: tikv_jemallocator::Jemalloc = tikv_jemallocator::Jemalloc;
+static GLOBAL: stats_alloc::StatsAlloc<tikv_jemallocator::Jemalloc> = stats_alloc::StatsAlloc::new(tikv_jemallocator::Jemalloc);
 
 /// The allocator's counters, in bytes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -20,6 +20,10 @@ pub struct HeapStats {
     /// Bytes in physically resident pages the allocator maps (live, its metadata, and dirty
     /// pages not yet returned).
     pub resident: u64,
+    /// Bytes in live allocations made by Rust code (the global allocator's own count): the
+    /// engine's heap without the driver's and the layers' C/C++ allocations, which call
+    /// jemalloc's malloc directly.
+    pub rust_live: u64,
 }
 
 /// The counters now, or `None` when the allocator does not keep them (built without jemalloc).
@@ -29,7 +33,11 @@ pub fn stats() -> Option<HeapStats> {
         use tikv_jemalloc_ctl::{epoch, stats};
         // The counters are a snapshot refreshed by advancing the epoch.
         epoch::advance().ok()?;
-        Some(HeapStats { allocated: stats::allocated::read().ok()? as u64, resident: stats::resident::read().ok()? as u64 })
+        let r = GLOBAL.stats();
+        // A realloc adds its growth to bytes_allocated (its shrinking to bytes_deallocated) as
+        // well as to bytes_reallocated: the live bytes are the first two's difference.
+        let rust_live = r.bytes_allocated.saturating_sub(r.bytes_deallocated) as u64;
+        Some(HeapStats { allocated: stats::allocated::read().ok()? as u64, resident: stats::resident::read().ok()? as u64, rust_live })
     }
     #[cfg(not(feature = "jemalloc"))]
     None
@@ -49,8 +57,12 @@ mod tests {
         let big = std::hint::black_box(vec![0u8; 256 << 20]);
         let during = stats().unwrap().allocated;
         assert!(during >= before + (192 << 20), "256 MiB allocated: {before} -> {during}");
+        let rust_during = stats().unwrap().rust_live;
         drop(big);
-        let after = stats().unwrap().allocated;
-        assert!(after + (192 << 20) <= during, "256 MiB freed: {during} -> {after}");
+        let after = stats().unwrap();
+        assert!(after.allocated + (192 << 20) <= during, "256 MiB freed: {during} -> {}", after.allocated);
+        // Rust's own count sees the Vec too, and never more than the process's live bytes.
+        assert!(rust_during >= (256 << 20) && after.rust_live + (192 << 20) <= rust_during, "Rust live bytes: {rust_during} -> {}", after.rust_live);
+        assert!(after.rust_live <= after.allocated + (64 << 20), "{after:?}");
     }
 }

@@ -2,7 +2,7 @@
 #![deny(unsafe_code)]
 use serde::{Deserialize, Serialize};
 mod gi;
-pub use gi::{cone_rings, cone_set, GiMips, GiMode, GiSettings, CONE_COUNTS};
+pub use gi::{cone_rings, cone_set, GiLayout, GiMips, GiMode, GiSettings, CLIP_LEVELS, CONE_COUNTS};
 
 pub mod ibl;
 pub use ibl::IblSettings;

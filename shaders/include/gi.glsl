@@ -4,6 +4,11 @@
 // isotropic mips (gi_mip.comp) or six directional chains (gi_mip_aniso.comp; the includer
 // declares them as gi_aniso_px, _nx, _py, _ny, _pz, _nz under WITH_GI_ANISO). Included by
 // gi_trace.comp, whose image the lighting pass reads.
+// Under WITH_GI_CLIPMAP the volume is a clipmap (render::gi::clipmap): gi_volume is level 0 and
+// the includer declares gi_clip1.._5 and the block `clip` (corner[l]: level l's corner relative
+// to the camera, w its voxel size); positions and distances are in level-0 voxels, and each
+// sample reads the finest level that holds it (Panteleev, "Practical Real-Time Voxel-Based
+// Global Illumination for Current GPUs", GTC 2014).
 #ifndef GI_GLSL
 #define GI_GLSL
 
@@ -14,7 +19,7 @@ struct GiTrace {
     vec4 cone;    // x: diffuse cone count, y: tan(diffuse half-angle), z: step (x cone diameter), w: max distance (voxels)
     vec4 bias;    // x: cone offset (voxels), y: normal offset (voxels), z: strength, w: flags (1 AO, 2 specular)
     vec4 extra;   // x: AO distance (voxels)
-    vec4 pad;     // x: trace scale (1 full, 2 half resolution), y: 1 = cones turned per frame (temporal)
+    vec4 pad;     // x: trace scale (1 full, 2 half resolution), y: 1 = cones turned per frame (temporal), w: clipmap levels
 };
 
 // Cone directions: rings around the normal, the same table as settings::gi::cone_rings.
@@ -53,29 +58,92 @@ vec4 gi_sample(sampler3D vol, vec3 uvw, float lod, vec3 dir) {
 #endif
 }
 
+#ifdef WITH_GI_CLIPMAP
+// Level l of the clipmap at `uvw` (its own texture coordinates) and mip `lod`.
+vec4 gi_clip_level(int l, vec3 uvw, float lod) {
+    if (l == 0) return textureLod(gi_volume, uvw, lod);
+    if (l == 1) return textureLod(gi_clip1, uvw, lod);
+    if (l == 2) return textureLod(gi_clip2, uvw, lod);
+    if (l == 3) return textureLod(gi_clip3, uvw, lod);
+    if (l == 4) return textureLod(gi_clip4, uvw, lod);
+    return textureLod(gi_clip5, uvw, lod);
+}
+
+// The clipmap at `q` (level-0 voxels from level 0's corner) for a sample of diameter `diam`
+// (level-0 voxels): the finest level holding the sample's footprint, at the mip of the
+// diameter in that level's voxels, blended into the next level over the last four voxels
+// before its edge (no seam where a cone crosses from one level to the next, and a level's
+// scroll moves its edge smoothly). False beyond the coarsest level.
+// The voxel size (level-0 voxels) a cone from `pos` (relative to the camera) starts from: that
+// of the finest level holding it, rising smoothly to the next level's over the last four voxels
+// before the level's edge (no seam where a level ends, and none moving when it scrolls).
+float gi_clip_unit(GiTrace t, vec3 pos) {
+    int levels = int(t.pad.w);
+    float res = t.dims.x;
+    for (int l = 0; l < levels; ++l) {
+        vec3 local = (pos - clip.corner[l].xyz) / clip.corner[l].w;
+        float edge = min(min(min(local.x, local.y), local.z), res - max(max(local.x, local.y), local.z)) - 2.0;
+        if (edge < 0.0) continue;
+        float rise = l + 1 < levels ? 1.0 - clamp(edge / 4.0, 0.0, 1.0) : 0.0;
+        return exp2(float(l) + rise);
+    }
+    return exp2(float(max(levels - 1, 0)));
+}
+
+bool gi_clip_sample(GiTrace t, vec3 q, float diam, out vec4 s) {
+    int levels = int(t.pad.w);
+    float res = t.dims.x;
+    float max_lod = t.dims.w - 1.0;
+    vec3 world = clip.corner[0].xyz + q * clip.corner[0].w;
+    s = vec4(0.0);
+    float left = 1.0;
+    for (int l = 0; l < levels && left > 0.0; ++l) {
+        vec3 local = (world - clip.corner[l].xyz) / clip.corner[l].w;
+        float dl = diam * clip.corner[0].w / clip.corner[l].w;
+        float margin = 0.5 * max(dl, 1.0);
+        float edge = min(min(local.x, local.y), local.z);
+        edge = min(edge, res - max(max(local.x, local.y), local.z)) - margin;
+        if (edge < 0.0) continue;
+        vec4 v = gi_clip_level(l, local / res, clamp(log2(max(dl, 1.0)), 0.0, max_lod));
+        // The last level takes the whole remaining weight.
+        float w = l + 1 < levels ? clamp(edge / 4.0, 0.0, 1.0) : 1.0;
+        s += left * w * v;
+        left *= 1.0 - w;
+    }
+    return left < 1.0;
+}
+#endif
+
 // One cone from `p` (voxel units) along `dir`: front-to-back compositing of the premultiplied
 // samples, the mip from the cone diameter, opacity corrected for the step length. Returns the
 // gathered radiance (rgb) and opacity (a); `occ` gets the opacity within `ao_dist` voxels.
 // Self-illumination: a sample `h` voxels above the surface's plane (`cos_n` = dot(dir, n), the
 // apex `t.bias.y` above it) reads at most a texel of size h (trilinear support +-h), so a coarse
 // texel never holds the lit surface the cone starts from.
-vec4 gi_cone(sampler3D vol, GiTrace t, vec3 p, vec3 dir, float cos_n, float tan_half, float max_dist, float ao_dist, out float occ) {
+// `unit`: the voxel size the cone starts from (1; with clipmaps that of the level holding the
+// surface, in level-0 voxels, `gi_clip_unit`): offsets, the smallest sample and step scale by it.
+vec4 gi_cone(sampler3D vol, GiTrace t, vec3 p, vec3 dir, float cos_n, float tan_half, float max_dist, float ao_dist, float unit, out float occ) {
     vec3 inv_dims = 1.0 / t.dims.xyz;
     float max_lod = t.dims.w - 1.0;
     vec3 c = vec3(0.0);
     float a = 0.0;
     occ = 0.0;
-    float d = t.bias.x;
+    float d = t.bias.x * unit;
     for (int it = 0; it < 256 && d < max_dist && a < 0.97; ++it) {
-        float h = t.bias.y + d * max(cos_n, 0.0);
-        float diam = max(1.0, min(2.0 * tan_half * d, 0.5 * h));
+        float h = t.bias.y * unit + d * max(cos_n, 0.0);
+        float diam = max(unit, min(2.0 * tan_half * d, 0.5 * h));
         vec3 q = p + dir * d;
+#ifdef WITH_GI_CLIPMAP
+        vec4 s;
+        if (!gi_clip_sample(t, q, diam, s)) break;
+#else
         // Outside the volume there is nothing (the sampler's border is transparent black; a
         // clamped edge would smear the boundary's lit surfaces outwards).
         if (any(lessThan(q, vec3(0.0))) || any(greaterThan(q, t.dims.xyz))) break;
         float lod = min(log2(diam), max_lod);
         vec4 s = gi_sample(vol, q * inv_dims, lod, dir);
-        float step_len = max(diam * t.cone.z, 0.5);
+#endif
+        float step_len = max(diam * t.cone.z, 0.5 * unit);
         // The sample covers `diam`; a step of step_len sees (step_len / diam) of it.
         float k = step_len / diam;
         float sa = 1.0 - pow(clamp(1.0 - s.a, 0.0, 1.0), k);
@@ -101,8 +169,17 @@ mat3 gi_basis(vec3 n) {
 // Indirect diffuse irradiance term (rgb: the cosine-weighted mean of the cones' radiance, so a
 // Lambertian surface reflects albedo x rgb) and the cone-traced visibility (a: 1 = open). The
 // cone set is turned by `turn` radians about the normal (0: the fixed set).
+float gi_unit(GiTrace t, vec3 pos) {
+#ifdef WITH_GI_CLIPMAP
+    return gi_clip_unit(t, pos);
+#else
+    return 1.0;
+#endif
+}
+
 vec4 gi_diffuse(sampler3D vol, GiTrace t, vec3 pos, vec3 n, float turn) {
-    vec3 p = (pos - t.origin.xyz) / t.origin.w + n * t.bias.y;
+    float unit = gi_unit(t, pos);
+    vec3 p = (pos - t.origin.xyz) / t.origin.w + n * t.bias.y * unit;
     uint count = uint(t.cone.x);
     mat3 tbn = gi_basis(n);
     mat2 spin = mat2(cos(turn), sin(turn), -sin(turn), cos(turn));
@@ -112,7 +189,7 @@ vec4 gi_diffuse(sampler3D vol, GiTrace t, vec3 pos, vec3 n, float turn) {
         vec4 cd = gi_cone_dir(i, count);
         cd.xy = spin * cd.xy;
         float occ;
-        vec4 r = gi_cone(vol, t, p, normalize(tbn * cd.xyz), cd.z, t.cone.y, t.cone.w, t.extra.x, occ);
+        vec4 r = gi_cone(vol, t, p, normalize(tbn * cd.xyz), cd.z, t.cone.y, t.cone.w, t.extra.x, unit, occ);
         sum += cd.w * r.rgb;
         vis += cd.w * (1.0 - occ);
         wsum += cd.w;
@@ -123,10 +200,11 @@ vec4 gi_diffuse(sampler3D vol, GiTrace t, vec3 pos, vec3 n, float turn) {
 // One specular cone along the reflection of the view vector; `tan_half` from the shininess or
 // roughness.
 vec3 gi_specular(sampler3D vol, GiTrace t, vec3 pos, vec3 n, vec3 v, float tan_half) {
-    vec3 p = (pos - t.origin.xyz) / t.origin.w + n * t.bias.y;
+    float unit = gi_unit(t, pos);
+    vec3 p = (pos - t.origin.xyz) / t.origin.w + n * t.bias.y * unit;
     float occ;
     vec3 r = reflect(-v, n);
-    return gi_cone(vol, t, p, r, dot(r, n), tan_half, t.cone.w, 0.0, occ).rgb;
+    return gi_cone(vol, t, p, r, dot(r, n), tan_half, t.cone.w, 0.0, unit, occ).rgb;
 }
 
 #endif

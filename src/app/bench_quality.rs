@@ -15,7 +15,7 @@ use std::path::PathBuf;
 pub struct QualityArgs {
     /// Quality: knobs to sweep ("all" or names: ssao.samples ssao.blur ssao.resolution
     /// shadow.resolution shadow.pcf shadow.cascades fxaa aa.mode ibl bloom.passes light_culling gi.mode
-    /// gi.cones gi.resolution gi.mips gi.step gi.shadow_map gi.half_res gi.temporal parallax.steps
+    /// gi.cones gi.resolution gi.mips gi.layout gi.step gi.shadow_map gi.half_res gi.temporal parallax.steps
     /// voxel.steps voxel.step voxel.resolution).
     #[arg(long, num_args = 1.., default_values = ["all"], value_parser = parse_knob)]
     pub knobs: Vec<String>,

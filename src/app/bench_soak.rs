@@ -31,6 +31,8 @@ pub struct MemorySample {
     /// has no counting allocator). Live bytes are what a leak grows.
     pub heap_live_kib: u64,
     pub heap_resident_kib: u64,
+    /// The part of `heap_live_kib` Rust code allocated (`heap::HeapStats::rust_live`).
+    pub rust_live_kib: u64,
     /// gpu-allocator: bytes in live allocations, bytes in memory blocks, live allocations.
     pub gpu_allocated: u64,
     pub gpu_capacity: u64,
@@ -91,14 +93,27 @@ impl SoakReport {
 
     /// Whether the samples carry the allocator's live-byte counter.
     pub fn has_heap_counts(&self) -> bool {
-        self.samples.iter().any(|s| s.heap_live_kib > 0)
+        self.samples.iter().any(|s| s.rust_live_kib > 0)
     }
 
-    /// Live heap growth after warm-up as a Theil-Sen trend (KiB over the frames after warm-up),
-    /// nothing forgiven: a swing of the live bytes between samples moves few pairwise slopes, a
-    /// leak moves them all.
+    /// Growth of the heap Rust code holds (`rust_live_kib`, the engine's own) after warm-up as a
+    /// Theil-Sen trend (KiB over the frames after warm-up), nothing forgiven: a swing between
+    /// samples moves few pairwise slopes, a leak moves them all. This is what the verdict judges:
+    /// the process's live heap (`process_heap_trend_kib`) also holds the driver's and the
+    /// validation layers' allocations, which swing by ±45 MiB from one sample to the next in
+    /// states the engine does not control (seen in CI: 295 to 459 MiB after warm-up, while the
+    /// Rust heap stayed within 1 MiB).
     pub fn heap_trend_kib(&self, warmup: u32) -> i64 {
-        let pts = self.points(warmup, |s| s.heap_live_kib);
+        self.trend(warmup, |s| s.rust_live_kib)
+    }
+
+    /// The same trend of the whole process's live heap (Rust, driver and layers); reported.
+    pub fn process_heap_trend_kib(&self, warmup: u32) -> i64 {
+        self.trend(warmup, |s| s.heap_live_kib)
+    }
+
+    fn trend(&self, warmup: u32, f: impl Fn(&MemorySample) -> u64) -> i64 {
+        let pts = self.points(warmup, f);
         match pts.len() {
             0 | 1 => 0,
             2 => (pts[1].1 - pts[0].1).round() as i64,
@@ -192,7 +207,7 @@ fn sample(gpu: &Gpu, frame: u32) -> anyhow::Result<MemorySample> {
     let r = gpu.memory_report()?;
     let validation_errors = gpu.validation().error_count();
     let heap = crate::heap::stats().unwrap_or_default();
-    Ok(MemorySample { frame, rss_kib: rss_kib(), heap_live_kib: heap.allocated / 1024, heap_resident_kib: heap.resident / 1024, gpu_allocated: r.allocated_bytes, gpu_capacity: r.reserved_bytes, gpu_allocations: r.allocations.len(), validation_errors })
+    Ok(MemorySample { frame, rss_kib: rss_kib(), heap_live_kib: heap.allocated / 1024, heap_resident_kib: heap.resident / 1024, rust_live_kib: heap.rust_live / 1024, gpu_allocated: r.allocated_bytes, gpu_capacity: r.reserved_bytes, gpu_allocations: r.allocations.len(), validation_errors })
 }
 
 /// Runs the soak on a GPU of its own (validation and synchronization validation on), so that it
@@ -256,11 +271,12 @@ pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> any
     let t0 = Instant::now();
     let r = soak(frames, size, every, |m| {
         eprintln!(
-            "  frame {}: {:.0} s, RSS {:.1} MiB, heap {:.1} MiB live / {:.1} MiB resident, GPU allocator {:.2} MiB in {} allocations, {} validation errors",
+            "  frame {}: {:.0} s, RSS {:.1} MiB, heap {:.1} MiB live ({:.1} MiB Rust) / {:.1} MiB resident, GPU allocator {:.2} MiB in {} allocations, {} validation errors",
             m.frame,
             t0.elapsed().as_secs_f64(),
             m.rss_kib as f64 / 1024.0,
             m.heap_live_kib as f64 / 1024.0,
+            m.rust_live_kib as f64 / 1024.0,
             m.heap_resident_kib as f64 / 1024.0,
             m.gpu_allocated as f64 / 1048576.0,
             m.gpu_allocations,
@@ -268,10 +284,10 @@ pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> any
         )
     })?;
     println!("device: {}  ({:.1} s, {:.1} ms/frame)", r.device, r.seconds, r.seconds * 1e3 / frames.max(1) as f64);
-    println!("{:>7} {:>10} {:>14} {:>14} {:>14} {:>14} {:>6}", "frame", "RSS MiB", "heap live MiB", "heap res. MiB", "GPU alloc MiB", "GPU block MiB", "allocs");
+    println!("{:>7} {:>10} {:>14} {:>14} {:>14} {:>14} {:>14} {:>6}", "frame", "RSS MiB", "heap live MiB", "Rust live MiB", "heap res. MiB", "GPU alloc MiB", "GPU block MiB", "allocs");
     for s in &r.samples {
         let mib = |k: u64| k as f64 / 1024.0;
-        println!("{:>7} {:>10.1} {:>14.1} {:>14.1} {:>14.2} {:>14.2} {:>6}", s.frame, mib(s.rss_kib), mib(s.heap_live_kib), mib(s.heap_resident_kib), s.gpu_allocated as f64 / 1048576.0, s.gpu_capacity as f64 / 1048576.0, s.gpu_allocations);
+        println!("{:>7} {:>10.1} {:>14.1} {:>14.1} {:>14.1} {:>14.2} {:>14.2} {:>6}", s.frame, mib(s.rss_kib), mib(s.heap_live_kib), mib(s.rust_live_kib), mib(s.heap_resident_kib), s.gpu_allocated as f64 / 1048576.0, s.gpu_capacity as f64 / 1048576.0, s.gpu_allocations);
     }
     println!(
         "validation: {} errors, {} warnings; terrain: {} shifts, {} chunks; GPU voxelizations: {}",
@@ -279,10 +295,11 @@ pub fn run(frames: u32, size: (u32, u32), json: Option<&std::path::Path>) -> any
     );
     let warmup = WARMUP.min(frames);
     println!(
-        "after warm-up (frame {warmup}): RSS {:+} KiB (trend {:+} KiB), live heap trend {:+} KiB, GPU allocator {:+} bytes; leaked: {} allocations, {} Vulkan objects",
+        "after warm-up (frame {warmup}): RSS {:+} KiB (trend {:+} KiB), Rust live heap trend {:+} KiB (the process's {:+} KiB), GPU allocator {:+} bytes; leaked: {} allocations, {} Vulkan objects",
         r.rss_growth_kib(warmup),
         r.rss_trend_kib(warmup),
         r.heap_trend_kib(warmup),
+        r.process_heap_trend_kib(warmup),
         r.gpu_growth_bytes(warmup),
         r.leaked_allocations,
         r.leaked_objects
@@ -359,7 +376,7 @@ pub fn verdict(r: &SoakReport, warmup: u32) -> Vec<String> {
     }
     let heap = r.heap_trend_kib(warmup);
     if heap > RSS_TOLERANCE_KIB {
-        v.push(format!("the live heap grew: trend {heap} KiB after frame {warmup} (tolerance {RSS_TOLERANCE_KIB} KiB)"));
+        v.push(format!("the Rust live heap grew: trend {heap} KiB after frame {warmup} (tolerance {RSS_TOLERANCE_KIB} KiB)"));
     }
     v
 }
@@ -413,7 +430,7 @@ mod tests {
     #[test]
     fn verdict_judges_the_live_heap_trend() {
         let heap = |live: &[u64]| {
-            let samples = live.iter().enumerate().map(|(i, &k)| MemorySample { frame: 100 + 25 * i as u32, rss_kib: 100_000, heap_live_kib: k, ..Default::default() }).collect();
+            let samples = live.iter().enumerate().map(|(i, &k)| MemorySample { frame: 100 + 25 * i as u32, rss_kib: 100_000, heap_live_kib: k, rust_live_kib: k, ..Default::default() }).collect();
             SoakReport { samples, ..Default::default() }
         };
         // Swinging by ±70 MiB around a level (as glibc's malloc_stats measured it): passes.

@@ -30,6 +30,10 @@ pub struct PostArgs {
     /// Global illumination: off, vct (voxel cone tracing over the scene's static meshes), vct2 (with a second bounce).
     #[arg(long, value_parser = parse_gi)]
     pub gi: Option<crate::settings::GiMode>,
+    /// Where GI's voxels are: bounded (one volume fitted to the scene) or clipmap (levels
+    /// centred on the camera, for open scenes and the streamed terrain).
+    #[arg(long = "gi-layout", value_parser = crate::settings::GiLayout::parse)]
+    pub gi_layout: Option<crate::settings::GiLayout>,
 }
 
 pub fn parse_gi(s: &str) -> Result<crate::settings::GiMode, String> {
@@ -55,6 +59,9 @@ impl PostArgs {
         }
         if let Some(m) = self.gi {
             s.gi.mode = m;
+        }
+        if let Some(l) = self.gi_layout {
+            s.gi.layout = l;
         }
         Ok(s)
     }

@@ -258,6 +258,17 @@ pub const KNOBS: &[Knob] = &[
         doc: "radiance mips: one isotropic chain or six directional chains (64^3, 6 cones)",
     },
     Knob {
+        name: "gi.layout",
+        values: &["bounded", "clipmap"],
+        apply: |s, i| {
+            s.gi.mode = GiMode::Vct;
+            s.gi.layout = crate::settings::GiLayout::ALL[i];
+        },
+        passes: &GI_PASSES,
+        metric: EffectMetric::IndirectError,
+        doc: "one volume fitted to the scene (64^3) or 4 camera-centred clipmap levels of 64^3 (finest voxel 0.25), isotropic, 6 cones",
+    },
+    Knob {
         name: "gi.step",
         values: &["1.0", "0.5", "0.25"],
         apply: |s, i| {

@@ -158,6 +158,8 @@ pub struct FrameInputs<'a> {
     /// Voxel cone-traced GI this frame (settings.gi on and a GI volume): its volume and whether
     /// this frame voxelizes / injects.
     pub gi: Option<super::gi::GiFrameInput<'a>>,
+    /// GI clipmaps this frame (`GiLayout::Clipmap`) instead of `gi`.
+    pub gi_clip: Option<super::gi::clipmap_passes::GiClipInput<'a>>,
     /// Copy this frame's G-buffer depth into the buffer (`Renderer::request_depth_readback`).
     pub depth_readback: Option<&'a crate::vk::Buffer>,
     /// Write the ShadowMap tool's preview of the shadow atlas into this image.
@@ -362,17 +364,24 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
     let static_map = shadow.as_ref().filter(|_| i.data.shadow.as_ref().is_some_and(|sh| sh.constants.cascade[0] <= 1.0 && sh.constants.camera_offset[3] >= 0.0));
     // The scene's solid colour volumes go into the GI voxelization (not the terrain window or
     // the GPU voxel source: those are not scene objects); listed only on GI frames.
+    // The clipmaps take the terrain window too (they follow the camera over it).
+    let clip = i.gi_clip.is_some();
     let gi_volumes: Vec<super::gi::voxelize::GiSceneVolume> = all
         .iter()
         .zip(&handles)
         .enumerate()
-        .filter(|_| i.gi.is_some())
-        .filter(|(k, (v, _))| Some(*k) != terrain_volume && Some(*k) != gpu_index && super::passes::gi_volume_voxels::takes(v))
+        .filter(|_| i.gi.is_some() || clip)
+        .filter(|(k, (v, _))| (clip || Some(*k) != terrain_volume) && Some(*k) != gpu_index && super::passes::gi_volume_voxels::takes(v))
         .map(|(k, (v, h))| super::gi::voxelize::GiSceneVolume { index: k as u16, volume: v, image: h.image.clone() })
         .collect();
-    let gi_volume = i.gi.and_then(|gi| vp.and_then(|vp| super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius, static_map, &gi_volumes)));
-    let gi = match (gi_volume.as_ref(), i.gi, vp.and_then(|vp| vp.gi_trace.as_ref())) {
-        (Some(volume), Some(input), Some(pass)) => Some(pass.add(g, GiTraceInputs { gbuffer: &gbuffer, frame: i.buffers, volume, temporal: input.temporal }, &s.gi)),
+    let gi_temporal = i.gi.map(|gi| gi.temporal).or_else(|| i.gi_clip.as_ref().map(|c| c.temporal));
+    let gi_volume = match (i.gi, i.gi_clip, vp) {
+        (_, Some(c), Some(vp)) => super::gi::clipmap_passes::add_passes(g, vp, c, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius, static_map, &gi_volumes),
+        (Some(gi), None, Some(vp)) => super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius, static_map, &gi_volumes),
+        _ => None,
+    };
+    let gi = match (gi_volume.as_ref(), gi_temporal, vp.and_then(|vp| vp.gi_trace.as_ref())) {
+        (Some(volume), Some(temporal), Some(pass)) => Some(pass.add(g, GiTraceInputs { gbuffer: &gbuffer, frame: i.buffers, volume, temporal }, &s.gi)),
         _ => None,
     };
     // Every consumer is declared; the graph culls whichever ones do not reach `target`.

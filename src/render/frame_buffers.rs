@@ -10,6 +10,8 @@ pub struct FrameBuffers {
     pub shadow: Buffer,
     pub shadow_instances: Buffer,
     pub ssao: Buffer,
+    /// The GI clipmap's level corners (`gi::clipmap::GiClipConstants`), written on clipmap frames.
+    pub gi_clip: Buffer,
     slot: usize,
 }
 
@@ -33,6 +35,7 @@ impl FrameBuffers {
             shadow: Buffer::new(gpu, &format!("frame{slot}.shadow"), 1024, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
             shadow_instances: Buffer::new(gpu, &format!("frame{slot}.shadow_instances"), 128 * 64, ssbo, MemoryLocation::CpuToGpu)?,
             ssao: Buffer::new(gpu, &format!("frame{slot}.ssao"), 1024, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
+            gi_clip: Buffer::new(gpu, &format!("frame{slot}.gi_clip"), std::mem::size_of::<crate::render::gi::clipmap::GiClipConstants>() as u64, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?,
             slot,
         })
     }

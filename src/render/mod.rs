@@ -30,6 +30,7 @@ pub mod ibl;
 pub mod cascade_setup;
 pub mod gpu_voxels;
 pub mod gi;
+pub mod gi_clip_prepare;
 
 use crate::graph::{Compiled, Executor, Graph, Handle, Image, ImportedImage, PassId};
 use crate::scene::Scene;
@@ -121,6 +122,9 @@ pub struct Renderer {
     gi_dynamic_count: u64,
     gi_inject_count: u64,
     gi_error: Option<(u32, String)>,
+    /// The GI clipmap (`GiLayout::Clipmap`), and the shape it last failed to be made for.
+    gi_clip: Option<gi::clipmap::GiClipmap>,
+    gi_clip_error: Option<((u32, u32, u32), String)>,
     /// The depth readback a bench or test armed for the next frame (`request_depth_readback`).
     depth_readback: Option<passes::depth_readback::DepthTarget>,
     /// The ShadowMap tool's preview image (made when first asked for).
@@ -239,6 +243,8 @@ impl Renderer {
             gi_dynamic_count: 0,
             gi_inject_count: 0,
             gi_error: None,
+            gi_clip: None,
+            gi_clip_error: None,
             depth_readback: None,
             shadow_preview: None,
         })
@@ -297,6 +303,8 @@ impl Renderer {
         self.gpu_voxel_error = None;
         self.gi = None;
         self.gi_error = None;
+        self.gi_clip = None;
+        self.gi_clip_error = None;
         Ok(())
     }
 
@@ -379,7 +387,7 @@ impl Renderer {
     /// and says whether this frame voxelizes and injects. None: no GI this frame.
     fn prepare_gi(&mut self, scene: &Scene, settings: &RenderSettings) -> Option<(Option<gi::GiVoxelize>, bool)> {
         let s = &settings.gi;
-        if !s.enabled() {
+        if !s.enabled() || s.layout != crate::settings::GiLayout::Bounded {
             return None;
         }
         // GI voxelizes the meshes: it needs the voxel pass group.
@@ -429,14 +437,8 @@ impl Renderer {
         if let gi::GiVoxelize::Dynamic { .. } = v.plan {
             v.plan = gi::GiVoxelize::Dynamic { static_again: false };
         }
-        // The mips depend on the opacity rule and their layout too.
-        let key = gi::light_key(scene, extract::camera_of(scene).position) ^ (s.opacity_max.to_bits() as u64).rotate_left(29) ^ ((s.mips as u64) << 61);
-        // So do the injection's shadows: the sun's static map (and what it is rendered with) or the march.
-        let sh = &settings.shadow;
-        let map = s.shadow_map && sh.enabled && !settings.cascades.enabled;
-        let key = key ^ ((map as u64) << 60) ^ if map { (sh.resolution as u64).rotate_left(40) ^ (sh.strength.to_bits() as u64).rotate_left(13) } else { 0 };
-        // And the second bounce on its cones.
-        let key = key ^ if s.mode.bounces() >= 2 { gi::bounce_key(s) } else { 0 };
+        let key = self.gi_light_key(scene, settings);
+        let v = self.gi.as_mut()?;
         let inject = voxelize.is_some() || v.light_key != Some(key);
         v.voxelized = true;
         v.light_key = Some(key);
@@ -444,6 +446,18 @@ impl Renderer {
         self.gi_dynamic_count += matches!(voxelize, Some(gi::GiVoxelize::Dynamic { .. })) as u64;
         self.gi_inject_count += inject as u64;
         Some((voxelize, inject))
+    }
+
+    /// What the GI injection and mips depend on: the lights, the opacity rule and the mips'
+    /// layout, the injection's shadows (the sun's static map, and what it is rendered with, or
+    /// the march) and the second bounce's cones.
+    fn gi_light_key(&self, scene: &Scene, settings: &RenderSettings) -> u64 {
+        let s = &settings.gi;
+        let key = gi::light_key(scene, extract::camera_of(scene).position) ^ (s.opacity_max.to_bits() as u64).rotate_left(29) ^ ((s.mips as u64) << 61);
+        let sh = &settings.shadow;
+        let map = s.shadow_map && sh.enabled && !settings.cascades.enabled;
+        let key = key ^ ((map as u64) << 60) ^ if map { (sh.resolution as u64).rotate_left(40) ^ (sh.strength.to_bits() as u64).rotate_left(13) } else { 0 };
+        key ^ if s.mode.bounces() >= 2 { gi::bounce_key(s) } else { 0 }
     }
 
     /// How many frames voxelized the GI volume and injected light into it.
@@ -705,6 +719,7 @@ impl Renderer {
         let extent = target.extent;
         let voxelize_now = self.prepare_gpu_voxels(scene, settings)?;
         let gi_now = self.prepare_gi(scene, settings);
+        let gi_clip_now = self.prepare_gi_clip(scene, settings);
         if voxelize_now {
             self.invalidate_shadow_map();
         }
@@ -746,6 +761,9 @@ impl Renderer {
             _ => None,
         };
         self.buffers[slot].write(&self.gpu, &data)?;
+        if let (Some(_), Some(c)) = (&gi_clip_now, &self.gi_clip) {
+            self.buffers[slot].gi_clip.write(0, bytemuck::bytes_of(&c.constants(eye)))?;
+        }
         self.data[slot] = Some(data);
         let exposure = if settings.auto_exposure.enabled { Some(self.exposure_input(time)) } else { None };
         let gpu_voxels_in = match (&self.gpu_voxels, settings.gpu_voxels.enabled) {
@@ -764,7 +782,7 @@ impl Renderer {
             Some(key) => std::mem::replace(&mut self.ibl_key, Some(key)) != Some(key) || settings.ibl.auto_refresh,
             None => false,
         };
-        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, terrain_mesh, gi: gi_volume, depth_readback, shadow_preview, .. } = self;
+        let Self { passes, buffers, data, scene: scene_gpu, executor, stats, post, volumes, terrain, terrain_mesh, gi: gi_volume, gi_clip, depth_readback, shadow_preview, .. } = self;
         let depth_buffer = match depth_readback.as_mut() {
             Some(d) if d.armed && d.extent == extent => {
                 (d.armed, d.recorded) = (false, true);
@@ -773,6 +791,7 @@ impl Renderer {
             _ => None,
         };
         let gi_in = gi_volume.as_ref().zip(gi_now).map(|(volume, (voxelize, inject))| gi::GiFrameInput { volume, voxelize, inject, temporal: gi_temporal });
+        let gi_clip_in = gi_clip.as_ref().zip(gi_clip_now).map(|(clipmap, frame)| gi::clipmap_passes::GiClipInput { clipmap, frame, temporal: gi_temporal });
         let Some(data) = data[slot].as_ref() else { return Err(crate::vk::GfxError::Invalid("frame data missing".into())) };
         let mut g = executor.graph(extent);
         let mut out = g.import("output", target);
@@ -799,6 +818,7 @@ impl Renderer {
             ibl_recompute,
             taa,
             gi: gi_in,
+            gi_clip: gi_clip_in,
             depth_readback: depth_buffer,
             shadow_preview: shadow_preview.as_ref().and_then(|p| p.frame_import()),
         };
@@ -877,6 +897,7 @@ impl Renderer {
                 let temporal = settings.gi.temporal.then_some((camera, self.gi_previous));
                 gi::GiFrameInput { volume, voxelize: (!volume.voxelized).then_some(volume.plan), inject: volume.light_key.is_none(), temporal }
             }),
+            gi_clip: None,
             depth_readback: None,
             shadow_preview: self.shadow_preview.as_ref().and_then(|p| p.frame_import()),
         };

@@ -72,6 +72,39 @@ impl GiMips {
     }
 }
 
+/// Where the radiance voxels are: one volume fitted to the scene, or camera-centred clipmaps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum GiLayout {
+    /// One volume over the scene's meshes and colour volumes (`GiSettings::resolution` voxels
+    /// along its longest side): a bounded scene at its best resolution.
+    #[default]
+    Bounded,
+    /// `GiSettings::clip_levels` cubes of `resolution`³ voxels centred on the camera, each
+    /// twice the voxel size of the one inside it (`render::gi::clipmap`): open scenes and the
+    /// streamed terrain. A level that the camera has left behind is scrolled: the voxels it
+    /// keeps are copied, only the new slab is voxelized. Isotropic mips, one bounce.
+    Clipmap,
+}
+
+impl GiLayout {
+    pub const ALL: [GiLayout; 2] = [GiLayout::Bounded, GiLayout::Clipmap];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            GiLayout::Bounded => "bounded",
+            GiLayout::Clipmap => "clipmap",
+        }
+    }
+
+    /// Parses `bounded` / `clipmap` (the `--gi-layout` flag), naming the accepted values on error.
+    pub fn parse(s: &str) -> Result<GiLayout, String> {
+        Self::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| format!("unknown GI layout '{s}'; one of: bounded, clipmap"))
+    }
+}
+
+/// Clipmap levels the GI accepts (`GiSettings::clip_levels`).
+pub const CLIP_LEVELS: std::ops::RangeInclusive<u32> = 1..=6;
+
 /// The diffuse cone counts with a fixed direction set (`cone_set`).
 pub const CONE_COUNTS: [u32; 5] = [1, 5, 6, 9, 16];
 
@@ -79,8 +112,15 @@ pub const CONE_COUNTS: [u32; 5] = [1, 5, 6, 9, 16];
 #[serde(default, deny_unknown_fields)]
 pub struct GiSettings {
     pub mode: GiMode,
-    /// Voxels along the longest side of the scene's mesh bounds (cubic voxels).
+    /// One volume fitted to the scene or camera-centred clipmaps.
+    pub layout: GiLayout,
+    /// Voxels along the longest side of the scene's mesh bounds (cubic voxels); with clipmaps,
+    /// voxels along each level's side.
     pub resolution: u32,
+    /// Clipmap levels (`CLIP_LEVELS`), each twice the size of the one inside it.
+    pub clip_levels: u32,
+    /// Voxel size of the finest clipmap level (world units).
+    pub clip_voxel: f32,
     /// Diffuse cones around the normal: one of `CONE_COUNTS`.
     pub cones: u32,
     /// Half-angle of the diffuse cones in degrees; 0 = from the cone count (the cones split the
@@ -124,7 +164,10 @@ impl Default for GiSettings {
     fn default() -> Self {
         Self {
             mode: GiMode::Off,
+            layout: GiLayout::Bounded,
             resolution: 64,
+            clip_levels: 4,
+            clip_voxel: 0.25,
             cones: 6,
             aperture_deg: 0.0,
             step: 0.5,
@@ -147,6 +190,11 @@ impl Default for GiSettings {
 impl GiSettings {
     pub fn enabled(&self) -> bool {
         self.mode != GiMode::Off
+    }
+
+    /// The clipmap's level count (`clip_levels` within `CLIP_LEVELS`).
+    pub fn clip_level_count(&self) -> u32 {
+        self.clip_levels.clamp(*CLIP_LEVELS.start(), *CLIP_LEVELS.end())
     }
 
     /// The diffuse cone count actually traced (the nearest supported count at or below
@@ -223,6 +271,10 @@ mod tests {
         assert_eq!(GiMode::ALL.map(GiMode::bounces), [0, 1, 2]);
         assert!(GiMode::parse("on").unwrap_err().contains("off, vct"));
         assert!(!GiSettings::default().enabled());
+        assert_eq!(GiLayout::parse("clipmap"), Ok(GiLayout::Clipmap));
+        assert!(GiLayout::parse("clip").unwrap_err().contains("bounded, clipmap"));
+        assert_eq!(GiSettings { clip_levels: 0, ..Default::default() }.clip_level_count(), 1);
+        assert_eq!(GiSettings { clip_levels: 9, ..Default::default() }.clip_level_count(), 6);
         let a = GiSettings { cones: 16, ..Default::default() }.aperture().to_degrees();
         assert!((a - 20.36).abs() < 0.1, "{a}");
     }

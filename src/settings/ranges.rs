@@ -98,6 +98,8 @@ pub const KNOBS: &[Knob] = &[
     log("gpu_voxels.resolution", 8.0, 2048.0, "resolution (longest side)"),
     log("gpu_voxels.volume_size", 0.01, 10000.0, "voxelizer volume size"),
     k("gi.resolution", 8.0, 512.0, "GI volume resolution"),
+    k("gi.clip_levels", 1.0, 6.0, "GI clipmap levels"),
+    log("gi.clip_voxel", 0.01, 100.0, "GI clipmap finest voxel"),
     k("gi.cones", 1.0, 16.0, "GI diffuse cones"),
     k("gi.aperture_deg", 0.0, 60.0, "GI cone half-angle (0 = from count)"),
     k("gi.step", 0.1, 4.0, "GI cone step (x diameter)"),

@@ -25,8 +25,9 @@ pub const LIGHTING: VariantSpec = VariantSpec {
     requires: &[(0b0010, 0b0001)],
 };
 
-/// The GI trace: through the isotropic mips, or the six directional chains of anisotropic mips.
-pub const GI_TRACE: VariantSpec = VariantSpec { file: "gi_trace.comp", defines: &["WITH_GI_ANISO"], requires: &[] };
+/// The GI trace: through the isotropic mips, or the six directional chains of anisotropic mips;
+/// over one bounded volume or the clipmap's levels (isotropic only).
+pub const GI_TRACE: VariantSpec = VariantSpec { file: "gi_trace.comp", defines: &["WITH_GI_ANISO", "WITH_GI_CLIPMAP"], requires: &[] };
 
 /// GI injection: every light shadowed by the occupancy march, or the sun by its static map;
 /// with or without the emissive meshes' emission volume.

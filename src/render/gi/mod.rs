@@ -26,13 +26,16 @@
 //! Moved instances are voxelized alone over a copy of the static ones (`voxelize`); the scene's
 //! solid colour volumes are added to every voxelization (`passes::gi_volume_voxels`).
 //!
-//! Not here yet (issue #12): clipmaps (open scenes, the streamed terrain).
+//! Open scenes and the streamed terrain take camera-centred clipmaps instead of the one volume
+//! (`GiLayout::Clipmap`, `clipmap`, `clipmap_passes`).
 #![deny(unsafe_code)]
 use super::frame::VoxelPasses;
 use super::frame_buffers::FrameBuffers;
 use super::passes::gi_bounce::GiBounceInputs;
 use super::passes::gi_inject::{GiInjectInputs, GiInjectPush};
 use super::passes::voxelize_gpu::VoxelizeGpuPass;
+pub mod clipmap;
+pub mod clipmap_passes;
 pub mod keys;
 pub mod voxelize;
 pub use keys::{bounce_key, light_key, material_key, volumes_key};
@@ -168,20 +171,8 @@ impl GiVolume {
     /// The trace's push constants for a camera at `eye`; cone-traced AO gathers within
     /// `ao_radius` world units (the SSAO radius, as the reference's AO term).
     pub fn trace_push(&self, eye: glam::DVec3, s: &GiSettings, ao_radius: f32) -> GiTracePush {
-        let m = &self.mapping;
-        let o = glam::DVec3::from(m.origin.map(f64::from)) - eye;
-        let d = m.dims;
-        let longest = d.iter().copied().max().unwrap_or(1) as f32;
-        let max_dist = (s.max_distance.max(0.01) * longest).min(2.0 * longest);
-        let flags = (s.ao as u32) | ((s.specular as u32) << 1);
-        GiTracePush {
-            origin: [o.x as f32, o.y as f32, o.z as f32, m.voxel_size[0]],
-            dims: [d[0] as f32, d[1] as f32, d[2] as f32, self.levels() as f32],
-            cone: [s.cone_count() as f32, s.aperture().tan(), s.step.clamp(0.1, 4.0), max_dist],
-            bias: [s.cone_offset.max(0.0), s.bias.max(0.0), s.strength.max(0.0), flags as f32],
-            extra: [(ao_radius / m.voxel_size[0].max(1e-9)).clamp(1.0, max_dist), 0.0, 0.0, 0.0],
-            pad: [super::passes::gi_trace::trace_scale(s) as f32, s.temporal as u32 as f32, 0.0, 0.0],
-        }
+        let longest = self.mapping.dims.iter().copied().max().unwrap_or(1) as f32;
+        trace_push(&self.mapping, self.levels(), longest, eye, s, ao_radius)
     }
 
     /// The second bounce's cones (`passes::gi_bounce`): the settings' cone set and offsets in
@@ -191,20 +182,37 @@ impl GiVolume {
         let t = self.trace_push(glam::DVec3::ZERO, s, 0.0);
         GiTracePush { origin: [0.0, 0.0, 0.0, 1.0], bias: [t.bias[0], t.bias[1], t.bias[2], 0.0], extra: [0.0; 4], pad: [1.0, 0.0, 0.0, 0.0], ..t }
     }
+}
 
-    fn inject_push(&self, eye: glam::DVec3, lights: usize) -> GiInjectPush {
-        let m = &self.mapping;
-        let o = glam::DVec3::from(m.origin.map(f64::from)) - eye;
-        let d = m.dims;
-        let steps = 2 * (d[0] + d[1] + d[2]);
-        GiInjectPush {
-            origin: [o.x as f32, o.y as f32, o.z as f32, m.voxel_size[0]],
-            dims: [d[0], d[1], d[2], lights as u32],
-            // Normal offset 1 voxel, the ray leaves the voxel's own neighbourhood first.
-            params: [1.0, 1.0, steps as f32, 0.0],
-            // x: the emission volume's scale (its values are emitted radiance over it)
-            pad: [self.geometry.emissive_max, 0.0, 0.0, 0.0],
-        }
+/// The trace's push constants over the grid `m` (`levels` mips; cones reach `max_distance` x
+/// `longest` voxels, at most twice that) for a camera at `eye`.
+pub fn trace_push(m: &GridMapping, levels: u32, longest: f32, eye: glam::DVec3, s: &GiSettings, ao_radius: f32) -> GiTracePush {
+    let o = glam::DVec3::from(m.origin.map(f64::from)) - eye;
+    let d = m.dims;
+    let max_dist = (s.max_distance.max(0.01) * longest).min(2.0 * longest);
+    let flags = (s.ao as u32) | ((s.specular as u32) << 1);
+    GiTracePush {
+        origin: [o.x as f32, o.y as f32, o.z as f32, m.voxel_size[0]],
+        dims: [d[0] as f32, d[1] as f32, d[2] as f32, levels as f32],
+        cone: [s.cone_count() as f32, s.aperture().tan(), s.step.clamp(0.1, 4.0), max_dist],
+        bias: [s.cone_offset.max(0.0), s.bias.max(0.0), s.strength.max(0.0), flags as f32],
+        extra: [(ao_radius / m.voxel_size[0].max(1e-9)).clamp(1.0, max_dist), 0.0, 0.0, 0.0],
+        pad: [super::passes::gi_trace::trace_scale(s) as f32, s.temporal as u32 as f32, 0.0, 0.0],
+    }
+}
+
+/// The injection's push constants over the grid `m` (`emissive_max`: the emission volume's
+/// scale) for a camera at `eye`.
+pub fn inject_push(m: &GridMapping, eye: glam::DVec3, lights: usize, emissive_max: f32) -> GiInjectPush {
+    let o = glam::DVec3::from(m.origin.map(f64::from)) - eye;
+    let d = m.dims;
+    let steps = 2 * (d[0] + d[1] + d[2]);
+    GiInjectPush {
+        origin: [o.x as f32, o.y as f32, o.z as f32, m.voxel_size[0]],
+        dims: [d[0], d[1], d[2], lights as u32],
+        // Normal offset 1 voxel, the ray leaves the voxel's own neighbourhood first.
+        params: [1.0, 1.0, steps as f32, 0.0],
+        pad: [emissive_max, 0.0, 0.0, 0.0],
     }
 }
 
@@ -213,6 +221,8 @@ impl GiVolume {
 pub struct GiTrace {
     pub radiance: Handle<Image>,
     pub aniso: Option<[Handle<Image>; 6]>,
+    /// With clipmaps: levels 1.. (`radiance` is level 0; empty for the bounded volume).
+    pub clip_levels: Vec<Handle<Image>>,
     pub push: GiTracePush,
 }
 
@@ -249,7 +259,7 @@ pub fn add_passes<'a>(
     });
     if gi.voxelize.is_some() || gi.inject || fresh {
         let (color, normal, emission) = voxelize::add_voxelization(g, voxelizer, passes, v, gi.voxelize, volumes);
-        let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: emission.as_ref(), shadow_map: shadow_map.filter(|_| s.shadow_map), push: v.inject_push(eye, lights) };
+        let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: emission.as_ref(), shadow_map: shadow_map.filter(|_| s.shadow_map), push: inject_push(&v.mapping, eye, lights, v.geometry.emissive_max) };
         if s.mode.bounces() >= 2 {
             // The first bounce goes to its own volume, mipped as the settings ask (the
             // directional chains are built from it here and again from the result below);
@@ -272,5 +282,5 @@ pub fn add_passes<'a>(
             None => passes.add_mips(g, &mut radiance, s.opacity_max, PassId::GiMip),
         }
     }
-    Some(GiTrace { radiance, aniso, push: v.trace_push(eye, s, ao_radius) })
+    Some(GiTrace { radiance, aniso, clip_levels: Vec::new(), push: v.trace_push(eye, s, ao_radius) })
 }

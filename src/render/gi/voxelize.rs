@@ -103,7 +103,7 @@ pub fn add_voxelization<'a>(g: &mut Graph<'a>, voxelizer: &'a VoxelizeGpuPass, p
                 VoxelizeGpuOutputs { color: c, normal: n }
             };
             let target = v.volume.import_discard(g, "gi.voxels");
-            let copied = voxelizer.add_copy(g, (&base.color, &base.normal), target, v.mapping.dims);
+            let copied = voxelizer.add_copy(g, (&base.color, &base.normal), target, vec![([0; 3], [0; 3], v.mapping.dims)]);
             // The static volume stays readable (GENERAL) for the next copy.
             export(g, &base);
             run(g, (copied.color, copied.normal), albedo, false, MeshSelection::Where(&v.dynamic, true))

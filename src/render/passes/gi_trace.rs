@@ -19,8 +19,9 @@ use crate::shaders::variants::GI_TRACE;
 use crate::shaders::ShaderLibrary;
 use crate::vk::{GfxResult, Gpu, PassKind, Pipeline, SamplerInfo};
 
-/// Variant key bit of the trace through the six directional chains.
+/// Variant key bits: the trace through the six directional chains; over the clipmap's levels.
 const ANISO: u32 = 1;
+const CLIPMAP: u32 = 2;
 
 pub struct GiTracePass {
     trace: ComputeVariants,
@@ -74,7 +75,7 @@ impl GiTracePass {
         Ok(Self { trace: ComputeVariants::new(gpu, shaders, &GI_TRACE, "gi_trace")?, temporal: Pipeline::compute(gpu, "gi_temporal", &shaders.get(tm::FILE)?)? })
     }
 
-    /// The trace variants created so far (bit 0: anisotropic chains).
+    /// The trace variants created so far (bit 0: anisotropic chains, bit 1: clipmap).
     pub fn variants_created(&self) -> Vec<u32> {
         self.trace.created()
     }
@@ -89,6 +90,10 @@ impl GiTracePass {
         let push = v.push;
         let n = SamplerInfo::NEAREST_CLAMP;
         let linear = crate::render::gi::volume_sampler();
+        let clip_levels: Vec<Handle<Image>> = match v.push.pad[3] > 0.0 {
+            true => (0..5).map(|k| v.clip_levels.get(k).cloned().unwrap_or_else(|| g.persistent(&format!("gi.clip.unused{k}"), ImageDesc::d3(crate::render::gi::RADIANCE_FORMAT, [1; 3])).0)).collect(),
+            false => Vec::new(),
+        };
         let mut pass = g
             .pass(PassId::GiTrace, PassKind::Compute)
             .uniform(tr::FRAME, &i.frame.constants)
@@ -101,7 +106,16 @@ impl GiTracePass {
         if let Some(chains) = &v.aniso {
             pass = crate::render::gi::bind_chains(pass, [tr::GI_ANISO_PX, tr::GI_ANISO_NX, tr::GI_ANISO_PY, tr::GI_ANISO_NY, tr::GI_ANISO_PZ, tr::GI_ANISO_NZ], chains);
         }
-        let key = if v.aniso.is_some() { ANISO } else { 0 };
+        if !clip_levels.is_empty() {
+            // Levels 1..=5; those the clipmap does not have are bound to a cleared 1³ image
+            // (never sampled: the shader stops at the level count).
+            let bindings = [tr::GI_CLIP1, tr::GI_CLIP2, tr::GI_CLIP3, tr::GI_CLIP4, tr::GI_CLIP5];
+            for (b, level) in bindings.into_iter().zip(&clip_levels) {
+                pass = pass.sampled_with(b, level, linear);
+            }
+            pass = pass.uniform(tr::CLIP, &i.frame.gi_clip);
+        }
+        let key = if v.aniso.is_some() { ANISO } else { 0 } | if v.push.pad[3] > 0.0 { CLIPMAP } else { 0 };
         let pipelines = &self.trace;
         pass.record(move |ctx| {
             let pipeline = pipelines.get(key)?;

@@ -136,16 +136,21 @@ impl VoxelizeGpuPass {
         VoxelizeGeometry::new(gpu, inputs, layout, b.binding)
     }
 
+    /// Clears a volume's colour and normal images (empty voxels).
+    pub fn add_clear<'a>(&'a self, g: &mut Graph<'a>, color: &mut Handle<Image>, normal: &mut Handle<Image>) {
+        let (hc, hn) = (color.clone(), normal.clone());
+        g.pass(PassId::VoxelizeClear, PassKind::Transfer).transfer_dst(color).transfer_dst(normal).record(move |ctx| {
+            for h in [&hc, &hn] {
+                ctx.rec.clear_color_image_u32(ctx.image(h)?.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, 0);
+            }
+            Ok(())
+        });
+    }
+
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, i: VoxelizeGpuInputs<'a>, s: &VoxelizeGpuSettings) -> VoxelizeGpuOutputs {
         let (mut color, mut normal) = (i.color, i.normal);
-        let (hc, hn) = (color.clone(), normal.clone());
         if i.clear {
-            g.pass(PassId::VoxelizeClear, PassKind::Transfer).transfer_dst(&mut color).transfer_dst(&mut normal).record(move |ctx| {
-                for h in [&hc, &hn] {
-                    ctx.rec.clear_color_image_u32(ctx.image(h)?.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, 0);
-                }
-                Ok(())
-            });
+            self.add_clear(g, &mut color, &mut normal);
         }
         let m = i.mapping;
         let side = m.dims.iter().copied().max().unwrap_or(1);
@@ -184,20 +189,23 @@ impl VoxelizeGpuPass {
         VoxelizeGpuOutputs { color, normal }
     }
 
-    /// Copies a voxelization (`src`'s colour and normal images) over `dst`'s, of the same
-    /// dims: GI's static voxels under the dynamic instances voxelized next (`clear: false`).
-    pub fn add_copy<'a>(&'a self, g: &mut Graph<'a>, src: (&Handle<Image>, &Handle<Image>), dst: (Handle<Image>, Handle<Image>), dims: [u32; 3]) -> VoxelizeGpuOutputs {
+    /// Copies boxes of a voxelization (`src`'s colour and normal images) into `dst`'s, each
+    /// region `(src offset, dst offset, extent)`: GI's static voxels under the dynamic instances
+    /// voxelized next (`clear: false`), a clipmap level's kept voxels and new slabs.
+    pub fn add_copy<'a>(&'a self, g: &mut Graph<'a>, src: (&Handle<Image>, &Handle<Image>), dst: (Handle<Image>, Handle<Image>), regions: Vec<([i32; 3], [i32; 3], [u32; 3])>) -> VoxelizeGpuOutputs {
         let (mut color, mut normal) = dst;
         let pairs = [(src.0.clone(), color.clone()), (src.1.clone(), normal.clone())];
         g.pass(PassId::VoxelizeCopy, PassKind::Transfer)
             .transfer_src(src.0)
             .transfer_src(src.1)
-            .transfer_dst(&mut color)
-            .transfer_dst(&mut normal)
+            // The texels the regions do not cover keep what they hold (a clipmap scroll copies
+            // the kept voxels, then each slab).
+            .transfer_dst_keep(&mut color)
+            .transfer_dst_keep(&mut normal)
             .record(move |ctx| {
                 for (s, d) in &pairs {
                     let (s, d) = (ctx.image(s)?.image, ctx.image(d)?.image);
-                    ctx.rec.copy_image_regions(s, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, d, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[([0; 3], [0; 3], dims)]);
+                    ctx.rec.copy_image_regions(s, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, d, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &regions);
                 }
                 Ok(())
             });

@@ -105,7 +105,16 @@ impl Tool for Effects {
             }
         });
         if g.mode != GiMode::Off {
+            egui::ComboBox::from_label("GI layout").selected_text(g.layout.name()).show_ui(ui, |ui| {
+                for l in crate::settings::GiLayout::ALL {
+                    ui.selectable_value(&mut g.layout, l, l.name());
+                }
+            });
             knob(ui, &mut g.resolution, "gi.resolution");
+            if g.layout == crate::settings::GiLayout::Clipmap {
+                knob(ui, &mut g.clip_levels, "gi.clip_levels");
+                knob(ui, &mut g.clip_voxel, "gi.clip_voxel");
+            }
             egui::ComboBox::from_label("GI diffuse cones").selected_text(g.cones.to_string()).show_ui(ui, |ui| {
                 for c in crate::settings::CONE_COUNTS {
                     ui.selectable_value(&mut g.cones, c, c.to_string());
