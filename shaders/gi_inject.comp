@@ -82,9 +82,11 @@ float map_visibility(vec3 pos) {
 void main() {
     ivec3 v = ivec3(gl_GlobalInvocationID);
     if (any(greaterThanEqual(v, ivec3(push.dims.xyz)))) return;
+    // A clipmap level's texels in the stacked radiance image start at z = pad.y.
+    ivec3 out_v = v + ivec3(0, 0, int(push.pad.y));
     uint c = imageLoad(color_volume, v).r;
     if (c == 0u) {
-        imageStore(radiance_out, v, vec4(0.0));
+        imageStore(radiance_out, out_v, vec4(0.0));
         return;
     }
     vec3 albedo = avg_value(c);
@@ -128,5 +130,5 @@ void main() {
     uint e = imageLoad(emission_volume, v).r;
     if (e != 0u) radiance += avg_value(e) * push.pad.x;
 #endif
-    imageStore(radiance_out, v, vec4(finite_or_zero(radiance), 1.0));
+    imageStore(radiance_out, out_v, vec4(finite_or_zero(radiance), 1.0));
 }

@@ -29,13 +29,8 @@ layout(set = 0, binding = 9) uniform sampler3D gi_aniso_pz;
 layout(set = 0, binding = 10) uniform sampler3D gi_aniso_nz;
 #endif
 #ifdef WITH_GI_CLIPMAP
-layout(set = 0, binding = 13) uniform sampler3D gi_clip1;
-layout(set = 0, binding = 14) uniform sampler3D gi_clip2;
-layout(set = 0, binding = 15) uniform sampler3D gi_clip3;
-layout(set = 0, binding = 16) uniform sampler3D gi_clip4;
-layout(set = 0, binding = 17) uniform sampler3D gi_clip5;
 // Mirrors render::gi::clipmap::GiClipConstants.
-layout(set = 0, binding = 18) uniform ClipBlock { vec4 corner[6]; } clip;
+layout(set = 0, binding = 13) uniform ClipBlock { vec4 corner[6]; } clip;
 #endif
 #include "gi.glsl"
 layout(set = 0, binding = 11, rgba16f) uniform writeonly image2D diffuse_out;

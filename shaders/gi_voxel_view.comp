@@ -52,7 +52,10 @@ void main() {
         int limit = int(dims.x + dims.y + dims.z) + 3;
         for (int i = 0; i < limit && a < 0.99; ++i) {
             if (any(lessThan(v, ivec3(0))) || any(greaterThanEqual(v, ivec3(dims)))) break;
-            vec4 s = gi_sample(gi_volume, (vec3(v) + 0.5) / dims, level, d);
+            vec3 uvw = (vec3(v) + 0.5) / dims;
+            // A clipmap's levels are stacked along z: level 0 is the first of pad.w.
+            if (push.t.pad.w > 0.5) uvw.z /= push.t.pad.w;
+            vec4 s = gi_sample(gi_volume, uvw, level, d);
             c += (1.0 - a) * s.rgb;
             a += (1.0 - a) * clamp(s.a, 0.0, 1.0);
             if (next.x < next.y && next.x < next.z) {

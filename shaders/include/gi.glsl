@@ -4,10 +4,10 @@
 // isotropic mips (gi_mip.comp) or six directional chains (gi_mip_aniso.comp; the includer
 // declares them as gi_aniso_px, _nx, _py, _ny, _pz, _nz under WITH_GI_ANISO). Included by
 // gi_trace.comp, whose image the lighting pass reads.
-// Under WITH_GI_CLIPMAP the volume is a clipmap (render::gi::clipmap): gi_volume is level 0 and
-// the includer declares gi_clip1.._5 and the block `clip` (corner[l]: level l's corner relative
-// to the camera, w its voxel size); positions and distances are in level-0 voxels, and each
-// sample reads the finest level that holds it (Panteleev, "Practical Real-Time Voxel-Based
+// Under WITH_GI_CLIPMAP the volume is a clipmap (render::gi::clipmap): gi_volume holds the
+// levels stacked along z (level l from z = l * res) and the includer declares the block `clip`
+// (corner[l]: level l's corner relative to the camera, w its voxel size); positions and
+// distances are in level-0 voxels, and each sample reads the finest level that holds it (Panteleev, "Practical Real-Time Voxel-Based
 // Global Illumination for Current GPUs", GTC 2014).
 #ifndef GI_GLSL
 #define GI_GLSL
@@ -59,14 +59,13 @@ vec4 gi_sample(sampler3D vol, vec3 uvw, float lod, vec3 dir) {
 }
 
 #ifdef WITH_GI_CLIPMAP
-// Level l of the clipmap at `uvw` (its own texture coordinates) and mip `lod`.
-vec4 gi_clip_level(int l, vec3 uvw, float lod) {
-    if (l == 0) return textureLod(gi_volume, uvw, lod);
-    if (l == 1) return textureLod(gi_clip1, uvw, lod);
-    if (l == 2) return textureLod(gi_clip2, uvw, lod);
-    if (l == 3) return textureLod(gi_clip3, uvw, lod);
-    if (l == 4) return textureLod(gi_clip4, uvw, lod);
-    return textureLod(gi_clip5, uvw, lod);
+// Level l of the clipmap at `local` (its voxels) and mip `lod`, in the stacked image: z is kept
+// within the level's texel centres at that mip, so the filter never reads a neighbouring level.
+vec4 gi_clip_level(GiTrace t, int l, vec3 local, float lod) {
+    float res = t.dims.x;
+    float h = 0.5 * exp2(ceil(lod));
+    float z = clamp(local.z, h, res - h);
+    return textureLod(gi_volume, vec3(local.xy / res, (float(l) * res + z) / (res * t.pad.w)), lod);
 }
 
 // The clipmap at `q` (level-0 voxels from level 0's corner) for a sample of diameter `diam`
@@ -90,27 +89,46 @@ float gi_clip_unit(GiTrace t, vec3 pos) {
     return exp2(float(max(levels - 1, 0)));
 }
 
+// The finest level holding a sample of diameter `diam` (level-0 voxels) at `world` (relative to
+// the camera), its coordinates there and the distance (its voxels) to its edge; -1 when none does.
+int gi_clip_find(GiTrace t, vec3 world, float diam, out vec3 local, out float edge) {
+    int levels = int(t.pad.w);
+    float res = t.dims.x;
+    for (int l = 0; l < levels; ++l) {
+        local = (world - clip.corner[l].xyz) / clip.corner[l].w;
+        float dl = diam * clip.corner[0].w / clip.corner[l].w;
+        edge = min(min(min(local.x, local.y), local.z), res - max(max(local.x, local.y), local.z)) - 0.5 * max(dl, 1.0);
+        if (edge >= 0.0) return l;
+    }
+    return -1;
+}
+
+// The clipmap at `q` (level-0 voxels from level 0's corner) for a sample of diameter `diam`
+// (level-0 voxels): the finest level holding the sample's footprint, at the mip of the
+// diameter in that level's voxels, blended into the next level over the last four voxels
+// before its edge (no seam where a cone crosses from one level to the next, and a level's
+// scroll moves its edge smoothly). False beyond the coarsest level. The levels are one image so
+// that a sample is one fetch: with one sampler per level, the switch between them made the trace
+// 3.7x slower on lavapipe (its SIMD lanes run every branch).
 bool gi_clip_sample(GiTrace t, vec3 q, float diam, out vec4 s) {
     int levels = int(t.pad.w);
     float res = t.dims.x;
     float max_lod = t.dims.w - 1.0;
     vec3 world = clip.corner[0].xyz + q * clip.corner[0].w;
+    vec3 local;
+    float edge;
+    int l = gi_clip_find(t, world, diam, local, edge);
     s = vec4(0.0);
-    float left = 1.0;
-    for (int l = 0; l < levels && left > 0.0; ++l) {
-        vec3 local = (world - clip.corner[l].xyz) / clip.corner[l].w;
-        float dl = diam * clip.corner[0].w / clip.corner[l].w;
-        float margin = 0.5 * max(dl, 1.0);
-        float edge = min(min(local.x, local.y), local.z);
-        edge = min(edge, res - max(max(local.x, local.y), local.z)) - margin;
-        if (edge < 0.0) continue;
-        vec4 v = gi_clip_level(l, local / res, clamp(log2(max(dl, 1.0)), 0.0, max_lod));
-        // The last level takes the whole remaining weight.
-        float w = l + 1 < levels ? clamp(edge / 4.0, 0.0, 1.0) : 1.0;
-        s += left * w * v;
-        left *= 1.0 - w;
+    if (l < 0) return false;
+    float dl = diam * clip.corner[0].w / clip.corner[l].w;
+    s = gi_clip_level(t, l, local, clamp(log2(max(dl, 1.0)), 0.0, max_lod));
+    float w = l + 1 < levels ? clamp(edge / 4.0, 0.0, 1.0) : 1.0;
+    if (w < 1.0) {
+        vec3 next = (world - clip.corner[l + 1].xyz) / clip.corner[l + 1].w;
+        vec4 v = gi_clip_level(t, l + 1, next, clamp(log2(max(0.5 * dl, 1.0)), 0.0, max_lod));
+        s = mix(v, s, w);
     }
-    return left < 1.0;
+    return true;
 }
 #endif
 

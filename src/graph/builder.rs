@@ -298,6 +298,12 @@ impl<'g, 'a> PassBuilder<'g, 'a> {
         self.write_range(h, Access::StorageWrite, Some(b), false, None, range)
     }
 
+    /// As `storage_write_range`, keeping what the pass does not write in `range` (one clipmap
+    /// level of a stacked mip).
+    pub fn storage_rw_range(self, b: Binding, h: &mut Handle<Image>, range: ImageRange) -> Self {
+        self.write_range(h, Access::StorageWrite, Some(b), true, None, range)
+    }
+
     /// A read of a resource that the pass binds outside the graph (a pooled descriptor set):
     /// ordered and transitioned like any read, but bound by nothing.
     pub fn reads<T>(self, h: &Handle<T>, access: Access) -> Self {

@@ -2,8 +2,8 @@
 //! kept voxels copied, each new slab voxelized into the scratch volume and copied into place)
 //! or its whole voxelization, each with the scene's colour volumes and the terrain window added
 //! (`passes::gi_volume_voxels`); then the injection and isotropic mips of every level whose
-//! voxels or lights changed. Returns what the trace reads (level 0 as the radiance volume, the
-//! others in `GiTrace::clip_levels`).
+//! voxels or lights changed, into one radiance image holding the levels stacked along z, and
+//! its mips. Returns what the trace reads.
 #![deny(unsafe_code)]
 use super::clipmap::{scroll_regions, ClipFrame, GiClipmap, LevelUpdate};
 use super::voxelize::GiSceneVolume;
@@ -64,11 +64,13 @@ pub fn add_passes<'a>(
     let (voxelizer, passes) = (p.voxelize_gpu.as_ref()?, p.gi.as_ref()?);
     let cm = c.clipmap;
     let res = cm.resolution;
-    let desc = ImageDesc::d3(RADIANCE_FORMAT, [res; 3]).mips(cm.mips());
+    // The levels' radiance stacked along z (level l from z = l * res), so that the trace reads
+    // every level through one sampler; mips down to 1³ a level, which never mix two levels.
+    let desc = ImageDesc::d3(RADIANCE_FORMAT, [res, res, res * cm.levels.len() as u32]).mips(cm.mips());
+    let (mut radiance, fresh) = g.persistent("gi.clip", desc);
     let mut scratch: Option<(Handle<Image>, Handle<Image>)> = None;
-    let mut levels = Vec::with_capacity(cm.levels.len());
+    let mut injected = false;
     for (l, level) in cm.levels.iter().enumerate() {
-        let (mut radiance, fresh) = g.persistent(&format!("gi.clip{l}"), desc);
         let update = c.frame.updates.iter().find(|(k, _)| *k == l).map(|&(_, u)| u);
         if update.is_some() || c.frame.inject_all || fresh {
             let mapping = cm.mapping(l, eye);
@@ -99,17 +101,19 @@ pub fn add_passes<'a>(
                     (out.color, out.normal)
                 }
             };
-            let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: None, shadow_map: shadow_map.filter(|_| s.shadow_map), push: inject_push(&mapping, eye, lights, 0.0) };
+            let mut push = inject_push(&mapping, eye, lights, 0.0);
+            push.pad[1] = (l as u32 * res) as f32;
+            let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: None, shadow_map: shadow_map.filter(|_| s.shadow_map), keep: true, push };
             passes.add_inject(g, inputs, &mut radiance);
-            passes.add_mips(g, &mut radiance, s.opacity_max, PassId::GiMip);
+            injected = true;
         }
-        levels.push(radiance);
     }
-    let mut levels = levels.into_iter();
-    let radiance = levels.next()?;
+    if injected {
+        passes.add_mips(g, &mut radiance, s.opacity_max, PassId::GiMip);
+    }
     let m0 = cm.mapping(0, eye);
     let reach = (res as f32) * (1u32 << (cm.levels.len() - 1)) as f32;
     let mut push = trace_push(&m0, cm.mips(), reach, eye, s, ao_radius);
     push.pad[3] = cm.levels.len() as f32;
-    Some(GiTrace { radiance, aniso: None, clip_levels: levels.collect(), push })
+    Some(GiTrace { radiance, aniso: None, push })
 }

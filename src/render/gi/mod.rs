@@ -221,8 +221,6 @@ pub fn inject_push(m: &GridMapping, eye: glam::DVec3, lights: usize, emissive_ma
 pub struct GiTrace {
     pub radiance: Handle<Image>,
     pub aniso: Option<[Handle<Image>; 6]>,
-    /// With clipmaps: levels 1.. (`radiance` is level 0; empty for the bounded volume).
-    pub clip_levels: Vec<Handle<Image>>,
     pub push: GiTracePush,
 }
 
@@ -259,7 +257,7 @@ pub fn add_passes<'a>(
     });
     if gi.voxelize.is_some() || gi.inject || fresh {
         let (color, normal, emission) = voxelize::add_voxelization(g, voxelizer, passes, v, gi.voxelize, volumes);
-        let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: emission.as_ref(), shadow_map: shadow_map.filter(|_| s.shadow_map), push: inject_push(&v.mapping, eye, lights, v.geometry.emissive_max) };
+        let inputs = GiInjectInputs { frame, color: &color, normal: &normal, emission: emission.as_ref(), shadow_map: shadow_map.filter(|_| s.shadow_map), keep: false, push: inject_push(&v.mapping, eye, lights, v.geometry.emissive_max) };
         if s.mode.bounces() >= 2 {
             // The first bounce goes to its own volume, mipped as the settings ask (the
             // directional chains are built from it here and again from the result below);
@@ -282,5 +280,5 @@ pub fn add_passes<'a>(
             None => passes.add_mips(g, &mut radiance, s.opacity_max, PassId::GiMip),
         }
     }
-    Some(GiTrace { radiance, aniso, clip_levels: Vec::new(), push: v.trace_push(eye, s, ao_radius) })
+    Some(GiTrace { radiance, aniso, push: v.trace_push(eye, s, ao_radius) })
 }

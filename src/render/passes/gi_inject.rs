@@ -23,7 +23,7 @@ pub struct GiInjectPush {
     pub dims: [u32; 4],
     /// x: shadow-ray normal offset (voxels), y: shadow-ray start (voxels), z: max steps.
     pub params: [f32; 4],
-    /// x: the emission volume's scale.
+    /// x: the emission volume's scale, y: the first z texel written (a clipmap level).
     pub pad: [f32; 4],
 }
 
@@ -51,6 +51,8 @@ pub struct GiInjectInputs<'h, 'a> {
     /// The sun's static shadow map (its constants are in `frame.shadow`); None: every light
     /// is shadowed by the occupancy march.
     pub shadow_map: Option<&'h Handle<Image>>,
+    /// The pass writes one clipmap level of mip 0 (from z = `push.pad[1]`) and keeps the rest.
+    pub keep: bool,
     pub push: GiInjectPush,
 }
 
@@ -75,8 +77,11 @@ impl GiPasses {
             .uniform(inj::FRAME, &i.frame.constants)
             .storage_buffer(inj::LIGHTS, &i.frame.lights)
             .storage_read(inj::COLOR_VOLUME, i.color)
-            .storage_read(inj::NORMAL_VOLUME, i.normal)
-            .storage_write_range(inj::RADIANCE_OUT, radiance, ImageRange::mip(0));
+            .storage_read(inj::NORMAL_VOLUME, i.normal);
+        pass = match i.keep {
+            true => pass.storage_rw_range(inj::RADIANCE_OUT, radiance, ImageRange::mip(0)),
+            false => pass.storage_write_range(inj::RADIANCE_OUT, radiance, ImageRange::mip(0)),
+        };
         if let Some(map) = i.shadow_map {
             pass = pass.uniform(inj::SHADOW, &i.frame.shadow).sampled_with(inj::SHADOW_MAP, map, SamplerInfo::NEAREST_CLAMP);
         }

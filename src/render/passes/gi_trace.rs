@@ -90,10 +90,6 @@ impl GiTracePass {
         let push = v.push;
         let n = SamplerInfo::NEAREST_CLAMP;
         let linear = crate::render::gi::volume_sampler();
-        let clip_levels: Vec<Handle<Image>> = match v.push.pad[3] > 0.0 {
-            true => (0..5).map(|k| v.clip_levels.get(k).cloned().unwrap_or_else(|| g.persistent(&format!("gi.clip.unused{k}"), ImageDesc::d3(crate::render::gi::RADIANCE_FORMAT, [1; 3])).0)).collect(),
-            false => Vec::new(),
-        };
         let mut pass = g
             .pass(PassId::GiTrace, PassKind::Compute)
             .uniform(tr::FRAME, &i.frame.constants)
@@ -106,16 +102,11 @@ impl GiTracePass {
         if let Some(chains) = &v.aniso {
             pass = crate::render::gi::bind_chains(pass, [tr::GI_ANISO_PX, tr::GI_ANISO_NX, tr::GI_ANISO_PY, tr::GI_ANISO_NY, tr::GI_ANISO_PZ, tr::GI_ANISO_NZ], chains);
         }
-        if !clip_levels.is_empty() {
-            // Levels 1..=5; those the clipmap does not have are bound to a cleared 1³ image
-            // (never sampled: the shader stops at the level count).
-            let bindings = [tr::GI_CLIP1, tr::GI_CLIP2, tr::GI_CLIP3, tr::GI_CLIP4, tr::GI_CLIP5];
-            for (b, level) in bindings.into_iter().zip(&clip_levels) {
-                pass = pass.sampled_with(b, level, linear);
-            }
+        let clip = v.push.pad[3] > 0.0;
+        if clip {
             pass = pass.uniform(tr::CLIP, &i.frame.gi_clip);
         }
-        let key = if v.aniso.is_some() { ANISO } else { 0 } | if v.push.pad[3] > 0.0 { CLIPMAP } else { 0 };
+        let key = if v.aniso.is_some() { ANISO } else { 0 } | if clip { CLIPMAP } else { 0 };
         let pipelines = &self.trace;
         pass.record(move |ctx| {
             let pipeline = pipelines.get(key)?;
