@@ -160,7 +160,13 @@ fn the_streamed_terrain_is_in_the_clipmap() {
     h.renderer.set_scene(&scene, &s).expect("upload");
     common::terrain::until_terrain_complete(&mut h, &scene, &s);
     // The levels voxelized while chunks streamed in are voxelized again, one a frame.
-    let gi = lum(&h.render(&scene, &s, 5).expect("render"));
+    let mut frames = 0;
+    while h.renderer.gi_clip_pending() {
+        h.render(&scene, &s, 1).expect("render");
+        frames += 1;
+        assert!(frames <= 4, "4 levels still pending after {frames} frames");
+    }
+    let gi = lum(&h.render(&scene, &s, 1).expect("render"));
     let off = lum(&h.render(&scene, &RenderSettings { gi: Default::default(), ..s.clone() }, 1).expect("render"));
     let albedo = lum(&h.render(&scene, &RenderSettings { view: View::Xray(DebugChannel::Albedo), ..s.clone() }, 1).expect("render"));
     h.finish().expect("finish");

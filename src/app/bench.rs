@@ -86,7 +86,8 @@ pub struct BenchArgs {
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
     /// Frame mode: GI mode (off, vct, vct2 = two bounces); with vct the one-off voxelization / injection passes of
-    /// the first frame are printed apart from the per-frame passes.
+    /// the first frame are printed apart from the per-frame passes. Stream mode: GI over clipmaps (the terrain in
+    /// them) during the fly-through.
     #[arg(long, value_parser = super::post_args::parse_gi)]
     pub gi: Option<crate::settings::GiMode>,
     /// Volume mode: a generated SIDE³ uint16 volume (spherical shells and a core; `--large
@@ -147,7 +148,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         // --size is the quality flag's (320x180 by default).
         "soak" => return super::bench_soak::run(args.frames.unwrap_or(10_000), args.quality_args.size, args.json.as_deref()),
         "stream" => {
-            let o = super::bench_stream::StreamOptions { shadows: !args.no_shadows, budget_mib: args.terrain_budget, shadow_rebuild_quads: args.shadow_rebuild_quads };
+            let o = super::bench_stream::StreamOptions { shadows: !args.no_shadows, budget_mib: args.terrain_budget, shadow_rebuild_quads: args.shadow_rebuild_quads, gi: args.gi };
             return super::bench_stream::run(args.quality_args.size, args.fly_frames, o, &args.terrain, args.json.as_deref(), args.validate);
         }
         other => return super::exit::bad_input(format!("unknown benchmark '{other}': 'frame', 'voxelize', 'mesh', 'lod', 'quality', 'stream', 'volume' or 'soak'")),

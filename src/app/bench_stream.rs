@@ -124,6 +124,8 @@ pub struct StreamOptions {
     pub budget_mib: Option<f64>,
     /// `ShadowSettings::rebuild_quads` (None: the default).
     pub shadow_rebuild_quads: Option<u32>,
+    /// GI over clipmaps (`GiLayout::Clipmap`, default levels) during both phases.
+    pub gi: Option<crate::settings::GiMode>,
 }
 
 /// Runs both phases (see the module comment).
@@ -139,6 +141,10 @@ pub fn measure(gpu: &Gpu, (w, h): (u32, u32), path: FlyPath, o: StreamOptions, t
     settings.shadow.enabled = shadows;
     if let Some(q) = o.shadow_rebuild_quads {
         settings.shadow.rebuild_quads = q;
+    }
+    if let Some(m) = o.gi {
+        settings.gi.mode = m;
+        settings.gi.layout = crate::settings::GiLayout::Clipmap;
     }
     let src = scene.terrain.clone().ok_or_else(|| anyhow::anyhow!("the terrain scene has no terrain"))?;
     let mut hl = Headless::new(gpu, w, h)?;

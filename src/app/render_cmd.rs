@@ -180,7 +180,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // Streamed terrain: render frames until the window around the camera is complete (at most
     // TERRAIN_WAIT), then the requested frames.
     if scene.terrain.is_some() {
-        let complete = |h: &Headless| h.renderer.terrain().map(|t| t.complete()).or(h.renderer.terrain_mesh().map(|t| t.complete())).unwrap_or(true) && !h.renderer.shadow_rebuilding();
+        // The GI clipmap's levels voxelized while chunks streamed in are voxelized again too.
+        let complete = |h: &Headless| h.renderer.terrain().map(|t| t.complete()).or(h.renderer.terrain_mesh().map(|t| t.complete())).unwrap_or(true) && !h.renderer.shadow_rebuilding() && !h.renderer.gi_clip_pending();
         while !complete(&headless) && t_render.elapsed() < TERRAIN_WAIT {
             headless.render(&scene, &settings, 1)?;
             std::thread::sleep(std::time::Duration::from_millis(2));

@@ -87,6 +87,11 @@ impl Renderer {
         Some(frame)
     }
 
+    /// Whether the GI clipmap still has levels to voxelize (`voxen render` waits for them).
+    pub fn gi_clip_pending(&self) -> bool {
+        self.gi_clip.as_ref().is_some_and(GiClipmap::pending)
+    }
+
     /// The GI clipmap (None without one).
     pub fn gi_clipmap(&self) -> Option<&GiClipmap> {
         self.gi_clip.as_ref()

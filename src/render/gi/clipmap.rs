@@ -230,6 +230,11 @@ impl GiClipmap {
         ClipFrame { updates, inject_all: inject || fresh }
     }
 
+    /// Whether a level still waits for its voxelization (after a change, one level a frame).
+    pub fn pending(&self) -> bool {
+        self.levels.iter().any(|l| l.dirty || l.corner.is_none())
+    }
+
     /// Every level is voxelized again, one a frame.
     pub fn mark_dirty(&mut self) {
         self.levels.iter_mut().for_each(|l| l.dirty = true);
