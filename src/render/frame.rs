@@ -375,9 +375,10 @@ pub fn build_frame<'a>(g: &mut Graph<'a>, i: FrameInputs<'a>, target: &mut Handl
         .map(|(k, (v, h))| super::gi::voxelize::GiSceneVolume { index: k as u16, volume: v, image: h.image.clone() })
         .collect();
     let gi_temporal = i.gi.map(|gi| gi.temporal).or_else(|| i.gi_clip.as_ref().map(|c| c.temporal));
+    let gi_in = super::gi::GiPassInputs { frame: i.buffers, lights: i.data.lights.len(), eye: i.eye, settings: &s.gi, ao_radius: s.ssao.radius, shadow_map: static_map, volumes: &gi_volumes };
     let gi_volume = match (i.gi, i.gi_clip, vp) {
-        (_, Some(c), Some(vp)) => super::gi::clipmap_passes::add_passes(g, vp, c, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius, static_map, &gi_volumes),
-        (Some(gi), None, Some(vp)) => super::gi::add_passes(g, vp, gi, i.buffers, i.data.lights.len(), i.eye, &s.gi, s.ssao.radius, static_map, &gi_volumes),
+        (_, Some(c), Some(vp)) => super::gi::clipmap_passes::add_passes(g, vp, c, &gi_in),
+        (Some(gi), None, Some(vp)) => super::gi::add_passes(g, vp, gi, &gi_in),
         _ => None,
     };
     let gi = match (gi_volume.as_ref(), gi_temporal, vp.and_then(|vp| vp.gi_trace.as_ref())) {

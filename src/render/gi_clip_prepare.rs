@@ -2,7 +2,6 @@
 //! settings and the scene ask, its levels marked for voxelization when the meshes, the scene's
 //! volumes or the terrain changed, and this frame's plan (`gi::clipmap::GiClipmap::plan`).
 #![deny(unsafe_code)]
-use super::frame::PassNeeds;
 use super::gi::clipmap::{ClipFrame, GiClipmap};
 use super::{extract, gi, gpu_voxels, Renderer};
 use crate::scene::Scene;
@@ -20,11 +19,7 @@ impl Renderer {
     /// layout, or the clipmap could not be made: logged once per shape).
     pub(super) fn prepare_gi_clip(&mut self, scene: &Scene, settings: &RenderSettings) -> Option<ClipFrame> {
         let s = &settings.gi;
-        if !s.enabled() || s.layout != GiLayout::Clipmap {
-            return None;
-        }
-        if let Err(e) = self.ensure_passes(PassNeeds { voxel: true, ..Default::default() }) {
-            log::error!("GI: {e}");
+        if !self.gi_wanted(settings, GiLayout::Clipmap) {
             return None;
         }
         let vp = self.passes.voxel.as_ref()?;

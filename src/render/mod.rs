@@ -387,12 +387,7 @@ impl Renderer {
     /// and says whether this frame voxelizes and injects. None: no GI this frame.
     fn prepare_gi(&mut self, scene: &Scene, settings: &RenderSettings) -> Option<(Option<gi::GiVoxelize>, bool)> {
         let s = &settings.gi;
-        if !s.enabled() || s.layout != crate::settings::GiLayout::Bounded {
-            return None;
-        }
-        // GI voxelizes the meshes: it needs the voxel pass group.
-        if let Err(e) = self.ensure_passes(PassNeeds { voxel: true, ..Default::default() }) {
-            log::error!("GI: {e}");
+        if !self.gi_wanted(settings, crate::settings::GiLayout::Bounded) {
             return None;
         }
         let vp = self.passes.voxel.as_ref()?;
@@ -446,6 +441,22 @@ impl Renderer {
         self.gi_dynamic_count += matches!(voxelize, Some(gi::GiVoxelize::Dynamic { .. })) as u64;
         self.gi_inject_count += inject as u64;
         Some((voxelize, inject))
+    }
+
+    /// Whether this frame traces GI in `layout` (on in the settings, and the voxel pass group it
+    /// voxelizes with is made: logged when it cannot be).
+    pub(super) fn gi_wanted(&mut self, settings: &RenderSettings, layout: crate::settings::GiLayout) -> bool {
+        let s = &settings.gi;
+        if !s.enabled() || s.layout != layout {
+            return false;
+        }
+        match self.ensure_passes(PassNeeds { voxel: true, ..Default::default() }) {
+            Ok(()) => true,
+            Err(e) => {
+                log::error!("GI: {e}");
+                false
+            }
+        }
     }
 
     /// What the GI injection and mips depend on: the lights, the opacity rule and the mips'

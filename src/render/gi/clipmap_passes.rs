@@ -7,14 +7,12 @@
 #![deny(unsafe_code)]
 use super::clipmap::{scroll_regions, ClipFrame, GiClipmap, LevelUpdate};
 use super::voxelize::GiSceneVolume;
-use super::{inject_push, trace_push, GiTrace, RADIANCE_FORMAT};
+use super::{inject_push, trace_push, GiPassInputs, GiTrace, RADIANCE_FORMAT};
 use crate::graph::{Graph, Handle, Image, ImageDesc, PassId};
 use crate::render::frame::VoxelPasses;
-use crate::render::frame_buffers::FrameBuffers;
 use crate::render::passes::gi_inject::{GiInjectInputs, GiPasses};
 use crate::render::passes::gi_volume_voxels::{GiVolumeVoxelsInputs, GiVolumeVoxelsPush};
 use crate::render::passes::voxelize_gpu::{MeshSelection, VoxelizeContent, VoxelizeGpuInputs, VoxelizeGpuOutputs, VoxelizeGpuPass, VoxelizeGpuSettings};
-use crate::settings::GiSettings;
 use crate::vk::Access;
 use crate::voxel::voxelize::GridMapping;
 
@@ -48,19 +46,8 @@ fn voxelize<'a>(g: &mut Graph<'a>, voxelizer: &'a VoxelizeGpuPass, passes: &'a G
 }
 
 /// Adds the clipmap's passes for this frame (see the module comment).
-#[allow(clippy::too_many_arguments)]
-pub fn add_passes<'a>(
-    g: &mut Graph<'a>,
-    p: &'a VoxelPasses,
-    c: GiClipInput<'a>,
-    frame: &'a FrameBuffers,
-    lights: usize,
-    eye: glam::DVec3,
-    s: &GiSettings,
-    ao_radius: f32,
-    shadow_map: Option<&Handle<Image>>,
-    volumes: &[GiSceneVolume<'a>],
-) -> Option<GiTrace> {
+pub fn add_passes<'a>(g: &mut Graph<'a>, p: &'a VoxelPasses, c: GiClipInput<'a>, i: &GiPassInputs<'a, '_>) -> Option<GiTrace> {
+    let GiPassInputs { frame, lights, eye, settings: s, ao_radius, shadow_map, volumes } = *i;
     let (voxelizer, passes) = (p.voxelize_gpu.as_ref()?, p.gi.as_ref()?);
     let cm = c.clipmap;
     let res = cm.resolution;

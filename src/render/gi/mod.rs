@@ -224,23 +224,27 @@ pub struct GiTrace {
     pub push: GiTracePush,
 }
 
+/// What the GI passes of either layout take from the frame.
+#[derive(Clone, Copy)]
+pub struct GiPassInputs<'a, 'h> {
+    pub frame: &'a FrameBuffers,
+    pub lights: usize,
+    pub eye: glam::DVec3,
+    pub settings: &'h GiSettings,
+    /// Cone-traced AO gathers within this distance (world units).
+    pub ao_radius: f32,
+    /// The sun's static map (not a cascade atlas), used by the injection with
+    /// `GiSettings::shadow_map`.
+    pub shadow_map: Option<&'h Handle<Image>>,
+    /// The scene's solid colour volumes (with clipmaps, the terrain window too), added to the
+    /// voxelization.
+    pub volumes: &'h [voxelize::GiSceneVolume<'a>],
+}
+
 /// Adds the frame's GI passes (voxelization when asked, injection + mips when asked or when a
-/// persistent volume is fresh) and returns what the trace reads. `volumes`: the scene's solid
-/// colour volumes, added to the voxelization. `shadow_map`: the sun's static
-/// map (not a cascade atlas), used by the injection with `GiSettings::shadow_map`.
-#[allow(clippy::too_many_arguments)]
-pub fn add_passes<'a>(
-    g: &mut Graph<'a>,
-    p: &'a VoxelPasses,
-    gi: GiFrameInput<'a>,
-    frame: &'a FrameBuffers,
-    lights: usize,
-    eye: glam::DVec3,
-    s: &GiSettings,
-    ao_radius: f32,
-    shadow_map: Option<&Handle<Image>>,
-    volumes: &[voxelize::GiSceneVolume<'a>],
-) -> Option<GiTrace> {
+/// persistent volume is fresh) and returns what the trace reads.
+pub fn add_passes<'a>(g: &mut Graph<'a>, p: &'a VoxelPasses, gi: GiFrameInput<'a>, i: &GiPassInputs<'a, '_>) -> Option<GiTrace> {
+    let GiPassInputs { frame, lights, eye, settings: s, ao_radius, shadow_map, volumes } = *i;
     let (voxelizer, passes) = (p.voxelize_gpu.as_ref()?, p.gi.as_ref()?);
     let v = gi.volume;
     let desc = ImageDesc::d3(RADIANCE_FORMAT, v.mapping.dims).mips(v.levels());
