@@ -51,10 +51,13 @@ impl TexelBox {
     }
 }
 
+/// A copy between two volumes: source offset, destination offset, extent (texels).
+pub type CopyRegion = ([i32; 3], [i32; 3], [u32; 3]);
+
 /// How a scroll by `shift` fills a level of `res`³: the copy of the kept voxels (source offset,
 /// destination offset, extent) and the slabs to voxelize (in the new volume's texels; slabs
 /// of two axes overlap in their corner, voxelized twice alike). None: nothing is kept.
-pub fn scroll_regions(res: u32, shift: IVec3) -> Option<(([i32; 3], [i32; 3], [u32; 3]), Vec<TexelBox>)> {
+pub fn scroll_regions(res: u32, shift: IVec3) -> Option<(CopyRegion, Vec<TexelBox>)> {
     let s = shift.to_array();
     if s.iter().any(|&d| d.unsigned_abs() >= res) {
         return None;
