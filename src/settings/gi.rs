@@ -128,7 +128,8 @@ pub struct GiSettings {
     pub aperture_deg: f32,
     /// Cone step as a fraction of the cone diameter at the sample.
     pub step: f32,
-    /// Maximum cone length as a fraction of the volume's longest side.
+    /// Maximum cone length as a fraction of the volume's longest side (with clipmaps, of the
+    /// coarsest level's side).
     pub max_distance: f32,
     /// Distance (voxels) along the cone where sampling starts.
     pub cone_offset: f32,
