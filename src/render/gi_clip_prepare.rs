@@ -7,11 +7,22 @@ use super::{extract, gi, gpu_voxels, Renderer};
 use crate::scene::Scene;
 use crate::settings::{GiLayout, RenderSettings};
 
-/// What a clipmap is made for: resolution, levels, finest voxel (bits).
-type ClipShape = (u32, u32, u32);
+/// What a clipmap is made for: resolution, levels, finest voxel (bits), as `GiClipmap::new`
+/// takes them.
+pub(super) type ClipShape = (u32, u32, u64);
 
 fn shape(s: &crate::settings::GiSettings) -> ClipShape {
-    (s.resolution.clamp(16, 256).next_power_of_two(), s.clip_level_count(), s.clip_voxel.to_bits())
+    (GiClipmap::resolution_for(s.resolution), s.clip_level_count(), GiClipmap::voxel_for(s.clip_voxel as f64).to_bits())
+}
+
+/// The scene's meshes uploaded for the voxelizer; None when it has none (the terrain alone:
+/// the levels then hold the volumes only).
+fn upload_meshes(gpu: &crate::vk::Gpu, voxelizer: &crate::render::passes::voxelize_gpu::VoxelizeGpuPass, inputs: &[crate::voxel::input::VoxelizeInput]) -> crate::vk::GfxResult<Option<crate::render::voxel_volume::VoxelizeGeometry>> {
+    if inputs.iter().any(|i| !i.indices.is_empty()) {
+        voxelizer.upload(gpu, inputs).map(Some)
+    } else {
+        Ok(None)
+    }
 }
 
 impl Renderer {
@@ -26,16 +37,15 @@ impl Renderer {
         let voxelizer = vp.voxelize_gpu.as_ref().filter(|_| vp.gi.is_some())?;
         let want = shape(s);
         let material_key = gi::material_key(scene);
-        let stale = |c: &GiClipmap| (c.resolution, c.levels.len() as u32, (c.voxel as f32).to_bits()) != want || c.material_key != material_key;
+        let scene_key = gpu_voxels::scene_key(scene);
+        let stale = |c: &GiClipmap| (c.resolution, c.levels.len() as u32, c.voxel.to_bits()) != want || c.material_key != material_key;
         let failed = self.gi_clip_error.as_ref().is_some_and(|(w, _)| *w == want);
         if !failed && self.gi_clip.as_ref().is_none_or(stale) {
-            let inputs = crate::voxel::input::from_scene(scene);
-            // A scene without meshes (the terrain alone) voxelizes its volumes only.
-            let geometry = if inputs.iter().any(|i| !i.indices.is_empty()) { voxelizer.upload(&self.gpu, &inputs).map(Some) } else { Ok(None) };
+            let geometry = upload_meshes(&self.gpu, voxelizer, &crate::voxel::input::from_scene(scene));
             match geometry.and_then(|g| GiClipmap::new(&self.gpu, g, want.0, want.1, s.clip_voxel as f64)) {
                 Ok(mut c) => {
                     c.material_key = material_key;
-                    c.scene_key = gpu_voxels::scene_key(scene);
+                    c.scene_key = scene_key;
                     self.gi_clip = Some(c);
                     self.gi_clip_error = None;
                 }
@@ -48,16 +58,16 @@ impl Renderer {
         let terrain = self.terrain.as_ref().map(|t| (t.stats.chunks_uploaded, t.stats.shifts, t.window()));
         let light_key = self.gi_light_key(scene, settings);
         let c = self.gi_clip.as_mut()?;
-        let scene_key = gpu_voxels::scene_key(scene);
         if scene_key != c.scene_key {
             let inputs = crate::voxel::input::from_scene(scene);
             let same = match c.geometry.as_mut() {
                 Some(g) => g.update_vertices(&self.gpu, &inputs).unwrap_or(false),
                 None => false,
             };
-            if !same && inputs.iter().any(|i| !i.indices.is_empty()) {
-                match voxelizer.upload(&self.gpu, &inputs) {
-                    Ok(g) => c.geometry = Some(g),
+            if !same {
+                match upload_meshes(&self.gpu, voxelizer, &inputs) {
+                    Ok(Some(g)) => c.geometry = Some(g),
+                    Ok(None) => {}
                     Err(e) => log::error!("GI clipmap geometry: {e}"),
                 }
             }

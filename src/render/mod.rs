@@ -124,7 +124,7 @@ pub struct Renderer {
     gi_error: Option<(u32, String)>,
     /// The GI clipmap (`GiLayout::Clipmap`), and the shape it last failed to be made for.
     gi_clip: Option<gi::clipmap::GiClipmap>,
-    gi_clip_error: Option<((u32, u32, u32), String)>,
+    gi_clip_error: Option<(gi_clip_prepare::ClipShape, String)>,
     /// The depth readback a bench or test armed for the next frame (`request_depth_readback`).
     depth_readback: Option<passes::depth_readback::DepthTarget>,
     /// The ShadowMap tool's preview image (made when first asked for).

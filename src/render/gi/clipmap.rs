@@ -152,8 +152,18 @@ pub fn wanted_corner(eye: DVec3, voxel: f64, res: u32) -> IVec3 {
 }
 
 impl GiClipmap {
+    /// The level resolution a clipmap takes for `resolution` (a power of two in 16..=256).
+    pub fn resolution_for(resolution: u32) -> u32 {
+        resolution.clamp(16, 256).next_power_of_two()
+    }
+
+    /// The finest voxel size a clipmap takes for `voxel` (at least 1e-4).
+    pub fn voxel_for(voxel: f64) -> f64 {
+        voxel.max(1e-4)
+    }
+
     pub fn new(gpu: &Gpu, geometry: Option<VoxelizeGeometry>, resolution: u32, levels: u32, voxel: f64) -> GfxResult<Self> {
-        let res = resolution.clamp(16, 256).next_power_of_two();
+        let res = Self::resolution_for(resolution);
         let dims = [res; 3];
         let levels = (0..levels)
             .map(|l| Ok(ClipLevel { corner: None, volumes: [VoxelVolume::new(gpu, &format!("gi.clip{l}.a"), dims)?, VoxelVolume::new(gpu, &format!("gi.clip{l}.b"), dims)?], current: 0, dirty: true }))
@@ -161,7 +171,7 @@ impl GiClipmap {
         Ok(Self {
             geometry,
             resolution: res,
-            voxel: voxel.max(1e-4),
+            voxel: Self::voxel_for(voxel),
             levels,
             scratch: VoxelVolume::new(gpu, "gi.clip.scratch", dims)?,
             cursor: 0,
@@ -206,24 +216,26 @@ impl GiClipmap {
             let l = (self.cursor + k) % n;
             let want = wanted_corner(eye, self.level_voxel(l), res);
             let level = &mut self.levels[l];
-            let update = match level.corner {
-                _ if level.dirty || fresh => LevelUpdate::Whole,
-                Some(c) if c != want => match scroll_regions(res, want - c) {
-                    Some(_) => LevelUpdate::Scroll { shift: want - c },
-                    None => LevelUpdate::Whole,
-                },
+            // A scroll's slabs, None for a whole voxelization.
+            let slabs = match level.corner {
+                _ if level.dirty || fresh => None,
+                Some(c) if c != want => scroll_regions(res, want - c).map(|(_, slabs)| (want - c, slabs)),
                 _ => continue,
+            };
+            let update = match slabs {
+                Some((shift, slabs)) => {
+                    self.stats.scrolls += 1;
+                    self.stats.slab_voxels += slabs.iter().map(TexelBox::voxels).sum::<u64>();
+                    LevelUpdate::Scroll { shift }
+                }
+                None => {
+                    self.stats.whole += 1;
+                    LevelUpdate::Whole
+                }
             };
             level.corner = Some(want);
             level.dirty = false;
             level.current = 1 - level.current;
-            match update {
-                LevelUpdate::Whole => self.stats.whole += 1,
-                LevelUpdate::Scroll { shift } => {
-                    self.stats.scrolls += 1;
-                    self.stats.slab_voxels += scroll_regions(res, shift).map_or(0, |(_, slabs)| slabs.iter().map(TexelBox::voxels).sum());
-                }
-            }
             updates.push((l, update));
             if !fresh {
                 self.cursor = (l + 1) % n;

@@ -6,12 +6,11 @@
 //! its mips. Returns what the trace reads.
 #![deny(unsafe_code)]
 use super::clipmap::{scroll_regions, ClipFrame, GiClipmap, LevelUpdate};
-use super::voxelize::GiSceneVolume;
+use super::voxelize::{add_scene_volumes, GiSceneVolume};
 use super::{inject_push, trace_push, GiPassInputs, GiTrace, RADIANCE_FORMAT};
 use crate::graph::{Graph, Handle, Image, ImageDesc, PassId};
 use crate::render::frame::VoxelPasses;
 use crate::render::passes::gi_inject::{GiInjectInputs, GiPasses};
-use crate::render::passes::gi_volume_voxels::{GiVolumeVoxelsInputs, GiVolumeVoxelsPush};
 use crate::render::passes::voxelize_gpu::{MeshSelection, VoxelizeContent, VoxelizeGpuInputs, VoxelizeGpuOutputs, VoxelizeGpuPass, VoxelizeGpuSettings};
 use crate::vk::Access;
 use crate::voxel::voxelize::GridMapping;
@@ -38,10 +37,7 @@ fn voxelize<'a>(g: &mut Graph<'a>, voxelizer: &'a VoxelizeGpuPass, passes: &'a G
             VoxelizeGpuOutputs { color, normal }
         }
     };
-    for sv in volumes {
-        let push = GiVolumeVoxelsPush::new(&mapping, sv.volume.origin, sv.volume.voxel_size, sv.volume.rotation);
-        passes.volume_voxels.add(g, GiVolumeVoxelsInputs { volume: &sv.image, push, index: sv.index }, &mut out.color, &mut out.normal);
-    }
+    add_scene_volumes(g, passes, &mapping, volumes, &mut out.color, &mut out.normal);
     out
 }
 

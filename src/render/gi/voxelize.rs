@@ -13,6 +13,7 @@ use crate::render::volume_gpu::VolumeGpu;
 use crate::render::voxel_volume::VoxelVolume;
 use crate::scene::Scene;
 use crate::vk::{Access, GfxResult, Gpu};
+use crate::voxel::voxelize::GridMapping;
 use glam::DMat4;
 
 /// What a GI frame voxelizes.
@@ -115,11 +116,17 @@ pub fn add_voxelization<'a>(g: &mut Graph<'a>, voxelizer: &'a VoxelizeGpuPass, p
     };
     let (mut color, mut normal) = (out.color, out.normal);
     if plan.is_some() {
-        for sv in volumes {
-            let push = GiVolumeVoxelsPush::new(&v.mapping, sv.volume.origin, sv.volume.voxel_size, sv.volume.rotation);
-            passes.volume_voxels.add(g, GiVolumeVoxelsInputs { volume: &sv.image, push, index: sv.index }, &mut color, &mut normal);
-        }
+        add_scene_volumes(g, passes, &v.mapping, volumes, &mut color, &mut normal);
         export(g, &VoxelizeGpuOutputs { color: color.clone(), normal: normal.clone() });
     }
     (color, normal, emission)
+}
+
+/// Adds `volumes` to the packed `color` and `normal` volumes of the grid `mapping`
+/// (`passes::gi_volume_voxels`, after the meshes).
+pub fn add_scene_volumes<'a>(g: &mut Graph<'a>, passes: &'a GiPasses, mapping: &GridMapping, volumes: &[GiSceneVolume<'a>], color: &mut Handle<Image>, normal: &mut Handle<Image>) {
+    for sv in volumes {
+        let push = GiVolumeVoxelsPush::new(mapping, sv.volume.origin, sv.volume.voxel_size, sv.volume.rotation);
+        passes.volume_voxels.add(g, GiVolumeVoxelsInputs { volume: &sv.image, push, index: sv.index }, color, normal);
+    }
 }
